@@ -1,0 +1,183 @@
+"""Options of the soaring env, validated once on construction.
+
+The defaults are the paper's nominal configuration ("The learning problem" in the
+design notes): 200 s episodes with 1 s decisions, start at 500 m and 15 m/s with a
+-5 deg glide angle near (not in) the thermal, observation {V, v_z, sigma, alpha, theta,
+u} with 8 frames of memory, action (d_sigma, d_alpha) scaled to 15 and 10 deg, limits of
+50 and 30 deg, reward v_z + P_center with the instability and crash penalties, and u
+drawn per episode from [0, 6] m/s.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+from thermalsoar.envs.actions import ACTION_SETS, ActionLimits
+from thermalsoar.envs.atmosphere import ThermalConfig
+from thermalsoar.envs.errors import ConfigError
+from thermalsoar.envs.observation import NOMINAL_VARIABLES, OBSERVATION_VARIABLES
+
+PLANTS = ("pointmass", "jsbsim")
+REWARD_TERMS = ("climb", "center", "stability", "crash")
+
+
+def _number(name: str, value: Any, low: float, high: float, *, low_open: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(f"{name} must be a number, got {type(value).__name__} {value!r}")
+    ok = (low < value if low_open else low <= value) and value <= high
+    if not math.isfinite(value) or not ok:
+        bracket = "(" if low_open else "["
+        raise ConfigError(f"{name} must be in {bracket}{low}, {high}], got {value}")
+    return float(value)
+
+
+def _pair(name: str, value: Any, low: float, high: float) -> tuple[float, float]:
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        value = (value, value)
+    if not isinstance(value, (tuple, list)) or len(value) != 2:
+        raise ConfigError(f"{name} must be a number or a (low, high) pair, got {value!r}")
+    lo = _number(f"{name}[0]", value[0], low, high)
+    hi = _number(f"{name}[1]", value[1], low, high)
+    if lo > hi:
+        raise ConfigError(f"{name} must have low <= high, got {value!r}")
+    return lo, hi
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """Everything the paper varies, as one validated, immutable record.
+
+    Angles are given in degrees here (the unit people type) and converted once.
+    """
+
+    plant: str = "pointmass"
+    glider: str | None = None  # None: "nominal" on the point-mass plant, "vulture" on JSBSim
+    observation: tuple[str, ...] = NOMINAL_VARIABLES
+    memory: int = 8
+    actions: tuple[str, ...] = ("bank", "alpha")
+    bank_step_deg: float = 15.0
+    alpha_step_deg: float = 10.0
+    sideslip_step_deg: float = 5.0
+    bank_limit_deg: float = 50.0
+    alpha_limit_deg: float = 30.0
+    sideslip_limit_deg: float = 10.0
+    reward_terms: tuple[str, ...] = REWARD_TERMS
+    center_scale_m: float = 50.0
+    crash_penalty: float = 1000.0
+    stability_penalty_per_s: float = 1.0
+    wind_range_mps: tuple[float, float] = (0.0, 6.0)
+    gust_std_mps: float = 0.0
+    gust_period_s: float = 20.0
+    w_star_mps: float = 5.0
+    z_star_m: float = 2000.0
+    lean_m_per_m: float = 0.0
+    sensor_noise_std: dict[str, float] = field(default_factory=dict)
+    episode_s: float = 200.0
+    decision_s: float = 1.0
+    start_height_m: float = 500.0
+    start_airspeed_mps: float = 15.0
+    start_flight_path_deg: float = -5.0
+    start_alpha_deg: float = 6.0
+    start_distance_m: tuple[float, float] = (80.0, 150.0)
+    in_thermal_m: float = 80.0
+    pointmass_step_s: float = 0.1
+    plant_options: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if self.plant not in PLANTS:
+            raise ConfigError(f"plant must be one of {list(PLANTS)}, got {self.plant!r}")
+        glider = self.glider or ("nominal" if self.plant == "pointmass" else "vulture")
+        if glider not in ("nominal", "vulture"):
+            raise ConfigError(f"glider must be 'nominal' or 'vulture', got {glider!r}")
+        if self.plant == "jsbsim" and glider != "vulture":
+            raise ConfigError("glider must be 'vulture' for plant='jsbsim' (the JSBSim aircraft)")
+        object.__setattr__(self, "glider", glider)
+        obs = tuple(self.observation)
+        if not obs or len(set(obs)) != len(obs) or any(v not in OBSERVATION_VARIABLES for v in obs):
+            raise ConfigError(
+                f"observation must be distinct names from {list(OBSERVATION_VARIABLES)}, got {list(obs)}"
+            )
+        object.__setattr__(self, "observation", obs)
+        if isinstance(self.memory, bool) or not isinstance(self.memory, int) or not 0 <= self.memory <= 16:
+            raise ConfigError(f"memory must be an integer in [0, 16], got {self.memory!r}")
+        acts = tuple(self.actions)
+        if acts not in ACTION_SETS:
+            raise ConfigError(f"actions must be one of {[list(a) for a in ACTION_SETS]}, got {list(acts)}")
+        object.__setattr__(self, "actions", acts)
+        for name in ("bank_step_deg", "alpha_step_deg", "sideslip_step_deg"):
+            _number(name, getattr(self, name), 0.0, 90.0, low_open=True)
+        _number("bank_limit_deg", self.bank_limit_deg, 0.0, 80.0, low_open=True)
+        _number("alpha_limit_deg", self.alpha_limit_deg, 0.0, 45.0, low_open=True)
+        _number("sideslip_limit_deg", self.sideslip_limit_deg, 0.0, 30.0, low_open=True)
+        terms = tuple(self.reward_terms)
+        if len(set(terms)) != len(terms) or any(t not in REWARD_TERMS for t in terms):
+            raise ConfigError(f"reward_terms must be distinct names from {list(REWARD_TERMS)}, got {list(terms)}")
+        object.__setattr__(self, "reward_terms", terms)
+        _number("center_scale_m", self.center_scale_m, 0.0, 1e5, low_open=True)
+        _number("crash_penalty", self.crash_penalty, 0.0, 1e6)
+        _number("stability_penalty_per_s", self.stability_penalty_per_s, 0.0, 1e4)
+        object.__setattr__(self, "wind_range_mps", _pair("wind_range_mps", self.wind_range_mps, 0.0, 20.0))
+        object.__setattr__(
+            self, "start_distance_m", _pair("start_distance_m", self.start_distance_m, 0.0, 5000.0)
+        )
+        _number("episode_s", self.episode_s, 0.0, 1e5, low_open=True)
+        _number("decision_s", self.decision_s, 0.01, 10.0)
+        if self.decision_s > self.episode_s:
+            raise ConfigError(f"decision_s ({self.decision_s}) must not exceed episode_s ({self.episode_s})")
+        _number("start_height_m", self.start_height_m, 0.0, 10000.0, low_open=True)
+        _number("start_airspeed_mps", self.start_airspeed_mps, 3.0, 60.0)
+        _number("start_flight_path_deg", self.start_flight_path_deg, -60.0, 60.0)
+        _number("start_alpha_deg", self.start_alpha_deg, -self.alpha_limit_deg, self.alpha_limit_deg)
+        _number("in_thermal_m", self.in_thermal_m, 0.0, 1e4, low_open=True)
+        _number("pointmass_step_s", self.pointmass_step_s, 1e-4, 1.0)
+        if not isinstance(self.sensor_noise_std, dict):
+            raise ConfigError(f"sensor_noise_std must be a mapping variable -> std, got {self.sensor_noise_std!r}")
+        for name, std in self.sensor_noise_std.items():
+            if name not in obs:
+                raise ConfigError(f"sensor_noise_std has {name!r}, which is not in observation {list(obs)}")
+            _number(f"sensor_noise_std[{name!r}]", std, 0.0, 1e3)
+        if not isinstance(self.plant_options, dict):
+            raise ConfigError(f"plant_options must be a mapping, got {self.plant_options!r}")
+        self.thermal()  # validates w*, z*, lean and gusts with their own messages
+        self.action_limits()
+
+    # -- derived objects ---------------------------------------------------------------
+    def thermal(self) -> ThermalConfig:
+        return ThermalConfig(
+            w_star_mps=self.w_star_mps,
+            z_star_m=self.z_star_m,
+            lean_m_per_m=self.lean_m_per_m,
+            gust_std_mps=self.gust_std_mps,
+            gust_period_s=self.gust_period_s,
+        )
+
+    def action_limits(self) -> ActionLimits:
+        r = math.radians
+        return ActionLimits(
+            bank_step_rad=r(self.bank_step_deg),
+            alpha_step_rad=r(self.alpha_step_deg),
+            sideslip_step_rad=r(self.sideslip_step_deg),
+            bank_limit_rad=r(self.bank_limit_deg),
+            alpha_limit_rad=r(self.alpha_limit_deg),
+            sideslip_limit_rad=r(self.sideslip_limit_deg),
+        )
+
+    def replace(self, **changes: Any) -> EnvConfig:
+        """A copy with some options changed; unknown names raise ConfigError."""
+        known = {f.name for f in dataclasses.fields(self)}
+        unknown = sorted(set(changes) - known)
+        if unknown:
+            raise ConfigError(f"unknown env option(s) {unknown}; known options: {sorted(known)}")
+        if "glider" not in changes and "plant" in changes:
+            changes["glider"] = None
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict[str, Any]:
+        d = dataclasses.asdict(self)
+        for k, v in d.items():
+            if isinstance(v, tuple):
+                d[k] = list(v)
+        return d

@@ -1,0 +1,178 @@
+"""Soaring efficiency (paper Eq. 1) and per-episode figures.
+
+    eta = (v_agent - v_base) / (v_opt - v_base)
+
+v_base is the best straight still-air glide (the least sink over angle of attack at zero
+bank); v_opt the best steady circle centred on the thermal at the start height (the
+still-air steady turn at (sigma, alpha), flown in air that rises at w(radius, z), best
+over bank and AoA within their limits, the paper's Supplementary Note 2). Both are
+computed for whatever glider and thermal a run uses, never typed in.
+
+Steady state of Eq. 2 in still air at constant (sigma, alpha)::
+
+    tan(gamma) = -(C_D / C_L) / cos(sigma)
+    V^2        = 2 m g cos(gamma) / (rho S C_L cos(sigma))
+    v_z        = V sin(gamma),   radius = V^2 cos(gamma) / (g tan(sigma))
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from thermalsoar.envs.aero import G_MPS2, RHO_KGPM3, GliderParams
+from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
+
+
+@dataclass(frozen=True)
+class SteadyState:
+    bank_rad: float
+    alpha_rad: float
+    airspeed_mps: float
+    flight_path_rad: float
+    sink_mps: float  # still-air v_z (negative)
+    radius_m: float  # inf for straight flight
+    climb_mps: float  # v_z in the thermal (= sink_mps when no thermal)
+
+    def as_dict(self) -> dict[str, float]:
+        d = asdict(self)
+        d["bank_deg"] = math.degrees(self.bank_rad)
+        d["alpha_deg"] = math.degrees(self.alpha_rad)
+        return d
+
+
+def steady_turn(glider: GliderParams, bank_rad: np.ndarray | float, alpha_rad: np.ndarray | float):
+    """Still-air steady state: (V, gamma, v_z, radius), vectorised; NaN where C_L <= 0."""
+    sigma = np.asarray(bank_rad, dtype=float)
+    alpha = np.asarray(alpha_rad, dtype=float)
+    cl, cd, _ = glider.coefficients(alpha, 0.0)
+    cl = np.where(cl > 1e-6, cl, np.nan)
+    gamma = np.arctan(-(cd / cl) / np.cos(sigma))
+    v = np.sqrt(2.0 * glider.mass_kg * G_MPS2 * np.cos(gamma) / (RHO_KGPM3 * glider.wing_area_m2 * cl * np.cos(sigma)))
+    vz = v * np.sin(gamma)
+    with np.errstate(divide="ignore"):
+        radius = np.where(np.abs(sigma) > 1e-9, v * v * np.cos(gamma) / (G_MPS2 * np.abs(np.tan(sigma))), np.inf)
+    return v, gamma, vz, radius
+
+
+def _grid_best(values: np.ndarray) -> tuple[int, ...]:
+    return np.unravel_index(np.nanargmax(values), values.shape)
+
+
+def best_glide(glider: GliderParams, alpha_limit_rad: float = math.radians(30.0)) -> SteadyState:
+    """v_base: the least still-air sink in straight flight (bank 0), over AoA."""
+    lo, hi = math.radians(-2.4), alpha_limit_rad
+    best = None
+    for _ in range(3):  # coarse grid, then two refinements around the best
+        alphas = np.linspace(lo, hi, 401)
+        _, _, vz, _ = steady_turn(glider, 0.0, alphas)
+        i = int(np.nanargmax(vz))
+        best = alphas[i]
+        span = (hi - lo) / 40
+        lo, hi = max(best - span, math.radians(-2.4)), min(best + span, alpha_limit_rad)
+    v, gamma, vz, _ = steady_turn(glider, 0.0, best)
+    return SteadyState(0.0, float(best), float(v), float(gamma), float(vz), math.inf, float(vz))
+
+
+def best_circle(
+    glider: GliderParams,
+    thermal: ThermalConfig,
+    height_m: float = 500.0,
+    bank_limit_rad: float = math.radians(50.0),
+    alpha_limit_rad: float = math.radians(30.0),
+) -> SteadyState:
+    """v_opt: the best steady circle centred on the thermal at ``height_m``."""
+    atm = Atmosphere(thermal, 0.0)
+    s_lo, s_hi = math.radians(0.5), bank_limit_rad
+    a_lo, a_hi = math.radians(-2.4), alpha_limit_rad
+    for _ in range(4):
+        sig = np.linspace(s_lo, s_hi, 121)[:, None]
+        alp = np.linspace(a_lo, a_hi, 121)[None, :]
+        _, _, vz, radius = steady_turn(glider, sig, alp)
+        climb = vz + atm.updraft_mps(radius, height_m)
+        i, j = _grid_best(climb)
+        bs, ba = float(sig[i, 0]), float(alp[0, j])
+        ds, da = (s_hi - s_lo) / 20, (a_hi - a_lo) / 20
+        s_lo, s_hi = max(bs - ds, math.radians(0.5)), min(bs + ds, bank_limit_rad)
+        a_lo, a_hi = max(ba - da, math.radians(-2.4)), min(ba + da, alpha_limit_rad)
+    v, gamma, vz, radius = steady_turn(glider, bs, ba)
+    climb = float(vz + atm.updraft_mps(radius, height_m))
+    return SteadyState(bs, ba, float(v), float(gamma), float(vz), float(radius), climb)
+
+
+@dataclass(frozen=True)
+class EfficiencyBounds:
+    """v_base and v_opt of one glider in one thermal."""
+
+    v_base_mps: float
+    v_opt_mps: float
+    glide: SteadyState
+    circle: SteadyState
+
+    def eta(self, climb_mps: float | np.ndarray) -> float | np.ndarray:
+        return (climb_mps - self.v_base_mps) / (self.v_opt_mps - self.v_base_mps)
+
+
+def efficiency_bounds(
+    glider: GliderParams,
+    thermal: ThermalConfig,
+    height_m: float = 500.0,
+    bank_limit_rad: float = math.radians(50.0),
+    alpha_limit_rad: float = math.radians(30.0),
+) -> EfficiencyBounds:
+    glide = best_glide(glider, alpha_limit_rad)
+    circle = best_circle(glider, thermal, height_m, bank_limit_rad, alpha_limit_rad)
+    return EfficiencyBounds(glide.climb_mps, circle.climb_mps, glide, circle)
+
+
+@dataclass(frozen=True)
+class EpisodeSummary:
+    """The per-episode figures of the paper's evaluation."""
+
+    wind_mps: float
+    duration_s: float
+    mean_climb_mps: float
+    eta: float
+    time_in_thermal_frac: float
+    mean_distance_m: float
+    termination: str
+    episode_return: float
+
+    def as_dict(self) -> dict[str, float | str]:
+        return asdict(self)
+
+
+def summarize_episode(
+    heights_m: Sequence[float],
+    distances_m: Sequence[float],
+    times_s: Sequence[float],
+    bounds: EfficiencyBounds,
+    wind_mps: float,
+    termination: str,
+    episode_return: float,
+    in_thermal_m: float = 80.0,
+) -> EpisodeSummary:
+    """Figures of one episode from its samples (the start sample first).
+
+    The mean climb rate is the height gained over the time flown, so it agrees with the
+    sum of the per-step climb rewards.
+    """
+    h = np.asarray(heights_m, float)
+    d = np.asarray(distances_m, float)
+    t = np.asarray(times_s, float)
+    duration = float(t[-1] - t[0]) if len(t) > 1 else 0.0
+    climb = float((h[-1] - h[0]) / duration) if duration > 0 else 0.0
+    flown = d[1:] if len(d) > 1 else d
+    return EpisodeSummary(
+        wind_mps=float(wind_mps),
+        duration_s=duration,
+        mean_climb_mps=climb,
+        eta=float(bounds.eta(climb)),
+        time_in_thermal_frac=float(np.mean(flown <= in_thermal_m)),
+        mean_distance_m=float(np.mean(flown)),
+        termination=termination,
+        episode_return=float(episode_return),
+    )

@@ -1,0 +1,162 @@
+"""The agent's observation: sensor sample -> scaled vector with memory.
+
+One builder serves the simulated env and the MAVLink bridge, so a policy sees exactly
+the same numbers in both. A :class:`SensorSample` holds what an aircraft can measure
+(airspeed, climb rate, bank, angle of attack, heading, horizontal wind); the builder
+derives theta (the angle between the horizontal velocity and the wind, 0 = headwind,
++-pi = tailwind, mirrored by turn direction so it grows while circling), scales every
+variable to [-1, 1] with fixed ranges, adds optional Gaussian sensor noise and stacks
+the current frame with the ``memory`` previous ones (newest first).
+
+The scaling ranges are fixed (not taken from the run's limits) so that a policy keeps
+meaning the same thing when a curriculum widens the wind range or an evaluation uses
+other limits.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from gymnasium import spaces
+
+from thermalsoar.envs.errors import ConfigError
+
+#: variable -> (centre, half range) of the linear map to [-1, 1], SI units.
+SCALES: dict[str, tuple[float, float]] = {
+    "airspeed": (15.0, 15.0),  # 0..30 m/s
+    "climb": (0.0, 5.0),  # -5..5 m/s
+    "bank": (0.0, math.radians(50.0)),
+    "alpha": (0.0, math.radians(30.0)),
+    "theta": (0.0, math.pi),
+    "wind": (5.0, 5.0),  # 0..10 m/s
+    "distance": (100.0, 100.0),  # 0..200 m to the thermal centre (privileged)
+    "wing_updraft_diff": (0.0, 0.5),  # right minus left wing-tip updraft, m/s (privileged)
+}
+OBSERVATION_VARIABLES = tuple(SCALES)
+NOMINAL_VARIABLES = ("airspeed", "climb", "bank", "alpha", "theta", "wind")
+
+
+@dataclass(frozen=True, slots=True)
+class SensorSample:
+    """What the aircraft measures at one instant (SI, NED).
+
+    ``distance_m`` and ``wing_updraft_diff_mps`` are privileged (simulation-only)
+    quantities; they are only needed when the observation asks for them.
+    """
+
+    airspeed_mps: float
+    climb_mps: float
+    bank_rad: float
+    alpha_rad: float
+    heading_rad: float
+    wind_north_mps: float
+    wind_east_mps: float
+    distance_m: float = math.nan
+    wing_updraft_diff_mps: float = math.nan
+
+
+def theta_rad(heading_rad: float, wind_north_mps: float, wind_east_mps: float, bank_rad: float) -> float:
+    """Angle between the horizontal velocity and the wind, mirrored by turn direction.
+
+    0 means flying into the wind, +-pi downwind. For a left turn (negative bank) the
+    sign is flipped so that theta increases from headwind to tailwind either way. In
+    calm air the wind direction is undefined and north is used.
+    """
+    if wind_north_mps == 0.0 and wind_east_mps == 0.0:
+        wind_course = 0.0
+    else:
+        wind_course = math.atan2(wind_east_mps, wind_north_mps)
+    theta = (heading_rad - wind_course) % (2.0 * math.pi) - math.pi  # headwind -> 0
+    return -theta if bank_rad < 0.0 else theta
+
+
+class ObservationBuilder:
+    """Turns sensor samples into the agent's observation vector.
+
+    Args:
+        variables: which variables, in order (names from ``OBSERVATION_VARIABLES``).
+        memory: how many previous frames to append (0 = current frame only).
+        noise_std: Gaussian sensor-noise standard deviation per variable, in the
+            variable's SI unit (rad for angles, m/s for speeds), added before scaling.
+    """
+
+    def __init__(
+        self,
+        variables: tuple[str, ...] = NOMINAL_VARIABLES,
+        memory: int = 8,
+        noise_std: dict[str, float] | None = None,
+    ) -> None:
+        variables = tuple(variables)
+        unknown = [v for v in variables if v not in SCALES]
+        if unknown or not variables or len(set(variables)) != len(variables):
+            raise ConfigError(
+                f"observation must be a non-empty list of distinct names from "
+                f"{list(OBSERVATION_VARIABLES)}, got {list(variables)}"
+            )
+        if not isinstance(memory, int) or isinstance(memory, bool) or not 0 <= memory <= 16:
+            raise ConfigError(f"memory must be an integer in [0, 16], got {memory!r}")
+        noise = dict(noise_std or {})
+        for name, std in noise.items():
+            if name not in variables:
+                raise ConfigError(
+                    f"sensor_noise_std has {name!r}, which is not an observed variable {list(variables)}"
+                )
+            if not isinstance(std, (int, float)) or not math.isfinite(std) or std < 0:
+                raise ConfigError(f"sensor_noise_std[{name!r}] must be a finite number >= 0, got {std!r}")
+        self.variables = variables
+        self.memory = memory
+        self._centre = np.array([SCALES[v][0] for v in variables])
+        self._inv_half = np.array([1.0 / SCALES[v][1] for v in variables])
+        self._noise = np.array([float(noise.get(v, 0.0)) for v in variables])
+        self._has_noise = bool(np.any(self._noise > 0.0))
+        self._history = np.zeros((memory + 1, len(variables)))
+        self.observation_space = spaces.Box(
+            -1.0, 1.0, shape=((memory + 1) * len(variables),), dtype=np.float32
+        )
+
+    def physical(self, s: SensorSample) -> np.ndarray:
+        """The observed variables in SI units, before noise and scaling."""
+        values = []
+        for v in self.variables:
+            if v == "airspeed":
+                values.append(s.airspeed_mps)
+            elif v == "climb":
+                values.append(s.climb_mps)
+            elif v == "bank":
+                values.append(s.bank_rad)
+            elif v == "alpha":
+                values.append(s.alpha_rad)
+            elif v == "theta":
+                values.append(theta_rad(s.heading_rad, s.wind_north_mps, s.wind_east_mps, s.bank_rad))
+            elif v == "wind":
+                values.append(math.hypot(s.wind_north_mps, s.wind_east_mps))
+            elif v == "distance":
+                values.append(s.distance_m)
+            else:
+                values.append(s.wing_updraft_diff_mps)
+        return np.array(values)
+
+    def _frame(self, s: SensorSample, rng: np.random.Generator | None) -> np.ndarray:
+        x = self.physical(s)
+        if not np.all(np.isfinite(x)):
+            bad = [v for v, xi in zip(self.variables, x) if not math.isfinite(xi)]
+            raise ValueError(f"non-finite sensor value(s) for {bad}")
+        if self._has_noise:
+            if rng is None:
+                raise ValueError("sensor noise is configured: pass the random generator")
+            x = x + rng.normal(0.0, 1.0, size=x.shape) * self._noise
+        return np.clip((x - self._centre) * self._inv_half, -1.0, 1.0)
+
+    def reset(self, sample: SensorSample, rng: np.random.Generator | None = None) -> np.ndarray:
+        """Start a new episode: the memory is filled with the first frame."""
+        self._history[:] = self._frame(sample, rng)
+        return self._history.ravel().astype(np.float32)
+
+    def push(self, sample: SensorSample, rng: np.random.Generator | None = None) -> np.ndarray:
+        """Add a frame and return the stacked observation (newest frame first)."""
+        frame = self._frame(sample, rng)
+        self._history[1:] = self._history[:-1]
+        self._history[0] = frame
+        return self._history.ravel().astype(np.float32)

@@ -1,0 +1,272 @@
+"""ThermalSoaring-v0: find and climb in a thermal that drifts with the wind.
+
+The paper's learning problem (Flato et al. 2024) on either plant: the point-mass glider
+of its Eq. 2 ("pointmass", default) or the JSBSim vulture-like glider with its inner
+attitude loop ("jsbsim"). The env owns observation, action and reward; the plant only
+flies. Each step is one decision (1 s of flight by default).
+
+## Observation (nominal: 6 variables x (1 + 8 memory frames) = 54 values in [-1, 1])
+
+| variable            | meaning                                              | scaled range   |
+|---------------------|------------------------------------------------------|----------------|
+| airspeed            | true airspeed V                                      | 0..30 m/s      |
+| climb               | climb rate v_z (ground-referenced, up positive)      | -5..5 m/s      |
+| bank                | bank angle sigma                                     | +-50 deg       |
+| alpha               | angle of attack                                      | +-30 deg       |
+| theta               | heading against the wind, 0 = headwind, mirrored     | +-180 deg      |
+| wind                | horizontal wind speed u                              | 0..10 m/s      |
+| distance (opt.)     | distance to the thermal centre (privileged)          | 0..200 m       |
+| wing_updraft_diff   | right minus left wing-tip updraft (privileged)       | +-0.5 m/s      |
+
+Frames are stacked newest first; at reset the memory holds copies of the first frame.
+
+## Action (nominal: Box(-1, 1, (2,)))
+
+| index | meaning                  | scale per step | limit     |
+|-------|--------------------------|----------------|-----------|
+| 0     | change of bank           | 15 deg         | +-50 deg  |
+| 1     | change of AoA            | 10 deg         | +-30 deg  |
+| 2     | change of sideslip (opt) | 5 deg          | +-10 deg  |
+
+Values outside [-1, 1] are clipped; non-finite values raise ValueError.
+
+## Reward
+``info["reward_terms"]`` holds climb, center, stability and crash (see
+:mod:`thermalsoar.envs.reward`); the reward is their sum.
+
+## Episode end
+``terminated`` on reaching the ground ("crash"), a loop in pitch ("instability") or a
+diverged flight model ("diverged", the plant is reset cleanly at the next reset);
+``truncated`` when ``episode_s`` has been flown ("time_limit"). ``info["termination"]``
+names the cause and the last step's ``info["episode_summary"]`` has the paper's figures.
+
+## Reset options
+``wind_mps`` fixes u for the episode; ``start`` (a mapping with any of north_m, east_m,
+height_m, heading_rad, airspeed_mps, flight_path_rad) fixes the start, relative to the
+thermal frame's origin. Everything else random comes from ``self.np_random``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from thermalsoar.envs.actions import CommandIntegrator
+from thermalsoar.envs.aero import glider_preset
+from thermalsoar.envs.atmosphere import Atmosphere
+from thermalsoar.envs.config import EnvConfig
+from thermalsoar.envs.errors import ConfigError, PlantDivergedError
+from thermalsoar.envs.metrics import efficiency_bounds, summarize_episode
+from thermalsoar.envs.observation import ObservationBuilder, SensorSample
+from thermalsoar.envs.plant import InitialCondition, Plant, PlantState
+from thermalsoar.envs.reward import reward_terms
+
+_START_KEYS = ("north_m", "east_m", "height_m", "heading_rad", "airspeed_mps", "flight_path_rad")
+
+
+def make_plant(config: EnvConfig) -> Plant:
+    """The plant an env config asks for (JSBSim is imported only when used)."""
+    if config.plant == "pointmass":
+        from thermalsoar.envs.pointmass import PointMassPlant
+
+        return PointMassPlant(glider_preset(config.glider), step_s=config.pointmass_step_s, **config.plant_options)
+    from thermalsoar.envs.jsbsim_plant import JSBSimPlant
+
+    return JSBSimPlant(**config.plant_options)
+
+
+class ThermalSoaringEnv(gym.Env):
+    """The soaring task; options are the fields of :class:`EnvConfig` (or ``config=``)."""
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
+
+    def __init__(self, render_mode: str | None = None, config: EnvConfig | None = None, **options: Any) -> None:
+        if render_mode not in (None, "rgb_array"):
+            raise ConfigError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        self.render_mode = render_mode
+        self.config = (config or EnvConfig()).replace(**options) if options else (config or EnvConfig())
+        cfg = self.config
+        self.glider = glider_preset(cfg.glider)
+        limits = cfg.action_limits()
+        self.bounds = efficiency_bounds(
+            self.glider, cfg.thermal(), cfg.start_height_m, limits.bank_limit_rad, limits.alpha_limit_rad
+        )
+        self.observer = ObservationBuilder(cfg.observation, cfg.memory, cfg.sensor_noise_std)
+        self.commands = CommandIntegrator(cfg.actions, limits)
+        self.observation_space = self.observer.observation_space
+        self.action_space = self.commands.action_space
+        self.plant = make_plant(cfg)
+        self._wind_range = cfg.wind_range_mps
+        self.atmosphere: Atmosphere | None = None
+        self._state: PlantState | None = None
+        self._obs: np.ndarray | None = None
+        self._return = 0.0
+        self._done = True
+        self.trajectory: dict[str, list[float]] = {}
+
+    # -- curriculum hook -----------------------------------------------------------------
+    def set_wind_range(self, low_mps: float, high_mps: float) -> None:
+        """Change the range u is drawn from at the next reset (for curricula)."""
+        self.config.replace(wind_range_mps=(low_mps, high_mps))  # validates
+        self._wind_range = (float(low_mps), float(high_mps))
+
+    @property
+    def wind_range_mps(self) -> tuple[float, float]:
+        return self._wind_range
+
+    # -- gymnasium API ---------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        options = dict(options or {})
+        cfg = self.config
+        rng = self.np_random
+        wind = options.pop("wind_mps", None)
+        if wind is None:
+            wind = float(rng.uniform(*self._wind_range))
+        start = dict(options.pop("start", None) or {})
+        if options:
+            raise ConfigError(f"unknown reset option(s) {sorted(options)}; known: ['start', 'wind_mps']")
+        bad = sorted(set(start) - set(_START_KEYS))
+        if bad:
+            raise ConfigError(f"unknown start key(s) {bad}; known: {list(_START_KEYS)}")
+        self.atmosphere = Atmosphere(cfg.thermal(), float(wind), rng=rng)
+        cn, ce = self.atmosphere.centre_ne_m(cfg.start_height_m, 0.0)
+        dist = rng.uniform(*cfg.start_distance_m)
+        bearing = rng.uniform(0.0, 2.0 * math.pi)
+        heading = rng.uniform(0.0, 2.0 * math.pi)
+        ic = InitialCondition(
+            north_m=start.get("north_m", cn + dist * math.cos(bearing)),
+            east_m=start.get("east_m", ce + dist * math.sin(bearing)),
+            height_m=start.get("height_m", cfg.start_height_m),
+            airspeed_mps=start.get("airspeed_mps", cfg.start_airspeed_mps),
+            flight_path_rad=start.get("flight_path_rad", math.radians(cfg.start_flight_path_deg)),
+            heading_rad=start.get("heading_rad", heading),
+            bank_rad=0.0,
+            alpha_rad=math.radians(cfg.start_alpha_deg),
+        )
+        self.commands.reset(ic.bank_rad, ic.alpha_rad, 0.0)
+        self._state = self.plant.reset(ic, self.atmosphere)
+        self._return = 0.0
+        self._done = False
+        self.trajectory = {k: [] for k in ("time_s", "north_m", "east_m", "height_m", "distance_m",
+                                           "climb_mps", "bank_rad", "alpha_rad", "centre_north_m")}
+        distance = self._record(self._state)
+        self._obs = self.observer.reset(self._sample(self._state, distance), rng)
+        return self._obs, self._info(self._state, distance, None, None)
+
+    def step(self, action):
+        if self._done or self._state is None:
+            raise RuntimeError("call reset() before step() (the episode has ended)")
+        cfg = self.config
+        bank, alpha, beta = self.commands.apply(action)
+        self.plant.set_commands(bank, alpha, beta)
+        before = self._state
+        termination = None
+        try:
+            state = self.plant.advance(cfg.decision_s)
+        except PlantDivergedError:
+            state, termination = before, "diverged"
+        dt = state.time_s - before.time_s
+        climb = (state.height_m - before.height_m) / dt if dt > 0 else 0.0
+        if termination is None:
+            if state.ground_contact or state.height_m <= 0.0:
+                termination = "crash"
+            elif state.pitch_loop:
+                termination = "instability"
+        distance = self._record(state) if termination != "diverged" else self.trajectory["distance_m"][-1]
+        seconds_left = cfg.episode_s - state.time_s
+        terms = reward_terms(
+            cfg, climb, distance, termination in ("instability", "diverged"), termination == "crash", seconds_left
+        )
+        reward = sum(terms.values())
+        self._return += reward
+        terminated = termination is not None
+        truncated = not terminated and state.time_s >= cfg.episode_s - 1e-6
+        if truncated:
+            termination = "time_limit"
+        if termination != "diverged":
+            self._obs = self.observer.push(self._sample(state, distance), self.np_random)
+        self._state = state
+        self._done = terminated or truncated
+        info = self._info(state, distance, terms, termination)
+        return self._obs, float(reward), terminated, truncated, info
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        from thermalsoar.envs.rendering import trajectory_image
+
+        return trajectory_image(self.trajectory, title=f"u = {self.wind_mps:.1f} m/s, plant {self.config.plant}")
+
+    def close(self) -> None:
+        self.plant.close()
+
+    # -- helpers ---------------------------------------------------------------------------
+    @property
+    def wind_mps(self) -> float:
+        return self.atmosphere.mean_wind_mps if self.atmosphere is not None else math.nan
+
+    def _record(self, s: PlantState) -> float:
+        cn, ce = self.atmosphere.centre_ne_m(s.height_m, s.time_s)
+        distance = math.hypot(s.north_m - cn, s.east_m - ce)
+        tr = self.trajectory
+        tr["time_s"].append(s.time_s)
+        tr["north_m"].append(s.north_m)
+        tr["east_m"].append(s.east_m)
+        tr["height_m"].append(s.height_m)
+        tr["distance_m"].append(distance)
+        tr["climb_mps"].append(s.climb_mps)
+        tr["bank_rad"].append(s.bank_rad)
+        tr["alpha_rad"].append(s.alpha_rad)
+        tr["centre_north_m"].append(cn)
+        return distance
+
+    def _sample(self, s: PlantState, distance: float) -> SensorSample:
+        diff = math.nan
+        if "wing_updraft_diff" in self.config.observation:
+            half = 0.5 * self.glider.span_m * math.cos(s.bank_rad)
+            rn, re = -math.sin(s.heading_rad) * half, math.cos(s.heading_rad) * half  # right wing
+            w = self.atmosphere.wind_ned_mps(
+                np.array([s.north_m + rn, s.north_m - rn]), np.array([s.east_m + re, s.east_m - re]),
+                s.height_m, s.time_s,
+            )
+            diff = float(w[1, 2] - w[0, 2])  # down-wind components: right updraft - left updraft
+        return SensorSample(
+            airspeed_mps=s.airspeed_mps, climb_mps=s.climb_mps, bank_rad=s.bank_rad, alpha_rad=s.alpha_rad,
+            heading_rad=s.heading_rad, wind_north_mps=s.wind_north_mps, wind_east_mps=s.wind_east_mps,
+            distance_m=distance, wing_updraft_diff_mps=diff,
+        )
+
+    def _info(self, s: PlantState, distance: float, terms: dict[str, float] | None, termination: str | None):
+        cn, ce = self.trajectory["centre_north_m"][-1], self.atmosphere.config.centre_start_ne_m[1]
+        info: dict[str, Any] = {
+            "time_s": s.time_s,
+            "position_ned_m": (s.north_m, s.east_m, -s.height_m),
+            "relative_position_ne_m": (s.north_m - cn, s.east_m - ce),
+            "distance_to_centre_m": distance,
+            "height_m": s.height_m,
+            "climb_mps": s.climb_mps,
+            "airspeed_mps": s.airspeed_mps,
+            "bank_rad": s.bank_rad,
+            "alpha_rad": s.alpha_rad,
+            "commands_rad": (self.commands.bank_rad, self.commands.alpha_rad, self.commands.sideslip_rad),
+            "wind_ned_mps": (s.wind_north_mps, s.wind_east_mps, s.wind_down_mps),
+            "wind_mps": self.wind_mps,
+            "termination": termination,
+        }
+        if terms is not None:
+            info["reward_terms"] = terms
+        if termination is not None:
+            tr = self.trajectory
+            info["episode_summary"] = summarize_episode(
+                tr["height_m"], tr["distance_m"], tr["time_s"], self.bounds, self.wind_mps, termination,
+                self._return, self.config.in_thermal_m,
+            ).as_dict()
+        return info
+
+    def config_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self.config)

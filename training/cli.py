@@ -1,0 +1,62 @@
+"""The ``thermalsoar`` command line.
+
+Each subcommand lives in the module that owns the work and registers itself with
+``add_parser(subparsers)``; this file only collects them, so ``thermalsoar --help``
+stays fast (heavy imports happen inside the handlers).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from thermalsoar.envs.errors import SoaringError
+
+#: modules that contribute subcommands, in the order ``--help`` lists them
+COMMAND_MODULES = (
+    "thermalsoar.training.fly",
+    "thermalsoar.training.metrics_cmd",
+    "thermalsoar.training.compare",
+    "thermalsoar.training.train",
+    "thermalsoar.training.evaluate",
+    "thermalsoar.hil.sitl_cli",
+)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="thermalsoar",
+        description="Learn, fly and analyse autonomous thermal soaring in wind.",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name in COMMAND_MODULES:
+        try:
+            module = importlib.import_module(name)
+        except ModuleNotFoundError as exc:
+            if exc.name != name:  # a real import error inside the module
+                raise
+            continue
+        module.add_parser(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except SoaringError as exc:
+        print(f"thermalsoar {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"thermalsoar {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -56,6 +56,7 @@ class PointMassPlant(Plant):
         self._x = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # n, e, h, V, gamma, chi
         self._t = 0.0
         self._gamma0 = 0.0
+        self._u = 0.0
         self._cmd = (0.0, 0.0, 0.0)
         self._state: PlantState | None = None
         self._diverged = False
@@ -75,6 +76,7 @@ class PointMassPlant(Plant):
             float(initial.heading_rad),
         )
         self._gamma0 = self._x[4]
+        self._u = atmosphere.horizontal_wind_mps(self._t + 1e-9)  # wind the state is relative to
         self._cmd = (float(initial.bank_rad), float(initial.alpha_rad), 0.0)
         self._diverged = False
         self._state = self._make_state()
@@ -98,13 +100,14 @@ class PointMassPlant(Plant):
         n_steps = max(1, round(duration_s / self.step_s))
         h = duration_s / n_steps
         atm = self._atm
-        for _ in range(n_steps):
-            u_before = atm.horizontal_wind_mps(self._t)
+        t0 = self._t
+        for i in range(n_steps):
             self._x = self._rk4(self._x, self._t, h)
-            self._t += h
-            u_after = atm.horizontal_wind_mps(self._t + 1e-9)
-            if u_after != u_before:
-                self._x = self._wind_jump(self._x, u_after - u_before)
+            self._t = t0 + (i + 1) * h
+            u_now = atm.horizontal_wind_mps(self._t + 1e-9)
+            if u_now != self._u:
+                self._x = self._wind_jump(self._x, u_now - self._u)
+                self._u = u_now
             n, e, hh, v, gamma, chi = self._x
             if not all(math.isfinite(c) for c in self._x) or v < _MIN_AIRSPEED_MPS:
                 self._diverged = True
@@ -128,7 +131,8 @@ class PointMassPlant(Plant):
         cx, sx = math.cos(chi), math.sin(chi)
         cs, ss = math.cos(sigma), math.sin(sigma)
         air_n, air_e, air_up = v * cg * cx, v * cg * sx, v * sg
-        u, w, dw_dt = self._atm.wind_and_rate(n, e, hh, t, air_n, air_e, air_up)  # type: ignore[union-attr]
+        _, w, dw_dt = self._atm.wind_and_rate(n, e, hh, t, air_n, air_e, air_up)  # type: ignore[union-attr]
+        u = self._u  # the horizontal wind the state is relative to (piecewise constant)
         g_eff = G_MPS2 + dw_dt
         if abs(cg) < _MIN_COS_GAMMA:
             cg = math.copysign(_MIN_COS_GAMMA, cg)
@@ -174,7 +178,8 @@ class PointMassPlant(Plant):
     def _make_state(self) -> PlantState:
         n, e, hh, v, gamma, chi = self._x
         sigma, alpha, beta = self._cmd
-        u, w, _ = self._atm.wind_and_rate(n, e, hh, self._t)  # type: ignore[union-attr]
+        _, w, _ = self._atm.wind_and_rate(n, e, hh, self._t)  # type: ignore[union-attr]
+        u = self._u
         cg = math.cos(gamma)
         return PlantState(
             time_s=self._t,

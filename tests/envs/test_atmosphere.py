@@ -1,0 +1,100 @@
+import math
+
+import numpy as np
+import pytest
+
+from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
+from thermalsoar.envs.errors import ConfigError, SoaringError
+
+
+def test_hand_checks_at_500_m():
+    atm = Atmosphere(ThermalConfig(), 0.0)
+    assert float(atm.core_updraft_mps(500.0)) == pytest.approx(2.28, abs=0.005)
+    assert float(atm.thermal_radius_m(500.0)) == pytest.approx(94.5, abs=0.05)
+
+
+def test_radial_profile_sign_and_ground():
+    atm = Atmosphere(ThermalConfig(), 0.0)
+    r_edge = float(atm.thermal_radius_m(500.0))
+    w = atm.updraft_mps(np.array([0.0, 0.5 * r_edge, r_edge, 1.3 * r_edge, 2.0 * r_edge]), 500.0)
+    assert w[0] > w[1] > 0.0
+    assert w[2] == pytest.approx(0.0, abs=1e-12)
+    assert w[3] < 0.0 and w[4] < 0.0  # the ring of downdraft beyond R
+    assert np.all(atm.updraft_mps(np.array([0.0, 10.0]), np.array([0.0, -5.0])) == 0.0)
+
+
+def test_wind_is_vectorised_and_drifts_with_the_wind():
+    u = 3.0
+    atm = Atmosphere(ThermalConfig(), u)
+    north = np.linspace(-200, 200, 11)[:, None]
+    east = np.linspace(-100, 100, 5)[None, :]
+    wind = atm.wind_ned_mps(north, east, 500.0, 10.0)
+    assert wind.shape == (11, 5, 3)
+    assert np.all(wind[..., 0] == u) and np.all(wind[..., 1] == 0.0)
+    # the strongest updraft (most negative down component) sits at the drifted centre
+    t = 40.0
+    samples = np.linspace(-300, 300, 601)
+    down = atm.wind_ned_mps(samples, 0.0, 500.0, t)[:, 2]
+    assert samples[np.argmin(down)] == pytest.approx(u * t, abs=1.0)
+    assert atm.centre_ne_m(500.0, t) == (pytest.approx(u * t), 0.0)
+
+
+def test_scalar_fast_path_matches_vectorised_call():
+    atm = Atmosphere(ThermalConfig(w_star_mps=7.0, z_star_m=1500.0, lean_m_per_m=0.1), 2.5)
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        n, e, h, t = rng.uniform(-150, 150), rng.uniform(-150, 150), rng.uniform(1, 1300), rng.uniform(0, 100)
+        u, w, _ = atm.wind_and_rate(n, e, h, t)
+        ref = atm.wind_ned_mps(n, e, h, t)
+        assert u == pytest.approx(ref[0])
+        assert -w == pytest.approx(ref[2], abs=1e-12)
+
+
+def test_updraft_rate_along_a_path_matches_finite_difference():
+    atm = Atmosphere(ThermalConfig(lean_m_per_m=0.2), 3.0)
+    rng = np.random.default_rng(0)
+    for _ in range(30):
+        p = np.array([rng.uniform(-120, 120), rng.uniform(-120, 120), rng.uniform(100, 1500)])
+        air = rng.uniform(-15, 15, size=3)
+        t = rng.uniform(0, 50)
+        u, w, dw_dt = atm.wind_and_rate(*p, t, *air)
+        ground = air + np.array([u, 0.0, w])
+        eps = 1e-4
+        _, w2, _ = atm.wind_and_rate(*(p + eps * ground), t + eps)
+        _, w1, _ = atm.wind_and_rate(*(p - eps * ground), t - eps)
+        assert dw_dt == pytest.approx((w2 - w1) / (2 * eps), rel=1e-4, abs=1e-7)
+
+
+def test_gusts_are_reproducible_piecewise_constant_and_carry_the_thermal():
+    cfg = ThermalConfig(gust_std_mps=1.0, gust_period_s=20.0)
+    a = Atmosphere(cfg, 3.0, rng=np.random.default_rng(7))
+    b = Atmosphere(cfg, 3.0, rng=np.random.default_rng(7))
+    winds = [a.horizontal_wind_mps(t) for t in np.arange(0, 2000, 5.0)]
+    assert winds == [b.horizontal_wind_mps(t) for t in np.arange(0, 2000, 5.0)]
+    assert winds[0] == winds[3] != winds[4]  # redrawn every 20 s
+    segment_means = winds[::4]
+    assert np.mean(segment_means) == pytest.approx(3.0, abs=0.3)
+    assert np.std(segment_means) == pytest.approx(1.0, abs=0.3)
+    # drift is the integral of the gusty wind
+    assert a.drift_m(40.0) == pytest.approx(20.0 * (winds[0] + winds[4]))
+
+
+def test_leaning_chimney_moves_the_centre_with_height():
+    atm = Atmosphere(ThermalConfig(lean_m_per_m=0.25), 0.0)
+    assert atm.centre_ne_m(400.0, 0.0)[0] == pytest.approx(100.0)
+    assert atm.distance_to_centre_m(100.0, 0.0, 400.0, 0.0) == pytest.approx(0.0)
+
+
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [("w_star_mps", -1.0), ("z_star_m", 10.0), ("gust_std_mps", float("nan")), ("lean_m_per_m", 5.0)],
+)
+def test_bad_thermal_options_name_the_field(field, value):
+    with pytest.raises(ConfigError, match=field) as err:
+        ThermalConfig(**{field: value})
+    assert isinstance(err.value, SoaringError) and isinstance(err.value, ValueError)
+
+
+def test_bad_wind_is_rejected():
+    with pytest.raises(ConfigError, match="wind_mps"):
+        Atmosphere(ThermalConfig(), math.inf)

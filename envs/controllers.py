@@ -12,7 +12,6 @@ import math
 from typing import Any
 
 import numpy as np
-
 from thermalsoar.envs.actions import ActionLimits
 
 

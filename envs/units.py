@@ -50,7 +50,7 @@ def rad_to_deg(x_rad: float) -> float:
 
 def deg_to_degE7(x_deg: float) -> int:
     """Degrees to MAVLink's integer 1e-7 degrees."""
-    return int(round(x_deg * 1e7))
+    return round(x_deg * 1e7)
 
 
 def degE7_to_deg(x_degE7: int) -> float:

@@ -5,7 +5,6 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
-
 from thermalsoar.envs import ENV_ID
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.controllers import circling_controller
@@ -149,7 +148,7 @@ def test_fixed_wind_and_info_ground_truth():
 def test_wind_range_is_drawn_per_episode_and_curriculum_hook_changes_it():
     env = ThermalSoaringEnv(wind_range_mps=(0.0, 2.0))
     winds = [env.reset(seed=s)[1]["wind_mps"] for s in range(30)]
-    assert 0.0 <= min(winds) and max(winds) <= 2.0 and np.std(winds) > 0.3
+    assert min(winds) >= 0.0 and max(winds) <= 2.0 and np.std(winds) > 0.3
     env.set_wind_range(4.0, 6.0)
     assert all(4.0 <= env.reset(seed=s)[1]["wind_mps"] <= 6.0 for s in range(10))
     with pytest.raises(ConfigError, match="wind_range_mps"):

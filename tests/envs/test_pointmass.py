@@ -2,12 +2,11 @@ import math
 
 import numpy as np
 import pytest
-
 from thermalsoar.envs.aero import G_MPS2, glider_preset, nominal_glider, vulture_glider
 from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
 from thermalsoar.envs.errors import ConfigError
-from thermalsoar.envs.pointmass import PointMassPlant
 from thermalsoar.envs.plant import InitialCondition
+from thermalsoar.envs.pointmass import PointMassPlant
 
 STILL = ThermalConfig(w_star_mps=0.0)
 

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from gymnasium import spaces
+
 from thermalsoar.envs.errors import ConfigError
 
 ACTION_SETS = (("bank",), ("bank", "alpha"), ("bank", "alpha", "sideslip"))

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+
 from thermalsoar.envs.errors import ConfigError
 
 ArrayLike = Any

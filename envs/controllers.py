@@ -12,6 +12,7 @@ import math
 from typing import Any
 
 import numpy as np
+
 from thermalsoar.envs.actions import ActionLimits
 
 

@@ -22,6 +22,7 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 
 import numpy as np
+
 from thermalsoar.envs.aero import G_MPS2, RHO_KGPM3, GliderParams
 from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
 

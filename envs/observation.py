@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from gymnasium import spaces
+
 from thermalsoar.envs.errors import ConfigError
 
 #: variable -> (centre, half range) of the linear map to [-1, 1], SI units.

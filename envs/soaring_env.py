@@ -54,6 +54,7 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+
 from thermalsoar.envs.actions import CommandIntegrator
 from thermalsoar.envs.aero import glider_preset
 from thermalsoar.envs.atmosphere import Atmosphere

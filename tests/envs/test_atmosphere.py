@@ -2,6 +2,7 @@ import math
 
 import numpy as np
 import pytest
+
 from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
 from thermalsoar.envs.errors import ConfigError, SoaringError
 

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
 from thermalsoar.envs import ENV_ID
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.controllers import circling_controller

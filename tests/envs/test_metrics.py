@@ -1,6 +1,7 @@
 import math
 
 import pytest
+
 from thermalsoar.envs.aero import nominal_glider, vulture_glider
 from thermalsoar.envs.atmosphere import ThermalConfig
 from thermalsoar.envs.metrics import efficiency_bounds, steady_turn, summarize_episode

@@ -2,6 +2,7 @@ import math
 
 import numpy as np
 import pytest
+
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.observation import ObservationBuilder, SensorSample, theta_rad
 

@@ -2,6 +2,7 @@ import math
 
 import numpy as np
 import pytest
+
 from thermalsoar.envs.aero import G_MPS2, glider_preset, nominal_glider, vulture_glider
 from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
 from thermalsoar.envs.errors import ConfigError

@@ -1,0 +1,32 @@
+import json
+
+from thermalsoar.training.cli import main
+
+
+def test_metrics_prints_the_paper_bounds(capsys):
+    assert main(["metrics", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert -0.78 <= out["v_base_mps"] <= -0.73
+    assert 0.69 <= out["v_opt_mps"] <= 0.76
+    assert 25.0 < out["best_circle"]["radius_m"] < 30.0
+
+
+def test_metrics_rejects_bad_thermal_with_a_clear_error(capsys):
+    assert main(["metrics", "--w-star-mps", "50"]) == 2
+    assert "w_star_mps" in capsys.readouterr().err
+
+
+def test_fly_writes_plots_and_metrics(tmp_path, capsys):
+    out = tmp_path / "fly"
+    assert main(["fly", "--wind-mps", "0", "3", "--episodes", "1", "--episode-s", "30", "--out", str(out)]) == 0
+    summary = json.loads((out / "metrics_pointmass.json").read_text())
+    assert set(summary["per_wind"]) == {"0.0", "3.0"}
+    assert len(summary["episodes"]) == 2
+    assert summary["episodes"][0]["duration_s"] == 30.0
+    assert (out / "trajectory_pointmass_u3.0.png").stat().st_size > 10_000
+    assert (out / "metrics_pointmass.csv").read_text().count("\n") == 3
+
+
+def test_no_command_prints_help(capsys):
+    assert main([]) == 2
+    assert "fly" in capsys.readouterr().out

@@ -139,10 +139,14 @@ class Atmosphere:
 
     def horizontal_wind_mps(self, t_s: float) -> float:
         """Horizontal wind speed u(t) along +north, m/s (gusty if gusts are on)."""
+        if self.config.gust_std_mps == 0.0:
+            return self.mean_wind_mps
         return self._seg_wind[self._segment(t_s)]
 
     def drift_m(self, t_s: float) -> float:
         """How far the thermal's base has drifted downwind by time t, m."""
+        if self.config.gust_std_mps == 0.0:
+            return self.mean_wind_mps * t_s
         k = self._segment(t_s)
         t0 = k * self.config.gust_period_s if self.config.gust_std_mps > 0.0 else 0.0
         return self._seg_drift[k] + self._seg_wind[k] * (t_s - t0)

@@ -58,6 +58,7 @@ class PointMassPlant(Plant):
         self._gamma0 = 0.0
         self._u = 0.0
         self._cmd = (0.0, 0.0, 0.0)
+        self._aero = (0.0, 0.0, 0.0, 1.0, 0.0)
         self._state: PlantState | None = None
         self._diverged = False
         g = self.glider
@@ -100,6 +101,8 @@ class PointMassPlant(Plant):
         n_steps = max(1, round(duration_s / self.step_s))
         h = duration_s / n_steps
         atm = self._atm
+        sigma, alpha, beta = self._cmd
+        self._aero = (*self.glider.coefficients(alpha, beta), math.cos(sigma), math.sin(sigma))
         t0 = self._t
         for i in range(n_steps):
             self._x = self._rk4(self._x, self._t, h)
@@ -123,21 +126,17 @@ class PointMassPlant(Plant):
     # -- dynamics ----------------------------------------------------------------------
     def _derivatives(self, x: tuple[float, ...], t: float) -> tuple[float, ...]:
         n, e, hh, v, gamma, chi = x
-        sigma, alpha, beta = self._cmd
-        cl, cd, cc = self.glider.coefficients(alpha, beta)
+        cl, cd, cc, cs, ss = self._aero  # fixed over one advance(): commands are held
         k = self._qs_over_m * v * v  # (q S / m) per unit coefficient
         lift, drag, side = k * cl, k * cd, k * cc
         cg, sg = math.cos(gamma), math.sin(gamma)
-        cx, sx = math.cos(chi), math.sin(chi)
-        cs, ss = math.cos(sigma), math.sin(sigma)
-        air_n, air_e, air_up = v * cg * cx, v * cg * sx, v * sg
+        air_n, air_e, air_up = v * cg * math.cos(chi), v * cg * math.sin(chi), v * sg
         _, w, dw_dt = self._atm.wind_and_rate(n, e, hh, t, air_n, air_e, air_up)  # type: ignore[union-attr]
-        u = self._u  # the horizontal wind the state is relative to (piecewise constant)
         g_eff = G_MPS2 + dw_dt
         if abs(cg) < _MIN_COS_GAMMA:
             cg = math.copysign(_MIN_COS_GAMMA, cg)
         return (
-            air_n + u,
+            air_n + self._u,  # the horizontal wind the state is relative to (piecewise constant)
             air_e,
             air_up + w,
             -drag - g_eff * sg,
@@ -147,13 +146,26 @@ class PointMassPlant(Plant):
 
     def _rk4(self, x: tuple[float, ...], t: float, h: float) -> tuple[float, ...]:
         f = self._derivatives
-        k1 = f(x, t)
-        k2 = f(tuple(xi + 0.5 * h * ki for xi, ki in zip(x, k1)), t + 0.5 * h)
-        k3 = f(tuple(xi + 0.5 * h * ki for xi, ki in zip(x, k2)), t + 0.5 * h)
-        k4 = f(tuple(xi + h * ki for xi, ki in zip(x, k3)), t + h)
-        return tuple(
-            xi + h / 6.0 * (a + 2.0 * b + 2.0 * c + d)
-            for xi, a, b, c, d in zip(x, k1, k2, k3, k4)
+        x0, x1, x2, x3, x4, x5 = x
+        h2 = 0.5 * h
+        a0, a1, a2, a3, a4, a5 = f(x, t)
+        b0, b1, b2, b3, b4, b5 = f(
+            (x0 + h2 * a0, x1 + h2 * a1, x2 + h2 * a2, x3 + h2 * a3, x4 + h2 * a4, x5 + h2 * a5), t + h2
+        )
+        c0, c1, c2, c3, c4, c5 = f(
+            (x0 + h2 * b0, x1 + h2 * b1, x2 + h2 * b2, x3 + h2 * b3, x4 + h2 * b4, x5 + h2 * b5), t + h2
+        )
+        d0, d1, d2, d3, d4, d5 = f(
+            (x0 + h * c0, x1 + h * c1, x2 + h * c2, x3 + h * c3, x4 + h * c4, x5 + h * c5), t + h
+        )
+        h6 = h / 6.0
+        return (
+            x0 + h6 * (a0 + 2.0 * (b0 + c0) + d0),
+            x1 + h6 * (a1 + 2.0 * (b1 + c1) + d1),
+            x2 + h6 * (a2 + 2.0 * (b2 + c2) + d2),
+            x3 + h6 * (a3 + 2.0 * (b3 + c3) + d3),
+            x4 + h6 * (a4 + 2.0 * (b4 + c4) + d4),
+            x5 + h6 * (a5 + 2.0 * (b5 + c5) + d5),
         )
 
     def _wind_jump(self, x: tuple[float, ...], delta_u: float) -> tuple[float, ...]:

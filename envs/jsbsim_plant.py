@@ -1,0 +1,445 @@
+"""A 6-DOF JSBSim glider behind the :class:`~thermalsoar.envs.plant.Plant` interface.
+
+The aircraft is ``aircraft/<name>/<name>.xml`` (the vulture-like glider by default) with
+two JSBSim systems: ``attitude_hold.xml``, the inner loop that holds the commanded bank,
+angle of attack and sideslip at the FDM rate, and ``thermal.xml``, the drifting thermal
+of :mod:`thermalsoar.envs.atmosphere` written as JSBSim functions. The env writes
+commands once per decision and :meth:`JSBSimPlant.advance` runs the FDM; everything per
+FDM step happens in C++.
+
+The thermal reaches JSBSim's wind properties (NED, ft/s) in one of two ways:
+
+* ``thermal_source="xml"`` (default, the fast path): ``thermal.xml`` computes the wind
+  from the aircraft's position and JSBSim's clock at every step. Python only sets the
+  thermal's parameters at reset and, with gusts, the new wind speed and drift offset at
+  each gust change. The same file lets the JSBSim program or a SITL fly the same air.
+* ``thermal_source="python"``: before every FDM step the plant evaluates
+  :meth:`Atmosphere.wind_and_rate` at the aircraft's position and writes the wind. It is
+  the reference the XML path is tested against, and it follows any Atmosphere subclass.
+
+Frames: the thermal frame's origin is at (``origin_lat_deg``, ``origin_lon_deg``) on the
+ground; north/east come from JSBSim's geodetic position with the WGS-84 radii of
+curvature at the origin (thermal.xml and this module use the same formula). Feet and
+knots appear only here, at the JSBSim edge.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+from typing import Any
+
+import jsbsim
+
+import thermalsoar.envs.units as un
+from thermalsoar.envs.atmosphere import Atmosphere
+from thermalsoar.envs.errors import AircraftLoadError, ConfigError, PlantDivergedError
+from thermalsoar.envs.jsbsim_properties import PropertyNodes, resolve_properties
+from thermalsoar.envs.plant import InitialCondition, Plant, PlantState
+
+THERMAL_SOURCES = ("xml", "python")
+_G_FPS2 = 32.174
+_WGS84_A_M = 6378137.0
+_WGS84_E2 = 0.00669438
+_MAX_AIRSPEED_FPS = un.m_to_ft(200.0)
+_MAX_BODY_RATE_RAD_S = 30.0
+_TWO_PI = 2.0 * math.pi
+
+
+def aircraft_root_dir() -> Path:
+    """JSBSim's root directory: the folder holding ``aircraft/`` (vulture/, systems/)."""
+    import thermalsoar.aircraft as pkg
+
+    for entry in pkg.__path__:
+        path = Path(entry)
+        if (path / "systems" / "attitude_hold.xml").is_file():
+            return path.parent
+    raise AircraftLoadError("cannot find the thermalsoar aircraft folder (aircraft/systems)")
+
+
+def available_aircraft() -> list[str]:
+    """Names of the aircraft in aircraft/ (folders holding ``<name>/<name>.xml``)."""
+    base = aircraft_root_dir() / "aircraft"
+    return sorted(p.name for p in base.iterdir() if (p / f"{p.name}.xml").is_file())
+
+
+def local_radii_m(origin_lat_deg: float) -> tuple[float, float]:
+    """Metres per radian of latitude and of longitude at the origin (WGS-84), the same
+    numbers thermal.xml computes."""
+    lat = math.radians(origin_lat_deg)
+    k = 1.0 - _WGS84_E2 * math.sin(lat) ** 2
+    return _WGS84_A_M * (1.0 - _WGS84_E2) / k**1.5, _WGS84_A_M * math.cos(lat) / math.sqrt(k)
+
+
+def attitude_for(
+    heading_rad: float, flight_path_rad: float, bank_rad: float, alpha_rad: float
+) -> tuple[tuple[tuple[float, ...], ...], tuple[float, float, float]]:
+    """Body axes (rows: x, y, z in NED) and Euler angles (phi, theta, psi) of an aircraft
+    whose air-relative velocity has the given course and flight-path angle, banked by
+    ``bank_rad`` about that velocity, at angle of attack ``alpha_rad`` and no sideslip."""
+    cg, sg = math.cos(flight_path_rad), math.sin(flight_path_rad)
+    cx, sx = math.cos(heading_rad), math.sin(heading_rad)
+    cs, ss = math.cos(bank_rad), math.sin(bank_rad)
+    ca, sa = math.cos(alpha_rad), math.sin(alpha_rad)
+    x_w = (cg * cx, cg * sx, -sg)
+    y_0 = (-sx, cx, 0.0)
+    z_0 = (sg * cx, sg * sx, cg)  # x_w cross y_0
+    y_w = tuple(cs * a + ss * b for a, b in zip(y_0, z_0))
+    z_w = tuple(-ss * a + cs * b for a, b in zip(y_0, z_0))
+    x_b = tuple(ca * a - sa * b for a, b in zip(x_w, z_w))
+    z_b = tuple(sa * a + ca * b for a, b in zip(x_w, z_w))
+    theta = -math.asin(max(-1.0, min(1.0, x_b[2])))
+    phi = math.atan2(y_w[2], z_b[2])
+    psi = math.atan2(x_b[1], x_b[0])
+    return (x_b, y_w, z_b), (phi, theta, psi)
+
+
+def _dot(a: tuple[float, ...], b: tuple[float, ...]) -> float:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+class JSBSimPlant(Plant):
+    """The JSBSim vulture glider with its inner attitude loop, in a drifting thermal.
+
+    Args:
+        aircraft: folder/file name in aircraft/ ("vulture").
+        fdm_rate_hz: JSBSim integration rate, Hz (JSBSim's default 120).
+        thermal_source: "xml" (default; fastest, the thermal runs in JSBSim) or "python"
+            (the plant writes the wind from the Atmosphere before every step).
+        origin_lat_deg, origin_lon_deg: where the thermal frame's origin is on Earth.
+        check_every_steps: how often (FDM steps) the plant looks for ground contact, a
+            pitch loop and divergence. 4 steps at 120 Hz stops within 1/30 s of the event
+            while keeping Python out of most steps.
+        quiet: silence JSBSim's console banner and load messages.
+    """
+
+    name = "jsbsim"
+
+    def __init__(
+        self,
+        aircraft: str = "vulture",
+        fdm_rate_hz: float = 120.0,
+        thermal_source: str = "xml",
+        origin_lat_deg: float = 32.9,
+        origin_lon_deg: float = 35.7,
+        check_every_steps: int = 4,
+        quiet: bool = True,
+    ) -> None:
+        if not isinstance(aircraft, str) or not aircraft:
+            raise ConfigError(f"aircraft must be a non-empty name, got {aircraft!r}")
+        if not isinstance(fdm_rate_hz, (int, float)) or not 20.0 <= fdm_rate_hz <= 2000.0:
+            raise ConfigError(f"fdm_rate_hz must be in [20, 2000] Hz, got {fdm_rate_hz!r}")
+        if thermal_source not in THERMAL_SOURCES:
+            raise ConfigError(
+                f"thermal_source must be one of {THERMAL_SOURCES}, got {thermal_source!r}"
+            )
+        if not isinstance(origin_lat_deg, (int, float)) or not -80.0 <= origin_lat_deg <= 80.0:
+            raise ConfigError(f"origin_lat_deg must be in [-80, 80], got {origin_lat_deg!r}")
+        if not isinstance(origin_lon_deg, (int, float)) or not -180.0 <= origin_lon_deg <= 180.0:
+            raise ConfigError(f"origin_lon_deg must be in [-180, 180], got {origin_lon_deg!r}")
+        if not isinstance(check_every_steps, int) or not 1 <= check_every_steps <= 120:
+            raise ConfigError(f"check_every_steps must be in [1, 120], got {check_every_steps!r}")
+        self.aircraft = aircraft
+        self.fdm_rate_hz = float(fdm_rate_hz)
+        self.dt_s = 1.0 / self.fdm_rate_hz
+        self.thermal_source = thermal_source
+        self.origin_lat_deg = float(origin_lat_deg)
+        self.origin_lon_deg = float(origin_lon_deg)
+        self.check_every_steps = check_every_steps
+        self.quiet = quiet
+        self._m_per_rad_lat, self._m_per_rad_lon = local_radii_m(self.origin_lat_deg)
+        self._fdm: Any = None
+        self._p: PropertyNodes | None = None
+        self._atm: Atmosphere | None = None
+        self._t0 = 0.0
+        self._state: PlantState | None = None
+        self._diverged = False
+        self._gust_segment = -1
+        self._load()
+
+    # -- loading -----------------------------------------------------------------------
+    def _load(self) -> None:
+        """(Re)create the FDM and load the aircraft; resolve the property catalogue."""
+        self.close()
+        if self.quiet:
+            os.environ.setdefault("JSBSIM_DEBUG", "0")
+        root = aircraft_root_dir()
+        if not (root / "aircraft" / self.aircraft / f"{self.aircraft}.xml").is_file():
+            raise AircraftLoadError(
+                f"no aircraft {self.aircraft!r} in {root / 'aircraft'}; "
+                f"available: {available_aircraft()}"
+            )
+        try:
+            fdm = jsbsim.FGFDMExec(str(root))
+            if self.quiet:
+                fdm.set_debug_level(0)
+            fdm.set_aircraft_path("aircraft")
+            fdm.set_systems_path("aircraft/systems")
+            ok = fdm.load_model(self.aircraft)
+        except Exception as exc:  # JSBSim raises its own exception types
+            raise AircraftLoadError(f"JSBSim failed to load {self.aircraft!r}: {exc}") from exc
+        if not ok:
+            raise AircraftLoadError(f"JSBSim failed to load aircraft {self.aircraft!r}")
+        fdm.set_dt(self.dt_s)
+        self._fdm = fdm
+        self._p = resolve_properties(fdm)
+        self._diverged = False
+
+    def close(self) -> None:
+        self._fdm = None
+        self._p = None
+
+    @property
+    def fdm(self) -> Any:
+        """The underlying ``jsbsim.FGFDMExec`` (diagnostics and tests; the plant owns it)."""
+        return self._fdm
+
+    # -- interface ---------------------------------------------------------------------
+    def reset(self, initial: InitialCondition, atmosphere: Atmosphere) -> PlantState:
+        if self._fdm is None or self._diverged:
+            self._load()
+        p = self._p
+        assert p is not None
+        self._atm = atmosphere
+        self._t0 = float(initial.time_s)
+        cfg = atmosphere.config
+        p.thermal_enabled.set_double_value(1.0 if self.thermal_source == "xml" else 0.0)
+        p.w_star_mps.set_double_value(cfg.w_star_mps)
+        p.z_star_m.set_double_value(cfg.z_star_m)
+        p.centre_north_m.set_double_value(cfg.centre_start_ne_m[0])
+        p.centre_east_m.set_double_value(cfg.centre_start_ne_m[1])
+        p.lean_m_per_m.set_double_value(cfg.lean_m_per_m)
+        p.origin_lat_deg.set_double_value(self.origin_lat_deg)
+        p.origin_lon_deg.set_double_value(self.origin_lon_deg)
+
+        # Initial attitude and velocities: the air-relative velocity is given; JSBSim's
+        # initial body velocities are Earth-relative, so the wind at the start is added.
+        axes, (phi, theta, psi) = attitude_for(
+            initial.heading_rad, initial.flight_path_rad, initial.bank_rad, initial.alpha_rad
+        )
+        (wn, _we, wd), = atmosphere.wind_ned_mps(
+            initial.north_m, initial.east_m, initial.height_m, self._t0
+        ).reshape(1, 3).tolist(),
+        v = initial.airspeed_mps
+        cg = math.cos(initial.flight_path_rad)
+        ground = (
+            v * cg * math.cos(initial.heading_rad) + wn,
+            v * cg * math.sin(initial.heading_rad),
+            -v * math.sin(initial.flight_path_rad) + wd,
+        )
+        # Rates of a steady turn at the initial bank, so a circling start is in trim.
+        turn = un.m_to_ft(9.81) * math.tan(initial.bank_rad) / max(un.m_to_ft(v), 1.0)
+        omega = (0.0, 0.0, turn)
+        lat = math.radians(self.origin_lat_deg) + initial.north_m / self._m_per_rad_lat
+        lon = math.radians(self.origin_lon_deg) + initial.east_m / self._m_per_rad_lon
+        p.ic_lat_geod_rad.set_double_value(lat)
+        p.ic_lon_rad.set_double_value(lon)
+        p.ic_h_agl_ft.set_double_value(un.m_to_ft(initial.height_m))
+        p.ic_phi_rad.set_double_value(phi)
+        p.ic_theta_rad.set_double_value(theta)
+        p.ic_psi_rad.set_double_value(psi)
+        p.ic_u_fps.set_double_value(un.m_to_ft(_dot(axes[0], ground)))
+        p.ic_v_fps.set_double_value(un.m_to_ft(_dot(axes[1], ground)))
+        p.ic_w_fps.set_double_value(un.m_to_ft(_dot(axes[2], ground)))
+        p.ic_p_rad_s.set_double_value(_dot(axes[0], omega))
+        p.ic_q_rad_s.set_double_value(_dot(axes[1], omega))
+        p.ic_r_rad_s.set_double_value(_dot(axes[2], omega))
+        self._cmd = (initial.bank_rad, initial.alpha_rad, 0.0)
+        self._write_commands()
+        self._gust_segment = -1
+        self._update_gust(0.0)
+        try:
+            # Resets the clock to 0 and the attitude loop's integrators. It also sets the
+            # wind to the IC's (horizontal only), so the true wind is written afterwards
+            # and the derived values are refreshed with one step of suspended integration.
+            self._fdm.reset_to_initial_conditions(0)
+            self._write_wind_python(0.0)
+            self._fdm.suspend_integration()
+            self._fdm.run()
+            self._fdm.resume_integration()
+        except Exception as exc:
+            self._diverged = True
+            raise PlantDivergedError(f"JSBSim failed to initialise: {exc}") from exc
+        self._pitch_branch = 0
+        self._pitch_prev = (theta, phi)
+        self._pitch_ext0 = self._pitch_ext = theta
+        self._state = self._make_state()
+        return self._state
+
+    def set_commands(self, bank_rad: float, alpha_rad: float, sideslip_rad: float = 0.0) -> None:
+        cmd = (float(bank_rad), float(alpha_rad), float(sideslip_rad))
+        if not all(math.isfinite(c) for c in cmd):
+            raise ValueError(f"commands must be finite, got {cmd}")
+        self._cmd = cmd
+        if self._p is not None:
+            self._write_commands()
+
+    @property
+    def state(self) -> PlantState:
+        if self._state is None:
+            raise RuntimeError("reset() the plant before reading its state")
+        return self._state
+
+    def advance(self, duration_s: float) -> PlantState:
+        if self._atm is None or self._diverged or self._fdm is None:
+            raise RuntimeError("reset() the plant before advancing it")
+        if not math.isfinite(duration_s) or duration_s < 0.0:
+            raise ValueError(f"duration_s must be finite and >= 0, got {duration_s}")
+        n_total = round(duration_s * self.fdm_rate_hz)
+        run = self._fdm.run
+        p = self._p
+        assert p is not None
+        python_wind = self.thermal_source == "python"
+        k = self.check_every_steps
+        done = 0
+        while done < n_total:
+            n = min(k, n_total - done)
+            if python_wind:
+                for _ in range(n):
+                    self._write_wind_python(p.sim_time_s.get_double_value())
+                    run()
+            else:
+                for _ in range(n):
+                    run()
+            done += n
+            sim_t = p.sim_time_s.get_double_value()
+            if self._atm.config.gust_std_mps > 0.0:
+                self._update_gust(sim_t)
+            if self._check_events():
+                break
+        self._state = self._make_state()
+        return self._state
+
+    # -- internals ---------------------------------------------------------------------
+    def _write_commands(self) -> None:
+        p = self._p
+        assert p is not None
+        bank, alpha, beta = self._cmd
+        p.bank_cmd_deg.set_double_value(math.degrees(bank))
+        p.alpha_cmd_deg.set_double_value(math.degrees(alpha))
+        p.beta_cmd_deg.set_double_value(math.degrees(beta))
+
+    def _update_gust(self, sim_t: float) -> None:
+        """Hand the current gust segment's wind speed and drift offset to thermal.xml.
+
+        thermal.xml computes drift = offset + u * sim_time; choosing offset = X(t) - u *
+        sim_time at the change keeps the drift continuous with the Atmosphere's X(t).
+        """
+        atm = self._atm
+        assert atm is not None and self._p is not None
+        t = self._t0 + sim_t
+        cfg = atm.config
+        seg = int(t // cfg.gust_period_s) if cfg.gust_std_mps > 0.0 else 0
+        if seg == self._gust_segment:
+            return
+        self._gust_segment = seg
+        u = atm.horizontal_wind_mps(t)
+        if cfg.gust_std_mps > 0.0:
+            t_change = max(seg * cfg.gust_period_s, self._t0)
+            offset = atm.drift_m(t_change) - u * (t_change - self._t0)
+        else:
+            offset = atm.drift_m(self._t0)
+        self._p.wind_speed_mps.set_double_value(u)
+        self._p.drift_offset_m.set_double_value(offset)
+
+    def _write_wind_python(self, sim_t: float) -> None:
+        """Wind at the aircraft from the Atmosphere (Python path; also used at reset)."""
+        p = self._p
+        atm = self._atm
+        assert p is not None and atm is not None
+        u, w, _ = atm.wind_and_rate(
+            p.north_m.get_double_value(),
+            p.east_m.get_double_value(),
+            p.height_m.get_double_value(),
+            self._t0 + sim_t,
+        )
+        p.wind_north_fps.set_double_value(u * un.FT_PER_M)
+        p.wind_east_fps.set_double_value(0.0)
+        p.wind_down_fps.set_double_value(-w * un.FT_PER_M)
+
+    def _check_events(self) -> bool:
+        """Divergence (raises), ground contact and pitch loop (return True to stop)."""
+        p = self._p
+        assert p is not None
+        vt = p.vt_fps.get_double_value()
+        rates = (
+            p.p_rad_s.get_double_value(),
+            p.q_rad_s.get_double_value(),
+            p.r_rad_s.get_double_value(),
+        )
+        theta = p.theta_rad.get_double_value()
+        phi = p.phi_rad.get_double_value()
+        height = p.height_m.get_double_value()
+        values = (vt, *rates, theta, phi, height)
+        if (
+            not all(math.isfinite(x) for x in values)
+            or vt > _MAX_AIRSPEED_FPS
+            or max(abs(r) for r in rates) > _MAX_BODY_RATE_RAD_S
+        ):
+            self._diverged = True
+            raise PlantDivergedError(
+                f"JSBSim state left its domain at t = {self._t0 + p.sim_time_s.get_double_value():.2f}"
+                f" s: vt = {vt:.4g} ft/s, body rates = {rates}, height = {height:.4g} m"
+            )
+        self._track_pitch(theta, phi)
+        return (
+            height <= 0.0
+            or p.wow.get_double_value() > 0.5
+            or abs(self._pitch_ext - self._pitch_ext0) >= _TWO_PI
+        )
+
+    def _track_pitch(self, theta: float, phi: float) -> None:
+        """Accumulate pitch through loops. Euler pitch turns back at +-90 deg while roll
+        jumps by 180 deg; that jump (near the vertical only) flips the branch, and on the
+        flipped branch the continuous pitch is pi - theta. Near the vertical both branches
+        agree, so a flip there never makes the unwrapped angle jump."""
+        theta_prev, phi_prev = self._pitch_prev
+        dphi = abs(un.wrap_pi(phi - phi_prev))
+        if dphi > 0.5 * math.pi and max(abs(theta), abs(theta_prev)) > 1.0:
+            self._pitch_branch ^= 1
+        self._pitch_prev = (theta, phi)
+        ext = theta if self._pitch_branch == 0 else math.pi - theta
+        self._pitch_ext += un.wrap_pi(ext - self._pitch_ext)
+
+    def _make_state(self) -> PlantState:
+        p = self._p
+        assert p is not None
+        ft = un.M_PER_FT
+        vn, ve, vd = (
+            p.v_north_fps.get_double_value() * ft,
+            p.v_east_fps.get_double_value() * ft,
+            p.v_down_fps.get_double_value() * ft,
+        )
+        wn, we, wd = (
+            p.total_wind_north_fps.get_double_value() * ft,
+            p.total_wind_east_fps.get_double_value() * ft,
+            p.total_wind_down_fps.get_double_value() * ft,
+        )
+        an, ae, ad = vn - wn, ve - we, vd - wd
+        height = p.height_m.get_double_value()
+        values = (vn, ve, vd, wn, we, wd, height)
+        if not all(math.isfinite(x) for x in values):
+            self._diverged = True
+            raise PlantDivergedError(f"JSBSim returned non-finite velocities or winds: {values}")
+        return PlantState(
+            time_s=self._t0 + p.sim_time_s.get_double_value(),
+            airspeed_mps=p.vt_fps.get_double_value() * ft,
+            climb_mps=-vd,
+            bank_rad=p.phi_rad.get_double_value(),
+            alpha_rad=p.alpha_rad.get_double_value(),
+            beta_rad=p.beta_rad.get_double_value(),
+            pitch_rad=p.theta_rad.get_double_value(),
+            heading_rad=math.atan2(ae, an) % _TWO_PI,
+            flight_path_rad=math.atan2(-ad, math.hypot(an, ae)),
+            north_m=p.north_m.get_double_value(),
+            east_m=p.east_m.get_double_value(),
+            height_m=height,
+            vel_north_mps=vn,
+            vel_east_mps=ve,
+            wind_north_mps=wn,
+            wind_east_mps=we,
+            wind_down_mps=wd,
+            ground_contact=height <= 0.0 or p.wow.get_double_value() > 0.5,
+            pitch_loop=abs(self._pitch_ext - self._pitch_ext0) >= _TWO_PI,
+        )

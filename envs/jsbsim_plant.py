@@ -218,9 +218,12 @@ class JSBSimPlant(Plant):
         axes, (phi, theta, psi) = attitude_for(
             initial.heading_rad, initial.flight_path_rad, initial.bank_rad, initial.alpha_rad
         )
-        (wn, _we, wd), = atmosphere.wind_ned_mps(
-            initial.north_m, initial.east_m, initial.height_m, self._t0
-        ).reshape(1, 3).tolist(),
+        wn, _we, wd = (
+            float(c)
+            for c in atmosphere.wind_ned_mps(
+                initial.north_m, initial.east_m, initial.height_m, self._t0
+            ).reshape(3)
+        )
         v = initial.airspeed_mps
         cg = math.cos(initial.flight_path_rad)
         ground = (

@@ -18,6 +18,7 @@ from thermalsoar.envs.errors import SoaringError
 COMMAND_MODULES = (
     "thermalsoar.training.fly",
     "thermalsoar.training.metrics_cmd",
+    "thermalsoar.training.track_cmd",
     "thermalsoar.training.compare",
     "thermalsoar.training.train",
     "thermalsoar.training.evaluate",

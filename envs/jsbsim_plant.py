@@ -109,7 +109,7 @@ class JSBSimPlant(Plant):
             (the plant writes the wind from the Atmosphere before every step).
         origin_lat_deg, origin_lon_deg: where the thermal frame's origin is on Earth.
         check_every_steps: how often (FDM steps) the plant looks for ground contact, a
-            pitch loop and divergence. 4 steps at 120 Hz stops within 1/30 s of the event
+            pitch loop and divergence. 6 steps at 120 Hz stops within 1/20 s of the event
             while keeping Python out of most steps.
         quiet: silence JSBSim's console banner and load messages.
     """
@@ -123,7 +123,7 @@ class JSBSimPlant(Plant):
         thermal_source: str = "xml",
         origin_lat_deg: float = 32.9,
         origin_lon_deg: float = 35.7,
-        check_every_steps: int = 4,
+        check_every_steps: int = 6,
         quiet: bool = True,
     ) -> None:
         if not isinstance(aircraft, str) or not aircraft:
@@ -203,15 +203,6 @@ class JSBSimPlant(Plant):
         assert p is not None
         self._atm = atmosphere
         self._t0 = float(initial.time_s)
-        cfg = atmosphere.config
-        p.thermal_enabled.set_double_value(1.0 if self.thermal_source == "xml" else 0.0)
-        p.w_star_mps.set_double_value(cfg.w_star_mps)
-        p.z_star_m.set_double_value(cfg.z_star_m)
-        p.centre_north_m.set_double_value(cfg.centre_start_ne_m[0])
-        p.centre_east_m.set_double_value(cfg.centre_start_ne_m[1])
-        p.lean_m_per_m.set_double_value(cfg.lean_m_per_m)
-        p.origin_lat_deg.set_double_value(self.origin_lat_deg)
-        p.origin_lon_deg.set_double_value(self.origin_lon_deg)
 
         # Initial attitude and velocities: the air-relative velocity is given; JSBSim's
         # initial body velocities are Earth-relative, so the wind at the start is added.
@@ -249,14 +240,21 @@ class JSBSimPlant(Plant):
         p.ic_q_rad_s.set_double_value(_dot(axes[1], omega))
         p.ic_r_rad_s.set_double_value(_dot(axes[2], omega))
         self._cmd = (initial.bank_rad, initial.alpha_rad, 0.0)
-        self._write_commands()
-        self._gust_segment = -1
-        self._update_gust(0.0)
         try:
-            # Resets the clock to 0 and the attitude loop's integrators. It also sets the
-            # wind to the IC's (horizontal only), so the true wind is written afterwards
-            # and the derived values are refreshed with one step of suspended integration.
+            # Resets the clock to 0, the attitude loop's integrators and the systems'
+            # interface properties (to their XML defaults), and sets the wind to the IC's
+            # (horizontal only). So the thermal, the commands and the true wind are
+            # written afterwards and the derived values refreshed with one step of
+            # suspended integration.
             self._fdm.reset_to_initial_conditions(0)
+            self._write_thermal(atmosphere)
+            self._write_commands()
+            self._gust_segment = -1
+            self._update_gust(0.0)
+            self._write_wind_python(0.0)
+            self._fdm.suspend_integration()
+            self._fdm.run()
+            self._fdm.resume_integration()
             self._write_wind_python(0.0)
             self._fdm.suspend_integration()
             self._fdm.run()
@@ -294,6 +292,7 @@ class JSBSimPlant(Plant):
         p = self._p
         assert p is not None
         python_wind = self.thermal_source == "python"
+        gusty = self._atm.config.gust_std_mps > 0.0
         k = self.check_every_steps
         done = 0
         while done < n_total:
@@ -306,15 +305,27 @@ class JSBSimPlant(Plant):
                 for _ in range(n):
                     run()
             done += n
-            sim_t = p.sim_time_s.get_double_value()
-            if self._atm.config.gust_std_mps > 0.0:
-                self._update_gust(sim_t)
+            if gusty:
+                self._update_gust(p.sim_time_s.get_double_value())
             if self._check_events():
                 break
         self._state = self._make_state()
         return self._state
 
     # -- internals ---------------------------------------------------------------------
+    def _write_thermal(self, atmosphere: Atmosphere) -> None:
+        p = self._p
+        assert p is not None
+        cfg = atmosphere.config
+        p.thermal_enabled.set_double_value(1.0 if self.thermal_source == "xml" else 0.0)
+        p.w_star_mps.set_double_value(cfg.w_star_mps)
+        p.z_star_m.set_double_value(cfg.z_star_m)
+        p.centre_north_m.set_double_value(cfg.centre_start_ne_m[0])
+        p.centre_east_m.set_double_value(cfg.centre_start_ne_m[1])
+        p.lean_m_per_m.set_double_value(cfg.lean_m_per_m)
+        p.origin_lat_deg.set_double_value(self.origin_lat_deg)
+        p.origin_lon_deg.set_double_value(self.origin_lon_deg)
+
     def _write_commands(self) -> None:
         p = self._p
         assert p is not None
@@ -366,24 +377,25 @@ class JSBSimPlant(Plant):
         p = self._p
         assert p is not None
         vt = p.vt_fps.get_double_value()
-        rates = (
-            p.p_rad_s.get_double_value(),
-            p.q_rad_s.get_double_value(),
-            p.r_rad_s.get_double_value(),
-        )
+        pr = p.p_rad_s.get_double_value()
+        qr = p.q_rad_s.get_double_value()
+        rr = p.r_rad_s.get_double_value()
         theta = p.theta_rad.get_double_value()
         phi = p.phi_rad.get_double_value()
         height = p.height_m.get_double_value()
-        values = (vt, *rates, theta, phi, height)
+        # One sum carries any NaN or infinity into a single finiteness test.
         if (
-            not all(math.isfinite(x) for x in values)
+            not math.isfinite(vt + pr + qr + rr + theta + phi + height)
             or vt > _MAX_AIRSPEED_FPS
-            or max(abs(r) for r in rates) > _MAX_BODY_RATE_RAD_S
+            or abs(pr) > _MAX_BODY_RATE_RAD_S
+            or abs(qr) > _MAX_BODY_RATE_RAD_S
+            or abs(rr) > _MAX_BODY_RATE_RAD_S
         ):
             self._diverged = True
+            t = self._t0 + p.sim_time_s.get_double_value()
             raise PlantDivergedError(
-                f"JSBSim state left its domain at t = {self._t0 + p.sim_time_s.get_double_value():.2f}"
-                f" s: vt = {vt:.4g} ft/s, body rates = {rates}, height = {height:.4g} m"
+                f"JSBSim state left its domain at t = {t:.2f} s: vt = {vt:.4g} ft/s, "
+                f"body rates = ({pr:.4g}, {qr:.4g}, {rr:.4g}) rad/s, height = {height:.4g} m"
             )
         self._track_pitch(theta, phi)
         return (

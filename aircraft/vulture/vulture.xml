@@ -24,7 +24,7 @@
       elevator (fcs/elevator-pos-rad)     positive pitches down (Cm_de < 0)
       rudder   (fcs/rudder-pos-rad)       positive yaws left    (Cn_dr < 0)
 -->
-<fdm_config name="vulture" version="2.0" release="ALPHA">
+<fdm_config name="vulture" version="2.0" release="BETA">
 
   <fileheader>
     <author>thermalsoar</author>

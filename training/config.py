@@ -1,0 +1,300 @@
+"""Training configuration: YAML in, validated dataclasses out.
+
+A run is described by one YAML file (see ``training/configs/``). Everything is checked
+on load so that a typo fails in the first second with a message naming the field and
+what it accepts, instead of an hour into a run. Env options are checked by building the
+env's own :class:`EnvConfig`, so the two can never disagree about what is valid.
+
+Layout of a config file::
+
+    name: nominal
+    seed: 0
+    plant: pointmass          # or jsbsim (overrides env.plant)
+    n_envs: 1
+    total_steps: null         # null: the sum of the curriculum stage lengths
+    checkpoint_every: 50000   # env steps (= simulated seconds, decision_s = 1)
+    algorithm: {name: ddpg, learning_rate: 1.0e-3, actor: [200, 200], critic: [200, 200], ...}
+    env: {reward_terms: [climb, center, stability, crash]}
+    curriculum:
+      - {u_min: 0, u_max: 2, steps: 300000}
+      - {u_min: 0, u_max: 4, steps: 300000, gate: {window: 50, min_climb_mps: 0.0, mode: early}}
+    monitor: {every: 20000, episodes: 10, wind_mps: 3.0}
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from thermalsoar.envs.config import EnvConfig
+from thermalsoar.envs.errors import ConfigError
+
+ALGORITHMS = ("ddpg", "td3", "sac", "ppo")
+OFF_POLICY = ("ddpg", "td3", "sac")
+NOISE_TYPES = ("none", "normal", "ou")
+GATE_MODES = ("early", "required")
+PLANTS = ("pointmass", "jsbsim")
+
+
+def _num(name: str, value: Any, low: float, high: float, *, integer: bool = False, low_open: bool = False):
+    """A number within [low, high] (or (low, high]); YAML's "1e-3" strings are accepted."""
+    if isinstance(value, str):
+        try:
+            value = float(value)
+        except ValueError:
+            raise ConfigError(f"{name} must be a number, got {value!r}") from None
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(f"{name} must be a number, got {value!r}")
+    if integer:
+        if not float(value).is_integer():
+            raise ConfigError(f"{name} must be an integer, got {value!r}")
+        value = int(value)
+    ok = math.isfinite(value) and (low < value if low_open else low <= value) and value <= high
+    if not ok:
+        raise ConfigError(f"{name} must be in {'(' if low_open else '['}{low}, {high}], got {value}")
+    return value
+
+
+def _choice(name: str, value: Any, allowed: tuple[str, ...]) -> str:
+    if value not in allowed:
+        raise ConfigError(f"{name} must be one of {list(allowed)}, got {value!r}")
+    return value
+
+
+def _layers(name: str, value: Any) -> tuple[int, ...]:
+    if not isinstance(value, (list, tuple)) or not value:
+        raise ConfigError(f"{name} must be a non-empty list of layer sizes, got {value!r}")
+    return tuple(_num(f"{name}[{i}]", v, 1, 4096, integer=True) for i, v in enumerate(value))
+
+
+def _check_keys(section: str, data: dict[str, Any], cls: type) -> None:
+    known = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - known)
+    if unknown:
+        raise ConfigError(f"unknown field(s) {unknown} in {section}; known fields: {sorted(known)}")
+
+
+@dataclass(frozen=True)
+class AlgorithmConfig:
+    """The learner and its settings; fields not used by an algorithm are ignored by it."""
+
+    name: str = "ddpg"
+    learning_rate: float = 1e-3
+    actor: tuple[int, ...] = (200, 200)
+    critic: tuple[int, ...] = (200, 200)
+    batch_size: int = 256
+    buffer_size: int = 1_000_000
+    gamma: float = 0.99
+    tau: float = 0.005
+    action_noise: str = "normal"  # DDPG/TD3 exploration; SAC explores by its entropy term
+    noise_sigma: float = 0.1
+    train_freq: int = 1
+    gradient_steps: int = 1
+    learning_starts: int = 1000
+    ent_coef: str | float = "auto"  # SAC
+    policy_delay: int = 2  # TD3
+    n_steps: int = 2048  # PPO rollout length per env
+    n_epochs: int = 10  # PPO
+    device: str = "cpu"
+
+    def __post_init__(self) -> None:
+        p = "algorithm."
+        _choice(p + "name", self.name, ALGORITHMS)
+        set_ = object.__setattr__
+        set_(self, "learning_rate", float(_num(p + "learning_rate", self.learning_rate, 0.0, 1.0, low_open=True)))
+        set_(self, "actor", _layers(p + "actor", self.actor))
+        set_(self, "critic", _layers(p + "critic", self.critic))
+        for name, low, high in (("batch_size", 1, 1 << 20), ("buffer_size", 1, 100_000_000),
+                                ("train_freq", 1, 100_000), ("gradient_steps", 1, 100_000),
+                                ("learning_starts", 0, 10**9), ("policy_delay", 1, 1000),
+                                ("n_steps", 2, 1 << 20), ("n_epochs", 1, 1000)):
+            set_(self, name, _num(p + name, getattr(self, name), low, high, integer=True))
+        set_(self, "gamma", float(_num(p + "gamma", self.gamma, 0.0, 1.0)))
+        set_(self, "tau", float(_num(p + "tau", self.tau, 0.0, 1.0, low_open=True)))
+        _choice(p + "action_noise", self.action_noise, NOISE_TYPES)
+        set_(self, "noise_sigma", float(_num(p + "noise_sigma", self.noise_sigma, 0.0, 10.0)))
+        if self.ent_coef != "auto" and not (isinstance(self.ent_coef, str) and self.ent_coef.startswith("auto_")):
+            set_(self, "ent_coef", float(_num(p + "ent_coef", self.ent_coef, 0.0, 100.0)))
+        _choice(p + "device", self.device, ("cpu", "cuda", "auto"))
+
+
+@dataclass(frozen=True)
+class GateConfig:
+    """Performance gate: mean climb rate over the last ``window`` episodes >= threshold.
+
+    ``early``: the stage ends when the gate passes or its length is flown, whichever is
+    first. ``required``: the stage ends only once its length is flown and the gate passes.
+    """
+
+    window: int = 50
+    min_climb_mps: float = 0.0
+    mode: str = "early"
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "window", _num("gate.window", self.window, 1, 100_000, integer=True))
+        object.__setattr__(self, "min_climb_mps", float(_num("gate.min_climb_mps", self.min_climb_mps, -50, 50)))
+        _choice("gate.mode", self.mode, GATE_MODES)
+
+
+@dataclass(frozen=True)
+class StageConfig:
+    """One curriculum stage: u is drawn from [u_min, u_max] for ``steps`` env steps."""
+
+    u_min: float = 0.0
+    u_max: float = 2.0
+    steps: int = 100_000
+    gate: GateConfig | None = None
+
+
+@dataclass(frozen=True)
+class MonitorConfig:
+    """Periodic deterministic evaluation at one wind speed (the learning curve)."""
+
+    every: int = 20_000
+    episodes: int = 10
+    wind_mps: float = 3.0
+    seed: int = 12345
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    name: str = "run"
+    seed: int = 0
+    plant: str = "pointmass"
+    n_envs: int = 1
+    total_steps: int | None = None
+    checkpoint_every: int = 50_000
+    algorithm: AlgorithmConfig = field(default_factory=AlgorithmConfig)
+    env: dict[str, Any] = field(default_factory=dict)
+    curriculum: tuple[StageConfig, ...] = (
+        StageConfig(0.0, 2.0, 300_000), StageConfig(0.0, 4.0, 300_000), StageConfig(0.0, 6.0, 300_000),
+    )
+    monitor: MonitorConfig | None = field(default_factory=MonitorConfig)
+
+    @property
+    def budget(self) -> int:
+        """Env steps to train for: ``total_steps`` or the sum of the stage lengths."""
+        return self.total_steps if self.total_steps is not None else sum(s.steps for s in self.curriculum)
+
+    def env_config(self) -> EnvConfig:
+        return EnvConfig().replace(**self.env_options())
+
+    def env_options(self) -> dict[str, Any]:
+        """The options the env is built with (the config's env mapping plus the plant)."""
+        return {**self.env, "plant": self.plant}
+
+    def to_dict(self) -> dict[str, Any]:
+        def plain(v: Any) -> Any:
+            if isinstance(v, tuple):
+                return [plain(x) for x in v]
+            if isinstance(v, dict):
+                return {k: plain(x) for k, x in v.items()}
+            if isinstance(v, list):
+                return [plain(x) for x in v]
+            return v
+
+        return plain(dataclasses.asdict(self))
+
+    def replace(self, **changes: Any) -> TrainConfig:
+        return from_dict({**self.to_dict(), **changes})
+
+
+def _section(data: Any, name: str, cls: type) -> Any:
+    if data is None:
+        return None
+    if not isinstance(data, dict):
+        raise ConfigError(f"{name} must be a mapping, got {data!r}")
+    _check_keys(name, data, cls)
+    try:
+        return cls(**data)
+    except TypeError as exc:
+        raise ConfigError(f"{name}: {exc}") from None
+
+
+def _stage(i: int, data: Any) -> StageConfig:
+    name = f"curriculum[{i}]"
+    if not isinstance(data, dict):
+        raise ConfigError(f"{name} must be a mapping with u_min, u_max, steps, got {data!r}")
+    _check_keys(name, data, StageConfig)
+    u_min = float(_num(f"{name}.u_min", data.get("u_min", 0.0), 0.0, 20.0))
+    u_max = float(_num(f"{name}.u_max", data.get("u_max", 2.0), 0.0, 20.0))
+    if u_min > u_max:
+        raise ConfigError(f"{name}: u_min ({u_min}) must not exceed u_max ({u_max})")
+    steps = _num(f"{name}.steps", data.get("steps", 100_000), 1, 10**10, integer=True)
+    gate = data.get("gate")
+    if gate is not None:
+        if not isinstance(gate, dict):
+            raise ConfigError(f"{name}.gate must be a mapping, got {gate!r}")
+        _check_keys(f"{name}.gate", gate, GateConfig)
+        gate = GateConfig(**gate)
+    return StageConfig(u_min, u_max, steps, gate)
+
+
+def from_dict(data: dict[str, Any]) -> TrainConfig:
+    """Validate a parsed config mapping; raises ConfigError naming the bad field."""
+    if not isinstance(data, dict):
+        raise ConfigError(f"a training config must be a mapping, got {type(data).__name__}")
+    data = dict(data)
+    _check_keys("the training config", data, TrainConfig)
+    name = data.get("name", "run")
+    if not isinstance(name, str) or not name or "/" in name:
+        raise ConfigError(f"name must be a non-empty string without '/', got {name!r}")
+    env = data.get("env") or {}
+    if not isinstance(env, dict):
+        raise ConfigError(f"env must be a mapping of env options, got {env!r}")
+    plant = _choice("plant", data.get("plant", env.get("plant", "pointmass")), PLANTS)
+    stages = data.get("curriculum")
+    if stages is None:
+        stages = [dataclasses.asdict(s) for s in TrainConfig.curriculum]
+    if not isinstance(stages, (list, tuple)) or not stages:
+        raise ConfigError(f"curriculum must be a non-empty list of stages, got {stages!r}")
+    total = data.get("total_steps")
+    monitor = data.get("monitor", {})
+    cfg = TrainConfig(
+        name=name,
+        seed=_num("seed", data.get("seed", 0), 0, 2**31 - 1, integer=True),
+        plant=plant,
+        n_envs=_num("n_envs", data.get("n_envs", 1), 1, 256, integer=True),
+        total_steps=None if total is None else _num("total_steps", total, 1, 10**10, integer=True),
+        checkpoint_every=_num("checkpoint_every", data.get("checkpoint_every", 50_000), 1, 10**10, integer=True),
+        algorithm=_section(data.get("algorithm") or {}, "algorithm", AlgorithmConfig),
+        env={k: v for k, v in env.items() if k != "plant"},
+        curriculum=tuple(_stage(i, s) for i, s in enumerate(stages)),
+        monitor=_section(monitor, "monitor", MonitorConfig),
+    )
+    if cfg.monitor is not None:
+        m = cfg.monitor
+        _num("monitor.every", m.every, 1, 10**10, integer=True)
+        _num("monitor.episodes", m.episodes, 1, 10_000, integer=True)
+        _num("monitor.wind_mps", m.wind_mps, 0.0, 20.0)
+    env_cfg = cfg.env_config()  # unknown or out-of-range env options raise here, by name
+    for i, s in enumerate(cfg.curriculum):
+        try:
+            env_cfg.replace(wind_range_mps=(s.u_min, s.u_max))
+        except ConfigError as exc:
+            raise ConfigError(f"curriculum[{i}]: {exc}") from None
+    return cfg
+
+
+def load_config(path: str | Path) -> TrainConfig:
+    """Read and validate a YAML training config."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"training config {str(path)!r} does not exist")
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path.name} is not valid YAML: {exc}") from None
+    try:
+        return from_dict(data or {})
+    except ConfigError as exc:
+        raise ConfigError(f"{path.name}: {exc}") from None
+
+
+def save_config(cfg: TrainConfig, path: str | Path) -> None:
+    Path(path).write_text(yaml.safe_dump(cfg.to_dict(), sort_keys=False))

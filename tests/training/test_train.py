@@ -1,0 +1,92 @@
+from __future__ import annotations
+
+import csv
+import json
+
+import pytest
+
+from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training import cli
+from thermalsoar.training.config import from_dict, load_config
+
+
+@pytest.mark.slow
+def test_tiny_run_writes_everything(tiny_run):
+    for name in ("config.yaml", "model.zip", "summary.json", "learning_curve.csv", "checkpoints/state.json"):
+        assert (tiny_run / name).is_file(), name
+    assert any((tiny_run / "tb").rglob("events.out.tfevents*"))
+    state = json.loads((tiny_run / "checkpoints" / "state.json").read_text())
+    assert state["num_timesteps"] == 1200
+    assert (tiny_run / "checkpoints" / state["model"]).is_file()
+    assert (tiny_run / "checkpoints" / state["replay_buffer"]).is_file()
+    assert state["curriculum"]["index"] == 1  # the second stage started at 600 steps
+    summary = json.loads((tiny_run / "summary.json").read_text())
+    assert summary["simulated_s"] == 1200
+    assert not list((tiny_run / "checkpoints").glob(".*tmp"))  # temp files renamed away
+
+
+@pytest.mark.slow
+def test_resume_continues_the_counters(tiny_run, tmp_path):
+    import shutil
+
+    run = tmp_path / "resumed"
+    shutil.copytree(tiny_run, run)
+    rows_before = len(list(csv.DictReader((run / "learning_curve.csv").open())))
+    assert cli.main(["train", "--resume", str(run), "--total-steps", "1700", "--no-progress"]) == 0
+    state = json.loads((run / "checkpoints" / "state.json").read_text())
+    assert state["num_timesteps"] == 1700
+    assert state["episodes"] > 0
+    assert state["curriculum"]["index"] == 1 and state["curriculum"]["stage_start_step"] == 600
+    rows = list(csv.DictReader((run / "learning_curve.csv").open()))
+    assert len(rows) > rows_before and int(rows[-1]["step"]) == 1700
+    assert load_config(run / "config.yaml").total_steps == 1700
+    from stable_baselines3 import DDPG
+
+    assert DDPG.load(run / "model.zip").num_timesteps == 1700
+
+
+def test_cli_requires_config_or_resume(capsys):
+    assert cli.main(["train"]) == 2
+    assert "CONFIG" in capsys.readouterr().err
+
+
+def test_cli_reports_config_errors(tmp_path, capsys):
+    (tmp_path / "bad.yaml").write_text("algorithm: {name: a2c}\n")
+    assert cli.main(["train", str(tmp_path / "bad.yaml"), "--out", str(tmp_path)]) == 2
+    assert "algorithm.name" in capsys.readouterr().err
+
+
+def test_resume_without_checkpoint_is_a_clear_error(tmp_path, tiny_dict):
+    from thermalsoar.training.config import save_config
+    from thermalsoar.training.train import train
+
+    save_config(from_dict(tiny_dict), tmp_path / "config.yaml")
+    with pytest.raises(ConfigError, match=r"state\.json"):
+        train(from_dict(tiny_dict), tmp_path, resume=True, progress=False)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("algo", ["sac", "td3", "ppo"])
+def test_other_algorithms_train(tmp_path, tiny_dict, algo):
+    from thermalsoar.training.train import train
+
+    tiny_dict["algorithm"] = {**tiny_dict["algorithm"], "name": algo, "n_steps": 64, "batch_size": 32}
+    tiny_dict["curriculum"] = [{"u_min": 0, "u_max": 2, "steps": 300}]
+    tiny_dict["monitor"] = None
+    tiny_dict["n_envs"] = 2 if algo == "ppo" else 1  # SubprocVecEnv path
+    summary = train(from_dict(tiny_dict), tmp_path, progress=False)
+    assert summary["num_timesteps"] >= 300
+    assert (tmp_path / "model.zip").is_file()
+    has_buffer = json.loads((tmp_path / "checkpoints" / "state.json").read_text())["replay_buffer"] is not None
+    assert has_buffer == (algo != "ppo")
+
+
+def test_stage_steps_override(tmp_path, tiny_dict):
+    import argparse
+
+    from thermalsoar.training.train import _apply_overrides
+
+    args = argparse.Namespace(total_steps=None, n_envs=2, seed=9, stage_steps=50)
+    cfg = _apply_overrides(from_dict(tiny_dict), args)
+    assert [s.steps for s in cfg.curriculum] == [50, 50] and cfg.n_envs == 2 and cfg.seed == 9
+    assert cfg.budget == 100

@@ -1,0 +1,213 @@
+"""``thermalsoar train``: run folder, model, callbacks, checkpoint and resume.
+
+A run folder holds everything needed to understand and continue a run::
+
+    RUN/config.yaml           the resolved config (CLI overrides applied)
+    RUN/tb/                   TensorBoard logs (episode figures, curriculum stage, losses)
+    RUN/learning_curve.csv    periodic seeded evaluation at one wind speed
+    RUN/checkpoints/          latest policy, replay buffer and state.json (counters)
+    RUN/model.zip             the final policy (no replay buffer: small)
+    RUN/summary.json          simulated seconds, wall-clock time, curriculum history
+
+``thermalsoar train --resume RUN`` reloads the latest checkpoint and continues the same
+counters, curriculum stage and learning curve, so a killed run loses at most one
+checkpoint interval.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from datetime import datetime
+from pathlib import Path
+from typing import Any
+
+from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training.config import TrainConfig, load_config, save_config
+
+CONFIG_NAME = "config.yaml"
+
+
+def make_soaring_env(**options: Any):
+    """Env factory for (subprocess) vec envs; imports inside so workers need no registry."""
+    from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+
+    return ThermalSoaringEnv(**options)
+
+
+def build_vec_env(cfg: TrainConfig, seed: int):
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    vec_cls = SubprocVecEnv if cfg.n_envs > 1 else DummyVecEnv
+    return make_vec_env(make_soaring_env, n_envs=cfg.n_envs, seed=seed, vec_env_cls=vec_cls,
+                        env_kwargs=cfg.env_options())
+
+
+def algorithm_class(name: str):
+    from stable_baselines3 import DDPG, PPO, SAC, TD3
+
+    return {"ddpg": DDPG, "td3": TD3, "sac": SAC, "ppo": PPO}[name]
+
+
+def build_model(cfg: TrainConfig, env, tensorboard_log: str | None):
+    """The SB3 model the config describes (DDPG, TD3, SAC or PPO)."""
+    import numpy as np
+    from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
+
+    a = cfg.algorithm
+    common = dict(learning_rate=a.learning_rate, gamma=a.gamma, seed=cfg.seed, device=a.device,
+                  tensorboard_log=tensorboard_log, verbose=0)
+    if a.name == "ppo":
+        return algorithm_class("ppo")(
+            "MlpPolicy", env, n_steps=a.n_steps, batch_size=a.batch_size, n_epochs=a.n_epochs,
+            policy_kwargs={"net_arch": {"pi": list(a.actor), "vf": list(a.critic)}}, **common)
+    off = dict(batch_size=a.batch_size, buffer_size=a.buffer_size, tau=a.tau, train_freq=(a.train_freq, "step"),
+               gradient_steps=a.gradient_steps, learning_starts=a.learning_starts,
+               policy_kwargs={"net_arch": {"pi": list(a.actor), "qf": list(a.critic)}}, **common)
+    if a.name == "sac":
+        return algorithm_class("sac")("MlpPolicy", env, ent_coef=a.ent_coef, **off)
+    n = env.action_space.shape[0]
+    noise = None
+    if a.action_noise == "normal":
+        noise = NormalActionNoise(np.zeros(n), a.noise_sigma * np.ones(n))
+    elif a.action_noise == "ou":
+        noise = OrnsteinUhlenbeckActionNoise(np.zeros(n), a.noise_sigma * np.ones(n))
+    if a.name == "td3":
+        return algorithm_class("td3")("MlpPolicy", env, action_noise=noise, policy_delay=a.policy_delay, **off)
+    return algorithm_class("ddpg")("MlpPolicy", env, action_noise=noise, **off)
+
+
+def new_run_folder(out: Path, name: str) -> Path:
+    stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
+    run = out / f"{name}-{stamp}"
+    i = 1
+    while run.exists():
+        run = out / f"{name}-{stamp}-{i}"
+        i += 1
+    run.mkdir(parents=True)
+    return run
+
+
+def train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool = True,
+          threads: int = 1) -> dict[str, Any]:
+    """Train (or continue) the run in folder ``run``; returns the summary dict."""
+    import torch
+
+    from thermalsoar.training.callbacks import (
+        CheckpointCallback,
+        EpisodeStatsCallback,
+        MonitorCallback,
+        ProgressCallback,
+        write_atomic,
+    )
+    from thermalsoar.training.curriculum import Curriculum, CurriculumCallback
+
+    torch.set_num_threads(threads)
+    ckpt_dir = run / "checkpoints"
+    curriculum = Curriculum(cfg.curriculum)
+    state: dict[str, Any] = {}
+    if resume:
+        state_path = ckpt_dir / "state.json"
+        if not state_path.is_file():
+            raise ConfigError(f"resume: {run} has no checkpoints/state.json to continue from")
+        state = json.loads(state_path.read_text())
+        curriculum.load_state_dict(state["curriculum"])
+    done = int(state.get("num_timesteps", 0))
+    env = build_vec_env(cfg, seed=cfg.seed + done)
+    tb = str(run / "tb")
+    try:
+        if resume:
+            model = algorithm_class(cfg.algorithm.name).load(ckpt_dir / state["model"], env=env,
+                                                              device=cfg.algorithm.device, tensorboard_log=tb)
+            if state.get("replay_buffer"):
+                model.load_replay_buffer(ckpt_dir / state["replay_buffer"])
+        else:
+            model = build_model(cfg, env, tb)
+        wall_before = float(state.get("wall_s", 0.0))
+        t0 = time.monotonic()
+        stats = EpisodeStatsCallback()
+        stats.n_episodes = int(state.get("episodes", 0))
+
+        def extra_state() -> dict[str, Any]:
+            return {"curriculum": curriculum.state_dict(), "episodes": stats.n_episodes,
+                    "wall_s": round(wall_before + time.monotonic() - t0, 1), "seed": cfg.seed}
+
+        callbacks = [CurriculumCallback(curriculum), stats,
+                     CheckpointCallback(ckpt_dir, cfg.checkpoint_every, extra_state)]
+        if cfg.monitor is not None:
+            m = cfg.monitor
+            callbacks.append(MonitorCallback(cfg.env_options(), run / "learning_curve.csv", m.every, m.episodes,
+                                             m.wind_mps, m.seed, lambda: curriculum.index, wall_before))
+        if progress:
+            callbacks.append(ProgressCallback(cfg.budget, lambda: f"{curriculum.index + 1}/{len(cfg.curriculum)}",
+                                              stats.recent_climb))
+        remaining = cfg.budget - done
+        if remaining > 0:
+            model.learn(total_timesteps=remaining, callback=callbacks, reset_num_timesteps=not resume,
+                        tb_log_name="run", log_interval=1 if cfg.algorithm.name == "ppo" else 10)
+        callbacks[2].save()
+        if cfg.monitor is not None and callbacks[3].last.get("step") != model.num_timesteps:
+            callbacks[3].evaluate_now()
+        write_atomic(run / "model.zip", lambda p: p.write_bytes((ckpt_dir / f"model_{model.num_timesteps}.zip")
+                                                               .read_bytes()))
+        summary = {"name": cfg.name, "algorithm": cfg.algorithm.name, "plant": cfg.plant,
+                   "simulated_s": int(model.num_timesteps) * cfg.env_config().decision_s,
+                   "num_timesteps": int(model.num_timesteps), **extra_state(),
+                   "wall_min": round((wall_before + time.monotonic() - t0) / 60.0, 2)}
+        (run / "summary.json").write_text(json.dumps(summary, indent=2))
+        return summary
+    finally:
+        env.close()
+
+
+def _apply_overrides(cfg: TrainConfig, args: argparse.Namespace) -> TrainConfig:
+    changes: dict[str, Any] = {}
+    if args.total_steps is not None:
+        changes["total_steps"] = args.total_steps
+    if args.n_envs is not None:
+        changes["n_envs"] = args.n_envs
+    if args.seed is not None:
+        changes["seed"] = args.seed
+    if getattr(args, "stage_steps", None) is not None:
+        changes["curriculum"] = [{**s, "steps": args.stage_steps} for s in cfg.to_dict()["curriculum"]]
+    return cfg.replace(**changes) if changes else cfg
+
+
+def _handler(args: argparse.Namespace) -> int:
+    if (args.config is None) == (args.resume is None):
+        raise ConfigError("give either a CONFIG file or --resume RUN (not both)")
+    if args.resume is not None:
+        run = Path(args.resume)
+        cfg = load_config(run / CONFIG_NAME)
+        if args.stage_steps is not None:
+            raise ConfigError("--stage-steps cannot change a run being resumed")
+        cfg = _apply_overrides(cfg, args)
+        save_config(cfg, run / CONFIG_NAME)
+        resume = True
+    else:
+        cfg = _apply_overrides(load_config(args.config), args)
+        run = new_run_folder(Path(args.out), cfg.name)
+        save_config(cfg, run / CONFIG_NAME)
+        resume = False
+    print(f"run folder: {run}")
+    summary = train(cfg, run, resume=resume, progress=not args.no_progress, threads=args.threads)
+    print(json.dumps(summary, indent=2))
+    return 0
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    p = subparsers.add_parser("train", help="train an agent from a YAML config (or resume a run)",
+                              description="Train a soaring agent with SB3; see training/configs/.")
+    p.add_argument("config", nargs="?", help="training config (YAML)")
+    p.add_argument("--resume", metavar="RUN", help="continue the run in folder RUN from its last checkpoint")
+    p.add_argument("--out", default="runs", help="parent folder of new run folders (default: runs)")
+    p.add_argument("--total-steps", type=int, help="override the training budget (env steps = simulated s)")
+    p.add_argument("--stage-steps", type=int, help="override every curriculum stage's length")
+    p.add_argument("--n-envs", type=int, help="override the number of parallel envs")
+    p.add_argument("--seed", type=int, help="override the seed")
+    p.add_argument("--threads", type=int, default=1, help="torch threads in the learner (default 1)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=_handler)
+    return p

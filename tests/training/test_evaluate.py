@@ -1,0 +1,66 @@
+from __future__ import annotations
+
+import csv
+import json
+from types import SimpleNamespace
+
+import pytest
+
+from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training import cli
+from thermalsoar.training.evaluate import episode_seed, evaluate, resolve_source, write_results
+
+CIRCLING = {"kind": "controller", "name": "circling"}
+FIGURES = ("violins.png", "trajectories_3d.png", "position_hist.png", "climb_theta_hist.png", "attitude_std.png")
+
+
+def test_episode_seeds_depend_only_on_base_wind_index():
+    assert episode_seed(0, 3.0, 4) == episode_seed(0, 3.0, 4)
+    assert len({episode_seed(0, u, i) for u in (0.0, 1.0, 3.0) for i in range(5)}) == 15
+    assert episode_seed(0, 3.0, 4) != episode_seed(1, 3.0, 4)
+
+
+def test_controller_protocol_writes_table_and_figures(tmp_path):
+    result = evaluate(CIRCLING, {}, [1.0, 3.0], episodes=2, base_seed=0, record_episodes=2)
+    paths = write_results(result, tmp_path)
+    assert {p.name for p in paths} >= {"evaluation.json", "evaluation.csv", *FIGURES}
+    rows = list(csv.DictReader((tmp_path / "evaluation.csv").open()))
+    assert [float(r["wind_mps"]) for r in rows] == [1.0, 3.0]
+    data = json.loads((tmp_path / "evaluation.json").read_text())
+    assert len(data["episodes"]) == 4 and data["bounds"]["v_base_mps"] < 0 < data["bounds"]["v_opt_mps"]
+    t = data["table"][0]
+    assert t["episodes"] == 2 and sum(t["terminations"].values()) == 2
+    assert t["eta_mean"] == pytest.approx((t["climb_mean_mps"] - t["v_base_mps"]) / (t["v_opt_mps"] - t["v_base_mps"]))
+
+
+def test_same_seeds_give_identical_results_in_parallel_too():
+    a = evaluate(CIRCLING, {}, [0.0, 2.0], episodes=2, base_seed=7, record_episodes=0)
+    b = evaluate(CIRCLING, {}, [0.0, 2.0], episodes=2, base_seed=7, workers=2, record_episodes=0)
+    c = evaluate(CIRCLING, {}, [0.0, 2.0], episodes=2, base_seed=8, record_episodes=0)
+    assert a["episodes"] == b["episodes"]
+    assert a["episodes"] != c["episodes"]
+
+
+@pytest.mark.slow
+def test_model_evaluation_uses_the_run_config(tiny_run, tmp_path):
+    out = tmp_path / "eval"
+    argv = ["evaluate", str(tiny_run / "model.zip"), "--episodes", "2", "--winds", "0", "3",
+            "--workers", "1", "--out", str(out)]
+    assert cli.main(argv) == 0
+    first = json.loads((out / "evaluation.json").read_text())
+    assert first["source"]["algorithm"] == "ddpg" and (out / "violins.png").is_file()
+    assert cli.main([*argv, "--no-figures"]) == 0
+    again = json.loads((out / "evaluation.json").read_text())
+    assert first["episodes"] == again["episodes"]
+
+
+def test_source_errors_are_clear(tmp_path):
+    args = SimpleNamespace(controller=None, model=str(tmp_path / "x.zip"), algorithm=None, plant=None, env=None)
+    with pytest.raises(ConfigError, match="does not exist"):
+        resolve_source(args)
+    args = SimpleNamespace(controller="circling", model=None, algorithm=None, plant=None, env=["wingspan=3"])
+    with pytest.raises(ConfigError, match="wingspan"):
+        resolve_source(args)
+    args = SimpleNamespace(controller="circling", model=None, algorithm=None, plant="jsbsim", env=["memory=4"])
+    source, options = resolve_source(args)
+    assert options == {"plant": "jsbsim", "memory": 4} and source == CIRCLING

@@ -1,0 +1,273 @@
+"""``thermalsoar evaluate``: the paper's evaluation protocol for a model or a controller.
+
+N episodes (default 100) with a random start at each wind speed u (default 0..6 m/s),
+deterministic policy. Episode i at wind u is reset with a seed derived only from
+(base_seed, u, i), so two agents evaluated with the same base seed meet exactly the same
+starts and can be compared episode by episode. A scripted controller
+(``--controller circling``) goes through the same pipeline, as a baseline and so the
+pipeline can be tested without training.
+
+Outputs in the output folder: ``evaluation.json`` (per-u table, bounds, per-episode
+rows), ``evaluation.csv`` (the per-u table) and the figures of :mod:`plots`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import os
+from collections import Counter
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from thermalsoar.envs.errors import ConfigError
+
+Actor = Callable[[np.ndarray, dict[str, Any]], np.ndarray]
+CONTROLLERS = ("circling", "straight")
+TRAJECTORY_WINDS = (1.0, 3.0, 5.0)
+TABLE_FIELDS = ("wind_mps", "episodes", "climb_mean_mps", "climb_std_mps", "climb_median_mps", "eta_mean",
+                "eta_std", "time_in_thermal_mean", "time_in_thermal_std", "bank_std_deg", "alpha_std_deg",
+                "v_base_mps", "v_opt_mps", "terminations")
+
+
+def episode_seed(base_seed: int, wind_mps: float, index: int) -> int:
+    """Seed of episode ``index`` at wind ``wind_mps``: the same for every agent."""
+    return int(np.random.SeedSequence([int(base_seed), round(wind_mps * 1000), int(index)]).generate_state(1)[0])
+
+
+def make_env(options: dict[str, Any]):
+    from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+
+    return ThermalSoaringEnv(**options)
+
+
+def policy_actor(model: Any) -> Actor:
+    """A deterministic SB3 policy as an actor(obs, info) -> action."""
+    return lambda obs, info: model.predict(obs, deterministic=True)[0]
+
+
+def controller_actor(name: str, env: Any) -> Actor:
+    from thermalsoar.envs.controllers import circling_controller, straight_controller
+
+    n = env.action_space.shape[0]
+    if name == "circling":
+        ctrl = circling_controller(n_actions=n)
+    elif name == "straight":
+        ctrl = straight_controller(n_actions=n)
+    else:
+        raise ConfigError(f"--controller must be one of {list(CONTROLLERS)}, got {name!r}")
+    ctrl.limits = env.config.action_limits()
+    return ctrl
+
+
+def run_episode(env: Any, act: Actor, wind_mps: float, seed: int, record: bool = False) -> dict[str, Any]:
+    """One seeded episode; the summary plus bank/alpha spread (and samples when ``record``)."""
+    obs, info = env.reset(seed=seed, options={"wind_mps": float(wind_mps)})
+    theta_i = env.config.observation.index("theta") if "theta" in env.config.observation else None
+    banks, alphas, rel, climbs, thetas = [], [], [], [], []
+    while True:
+        obs, _, terminated, truncated, info = env.step(act(obs, info))
+        banks.append(info["bank_rad"])
+        alphas.append(info["alpha_rad"])
+        if record:
+            rel.append(info["relative_position_ne_m"])
+            climbs.append(info["climb_mps"])
+            thetas.append(float(obs[theta_i]) * 180.0 if theta_i is not None else math.nan)
+        if terminated or truncated:
+            break
+    row = dict(info["episode_summary"])
+    row.update(seed=int(seed), bank_std_deg=float(np.degrees(np.std(banks))),
+               alpha_std_deg=float(np.degrees(np.std(alphas))))
+    if record:
+        tr = env.trajectory
+        row["samples"] = {"relative_ne_m": np.asarray(rel).tolist(), "climb_mps": climbs, "theta_deg": thetas,
+                          "trajectory": {k: list(map(float, tr[k])) for k in
+                                         ("time_s", "north_m", "east_m", "height_m", "centre_north_m")}}
+    return row
+
+
+# -- workers -----------------------------------------------------------------------------------
+_WORKER: dict[str, Any] = {}
+
+
+def _init_worker(source: dict[str, Any], env_options: dict[str, Any]) -> None:
+    import torch
+
+    torch.set_num_threads(1)
+    env = make_env(env_options)
+    if source["kind"] == "controller":
+        act = controller_actor(source["name"], env)
+    else:
+        from thermalsoar.training.train import algorithm_class
+
+        act = policy_actor(algorithm_class(source["algorithm"]).load(source["path"], device="cpu"))
+    _WORKER.update(env=env, act=act)
+
+
+def _work(job: tuple[float, int, int, bool]) -> dict[str, Any]:
+    wind, index, seed, record = job
+    row = run_episode(_WORKER["env"], _WORKER["act"], wind, seed, record)
+    row["index"] = index
+    return row
+
+
+def evaluate(source: dict[str, Any], env_options: dict[str, Any], winds: Sequence[float], episodes: int,
+             base_seed: int = 0, workers: int = 1, record_episodes: int = 5) -> dict[str, Any]:
+    """Run the protocol; ``source`` is {"kind": "controller", "name"} or {"kind": "model", "path", "algorithm"}.
+
+    The first ``record_episodes`` episodes at each u keep their samples (positions,
+    climb rate, theta, trajectory) for the figures.
+    """
+    jobs = [(float(u), i, episode_seed(base_seed, u, i), i < record_episodes)
+            for u in winds for i in range(episodes)]
+    if workers > 1:
+        import multiprocessing as mp
+
+        with mp.get_context("fork").Pool(workers, _init_worker, (source, env_options)) as pool:
+            rows = pool.map(_work, jobs, chunksize=max(1, len(jobs) // (4 * workers)))
+    else:
+        _init_worker(source, env_options)
+        rows = [_work(j) for j in jobs]
+        _WORKER["env"].close()
+    env = make_env(env_options)
+    bounds = env.bounds
+    env.close()
+    table = [summarize_wind(u, [r for r in rows if r["wind_mps"] == u], bounds) for u in map(float, winds)]
+    return {"source": {k: str(v) for k, v in source.items()}, "env_options": env_options,
+            "base_seed": base_seed, "episodes_per_wind": episodes,
+            "bounds": {"v_base_mps": bounds.v_base_mps, "v_opt_mps": bounds.v_opt_mps,
+                       "circle": bounds.circle.as_dict(), "glide": bounds.glide.as_dict()},
+            "table": table, "episodes": rows}
+
+
+def summarize_wind(u: float, rows: list[dict[str, Any]], bounds: Any) -> dict[str, Any]:
+    def stat(key: str, f: Callable = np.mean) -> float:
+        return float(f([r[key] for r in rows]))
+
+    return {
+        "wind_mps": u, "episodes": len(rows),
+        "climb_mean_mps": stat("mean_climb_mps"), "climb_std_mps": stat("mean_climb_mps", np.std),
+        "climb_median_mps": stat("mean_climb_mps", np.median),
+        "eta_mean": stat("eta"), "eta_std": stat("eta", np.std),
+        "time_in_thermal_mean": stat("time_in_thermal_frac"),
+        "time_in_thermal_std": stat("time_in_thermal_frac", np.std),
+        "bank_std_deg": stat("bank_std_deg"), "alpha_std_deg": stat("alpha_std_deg"),
+        "v_base_mps": bounds.v_base_mps, "v_opt_mps": bounds.v_opt_mps,
+        "terminations": dict(Counter(r["termination"] for r in rows)),
+    }
+
+
+def write_results(result: dict[str, Any], out: Path, figures: bool = True) -> list[Path]:
+    """evaluation.json (without bulky samples), evaluation.csv and the figures."""
+    out.mkdir(parents=True, exist_ok=True)
+    slim = {**result, "episodes": [{k: v for k, v in r.items() if k != "samples"} for r in result["episodes"]]}
+    (out / "evaluation.json").write_text(json.dumps(slim, indent=1))
+    with (out / "evaluation.csv").open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=TABLE_FIELDS)
+        w.writeheader()
+        for row in result["table"]:
+            w.writerow({**row, "terminations": ";".join(f"{k}:{v}" for k, v in sorted(row["terminations"].items()))})
+    paths = [out / "evaluation.json", out / "evaluation.csv"]
+    if figures:
+        from thermalsoar.training.plots import evaluation_figures
+
+        paths += evaluation_figures(result, out)
+    return paths
+
+
+def format_table(result: dict[str, Any]) -> str:
+    lines = [f"v_base = {result['bounds']['v_base_mps']:+.3f} m/s, v_opt = {result['bounds']['v_opt_mps']:+.3f} m/s",
+             "  u   climb (mean+-std)   eta    in-thermal  terminations"]
+    for r in result["table"]:
+        lines.append(f"{r['wind_mps']:4.1f}  {r['climb_mean_mps']:+.3f} +- {r['climb_std_mps']:.3f}   "
+                     f"{r['eta_mean']:+.3f}   {r['time_in_thermal_mean']:.2f}      {r['terminations']}")
+    return "\n".join(lines)
+
+
+def find_run_config(model_path: Path) -> Path | None:
+    """The run config stored next to a model (agent folder) or one level up (run folder)."""
+    for folder in (model_path.parent, model_path.parent.parent):
+        if (folder / "config.yaml").is_file():
+            return folder / "config.yaml"
+    return None
+
+
+def resolve_source(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, Any]]:
+    """What to fly and the env options (the run's, then --plant/--env overrides)."""
+    env_options: dict[str, Any] = {}
+    if args.controller:
+        source = {"kind": "controller", "name": args.controller}
+    else:
+        if not args.model:
+            raise ConfigError("give a MODEL zip or --controller NAME")
+        path = Path(args.model)
+        if not path.is_file():
+            raise ConfigError(f"model {str(path)!r} does not exist")
+        algo = args.algorithm
+        cfg_path = find_run_config(path)
+        if cfg_path is not None:
+            from thermalsoar.training.config import load_config
+
+            cfg = load_config(cfg_path)
+            env_options = cfg.env_options()
+            algo = algo or cfg.algorithm.name
+        if algo is None:
+            raise ConfigError("no run config next to the model: give --algorithm (ddpg, td3, sac, ppo)")
+        source = {"kind": "model", "path": str(path), "algorithm": algo}
+    env_options.pop("wind_range_mps", None)
+    if args.plant:
+        env_options["plant"] = args.plant
+        env_options.pop("glider", None)
+    for item in args.env or ():
+        import yaml
+
+        key, sep, value = item.partition("=")
+        if not sep:
+            raise ConfigError(f"--env expects KEY=VALUE, got {item!r}")
+        env_options[key] = yaml.safe_load(value)
+    from thermalsoar.envs.config import EnvConfig
+
+    EnvConfig().replace(**env_options)  # validate, naming the option
+    return source, env_options
+
+
+def _handler(args: argparse.Namespace) -> int:
+    source, env_options = resolve_source(args)
+    if args.episodes < 1:
+        raise ConfigError(f"--episodes must be >= 1, got {args.episodes}")
+    winds = [float(u) for u in args.winds]
+    workers = args.workers or min(2, os.cpu_count() or 1)
+    result = evaluate(source, env_options, winds, args.episodes, args.seed, workers)
+    if args.out:
+        out = Path(args.out)
+    elif source["kind"] == "model":
+        out = Path(args.model).parent / "evaluation"
+    else:
+        out = Path("runs") / f"eval-{args.controller}"
+    write_results(result, out, figures=not args.no_figures)
+    print(format_table(result))
+    print(f"written to {out}")
+    return 0
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    p = subparsers.add_parser("evaluate", help="evaluate a model or controller over wind speeds (paper protocol)",
+                              description="Evaluate a trained model (or a scripted controller) on seeded episodes.")
+    p.add_argument("model", nargs="?", help="model zip (a run's model.zip or an agent folder's)")
+    p.add_argument("--controller", choices=CONTROLLERS, help="evaluate a scripted controller instead of a model")
+    p.add_argument("--algorithm", choices=("ddpg", "td3", "sac", "ppo"), help="needed when no run config is found")
+    p.add_argument("--episodes", type=int, default=100, help="episodes per wind speed (default 100)")
+    p.add_argument("--winds", type=float, nargs="+", default=[0, 1, 2, 3, 4, 5, 6], help="wind speeds, m/s")
+    p.add_argument("--seed", type=int, default=0, help="base seed of the episode seeds (default 0)")
+    p.add_argument("--plant", choices=("pointmass", "jsbsim"), help="override the run's plant")
+    p.add_argument("--env", action="append", metavar="KEY=VALUE", help="override an env option (repeatable)")
+    p.add_argument("--workers", type=int, default=0, help="processes (default: up to 2)")
+    p.add_argument("--out", help="output folder (default: next to the model, or runs/eval-CONTROLLER)")
+    p.add_argument("--no-figures", action="store_true", help="tables only")
+    p.set_defaults(func=_handler)
+    return p

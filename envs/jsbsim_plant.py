@@ -262,9 +262,8 @@ class JSBSimPlant(Plant):
         except Exception as exc:
             self._diverged = True
             raise PlantDivergedError(f"JSBSim failed to initialise: {exc}") from exc
-        self._pitch_branch = 0
-        self._pitch_prev = (theta, phi)
-        self._pitch_ext0 = self._pitch_ext = theta
+        self._pitch_prev = math.atan2(math.sin(theta), math.cos(theta) * math.cos(phi))
+        self._pitch_ext0 = self._pitch_ext = self._pitch_prev
         self._state = self._make_state()
         return self._state
 
@@ -297,6 +296,8 @@ class JSBSimPlant(Plant):
         done = 0
         while done < n_total:
             n = min(k, n_total - done)
+            if gusty:  # end the chunk at the next gust change, to hand it over in time
+                n = min(n, self._steps_to_gust_change(p.sim_time_s.get_double_value()))
             if python_wind:
                 for _ in range(n):
                     self._write_wind_python(p.sim_time_s.get_double_value())
@@ -334,6 +335,13 @@ class JSBSimPlant(Plant):
         p.alpha_cmd_deg.set_double_value(math.degrees(alpha))
         p.beta_cmd_deg.set_double_value(math.degrees(beta))
 
+    def _steps_to_gust_change(self, sim_t: float) -> int:
+        assert self._atm is not None
+        period = self._atm.config.gust_period_s
+        t = self._t0 + sim_t
+        t_change = (math.floor(t / period + 1e-9) + 1.0) * period
+        return max(1, math.ceil((t_change - t) * self.fdm_rate_hz - 1e-6))
+
     def _update_gust(self, sim_t: float) -> None:
         """Hand the current gust segment's wind speed and drift offset to thermal.xml.
 
@@ -344,15 +352,16 @@ class JSBSimPlant(Plant):
         assert atm is not None and self._p is not None
         t = self._t0 + sim_t
         cfg = atm.config
-        seg = int(t // cfg.gust_period_s) if cfg.gust_std_mps > 0.0 else 0
+        seg = math.floor(t / cfg.gust_period_s + 1e-9) if cfg.gust_std_mps > 0.0 else 0
         if seg == self._gust_segment:
             return
         self._gust_segment = seg
-        u = atm.horizontal_wind_mps(t)
         if cfg.gust_std_mps > 0.0:
+            u = atm.horizontal_wind_mps(seg * cfg.gust_period_s)
             t_change = max(seg * cfg.gust_period_s, self._t0)
             offset = atm.drift_m(t_change) - u * (t_change - self._t0)
         else:
+            u = atm.horizontal_wind_mps(t)
             offset = atm.drift_m(self._t0)
         self._p.wind_speed_mps.set_double_value(u)
         self._p.drift_offset_m.set_double_value(offset)
@@ -400,22 +409,34 @@ class JSBSimPlant(Plant):
         self._track_pitch(theta, phi)
         return (
             height <= 0.0
-            or p.wow.get_double_value() > 0.5
+            or self._touching()
             or abs(self._pitch_ext - self._pitch_ext0) >= _TWO_PI
         )
 
+    def _touching(self) -> bool:
+        """Any contact point on the ground: the structure contacts of a glider do not
+        set JSBSim's weight-on-wheels, so the ground-reaction forces tell."""
+        p = self._p
+        assert p is not None
+        return (
+            p.wow.get_double_value() > 0.5
+            or p.gear_fx_lbs.get_double_value() != 0.0
+            or p.gear_fz_lbs.get_double_value() != 0.0
+        )
+
     def _track_pitch(self, theta: float, phi: float) -> None:
-        """Accumulate pitch through loops. Euler pitch turns back at +-90 deg while roll
-        jumps by 180 deg; that jump (near the vertical only) flips the branch, and on the
-        flipped branch the continuous pitch is pi - theta. Near the vertical both branches
-        agree, so a flip there never makes the unwrapped angle jump."""
-        theta_prev, phi_prev = self._pitch_prev
-        dphi = abs(un.wrap_pi(phi - phi_prev))
-        if dphi > 0.5 * math.pi and max(abs(theta), abs(theta_prev)) > 1.0:
-            self._pitch_branch ^= 1
-        self._pitch_prev = (theta, phi)
-        ext = theta if self._pitch_branch == 0 else math.pi - theta
-        self._pitch_ext += un.wrap_pi(ext - self._pitch_ext)
+        """Accumulate pitch rotation through loops.
+
+        Euler pitch only spans +-90 deg: over the top of a loop theta turns back while
+        roll jumps by 180 deg. The angle atan2(sin(theta), cos(theta) cos(phi)) of the
+        nose in the aircraft's plane of symmetry runs on continuously instead (it is
+        theta when wings level, 180 deg - theta when inverted, and passes the vertical
+        smoothly at any roll), so its unwrapped change counts loops. Circling keeps it
+        near theta; an aileron roll returns it to where it began.
+        """
+        ext = math.atan2(math.sin(theta), math.cos(theta) * math.cos(phi))
+        self._pitch_ext += un.wrap_pi(ext - self._pitch_prev)
+        self._pitch_prev = ext
 
     def _make_state(self) -> PlantState:
         p = self._p
@@ -455,6 +476,6 @@ class JSBSimPlant(Plant):
             wind_north_mps=wn,
             wind_east_mps=we,
             wind_down_mps=wd,
-            ground_contact=height <= 0.0 or p.wow.get_double_value() > 0.5,
+            ground_contact=height <= 0.0 or self._touching(),
             pitch_loop=abs(self._pitch_ext - self._pitch_ext0) >= _TWO_PI,
         )

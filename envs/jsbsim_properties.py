@@ -35,6 +35,8 @@ PROPERTY_NAMES: dict[str, str] = {
     "alpha_rad": "aero/alpha-rad",
     "beta_rad": "aero/beta-rad",
     "wow": "gear/wow",
+    "gear_fx_lbs": "forces/fbx-gear-lbs",
+    "gear_fz_lbs": "forces/fbz-gear-lbs",
     # wind: the set values (written by the thermal system or by Python) and the totals
     "wind_north_fps": "atmosphere/wind-north-fps",
     "wind_east_fps": "atmosphere/wind-east-fps",

@@ -1,0 +1,85 @@
+"""A small parameter table for the SITL vehicle, enough for a ground station.
+
+Ground stations download the whole list on connect and refuse to call a link healthy
+until PARAM_VALUE messages arrive with consistent ``param_count``/``param_index``. The
+vehicle exposes a few read-only facts about the simulation and one tunable: the AoA
+it holds when no attitude target is in force. A PARAM_SET on a read-only or
+out-of-range value is answered, as ArduPilot does, with the unchanged value.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from thermalsoar.hil.mav import mavlink
+
+_ID_LEN = 16
+
+
+@dataclass
+class Param:
+    """One parameter; all are REAL32 on the wire."""
+
+    name: str
+    value: float
+    writable: bool = False
+    low: float = -math.inf
+    high: float = math.inf
+
+    def __post_init__(self) -> None:
+        if not self.name or len(self.name) > _ID_LEN or not self.name.isascii():
+            raise ValueError(f"parameter names are 1..16 ASCII characters, got {self.name!r}")
+
+
+class ParamTable:
+    """Ordered parameters with the PARAM_* request handling of a MAVLink vehicle."""
+
+    def __init__(self, params: list[Param]) -> None:
+        self._params = list(params)
+        self._index = {p.name: i for i, p in enumerate(self._params)}
+        if len(self._index) != len(self._params):
+            raise ValueError("parameter names must be unique")
+
+    def __len__(self) -> int:
+        return len(self._params)
+
+    def __getitem__(self, name: str) -> float:
+        return self._params[self._index[name]].value
+
+    def names(self) -> list[str]:
+        return [p.name for p in self._params]
+
+    def value_message(self, mav: Any, index: int) -> Any:
+        p = self._params[index]
+        return mav.param_value_encode(
+            p.name.encode("ascii"), float(p.value), mavlink.MAV_PARAM_TYPE_REAL32, len(self._params), index
+        )
+
+    def all_messages(self, mav: Any) -> list[Any]:
+        """PARAM_REQUEST_LIST: every parameter, in index order."""
+        return [self.value_message(mav, i) for i in range(len(self._params))]
+
+    def read(self, mav: Any, param_id: str, param_index: int) -> Any | None:
+        """PARAM_REQUEST_READ: by index when it is >= 0, else by name; None if unknown."""
+        if param_index >= 0:
+            return self.value_message(mav, param_index) if param_index < len(self._params) else None
+        i = self._index.get(_clean(param_id))
+        return self.value_message(mav, i) if i is not None else None
+
+    def set(self, mav: Any, param_id: str, value: float) -> Any | None:
+        """PARAM_SET: change a writable parameter within range; reply with its value."""
+        i = self._index.get(_clean(param_id))
+        if i is None:
+            return None
+        p = self._params[i]
+        if p.writable and math.isfinite(value) and p.low <= value <= p.high:
+            p.value = float(value)
+        return self.value_message(mav, i)
+
+
+def _clean(param_id: Any) -> str:
+    if isinstance(param_id, (bytes, bytearray)):
+        param_id = param_id.decode("ascii", errors="replace")
+    return str(param_id).split("\x00", 1)[0].strip()

@@ -1,0 +1,140 @@
+"""Telemetry in: the latest ArduPilot messages -> the env's :class:`SensorSample`.
+
+The bridge keeps the newest copy of each message it needs, stamped with its arrival
+time on the bridge's monotonic clock, and builds a sample from them when a decision is
+due. Mapping (all SI, angles in radians):
+
+======================  ==============================================================
+SensorSample field      source
+======================  ==============================================================
+airspeed_mps            VFR_HUD.airspeed
+climb_mps               VFR_HUD.climb (or -GLOBAL_POSITION_INT.vz with climb_source="gps")
+bank_rad                ATTITUDE.roll
+alpha_rad               AOA_SSA.AOA (degrees on the wire)
+heading_rad             ATTITUDE.yaw, the air-relative course when sideslip is ~0
+wind_north/east_mps     WIND.direction (where it blows FROM, deg) and WIND.speed
+======================  ==============================================================
+
+No pymavlink import: the messages are read by attribute, so tests can feed any object
+with the same fields.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from thermalsoar.envs.observation import SensorSample
+from thermalsoar.envs.units import deg_to_rad, degE7_to_deg
+from thermalsoar.hil.ardupilot import flight_path_rad, wind_ne_from_direction
+from thermalsoar.hil.wire import cm_to_m, mm_to_m
+
+#: messages the observation is built from (all must be fresh to command)
+TELEMETRY_MESSAGES = ("ATTITUDE", "GLOBAL_POSITION_INT", "VFR_HUD", "WIND", "AOA_SSA")
+CLIMB_SOURCES = ("vfr_hud", "gps")
+
+
+@dataclass
+class _Entry:
+    msg: Any
+    arrival_s: float
+
+
+class TelemetryCache:
+    """Newest telemetry message of each kind, with its arrival time.
+
+    Args:
+        climb_source: "vfr_hud" (VFR_HUD.climb, default) or "gps" (-GLOBAL_POSITION_INT.vz).
+    """
+
+    def __init__(self, climb_source: str = "vfr_hud") -> None:
+        if climb_source not in CLIMB_SOURCES:
+            raise ValueError(f"climb_source must be one of {list(CLIMB_SOURCES)}, got {climb_source!r}")
+        self.climb_source = climb_source
+        self._latest: dict[str, _Entry] = {}
+        #: vehicle clock (time_boot_ms of ATTITUDE / GLOBAL_POSITION_INT), s; NaN until seen
+        self.vehicle_time_s = math.nan
+
+    def update(self, msg: Any, arrival_s: float) -> bool:
+        """Store ``msg`` if it is telemetry the bridge uses; returns whether it was."""
+        name = msg.get_type()
+        if name not in TELEMETRY_MESSAGES:
+            return False
+        self._latest[name] = _Entry(msg, arrival_s)
+        boot_ms = getattr(msg, "time_boot_ms", None)
+        if boot_ms is not None:
+            t = boot_ms * 1e-3
+            cur = self.vehicle_time_s
+            # first stamp, clock moved on, or the vehicle rebooted (clock went far back)
+            if math.isnan(cur) or t > cur or t < cur - 5.0:
+                self.vehicle_time_s = t
+        return True
+
+    def clear(self) -> None:
+        self._latest.clear()
+        self.vehicle_time_s = math.nan
+
+    # -- freshness ------------------------------------------------------------------------
+    def missing(self) -> list[str]:
+        return [n for n in TELEMETRY_MESSAGES if n not in self._latest]
+
+    def stale(self, now_s: float, max_age_s: float) -> list[str]:
+        """Names of messages never received or older than ``max_age_s``."""
+        return [
+            n for n in TELEMETRY_MESSAGES
+            if n not in self._latest or now_s - self._latest[n].arrival_s > max_age_s
+        ]
+
+    def newest_arrival_s(self) -> float:
+        return max((e.arrival_s for e in self._latest.values()), default=math.nan)
+
+    def message(self, name: str) -> Any | None:
+        entry = self._latest.get(name)
+        return entry.msg if entry is not None else None
+
+    # -- derived quantities ---------------------------------------------------------------
+    def climb_mps(self) -> float:
+        if self.climb_source == "gps":
+            return -cm_to_m(self._require("GLOBAL_POSITION_INT").vz)
+        return float(self._require("VFR_HUD").climb)
+
+    def airspeed_mps(self) -> float:
+        return float(self._require("VFR_HUD").airspeed)
+
+    def flight_path_rad(self) -> float:
+        """gamma = asin(climb / airspeed), the flight-path angle added to the AoA command."""
+        return flight_path_rad(self.climb_mps(), self.airspeed_mps())
+
+    def yaw_rad(self) -> float:
+        return float(self._require("ATTITUDE").yaw)
+
+    def height_m(self) -> float:
+        """Height above home (GLOBAL_POSITION_INT.relative_alt)."""
+        return mm_to_m(self._require("GLOBAL_POSITION_INT").relative_alt)
+
+    def latlon_deg(self) -> tuple[float, float]:
+        gpi = self._require("GLOBAL_POSITION_INT")
+        return degE7_to_deg(gpi.lat), degE7_to_deg(gpi.lon)
+
+    def sample(self) -> SensorSample:
+        """The sensor sample of the newest telemetry (KeyError while any is missing)."""
+        att = self._require("ATTITUDE")
+        wind = self._require("WIND")
+        aoa = self._require("AOA_SSA")
+        wind_n, wind_e = wind_ne_from_direction(float(wind.direction), float(wind.speed))
+        return SensorSample(
+            airspeed_mps=self.airspeed_mps(),
+            climb_mps=self.climb_mps(),
+            bank_rad=float(att.roll),
+            alpha_rad=deg_to_rad(float(aoa.AOA)),
+            heading_rad=float(att.yaw) % (2.0 * math.pi),
+            wind_north_mps=wind_n,
+            wind_east_mps=wind_e,
+        )
+
+    def _require(self, name: str) -> Any:
+        entry = self._latest.get(name)
+        if entry is None:
+            raise KeyError(f"no {name} received yet")
+        return entry.msg

@@ -197,8 +197,13 @@ class JSBSimPlant(Plant):
 
     # -- interface ---------------------------------------------------------------------
     def reset(self, initial: InitialCondition, atmosphere: Atmosphere) -> PlantState:
-        if self._fdm is None or self._diverged:
-            self._load()
+        # A fresh FDM for every episode (loading takes under 2 ms): JSBSim's reset keeps
+        # traces of the previous episode at the 1e-11 level, which would make episodes
+        # with the same seed differ depending on what was flown before.
+        self._load()
+        return self._reset_once(initial, atmosphere)
+
+    def _reset_once(self, initial: InitialCondition, atmosphere: Atmosphere) -> PlantState:
         p = self._p
         assert p is not None
         self._atm = atmosphere

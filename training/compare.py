@@ -181,6 +181,12 @@ def compare_plants(
         if own:
             for plant in plants.values():
                 plant.close()
+    return write_report(out, flights, summaries, initial, atmosphere, duration_s)
+
+
+def write_report(out: Path, flights: dict[str, list[PlantState]], summaries: dict[str, FlightSummary],
+                 initial: InitialCondition, atmosphere: Atmosphere, duration_s: float) -> dict[str, Any]:
+    """Write report.json, report.md and trajectories.png for flights already flown."""
     names = list(summaries)
     diff: dict[str, float] = {}
     if len(names) == 2:
@@ -199,6 +205,55 @@ def compare_plants(
     _plot(out, flights)
     (out / "report.md").write_text(_markdown(summaries, report["difference"]))
     return report
+
+
+def compare_policy(
+    agent: str,
+    out_dir: str | Path,
+    wind_mps: float = 0.0,
+    duration_s: float = 60.0,
+    seed: int = 0,
+    env_options: dict[str, Any] | None = None,
+    settle_s: float = 10.0,
+) -> dict[str, Any]:
+    """Fly one policy (controller name or model .zip) through the env on both plants.
+
+    Both episodes use the vulture glider, the same seed (so the same start, heading and
+    thermal) and the same fixed wind; the policy sees each plant's own observations, so
+    the report shows how a policy transfers between the plants.
+    """
+    from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+    from thermalsoar.training.policy import env_options_for, load_policy
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    options = {**env_options_for(agent), **(env_options or {}), "glider": "vulture", "episode_s": duration_s}
+    flights: dict[str, list[PlantState]] = {}
+    summaries: dict[str, FlightSummary] = {}
+    initial = InitialCondition()
+    atmosphere = Atmosphere()
+    for name in ("pointmass", "jsbsim"):
+        env = ThermalSoaringEnv(**{**options, "plant": name})
+        policy = load_policy(agent, n_actions=env.action_space.shape[0])
+        obs, info = env.reset(seed=seed, options={"wind_mps": wind_mps})
+        states = [env.plant.state]
+        done, ended = False, "duration"
+        while not done:
+            obs, _, terminated, truncated, info = env.step(policy(obs, info))
+            done = terminated or truncated
+            if info["termination"] != "diverged":
+                states.append(env.plant.state)
+            if terminated:
+                ended = info["termination"]
+        s0 = states[0]
+        initial = InitialCondition(north_m=s0.north_m, east_m=s0.east_m, height_m=s0.height_m,
+                                   airspeed_mps=s0.airspeed_mps, flight_path_rad=s0.flight_path_rad,
+                                   heading_rad=s0.heading_rad, bank_rad=s0.bank_rad, alpha_rad=s0.alpha_rad)
+        atmosphere = env.atmosphere
+        flights[name] = states
+        summaries[name] = summarise(name, states, atmosphere, ended, settle_s)
+        env.close()
+    return write_report(out, flights, summaries, initial, atmosphere, duration_s)
 
 
 def _markdown(summaries: dict[str, FlightSummary], diff: dict[str, Any]) -> str:
@@ -231,12 +286,20 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--duration-s", type=float, default=60.0)
     p.add_argument("--out", type=Path, default=Path("compare_out"), help="report folder")
     p.add_argument("--seed", type=int, default=0, help="seed of the start heading")
+    p.add_argument("--agent", default=None,
+                   help="fly this policy through the env on both plants instead of fixed commands "
+                        "('circling', 'straight' or a model .zip; random start from --seed)")
     p.set_defaults(func=run_compare)
     return p
 
 
 def run_compare(args: argparse.Namespace) -> int:
-    """Circle from a random heading, 25 m from the thermal's start, at a fixed bank/AoA."""
+    """Circle from a random heading, 25 m from the thermal's start, at a fixed bank/AoA
+    (or, with --agent, fly that policy through the env on both plants)."""
+    if args.agent:
+        report = compare_policy(args.agent, args.out, args.wind_mps, args.duration_s, args.seed)
+        _print_summaries(report, args.out)
+        return 0
     if not -50.0 <= args.bank_deg <= 50.0:
         raise ConfigError(f"--bank-deg must be in [-50, 50], got {args.bank_deg}")
     if not -5.0 <= args.alpha_deg <= 30.0:
@@ -252,9 +315,13 @@ def run_compare(args: argparse.Namespace) -> int:
                                airspeed_mps=12.0, bank_rad=bank, alpha_rad=alpha)
     atm = Atmosphere(ThermalConfig(), wind_mps=args.wind_mps)
     report = compare_plants([(0.0, bank, alpha)], args.out, initial, atm, args.duration_s)
+    _print_summaries(report, args.out)
+    return 0
+
+
+def _print_summaries(report: dict[str, Any], out: Path) -> None:
     for name, s in report["summaries"].items():
         print(f"{name:10s} climb {s['mean_climb_mps']:+.2f} m/s  radius "
               f"{s['mean_circling_radius_m']:.1f} m  airspeed {s['mean_airspeed_mps']:.1f} m/s"
               f"  ({s['ended_by']})")
-    print(f"report written to {args.out}")
-    return 0
+    print(f"report written to {out}")

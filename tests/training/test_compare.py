@@ -48,3 +48,17 @@ def test_callable_policy_and_cli(tmp_path: Path, capsys) -> None:
     assert report["summaries"]["jsbsim"]["duration_s"] == pytest.approx(5.0)
     with pytest.raises(ConfigError, match="duration_s"):
         compare_plants([(0.0, 0.0, 0.1)], tmp_path, duration_s=0.0)
+
+
+def test_policy_through_the_env_on_both_plants(tmp_path: Path) -> None:
+    from thermalsoar.training.compare import compare_policy
+
+    report = compare_policy("circling", tmp_path, wind_mps=3.0, duration_s=20.0, seed=3)
+    pm, js = report["summaries"]["pointmass"], report["summaries"]["jsbsim"]
+    assert pm["duration_s"] == pytest.approx(20.0) and js["duration_s"] == pytest.approx(20.0)
+    first = {n: report["trajectories"][n][0] for n in ("pointmass", "jsbsim")}
+    # the same seed gives both plants the same start
+    assert first["jsbsim"]["north_m"] == pytest.approx(first["pointmass"]["north_m"], abs=0.5)
+    assert first["jsbsim"]["east_m"] == pytest.approx(first["pointmass"]["east_m"], abs=0.5)
+    assert report["wind_mps"] == 3.0
+    assert (tmp_path / "trajectories.png").exists()

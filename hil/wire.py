@@ -48,8 +48,8 @@ def cdeg_to_rad(x_cdeg: float) -> float:
 
 
 def s_to_ms(t_s: float) -> int:
-    return int(t_s * 1000.0)
+    return round(t_s * 1000.0)
 
 
 def s_to_us(t_s: float) -> int:
-    return int(t_s * 1e6)
+    return round(t_s * 1e6)

@@ -1,0 +1,151 @@
+"""SITL vehicle and bridge in separate processes, over loopback UDP, at 10x speed-up."""
+
+from __future__ import annotations
+
+import csv
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from thermalsoar.envs.config import EnvConfig
+from thermalsoar.envs.observation import ObservationBuilder
+from thermalsoar.hil import ardupilot as ap
+from thermalsoar.hil.flightlog import decision_arrays, read_log, sample_from_row
+from thermalsoar.hil.mav import mavlink, mavutil, open_connection
+from thermalsoar.hil.policy import load_policy, replay_actions
+
+from .conftest import finish, start_bridge, start_sitl
+
+pytestmark = pytest.mark.slow
+SPEEDUP = "10"
+START = ("--start-north", "-30", "--start-east", "-25", "--heading-deg", "0", "--wind-mps", "2")
+
+
+def read_sitl(path: Path) -> dict[str, np.ndarray]:
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    out = {k: np.array([float(r[k]) for r in rows]) for k in rows[0] if k != "mode"}
+    out["mode"] = np.array([r["mode"] for r in rows])
+    return out
+
+
+def bridge_csv(log_dir: Path) -> Path:
+    found = sorted(log_dir.glob("bridge-*.csv"))
+    assert found, f"no bridge log in {log_dir}"
+    return found[-1]
+
+
+def wait_for_decisions(log_dir: Path, n: int, timeout_s: float) -> None:
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        files = sorted(log_dir.glob("bridge-*.csv"))
+        if files and files[-1].read_text().count("\ndecision,") >= n:
+            return
+        time.sleep(0.05)
+    pytest.fail(f"fewer than {n} decisions within {timeout_s} s")
+
+
+def test_bridge_flies_circling_and_climbs_like_the_env(port, tmp_path):
+    sitl = start_sitl(port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP,
+                      "--duration-s", "95", *START)
+    bridge = start_bridge(port, tmp_path / "logs", "--agent", "circling", "--allow-mode-switch",
+                          "--time-scale", SPEEDUP, "--duration-s", "85")
+    out = finish(bridge, 60)
+    finish(sitl, 30)
+    assert bridge.returncode == 0, out
+    rows = read_log(bridge_csv(tmp_path / "logs"))
+    d = decision_arrays(rows)
+    assert len(d["obs"]) >= 80, out
+    veh = read_sitl(tmp_path / "sitl.csv")
+    guided = veh["mode"] == "GUIDED"
+    assert guided.any()
+    # it climbs in the thermal
+    t_guided = veh["time_s"][guided][0]
+    climb = (veh["height_m"][-1] - veh["height_m"][guided][0]) / (veh["time_s"][-1] - t_guided)
+    assert climb > 0.3, climb
+    # the vehicle saw >= 5 Hz of attitude targets (simulated time) while commanded
+    span = veh["time_s"][guided][-1] - t_guided
+    assert veh["targets_rx"][-1] / span >= 5.0
+    # the decisions are the policy's on the logged observations
+    policy, config, _ = load_policy("circling")
+    np.testing.assert_allclose(replay_actions(policy, d["obs"], d["prev_commands"]), d["action"], atol=1e-6)
+    # and the observations are the env's builder applied to the logged samples
+    builder = ObservationBuilder(config.observation, config.memory)
+    for i in range(len(d["obs"])):
+        s = sample_from_row(d, i)
+        obs = builder.reset(s) if d["obs_reset"][i] else builder.push(s)
+        np.testing.assert_allclose(obs, d["obs"][i], atol=1e-6)
+    # the samples decode the vehicle's true state at that sim time; a message of the frame
+    # before may still be the newest of its kind (they arrive one by one)
+    idx = np.clip(np.searchsorted(veh["time_s"], d["vehicle_time_s"] - 2e-3), 1, len(veh["time_s"]) - 1)
+    for name, tol in (("airspeed_mps", 1e-4), ("climb_mps", 1e-4), ("bank_rad", 1e-6), ("alpha_rad", 1e-6)):
+        err = np.minimum(np.abs(d[name] - veh[name][idx]), np.abs(d[name] - veh[name][idx - 1]))
+        assert np.mean(err < tol) > 0.6 and err.max() < 0.05, (name, err)
+    np.testing.assert_allclose(d["wind_north_mps"], 2.0, atol=1e-4)
+    # the same controller in the env from the same start climbs at about the same rate
+    from thermalsoar.envs.controllers import circling_controller
+    from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+
+    env = ThermalSoaringEnv(config=EnvConfig(episode_s=span))
+    obs, info = env.reset(seed=0, options={"wind_mps": 2.0, "start": {
+        "north_m": veh["north_m"][guided][0], "east_m": veh["east_m"][guided][0],
+        "heading_rad": veh["heading_rad"][guided][0]}})
+    h0, c, done = info["height_m"], circling_controller(), False
+    while not done:
+        obs, _, term, trunc, info = env.step(c(obs, info))
+        done = term or trunc
+    env_climb = (info["height_m"] - h0) / info["time_s"]
+    assert abs(climb - env_climb) < 0.2, (climb, env_climb)
+
+
+def test_killed_bridge_leaves_the_vehicle_wings_level(port, tmp_path):
+    sitl = start_sitl(port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP,
+                      "--duration-s", "35", *START)
+    bridge = start_bridge(port, tmp_path / "logs", "--agent", "circling", "--allow-mode-switch",
+                          "--time-scale", SPEEDUP)
+    wait_for_decisions(tmp_path / "logs", 12, 20)
+    bridge.kill()
+    finish(bridge, 10)
+    finish(sitl, 30)
+    veh = read_sitl(tmp_path / "sitl.csv")
+    t_last = np.nanmax(veh["last_target_rx_s"])
+    before = (veh["time_s"] > t_last - 2.0) & (veh["time_s"] <= t_last)
+    assert np.all(np.abs(veh["bank_rad"][before]) > math.radians(20.0))  # it was circling
+    after = veh["time_s"] >= t_last + ap.GUIDED_AXIS_TIMEOUT_S + 1.0  # + one decision
+    assert after.sum() > 20
+    assert np.all(np.abs(veh["bank_rad"][after]) < 1e-9) and not veh["roll_forced"][after].any()
+    assert np.all(veh["mode"][after] == "GUIDED")
+
+
+def test_leaving_guided_stops_the_commands(port, tmp_path):
+    sitl = start_sitl(port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP,
+                      "--duration-s", "40", *START)
+    bridge = start_bridge(port, tmp_path / "logs", "--agent", "circling", "--allow-mode-switch",
+                          "--time-scale", SPEEDUP, "--duration-s", "30")
+    wait_for_decisions(tmp_path / "logs", 10, 20)
+    pilot = open_connection(f"udpout:127.0.0.1:{port}", 250, 190)
+    pilot.mav.heartbeat_send(mavlink.MAV_TYPE_GCS, mavlink.MAV_AUTOPILOT_INVALID, 0, 0, 0)
+    pilot.mav.set_mode_send(1, mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, ap.FBWA)
+    out = finish(bridge, 40)
+    finish(sitl, 30)
+    pilot.close()
+    rows = read_log(bridge_csv(tmp_path / "logs"))
+    kinds = [r["kind"] for r in rows]
+    stop = next(i for i, r in enumerate(rows) if r["kind"] == "failsafe")
+    assert "not GUIDED" in rows[stop]["reason"], out
+    assert "decision" not in kinds[stop:]  # never resumed: the pilot keeps control
+    # in the raw log, no attitude target went out after the FBWA heartbeat came in
+    tlog = mavutil.mavlink_connection(str(sorted((tmp_path / "logs").glob("*.tlog"))[-1]))
+    seen_guided, seen_fbwa, after = False, False, 0
+    while (m := tlog.recv_match()) is not None:
+        if m.get_type() == "HEARTBEAT" and m.get_srcSystem() == 1:
+            seen_guided = seen_guided or m.custom_mode == ap.GUIDED
+            seen_fbwa = seen_fbwa or (seen_guided and m.custom_mode == ap.FBWA)
+        elif m.get_type() == "SET_ATTITUDE_TARGET" and seen_fbwa:
+            after += 1
+    assert seen_guided and seen_fbwa and after == 0
+    veh = read_sitl(tmp_path / "sitl.csv")
+    assert veh["mode"][-1] == "FBWA" and math.isfinite(veh["height_m"][-1])

@@ -1,0 +1,163 @@
+"""The SITL vehicle's MAVLink behaviour, stepped by hand (no real time involved)."""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import pytest
+
+from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
+from thermalsoar.envs.plant import InitialCondition
+from thermalsoar.envs.pointmass import PointMassPlant
+from thermalsoar.envs.units import deg_to_rad
+from thermalsoar.hil import ardupilot as ap
+from thermalsoar.hil.mav import drain, mavlink, open_connection
+from thermalsoar.hil.sitl import SitlOptions, SitlVehicle
+
+
+@pytest.fixture
+def rig(port, tmp_path):
+    plant = PointMassPlant()
+    vehicle = SitlVehicle(
+        plant, Atmosphere(ThermalConfig(), 2.0), InitialCondition(north_m=-60.0), f"udpin:127.0.0.1:{port}",
+        SitlOptions(log_path=tmp_path / "sitl.csv"),
+    )
+    gcs = open_connection(f"udpout:127.0.0.1:{port}", 255, 190)
+    gcs.mav.heartbeat_send(mavlink.MAV_TYPE_GCS, mavlink.MAV_AUTOPILOT_INVALID, 0, 0, 0)
+    vehicle.service(0.2)
+    yield vehicle, gcs
+    vehicle.close()
+    gcs.close()
+
+
+def collect(vehicle, gcs, frames=1, wait_s=0.05):
+    """Service the vehicle, step it ``frames`` times and return what the GCS received."""
+    out = []
+    for _ in range(frames):
+        vehicle.service(0.0)
+        vehicle.step()
+    vehicle.service(wait_s)
+    deadline = time.monotonic() + wait_s
+    while time.monotonic() < deadline:
+        out += drain(gcs, 0.01)
+    return out
+
+
+def of_type(msgs, name):
+    return [m for m in msgs if m.get_type() == name]
+
+
+def command(vehicle, gcs, cmd, *params, target=1):
+    p = list(params) + [0.0] * (7 - len(params))
+    gcs.mav.command_long_send(target, 1, cmd, 0, *p)
+    return collect(vehicle, gcs, frames=0, wait_s=0.1)
+
+
+def ack_result(msgs, cmd):
+    acks = [m for m in of_type(msgs, "COMMAND_ACK") if m.command == cmd]
+    return acks[-1].result if acks else None
+
+
+def test_heartbeat_and_ground_station_basics(rig):
+    vehicle, gcs = rig
+    msgs = collect(vehicle, gcs, frames=25)
+    hb = of_type(msgs, "HEARTBEAT")[0]
+    assert (hb.type, hb.autopilot, hb.custom_mode) == (
+        mavlink.MAV_TYPE_FIXED_WING, mavlink.MAV_AUTOPILOT_ARDUPILOTMEGA, ap.FBWA)
+    assert of_type(msgs, "GPS_RAW_INT")[0].fix_type == mavlink.GPS_FIX_TYPE_3D_FIX
+    assert of_type(msgs, "SYS_STATUS")
+    for name in ("ATTITUDE", "GLOBAL_POSITION_INT", "VFR_HUD", "WIND", "AOA_SSA"):
+        assert of_type(msgs, name), name
+    wind = of_type(msgs, "WIND")[-1]
+    assert math.isclose(wind.direction, 180.0, abs_tol=1e-3) and math.isclose(wind.speed, 2.0, rel_tol=1e-6)
+    home = of_type(command(vehicle, gcs, mavlink.MAV_CMD_GET_HOME_POSITION), "HOME_POSITION")
+    assert home and home[0].latitude == round(-35.363261e7)
+    msgs = command(vehicle, gcs, mavlink.MAV_CMD_REQUEST_MESSAGE, mavlink.MAVLINK_MSG_ID_AUTOPILOT_VERSION)
+    assert of_type(msgs, "AUTOPILOT_VERSION")
+    assert ack_result(msgs, mavlink.MAV_CMD_REQUEST_MESSAGE) == mavlink.MAV_RESULT_ACCEPTED
+    assert ack_result(command(vehicle, gcs, 31000), 31000) == mavlink.MAV_RESULT_UNSUPPORTED
+
+
+def test_parameters(rig):
+    vehicle, gcs = rig
+    gcs.mav.param_request_list_send(1, 1)
+    values = of_type(collect(vehicle, gcs, frames=0, wait_s=0.1), "PARAM_VALUE")
+    assert len(values) == len(vehicle.params) and {v.param_count for v in values} == {len(values)}
+    assert sorted(v.param_index for v in values) == list(range(len(values)))
+    gcs.mav.param_set_send(1, 1, b"FBWA_AOA_DEG", 8.0, mavlink.MAV_PARAM_TYPE_REAL32)
+    gcs.mav.param_set_send(1, 1, b"SIM_SPEEDUP", 50.0, mavlink.MAV_PARAM_TYPE_REAL32)  # read-only
+    gcs.mav.param_request_read_send(1, 1, b"SYSID_THISMAV", -1)
+    replies = {v.param_id: v.param_value for v in of_type(collect(vehicle, gcs, 0, 0.1), "PARAM_VALUE")}
+    assert replies == {"FBWA_AOA_DEG": 8.0, "SIM_SPEEDUP": 1.0, "SYSID_THISMAV": 1.0}
+    collect(vehicle, gcs, frames=1)
+    assert math.isclose(vehicle.commands[1], deg_to_rad(8.0))
+
+
+def test_modes_and_message_intervals(rig):
+    vehicle, gcs = rig
+    assert ack_result(command(vehicle, gcs, mavlink.MAV_CMD_DO_SET_MODE, 1, ap.GUIDED),
+                      mavlink.MAV_CMD_DO_SET_MODE) == mavlink.MAV_RESULT_ACCEPTED
+    assert vehicle.mode == ap.GUIDED
+    assert ack_result(command(vehicle, gcs, mavlink.MAV_CMD_DO_SET_MODE, 1, 11),
+                      mavlink.MAV_CMD_DO_SET_MODE) == mavlink.MAV_RESULT_DENIED
+    gcs.mav.set_mode_send(1, 1, ap.CIRCLE)
+    collect(vehicle, gcs, frames=0, wait_s=0.1)
+    assert vehicle.mode == ap.CIRCLE
+    command(vehicle, gcs, mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, mavlink.MAVLINK_MSG_ID_ATTITUDE, 500_000)
+    gcs.mav.request_data_stream_send(1, 1, mavlink.MAV_DATA_STREAM_EXTRA3, 0, 0)  # stop WIND, AOA_SSA
+    collect(vehicle, gcs, frames=0, wait_s=0.1)
+    msgs = collect(vehicle, gcs, frames=40)  # 2 s of simulated time
+    assert len(of_type(msgs, "ATTITUDE")) in (4, 5)
+    assert not of_type(msgs, "WIND") and not of_type(msgs, "AOA_SSA")
+    assert len(of_type(msgs, "VFR_HUD")) >= 19
+
+
+def send_target(gcs, roll, pitch, mask=ap.ROLL_PITCH_TYPE_MASK, target=1):
+    gcs.mav.set_attitude_target_send(0, target, 1, mask, ap.euler_to_quaternion(roll, pitch, 0.3), 0, 0, 0, 0)
+
+
+def test_attitude_target_only_in_guided_and_lapses_after_3_s(rig):
+    vehicle, gcs = rig
+    send_target(gcs, 0.5, 0.1)
+    collect(vehicle, gcs, frames=2)
+    assert vehicle.commands[0] == 0.0  # FBWA: ignored
+    command(vehicle, gcs, mavlink.MAV_CMD_DO_SET_MODE, 1, ap.GUIDED)
+    send_target(gcs, 0.5, 0.1)
+    collect(vehicle, gcs, frames=1)
+    s = vehicle.state
+    assert math.isclose(vehicle.commands[0], 0.5, rel_tol=1e-6)
+    # pitch held: alpha = pitch - asin(climb / airspeed) of the current state
+    assert math.isclose(vehicle.commands[1], 0.1 - ap.flight_path_rad(s.climb_mps, s.airspeed_mps), abs_tol=0.02)
+    collect(vehicle, gcs, frames=58)  # 2.95 s after the target
+    assert vehicle.commands[0] == pytest.approx(0.5, rel=1e-6)
+    collect(vehicle, gcs, frames=3)  # 3.05 s
+    assert vehicle.commands == (0.0, deg_to_rad(6.0))  # wings level at the default AoA
+    # roll only (attitude ignored, pitch-rate bit ignored): pitch stays the default
+    send_target(gcs, -0.4, 0.3, mask=0x80 | 0x02 | 0x04 | 0x40)
+    collect(vehicle, gcs, frames=1)
+    assert vehicle.commands == (pytest.approx(-0.4, rel=1e-6), deg_to_rad(6.0))
+
+
+def test_foreign_and_malformed_packets_change_nothing(rig, port):
+    vehicle, gcs = rig
+    command(vehicle, gcs, mavlink.MAV_CMD_DO_SET_MODE, 1, ap.GUIDED)
+    send_target(gcs, 0.5, 0.1)
+    collect(vehicle, gcs, frames=1)
+    before = vehicle.commands
+    send_target(gcs, -0.7, 0.0, target=7)  # addressed to another vehicle
+    command(vehicle, gcs, mavlink.MAV_CMD_DO_SET_MODE, 1, ap.FBWA, target=7)
+    assert vehicle.foreign == 2
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        gcs.write(bytes(rng.integers(0, 256, size=int(rng.integers(1, 300)), dtype=np.uint8)))
+    good = gcs.mav.set_attitude_target_encode(0, 1, 1, 0x44, ap.euler_to_quaternion(-0.7, 0.0, 0.0), 0, 0, 0, 0)
+    frame = bytearray(good.pack(gcs.mav))
+    frame[-1] ^= 0xFF  # bad checksum
+    gcs.write(bytes(frame))
+    collect(vehicle, gcs, frames=1)
+    collect(vehicle, gcs, frames=1)
+    assert vehicle.mode == ap.GUIDED
+    assert vehicle.commands[0] == pytest.approx(before[0])
+    assert (vehicle.forced_roll[0], vehicle.forced_pitch[0]) == pytest.approx((0.5, 0.1), abs=1e-6)

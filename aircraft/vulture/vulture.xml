@@ -28,7 +28,7 @@
 
   <fileheader>
     <author>thermalsoar</author>
-    <filecreationdate>2025-01-01</filecreationdate>
+    <filecreationdate>2026-12-12</filecreationdate>
     <version>1.0</version>
     <description>Vulture-like glider (7.75 kg, 0.87 m^2, 2.6 m span) with Beeler lift and drag</description>
     <reference refID="NASA TM-2003-212665" author="Beeler, Moerder, Cox"
@@ -77,7 +77,7 @@
   </mass_balance>
 
   <!-- Structure contacts (no wheels): nose, belly, tail and both wing tips. They make a
-       touch-down a ground reaction JSBSim reports (weight on wheels), not a crash. -->
+       touch-down a ground reaction JSBSim reports (contact forces), not a crash. -->
   <ground_reactions>
     <contact type="STRUCTURE" name="NOSE">
       <location unit="M"> <x> 0.0 </x> <y> 0.0 </y> <z> -0.05 </z> </location>

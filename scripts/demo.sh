@@ -4,4 +4,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 .venv/bin/thermalsoar metrics
-exec .venv/bin/thermalsoar fly --plant pointmass --wind-mps 0 3 --episodes 2 --out out/fly "$@"
+exec .venv/bin/thermalsoar fly --plant both --wind-mps 0 3 --episodes 2 --out out/fly "$@"

@@ -1,4 +1,4 @@
-"""Unit conversions at the edges of the project.
+"""Unit conversions at the edges of the project (JSBSim and MAVLink).
 
 Inside thermalsoar everything is SI (metres, seconds, radians, kilograms). Feet, knots,
 degrees and degE7 appear only where JSBSim or MAVLink need them, and they are converted
@@ -83,3 +83,36 @@ def latlon_to_ne(
     coslat = math.cos(deg_to_rad(origin_lat_deg))
     east_m = deg_to_rad(lon_deg - origin_lon_deg) * EARTH_RADIUS_M * coslat
     return north_m, east_m
+
+
+# -- MAVLink's integer scalings (cm, mm, centidegrees, ms, us) ------------------------------
+def m_to_cm(x_m: float) -> int:
+    return round(x_m * 100.0)
+
+
+def cm_to_m(x_cm: float) -> float:
+    return x_cm * 0.01
+
+
+def m_to_mm(x_m: float) -> int:
+    return round(x_m * 1000.0)
+
+
+def mm_to_m(x_mm: float) -> float:
+    return x_mm * 0.001
+
+
+def rad_to_cdeg(x_rad: float) -> int:
+    return round(rad_to_deg(x_rad) * 100.0)
+
+
+def cdeg_to_rad(x_cdeg: float) -> float:
+    return deg_to_rad(x_cdeg * 0.01)
+
+
+def s_to_ms(t_s: float) -> int:
+    return round(t_s * 1000.0)
+
+
+def s_to_us(t_s: float) -> int:
+    return round(t_s * 1e6)

@@ -31,11 +31,21 @@ from typing import Any
 from thermalsoar.envs.atmosphere import Atmosphere
 from thermalsoar.envs.errors import PlantDivergedError
 from thermalsoar.envs.plant import InitialCondition, Plant, PlantState
-from thermalsoar.envs.units import deg_to_rad, ne_to_latlon, rad_to_deg, wrap_pi
+from thermalsoar.envs.units import (
+    deg_to_degE7,
+    deg_to_rad,
+    m_to_cm,
+    m_to_mm,
+    ne_to_latlon,
+    rad_to_cdeg,
+    rad_to_deg,
+    s_to_ms,
+    s_to_us,
+    wrap_pi,
+)
 from thermalsoar.hil import ardupilot as ap
 from thermalsoar.hil.mav import drain, mavlink, open_connection
 from thermalsoar.hil.params import Param, ParamTable
-from thermalsoar.hil.wire import deg_to_degE7, m_to_cm, m_to_mm, rad_to_cdeg, s_to_ms, s_to_us
 
 log = logging.getLogger(__name__)
 

@@ -26,9 +26,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from thermalsoar.envs.observation import SensorSample
-from thermalsoar.envs.units import deg_to_rad, degE7_to_deg
+from thermalsoar.envs.units import cm_to_m, deg_to_rad, degE7_to_deg, mm_to_m
 from thermalsoar.hil.ardupilot import flight_path_rad, wind_ne_from_direction
-from thermalsoar.hil.wire import cm_to_m, mm_to_m
 
 #: messages the observation is built from (all must be fresh to command)
 TELEMETRY_MESSAGES = ("ATTITUDE", "GLOBAL_POSITION_INT", "VFR_HUD", "WIND", "AOA_SSA")

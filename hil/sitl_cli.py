@@ -17,20 +17,9 @@ from typing import Any
 DEFAULT_LISTEN = "udpin:127.0.0.1:14550"
 
 
-def jsbsim_available() -> bool:
-    """Whether the JSBSim plant can be imported (it is optional while it is written)."""
-    try:
-        import jsbsim  # noqa: F401
-
-        from thermalsoar.envs import jsbsim_plant  # noqa: F401
-    except Exception:  # any failure to import means: not usable here
-        return False
-    return True
-
-
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--plant", choices=("jsbsim", "pointmass"), default=None,
-                   help="flight model (default: jsbsim when importable, else pointmass)")
+    p.add_argument("--plant", choices=("jsbsim", "pointmass"), default="jsbsim",
+                   help="flight model (default: jsbsim, the vulture-like glider)")
     p.add_argument("--glider", choices=("nominal", "vulture"), default=None,
                    help="point-mass glider (default as the env: nominal on pointmass)")
     p.add_argument("--listen", default=DEFAULT_LISTEN,
@@ -90,7 +79,7 @@ def run_sitl(args: argparse.Namespace) -> int:
     from thermalsoar.hil.sitl import SitlOptions, SitlVehicle
 
     logging.basicConfig(level=logging.INFO, format="sitl: %(message)s", stream=sys.stderr)
-    plant_name = args.plant or ("jsbsim" if jsbsim_available() else "pointmass")
+    plant_name = args.plant
     try:
         origin = tuple(float(x) for x in args.origin.split(","))
         if len(origin) != 3 or not all(math.isfinite(x) for x in origin):

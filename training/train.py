@@ -4,7 +4,7 @@ A run folder holds everything needed to understand and continue a run::
 
     RUN/config.yaml           the resolved config (CLI overrides applied)
     RUN/tb/                   TensorBoard logs (episode figures, curriculum stage, losses)
-    RUN/learning_curve.csv    periodic seeded evaluation at one wind speed
+    RUN/learning_curve.csv    periodic seeded evaluation at one wind speed (and .png)
     RUN/checkpoints/          latest policy, replay buffer and state.json (counters)
     RUN/model.zip             the final policy (no replay buffer: small)
     RUN/summary.json          simulated seconds, wall-clock time, curriculum history
@@ -150,6 +150,10 @@ def train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool =
         callbacks[2].save()
         if cfg.monitor is not None and callbacks[3].last.get("step") != model.num_timesteps:
             callbacks[3].evaluate_now()
+        if (run / "learning_curve.csv").is_file():
+            from thermalsoar.training.plots import learning_curve_figure
+
+            learning_curve_figure(run / "learning_curve.csv", run / "learning_curve.png")
         write_atomic(run / "model.zip", lambda p: p.write_bytes((ckpt_dir / f"model_{model.num_timesteps}.zip")
                                                                .read_bytes()))
         summary = {"name": cfg.name, "algorithm": cfg.algorithm.name, "plant": cfg.plant,

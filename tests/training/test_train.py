@@ -12,7 +12,8 @@ from thermalsoar.training.config import from_dict, load_config
 
 @pytest.mark.slow
 def test_tiny_run_writes_everything(tiny_run):
-    for name in ("config.yaml", "model.zip", "summary.json", "learning_curve.csv", "checkpoints/state.json"):
+    for name in ("config.yaml", "model.zip", "summary.json", "learning_curve.csv", "learning_curve.png",
+                 "checkpoints/state.json"):
         assert (tiny_run / name).is_file(), name
     assert any((tiny_run / "tb").rglob("events.out.tfevents*"))
     state = json.loads((tiny_run / "checkpoints" / "state.json").read_text())

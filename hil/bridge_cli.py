@@ -59,12 +59,13 @@ def run_bridge(args: argparse.Namespace) -> int:
     from thermalsoar.hil.bridge import Bridge, BridgeOptions
     from thermalsoar.hil.flightlog import DecisionLog
     from thermalsoar.hil.link import VehicleLink
-    from thermalsoar.hil.policy import env_config_from_mapping, load_policy, read_mapping
+    from thermalsoar.hil.policy import load_policy
+    from thermalsoar.training.policy import env_config_from_file
 
     logging.basicConfig(level=logging.INFO, format="bridge: %(message)s", stream=sys.stderr)
     env_config = None
     if args.env_config:
-        env_config = env_config_from_mapping(read_mapping(Path(args.env_config)))
+        env_config = env_config_from_file(args.env_config)
     policy, config, description = load_policy(args.agent, env_config)
     try:
         options = BridgeOptions(

@@ -234,7 +234,7 @@ def compare_policy(
     atmosphere = Atmosphere()
     for name in ("pointmass", "jsbsim"):
         env = ThermalSoaringEnv(**{**options, "plant": name})
-        policy = load_policy(agent, n_actions=env.action_space.shape[0])
+        policy = load_policy(agent, env.config)
         obs, info = env.reset(seed=seed, options={"wind_mps": wind_mps})
         states = [env.plant.state]
         done, ended = False, "duration"

@@ -37,7 +37,7 @@ def fly_episodes(
 
     options = {**env_options_for(agent), **(env_options or {}), "plant": plant}
     env = ThermalSoaringEnv(**options)
-    policy = load_policy(agent, n_actions=env.action_space.shape[0])
+    policy = load_policy(agent, env.config)
     out_dir.mkdir(parents=True, exist_ok=True)
     rows: list[dict[str, Any]] = []
     for u in winds_mps:

@@ -1,27 +1,34 @@
 """Policies as the env sees them: ``action = policy(observation, info)``.
 
 A policy is a scripted controller ("circling", "straight") or a trained
-Stable-Baselines3 model (a ``.zip``), flown deterministically. Loading a model also
-finds the env options it was trained with (``config.yaml`` beside the model or in its
-run folder), so it is flown on the observation and action it knows.
+Stable-Baselines3 model (a ``.zip``), flown deterministically. This module is the one
+place that finds a model's run config (``config.yaml`` beside the model, as in a shipped
+agent folder, or one level up, as in a run folder), knows which SB3 algorithm saved it,
+and loads it; ``fly``, ``evaluate``, ``compare`` and the MAVLink bridge all go through it,
+so a policy is always flown on the observation and action it was trained with.
 """
 
 from __future__ import annotations
 
+import json
 import zipfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
-from thermalsoar.envs.controllers import circling_controller, straight_controller
+from thermalsoar.envs.config import EnvConfig
+from thermalsoar.envs.controllers import AttitudeController, circling_controller, straight_controller
 from thermalsoar.envs.errors import ConfigError
 
 Policy = Callable[[np.ndarray, dict[str, Any]], np.ndarray]
-CONTROLLERS = {"circling": circling_controller, "straight": straight_controller}
+CONTROLLERS: dict[str, Callable[..., AttitudeController]] = {
+    "circling": circling_controller,
+    "straight": straight_controller,
+}
 ALGORITHMS = ("DDPG", "TD3", "SAC", "PPO")
+RUN_CONFIG_NAME = "config.yaml"
 
 
 class ModelPolicy:
@@ -32,51 +39,120 @@ class ModelPolicy:
 
     def __call__(self, observation: np.ndarray, info: dict[str, Any]) -> np.ndarray:
         action, _ = self.model.predict(observation, deterministic=True)
-        return action
+        return np.asarray(action, dtype=np.float32).reshape(-1)
 
 
-def _algorithm_of(path: Path) -> str | None:
-    """The SB3 algorithm a model zip was saved by, from its stored policy class."""
-    try:
-        with zipfile.ZipFile(path) as archive:
-            data = archive.read("data").decode("utf-8", errors="replace")
-    except (OSError, KeyError, zipfile.BadZipFile):
-        return None
-    for name in ALGORITHMS:
-        if f"stable_baselines3.{name.lower()}." in data:
-            return name
-    if "stable_baselines3.common.policies.ActorCriticPolicy" in data:
-        return "PPO"
+def find_run_config(model_path: str | Path) -> Path | None:
+    """The run config stored beside a model (agent folder) or one level up (run folder)."""
+    path = Path(model_path)
+    for folder in (path.parent, path.parent.parent):
+        if (folder / RUN_CONFIG_NAME).is_file():
+            return folder / RUN_CONFIG_NAME
     return None
 
 
 def env_options_for(model_path: str | Path) -> dict[str, Any]:
-    """Env options a model was trained with ({} when no config is found)."""
+    """Env options a model was trained with ({} for a controller or without run config)."""
+    if str(model_path) in CONTROLLERS:
+        return {}
+    cfg_path = find_run_config(model_path)
+    if cfg_path is None:
+        return {}
+    from thermalsoar.training.config import load_config
+
+    return load_config(cfg_path).env_options()
+
+
+def algorithm_of(model_path: str | Path) -> str | None:
+    """The SB3 algorithm that saved a model: from its run config, else from the zip."""
+    cfg_path = find_run_config(model_path)
+    if cfg_path is not None:
+        from thermalsoar.training.config import load_config
+
+        return load_config(cfg_path).algorithm.name.upper()
+    try:
+        with zipfile.ZipFile(model_path) as archive:
+            data = json.loads(archive.read("data"))
+        module = str(data.get("policy_class", {}).get("__module__", ""))
+    except (OSError, KeyError, ValueError, zipfile.BadZipFile):
+        return None
+    for name in ALGORITHMS:
+        if f".{name.lower()}." in module:
+            return name
+    return None
+
+
+def load_model(model_path: str | Path, algorithm: str | None = None) -> Any:
+    """Load an SB3 model on the CPU (the algorithm is found when not given)."""
     path = Path(model_path)
-    for folder in (path.parent, path.parent.parent):
-        cfg = folder / "config.yaml"
-        if cfg.is_file():
-            data = yaml.safe_load(cfg.read_text()) or {}
-            return dict(data.get("env", {}) or {})
-    return {}
-
-
-def load_policy(spec: str, n_actions: int = 2) -> Policy:
-    """A policy from a controller name or a model path."""
-    if spec in CONTROLLERS:
-        return CONTROLLERS[spec](n_actions=n_actions)
-    path = Path(spec)
     if not path.is_file():
-        raise ConfigError(f"agent must be one of {sorted(CONTROLLERS)} or a model .zip file, got {spec!r}")
+        raise ConfigError(f"model {str(path)!r} does not exist")
     import stable_baselines3
 
-    algo = _algorithm_of(path)
-    candidates = [algo] if algo else list(ALGORITHMS)
+    name = (algorithm or algorithm_of(path) or "").upper()
+    if name and name not in ALGORITHMS:
+        raise ConfigError(f"algorithm must be one of {[a.lower() for a in ALGORITHMS]}, got {algorithm!r}")
     errors = []
-    for name in candidates:
+    for candidate in [name] if name else list(ALGORITHMS):
         try:
-            model = getattr(stable_baselines3, name).load(str(path), device="cpu")
-            return ModelPolicy(model)
-        except Exception as exc:
-            errors.append(f"{name}: {exc}")
-    raise ConfigError(f"could not load {spec!r} as an SB3 model ({'; '.join(errors)})")
+            return getattr(stable_baselines3, candidate).load(str(path), device="cpu")
+        except Exception as exc:  # SB3 raises many kinds; report them all
+            errors.append(f"{candidate}: {exc}")
+    raise ConfigError(f"could not load {str(path)!r} as an SB3 model ({'; '.join(errors)})")
+
+
+def controller_policy(name: str, config: EnvConfig | None = None) -> AttitudeController:
+    """A scripted controller acting within the config's action set and limits."""
+    if name not in CONTROLLERS:
+        raise ConfigError(f"controller must be one of {sorted(CONTROLLERS)}, got {name!r}")
+    config = config or EnvConfig()
+    controller = CONTROLLERS[name](n_actions=len(config.actions))
+    controller.limits = config.action_limits()
+    return controller
+
+
+def load_policy(spec: str, config: EnvConfig | None = None) -> Policy:
+    """A policy from a controller name or a model path, for an env with ``config``.
+
+    A model whose observation shape does not match the config's is refused with the
+    two shapes named, rather than failing inside the network.
+    """
+    if spec in CONTROLLERS:
+        return controller_policy(spec, config)
+    if not Path(spec).is_file():
+        raise ConfigError(f"agent must be one of {sorted(CONTROLLERS)} or a model .zip file, got {spec!r}")
+    model = load_model(spec)
+    if config is not None:
+        from thermalsoar.envs.observation import ObservationBuilder
+
+        expected = ObservationBuilder(config.observation, config.memory).observation_space.shape
+        if tuple(model.observation_space.shape) != tuple(expected):
+            raise ConfigError(
+                f"model {spec!r} expects observations of shape {tuple(model.observation_space.shape)}, "
+                f"the env config gives {tuple(expected)}; fly it with the options it was trained with"
+            )
+    return ModelPolicy(model)
+
+
+def env_config_from_file(path: str | Path) -> EnvConfig:
+    """EnvConfig from a YAML or JSON file: its ``env`` section (a run config) or, when
+    there is none, the whole mapping. Unknown options raise ConfigError naming them."""
+    import yaml
+
+    file = Path(path)
+    try:
+        data = yaml.safe_load(file.read_text())  # JSON is YAML too
+    except (OSError, yaml.YAMLError) as exc:
+        raise ConfigError(f"cannot read env config {str(file)!r}: {exc}") from exc
+    if not isinstance(data, dict):
+        raise ConfigError(f"{file.name}: expected a mapping at the top level")
+    section = data.get("env", data)
+    if not isinstance(section, dict):
+        raise ConfigError(f"{file.name}: the 'env' section must be a mapping")
+    options = {k: tuple(v) if isinstance(v, list) else v for k, v in section.items()}
+    return EnvConfig().replace(**options)
+
+
+def env_config_for(spec: str) -> EnvConfig:
+    """The EnvConfig a controller (defaults) or a model (its run config) flies with."""
+    return EnvConfig().replace(**env_options_for(spec))

@@ -18,6 +18,7 @@ import numpy as np
 from gymnasium import spaces
 
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.envs.validation import check_number
 
 ACTION_SETS = (("bank",), ("bank", "alpha"), ("bank", "alpha", "sideslip"))
 
@@ -35,10 +36,7 @@ class ActionLimits:
 
     def __post_init__(self) -> None:
         for name in self.__dataclass_fields__:
-            value = getattr(self, name)
-            high = math.radians(89.0)
-            if not isinstance(value, (int, float)) or not math.isfinite(value) or not 0 < value <= high:
-                raise ConfigError(f"{name} must be in (0, {high:.4f}] rad (0..89 deg), got {value!r}")
+            check_number(name, getattr(self, name), 0.0, math.radians(89.0), low_open=True)
 
 
 class CommandIntegrator:

@@ -26,6 +26,7 @@ import math
 from dataclasses import dataclass, field
 
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.envs.validation import check_number
 
 RHO_KGPM3 = 1.225
 G_MPS2 = 9.81
@@ -65,11 +66,7 @@ class GliderParams:
             ("span_m", 0.1, 30.0),
             ("aspect_ratio", 2.0, 40.0),
         ):
-            value = getattr(self, name)
-            if not isinstance(value, (int, float)) or not math.isfinite(value):
-                raise ConfigError(f"{name} must be a finite number, got {value!r}")
-            if not low <= value <= high:
-                raise ConfigError(f"{name} must be in [{low}, {high}], got {value}")
+            check_number(name, getattr(self, name), low, high)
         b, ar = float(self.span_m), float(self.aspect_ratio)
         s = b * b / ar
         c = 1.03 * b / ar

@@ -31,15 +31,9 @@ from typing import Any
 import numpy as np
 
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.envs.validation import check_number
 
 ArrayLike = Any
-
-
-def _check_finite(name: str, value: float, low: float, high: float) -> None:
-    if not isinstance(value, (int, float)) or isinstance(value, bool):
-        raise ConfigError(f"{name} must be a number, got {type(value).__name__}")
-    if not math.isfinite(value) or not (low <= value <= high):
-        raise ConfigError(f"{name} must be finite and in [{low}, {high}], got {value}")
 
 
 @dataclass(frozen=True)
@@ -64,15 +58,15 @@ class ThermalConfig:
     gust_period_s: float = 20.0
 
     def __post_init__(self) -> None:
-        _check_finite("w_star_mps", self.w_star_mps, 0.0, 30.0)
-        _check_finite("z_star_m", self.z_star_m, 100.0, 10000.0)
+        check_number("w_star_mps", self.w_star_mps, 0.0, 30.0)
+        check_number("z_star_m", self.z_star_m, 100.0, 10000.0)
         if len(self.centre_start_ne_m) != 2:
             raise ConfigError("centre_start_ne_m must be a (north, east) pair in metres")
         for i, c in enumerate(self.centre_start_ne_m):
-            _check_finite(f"centre_start_ne_m[{i}]", c, -1e6, 1e6)
-        _check_finite("lean_m_per_m", self.lean_m_per_m, -2.0, 2.0)
-        _check_finite("gust_std_mps", self.gust_std_mps, 0.0, 10.0)
-        _check_finite("gust_period_s", self.gust_period_s, 0.1, 3600.0)
+            check_number(f"centre_start_ne_m[{i}]", c, -1e6, 1e6)
+        check_number("lean_m_per_m", self.lean_m_per_m, -2.0, 2.0)
+        check_number("gust_std_mps", self.gust_std_mps, 0.0, 10.0)
+        check_number("gust_period_s", self.gust_period_s, 0.1, 3600.0)
         object.__setattr__(
             self, "centre_start_ne_m", tuple(float(c) for c in self.centre_start_ne_m)
         )
@@ -117,7 +111,7 @@ class Atmosphere:
         rng: np.random.Generator | None = None,
     ) -> None:
         self.config = config if config is not None else ThermalConfig()
-        _check_finite("wind_mps", wind_mps, -30.0, 30.0)
+        check_number("wind_mps", wind_mps, -30.0, 30.0)
         self.mean_wind_mps = float(wind_mps)
         self._rng = rng if rng is not None else np.random.default_rng()
         # Gust schedule: u in segment k and the drift X at the segment's start.

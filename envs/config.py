@@ -19,31 +19,11 @@ from thermalsoar.envs.actions import ACTION_SETS, ActionLimits
 from thermalsoar.envs.atmosphere import ThermalConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.observation import NOMINAL_VARIABLES, OBSERVATION_VARIABLES
+from thermalsoar.envs.validation import check_number as _number
+from thermalsoar.envs.validation import check_pair as _pair
 
 PLANTS = ("pointmass", "jsbsim")
 REWARD_TERMS = ("climb", "center", "stability", "crash")
-
-
-def _number(name: str, value: Any, low: float, high: float, *, low_open: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(f"{name} must be a number, got {type(value).__name__} {value!r}")
-    ok = (low < value if low_open else low <= value) and value <= high
-    if not math.isfinite(value) or not ok:
-        bracket = "(" if low_open else "["
-        raise ConfigError(f"{name} must be in {bracket}{low}, {high}], got {value}")
-    return float(value)
-
-
-def _pair(name: str, value: Any, low: float, high: float) -> tuple[float, float]:
-    if isinstance(value, (int, float)) and not isinstance(value, bool):
-        value = (value, value)
-    if not isinstance(value, (tuple, list)) or len(value) != 2:
-        raise ConfigError(f"{name} must be a number or a (low, high) pair, got {value!r}")
-    lo = _number(f"{name}[0]", value[0], low, high)
-    hi = _number(f"{name}[1]", value[1], low, high)
-    if lo > hi:
-        raise ConfigError(f"{name} must have low <= high, got {value!r}")
-    return lo, hi
 
 
 @dataclass(frozen=True)

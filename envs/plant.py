@@ -19,7 +19,7 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass
 
 from thermalsoar.envs.atmosphere import Atmosphere
-from thermalsoar.envs.errors import ConfigError
+from thermalsoar.envs.validation import check_number
 
 
 @dataclass(frozen=True)
@@ -47,15 +47,9 @@ class InitialCondition:
 
     def __post_init__(self) -> None:
         for name in self.__dataclass_fields__:
-            value = getattr(self, name)
-            if not isinstance(value, (int, float)) or not math.isfinite(value):
-                raise ConfigError(f"InitialCondition.{name} must be a finite number, got {value!r}")
-        if not 1.0 <= self.airspeed_mps <= 60.0:
-            raise ConfigError(
-                f"InitialCondition.airspeed_mps must be in [1, 60], got {self.airspeed_mps}"
-            )
-        if self.height_m <= 0.0:
-            raise ConfigError(f"InitialCondition.height_m must be > 0, got {self.height_m}")
+            check_number(f"InitialCondition.{name}", getattr(self, name), -1e7, 1e7)
+        check_number("InitialCondition.airspeed_mps", self.airspeed_mps, 1.0, 60.0)
+        check_number("InitialCondition.height_m", self.height_m, 0.0, 1e5, low_open=True)
 
 
 @dataclass(frozen=True, slots=True)
@@ -113,9 +107,19 @@ class Plant(ABC):
     def reset(self, initial: InitialCondition, atmosphere: Atmosphere) -> PlantState:
         """Start a new flight in the given atmosphere."""
 
+    _state: PlantState | None = None
+
     @abstractmethod
     def set_commands(self, bank_rad: float, alpha_rad: float, sideslip_rad: float = 0.0) -> None:
         """Commanded bank, angle of attack and sideslip, held until the next call."""
+
+    @staticmethod
+    def finite_commands(bank_rad: float, alpha_rad: float, sideslip_rad: float) -> tuple[float, float, float]:
+        """The commands as floats; ValueError if any is not finite (never fly NaN)."""
+        cmd = (float(bank_rad), float(alpha_rad), float(sideslip_rad))
+        if not all(math.isfinite(c) for c in cmd):
+            raise ValueError(f"commands must be finite, got {cmd}")
+        return cmd
 
     @abstractmethod
     def advance(self, duration_s: float) -> PlantState:
@@ -125,9 +129,11 @@ class Plant(ABC):
         """
 
     @property
-    @abstractmethod
     def state(self) -> PlantState:
-        """The current state."""
+        """The current state (after :meth:`reset`)."""
+        if self._state is None:
+            raise RuntimeError("reset() the plant before reading its state")
+        return self._state
 
     def close(self) -> None:  # noqa: B027 - optional hook
         """Free resources (the JSBSim plant holds an FDM)."""

@@ -84,16 +84,7 @@ class PointMassPlant(Plant):
         return self._state
 
     def set_commands(self, bank_rad: float, alpha_rad: float, sideslip_rad: float = 0.0) -> None:
-        cmd = (float(bank_rad), float(alpha_rad), float(sideslip_rad))
-        if not all(math.isfinite(c) for c in cmd):
-            raise ValueError(f"commands must be finite, got {cmd}")
-        self._cmd = cmd
-
-    @property
-    def state(self) -> PlantState:
-        if self._state is None:
-            raise RuntimeError("reset() the plant before reading its state")
-        return self._state
+        self._cmd = self.finite_commands(bank_rad, alpha_rad, sideslip_rad)
 
     def advance(self, duration_s: float) -> PlantState:
         if self._atm is None or self._diverged:

@@ -101,6 +101,7 @@ class ThermalSoaringEnv(gym.Env):
         self.action_space = self.commands.action_space
         self.plant = make_plant(cfg)
         self._wind_range = cfg.wind_range_mps
+        self._start_distance = cfg.start_distance_m
         self.atmosphere: Atmosphere | None = None
         self._state: PlantState | None = None
         self._obs: np.ndarray | None = None
@@ -113,6 +114,11 @@ class ThermalSoaringEnv(gym.Env):
         """Change the range u is drawn from at the next reset (for curricula)."""
         self.config.replace(wind_range_mps=(low_mps, high_mps))  # validates
         self._wind_range = (float(low_mps), float(high_mps))
+
+    def set_start_distance(self, low_m: float, high_m: float) -> None:
+        """Change how far from the thermal's centre the next episodes start (curricula)."""
+        self.config.replace(start_distance_m=(low_m, high_m))  # validates
+        self._start_distance = (float(low_m), float(high_m))
 
     @property
     def wind_range_mps(self) -> tuple[float, float]:
@@ -135,7 +141,7 @@ class ThermalSoaringEnv(gym.Env):
             raise ConfigError(f"unknown start key(s) {bad}; known: {list(_START_KEYS)}")
         self.atmosphere = Atmosphere(cfg.thermal(), float(wind), rng=rng)
         cn, ce = self.atmosphere.centre_ne_m(cfg.start_height_m, 0.0)
-        dist = rng.uniform(*cfg.start_distance_m)
+        dist = rng.uniform(*self._start_distance)
         bearing = rng.uniform(0.0, 2.0 * math.pi)
         heading = rng.uniform(0.0, 2.0 * math.pi)
         ic = InitialCondition(

@@ -149,6 +149,9 @@ class StageConfig:
     u_max: float = 2.0
     steps: int = 100_000
     gate: GateConfig | None = None
+    #: (low, high) distance of the start from the thermal's centre in this stage, m;
+    #: None keeps the env's own ``start_distance_m``
+    start_distance_m: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -232,7 +235,12 @@ def _stage(i: int, data: Any) -> StageConfig:
             raise ConfigError(f"{name}.gate must be a mapping, got {gate!r}")
         _check_keys(f"{name}.gate", gate, GateConfig)
         gate = GateConfig(**gate)
-    return StageConfig(u_min, u_max, steps, gate)
+    start = data.get("start_distance_m")
+    if start is not None:
+        from thermalsoar.envs.validation import check_pair
+
+        start = check_pair(f"{name}.start_distance_m", start, 0.0, 5000.0)
+    return StageConfig(u_min, u_max, steps, gate, start)
 
 
 def from_dict(data: dict[str, Any]) -> TrainConfig:

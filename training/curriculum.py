@@ -9,6 +9,8 @@ Stage lengths are counted in env steps across all envs (= simulated seconds when
 decision_s = 1). A stage may carry a performance gate on the mean climb rate over the
 last N finished episodes: ``early`` lets a good agent move on before the stage length,
 ``required`` holds it in the stage until it is good enough. The last stage never ends.
+A stage may also set how far from the thermal's centre episodes start
+(``start_distance_m``), so an agent can learn to climb before it learns to search.
 """
 
 from __future__ import annotations
@@ -103,6 +105,9 @@ class CurriculumCallback(BaseCallback):
     def apply(self) -> None:
         lo, hi = self.curriculum.wind_range
         self.training_env.env_method("set_wind_range", lo, hi)
+        start = self.curriculum.stage.start_distance_m
+        if start is not None:
+            self.training_env.env_method("set_start_distance", *start)
 
     def _on_training_start(self) -> None:
         self.apply()

@@ -2,6 +2,7 @@ from __future__ import annotations
 
 import csv
 import json
+from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
@@ -64,3 +65,16 @@ def test_source_errors_are_clear(tmp_path):
     args = SimpleNamespace(controller="circling", model=None, algorithm=None, plant="jsbsim", env=["memory=4"])
     source, options = resolve_source(args)
     assert options == {"plant": "jsbsim", "memory": 4} and source == CIRCLING
+
+
+AGENT = Path(__file__).resolve().parents[2] / "training" / "agents" / "pointmass_nominal"
+
+
+@pytest.mark.skipif(not (AGENT / "model.zip").is_file(), reason="no shipped agent")
+def test_shipped_agent_loads_and_flies_stably():
+    from thermalsoar.training.config import load_config
+
+    cfg = load_config(AGENT / "config.yaml")
+    source = {"kind": "model", "path": str(AGENT / "model.zip"), "algorithm": cfg.algorithm.name}
+    result = evaluate(source, cfg.env_options(), [3.0], episodes=2, base_seed=0, record_episodes=0)
+    assert result["table"][0]["terminations"] == {"time_limit": 2}

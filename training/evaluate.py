@@ -28,7 +28,6 @@ import numpy as np
 from thermalsoar.envs.errors import ConfigError
 
 Actor = Callable[[np.ndarray, dict[str, Any]], np.ndarray]
-CONTROLLERS = ("circling", "straight")
 TRAJECTORY_WINDS = (1.0, 3.0, 5.0)
 TABLE_FIELDS = ("wind_mps", "episodes", "climb_mean_mps", "climb_std_mps", "climb_median_mps", "eta_mean",
                 "eta_std", "time_in_thermal_mean", "time_in_thermal_std", "bank_std_deg", "alpha_std_deg",
@@ -48,21 +47,16 @@ def make_env(options: dict[str, Any]):
 
 def policy_actor(model: Any) -> Actor:
     """A deterministic SB3 policy as an actor(obs, info) -> action."""
-    return lambda obs, info: model.predict(obs, deterministic=True)[0]
+    from thermalsoar.training.policy import ModelPolicy
+
+    return ModelPolicy(model)
 
 
 def controller_actor(name: str, env: Any) -> Actor:
-    from thermalsoar.envs.controllers import circling_controller, straight_controller
+    """A scripted controller within the env's action set and limits."""
+    from thermalsoar.training.policy import controller_policy
 
-    n = env.action_space.shape[0]
-    if name == "circling":
-        ctrl = circling_controller(n_actions=n)
-    elif name == "straight":
-        ctrl = straight_controller(n_actions=n)
-    else:
-        raise ConfigError(f"--controller must be one of {list(CONTROLLERS)}, got {name!r}")
-    ctrl.limits = env.config.action_limits()
-    return ctrl
+    return controller_policy(name, env.config)
 
 
 def run_episode(env: Any, act: Actor, wind_mps: float, seed: int, record: bool = False) -> dict[str, Any]:
@@ -103,9 +97,9 @@ def _init_worker(source: dict[str, Any], env_options: dict[str, Any]) -> None:
     if source["kind"] == "controller":
         act = controller_actor(source["name"], env)
     else:
-        from thermalsoar.training.train import algorithm_class
+        from thermalsoar.training.policy import load_model
 
-        act = policy_actor(algorithm_class(source["algorithm"]).load(source["path"], device="cpu"))
+        act = policy_actor(load_model(source["path"], source["algorithm"]))
     _WORKER.update(env=env, act=act)
 
 
@@ -189,14 +183,6 @@ def format_table(result: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def find_run_config(model_path: Path) -> Path | None:
-    """The run config stored next to a model (agent folder) or one level up (run folder)."""
-    for folder in (model_path.parent, model_path.parent.parent):
-        if (folder / "config.yaml").is_file():
-            return folder / "config.yaml"
-    return None
-
-
 def resolve_source(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, Any]]:
     """What to fly and the env options (the run's, then --plant/--env overrides)."""
     env_options: dict[str, Any] = {}
@@ -208,6 +194,8 @@ def resolve_source(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, 
         path = Path(args.model)
         if not path.is_file():
             raise ConfigError(f"model {str(path)!r} does not exist")
+        from thermalsoar.training.policy import find_run_config
+
         algo = args.algorithm
         cfg_path = find_run_config(path)
         if cfg_path is not None:
@@ -259,7 +247,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p = subparsers.add_parser("evaluate", help="evaluate a model or controller over wind speeds (paper protocol)",
                               description="Evaluate a trained model (or a scripted controller) on seeded episodes.")
     p.add_argument("model", nargs="?", help="model zip (a run's model.zip or an agent folder's)")
-    p.add_argument("--controller", choices=CONTROLLERS, help="evaluate a scripted controller instead of a model")
+    p.add_argument("--controller", choices=("circling", "straight"),
+                   help="evaluate a scripted controller instead of a model")
     p.add_argument("--algorithm", choices=("ddpg", "td3", "sac", "ppo"), help="needed when no run config is found")
     p.add_argument("--episodes", type=int, default=100, help="episodes per wind speed (default 100)")
     p.add_argument("--winds", type=float, nargs="+", default=[0, 1, 2, 3, 4, 5, 6], help="wind speeds, m/s")

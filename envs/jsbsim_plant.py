@@ -109,7 +109,7 @@ class JSBSimPlant(Plant):
             (the plant writes the wind from the Atmosphere before every step).
         origin_lat_deg, origin_lon_deg: where the thermal frame's origin is on Earth.
         check_every_steps: how often (FDM steps) the plant looks for ground contact, a
-            pitch loop and divergence. 6 steps at 120 Hz stops within 1/20 s of the event
+            pitch loop and divergence. 12 steps at 120 Hz stops within 0.1 s of the event
             while keeping Python out of most steps.
         quiet: silence JSBSim's console banner and load messages.
     """
@@ -123,7 +123,7 @@ class JSBSimPlant(Plant):
         thermal_source: str = "xml",
         origin_lat_deg: float = 32.9,
         origin_lon_deg: float = 35.7,
-        check_every_steps: int = 6,
+        check_every_steps: int = 12,
         quiet: bool = True,
     ) -> None:
         if not isinstance(aircraft, str) or not aircraft:

@@ -68,8 +68,8 @@ def main() -> int:
         *_table_md(agent), "",
         "## Baseline: scripted circling controller (30 deg bank, 12 deg AoA), same episodes", "",
         *_table_md(baseline), "",
-        "Reproduce: `thermalsoar evaluate training/agents/pointmass_nominal/model.zip "
-        f"--episodes {args.episodes}` and `thermalsoar evaluate --controller circling --episodes {args.episodes}`.",
+        f"Reproduce: `thermalsoar evaluate {args.dest.as_posix()}/model.zip --episodes {args.episodes}` and "
+        f"`thermalsoar evaluate --controller circling --plant {summary['plant']} --episodes {args.episodes}`.",
         "",
     ]
     (args.dest / "README.md").write_text("\n".join(readme))

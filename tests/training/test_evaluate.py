@@ -67,14 +67,31 @@ def test_source_errors_are_clear(tmp_path):
     assert options == {"plant": "jsbsim", "memory": 4} and source == CIRCLING
 
 
-AGENT = Path(__file__).resolve().parents[2] / "training" / "agents" / "pointmass_nominal"
+AGENTS = Path(__file__).resolve().parents[2] / "training" / "agents"
 
 
-@pytest.mark.skipif(not (AGENT / "model.zip").is_file(), reason="no shipped agent")
-def test_shipped_agent_loads_and_flies_stably():
+@pytest.mark.parametrize("name", ["pointmass_nominal", "jsbsim_vulture"])
+def test_shipped_agent_loads_and_flies_stably(name):
     from thermalsoar.training.config import load_config
 
-    cfg = load_config(AGENT / "config.yaml")
-    source = {"kind": "model", "path": str(AGENT / "model.zip"), "algorithm": cfg.algorithm.name}
+    agent = AGENTS / name
+    cfg = load_config(agent / "config.yaml")
+    source = {"kind": "model", "path": str(agent / "model.zip"), "algorithm": cfg.algorithm.name}
     result = evaluate(source, cfg.env_options(), [3.0], episodes=2, base_seed=0, record_episodes=0)
     assert result["table"][0]["terminations"] == {"time_limit": 2}
+
+
+@pytest.mark.slow
+def test_shipped_jsbsim_agent_beats_straight_gliding_at_3_mps():
+    """On its own plant, over the 10 seeded episodes of its shipped evaluation, the JSBSim
+    agent sinks less than the best straight glide (an untrained policy sinks or crashes)."""
+    from thermalsoar.training.config import load_config
+
+    agent = AGENTS / "jsbsim_vulture"
+    cfg = load_config(agent / "config.yaml")
+    source = {"kind": "model", "path": str(agent / "model.zip"), "algorithm": cfg.algorithm.name}
+    result = evaluate(source, cfg.env_options(), [3.0], episodes=10, base_seed=0, record_episodes=0)
+    row = result["table"][0]
+    assert row["terminations"] == {"time_limit": 10}
+    assert row["climb_mean_mps"] > row["v_base_mps"]
+    assert row["eta_mean"] > 0.0

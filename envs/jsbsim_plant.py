@@ -191,6 +191,20 @@ class JSBSimPlant(Plant):
         self._p = None
 
     @property
+    def _props(self) -> PropertyNodes:
+        """The resolved property nodes (only after the FDM is loaded)."""
+        if self._p is None:
+            raise RuntimeError("reset() the JSBSim plant before using it")
+        return self._p
+
+    @property
+    def _air(self) -> Atmosphere:
+        """The atmosphere of the current flight (only after reset)."""
+        if self._atm is None:
+            raise RuntimeError("reset() the JSBSim plant before using it")
+        return self._atm
+
+    @property
     def fdm(self) -> Any:
         """The underlying ``jsbsim.FGFDMExec`` (diagnostics and tests; the plant owns it)."""
         return self._fdm
@@ -204,8 +218,7 @@ class JSBSimPlant(Plant):
         return self._reset_once(initial, atmosphere)
 
     def _reset_once(self, initial: InitialCondition, atmosphere: Atmosphere) -> PlantState:
-        p = self._p
-        assert p is not None
+        p = self._props
         self._atm = atmosphere
         self._t0 = float(initial.time_s)
 
@@ -284,8 +297,7 @@ class JSBSimPlant(Plant):
             raise ValueError(f"duration_s must be finite and >= 0, got {duration_s}")
         n_total = round(duration_s * self.fdm_rate_hz)
         run = self._fdm.run
-        p = self._p
-        assert p is not None
+        p = self._props
         python_wind = self.thermal_source == "python"
         gusty = self._atm.config.gust_std_mps > 0.0
         k = self.check_every_steps
@@ -311,8 +323,7 @@ class JSBSimPlant(Plant):
 
     # -- internals ---------------------------------------------------------------------
     def _write_thermal(self, atmosphere: Atmosphere) -> None:
-        p = self._p
-        assert p is not None
+        p = self._props
         cfg = atmosphere.config
         p.thermal_enabled.set_double_value(1.0 if self.thermal_source == "xml" else 0.0)
         p.w_star_mps.set_double_value(cfg.w_star_mps)
@@ -324,16 +335,14 @@ class JSBSimPlant(Plant):
         p.origin_lon_deg.set_double_value(self.origin_lon_deg)
 
     def _write_commands(self) -> None:
-        p = self._p
-        assert p is not None
+        p = self._props
         bank, alpha, beta = self._cmd
         p.bank_cmd_deg.set_double_value(math.degrees(bank))
         p.alpha_cmd_deg.set_double_value(math.degrees(alpha))
         p.beta_cmd_deg.set_double_value(math.degrees(beta))
 
     def _steps_to_gust_change(self, sim_t: float) -> int:
-        assert self._atm is not None
-        period = self._atm.config.gust_period_s
+        period = self._air.config.gust_period_s
         t = self._t0 + sim_t
         t_change = (math.floor(t / period + 1e-9) + 1.0) * period
         return max(1, math.ceil((t_change - t) * self.fdm_rate_hz - 1e-6))
@@ -344,8 +353,8 @@ class JSBSimPlant(Plant):
         thermal.xml computes drift = offset + u * sim_time; choosing offset = X(t) - u *
         sim_time at the change keeps the drift continuous with the Atmosphere's X(t).
         """
-        atm = self._atm
-        assert atm is not None and self._p is not None
+        atm = self._air
+        props = self._props
         t = self._t0 + sim_t
         cfg = atm.config
         seg = math.floor(t / cfg.gust_period_s + 1e-9) if cfg.gust_std_mps > 0.0 else 0
@@ -359,14 +368,13 @@ class JSBSimPlant(Plant):
         else:
             u = atm.horizontal_wind_mps(t)
             offset = atm.drift_m(self._t0)
-        self._p.wind_speed_mps.set_double_value(u)
-        self._p.drift_offset_m.set_double_value(offset)
+        props.wind_speed_mps.set_double_value(u)
+        props.drift_offset_m.set_double_value(offset)
 
     def _write_wind_python(self, sim_t: float) -> None:
         """Wind at the aircraft from the Atmosphere (Python path; also used at reset)."""
-        p = self._p
-        atm = self._atm
-        assert p is not None and atm is not None
+        p = self._props
+        atm = self._air
         u, w, _ = atm.wind_and_rate(
             p.north_m.get_double_value(),
             p.east_m.get_double_value(),
@@ -379,8 +387,7 @@ class JSBSimPlant(Plant):
 
     def _check_events(self) -> bool:
         """Divergence (raises), ground contact and pitch loop (return True to stop)."""
-        p = self._p
-        assert p is not None
+        p = self._props
         vt = p.vt_fps.get_double_value()
         pr = p.p_rad_s.get_double_value()
         qr = p.q_rad_s.get_double_value()
@@ -412,8 +419,7 @@ class JSBSimPlant(Plant):
     def _touching(self) -> bool:
         """Any contact point on the ground: the structure contacts of a glider do not
         set JSBSim's weight-on-wheels, so the ground-reaction forces tell."""
-        p = self._p
-        assert p is not None
+        p = self._props
         return (
             p.wow.get_double_value() > 0.5
             or p.gear_fx_lbs.get_double_value() != 0.0
@@ -435,8 +441,7 @@ class JSBSimPlant(Plant):
         self._pitch_prev = ext
 
     def _make_state(self) -> PlantState:
-        p = self._p
-        assert p is not None
+        p = self._props
         ft = un.M_PER_FT
         vn, ve, vd = (
             p.v_north_fps.get_double_value() * ft,

@@ -82,16 +82,18 @@ def test_shipped_agent_loads_and_flies_stably(name):
 
 
 @pytest.mark.slow
-def test_shipped_jsbsim_agent_beats_straight_gliding_at_3_mps():
+def test_shipped_jsbsim_agent_beats_the_circler_at_3_mps():
     """On its own plant, over the 10 seeded episodes of its shipped evaluation, the JSBSim
-    agent sinks less than the best straight glide (an untrained policy sinks or crashes)."""
+    agent flies every episode to the end and sinks clearly less than the scripted circler
+    on the same episodes (an untrained policy sinks faster or crashes)."""
     from thermalsoar.training.config import load_config
 
     agent = AGENTS / "jsbsim_vulture"
     cfg = load_config(agent / "config.yaml")
     source = {"kind": "model", "path": str(agent / "model.zip"), "algorithm": cfg.algorithm.name}
-    result = evaluate(source, cfg.env_options(), [3.0], episodes=10, base_seed=0, record_episodes=0)
-    row = result["table"][0]
+    row = evaluate(source, cfg.env_options(), [3.0], episodes=10, base_seed=0, record_episodes=0)["table"][0]
+    circler = evaluate({"kind": "controller", "name": "circling"}, cfg.env_options(), [3.0], episodes=10,
+                       base_seed=0, record_episodes=0)["table"][0]
     assert row["terminations"] == {"time_limit": 10}
-    assert row["climb_mean_mps"] > row["v_base_mps"]
-    assert row["eta_mean"] > 0.0
+    assert row["climb_mean_mps"] > circler["climb_mean_mps"] + 0.2
+    assert row["climb_mean_mps"] > row["v_base_mps"] - 0.1

@@ -2,7 +2,7 @@ name: jsbsim_sac_fast
 seed: 0
 plant: jsbsim
 n_envs: 1
-total_steps: null
+total_steps: 430000
 checkpoint_every: 40000
 algorithm:
   name: sac
@@ -40,14 +40,17 @@ curriculum:
   u_max: 2.0
   steps: 80000
   gate: null
+  start_distance_m: null
 - u_min: 0.0
   u_max: 4.0
   steps: 80000
   gate: null
+  start_distance_m: null
 - u_min: 0.0
   u_max: 6.0
   steps: 160000
   gate: null
+  start_distance_m: null
 monitor:
   every: 20000
   episodes: 5

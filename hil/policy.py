@@ -46,8 +46,12 @@ def load_policy(agent: str, env_config: EnvConfig | None = None) -> tuple[Policy
     if agent in CONTROLLERS:
         return policy, config, f"scripted {agent} controller"
     found = find_run_config(agent)
-    source = f"run config {found}" if found and env_config is None else "given env config" if env_config else (
-        "default env config")
+    if env_config is not None:
+        source = "given env config"
+    elif found is not None:
+        source = f"run config {found}"
+    else:
+        source = "default env config"
     return policy, config, f"{type(policy.model).__name__} model {Path(agent).name} ({source})"
 
 

@@ -37,7 +37,6 @@ def main() -> int:
     p.add_argument("--command-rate-hz", type=float, default=10.0)
     args = p.parse_args()
 
-    from thermalsoar.envs.config import EnvConfig
     from thermalsoar.envs.soaring_env import ThermalSoaringEnv
     from thermalsoar.hil.flightlog import decision_arrays, read_log
     from thermalsoar.hil.policy import load_policy
@@ -77,9 +76,9 @@ def main() -> int:
     mav_climb = (h[-1] - h[0]) / span
     rate = (rx[-1] - rx[0]) / span
 
-    _, config, _ = load_policy(args.agent)
-    env = ThermalSoaringEnv(config=EnvConfig(plant=args.plant, episode_s=round(span)))
-    policy, _, _ = load_policy(args.agent, env.config)
+    policy, config, _ = load_policy(args.agent)  # the agent's own env options
+    glider = config.glider if config.plant == args.plant else None
+    env = ThermalSoaringEnv(config=config.replace(plant=args.plant, glider=glider, episode_s=round(span)))
     obs, info = env.reset(seed=0, options={"wind_mps": args.wind_mps, "start": start})
     h0, done = info["height_m"], False
     while not done:

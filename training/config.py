@@ -11,6 +11,7 @@ Layout of a config file::
     seed: 0
     plant: pointmass          # or jsbsim (overrides env.plant)
     n_envs: 1
+    vec_env: auto             # subproc, dummy, or auto (subproc for JSBSim only)
     total_steps: null         # null: the sum of the curriculum stage lengths
     checkpoint_every: 50000   # env steps (= simulated seconds, decision_s = 1)
     algorithm: {name: ddpg, learning_rate: 1.0e-3, actor: [200, 200], critic: [200, 200], ...}
@@ -39,6 +40,7 @@ OFF_POLICY = ("ddpg", "td3", "sac")
 NOISE_TYPES = ("none", "normal", "ou")
 GATE_MODES = ("early", "required")
 PLANTS = ("pointmass", "jsbsim")
+VEC_ENVS = ("auto", "subproc", "dummy")
 
 
 def _num(name: str, value: Any, low: float, high: float, *, integer: bool = False, low_open: bool = False):
@@ -100,6 +102,8 @@ class AlgorithmConfig:
     policy_delay: int = 2  # TD3
     n_steps: int = 2048  # PPO rollout length per env
     n_epochs: int = 10  # PPO
+    gae_lambda: float = 0.95  # PPO
+    clip_range: float = 0.2  # PPO
     device: str = "cpu"
 
     def __post_init__(self) -> None:
@@ -116,6 +120,8 @@ class AlgorithmConfig:
             set_(self, name, _num(p + name, getattr(self, name), low, high, integer=True))
         set_(self, "gamma", float(_num(p + "gamma", self.gamma, 0.0, 1.0)))
         set_(self, "tau", float(_num(p + "tau", self.tau, 0.0, 1.0, low_open=True)))
+        set_(self, "gae_lambda", float(_num(p + "gae_lambda", self.gae_lambda, 0.0, 1.0)))
+        set_(self, "clip_range", float(_num(p + "clip_range", self.clip_range, 0.0, 10.0, low_open=True)))
         _choice(p + "action_noise", self.action_noise, NOISE_TYPES)
         set_(self, "noise_sigma", float(_num(p + "noise_sigma", self.noise_sigma, 0.0, 10.0)))
         if self.ent_coef != "auto" and not (isinstance(self.ent_coef, str) and self.ent_coef.startswith("auto_")):
@@ -170,6 +176,10 @@ class TrainConfig:
     seed: int = 0
     plant: str = "pointmass"
     n_envs: int = 1
+    #: how n_envs > 1 run: "subproc" (one process each), "dummy" (in the learner's process:
+    #: best for the point-mass plant, whose step costs less than the inter-process hop) or
+    #: "auto" (subproc for JSBSim, dummy for the point-mass plant)
+    vec_env: str = "auto"
     total_steps: int | None = None
     checkpoint_every: int = 50_000
     algorithm: AlgorithmConfig = field(default_factory=AlgorithmConfig)
@@ -268,6 +278,7 @@ def from_dict(data: dict[str, Any]) -> TrainConfig:
         seed=_num("seed", data.get("seed", 0), 0, 2**31 - 1, integer=True),
         plant=plant,
         n_envs=_num("n_envs", data.get("n_envs", 1), 1, 256, integer=True),
+        vec_env=_choice("vec_env", data.get("vec_env", "auto"), VEC_ENVS),
         total_steps=None if total is None else _num("total_steps", total, 1, 10**10, integer=True),
         checkpoint_every=_num("checkpoint_every", data.get("checkpoint_every", 50_000), 1, 10**10, integer=True),
         algorithm=_section(data.get("algorithm") or {}, "algorithm", AlgorithmConfig),

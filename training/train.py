@@ -40,7 +40,8 @@ def build_vec_env(cfg: TrainConfig, seed: int):
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
-    vec_cls = SubprocVecEnv if cfg.n_envs > 1 else DummyVecEnv
+    kind = cfg.vec_env if cfg.vec_env != "auto" else ("subproc" if cfg.plant == "jsbsim" else "dummy")
+    vec_cls = SubprocVecEnv if cfg.n_envs > 1 and kind == "subproc" else DummyVecEnv
     return make_vec_env(make_soaring_env, n_envs=cfg.n_envs, seed=seed, vec_env_cls=vec_cls,
                         env_kwargs=cfg.env_options())
 
@@ -60,8 +61,10 @@ def build_model(cfg: TrainConfig, env, tensorboard_log: str | None):
     common = dict(learning_rate=a.learning_rate, gamma=a.gamma, seed=cfg.seed, device=a.device,
                   tensorboard_log=tensorboard_log, verbose=0)
     if a.name == "ppo":
+        ent_coef = a.ent_coef if isinstance(a.ent_coef, float) else 0.0  # "auto" is SAC's; PPO's default is 0
         return algorithm_class("ppo")(
             "MlpPolicy", env, n_steps=a.n_steps, batch_size=a.batch_size, n_epochs=a.n_epochs,
+            gae_lambda=a.gae_lambda, clip_range=a.clip_range, ent_coef=ent_coef,
             policy_kwargs={"net_arch": {"pi": list(a.actor), "vf": list(a.critic)}}, **common)
     off = dict(batch_size=a.batch_size, buffer_size=a.buffer_size, tau=a.tau, train_freq=(a.train_freq, "step"),
                gradient_steps=a.gradient_steps, learning_starts=a.learning_starts,

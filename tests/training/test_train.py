@@ -74,12 +74,27 @@ def test_other_algorithms_train(tmp_path, tiny_dict, algo):
     tiny_dict["algorithm"] = {**tiny_dict["algorithm"], "name": algo, "n_steps": 64, "batch_size": 32}
     tiny_dict["curriculum"] = [{"u_min": 0, "u_max": 2, "steps": 300}]
     tiny_dict["monitor"] = None
-    tiny_dict["n_envs"] = 2 if algo == "ppo" else 1  # SubprocVecEnv path
+    tiny_dict["n_envs"] = 2 if algo == "ppo" else 1
+    tiny_dict["vec_env"] = "subproc"  # the inter-process path (auto picks dummy for the point-mass plant)
     summary = train(from_dict(tiny_dict), tmp_path, progress=False)
     assert summary["num_timesteps"] >= 300
     assert (tmp_path / "model.zip").is_file()
     has_buffer = json.loads((tmp_path / "checkpoints" / "state.json").read_text())["replay_buffer"] is not None
     assert has_buffer == (algo != "ppo")
+
+
+def test_vec_env_choice(tiny_dict):
+    from thermalsoar.training.train import build_vec_env
+
+    tiny_dict["n_envs"] = 2
+    for kind, expected in (("auto", "DummyVecEnv"), ("dummy", "DummyVecEnv"), ("subproc", "SubprocVecEnv")):
+        env = build_vec_env(from_dict({**tiny_dict, "vec_env": kind}), seed=0)
+        try:
+            assert type(env).__name__ == expected and env.num_envs == 2
+        finally:
+            env.close()
+    with pytest.raises(ConfigError, match="vec_env"):
+        from_dict({**tiny_dict, "vec_env": "threads"})
 
 
 def test_stage_steps_override(tmp_path, tiny_dict):

@@ -154,14 +154,16 @@ def evaluation_figures(result: dict[str, Any], out: Path) -> list[Path]:
 
 
 def learning_curve_figure(csv_path: Path, path: Path, bounds: dict[str, float] | None = None) -> Path:
-    """Climb rate and eta of the periodic seeded evaluation against simulated seconds."""
+    """Climb rate and eta of the periodic seeded evaluation against simulated seconds, and
+    eta against wall-clock minutes (what a budget is planned in)."""
     with Path(csv_path).open() as fh:
         rows = list(csv.DictReader(fh))
     step = np.array([float(r["step"]) for r in rows])
+    wall_min = np.array([float(r["wall_s"]) / 60.0 for r in rows])
     climb = np.array([float(r["climb_mean_mps"]) for r in rows])
     sd = np.array([float(r["climb_std_mps"]) for r in rows])
     eta = np.array([float(r["eta_mean"]) for r in rows])
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 3.8))
+    fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(15, 3.8))
     a1.plot(step, climb, "o-", ms=3)
     a1.fill_between(step, climb - sd, climb + sd, alpha=0.2)
     if bounds:
@@ -169,13 +171,15 @@ def learning_curve_figure(csv_path: Path, path: Path, bounds: dict[str, float] |
         a1.axhline(bounds["v_opt_mps"], color="g", ls="--", lw=1, label="v_opt")
         a1.legend()
     a1.set_ylabel("mean climb rate (m/s)")
-    a2.plot(step, eta, "o-", ms=3)
-    a2.axhline(0.0, color="k", ls="--", lw=1)
-    a2.axhline(1.0, color="g", ls="--", lw=1)
-    a2.set_ylabel("eta")
+    for a, x, label in ((a2, step, "simulated seconds (env steps)"), (a3, wall_min, "wall-clock minutes")):
+        a.plot(x, eta, "o-", ms=3)
+        a.axhline(0.0, color="k", ls="--", lw=1)
+        a.axhline(1.0, color="g", ls="--", lw=1)
+        a.set_ylabel("eta")
+        a.set_xlabel(label)
+    a1.set_xlabel("simulated seconds (env steps)")
     wind = rows[0]["wind_mps"] if rows else "?"
-    for a in (a1, a2):
-        a.set_xlabel("simulated seconds (env steps)")
+    for a in (a1, a2, a3):
         a.set_title(f"seeded evaluation at u = {wind} m/s", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=110)

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 import os
 import time
 from collections import deque
@@ -76,7 +77,14 @@ class EpisodeStatsCallback(BaseCallback):
 
 
 class MonitorCallback(BaseCallback):
-    """Every ``every`` steps: seeded deterministic episodes at one wind -> learning_curve.csv."""
+    """Every ``every`` steps: seeded deterministic episodes at one wind -> learning_curve.csv.
+
+    The policy with the best mean climb rate so far is also kept, as ``best_model.zip``
+    next to the learning curve (with ``best_model.json`` naming its step), because on-policy
+    learners in particular wander: the last policy of a run is not always its best. The
+    monitor's seeds differ from the evaluation protocol's, so choosing by them and then
+    evaluating is a fair validation/test split.
+    """
 
     def __init__(self, env_options: dict[str, Any], path: Path, every: int, episodes: int,
                  wind_mps: float, seed: int, stage_of: Callable[[], int], wall_offset_s: float = 0.0) -> None:
@@ -93,9 +101,14 @@ class MonitorCallback(BaseCallback):
         self._next = 0
         self._t0 = time.monotonic()
         self.last: dict[str, float] = {}
+        self.best_path = self.path.parent / "best_model.zip"
+        self.best_climb_mps = -math.inf
 
     def _on_training_start(self) -> None:
         self._t0 = time.monotonic()
+        info = self.best_path.with_suffix(".json")
+        if info.is_file():  # a resumed run keeps its best so far
+            self.best_climb_mps = float(json.loads(info.read_text())["climb_mean_mps"])
         self._next = (self.num_timesteps // self.every + 1) * self.every if self.num_timesteps else 0
 
     def evaluate_now(self) -> dict[str, float]:
@@ -126,6 +139,10 @@ class MonitorCallback(BaseCallback):
             w.writerow(row)
         for k in ("climb_mean_mps", "eta_mean", "time_in_thermal_frac", "stable_frac"):
             self.logger.record(f"monitor/{k}", row[k])
+        if row["climb_mean_mps"] > self.best_climb_mps:
+            self.best_climb_mps = row["climb_mean_mps"]
+            write_atomic(self.best_path, lambda p: _save_to(p, self.model.save))
+            write_atomic(self.best_path.with_suffix(".json"), lambda p: p.write_text(json.dumps(row, indent=2)))
         self.last = row
         return row
 

@@ -7,6 +7,7 @@ A run folder holds everything needed to understand and continue a run::
     RUN/learning_curve.csv    periodic seeded evaluation at one wind speed (and .png)
     RUN/checkpoints/          latest policy, replay buffer and state.json (counters)
     RUN/model.zip             the final policy (no replay buffer: small)
+    RUN/best_model.zip        the policy with the best learning-curve climb rate (+ .json)
     RUN/summary.json          simulated seconds, wall-clock time, curriculum history
 
 ``thermalsoar train --resume RUN`` reloads the latest checkpoint and continues the same

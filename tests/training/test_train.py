@@ -27,6 +27,17 @@ def test_tiny_run_writes_everything(tiny_run):
 
 
 @pytest.mark.slow
+def test_best_model_is_the_best_monitored_policy(tiny_run):
+    from stable_baselines3 import DDPG
+
+    rows = list(csv.DictReader((tiny_run / "learning_curve.csv").open()))
+    best = json.loads((tiny_run / "best_model.json").read_text())
+    assert best["climb_mean_mps"] == pytest.approx(max(float(r["climb_mean_mps"]) for r in rows))
+    assert int(best["step"]) in [int(r["step"]) for r in rows]
+    DDPG.load(tiny_run / "best_model.zip", device="cpu")  # a loadable policy
+
+
+@pytest.mark.slow
 def test_resume_continues_the_counters(tiny_run, tmp_path):
     import shutil
 

@@ -190,10 +190,16 @@ class CheckpointCallback(BaseCallback):
         if getattr(self.model, "replay_buffer", None) is not None:
             buffer_name = f"replay_buffer_{step}.pkl"
             write_atomic(self.folder / buffer_name, lambda p: _save_to(p, self.model.save_replay_buffer))
-        state = {"num_timesteps": step, "model": model_name, "replay_buffer": buffer_name, **self.extra_state()}
+        norm_name = None
+        normalizer = self.model.get_vec_normalize_env()
+        if normalizer is not None:  # reward statistics, so a resumed run scales rewards as before
+            norm_name = f"vec_normalize_{step}.pkl"
+            write_atomic(self.folder / norm_name, lambda p: normalizer.save(str(p)))
+        state = {"num_timesteps": step, "model": model_name, "replay_buffer": buffer_name,
+                 "vec_normalize": norm_name, **self.extra_state()}
         write_atomic(self.folder / "state.json",
                      lambda p: p.write_text(json.dumps(state, indent=2)))
-        keep = {model_name, buffer_name, "state.json"}
+        keep = {model_name, buffer_name, norm_name, "state.json"}
         for old in self.folder.iterdir():
             if old.name not in keep and not old.name.startswith("."):
                 old.unlink()

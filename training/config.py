@@ -41,6 +41,7 @@ NOISE_TYPES = ("none", "normal", "ou")
 GATE_MODES = ("early", "required")
 PLANTS = ("pointmass", "jsbsim")
 VEC_ENVS = ("auto", "subproc", "dummy")
+LR_SCHEDULES = ("constant", "linear")
 
 
 def _num(name: str, value: Any, low: float, high: float, *, integer: bool = False, low_open: bool = False):
@@ -87,6 +88,14 @@ class AlgorithmConfig:
 
     name: str = "ddpg"
     learning_rate: float = 1e-3
+    #: "constant", or "linear": from learning_rate down to 0 at the end of the budget (the
+    #: usual PPO setting; it damps the late wandering of an on-policy learner)
+    lr_schedule: str = "constant"
+    #: scale rewards by a running estimate of the return's spread (SB3's VecNormalize,
+    #: rewards only: observations are already in [-1, 1], so a policy needs no statistics
+    #: to be flown). Crash and instability penalties are hundreds of times a step's climb
+    #: reward; without this they dominate the value loss.
+    normalize_reward: bool = False
     actor: tuple[int, ...] = (200, 200)
     critic: tuple[int, ...] = (200, 200)
     batch_size: int = 256
@@ -123,6 +132,9 @@ class AlgorithmConfig:
         set_(self, "gae_lambda", float(_num(p + "gae_lambda", self.gae_lambda, 0.0, 1.0)))
         set_(self, "clip_range", float(_num(p + "clip_range", self.clip_range, 0.0, 10.0, low_open=True)))
         _choice(p + "action_noise", self.action_noise, NOISE_TYPES)
+        _choice(p + "lr_schedule", self.lr_schedule, LR_SCHEDULES)
+        if not isinstance(self.normalize_reward, bool):
+            raise ConfigError(f"{p}normalize_reward must be true or false, got {self.normalize_reward!r}")
         set_(self, "noise_sigma", float(_num(p + "noise_sigma", self.noise_sigma, 0.0, 10.0)))
         if self.ent_coef != "auto" and not (isinstance(self.ent_coef, str) and self.ent_coef.startswith("auto_")):
             set_(self, "ent_coef", float(_num(p + "ent_coef", self.ent_coef, 0.0, 100.0)))

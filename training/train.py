@@ -37,14 +37,34 @@ def make_soaring_env(**options: Any):
     return ThermalSoaringEnv(**options)
 
 
-def build_vec_env(cfg: TrainConfig, seed: int):
+def build_vec_env(cfg: TrainConfig, seed: int, normalizer: Path | None = None):
+    """The training envs; with ``normalize_reward`` wrapped in a reward-only VecNormalize,
+    whose running statistics are reloaded from ``normalizer`` when resuming."""
     from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
 
     kind = cfg.vec_env if cfg.vec_env != "auto" else ("subproc" if cfg.plant == "jsbsim" else "dummy")
     vec_cls = SubprocVecEnv if cfg.n_envs > 1 and kind == "subproc" else DummyVecEnv
-    return make_vec_env(make_soaring_env, n_envs=cfg.n_envs, seed=seed, vec_env_cls=vec_cls,
-                        env_kwargs=cfg.env_options())
+    env = make_vec_env(make_soaring_env, n_envs=cfg.n_envs, seed=seed, vec_env_cls=vec_cls,
+                       env_kwargs=cfg.env_options())
+    if not cfg.algorithm.normalize_reward:
+        return env
+    if normalizer is not None and normalizer.is_file():
+        return VecNormalize.load(str(normalizer), env)
+    return VecNormalize(env, norm_obs=False, norm_reward=True, gamma=cfg.algorithm.gamma)
+
+
+class LinearSchedule:
+    """SB3 learning-rate schedule: ``start`` at the beginning of the budget, 0 at its end.
+
+    SB3 passes the fraction of the budget still to go, counted over the whole run, so a
+    resumed run continues the same line."""
+
+    def __init__(self, start: float) -> None:
+        self.start = start
+
+    def __call__(self, progress_remaining: float) -> float:
+        return self.start * max(progress_remaining, 0.0)
 
 
 def algorithm_class(name: str):
@@ -59,7 +79,8 @@ def build_model(cfg: TrainConfig, env, tensorboard_log: str | None):
     from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
 
     a = cfg.algorithm
-    common = dict(learning_rate=a.learning_rate, gamma=a.gamma, seed=cfg.seed, device=a.device,
+    lr = LinearSchedule(a.learning_rate) if a.lr_schedule == "linear" else a.learning_rate
+    common = dict(learning_rate=lr, gamma=a.gamma, seed=cfg.seed, device=a.device,
                   tensorboard_log=tensorboard_log, verbose=0)
     if a.name == "ppo":
         ent_coef = a.ent_coef if isinstance(a.ent_coef, float) else 0.0  # "auto" is SAC's; PPO's default is 0
@@ -119,7 +140,8 @@ def train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool =
         state = json.loads(state_path.read_text())
         curriculum.load_state_dict(state["curriculum"])
     done = int(state.get("num_timesteps", 0))
-    env = build_vec_env(cfg, seed=cfg.seed + done)
+    env = build_vec_env(cfg, seed=cfg.seed + done, normalizer=ckpt_dir / state["vec_normalize"]
+                        if state.get("vec_normalize") else None)
     tb = str(run / "tb")
     try:
         if resume:

@@ -70,30 +70,38 @@ def test_source_errors_are_clear(tmp_path):
 AGENTS = Path(__file__).resolve().parents[2] / "training" / "agents"
 
 
-@pytest.mark.parametrize("name", ["pointmass_nominal", "jsbsim_vulture"])
-def test_shipped_agent_loads_and_flies_stably(name):
+def _shipped(name: str) -> tuple[dict, dict]:
     from thermalsoar.training.config import load_config
 
     agent = AGENTS / name
     cfg = load_config(agent / "config.yaml")
-    source = {"kind": "model", "path": str(agent / "model.zip"), "algorithm": cfg.algorithm.name}
-    result = evaluate(source, cfg.env_options(), [3.0], episodes=2, base_seed=0, record_episodes=0)
-    assert result["table"][0]["terminations"] == {"time_limit": 2}
+    return {"kind": "model", "path": str(agent / "model.zip"), "algorithm": cfg.algorithm.name}, cfg.env_options()
 
 
 @pytest.mark.slow
-def test_shipped_jsbsim_agent_beats_the_circler_at_3_mps():
-    """On its own plant, over the 10 seeded episodes of its shipped evaluation, the JSBSim
-    agent flies every episode to the end and sinks clearly less than the scripted circler
-    on the same episodes (an untrained policy sinks faster or crashes)."""
-    from thermalsoar.training.config import load_config
-
-    agent = AGENTS / "jsbsim_vulture"
-    cfg = load_config(agent / "config.yaml")
-    source = {"kind": "model", "path": str(agent / "model.zip"), "algorithm": cfg.algorithm.name}
-    row = evaluate(source, cfg.env_options(), [3.0], episodes=10, base_seed=0, record_episodes=0)["table"][0]
-    circler = evaluate({"kind": "controller", "name": "circling"}, cfg.env_options(), [3.0], episodes=10,
-                       base_seed=0, record_episodes=0)["table"][0]
+@pytest.mark.parametrize("name", ["pointmass_nominal", "jsbsim_vulture"])
+def test_shipped_agent_climbs_at_3_mps_on_its_own_plant(name):
+    """The issue's acceptance test: 10 seeded episodes at u = 3 m/s on the agent's own plant
+    and start distance, deterministic policy: every episode flies its 200 s, the mean climb
+    rate is positive, and the agent beats the scripted circler on the same episodes."""
+    source, options = _shipped(name)
+    row = evaluate(source, options, [3.0], episodes=10, base_seed=0, record_episodes=0)["table"][0]
+    circler = evaluate(CIRCLING, options, [3.0], episodes=10, base_seed=0, record_episodes=0)["table"][0]
     assert row["terminations"] == {"time_limit": 10}
+    assert row["climb_mean_mps"] > 0.0
     assert row["climb_mean_mps"] > circler["climb_mean_mps"] + 0.2
-    assert row["climb_mean_mps"] > row["v_base_mps"] - 0.1
+
+
+def test_untrained_policy_does_not_climb_on_the_shipped_protocol(tmp_path):
+    """The climbing test above discriminates: the same episodes flown by a freshly
+    initialised policy of the point-mass agent's kind sink on average."""
+    from stable_baselines3 import PPO
+
+    from thermalsoar.training.train import make_soaring_env
+
+    _, options = _shipped("pointmass_nominal")
+    model = PPO("MlpPolicy", make_soaring_env(**options), seed=0, device="cpu")
+    model.save(tmp_path / "untrained.zip")
+    source = {"kind": "model", "path": str(tmp_path / "untrained.zip"), "algorithm": "ppo"}
+    row = evaluate(source, options, [3.0], episodes=10, base_seed=0, record_episodes=0)["table"][0]
+    assert row["climb_mean_mps"] < 0.0

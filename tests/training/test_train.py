@@ -94,6 +94,32 @@ def test_other_algorithms_train(tmp_path, tiny_dict, algo):
     assert has_buffer == (algo != "ppo")
 
 
+@pytest.mark.slow
+def test_ppo_with_linear_lr_and_reward_normalization_resumes(tmp_path, tiny_dict):
+    from stable_baselines3 import PPO
+
+    from thermalsoar.training.train import LinearSchedule, train
+
+    tiny_dict["algorithm"] = {"name": "ppo", "actor": [16, 16], "critic": [16, 16], "n_steps": 64,
+                              "batch_size": 32, "n_epochs": 2, "learning_rate": 1e-3,
+                              "lr_schedule": "linear", "normalize_reward": True}
+    tiny_dict.update(n_envs=2, checkpoint_every=256, monitor=None,
+                     curriculum=[{"u_min": 0, "u_max": 2, "steps": 512}])
+    cfg = from_dict(tiny_dict)
+    train(cfg, tmp_path, progress=False)
+    state = json.loads((tmp_path / "checkpoints" / "state.json").read_text())
+    assert state["vec_normalize"] and (tmp_path / "checkpoints" / state["vec_normalize"]).is_file()
+    model = PPO.load(tmp_path / "model.zip", device="cpu")
+    assert model.lr_schedule(1.0) == pytest.approx(1e-3) and model.lr_schedule(0.25) == pytest.approx(2.5e-4)
+    assert LinearSchedule(1e-3)(-0.1) == 0.0
+    summary = train(cfg.replace(total_steps=1024), tmp_path, resume=True, progress=False)
+    assert summary["num_timesteps"] >= 1024
+    with pytest.raises(ConfigError, match="lr_schedule"):
+        from_dict({**tiny_dict, "algorithm": {"lr_schedule": "cosine"}})
+    with pytest.raises(ConfigError, match="normalize_reward"):
+        from_dict({**tiny_dict, "algorithm": {"normalize_reward": "yes"}})
+
+
 def test_vec_env_choice(tiny_dict):
     from thermalsoar.training.train import build_vec_env
 

@@ -1,0 +1,35 @@
+# PPO on the point-mass plant with the paper's nominal glider: the config of the shipped
+# agent in training/agents/pointmass_nominal/. Same networks (200-200), observation, reward
+# terms and wind curriculum as nominal.yaml, and about the paper's 1e7 s of flight, but PPO
+# instead of DDPG: on a CPU machine SB3's DDPG/SAC with 200-200 networks learn at about 100
+# env steps/s, PPO at about 3,000, so 1e7 s takes an hour instead of a day.
+name: ppo
+seed: 0
+plant: pointmass
+n_envs: 8
+vec_env: dummy   # eight point-mass envs in the learner process
+checkpoint_every: 400000
+algorithm:
+  name: ppo
+  actor: [200, 200]
+  critic: [200, 200]
+  learning_rate: 3.0e-4
+  lr_schedule: linear      # down to 0 at 1e7 s; with a constant rate the policy kept wandering (eta 0.7 <-> 0.05)
+  normalize_reward: true   # crash/instability penalties are 100-1000x a step's reward
+  batch_size: 256
+  n_steps: 1024
+  n_epochs: 10
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+env:
+  reward_terms: [climb, center, stability, crash]
+  stability_penalty_per_s: 10.0  # not the paper's 1 per second: see sac_fast.yaml
+  # start near the centre, inside the updraft (see jsbsim_ppo.yaml)
+  start_distance_m: [20, 80]
+curriculum:
+  - {u_min: 0, u_max: 2, steps: 2000000}
+  - {u_min: 0, u_max: 4, steps: 2000000}
+  - {u_min: 0, u_max: 6, steps: 6000000}
+monitor: {every: 200000, episodes: 10, wind_mps: 3.0}

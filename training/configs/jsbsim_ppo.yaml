@@ -9,14 +9,16 @@ seed: 0
 plant: jsbsim
 n_envs: 8
 vec_env: dummy   # the learner and eight JSBSim instances share one core; the other trains the point-mass agent
-checkpoint_every: 200000
+checkpoint_every: 400000
 algorithm:
   name: ppo
   actor: [200, 200]
   critic: [200, 200]
   learning_rate: 3.0e-4
+  lr_schedule: linear      # see ppo.yaml
+  normalize_reward: true
   batch_size: 256
-  n_steps: 512     # per env: 4096 decisions per update
+  n_steps: 1024    # per env: 8192 decisions per update
   n_epochs: 10
   gamma: 0.99
   gae_lambda: 0.95
@@ -27,12 +29,19 @@ env:
   reward_terms: [climb, center, stability, crash]
   # see sac_fast.yaml: the paper's -1 per second left makes ending the episode cheaper than flying on
   stability_penalty_per_s: 10.0
-  # start near the centre, inside the updraft (R = 94.5 m at 500 m), as the paper's agents
-  # start "close to, but not within" it; the env's default 80-150 m (outside the updraft,
-  # in the sinking ring) is a harder search task, evaluated separately
+  # Start 20-80 m from the centre: inside the updraft (R = 94.5 m at 500 m) but off centre,
+  # so the agent must centre before it climbs. The paper gives no start distance; it says its
+  # agents start "close to, but not within" the thermal and find it after 5-20 s of circling.
+  # The env's default, 80-150 m (in the sinking ring outside the updraft), is a search task
+  # that no agent or scripted controller here solves; the agents' READMEs evaluate it too.
   start_distance_m: [20, 80]
+  # AoA commands within +-20 deg, not the paper's 30: the JSBSim wing is linear only up to
+  # 32 deg and the inner loop overshoots an AoA step by up to a third, so commands near 30
+  # stall the wing. A first run with 30 locked into a tight stalling circle at the limit
+  # (eta -0.25 after 6e5 s). The best circle (AoA 12.2 deg, bank 29.4 deg) is well inside.
+  alpha_limit_deg: 20.0
 curriculum:
   - {u_min: 0, u_max: 2, steps: 600000}
   - {u_min: 0, u_max: 4, steps: 600000}
-  - {u_min: 0, u_max: 6, steps: 3000000}
+  - {u_min: 0, u_max: 6, steps: 2400000}
 monitor: {every: 100000, episodes: 10, wind_mps: 3.0}

@@ -26,7 +26,7 @@ algorithm:
 env:
   reward_terms: [climb, center, stability, crash]
   stability_penalty_per_s: 10.0  # not the paper's 1 per second: see sac_fast.yaml
-  # start near the centre, inside the updraft (see jsbsim_ppo.yaml)
+  # start 20-80 m from the centre, inside the updraft but off centre (see jsbsim_ppo.yaml)
   start_distance_m: [20, 80]
 curriculum:
   - {u_min: 0, u_max: 2, steps: 2000000}

@@ -32,7 +32,7 @@ from thermalsoar.training.config import load_config
 from thermalsoar.training.evaluate import evaluate, format_table, write_results
 from thermalsoar.training.plots import learning_curve_figure
 
-FILES = ("model.zip", "config.yaml", "summary.json", "learning_curve.csv")
+FILES = ("config.yaml", "summary.json", "learning_curve.csv")
 WINDS = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
 
 
@@ -61,10 +61,21 @@ def main() -> int:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--notes", type=Path, help="markdown appended to the README (the verdict)")
+    p.add_argument("--policy", choices=("final", "best"), default="final",
+                   help="ship the run's final model.zip or its best monitored best_model.zip")
     args = p.parse_args()
     args.dest.mkdir(parents=True, exist_ok=True)
     for name in FILES:
         shutil.copyfile(args.run / name, args.dest / name)
+    if args.policy == "best":
+        shutil.copyfile(args.run / "best_model.zip", args.dest / "model.zip")
+        shutil.copyfile(args.run / "best_model.json", args.dest / "best_model.json")
+        best = json.loads((args.run / "best_model.json").read_text())
+        which = (f"the run's best monitored policy, at {best['step']:.3g} s and {best['wall_s'] / 60:.0f} min "
+                 f"(learning-curve climb {best['climb_mean_mps']:+.3f} m/s; `best_model.json`)")
+    else:
+        shutil.copyfile(args.run / "model.zip", args.dest / "model.zip")
+        which = "the run's final policy"
     summary = json.loads((args.dest / "summary.json").read_text())
     dest = args.dest.as_posix()
     model = {"kind": "model", "path": str(args.dest / "model.zip"), "algorithm": summary["algorithm"]}
@@ -98,7 +109,7 @@ def main() -> int:
         f"Trained for {summary['simulated_s']:.3g} simulated seconds in {summary['wall_min']:.0f} minutes of "
         "wall-clock time on a 2-core CPU machine (config: `config.yaml`; learning curve: "
         "`learning_curve.csv`/`.png`, seeded deterministic evaluation at u = 3 m/s during training, "
-        "against simulated seconds and wall-clock time).", "",
+        f"against simulated seconds and wall-clock time). Shipped policy: {which}.", "",
         f"Episodes start {start[0]:g}-{start[1]:g} m from the thermal's centre at a random bearing and heading, "
         "500 m up, 15 m/s; 200 s each; deterministic policy; seeds from (base seed, u, episode), so every "
         "table row below flies the same starts as the agent's own row.", "",

@@ -149,3 +149,25 @@ def test_leaving_guided_stops_the_commands(port, tmp_path):
     assert seen_guided and seen_fbwa and after == 0
     veh = read_sitl(tmp_path / "sitl.csv")
     assert veh["mode"][-1] == "FBWA" and math.isfinite(veh["height_m"][-1])
+
+
+def test_shipped_agent_flies_over_mavlink_and_climbs(port, tmp_path):
+    """The shipped point-mass agent, loaded by the bridge from its zip (and flown with its
+    run's env options), climbs in the SITL's thermal, and every decision it sent is the
+    policy's action on the logged observation."""
+    agent = Path(__file__).resolve().parents[2] / "training" / "agents" / "pointmass_nominal" / "model.zip"
+    sitl = start_sitl(port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP,
+                      "--duration-s", "95", *START)
+    bridge = start_bridge(port, tmp_path / "logs", "--agent", str(agent), "--allow-mode-switch",
+                          "--time-scale", SPEEDUP, "--duration-s", "85")
+    out = finish(bridge, 90)
+    finish(sitl, 30)
+    assert bridge.returncode == 0, out
+    d = decision_arrays(read_log(bridge_csv(tmp_path / "logs")))
+    assert len(d["obs"]) >= 80, out
+    veh = read_sitl(tmp_path / "sitl.csv")
+    guided = veh["mode"] == "GUIDED"
+    climb = (veh["height_m"][-1] - veh["height_m"][guided][0]) / (veh["time_s"][-1] - veh["time_s"][guided][0])
+    assert climb > 0.1, climb
+    policy, _, _ = load_policy(str(agent))
+    np.testing.assert_allclose(replay_actions(policy, d["obs"], d["prev_commands"]), d["action"], atol=1e-5)

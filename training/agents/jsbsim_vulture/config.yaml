@@ -1,12 +1,15 @@
-name: jsbsim_sac_fast
+name: jsbsim_ppo
 seed: 0
 plant: jsbsim
-n_envs: 1
-total_steps: 430000
-checkpoint_every: 40000
+n_envs: 8
+vec_env: dummy
+total_steps: null
+checkpoint_every: 400000
 algorithm:
-  name: sac
-  learning_rate: 0.0005
+  name: ppo
+  learning_rate: 0.0003
+  lr_schedule: linear
+  normalize_reward: true
   actor:
   - 200
   - 200
@@ -14,18 +17,20 @@ algorithm:
   - 200
   - 200
   batch_size: 256
-  buffer_size: 400000
+  buffer_size: 1000000
   gamma: 0.99
   tau: 0.005
   action_noise: normal
   noise_sigma: 0.1
   train_freq: 1
   gradient_steps: 1
-  learning_starts: 5000
-  ent_coef: auto
+  learning_starts: 1000
+  ent_coef: 0.0
   policy_delay: 2
-  n_steps: 2048
+  n_steps: 1024
   n_epochs: 10
+  gae_lambda: 0.95
+  clip_range: 0.2
   device: cpu
 env:
   glider: vulture
@@ -35,24 +40,28 @@ env:
   - stability
   - crash
   stability_penalty_per_s: 10.0
+  start_distance_m:
+  - 20
+  - 80
+  alpha_limit_deg: 20.0
 curriculum:
 - u_min: 0.0
   u_max: 2.0
-  steps: 80000
+  steps: 600000
   gate: null
   start_distance_m: null
 - u_min: 0.0
   u_max: 4.0
-  steps: 80000
+  steps: 600000
   gate: null
   start_distance_m: null
 - u_min: 0.0
   u_max: 6.0
-  steps: 160000
+  steps: 2400000
   gate: null
   start_distance_m: null
 monitor:
-  every: 20000
-  episodes: 5
+  every: 100000
+  episodes: 10
   wind_mps: 3.0
   seed: 12345

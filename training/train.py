@@ -58,7 +58,8 @@ class LinearSchedule:
     """SB3 learning-rate schedule: ``start`` at the beginning of the budget, 0 at its end.
 
     SB3 passes the fraction of the budget still to go, counted over the whole run, so a
-    resumed run continues the same line."""
+    resumed run continues the same line; a resume that raises ``--total-steps`` draws a new
+    line from the rate that fraction gives down to 0 at the new end."""
 
     def __init__(self, start: float) -> None:
         self.start = start

@@ -37,14 +37,22 @@ def load_policy(agent: str, env_config: EnvConfig | None = None) -> tuple[Policy
 
     ``agent`` is a controller name ("circling", "straight") or the path of an SB3 model
     zip; ``env_config`` overrides the run config found beside the model.
+
+    A model runs torch on one intra-op thread: the bridge decides once a second and idles
+    in between, and torch's default pool, asleep by then, took about 10 ms to wake for each
+    decision (the bridge's command latency); one thread answers in under 1 ms, and a
+    200-200 policy gains nothing from more.
     """
     if agent not in CONTROLLERS and not Path(agent).is_file():
         raise ConfigError(f"--agent must be one of {sorted(CONTROLLERS)} or an SB3 model zip, got {agent!r}")
     config = env_config or env_config_for(agent)
     check_measurable(config)
-    policy = load_env_policy(agent, config)
     if agent in CONTROLLERS:
-        return policy, config, f"scripted {agent} controller"
+        return load_env_policy(agent, config), config, f"scripted {agent} controller"
+    import torch
+
+    torch.set_num_threads(1)
+    policy = load_env_policy(agent, config)
     found = find_run_config(agent)
     if env_config is not None:
         source = "given env config"

@@ -83,19 +83,11 @@ def algorithm_of(model_path: str | Path) -> str | None:
 
 
 def load_model(model_path: str | Path, algorithm: str | None = None) -> Any:
-    """Load an SB3 model on the CPU (the algorithm is found when not given).
-
-    This also sets torch to one intra-op thread for the process: a 200-200 policy gains
-    nothing from more, and a thread pool that went to sleep between decisions takes about
-    10 ms to wake, which showed as the MAVLink bridge's command latency (0.7 ms with one).
-    """
+    """Load an SB3 model on the CPU (the algorithm is found when not given)."""
     path = Path(model_path)
     if not path.is_file():
         raise ConfigError(f"model {str(path)!r} does not exist")
     import stable_baselines3
-    import torch
-
-    torch.set_num_threads(1)
 
     name = (algorithm or algorithm_of(path) or "").upper()
     if name and name not in ALGORITHMS:

@@ -107,7 +107,7 @@ class AlgorithmConfig:
     train_freq: int = 1
     gradient_steps: int = 1
     learning_starts: int = 1000
-    ent_coef: str | float = "auto"  # SAC
+    ent_coef: str | float = "auto"  # SAC: "auto", "auto_<init>" or a number; PPO: a number ("auto" means 0)
     policy_delay: int = 2  # TD3
     n_steps: int = 2048  # PPO rollout length per env
     n_epochs: int = 10  # PPO
@@ -138,6 +138,8 @@ class AlgorithmConfig:
         set_(self, "noise_sigma", float(_num(p + "noise_sigma", self.noise_sigma, 0.0, 10.0)))
         if self.ent_coef != "auto" and not (isinstance(self.ent_coef, str) and self.ent_coef.startswith("auto_")):
             set_(self, "ent_coef", float(_num(p + "ent_coef", self.ent_coef, 0.0, 100.0)))
+        if self.name == "ppo" and isinstance(self.ent_coef, str) and self.ent_coef != "auto":
+            raise ConfigError(f"{p}ent_coef {self.ent_coef!r} is SAC's automatic tuning; PPO needs a number")
         _choice(p + "device", self.device, ("cpu", "cuda", "auto"))
 
 

@@ -84,7 +84,7 @@ def build_model(cfg: TrainConfig, env, tensorboard_log: str | None):
     common = dict(learning_rate=lr, gamma=a.gamma, seed=cfg.seed, device=a.device,
                   tensorboard_log=tensorboard_log, verbose=0)
     if a.name == "ppo":
-        ent_coef = a.ent_coef if isinstance(a.ent_coef, float) else 0.0  # "auto" is SAC's; PPO's default is 0
+        ent_coef = 0.0 if a.ent_coef == "auto" else a.ent_coef  # the default "auto" is SAC's; PPO's is 0
         return algorithm_class("ppo")(
             "MlpPolicy", env, n_steps=a.n_steps, batch_size=a.batch_size, n_epochs=a.n_epochs,
             gae_lambda=a.gae_lambda, clip_range=a.clip_range, ent_coef=ent_coef,
@@ -141,8 +141,8 @@ def train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool =
         state = json.loads(state_path.read_text())
         curriculum.load_state_dict(state["curriculum"])
     done = int(state.get("num_timesteps", 0))
-    env = build_vec_env(cfg, seed=cfg.seed + done, normalizer=ckpt_dir / state["vec_normalize"]
-                        if state.get("vec_normalize") else None)
+    normalizer = ckpt_dir / state["vec_normalize"] if state.get("vec_normalize") else None
+    env = build_vec_env(cfg, seed=cfg.seed + done, normalizer=normalizer)
     tb = str(run / "tb")
     try:
         if resume:

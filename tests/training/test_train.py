@@ -2,6 +2,7 @@ from __future__ import annotations
 
 import csv
 import json
+import pickle
 
 import pytest
 
@@ -112,12 +113,23 @@ def test_ppo_with_linear_lr_and_reward_normalization_resumes(tmp_path, tiny_dict
     model = PPO.load(tmp_path / "model.zip", device="cpu")
     assert model.lr_schedule(1.0) == pytest.approx(1e-3) and model.lr_schedule(0.25) == pytest.approx(2.5e-4)
     assert LinearSchedule(1e-3)(-0.1) == 0.0
+    def return_count(state: dict) -> float:
+        with (tmp_path / "checkpoints" / state["vec_normalize"]).open("rb") as fh:
+            return float(pickle.load(fh).ret_rms.count)
+
+    first = return_count(state)
     summary = train(cfg.replace(total_steps=1024), tmp_path, resume=True, progress=False)
     assert summary["num_timesteps"] >= 1024
+    # the resumed run continued the reward statistics (a fresh normaliser would hold only
+    # the second half's returns)
+    resumed = json.loads((tmp_path / "checkpoints" / "state.json").read_text())
+    assert return_count(resumed) > 1.5 * first
     with pytest.raises(ConfigError, match="lr_schedule"):
         from_dict({**tiny_dict, "algorithm": {"lr_schedule": "cosine"}})
     with pytest.raises(ConfigError, match="normalize_reward"):
         from_dict({**tiny_dict, "algorithm": {"normalize_reward": "yes"}})
+    with pytest.raises(ConfigError, match="ent_coef"):
+        from_dict({**tiny_dict, "algorithm": {"name": "ppo", "ent_coef": "auto_0.1"}})
 
 
 def test_vec_env_choice(tiny_dict):

@@ -26,6 +26,7 @@ import math
 from dataclasses import dataclass, field
 
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.envs.jit import jit
 from thermalsoar.envs.validation import check_number
 
 RHO_KGPM3 = 1.225
@@ -89,16 +90,28 @@ class GliderParams:
             object.__setattr__(self, key, value)
 
     def coefficients(self, alpha_rad: float, beta_rad: float = 0.0) -> tuple[float, float, float]:
-        """(C_L, C_D, C_C) at an angle of attack and sideslip."""
-        cl = self.cl_alpha_per_rad * (alpha_rad - _ALPHA0_RAD)
-        cc = self.cc_beta_per_rad * beta_rad
-        pe_ar = math.pi * _OSWALD_E * self.aspect_ratio
-        cd = (
-            self.cd0
-            + 0.05 * (cl - 0.4) ** 2
-            + (cl * cl + cc * cc * self.wing_area_m2 / self.fin_area_m2) / pe_ar
+        """(C_L, C_D, C_C) at an angle of attack and sideslip (floats or arrays)."""
+        return coefficients_any(self.kernel_params(), alpha_rad, beta_rad)
+
+    def kernel_params(self) -> tuple[float, float, float, float, float, float]:
+        """The glider as the flat float tuple the compiled point-mass kernels take:
+        (q S / m per unit q-coefficient and V^2, C_La, C_Cb, C_D0, pi e AR, S / S_V)."""
+        return (
+            0.5 * RHO_KGPM3 * self.wing_area_m2 / self.mass_kg, self.cl_alpha_per_rad, self.cc_beta_per_rad,
+            self.cd0, math.pi * _OSWALD_E * self.aspect_ratio, self.wing_area_m2 / self.fin_area_m2,
         )
-        return cl, cd, cc
+
+
+def coefficients_any(gp, alpha_rad, beta_rad):
+    """(C_L, C_D, C_C) from :meth:`GliderParams.kernel_params`, written once for floats,
+    arrays and compiled code."""
+    cl = gp[1] * (alpha_rad - _ALPHA0_RAD)
+    cc = gp[2] * beta_rad
+    cd = gp[3] + 0.05 * (cl - 0.4) ** 2 + (cl * cl + cc * cc * gp[5]) / gp[4]
+    return cl, cd, cc
+
+
+coefficients = jit(coefficients_any)  # the compiled scalar form, for the point-mass kernels
 
 
 def nominal_glider() -> GliderParams:

@@ -12,14 +12,27 @@ Gedeon's radial shape and Lenschow's core profile, as used by the paper)::
     w_core(z) = w* (z/z*)^(1/3) (1 - 1.1 z/z*)
     R(z)      = 0.08 (z/z*)^(1/3) (1 - 0.25 z/z*) z*
 
-The centre drifts with the wind: at time t it is at north = n0 + X(t) + k z, east = e0,
-where X(t) is the integral of the horizontal wind (u t without gusts) and k the optional
-chimney lean (metres downwind per metre of height). Gusts redraw u from a Gaussian
-around its mean every ``gust_period_s`` seconds; the thermal drifts with the gusty wind.
+The centre line is at north = n0 + X(t) + k z, east = e0, where k is the chimney lean
+(metres downwind per metre of height) and X(t) the drift of its base, by ``drift``:
 
-Each formula is written once, with plain arithmetic and an injected ``exp``/``cbrt``,
-so the same code serves NumPy arrays (the public, vectorised calls) and Python floats
-(the per-step call of the point-mass plant, where NumPy's per-call cost would dominate).
+    "wind"      X = the integral of the reference-height wind (u t without gusts): the
+                thermal drifts with the air (the paper's "moving" thermal, default)
+    "anchored"  X = 0: a fixed ground source (the paper's "fixed")
+    "mountain"  X = 0 and k = u / (0.4576 w*): anchored and leaning downwind, the
+                paper's "mountain" thermal (0.4576 w* is the profile's largest core updraft)
+    "speed"     X = drift_speed_mps t: the thermal drifts at its own speed
+
+Gusts redraw u from a Gaussian around its mean every ``gust_period_s`` seconds; a "wind"
+thermal drifts with the gusty wind. The horizontal wind may vary with height
+(``wind_profile``): "uniform" u(z) = u, "power" u (z / z_ref)^p, or "log"
+u ln(z / z0) / ln(z_ref / z0), with u the wind at the reference height z_ref (the
+start height by default) and zero at and below the ground (or z0). Only where the
+thermal's drift differs from the wind at the glider's height does the wind change the
+soaring problem in an air-relative model (see :mod:`thermalsoar.envs.pointmass`).
+
+The per-point formulas (:func:`wind_at`) are plain scalar arithmetic compiled by
+:mod:`thermalsoar.envs.jit`, so the point-mass plants, single and batched, call them
+from compiled code; the public methods of :class:`Atmosphere` take NumPy arrays.
 """
 
 from __future__ import annotations
@@ -31,9 +44,17 @@ from typing import Any
 import numpy as np
 
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.envs.jit import jit
 from thermalsoar.envs.validation import check_number
 
 ArrayLike = Any
+
+DRIFTS = ("wind", "anchored", "mountain", "speed")
+WIND_PROFILES = ("uniform", "power", "log")
+DRIFT_CODES = {"wind": 0, "anchored": 1, "mountain": 1, "speed": 2}
+#: the largest core updraft of the profile is 0.4576 w* (at z = 0.21 z*); the paper's
+#: "mountain" thermal leans by u over this
+MOUNTAIN_UPDRAFT_FACTOR = 0.4576
 
 
 @dataclass(frozen=True)
@@ -46,6 +67,13 @@ class ThermalConfig:
         centre_start_ne_m: (north, east) of the centre line at the ground at t = 0.
         lean_m_per_m: chimney lean, metres the centre line shifts downwind per metre of
             height (0 = vertical centre line, as in the paper's main results).
+        drift: how the centre line's base moves: "wind", "anchored", "mountain" or
+            "speed" (see the module docstring).
+        drift_speed_mps: the base's speed along +north for drift "speed".
+        wind_profile: "uniform", "power" or "log" variation of u with height.
+        wind_ref_height_m: height at which the horizontal wind is u.
+        wind_profile_exponent: p of the power law (1/7 over open land).
+        roughness_length_m: z0 of the log law.
         gust_std_mps: standard deviation of the gusts; 0 disables them.
         gust_period_s: how often the horizontal wind is redrawn when gusts are on.
     """
@@ -54,6 +82,12 @@ class ThermalConfig:
     z_star_m: float = 2000.0
     centre_start_ne_m: tuple[float, float] = (0.0, 0.0)
     lean_m_per_m: float = 0.0
+    drift: str = "wind"
+    drift_speed_mps: float = 0.0
+    wind_profile: str = "uniform"
+    wind_ref_height_m: float = 500.0
+    wind_profile_exponent: float = 1.0 / 7.0
+    roughness_length_m: float = 0.1
     gust_std_mps: float = 0.0
     gust_period_s: float = 20.0
 
@@ -67,24 +101,104 @@ class ThermalConfig:
         check_number("lean_m_per_m", self.lean_m_per_m, -2.0, 2.0)
         check_number("gust_std_mps", self.gust_std_mps, 0.0, 10.0)
         check_number("gust_period_s", self.gust_period_s, 0.1, 3600.0)
+        if self.drift not in DRIFTS:
+            raise ConfigError(f"thermal_drift must be one of {list(DRIFTS)}, got {self.drift!r}")
+        if self.drift == "mountain" and self.lean_m_per_m != 0.0:
+            raise ConfigError("lean_m_per_m must be 0 with thermal_drift 'mountain' (its lean is u / (0.4576 w*))")
+        check_number("drift_speed_mps", self.drift_speed_mps, -30.0, 30.0)
+        if self.drift != "speed" and self.drift_speed_mps != 0.0:
+            raise ConfigError(f"drift_speed_mps is only used with thermal_drift 'speed', got drift {self.drift!r}")
+        if self.wind_profile not in WIND_PROFILES:
+            raise ConfigError(f"wind_profile must be one of {list(WIND_PROFILES)}, got {self.wind_profile!r}")
+        check_number("wind_ref_height_m", self.wind_ref_height_m, 1.0, 10000.0)
+        check_number("wind_profile_exponent", self.wind_profile_exponent, 0.0, 1.0)
+        check_number("roughness_length_m", self.roughness_length_m, 1e-4, 10.0)
+        if self.roughness_length_m >= self.wind_ref_height_m:
+            raise ConfigError(
+                f"roughness_length_m ({self.roughness_length_m}) must be below wind_ref_height_m "
+                f"({self.wind_ref_height_m})"
+            )
         object.__setattr__(
             self, "centre_start_ne_m", tuple(float(c) for c in self.centre_start_ne_m)
         )
 
+    def kernel_params(self) -> tuple[float, ...]:
+        """The thermal as the flat float tuple :func:`wind_at` takes."""
+        return (
+            float(self.w_star_mps), float(self.z_star_m), *self.centre_start_ne_m,
+            float(WIND_PROFILES.index(self.wind_profile)), float(self.wind_ref_height_m),
+            float(self.wind_profile_exponent), float(self.roughness_length_m),
+        )
 
-def _cbrt_scalar(x: float) -> float:
-    return x ** (1.0 / 3.0)
 
-
-def _profile(zeta: Any, w_star: float, z_star: float, cbrt: Any) -> tuple[Any, Any, Any, Any]:
-    """w_core, R and their height derivatives at zeta = z/z* > 0."""
-    c = cbrt(zeta)
+def _profile_any(zeta, w_star, z_star):
+    """w_core, R and their height derivatives at zeta = z/z* > 0 (floats or arrays)."""
+    c = np.cbrt(zeta)
     w_core = w_star * c * (1.0 - 1.1 * zeta)
     radius = 0.08 * z_star * c * (1.0 - 0.25 * zeta)
     dc_dz = c / (3.0 * zeta * z_star)
     dw_core_dz = w_star * (dc_dz * (1.0 - 1.1 * zeta) - 1.1 * c / z_star)
     dradius_dz = 0.08 * z_star * (dc_dz * (1.0 - 0.25 * zeta) - 0.25 * c / z_star)
     return w_core, radius, dw_core_dz, dradius_dz
+
+
+_profile = jit(_profile_any)  # the compiled scalar form, for wind_at
+
+
+@jit
+def profile_at(code: int, z_ref: float, p: float, z0: float, height_m: float) -> tuple[float, float]:
+    """u(z) / u and its height derivative (per metre) at one height; ``code`` is the
+    index of the profile in :data:`WIND_PROFILES`."""
+    if code == 0:
+        return 1.0, 0.0
+    if code == 1:
+        if height_m <= 0.0:
+            return 0.0, 0.0
+        f = (height_m / z_ref) ** p
+        return f, p * f / height_m
+    if height_m <= z0:
+        return 0.0, 0.0
+    inv = 1.0 / math.log(z_ref / z0)
+    return math.log(height_m / z0) * inv, inv / height_m
+
+
+@jit
+def wind_at(th, lean, u_ref, drift_m, drift_rate_mps, north_m, east_m, height_m,
+            air_north_mps, air_east_mps, air_up_mps):
+    """The wind at one point and its rate of change along the point's path.
+
+    Args:
+        th: :meth:`ThermalConfig.kernel_params` (w*, z*, n0, e0, profile, z_ref, p, z0).
+        lean: effective lean (:attr:`Atmosphere.lean`), m per m.
+        u_ref: horizontal wind at the reference height now (gusty), m/s.
+        drift_m, drift_rate_mps: X(t) and dX/dt of the centre line's base.
+        north_m, east_m, height_m: the point; air_*: its air-relative velocity, m/s.
+
+    Returns:
+        (u, w, du_dt, dw_dt): horizontal wind at the height, updraft, and their rates
+        along the path (ground velocity = air velocity + wind), all zero at and below
+        the ground. Between gust changes the wind is steady, so the rates are spatial.
+    """
+    if height_m <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0
+    f, df_dz = profile_at(int(th[4]), th[5], th[6], th[7], height_m)
+    u = u_ref * f
+    dn = north_m - (th[2] + drift_m + lean * height_m)
+    de = east_m - th[3]
+    w_core, radius, dwc_dz, dr_dz = _profile(height_m / th[1], th[0], th[1])
+    r2 = dn * dn + de * de
+    inv_r2 = 1.0 / (radius * radius)
+    q = r2 * inv_r2
+    eq = math.exp(-q)
+    w = w_core * eq * (1.0 - q)
+    fac = w_core * eq * (q - 2.0) * inv_r2  # dw/dr = 2 r fac
+    # dw/dz at fixed r: through w_core and through R (q = r^2/R^2).
+    dw_dz = dwc_dz * eq * (1.0 - q) - 2.0 * q * fac * radius * dr_dz
+    climb = air_up_mps + w
+    # d(dn)/dt = ground north velocity - the centre's motion (its drift and its lean)
+    dn_dot = air_north_mps + u - drift_rate_mps - lean * climb
+    dw_dt = 2.0 * fac * (dn * dn_dot + de * air_east_mps) + dw_dz * climb
+    return u, w, u_ref * df_dz * climb, dw_dt
 
 
 def _updraft(r2: Any, w_core: Any, radius: Any, exp: Any) -> tuple[Any, Any]:
@@ -114,6 +228,7 @@ class Atmosphere:
         check_number("wind_mps", wind_mps, -30.0, 30.0)
         self.mean_wind_mps = float(wind_mps)
         self._rng = rng if rng is not None else np.random.default_rng()
+        self._kernel_params = self.config.kernel_params()
         # Gust schedule: u in segment k and the drift X at the segment's start.
         self._seg_wind: list[float] = []
         self._seg_drift: list[float] = [0.0]
@@ -137,18 +252,49 @@ class Atmosphere:
             return self.mean_wind_mps
         return self._seg_wind[self._segment(t_s)]
 
+    @property
+    def lean(self) -> float:
+        """Metres the centre line shifts downwind per metre of height."""
+        cfg = self.config
+        if cfg.drift == "mountain":
+            if cfg.w_star_mps == 0.0:
+                return 0.0
+            return self.mean_wind_mps / (MOUNTAIN_UPDRAFT_FACTOR * cfg.w_star_mps)
+        return cfg.lean_m_per_m
+
     def drift_m(self, t_s: float) -> float:
-        """How far the thermal's base has drifted downwind by time t, m."""
-        if self.config.gust_std_mps == 0.0:
+        """How far the base of the thermal's centre line has moved downwind by time t, m."""
+        cfg = self.config
+        if cfg.drift != "wind":
+            return cfg.drift_speed_mps * t_s if cfg.drift == "speed" else 0.0
+        if cfg.gust_std_mps == 0.0:
             return self.mean_wind_mps * t_s
         k = self._segment(t_s)
-        t0 = k * self.config.gust_period_s if self.config.gust_std_mps > 0.0 else 0.0
+        t0 = k * cfg.gust_period_s
         return self._seg_drift[k] + self._seg_wind[k] * (t_s - t0)
+
+    def drift_rate_mps(self, t_s: float) -> float:
+        """dX/dt: the speed of the centre line's base along +north, m/s."""
+        cfg = self.config
+        if cfg.drift == "wind":
+            return self.horizontal_wind_mps(t_s)
+        return cfg.drift_speed_mps if cfg.drift == "speed" else 0.0
+
+    def wind_at_height_mps(self, height_m: ArrayLike, t_s: float) -> np.ndarray:
+        """Horizontal wind u(z, t) along +north at heights, m/s (the profile times u(t))."""
+        cfg = self.config
+        code = WIND_PROFILES.index(cfg.wind_profile)
+        z = np.asarray(height_m, dtype=float)
+        f = np.vectorize(
+            lambda h: profile_at(code, cfg.wind_ref_height_m, cfg.wind_profile_exponent, cfg.roughness_length_m, h)[0],
+            otypes=[float],
+        )(z)
+        return self.horizontal_wind_mps(t_s) * f
 
     def centre_ne_m(self, height_m: float, t_s: float) -> tuple[float, float]:
         """(north, east) of the thermal's centre line at a height and time, m."""
         n0, e0 = self.config.centre_start_ne_m
-        return n0 + self.drift_m(t_s) + self.config.lean_m_per_m * height_m, e0
+        return n0 + self.drift_m(t_s) + self.lean * height_m, e0
 
     # -- public, vectorised ----------------------------------------------------------
     def updraft_mps(self, r_m: ArrayLike, height_m: ArrayLike) -> np.ndarray:
@@ -157,7 +303,7 @@ class Atmosphere:
         z = np.asarray(height_m, dtype=float)
         cfg = self.config
         zeta = np.maximum(z, 1e-9) / cfg.z_star_m
-        w_core, radius, _, _ = _profile(zeta, cfg.w_star_mps, cfg.z_star_m, np.cbrt)
+        w_core, radius, _, _ = _profile_any(zeta, cfg.w_star_mps, cfg.z_star_m)
         w, _ = _updraft(r * r, w_core, radius, np.exp)
         return np.where(z > 0.0, w, 0.0)
 
@@ -169,7 +315,7 @@ class Atmosphere:
         """R(z): the radius at which the updraft changes sign, m."""
         z = np.asarray(height_m, dtype=float)
         zeta = np.maximum(z, 1e-9) / self.config.z_star_m
-        _, radius, _, _ = _profile(zeta, self.config.w_star_mps, self.config.z_star_m, np.cbrt)
+        _, radius, _, _ = _profile_any(zeta, self.config.w_star_mps, self.config.z_star_m)
         return np.where(z > 0.0, radius, 0.0)
 
     def distance_to_centre_m(
@@ -177,9 +323,7 @@ class Atmosphere:
     ) -> np.ndarray:
         """Horizontal distance from the (moving) centre line, m."""
         n0, e0 = self.config.centre_start_ne_m
-        dn = np.asarray(north_m, float) - (
-            n0 + self.drift_m(t_s) + self.config.lean_m_per_m * np.asarray(height_m, float)
-        )
+        dn = np.asarray(north_m, float) - (n0 + self.drift_m(t_s) + self.lean * np.asarray(height_m, float))
         de = np.asarray(east_m, float) - e0
         return np.hypot(dn, de)
 
@@ -194,7 +338,7 @@ class Atmosphere:
         r = self.distance_to_centre_m(north_m, east_m, height_m, t_s)
         w = self.updraft_mps(r, height_m)
         out = np.empty((*w.shape, 3))
-        out[..., 0] = self.horizontal_wind_mps(t_s)
+        out[..., 0] = self.wind_at_height_mps(height_m, t_s)
         out[..., 1] = 0.0
         out[..., 2] = -w
         return out
@@ -213,29 +357,33 @@ class Atmosphere:
         """Wind (north, up) at one point and the rate of change of the updraft seen by a
         body moving with the given *air-relative* velocity (dw/dt along its path).
 
-        Returns (u, w, dw_dt). The east wind is always zero. The horizontal wind is
-        piecewise constant in time, so its rate is zero between gust changes; the plant
-        handles the jumps itself.
+        Returns (u, w, dw_dt), u the horizontal wind at that height. The east wind is
+        always zero. See :meth:`wind_rates` for du/dt as well.
         """
-        u = self.horizontal_wind_mps(t_s)
-        if height_m <= 0.0:
-            return u, 0.0, 0.0
-        cfg = self.config
-        n0, e0 = cfg.centre_start_ne_m
-        k = cfg.lean_m_per_m
-        dn = north_m - (n0 + self.drift_m(t_s) + k * height_m)
-        de = east_m - e0
-        zeta = height_m / cfg.z_star_m
-        w_core, radius, dwc_dz, dr_dz = _profile(zeta, cfg.w_star_mps, cfg.z_star_m, _cbrt_scalar)
-        r2 = dn * dn + de * de
-        w, f = _updraft(r2, w_core, radius, math.exp)
-        q = r2 / (radius * radius)
-        eq = math.exp(-q)
-        # dw/dz at fixed r: through w_core and through R (q = r^2/R^2).
-        dw_dz = dwc_dz * eq * (1.0 - q) - 2.0 * q * f * radius * dr_dz
-        # Ground velocity = air velocity + wind. dr/dt * dw/dr without dividing by r:
-        # dw/dr = 2 r f and r dr/dt = dn * d(dn)/dt + de * d(de)/dt.
-        climb = air_up_mps + w
-        dn_dot = air_north_mps - k * climb  # the centre moves at u + k dz/dt
-        dw_dt = 2.0 * f * (dn * dn_dot + de * air_east_mps) + dw_dz * climb
+        u, w, _, dw_dt = self.wind_rates(north_m, east_m, height_m, t_s, air_north_mps, air_east_mps, air_up_mps)
         return u, w, dw_dt
+
+    def wind_rates(
+        self,
+        north_m: float,
+        east_m: float,
+        height_m: float,
+        t_s: float,
+        air_north_mps: float = 0.0,
+        air_east_mps: float = 0.0,
+        air_up_mps: float = 0.0,
+    ) -> tuple[float, float, float, float]:
+        """(u, w, du_dt, dw_dt) at one point, rates along the path of a body with the
+        given air-relative velocity (see :func:`wind_at`)."""
+        return wind_at(
+            self._kernel_params, self.lean, self.horizontal_wind_mps(t_s), self.drift_m(t_s),
+            self.drift_rate_mps(t_s), float(north_m), float(east_m), float(height_m),
+            float(air_north_mps), float(air_east_mps), float(air_up_mps),
+        )
+
+    def gust_schedule(self, until_s: float) -> tuple[list[float], list[float]]:
+        """The gust segments through time ``until_s``: the wind u_k of each segment and
+        the drift X at its start (one segment, u, when gusts are off). Draws what is not
+        drawn yet, in order, so the random stream is the same however it is asked."""
+        self._segment(until_s)
+        return self._seg_wind, self._seg_drift

@@ -24,6 +24,9 @@ from thermalsoar.envs.validation import check_pair as _pair
 
 PLANTS = ("pointmass", "jsbsim")
 REWARD_TERMS = ("climb", "center", "stability", "crash")
+DYNAMICS = ("paper", "air")
+OBSERVED_VELOCITIES = ("ground", "air")
+START_SHAPES = ("ring", "square")
 
 
 @dataclass(frozen=True)
@@ -35,6 +38,13 @@ class EnvConfig:
 
     plant: str = "pointmass"
     glider: str | None = None  # None: "nominal" on the point-mass plant, "vulture" on JSBSim
+    #: point-mass formulation: "paper" (ground-relative state and attitude, the paper's
+    #: published simulator; default) or "air" (air-relative). None: "paper" on the
+    #: point-mass plant; JSBSim is a 6-DOF model and takes no formulation.
+    dynamics: str | None = None
+    #: which velocity the observation's speed and theta use: "ground" or "air".
+    #: None: "ground" for dynamics "paper" (as the paper), "air" otherwise (a pitot).
+    observed_velocity: str | None = None
     observation: tuple[str, ...] = NOMINAL_VARIABLES
     memory: int = 8
     actions: tuple[str, ...] = ("bank", "alpha")
@@ -54,6 +64,12 @@ class EnvConfig:
     w_star_mps: float = 5.0
     z_star_m: float = 2000.0
     lean_m_per_m: float = 0.0
+    thermal_drift: str = "wind"
+    drift_speed_mps: float = 0.0
+    wind_profile: str = "uniform"
+    wind_ref_height_m: float = 500.0
+    wind_profile_exponent: float = 1.0 / 7.0
+    roughness_length_m: float = 0.1
     sensor_noise_std: dict[str, float] = field(default_factory=dict)
     episode_s: float = 200.0
     decision_s: float = 1.0
@@ -62,6 +78,13 @@ class EnvConfig:
     start_flight_path_deg: float = -5.0
     start_alpha_deg: float = 6.0
     start_distance_m: tuple[float, float] = (80.0, 150.0)
+    #: "ring": distance from the centre uniform in start_distance_m, bearing uniform;
+    #: "square": north and east offsets each uniform in +-start_distance_m[1] (the
+    #: paper's published reset uses (0, 50))
+    start_shape: str = "ring"
+    #: course at the start, from north (= downwind), uniform in this range, deg
+    #: (the paper's published reset: (-100, 100))
+    start_heading_deg: tuple[float, float] = (0.0, 360.0)
     in_thermal_m: float = 80.0
     pointmass_step_s: float = 0.1
     plant_options: dict[str, Any] = field(default_factory=dict)
@@ -75,6 +98,23 @@ class EnvConfig:
         if self.plant == "jsbsim" and glider != "vulture":
             raise ConfigError("glider must be 'vulture' for plant='jsbsim' (the JSBSim aircraft)")
         object.__setattr__(self, "glider", glider)
+        if self.plant == "jsbsim":
+            if self.dynamics not in (None, "air"):
+                raise ConfigError(f"dynamics must be None for plant='jsbsim' (a 6-DOF model), got {self.dynamics!r}")
+            object.__setattr__(self, "dynamics", None)
+        else:
+            dyn = self.dynamics if self.dynamics is not None else "paper"
+            if dyn not in DYNAMICS:
+                raise ConfigError(f"dynamics must be one of {list(DYNAMICS)} (or None), got {dyn!r}")
+            object.__setattr__(self, "dynamics", dyn)
+        velocity = self.observed_velocity
+        if velocity is None:
+            velocity = "ground" if self.dynamics == "paper" else "air"
+        if velocity not in OBSERVED_VELOCITIES:
+            raise ConfigError(
+                f"observed_velocity must be one of {list(OBSERVED_VELOCITIES)} (or None), got {velocity!r}"
+            )
+        object.__setattr__(self, "observed_velocity", velocity)
         obs = tuple(self.observation)
         if not obs or len(set(obs)) != len(obs) or any(v not in OBSERVATION_VARIABLES for v in obs):
             raise ConfigError(
@@ -103,6 +143,11 @@ class EnvConfig:
         object.__setattr__(
             self, "start_distance_m", _pair("start_distance_m", self.start_distance_m, 0.0, 5000.0)
         )
+        if self.start_shape not in START_SHAPES:
+            raise ConfigError(f"start_shape must be one of {list(START_SHAPES)}, got {self.start_shape!r}")
+        object.__setattr__(
+            self, "start_heading_deg", _pair("start_heading_deg", self.start_heading_deg, -360.0, 720.0)
+        )
         _number("episode_s", self.episode_s, 0.0, 1e5, low_open=True)
         _number("decision_s", self.decision_s, 0.01, 10.0)
         if self.decision_s > self.episode_s:
@@ -130,6 +175,12 @@ class EnvConfig:
             w_star_mps=self.w_star_mps,
             z_star_m=self.z_star_m,
             lean_m_per_m=self.lean_m_per_m,
+            drift=self.thermal_drift,
+            drift_speed_mps=self.drift_speed_mps,
+            wind_profile=self.wind_profile,
+            wind_ref_height_m=self.wind_ref_height_m,
+            wind_profile_exponent=self.wind_profile_exponent,
+            roughness_length_m=self.roughness_length_m,
             gust_std_mps=self.gust_std_mps,
             gust_period_s=self.gust_period_s,
         )
@@ -151,8 +202,11 @@ class EnvConfig:
         unknown = sorted(set(changes) - known)
         if unknown:
             raise ConfigError(f"unknown env option(s) {unknown}; known options: {sorted(known)}")
-        if "glider" not in changes and "plant" in changes:
-            changes["glider"] = None
+        if "plant" in changes:
+            changes.setdefault("glider", None)
+            changes.setdefault("dynamics", None)
+        if "dynamics" in changes or "plant" in changes:
+            changes.setdefault("observed_velocity", None)
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict[str, Any]:

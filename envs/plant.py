@@ -28,9 +28,12 @@ class InitialCondition:
 
     Attributes:
         north_m, east_m, height_m: position in the thermal frame.
-        airspeed_mps: true airspeed.
-        flight_path_rad: air-relative flight-path (glide) angle gamma, negative down.
-        heading_rad: course of the air-relative velocity from north, clockwise.
+        airspeed_mps: true airspeed (the ground speed for the point-mass "paper"
+            formulation, whose state is ground-relative).
+        flight_path_rad: air-relative flight-path (glide) angle gamma, negative down
+            (ground-relative for "paper").
+        heading_rad: course of the air-relative velocity from north, clockwise
+            (ground course for "paper").
         bank_rad, alpha_rad: initial attitude commands (and attitude).
         time_s: simulation time at the start (the thermal has drifted u * time_s).
     """
@@ -82,10 +85,20 @@ class PlantState:
     # terminal events
     ground_contact: bool
     pitch_loop: bool
+    #: the angle of attack the wing meets, where it differs from ``alpha_rad`` (the
+    #: point-mass "paper" formulation sets alpha about the ground velocity); NaN where
+    #: ``alpha_rad`` already is the aerodynamic one
+    aero_alpha_rad: float = math.nan
 
     @property
     def ground_speed_mps(self) -> float:
+        """Horizontal ground speed (what a GPS reports as speed over ground), m/s."""
         return math.hypot(self.vel_north_mps, self.vel_east_mps)
+
+    @property
+    def ground_course_rad(self) -> float:
+        """Course over the ground from north, clockwise, in [0, 2 pi)."""
+        return math.atan2(self.vel_east_mps, self.vel_north_mps) % (2.0 * math.pi)
 
     @property
     def updraft_mps(self) -> float:

@@ -68,12 +68,62 @@ from thermalsoar.envs.reward import reward_terms
 _START_KEYS = ("north_m", "east_m", "height_m", "heading_rad", "airspeed_mps", "flight_path_rad")
 
 
+def sample_start(
+    cfg: EnvConfig,
+    rng: np.random.Generator,
+    wind_range_mps: tuple[float, float],
+    start_distance_m: tuple[float, float],
+    options: dict[str, Any] | None = None,
+) -> tuple[Atmosphere, InitialCondition]:
+    """The episode's atmosphere and initial condition, drawn from ``rng``.
+
+    The one place the start of an episode is decided, shared by the env and the batched
+    env (which must draw the same numbers in the same order to fly the same episodes).
+    """
+    options = dict(options or {})
+    wind = options.pop("wind_mps", None)
+    if wind is None:
+        wind = float(rng.uniform(*wind_range_mps))
+    start = options.pop("start", None)
+    if options:
+        raise ConfigError(f"unknown reset option(s) {sorted(options)}; known: ['start', 'wind_mps']")
+    if start is None:
+        start = {}
+    if not isinstance(start, dict):
+        raise ConfigError(f"reset option 'start' must be a mapping with keys from {list(_START_KEYS)}, got {start!r}")
+    bad = sorted(set(start) - set(_START_KEYS))
+    if bad:
+        raise ConfigError(f"unknown start key(s) {bad}; known: {list(_START_KEYS)}")
+    atmosphere = Atmosphere(cfg.thermal(), float(wind), rng=rng)
+    cn, ce = atmosphere.centre_ne_m(cfg.start_height_m, 0.0)
+    if cfg.start_shape == "ring":
+        dist = rng.uniform(*start_distance_m)
+        bearing = rng.uniform(0.0, 2.0 * math.pi)
+        dn, de = dist * math.cos(bearing), dist * math.sin(bearing)
+    else:
+        half = start_distance_m[1]
+        dn, de = rng.uniform(-half, half), rng.uniform(-half, half)
+    heading = math.radians(rng.uniform(*cfg.start_heading_deg))
+    ic = InitialCondition(
+        north_m=start.get("north_m", cn + dn),
+        east_m=start.get("east_m", ce + de),
+        height_m=start.get("height_m", cfg.start_height_m),
+        airspeed_mps=start.get("airspeed_mps", cfg.start_airspeed_mps),
+        flight_path_rad=start.get("flight_path_rad", math.radians(cfg.start_flight_path_deg)),
+        heading_rad=start.get("heading_rad", heading),
+        bank_rad=0.0,
+        alpha_rad=math.radians(cfg.start_alpha_deg),
+    )
+    return atmosphere, ic
+
+
 def make_plant(config: EnvConfig) -> Plant:
     """The plant an env config asks for (JSBSim is imported only when used)."""
     if config.plant == "pointmass":
         from thermalsoar.envs.pointmass import PointMassPlant
 
-        return PointMassPlant(glider_preset(config.glider), step_s=config.pointmass_step_s, **config.plant_options)
+        return PointMassPlant(glider_preset(config.glider), step_s=config.pointmass_step_s,
+                              dynamics=config.dynamics, **config.plant_options)
     from thermalsoar.envs.jsbsim_plant import JSBSimPlant
 
     return JSBSimPlant(**config.plant_options)
@@ -127,33 +177,7 @@ class ThermalSoaringEnv(gym.Env):
     # -- gymnasium API ---------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
-        options = dict(options or {})
-        cfg = self.config
-        rng = self.np_random
-        wind = options.pop("wind_mps", None)
-        if wind is None:
-            wind = float(rng.uniform(*self._wind_range))
-        start = dict(options.pop("start", None) or {})
-        if options:
-            raise ConfigError(f"unknown reset option(s) {sorted(options)}; known: ['start', 'wind_mps']")
-        bad = sorted(set(start) - set(_START_KEYS))
-        if bad:
-            raise ConfigError(f"unknown start key(s) {bad}; known: {list(_START_KEYS)}")
-        self.atmosphere = Atmosphere(cfg.thermal(), float(wind), rng=rng)
-        cn, ce = self.atmosphere.centre_ne_m(cfg.start_height_m, 0.0)
-        dist = rng.uniform(*self._start_distance)
-        bearing = rng.uniform(0.0, 2.0 * math.pi)
-        heading = rng.uniform(0.0, 2.0 * math.pi)
-        ic = InitialCondition(
-            north_m=start.get("north_m", cn + dist * math.cos(bearing)),
-            east_m=start.get("east_m", ce + dist * math.sin(bearing)),
-            height_m=start.get("height_m", cfg.start_height_m),
-            airspeed_mps=start.get("airspeed_mps", cfg.start_airspeed_mps),
-            flight_path_rad=start.get("flight_path_rad", math.radians(cfg.start_flight_path_deg)),
-            heading_rad=start.get("heading_rad", heading),
-            bank_rad=0.0,
-            alpha_rad=math.radians(cfg.start_alpha_deg),
-        )
+        self.atmosphere, ic = sample_start(self.config, self.np_random, self._wind_range, self._start_distance, options)
         self.commands.reset(ic.bank_rad, ic.alpha_rad, 0.0)
         self._state = self.plant.reset(ic, self.atmosphere)
         self._return = 0.0
@@ -161,7 +185,7 @@ class ThermalSoaringEnv(gym.Env):
         self.trajectory = {k: [] for k in ("time_s", "north_m", "east_m", "height_m", "distance_m",
                                            "climb_mps", "bank_rad", "alpha_rad", "centre_north_m")}
         distance = self._record(self._state)
-        self._obs = self.observer.reset(self._sample(self._state, distance), rng)
+        self._obs = self.observer.reset(self._sample(self._state, distance), self.np_random)
         return self._obs, self._info(self._state, distance, None, None)
 
     def step(self, action):
@@ -241,9 +265,13 @@ class ThermalSoaringEnv(gym.Env):
                 s.height_m, s.time_s,
             )
             diff = float(w[1, 2] - w[0, 2])  # down-wind components: right updraft - left updraft
+        if self.config.observed_velocity == "ground":  # the paper's V: the ground speed, climb included
+            speed, course = math.hypot(s.ground_speed_mps, s.climb_mps), s.ground_course_rad
+        else:
+            speed, course = s.airspeed_mps, s.heading_rad
         return SensorSample(
-            airspeed_mps=s.airspeed_mps, climb_mps=s.climb_mps, bank_rad=s.bank_rad, alpha_rad=s.alpha_rad,
-            heading_rad=s.heading_rad, wind_north_mps=s.wind_north_mps, wind_east_mps=s.wind_east_mps,
+            airspeed_mps=speed, climb_mps=s.climb_mps, bank_rad=s.bank_rad, alpha_rad=s.alpha_rad,
+            heading_rad=course, wind_north_mps=s.wind_north_mps, wind_east_mps=s.wind_east_mps,
             distance_m=distance, wing_updraft_diff_mps=diff,
         )
 

@@ -98,3 +98,77 @@ def test_bad_thermal_options_name_the_field(field, value):
 def test_bad_wind_is_rejected():
     with pytest.raises(ConfigError, match="wind_mps"):
         Atmosphere(ThermalConfig(), math.inf)
+
+
+@pytest.mark.parametrize(
+    "cfg",
+    [
+        ThermalConfig(drift="anchored", wind_profile="power"),
+        ThermalConfig(drift="mountain", wind_profile="log"),
+        ThermalConfig(drift="speed", drift_speed_mps=1.5, lean_m_per_m=0.1),
+    ],
+    ids=["anchored-power", "mountain-log", "speed-lean"],
+)
+def test_wind_and_updraft_rates_along_a_path_match_finite_differences_in_every_drift_mode(cfg):
+    atm = Atmosphere(cfg, 4.0)
+    rng = np.random.default_rng(1)
+    for _ in range(30):
+        p = np.array([rng.uniform(-120, 120), rng.uniform(-120, 120), rng.uniform(100, 1500)])
+        air = rng.uniform(-15, 15, size=3)
+        t = rng.uniform(0, 50)
+        u, w, du_dt, dw_dt = atm.wind_rates(*p, t, *air)
+        ground = air + np.array([u, 0.0, w])
+        eps = 1e-4
+        u2, w2, _, _ = atm.wind_rates(*(p + eps * ground), t + eps)
+        u1, w1, _, _ = atm.wind_rates(*(p - eps * ground), t - eps)
+        assert dw_dt == pytest.approx((w2 - w1) / (2 * eps), rel=1e-4, abs=1e-7)
+        assert du_dt == pytest.approx((u2 - u1) / (2 * eps), rel=1e-4, abs=1e-7)
+
+
+def test_drift_modes_move_the_centre_as_documented():
+    u, w_star = 4.0, 5.0
+    moving = Atmosphere(ThermalConfig(), u)
+    anchored = Atmosphere(ThermalConfig(drift="anchored", centre_start_ne_m=(10.0, -5.0)), u)
+    mountain = Atmosphere(ThermalConfig(drift="mountain", w_star_mps=w_star), u)
+    speed = Atmosphere(ThermalConfig(drift="speed", drift_speed_mps=1.5), u)
+    for t in (0.0, 30.0, 100.0):
+        assert moving.centre_ne_m(500.0, t) == (pytest.approx(u * t), 0.0)
+        assert anchored.centre_ne_m(500.0, t) == (10.0, -5.0)
+        assert speed.centre_ne_m(500.0, t) == (pytest.approx(1.5 * t), 0.0)
+        # the paper's "mountain" slope: u / (0.4576 w*) metres downwind per metre of height
+        assert mountain.centre_ne_m(300.0, t)[0] == pytest.approx(300.0 * u / (0.4576 * w_star))
+    # the centre is where the updraft peaks
+    for atm in (anchored, mountain, speed):
+        cn, ce = atm.centre_ne_m(500.0, 50.0)
+        w_at = [atm.wind_ned_mps(cn + dn, ce, 500.0, 50.0)[2] for dn in (-5.0, 0.0, 5.0)]
+        assert w_at[1] < w_at[0] and w_at[1] < w_at[2]  # most negative down-wind = strongest updraft
+
+
+def test_wind_profiles_give_u_at_the_reference_height_and_less_below():
+    for profile in ("power", "log"):
+        atm = Atmosphere(ThermalConfig(wind_profile=profile, wind_ref_height_m=500.0), 4.0)
+        u = atm.wind_at_height_mps(np.array([0.0, 50.0, 500.0, 1000.0]), 0.0)
+        assert u[0] == 0.0
+        assert u[2] == pytest.approx(4.0)
+        assert 0.0 < u[1] < 4.0 < u[3]
+    power = Atmosphere(ThermalConfig(wind_profile="power", wind_profile_exponent=0.2), 4.0)
+    assert power.wind_at_height_mps(250.0, 0.0) == pytest.approx(4.0 * 0.5**0.2)
+    assert np.all(Atmosphere(ThermalConfig(), 4.0).wind_at_height_mps(np.array([10.0, 900.0]), 0.0) == 4.0)
+
+
+@pytest.mark.parametrize(
+    ("changes", "field"),
+    [
+        ({"drift": "sideways"}, "thermal_drift"),
+        ({"drift": "mountain", "lean_m_per_m": 0.1}, "lean_m_per_m"),
+        ({"drift": "speed", "drift_speed_mps": 99.0}, "drift_speed_mps"),
+        ({"drift_speed_mps": 1.0}, "drift_speed_mps"),
+        ({"wind_profile": "cubic"}, "wind_profile"),
+        ({"wind_profile_exponent": -0.1}, "wind_profile_exponent"),
+        ({"wind_ref_height_m": 0.0}, "wind_ref_height_m"),
+        ({"roughness_length_m": 20.0}, "roughness_length_m"),
+    ],
+)
+def test_bad_drift_and_profile_options_name_the_option(changes, field):
+    with pytest.raises(ConfigError, match=field):
+        ThermalConfig(**changes)

@@ -39,9 +39,9 @@ def test_gymnasium_and_sb3_checkers_pass():
     sb3_check_env(ThermalSoaringEnv(), warn=True)
 
 
-@pytest.mark.parametrize("wind", [0.0, 3.0])
-def test_circling_controller_climbs(wind):
-    env = ThermalSoaringEnv()
+@pytest.mark.parametrize(("dynamics", "wind"), [("air", 0.0), ("air", 3.0), ("paper", 0.0)])
+def test_circling_controller_climbs(dynamics, wind):
+    env = ThermalSoaringEnv(dynamics=dynamics)
     climbs = []
     for seed, north in enumerate((10.0, 20.0, 30.0)):
         infos = fly(env, circling_controller(30.0, 12.0), seed=seed,
@@ -52,6 +52,18 @@ def test_circling_controller_climbs(wind):
         climbs.append(summary["mean_climb_mps"])
     assert np.mean(climbs) > 0.3
     assert infos[-1]["episode_summary"]["time_in_thermal_frac"] > 0.9
+
+
+def test_paper_formulation_circle_at_constant_commands_leaves_a_drifting_thermal():
+    """In the paper's formulation a constant-command circle is a circle over the ground,
+    so in a 3 m/s wind it falls out of the thermal that drifts with the air; in the air
+    formulation the same circle stays (test above): the wind matters only in "paper"."""
+    env = ThermalSoaringEnv(dynamics="paper")
+    infos = fly(env, circling_controller(30.0, 12.0), seed=0,
+                options={"wind_mps": 3.0, "start": {"north_m": 20.0, "east_m": 0.0, "heading_rad": math.pi / 2}})
+    summary = infos[-1]["episode_summary"]
+    assert summary["time_in_thermal_frac"] < 0.5
+    assert summary["mean_climb_mps"] < -0.5
 
 
 def test_reward_terms_sum_to_the_reward():
@@ -85,16 +97,17 @@ def test_crash_and_instability_end_the_episode_with_their_penalties():
     assert terminated and not truncated and info["termination"] == "crash"
     assert info["reward_terms"]["crash"] == -1000.0
 
-    env = ThermalSoaringEnv(start_airspeed_mps=30.0, start_flight_path_deg=0.0)
-    env.reset(seed=0)
-    for _ in range(20):
-        _, reward, terminated, truncated, info = env.step(np.array([0.0, 1.0]))
-        if terminated:
-            break
-    assert info["termination"] == "instability"
-    assert info["reward_terms"]["stability"] == pytest.approx(-(200.0 - info["time_s"]))
-    with pytest.raises(RuntimeError, match="reset"):
-        env.step(np.zeros(2))
+    for dynamics in ("air", "paper"):
+        env = ThermalSoaringEnv(start_airspeed_mps=30.0, start_flight_path_deg=0.0, dynamics=dynamics)
+        env.reset(seed=0, options={"wind_mps": 0.0})
+        for _ in range(20):
+            _, reward, terminated, truncated, info = env.step(np.array([0.0, 1.0]))
+            if terminated:
+                break
+        assert info["termination"] == "instability"
+        assert info["reward_terms"]["stability"] == pytest.approx(-(200.0 - info["time_s"]))
+        with pytest.raises(RuntimeError, match="reset"):
+            env.step(np.zeros(2))
 
 
 def test_seeding_makes_episodes_reproducible():

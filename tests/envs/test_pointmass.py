@@ -42,9 +42,9 @@ def test_steady_turn_matches_design_notes():
     assert s.airspeed_mps == pytest.approx(14.5, rel=0.02)
     assert s.climb_mps == pytest.approx(-1.02, rel=0.02)
     # radius from the turn rate over the next 10 s
-    chi0 = plant._x[5]
+    chi0 = plant.integrated_state[5]
     plant.advance(10.0)
-    rate = (plant._x[5] - chi0) / 10.0
+    rate = (plant.integrated_state[5] - chi0) / 10.0
     radius = s.airspeed_mps * math.cos(s.flight_path_rad) / rate
     assert radius == pytest.approx(37.0, rel=0.02)
     assert rate > 0.0  # positive bank turns right: heading from north grows

@@ -13,8 +13,9 @@ from thermalsoar.training.tracks import Track, find_thermals, read_igc
 
 @pytest.fixture(scope="module")
 def simulated():
-    """A 300 s constant-bank thermalling flight at u = 3 m/s, with its truth."""
-    env = ThermalSoaringEnv(glider="vulture", episode_s=300.0)
+    """A 300 s constant-bank thermalling flight at u = 3 m/s, with its truth (air-relative
+    dynamics: a real circle, as the track analysis assumes, drifts with the air)."""
+    env = ThermalSoaringEnv(glider="vulture", episode_s=300.0, dynamics="air")  # real circles drift with the air
     ctrl = circling_controller(30.0, 12.0)
     obs, info = env.reset(seed=0, options={"wind_mps": 3.0, "start": {"north_m": 25.0, "east_m": 0.0,
                                                                        "heading_rad": math.pi / 2}})

@@ -33,6 +33,7 @@ algorithm:
   clip_range: 0.2
   device: cpu
 env:
+  dynamics: air
   reward_terms:
   - climb
   - center

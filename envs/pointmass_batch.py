@@ -1,0 +1,223 @@
+"""N point-mass gliders flown as arrays: the batched twin of :class:`PointMassPlant`.
+
+Reinforcement learning on a CPU spends most of its time stepping envs one by one in
+Python; flying N gliders per NumPy call removes that cost. The equations are the compiled
+kernels of :mod:`thermalsoar.envs.pointmass_dynamics`, and
+:class:`~thermalsoar.envs.pointmass.PointMassPlant` is a batch of one, so glider i flies
+exactly as a single plant reset with the same initial condition and atmosphere.
+
+Each glider has its own clock, wind and gust schedule (its own :class:`Atmosphere`), so
+gliders can be reset independently, as a vectorised env's auto-reset needs. Within one
+:meth:`PointMassBatch.advance` a glider that reaches the ground or completes a loop in
+pitch stops at that substep, as the single plant does; one whose state leaves the valid
+domain is flagged ``diverged`` and keeps its state from before the advance.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from thermalsoar.envs import pointmass_dynamics as dyn
+from thermalsoar.envs.aero import GliderParams, nominal_glider
+from thermalsoar.envs.atmosphere import DRIFT_CODES, Atmosphere, ThermalConfig
+from thermalsoar.envs.errors import ConfigError
+from thermalsoar.envs.plant import InitialCondition, PlantState
+
+TWO_PI = 2.0 * math.pi
+_PLANT_FIELDS = tuple(f.name for f in dataclasses.fields(PlantState))
+
+
+@dataclass(frozen=True)
+class BatchState:
+    """The :class:`PlantState` of every glider, one array of shape (n,) per field."""
+
+    time_s: np.ndarray
+    airspeed_mps: np.ndarray
+    climb_mps: np.ndarray
+    bank_rad: np.ndarray
+    alpha_rad: np.ndarray
+    beta_rad: np.ndarray
+    pitch_rad: np.ndarray
+    heading_rad: np.ndarray
+    flight_path_rad: np.ndarray
+    north_m: np.ndarray
+    east_m: np.ndarray
+    height_m: np.ndarray
+    vel_north_mps: np.ndarray
+    vel_east_mps: np.ndarray
+    wind_north_mps: np.ndarray
+    wind_east_mps: np.ndarray
+    wind_down_mps: np.ndarray
+    ground_contact: np.ndarray
+    pitch_loop: np.ndarray
+    aero_alpha_rad: np.ndarray
+    #: the glider's flight model left its valid domain in the last advance (reset it)
+    diverged: np.ndarray
+
+    @property
+    def ground_speed_mps(self) -> np.ndarray:
+        return np.hypot(self.vel_north_mps, self.vel_east_mps)
+
+    @property
+    def ground_course_rad(self) -> np.ndarray:
+        return np.arctan2(self.vel_east_mps, self.vel_north_mps) % TWO_PI
+
+    def row(self, i: int) -> PlantState:
+        """Glider i's state as the single plant reports it."""
+        values = {}
+        for name in _PLANT_FIELDS:
+            v = getattr(self, name)[i]
+            values[name] = bool(v) if v.dtype == bool else float(v)
+        return PlantState(**values)
+
+
+class PointMassBatch:
+    """N point-mass gliders of one glider type, formulation and thermal configuration
+    (each with its own wind, gusts and clock).
+
+    Args:
+        glider: mass and geometry, shared by all gliders.
+        n: number of gliders.
+        dynamics: "paper" or "air" (see :mod:`~thermalsoar.envs.pointmass_dynamics`).
+        step_s: RK4 step, s (0.1 s keeps the still-air steady states exact to 1e-6).
+    """
+
+    def __init__(self, glider: GliderParams | None = None, n: int = 1, dynamics: str = "paper",
+                 step_s: float = 0.1) -> None:
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 1 <= n <= 1_000_000:
+            raise ConfigError(f"n must be an integer in [1, 1000000], got {n!r}")
+        if dynamics not in dyn.DYNAMICS:
+            raise ConfigError(f"dynamics must be one of {list(dyn.DYNAMICS)}, got {dynamics!r}")
+        if isinstance(step_s, bool) or not isinstance(step_s, (int, float)) or not (1e-4 <= step_s <= 1.0):
+            raise ConfigError(f"step_s must be in [1e-4, 1.0] s, got {step_s!r}")
+        self.glider = glider if glider is not None else nominal_glider()
+        self.n = int(n)
+        self.dynamics = dynamics
+        self.step_s = float(step_s)
+        self._dyn = dyn.DYNAMICS.index(dynamics)
+        self._gp = self.glider.kernel_params()
+        n = self.n
+        self._x = np.zeros((n, 6))
+        self._t = np.zeros(n)
+        self._gamma0 = np.zeros(n)
+        self._u_ref = np.zeros(n)  # reference-height wind now (piecewise constant)
+        self._lean = np.zeros(n)
+        self._cmd = np.zeros((n, 3))
+        self._status = np.zeros(n, dtype=np.int64)
+        self._diverged = np.zeros(n, dtype=bool)
+        self._active = np.ones(n, dtype=bool)
+        self._gusty = np.zeros(n, dtype=np.bool_)
+        self._seg_u = np.zeros((n, 4))
+        self._seg_d = np.zeros((n, 4))
+        self._nseg = np.ones(n, dtype=np.int64)
+        self._out = np.zeros((n, len(dyn.OUTPUTS)))
+        self._atms: list[Atmosphere | None] = [None] * n
+        self._config: ThermalConfig | None = None
+        self._th: tuple[float, ...] = ()
+        self.state: BatchState | None = None
+
+    @property
+    def atmospheres(self) -> list[Atmosphere | None]:
+        """Each glider's atmosphere (None before its first reset)."""
+        return list(self._atms)
+
+    # -- reset and commands ------------------------------------------------------------
+    def reset(self, index: int, initial: InitialCondition, atmosphere: Atmosphere) -> None:
+        """Start glider ``index`` on a new flight; the others are untouched.
+
+        In "paper" the initial speed, flight path and heading are of the ground velocity.
+        """
+        if not 0 <= index < self.n:
+            raise IndexError(f"glider index {index} out of range [0, {self.n})")
+        cfg = atmosphere.config
+        if self._config is None:
+            self._config = cfg
+            self._th = cfg.kernel_params()
+        elif cfg != self._config:
+            raise ConfigError("every glider of a batch must fly the same thermal configuration (the wind may differ)")
+        i = index
+        self._atms[i] = atmosphere
+        self._x[i] = (initial.north_m, initial.east_m, initial.height_m, initial.airspeed_mps,
+                      initial.flight_path_rad, initial.heading_rad)
+        self._t[i] = float(initial.time_s)
+        self._gamma0[i] = float(initial.flight_path_rad)
+        self._lean[i] = atmosphere.lean
+        self._gusty[i] = cfg.gust_std_mps > 0.0
+        self._u_ref[i] = atmosphere.horizontal_wind_mps(self._t[i] + 1e-9)
+        self._nseg[i] = 0
+        self._load_schedule(i, self._t[i])
+        self._cmd[i] = (float(initial.bank_rad), float(initial.alpha_rad), 0.0)
+        self._diverged[i] = False
+        self._refresh()
+
+    def set_commands(self, bank_rad: np.ndarray, alpha_rad: np.ndarray, sideslip_rad: np.ndarray) -> None:
+        """Commanded bank, AoA and sideslip of every glider (arrays of shape (n,)), rad;
+        held until the next call. Non-finite commands raise ValueError."""
+        cmd = np.empty((self.n, 3))
+        for j, c in enumerate((bank_rad, alpha_rad, sideslip_rad)):
+            a = np.asarray(c, dtype=float).reshape(-1)
+            if a.shape != (self.n,):
+                raise ValueError(f"commands must have shape ({self.n},), got {a.shape}")
+            cmd[:, j] = a
+        if not np.all(np.isfinite(cmd)):
+            raise ValueError("commands must be finite")
+        self._cmd = cmd
+
+    # -- flight --------------------------------------------------------------------------
+    def _load_schedule(self, i: int, until_s: float) -> None:
+        """Copy glider i's gust schedule through ``until_s`` into the kernel's arrays
+        (drawing what is still undrawn, in the order a single plant would)."""
+        winds, drifts = self._atms[i].gust_schedule(until_s)
+        k = len(winds)
+        if k == self._nseg[i]:
+            return
+        if k > self._seg_u.shape[1]:
+            grow = max(k, 2 * self._seg_u.shape[1])
+            self._seg_u = np.pad(self._seg_u, ((0, 0), (0, grow - self._seg_u.shape[1])))
+            self._seg_d = np.pad(self._seg_d, ((0, 0), (0, grow - self._seg_d.shape[1])))
+        self._seg_u[i, :k] = winds
+        self._seg_d[i, :k] = drifts[:k]
+        self._nseg[i] = k
+
+    def advance(self, duration_s: float) -> BatchState:
+        """Fly every glider for ``duration_s`` seconds (each stops early at ground
+        contact or a completed loop in pitch) and return the new states."""
+        if any(a is None for a in self._atms):
+            raise RuntimeError("reset() every glider of the batch before advancing it")
+        if self._diverged.any():
+            bad = np.flatnonzero(self._diverged).tolist()
+            raise RuntimeError(f"gliders {bad} diverged: reset them before advancing the batch")
+        n_steps = max(1, round(duration_s / self.step_s))
+        h = duration_s / n_steps
+        for i in np.flatnonzero(self._gusty):  # the schedule the whole advance may ask for
+            self._load_schedule(int(i), float(self._t[i]) + duration_s + 1e-9)
+        cfg = self._config
+        dyn.advance_gliders(
+            self._x, self._t, self._gamma0, self._u_ref, self._lean, self._cmd, self._active, self._status,
+            n_steps, h, self._dyn, self._gp, self._th, DRIFT_CODES[cfg.drift], cfg.drift_speed_mps, self._gusty,
+            cfg.gust_period_s, self._seg_u, self._seg_d, self._nseg,
+        )
+        self._diverged = self._status == dyn.DIVERGED
+        self._refresh()
+        return self.state
+
+    def _refresh(self) -> None:
+        cfg = self._config
+        dyn.glider_outputs(
+            self._x, self._t, self._u_ref, self._lean, self._cmd, self._dyn, self._th, DRIFT_CODES[cfg.drift],
+            cfg.drift_speed_mps, self._gusty, cfg.gust_period_s, self._seg_u, self._seg_d, self._nseg, self._out,
+        )
+        x, o = self._x, self._out
+        cols = {name: o[:, j].copy() for j, name in enumerate(dyn.OUTPUTS)}
+        updraft = cols.pop("updraft_mps")
+        self.state = BatchState(
+            time_s=self._t.copy(), bank_rad=self._cmd[:, 0].copy(), alpha_rad=self._cmd[:, 1].copy(),
+            beta_rad=self._cmd[:, 2].copy(), north_m=x[:, 0].copy(), east_m=x[:, 1].copy(), height_m=x[:, 2].copy(),
+            wind_east_mps=np.zeros(self.n), wind_down_mps=-updraft,
+            ground_contact=x[:, 2] <= 0.0, pitch_loop=np.abs(x[:, 4] - self._gamma0) >= TWO_PI,
+            diverged=self._diverged.copy(), **cols,
+        )

@@ -1,0 +1,295 @@
+"""The point-mass glider's equations of motion (paper Eq. 2), in two formulations.
+
+Both integrate a state ``x = (north, east, height, V, gamma, chi)`` (metres, m/s, rad;
+chi is the course from north, clockwise) under the commanded bank sigma, angle of attack
+alpha and sideslip beta, with lift L, drag D and side force C from the air-relative
+velocity ``V_a = V_ground - W``, ``W = (u(z), 0, w)`` (north, east, up). They differ in
+what the state and the attitude are referenced to, and that decides whether the wind
+matters.
+
+**"air"**: V, gamma, chi are the air-relative velocity and sigma, alpha act about it,
+which is what an aircraft's aerodynamic angles are and what JSBSim's attitude loop
+holds. The air accelerates along the path (the updraft changes with r and z, a wind
+profile with z), so the equations pick up the apparent force -m dW/dt::
+
+    dV/dt     = -D/m - (g + dw/dt) sin(gamma) - du/dt cos(gamma) cos(chi)
+    dgamma/dt = ((L cos(sigma) + C sin(sigma))/m - (g + dw/dt) cos(gamma) + du/dt sin(gamma) cos(chi)) / V
+    dchi/dt   = ((L sin(sigma) - C cos(sigma))/m + du/dt sin(chi)) / (V cos(gamma))
+    d(n, e, h)/dt = V (cos(gamma) cos(chi), cos(gamma) sin(chi), sin(gamma)) + (u, 0, w)
+
+with (C_L, C_D, C_C) at the commanded (alpha, beta). In a uniform wind with a thermal
+that drifts with it, every u is the same flight seen from the moving air: u and theta
+carry no information. Only a thermal whose drift differs from the wind at the glider's
+height (anchored, leaning, a wind profile) makes them matter.
+
+**"paper"** (the paper's published simulator): V, gamma, chi are the *ground*-relative
+velocity and the attitude is built about it. In NED frame rotations the body axes are
+``R_z(-beta) R_y(alpha) R_x(sigma) R_y(gamma) R_z(chi)`` (sideslip applied last). The
+aerodynamic angles are those of that body against V_a, read back with the same sequence
+(``alpha_a = asin(w_b / |V_a|)``, ``beta_a = atan2(v_b, u_b)``, (u_b, v_b, w_b) = V_a in
+body axes); D, C = q S C_C(beta_a) and L act along -x, -y, -z of the air-velocity axes
+``R_y(alpha_a)^T R_z(-beta_a)^T body``, q = rho |V_a|^2 / 2. Projected onto the
+unbanked ground-velocity axes (x along V, y horizontal to the right, z below x in the
+vertical plane) the forces per unit mass F give Eq. 2 as::
+
+    dV/dt = F_x - g sin(gamma),   dgamma/dt = -(F_z + g cos(gamma)) / V,
+    dchi/dt = F_y / (V cos(gamma)),   d(n, e, h)/dt = V (cos(gamma) cos(chi), cos(gamma) sin(chi), sin(gamma))
+
+with no apparent force (the state is inertial). A tailwind raises the aerodynamic AoA, a
+headwind lowers it, an updraft w adds about w cos(sigma) / V_a to it, and a circle at
+constant commands is a circle over the ground: it does not stay in a thermal that
+drifts with the wind. The paper's wind findings come from this formulation. Unlike the
+published code, dchi/dt keeps Eq. 2's 1/cos(gamma) and a 1 s step integrates 1 s.
+
+Everything here is scalar arithmetic on floats and tuples, compiled by
+:mod:`thermalsoar.envs.jit`; :class:`~thermalsoar.envs.pointmass_batch.PointMassBatch`
+runs :func:`advance_gliders` over N gliders and the single plant is a batch of one.
+"""
+
+from __future__ import annotations
+
+import math
+
+from thermalsoar.envs.aero import G_MPS2, coefficients
+from thermalsoar.envs.atmosphere import profile_at, wind_at
+from thermalsoar.envs.jit import jit
+
+DYNAMICS = ("paper", "air")
+PAPER, AIR = 0, 1
+MIN_COS_GAMMA = 1e-4
+MIN_SPEED_MPS = 0.5  # below this the course is undefined: the flight model diverged
+TWO_PI = 2.0 * math.pi
+#: status codes of :func:`advance_gliders`
+FLYING, ENDED, DIVERGED = 0, 1, 2
+#: columns of :func:`glider_outputs`
+OUTPUTS = ("airspeed_mps", "climb_mps", "heading_rad", "flight_path_rad", "pitch_rad", "vel_north_mps",
+           "vel_east_mps", "aero_alpha_rad", "wind_north_mps", "updraft_mps")
+
+
+@jit
+def _safe_cos(c):
+    if abs(c) < MIN_COS_GAMMA:
+        return math.copysign(MIN_COS_GAMMA, c)
+    return c
+
+
+@jit
+def air_velocity_body(v, gamma, chi, u, w, cmd):
+    """"paper": the air-relative velocity (u_b, v_b, w_b) in body axes, m/s.
+    ``cmd`` = (sigma, alpha, beta, cos/sin of each)."""
+    cs, ss, ca, sa, cb, sb = cmd[3], cmd[4], cmd[5], cmd[6], cmd[7], cmd[8]
+    cg, sg = math.cos(gamma), math.sin(gamma)
+    cc, sc = math.cos(chi), math.sin(chi)
+    # V_a in the unbanked ground-velocity axes R_y(gamma) R_z(chi): V_g along x minus the wind
+    ax = v - cg * cc * u - sg * w
+    ay = sc * u
+    az = cg * w - sg * cc * u
+    # R_x(sigma), then R_y(alpha), then R_z(-beta)
+    ay, az = cs * ay + ss * az, cs * az - ss * ay
+    ax, az = ca * ax - sa * az, sa * ax + ca * az
+    ax, ay = cb * ax - sb * ay, sb * ax + cb * ay
+    return ax, ay, az
+
+
+@jit
+def aerodynamic_angles(ub, vb, wb):
+    """(|V_a|, alpha_a, beta_a) from the body-axes air velocity."""
+    va = max(math.sqrt(ub * ub + vb * vb + wb * wb), 1e-9)
+    return va, math.asin(min(max(wb / va, -1.0), 1.0)), math.atan2(vb, ub)
+
+
+@jit
+def _drift(t, drift_code, drift_speed, gusty, period, seg_u, seg_d, nseg):
+    """X(t) and dX/dt of the thermal's base (see Atmosphere.drift_m)."""
+    if drift_code == 1:
+        return 0.0, 0.0
+    if drift_code == 2:
+        return drift_speed * t, drift_speed
+    if not gusty:
+        return seg_u[0] * t, seg_u[0]
+    k = min(max(int(t // period), 0), nseg - 1)
+    return seg_d[k] + seg_u[k] * (t - k * period), seg_u[k]
+
+
+@jit
+def derivatives(dyn, x, t, cmd, coef, gp, th, lean, u_ref, atm):
+    """d/dt of the state ``x`` (a 6-tuple) at time t under the held commands.
+
+    ``coef`` are (C_L, C_D, C_C) at the commands (used by "air"), ``gp`` the glider's
+    kernel parameters, ``th`` the thermal's, ``atm`` = (drift code, drift speed,
+    gusty, gust period, segment winds, segment drifts, segment count).
+    """
+    n, e, h, v, gamma, chi = x
+    drift, rate = _drift(t, atm[0], atm[1], atm[2], atm[3], atm[4], atm[5], atm[6])
+    cg, sg = math.cos(gamma), math.sin(gamma)
+    cc, sc = math.cos(chi), math.sin(chi)
+    if dyn == AIR:
+        air_n, air_e, air_up = v * cg * cc, v * cg * sc, v * sg
+        u, w, du_dt, dw_dt = wind_at(th, lean, u_ref, drift, rate, n, e, h, air_n, air_e, air_up)
+        k = gp[0] * v * v
+        lift, drag, side = k * coef[0], k * coef[1], k * coef[2]
+        cs, ss = cmd[3], cmd[4]
+        g_eff = G_MPS2 + dw_dt
+        return (
+            air_n + u,
+            air_e,
+            air_up + w,
+            -drag - g_eff * sg - du_dt * cg * cc,
+            (lift * cs + side * ss - g_eff * cg + du_dt * sg * cc) / v,
+            (lift * ss - side * cs + du_dt * sc) / (v * _safe_cos(cg)),
+        )
+    u, w, _, _ = wind_at(th, lean, u_ref, drift, rate, n, e, h, 0.0, 0.0, 0.0)
+    ub, vb, wb = air_velocity_body(v, gamma, chi, u, w, cmd)
+    va, alpha_a, beta_a = aerodynamic_angles(ub, vb, wb)
+    cl, cd, cc_side = coefficients(gp, alpha_a, beta_a)
+    k = gp[0] * va * va
+    fx, fy, fz = -k * cd, -k * cc_side, -k * cl  # per unit mass, air-velocity axes
+    # to body axes: R_z(-beta_a) R_y(alpha_a)
+    caa, saa = math.cos(alpha_a), math.sin(alpha_a)
+    cba, sba = math.cos(beta_a), math.sin(beta_a)
+    fx, fz = caa * fx - saa * fz, saa * fx + caa * fz
+    fx, fy = cba * fx - sba * fy, sba * fx + cba * fy
+    # to the unbanked ground-velocity axes: R_x(-sigma) R_y(-alpha) R_z(beta)
+    cs, ss, ca, sa, cb, sb = cmd[3], cmd[4], cmd[5], cmd[6], cmd[7], cmd[8]
+    fx, fy = cb * fx + sb * fy, cb * fy - sb * fx
+    fx, fz = ca * fx + sa * fz, ca * fz - sa * fx
+    fy, fz = cs * fy - ss * fz, ss * fy + cs * fz
+    return (v * cg * cc, v * cg * sc, v * sg, fx - G_MPS2 * sg, -(fz + G_MPS2 * cg) / v, fy / (v * _safe_cos(cg)))
+
+
+@jit
+def _axpy(x, a, k):
+    return (x[0] + a * k[0], x[1] + a * k[1], x[2] + a * k[2], x[3] + a * k[3], x[4] + a * k[4], x[5] + a * k[5])
+
+
+@jit
+def rk4_step(dyn, x, t, h, cmd, coef, gp, th, lean, u_ref, atm):
+    """One classical Runge-Kutta step of the state."""
+    h2 = 0.5 * h
+    a = derivatives(dyn, x, t, cmd, coef, gp, th, lean, u_ref, atm)
+    b = derivatives(dyn, _axpy(x, h2, a), t + h2, cmd, coef, gp, th, lean, u_ref, atm)
+    c = derivatives(dyn, _axpy(x, h2, b), t + h2, cmd, coef, gp, th, lean, u_ref, atm)
+    d = derivatives(dyn, _axpy(x, h, c), t + h, cmd, coef, gp, th, lean, u_ref, atm)
+    h6 = h / 6.0
+    return (
+        x[0] + h6 * (a[0] + 2.0 * (b[0] + c[0]) + d[0]),
+        x[1] + h6 * (a[1] + 2.0 * (b[1] + c[1]) + d[1]),
+        x[2] + h6 * (a[2] + 2.0 * (b[2] + c[2]) + d[2]),
+        x[3] + h6 * (a[3] + 2.0 * (b[3] + c[3]) + d[3]),
+        x[4] + h6 * (a[4] + 2.0 * (b[4] + c[4]) + d[4]),
+        x[5] + h6 * (a[5] + 2.0 * (b[5] + c[5]) + d[5]),
+    )
+
+
+@jit
+def wind_jump(x, delta_u):
+    """"air": re-express the air-relative velocity after the horizontal wind jumps by
+    ``delta_u`` (the ground velocity is continuous)."""
+    n, e, h, v, gamma, chi = x
+    wrapped = math.atan2(math.sin(gamma), math.cos(gamma))
+    turns = gamma - wrapped
+    cg = math.cos(gamma)
+    air_n = v * cg * math.cos(chi) - delta_u
+    air_e = v * cg * math.sin(chi)
+    air_up = v * math.sin(gamma)
+    horiz = math.sqrt(air_n * air_n + air_e * air_e)
+    sign = 1.0 if cg >= 0.0 else -1.0  # over the top of a loop the course points backwards
+    chi_new = math.atan2(sign * air_e, sign * air_n)
+    gamma_new = math.atan2(air_up, sign * horiz)
+    return (n, e, h, math.sqrt(horiz * horiz + air_up * air_up), gamma_new + turns, chi_new)
+
+
+@jit
+def _commands(sigma, alpha, beta):
+    return (sigma, alpha, beta, math.cos(sigma), math.sin(sigma), math.cos(alpha), math.sin(alpha),
+            math.cos(beta), math.sin(beta))
+
+
+@jit
+def advance_gliders(x, t, gamma0, u_ref, lean, cmd, active, status, n_steps, h, dyn, gp, th,
+                    drift_code, drift_speed, gusty, period, seg_u, seg_d, nseg):
+    """Fly every active glider ``n_steps`` RK4 steps of ``h`` seconds, in place.
+
+    Arrays: x (n, 6), t, gamma0, u_ref, lean (n,), cmd (n, 3), active and status (n,),
+    seg_u, seg_d (n, K) and nseg (n,): each glider's gust schedule, drawn far enough.
+    A glider that reaches the ground or completes a loop in pitch stops at that step
+    (status ENDED); one whose state leaves the valid domain (non-finite, or slower
+    than MIN_SPEED_MPS) keeps its starting state (status DIVERGED).
+    """
+    for i in range(x.shape[0]):
+        status[i] = FLYING
+        if not active[i]:
+            continue
+        c = _commands(cmd[i, 0], cmd[i, 1], cmd[i, 2])
+        coef = coefficients(gp, cmd[i, 1], cmd[i, 2])
+        atm = (drift_code, drift_speed, gusty[i], period, seg_u[i], seg_d[i], nseg[i])
+        xi = (x[i, 0], x[i, 1], x[i, 2], x[i, 3], x[i, 4], x[i, 5])
+        t0 = t[i]
+        ti = t0
+        ui = u_ref[i]
+        for k in range(n_steps):
+            xi = rk4_step(dyn, xi, ti, h, c, coef, gp, th, lean[i], ui, atm)
+            ti = t0 + (k + 1) * h
+            if gusty[i]:
+                kk = min(max(int((ti + 1e-9) // period), 0), nseg[i] - 1)
+                u_now = seg_u[i, kk]
+                if u_now != ui:
+                    if dyn == AIR:  # the wind at the glider's height jumps
+                        f, _ = profile_at(int(th[4]), th[5], th[6], th[7], xi[2])
+                        xi = wind_jump(xi, (u_now - ui) * f)
+                    ui = u_now
+            finite = True
+            for j in range(6):
+                if not math.isfinite(xi[j]):
+                    finite = False
+            if not finite or xi[3] < MIN_SPEED_MPS:
+                status[i] = DIVERGED
+                break
+            if xi[2] <= 0.0 or abs(xi[4] - gamma0[i]) >= TWO_PI:
+                status[i] = ENDED
+                break
+        if status[i] == DIVERGED:
+            continue
+        for j in range(6):
+            x[i, j] = xi[j]
+        t[i] = ti
+        u_ref[i] = ui
+
+
+@jit
+def glider_outputs(x, t, u_ref, lean, cmd, dyn, th, drift_code, drift_speed, gusty, period,
+                   seg_u, seg_d, nseg, out):
+    """The plant-state figures of every glider into ``out`` (n, len(OUTPUTS)).
+
+    Whatever the formulation, airspeed, heading (course of the air-relative velocity)
+    and flight path are air-relative, the velocities ground-relative, and the
+    aerodynamic AoA is the one the wing meets.
+    """
+    for i in range(x.shape[0]):
+        n, e, h, v, gamma, chi = x[i, 0], x[i, 1], x[i, 2], x[i, 3], x[i, 4], x[i, 5]
+        drift, rate = _drift(t[i], drift_code, drift_speed, gusty[i], period, seg_u[i], seg_d[i], nseg[i])
+        u, w, _, _ = wind_at(th, lean[i], u_ref[i], drift, rate, n, e, h, 0.0, 0.0, 0.0)
+        cg, sg = math.cos(gamma), math.sin(gamma)
+        vn, ve, vup = v * cg * math.cos(chi), v * cg * math.sin(chi), v * sg
+        c = _commands(cmd[i, 0], cmd[i, 1], cmd[i, 2])
+        if dyn == AIR:
+            airspeed, heading, flight_path, aero_alpha = v, chi, gamma, cmd[i, 1]
+            vn = vn + u
+            climb = vup + w
+        else:
+            va_n, va_up = vn - u, vup - w
+            ub, vb, wb = air_velocity_body(v, gamma, chi, u, w, c)
+            airspeed, aero_alpha, _ = aerodynamic_angles(ub, vb, wb)
+            heading = math.atan2(ve, va_n)
+            flight_path = math.atan2(va_up, math.sqrt(va_n * va_n + ve * ve))
+            climb = vup
+        out[i, 0] = airspeed
+        out[i, 1] = climb
+        out[i, 2] = heading % TWO_PI
+        out[i, 3] = flight_path
+        out[i, 4] = gamma + cmd[i, 1] * c[3]
+        out[i, 5] = vn
+        out[i, 6] = ve
+        out[i, 7] = aero_alpha
+        out[i, 8] = u
+        out[i, 9] = w

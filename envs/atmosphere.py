@@ -26,7 +26,7 @@ Gusts redraw u from a Gaussian around its mean every ``gust_period_s`` seconds; 
 thermal drifts with the gusty wind. The horizontal wind may vary with height
 (``wind_profile``): "uniform" u(z) = u, "power" u (z / z_ref)^p, or "log"
 u ln(z / z0) / ln(z_ref / z0), with u the wind at the reference height z_ref (the
-start height by default) and zero at and below the ground (or z0). Only where the
+500 m by default, the paper's start height) and zero at and below the ground (or z0). Only where the
 thermal's drift differs from the wind at the glider's height does the wind change the
 soaring problem in an air-relative model (see :mod:`thermalsoar.envs.pointmass`).
 

@@ -13,6 +13,10 @@ The thermal reaches JSBSim's wind properties (NED, ft/s) in one of two ways:
   from the aircraft's position and JSBSim's clock at every step. Python only sets the
   thermal's parameters at reset and, with gusts, the new wind speed and drift offset at
   each gust change. The same file lets the JSBSim program or a SITL fly the same air.
+  The thermal's drift modes reach the XML as numbers it needs no mode logic for: the
+  effective lean (:attr:`Atmosphere.lean`, which is where "mountain" differs), and a
+  base that moves at ``drift-wind-factor * u + drift-speed`` (see :func:`xml_drift`);
+  the wind profile as an id and its parameters (:data:`WIND_PROFILE_IDS`).
 * ``thermal_source="python"``: before every FDM step the plant evaluates
   :meth:`Atmosphere.wind_and_rate` at the aircraft's position and writes the wind. It is
   the reference the XML path is tested against, and it follows any Atmosphere subclass.
@@ -33,7 +37,7 @@ from typing import Any
 import jsbsim
 
 import thermalsoar.envs.units as un
-from thermalsoar.envs.atmosphere import Atmosphere
+from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
 from thermalsoar.envs.errors import AircraftLoadError, ConfigError, PlantDivergedError
 from thermalsoar.envs.jsbsim_properties import PropertyNodes, resolve_properties
 from thermalsoar.envs.plant import InitialCondition, Plant, PlantState
@@ -45,6 +49,24 @@ _WGS84_E2 = 0.00669438
 _MAX_AIRSPEED_FPS = un.m_to_ft(200.0)
 _MAX_BODY_RATE_RAD_S = 30.0
 _TWO_PI = 2.0 * math.pi
+#: thermal.xml's thermal/wind-profile-id of each ThermalConfig.wind_profile
+WIND_PROFILE_IDS: dict[str, float] = {"uniform": 0.0, "power": 1.0, "log": 2.0}
+
+
+def xml_drift(config: ThermalConfig) -> tuple[float, float]:
+    """thermal.xml's (drift-wind-factor, drift-speed in m/s) for a thermal's drift mode.
+
+    The XML moves the centre line's base at ``factor * u + speed`` along +north, u the
+    (gusty) reference-height wind: "wind" drifts with it, "speed" at its own speed, and
+    "anchored" and "mountain" stay put (the mountain's lean is written separately).
+    """
+    if config.drift == "wind":
+        return 1.0, 0.0
+    if config.drift == "speed":
+        return 0.0, config.drift_speed_mps
+    if config.drift in ("anchored", "mountain"):
+        return 0.0, 0.0
+    raise ConfigError(f"thermal drift {config.drift!r} has no thermal.xml equivalent")
 
 
 def aircraft_root_dir() -> Path:
@@ -156,6 +178,8 @@ class JSBSimPlant(Plant):
         self._state: PlantState | None = None
         self._diverged = False
         self._gust_segment = -1
+        self._drift_wind_factor = 1.0
+        self._drift_speed_mps = 0.0
         self._load()
 
     # -- loading -----------------------------------------------------------------------
@@ -258,6 +282,10 @@ class JSBSimPlant(Plant):
         p.ic_q_rad_s.set_double_value(_dot(axes[1], omega))
         p.ic_r_rad_s.set_double_value(_dot(axes[2], omega))
         self._cmd = (initial.bank_rad, initial.alpha_rad, 0.0)
+        # thermal.xml's form of the drift and profile (raised here, not as a failed start)
+        if atmosphere.config.wind_profile not in WIND_PROFILE_IDS:
+            raise ConfigError(f"wind profile {atmosphere.config.wind_profile!r} has no thermal.xml equivalent")
+        self._drift_wind_factor, self._drift_speed_mps = xml_drift(atmosphere.config)
         try:
             # Resets the clock to 0, the attitude loop's integrators and the systems'
             # interface properties (to their XML defaults), and sets the wind to the IC's
@@ -323,6 +351,8 @@ class JSBSimPlant(Plant):
 
     # -- internals ---------------------------------------------------------------------
     def _write_thermal(self, atmosphere: Atmosphere) -> None:
+        """The thermal's parameters for thermal.xml (its time-varying part, the wind speed
+        and drift offset, is :meth:`_update_gust`'s)."""
         p = self._props
         cfg = atmosphere.config
         p.thermal_enabled.set_double_value(1.0 if self.thermal_source == "xml" else 0.0)
@@ -330,7 +360,13 @@ class JSBSimPlant(Plant):
         p.z_star_m.set_double_value(cfg.z_star_m)
         p.centre_north_m.set_double_value(cfg.centre_start_ne_m[0])
         p.centre_east_m.set_double_value(cfg.centre_start_ne_m[1])
-        p.lean_m_per_m.set_double_value(cfg.lean_m_per_m)
+        p.lean_m_per_m.set_double_value(atmosphere.lean)
+        p.drift_wind_factor.set_double_value(self._drift_wind_factor)
+        p.drift_speed_mps.set_double_value(self._drift_speed_mps)
+        p.wind_profile_id.set_double_value(WIND_PROFILE_IDS[cfg.wind_profile])
+        p.wind_ref_height_m.set_double_value(cfg.wind_ref_height_m)
+        p.wind_profile_exponent.set_double_value(cfg.wind_profile_exponent)
+        p.roughness_length_m.set_double_value(cfg.roughness_length_m)
         p.origin_lat_deg.set_double_value(self.origin_lat_deg)
         p.origin_lon_deg.set_double_value(self.origin_lon_deg)
 
@@ -350,8 +386,9 @@ class JSBSimPlant(Plant):
     def _update_gust(self, sim_t: float) -> None:
         """Hand the current gust segment's wind speed and drift offset to thermal.xml.
 
-        thermal.xml computes drift = offset + u * sim_time; choosing offset = X(t) - u *
-        sim_time at the change keeps the drift continuous with the Atmosphere's X(t).
+        thermal.xml computes X = offset + rate * sim_time with rate = drift-wind-factor *
+        u + drift-speed; choosing offset = X(t) - rate * sim_time at the change keeps the
+        drift continuous with the Atmosphere's X(t) (sim_time = t - t0).
         """
         atm = self._air
         props = self._props
@@ -364,7 +401,8 @@ class JSBSimPlant(Plant):
         if cfg.gust_std_mps > 0.0:
             u = atm.horizontal_wind_mps(seg * cfg.gust_period_s)
             t_change = max(seg * cfg.gust_period_s, self._t0)
-            offset = atm.drift_m(t_change) - u * (t_change - self._t0)
+            rate = self._drift_wind_factor * u + self._drift_speed_mps
+            offset = atm.drift_m(t_change) - rate * (t_change - self._t0)
         else:
             u = atm.horizontal_wind_mps(t)
             offset = atm.drift_m(self._t0)

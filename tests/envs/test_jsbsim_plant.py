@@ -1,9 +1,11 @@
-"""The JSBSim plant: interface, thermal in JSBSim's wind (both paths), climbing in a
-thermal, divergence, ground contact, pitch loops and configuration errors."""
+"""The JSBSim plant: interface, thermal in JSBSim's wind (both paths, every drift mode
+and wind profile), climbing in a thermal, leaving an anchored one in wind, divergence,
+ground contact, pitch loops and configuration errors."""
 
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import pytest
@@ -79,6 +81,122 @@ def test_wind_in_jsbsim_matches_atmosphere(source: str, gust_std: float) -> None
         assert err < 0.02, (s.time_s, got, ref)
     assert abs(s.updraft_mps) > 0.5  # it really flew in the thermal
     print(f"{source} gusts={gust_std}: max wind error {worst:.4f} m/s")
+
+
+#: thermals whose drift or wind profile differ from the default drifting, uniform one:
+#: (ThermalConfig options, start time s). Reference heights away from the flight's
+#: 500 m and strong exponents make a profile the XML ignored show up as a wind error
+#: of 0.9-1.1 m/s; a start time away from 0 checks the drift offset of a "speed" thermal.
+NEW_THERMALS: dict[str, tuple[dict[str, Any], float]] = {
+    "anchored": ({"drift": "anchored"}, 0.0),
+    "mountain": ({"drift": "mountain"}, 0.0),
+    "speed": ({"drift": "speed", "drift_speed_mps": -1.5, "lean_m_per_m": 0.05}, 12.5),
+    "power": ({"wind_profile": "power", "wind_ref_height_m": 150.0, "wind_profile_exponent": 0.25}, 0.0),
+    "log": ({"wind_profile": "log", "wind_ref_height_m": 100.0, "roughness_length_m": 0.5}, 0.0),
+    "gusts+speed": ({"drift": "speed", "drift_speed_mps": 2.0, "gust_std_mps": 1.5, "gust_period_s": 5.0}, 0.0),
+    "gusts+anchored": ({"drift": "anchored", "gust_std_mps": 1.5, "gust_period_s": 5.0}, 7.0),
+    "gusts+mountain+power": ({"drift": "mountain", "wind_profile": "power", "wind_ref_height_m": 200.0,
+                              "gust_std_mps": 1.0, "gust_period_s": 5.0}, 0.0),
+}
+
+
+def centred_circling_start(atm: Atmosphere, time_s: float, radius_m: float = 25.0) -> InitialCondition:
+    """:func:`circling_start` moved to the centre line at the start height and time (a
+    mountain thermal's centre at 500 m is hundreds of metres downwind of its base)."""
+    ic = circling_start(radius_m)
+    cn, ce = atm.centre_ne_m(ic.height_m, time_s)
+    return InitialCondition(north_m=ic.north_m + cn, east_m=ic.east_m + ce, height_m=ic.height_m,
+                            airspeed_mps=ic.airspeed_mps, flight_path_rad=ic.flight_path_rad,
+                            heading_rad=ic.heading_rad, bank_rad=ic.bank_rad, alpha_rad=ic.alpha_rad,
+                            time_s=time_s)
+
+
+@pytest.mark.parametrize("source", ["xml", "python"])
+@pytest.mark.parametrize("case", list(NEW_THERMALS))
+def test_wind_in_jsbsim_matches_atmosphere_for_drifts_and_profiles(source: str, case: str) -> None:
+    options, t0 = NEW_THERMALS[case]
+    wind_mps = 3.0
+    atm = Atmosphere(ThermalConfig(**options), wind_mps=wind_mps, rng=np.random.default_rng(3))
+    # Today's thermal (drifting with a uniform wind, the configured lean only), with the
+    # same gusts: the air the plant would fly in if it ignored the new options.
+    plain_options = {k: v for k, v in options.items() if k in ("lean_m_per_m", "gust_std_mps", "gust_period_s")}
+    plain = Atmosphere(ThermalConfig(**plain_options), wind_mps=wind_mps, rng=np.random.default_rng(3))
+    gusty = atm.config.gust_std_mps > 0.0
+    plant = JSBSimPlant(thermal_source=source)
+    plant.reset(centred_circling_start(atm, t0), atm)
+    plant.set_commands(math.radians(30.0), math.radians(12.0))
+    worst = contrast = updraft = 0.0
+    for _ in range(60):
+        s = plant.advance(0.5 + 1.0 / 120.0)
+        if gusty and s.time_s % atm.config.gust_period_s < 3.5 / 120.0:
+            continue  # JSBSim applies a new gust at most 3 FDM steps late
+        ref = atm.wind_ned_mps(s.north_m, s.east_m, s.height_m, s.time_s)
+        got = np.array([s.wind_north_mps, s.wind_east_mps, s.wind_down_mps])
+        err = float(np.max(np.abs(got - ref)))
+        worst = max(worst, err)
+        assert err < 0.02, (case, s.time_s, got, ref)
+        alt = plain.wind_ned_mps(s.north_m, s.east_m, s.height_m, s.time_s)
+        contrast = max(contrast, float(np.max(np.abs(alt - ref))))
+        updraft = max(updraft, -float(ref[2]))
+    assert not s.ground_contact and s.time_s == pytest.approx(t0 + 60 * (0.5 + 1.0 / 120.0))
+    assert updraft > 0.5  # it really flew in the thermal
+    # the case's air differs from today's thermal along this flight by far more than
+    # the tolerance, so a plant that ignored the option would fail above
+    assert contrast > 0.3, contrast
+    print(f"{source} {case}: max wind error {worst:.4f} m/s (option changes the wind by {contrast:.2f} m/s)")
+
+
+@pytest.mark.parametrize("case", [c for c, (options, _) in NEW_THERMALS.items() if "gust_std_mps" not in options])
+def test_xml_and_python_thermal_sources_fly_the_same_flight(case: str) -> None:
+    # Without gusts both sources put the same wind into JSBSim at every step (with
+    # gusts the XML takes a new gust 1-3 steps late), so the flights coincide to
+    # rounding: a far tighter check of the XML's formulas than the lag-limited one above.
+    options, t0 = NEW_THERMALS[case]
+    flights = []
+    for source in ("xml", "python"):
+        atm = Atmosphere(ThermalConfig(**options), wind_mps=3.0)
+        plant = JSBSimPlant(thermal_source=source)
+        plant.reset(centred_circling_start(atm, t0), atm)
+        plant.set_commands(math.radians(30.0), math.radians(12.0))
+        states = [plant.advance(0.5) for _ in range(60)]
+        flights.append(np.array([[s.north_m, s.east_m, s.height_m, s.wind_north_mps, s.wind_down_mps]
+                                 for s in states]))
+    diff = np.abs(flights[0] - flights[1]).max(axis=0)
+    print(f"{case}: xml vs python position {diff[:3].max():.1e} m, wind {diff[3:].max():.1e} m/s")
+    assert diff[:3].max() < 1e-5 and diff[3:].max() < 1e-6
+
+
+@pytest.mark.parametrize("source", ["xml", "python"])
+def test_constant_circle_drifts_out_of_anchored_thermal_in_wind(source: str) -> None:
+    # An air-relative circle drifts with the air; an anchored thermal stays over the
+    # ground, so at u = 4 m/s the circle is carried about u t = 480 m away in 120 s and
+    # ends up sinking outside the updraft, while in still air it stays around the core
+    # and climbs.
+    plant = JSBSimPlant(thermal_source=source)
+    results = {}
+    for wind_mps in (0.0, 4.0):
+        atm = Atmosphere(ThermalConfig(drift="anchored"), wind_mps=wind_mps)
+        plant.reset(circling_start(radius_m=30.0), atm)
+        plant.set_commands(math.radians(30.0), math.radians(10.0))
+        distances, radii, heights = [], [], []
+        for _ in range(120):
+            s = plant.advance(1.0)
+            distances.append(float(atm.distance_to_centre_m(s.north_m, s.east_m, s.height_m, s.time_s)))
+            radii.append(float(atm.thermal_radius_m(s.height_m)))
+            heights.append(s.height_m)
+        assert s.time_s == pytest.approx(120.0) and not s.ground_contact and not s.pitch_loop
+        climb = (heights[-1] - heights[59]) / 60.0  # over the last minute
+        results[wind_mps] = (distances, radii, climb, s.updraft_mps)
+        print(f"{source} u={wind_mps}: distance {min(distances):.0f}-{max(distances):.0f} m, "
+              f"final {distances[-1]:.0f} m, R {radii[-1]:.0f} m, last-minute climb {climb:+.2f} m/s")
+    still_d, still_r, still_climb, _ = results[0.0]
+    assert max(d - r for d, r in zip(still_d, still_r)) < 0.0  # always within R
+    assert still_climb > 0.3
+    windy_d, windy_r, windy_climb, windy_updraft = results[4.0]
+    assert windy_d[-1] > windy_r[-1]
+    assert windy_d[-1] == pytest.approx(4.0 * 120.0, abs=60.0)  # carried by the air
+    # the plant's own air agrees: it left the updraft (JSBSim's wind, not the distance)
+    assert abs(windy_updraft) < 0.05 and windy_climb < -0.5
 
 
 @pytest.mark.parametrize("wind_mps", [0.0, 3.0])

@@ -159,7 +159,7 @@ class Bridge:
             reasons.append(f"telemetry stale (> {opt.telemetry_timeout_s:g} s): {','.join(stale)}")
         else:
             try:
-                values = self.builder.physical(self.telemetry.sample())
+                values = self.builder.physical(self.telemetry.sample(self.config.observed_velocity))
                 extra = (self.telemetry.flight_path_rad(), self.telemetry.yaw_rad(), self.telemetry.climb_mps())
             except (KeyError, ValueError) as exc:
                 reasons.append(f"telemetry unusable: {exc}")
@@ -229,7 +229,7 @@ class Bridge:
     # -- control ---------------------------------------------------------------------------
     def _decide(self, now: float) -> None:
         tel = self.telemetry
-        sample = tel.sample()
+        sample = tel.sample(self.config.observed_velocity)
         prev = (self.commands.bank_rad, self.commands.alpha_rad, self.commands.sideslip_rad)
         reset = self._need_reset
         obs = self.builder.reset(sample) if reset else self.builder.push(sample)

@@ -46,6 +46,10 @@ def load_policy(agent: str, env_config: EnvConfig | None = None) -> tuple[Policy
     if agent not in CONTROLLERS and not Path(agent).is_file():
         raise ConfigError(f"--agent must be one of {sorted(CONTROLLERS)} or an SB3 model zip, got {agent!r}")
     config = env_config or env_config_for(agent)
+    if agent in CONTROLLERS and env_config is None:
+        # a scripted controller has no training env: observe as an aircraft does, through
+        # its pitot and compass (what the air-relative formulation and JSBSim observe)
+        config = config.replace(dynamics="air")
     check_measurable(config)
     if agent in CONTROLLERS:
         return load_env_policy(agent, config), config, f"scripted {agent} controller"

@@ -22,6 +22,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="flight model (default: jsbsim, the vulture-like glider)")
     p.add_argument("--glider", choices=("nominal", "vulture"), default=None,
                    help="point-mass glider (default as the env: nominal on pointmass)")
+    p.add_argument("--dynamics", choices=("air", "paper"), default="air",
+                   help="point-mass formulation (default air: an aircraft holds its attitude about the "
+                        "air-relative velocity, as the bridge's commands assume; paper: the paper's model)")
+    p.add_argument("--thermal-drift", choices=("wind", "anchored", "mountain", "speed"), default="wind",
+                   help="how the thermal's base moves (default: with the wind)")
+    p.add_argument("--wind-profile", choices=("uniform", "power", "log"), default="uniform",
+                   help="horizontal wind against height (default uniform)")
     p.add_argument("--listen", default=DEFAULT_LISTEN,
                    help=f"MAVLink endpoint, pymavlink syntax (udpin:/tcpin:/udpout:), default {DEFAULT_LISTEN}")
     p.add_argument("--speedup", type=float, default=1.0, help="simulated seconds per wall second")
@@ -87,7 +94,9 @@ def run_sitl(args: argparse.Namespace) -> int:
     except ValueError:
         raise ConfigError(f"--origin must be LAT,LON,ALT, got {args.origin!r}") from None
     config = EnvConfig(plant=plant_name, glider=args.glider, w_star_mps=args.w_star, z_star_m=args.z_star,
-                       lean_m_per_m=args.lean, gust_std_mps=args.gust_std)
+                       lean_m_per_m=args.lean, gust_std_mps=args.gust_std, thermal_drift=args.thermal_drift,
+                       wind_profile=args.wind_profile,
+                       dynamics=args.dynamics if plant_name == "pointmass" else None)
     try:
         options = SitlOptions(
             sysid=args.sysid, speedup=args.speedup, frame_s=args.frame_s, telemetry_hz=args.telemetry_hz,

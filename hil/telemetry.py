@@ -15,6 +15,10 @@ heading_rad             ATTITUDE.yaw, the air-relative course when sideslip is ~
 wind_north/east_mps     WIND.direction (where it blows FROM, deg) and WIND.speed
 ======================  ==============================================================
 
+For a policy trained on the point-mass "paper" formulation (``observed_velocity`` =
+"ground") the speed is the GPS ground speed, climb included, and the course the GPS
+course over the ground, both from GLOBAL_POSITION_INT.vx/vy/vz, as that model observes.
+
 No pymavlink import: the messages are read by attribute, so tests can feed any object
 with the same fields.
 """
@@ -116,18 +120,29 @@ class TelemetryCache:
         gpi = self._require("GLOBAL_POSITION_INT")
         return degE7_to_deg(gpi.lat), degE7_to_deg(gpi.lon)
 
-    def sample(self) -> SensorSample:
-        """The sensor sample of the newest telemetry (KeyError while any is missing)."""
+    def sample(self, velocity: str = "air") -> SensorSample:
+        """The sensor sample of the newest telemetry (KeyError while any is missing).
+
+        ``velocity``: "air" (airspeed and yaw) or "ground" (GPS ground speed, climb
+        included, and course over the ground), as the policy's env observed."""
         att = self._require("ATTITUDE")
         wind = self._require("WIND")
         aoa = self._require("AOA_SSA")
         wind_n, wind_e = wind_ne_from_direction(float(wind.direction), float(wind.speed))
+        if velocity == "ground":
+            gpi = self._require("GLOBAL_POSITION_INT")
+            vn, ve, vd = cm_to_m(gpi.vx), cm_to_m(gpi.vy), cm_to_m(gpi.vz)
+            speed, course = math.sqrt(vn * vn + ve * ve + vd * vd), math.atan2(ve, vn)
+        elif velocity == "air":
+            speed, course = self.airspeed_mps(), float(att.yaw)
+        else:
+            raise ValueError(f"velocity must be 'air' or 'ground', got {velocity!r}")
         return SensorSample(
-            airspeed_mps=self.airspeed_mps(),
+            airspeed_mps=speed,
             climb_mps=self.climb_mps(),
             bank_rad=float(att.roll),
             alpha_rad=deg_to_rad(float(aoa.AOA)),
-            heading_rad=float(att.yaw) % (2.0 * math.pi),
+            heading_rad=course % (2.0 * math.pi),
             wind_north_mps=wind_n,
             wind_east_mps=wind_e,
         )

@@ -89,7 +89,7 @@ def test_bridge_flies_circling_and_climbs_like_the_env(port, tmp_path):
     from thermalsoar.envs.controllers import circling_controller
     from thermalsoar.envs.soaring_env import ThermalSoaringEnv
 
-    env = ThermalSoaringEnv(config=EnvConfig(episode_s=span))
+    env = ThermalSoaringEnv(config=EnvConfig(episode_s=span, dynamics="air"))  # the SITL's formulation
     obs, info = env.reset(seed=0, options={"wind_mps": 2.0, "start": {
         "north_m": veh["north_m"][guided][0], "east_m": veh["east_m"][guided][0],
         "heading_rad": veh["heading_rad"][guided][0]}})

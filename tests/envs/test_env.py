@@ -34,9 +34,10 @@ def test_registered_with_the_nominal_configuration():
     assert base.glider.name == "nominal"
 
 
-def test_gymnasium_and_sb3_checkers_pass():
-    check_env(ThermalSoaringEnv(), skip_render_check=True)
-    sb3_check_env(ThermalSoaringEnv(), warn=True)
+@pytest.mark.parametrize("dynamics", ["paper", "air"])
+def test_gymnasium_and_sb3_checkers_pass(dynamics):
+    check_env(ThermalSoaringEnv(dynamics=dynamics), skip_render_check=True)
+    sb3_check_env(ThermalSoaringEnv(dynamics=dynamics), warn=True)
 
 
 @pytest.mark.parametrize(("dynamics", "wind"), [("air", 0.0), ("air", 3.0), ("paper", 0.0)])

@@ -1,143 +1,71 @@
-"""Fly the same commands through the point-mass and the JSBSim plant and compare them.
+"""Fly one command sequence or one policy through JSBSim and both point-mass formulations.
 
-The point-mass model is what the agent is trained on cheaply; the JSBSim glider adds
-attitude dynamics, an inner loop and a real atmosphere (density falls with height). This
-report shows how far apart the two are for one command sequence in one thermal: the
-trajectories side by side, climb rate, circling radius and airspeed, per-plant
-summaries and their differences (``report.json``, ``report.md``, ``trajectories.png``).
+The point-mass glider is what agents are trained on cheaply, in one of two formulations
+(:mod:`thermalsoar.envs.pointmass_dynamics`): "air" (state and attitude air-relative,
+as an aircraft's aerodynamic angles are) and "paper" (ground-relative, the paper's
+published simulator). JSBSim adds attitude dynamics, an inner loop and a real atmosphere.
+The report puts the three side by side in one thermal, so a user sees where the paper's
+model departs from 6-DOF physics: the AoA the wing actually meets against the commanded
+one, climb rate, airspeed, the track relative to the moving thermal centre and bank, with
+per-plant summaries and their differences from the reference (JSBSim when flown):
+``report.json``, ``report.md``, ``trajectories.png``.
+
+Plants are chosen by name: "jsbsim", "air", "paper" (reported as ``jsbsim``,
+``pointmass-air``, ``pointmass-paper``), or given as a ``{label: Plant}`` mapping.
+
+Equivalent starts: every plant starts from the same physical state, i.e. the same
+position and the same velocity *through the air* (speed, flight-path angle and course of
+the air-relative velocity), with the same commands. JSBSim and "air" read an
+:class:`InitialCondition` that way; "paper" reads its speed, flight path and heading as
+those of the ground velocity, so it is given the air velocity plus the wind (horizontal
+wind and updraft) at the start point and time (:func:`equivalent_initial`). The attitude
+cannot be equal as well: "paper" sets the commanded AoA about the ground velocity, so its
+wing meets the air at another AoA from the first instant, which is the point of the report.
 
 Commands are either a list of ``(time_s, bank_rad, alpha_rad)`` steps (each held until
 the next) or a callable ``policy(state) -> (bank_rad, alpha_rad)`` evaluated once per
-``step_s``. Plotting uses matplotlib's Agg backend and stays here, out of the plants.
+``step_s``. Figures are drawn by :func:`thermalsoar.training.plots.compare_figure`.
 """
 
 from __future__ import annotations
 
 import argparse
-import itertools
 import json
 import math
-from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass
+from collections.abc import Sequence
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from thermalsoar.envs.aero import vulture_glider
 from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
-from thermalsoar.envs.errors import ConfigError, PlantDivergedError
-from thermalsoar.envs.plant import InitialCondition, Plant, PlantState
-from thermalsoar.envs.pointmass import PointMassPlant
+from thermalsoar.envs.errors import ConfigError
+from thermalsoar.envs.plant import InitialCondition, Plant
+from thermalsoar.training.compare_flights import (
+    LABELS,
+    PLANT_KINDS,
+    Commands,
+    Flight,
+    FlightSummary,
+    equivalent_initial,
+    fly,
+    fly_plant,
+    make_plants,
+    plant_kinds,
+    series,
+    summarise,
+)
 
-Commands = Sequence[tuple[float, float, float]] | Callable[[PlantState], tuple[float, float]]
-
-
-@dataclass(frozen=True)
-class FlightSummary:
-    """What one plant did: figures over the whole flight (after ``settle_s``)."""
-
-    plant: str
-    duration_s: float
-    mean_climb_mps: float
-    height_change_m: float
-    mean_airspeed_mps: float
-    mean_circling_radius_m: float
-    mean_distance_to_centre_m: float
-    ended_by: str
-
-
-def _command_at(commands: Commands, t: float, state: PlantState) -> tuple[float, float]:
-    if callable(commands):
-        return commands(state)
-    bank, alpha = commands[0][1], commands[0][2]
-    for t_k, b_k, a_k in commands:
-        if t_k <= t + 1e-9:
-            bank, alpha = b_k, a_k
-    return bank, alpha
+__all__ = ["LABELS", "PLANT_KINDS", "Flight", "FlightSummary", "add_parser", "compare_plants", "compare_policy",
+           "equivalent_initial", "fly", "make_plants", "run_compare", "write_report"]
 
 
-def fly(plant: Plant, initial: InitialCondition, atmosphere: Atmosphere, commands: Commands,
-        duration_s: float, step_s: float = 1.0) -> tuple[list[PlantState], str]:
-    """Fly one plant; returns the states every ``step_s`` and why the flight ended."""
-    state = plant.reset(initial, atmosphere)
-    states = [state]
-    ended = "duration"
-    for _ in range(round(duration_s / step_s)):
-        plant.set_commands(*_command_at(commands, state.time_s - initial.time_s, state))
-        try:
-            state = plant.advance(step_s)
-        except PlantDivergedError:
-            ended = "diverged"
-            break
-        states.append(state)
-        if state.ground_contact:
-            ended = "ground"
-            break
-        if state.pitch_loop:
-            ended = "pitch loop"
-            break
-    return states, ended
-
-
-def circling_radius_m(states: Sequence[PlantState]) -> float:
-    """Mean air-relative turn radius V cos(gamma) / |dchi/dt| over the flight (nan if it
-    flew straight)."""
-    radii = []
-    for a, b in itertools.pairwise(states):
-        dchi = math.atan2(math.sin(b.heading_rad - a.heading_rad),
-                          math.cos(b.heading_rad - a.heading_rad))
-        rate = abs(dchi) / max(b.time_s - a.time_s, 1e-9)
-        if rate > 0.02:
-            radii.append(b.airspeed_mps * math.cos(b.flight_path_rad) / rate)
-    return float(np.mean(radii)) if radii else float("nan")
-
-
-def summarise(name: str, states: Sequence[PlantState], atmosphere: Atmosphere, ended: str,
-              settle_s: float = 0.0) -> FlightSummary:
-    t0 = states[0].time_s
-    kept = [s for s in states if s.time_s - t0 >= settle_s] or list(states)
-    span = max(kept[-1].time_s - kept[0].time_s, 1e-9)
-    dist = [float(atmosphere.distance_to_centre_m(s.north_m, s.east_m, s.height_m, s.time_s))
-            for s in kept]
-    return FlightSummary(
-        plant=name,
-        duration_s=states[-1].time_s - t0,
-        mean_climb_mps=(kept[-1].height_m - kept[0].height_m) / span,
-        height_change_m=states[-1].height_m - states[0].height_m,
-        mean_airspeed_mps=float(np.mean([s.airspeed_mps for s in kept])),
-        mean_circling_radius_m=circling_radius_m(kept),
-        mean_distance_to_centre_m=float(np.mean(dist)),
-        ended_by=ended,
-    )
-
-
-def _plot(out: Path, flights: dict[str, list[PlantState]]) -> Path:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(2, 2, figsize=(11, 8))
-    for name, states in flights.items():
-        t = [s.time_s for s in states]
-        axes[0, 0].plot([s.east_m for s in states], [s.north_m for s in states], label=name)
-        axes[0, 1].plot(t, [s.height_m for s in states], label=name)
-        axes[1, 0].plot(t, [s.climb_mps for s in states], label=name)
-        axes[1, 1].plot(t, [s.airspeed_mps for s in states], label=name)
-    axes[0, 0].set(xlabel="east (m)", ylabel="north (m)", title="ground track")
-    axes[0, 0].set_aspect("equal", adjustable="datalim")
-    axes[0, 1].set(xlabel="time (s)", ylabel="height (m)", title="height")
-    axes[1, 0].set(xlabel="time (s)", ylabel="climb rate (m/s)", title="climb rate")
-    axes[1, 1].set(xlabel="time (s)", ylabel="airspeed (m/s)", title="airspeed")
-    for ax in axes.flat:
-        ax.grid(True, alpha=0.3)
-        ax.legend()
-    fig.tight_layout()
-    path = out / "trajectories.png"
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
+def _check_times(duration_s: float, step_s: float) -> None:
+    if not (isinstance(duration_s, (int, float)) and 1.0 <= duration_s <= 3600.0):
+        raise ConfigError(f"duration_s must be in [1, 3600] s, got {duration_s!r}")
+    if not (isinstance(step_s, (int, float)) and 0.01 <= step_s <= 10.0):
+        raise ConfigError(f"step_s must be in [0.01, 10] s, got {step_s!r}")
 
 
 def compare_plants(
@@ -148,63 +76,114 @@ def compare_plants(
     duration_s: float = 60.0,
     step_s: float = 1.0,
     settle_s: float = 10.0,
-    plants: dict[str, Plant] | None = None,
+    plants: dict[str, Plant] | Sequence[str] | None = None,
 ) -> dict[str, Any]:
-    """Fly ``commands`` through both plants and write the report to ``out_dir``.
+    """Fly ``commands`` through the plants from one physical start; write the report.
 
-    ``plants`` defaults to the point-mass vulture and ``JSBSimPlant()``. Returns the
-    report (as written to report.json).
+    ``initial`` is read as air-relative and converted for "paper" plants
+    (:func:`equivalent_initial`). ``plants``: names from :data:`PLANT_KINDS` (default
+    all three, vulture glider) or a ``{label: Plant}`` mapping (the caller closes those).
+    Returns the report (as written to report.json).
     """
-    if not (isinstance(duration_s, (int, float)) and 1.0 <= duration_s <= 3600.0):
-        raise ConfigError(f"duration_s must be in [1, 3600] s, got {duration_s!r}")
-    if not (isinstance(step_s, (int, float)) and 0.01 <= step_s <= 10.0):
-        raise ConfigError(f"step_s must be in [0.01, 10] s, got {step_s!r}")
+    _check_times(duration_s, step_s)
     if not callable(commands) and not commands:
         raise ConfigError("commands must be a non-empty list of (time, bank, alpha) or a callable")
     initial = initial if initial is not None else InitialCondition()
     atmosphere = atmosphere if atmosphere is not None else Atmosphere()
-    own = plants is None
-    if plants is None:
-        from thermalsoar.envs.jsbsim_plant import JSBSimPlant
-
-        plants = {"pointmass": PointMassPlant(vulture_glider()), "jsbsim": JSBSimPlant()}
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    flights: dict[str, list[PlantState]] = {}
-    summaries: dict[str, FlightSummary] = {}
+    own = not isinstance(plants, dict)
+    chosen = make_plants(plants) if own else plants
+    flights: dict[str, Flight] = {}
     try:
-        for name, plant in plants.items():
-            states, ended = fly(plant, initial, atmosphere, commands, duration_s, step_s)
-            flights[name] = states
-            summaries[name] = summarise(name, states, atmosphere, ended, settle_s)
+        for name, plant in chosen.items():
+            start = equivalent_initial(initial, atmosphere, getattr(plant, "dynamics", None))
+            flights[name] = fly_plant(plant, start, atmosphere, commands, duration_s, step_s)
     finally:
         if own:
-            for plant in plants.values():
+            for plant in chosen.values():
                 plant.close()
-    return write_report(out, flights, summaries, initial, atmosphere, duration_s)
+    return write_report(Path(out_dir), flights, atmosphere, initial, duration_s, settle_s)
 
 
-def write_report(out: Path, flights: dict[str, list[PlantState]], summaries: dict[str, FlightSummary],
-                 initial: InitialCondition, atmosphere: Atmosphere, duration_s: float) -> dict[str, Any]:
-    """Write report.json, report.md and trajectories.png for flights already flown."""
+def write_report(out: Path, flights: dict[str, Flight], atmosphere: Atmosphere, initial: InitialCondition,
+                 duration_s: float, settle_s: float = 10.0) -> dict[str, Any]:
+    """Summarise flights already flown; write report.json, report.md and trajectories.png.
+
+    ``differences`` holds each plant minus the reference (JSBSim if flown, else the
+    first); with exactly two plants ``difference`` is the last minus the first, as before.
+    """
+    out.mkdir(parents=True, exist_ok=True)
+    atm = {n: f.atmosphere if f.atmosphere is not None else atmosphere for n, f in flights.items()}
+    summaries = {n: summarise(n, f.states, atm[n], f.ended, settle_s, [c[1] for c in f.commanded])
+                 for n, f in flights.items()}
     names = list(summaries)
-    diff: dict[str, float] = {}
-    if len(names) == 2:
-        a, b = (asdict(summaries[n]) for n in names)
-        diff = {k: b[k] - a[k] for k in a if isinstance(a[k], float)}
+    ref = "jsbsim" if "jsbsim" in summaries else names[0]
+    differences = {f"{n} - {ref}": _diff(summaries[ref], summaries[n]) for n in names if n != ref}
+    difference = {"of": f"{names[-1]} - {names[0]}", **_diff(summaries[names[0]], summaries[names[-1]])} \
+        if len(names) == 2 else {}
     report = {
         "initial": asdict(initial),
+        "starts": {n: asdict(f.states[0]) for n, f in flights.items()},
         "wind_mps": atmosphere.mean_wind_mps,
         "thermal": asdict(atmosphere.config),
         "duration_s": duration_s,
+        "settle_s": settle_s,
+        "reference": ref,
         "summaries": {n: asdict(s) for n, s in summaries.items()},
-        "difference": {"of": f"{names[-1]} - {names[0]}", **diff} if diff else {},
-        "trajectories": {n: [asdict(s) for s in states] for n, states in flights.items()},
+        "differences": differences,
+        "difference": difference,
+        "series": {n: series(f, atm[n]) for n, f in flights.items()},
+        "trajectories": {n: [asdict(s) for s in f.states] for n, f in flights.items()},
     }
     (out / "report.json").write_text(json.dumps(report, indent=1))
-    _plot(out, flights)
-    (out / "report.md").write_text(_markdown(summaries, report["difference"]))
+    from thermalsoar.training.plots import compare_figure
+
+    compare_figure(report, out / "trajectories.png")
+    (out / "report.md").write_text(_markdown(report))
     return report
+
+
+def _diff(a: FlightSummary, b: FlightSummary) -> dict[str, float]:
+    da, db = asdict(a), asdict(b)
+    return {k: db[k] - da[k] for k in da if isinstance(da[k], float)}
+
+
+def _markdown(report: dict[str, Any]) -> str:
+    summaries = report["summaries"]
+    fields = [k for k in next(iter(summaries.values())) if k != "plant"]
+    lines = [f"# Plant comparison at u = {report['wind_mps']:g} m/s", "",
+             "| figure | " + " | ".join(summaries) + " |", "|---|" + "---|" * len(summaries)]
+    for f in fields:
+        cells = [f"{s[f]:.3f}" if isinstance(s[f], float) else str(s[f]) for s in summaries.values()]
+        lines.append(f"| {f} | " + " | ".join(cells) + " |")
+    for of, diff in report["differences"].items():
+        lines += ["", f"Differences ({of}):", ""]
+        lines += [f"- {k}: {v:+.3f}" for k, v in diff.items()]
+    lines += ["", "![trajectories](trajectories.png)", ""]
+    return "\n".join(lines)
+
+
+def print_summaries(report: dict[str, Any], out: Path | None = None) -> None:
+    """The per-plant table: climb, AoA the wing meets vs commanded, time in thermal, end."""
+    print(f"u = {report['wind_mps']:g} m/s, figures after the first {report.get('settle_s', 0):g} s")
+    print(f"{'plant':16s} {'climb':>8s} {'aero AoA':>9s} {'cmd AoA':>8s} {'in thermal':>10s} "
+          f"{'radius':>7s} {'airspeed':>8s}  ended")
+    for name, s in report["summaries"].items():
+        print(f"{name:16s} {s['mean_climb_mps']:+8.2f} {s['mean_aero_alpha_deg']:9.2f} "
+              f"{s['mean_commanded_alpha_deg']:8.2f} {100 * s['time_in_thermal_frac']:9.0f}% "
+              f"{s['mean_circling_radius_m']:7.1f} {s['mean_airspeed_mps']:8.1f}  {s['ended_by']}")
+    if out is not None:
+        print(f"report written to {out}")
+
+
+def _env_options(kind: str, base: dict[str, Any], observed_velocity: str) -> dict[str, Any]:
+    """Env options of one plant for a policy trained with ``base``: the plant and
+    formulation change, the sensor (observed velocity) stays the one it was trained on."""
+    plant = "jsbsim" if kind == "jsbsim" else "pointmass"
+    opts = {**base, "plant": plant, "dynamics": None if kind == "jsbsim" else kind,
+            "observed_velocity": observed_velocity}
+    if base.get("plant", "pointmass") != plant:
+        opts.pop("plant_options", None)  # options of the other plant's constructor
+    return opts
 
 
 def compare_policy(
@@ -215,69 +194,59 @@ def compare_policy(
     seed: int = 0,
     env_options: dict[str, Any] | None = None,
     settle_s: float = 10.0,
+    plants: Sequence[str] | None = None,
 ) -> dict[str, Any]:
-    """Fly one policy (controller name or model .zip) through the env on both plants.
+    """Fly one policy (controller name or model .zip) through the env on each plant.
 
-    Both episodes use the vulture glider, the same seed (so the same start, heading and
-    thermal) and the same fixed wind; the policy sees each plant's own observations, so
-    the report shows how a policy transfers between the plants.
+    Every episode uses the vulture glider, the same fixed wind and the start the env
+    draws from ``seed``, read as air-relative and passed to every plant as its equivalent
+    (:func:`equivalent_initial`), so all start from one physical state. The policy sees
+    each plant's own observations through the sensor it was trained with (the
+    observed velocity of its run config), so the report shows how it transfers.
     """
-    from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+    from gymnasium.utils import seeding
+
+    from thermalsoar.envs.config import EnvConfig
+    from thermalsoar.envs.soaring_env import ThermalSoaringEnv, sample_start
     from thermalsoar.training.policy import env_options_for, load_policy
 
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    options = {**env_options_for(agent), **(env_options or {}), "glider": "vulture", "episode_s": duration_s}
-    flights: dict[str, list[PlantState]] = {}
-    summaries: dict[str, FlightSummary] = {}
-    initial = InitialCondition()
-    atmosphere = Atmosphere()
-    for name in ("pointmass", "jsbsim"):
-        env = ThermalSoaringEnv(**{**options, "plant": name})
-        policy = load_policy(agent, env.config)
-        obs, info = env.reset(seed=seed, options={"wind_mps": wind_mps})
-        states = [env.plant.state]
-        done, ended = False, "duration"
-        while not done:
-            obs, _, terminated, truncated, info = env.step(policy(obs, info))
-            done = terminated or truncated
-            if info["termination"] != "diverged":
-                states.append(env.plant.state)
-            if terminated:
-                ended = info["termination"]
-        s0 = states[0]
-        initial = InitialCondition(north_m=s0.north_m, east_m=s0.east_m, height_m=s0.height_m,
-                                   airspeed_mps=s0.airspeed_mps, flight_path_rad=s0.flight_path_rad,
-                                   heading_rad=s0.heading_rad, bank_rad=s0.bank_rad, alpha_rad=s0.alpha_rad)
-        atmosphere = env.atmosphere
-        flights[name] = states
-        summaries[name] = summarise(name, states, atmosphere, ended, settle_s)
-        env.close()
-    return write_report(out, flights, summaries, initial, atmosphere, duration_s)
-
-
-def _markdown(summaries: dict[str, FlightSummary], diff: dict[str, Any]) -> str:
-    fields = [k for k in asdict(next(iter(summaries.values()))) if k != "plant"]
-    lines = ["# Point-mass vs JSBSim", "", "| figure | " + " | ".join(summaries) + " |",
-             "|---|" + "---|" * len(summaries)]
-    for f in fields:
-        cells = []
-        for s in summaries.values():
-            v = getattr(s, f)
-            cells.append(f"{v:.3f}" if isinstance(v, float) else str(v))
-        lines.append(f"| {f} | " + " | ".join(cells) + " |")
-    if diff:
-        lines += ["", f"Differences ({diff['of']}):", ""]
-        lines += [f"- {k}: {v:+.3f}" for k, v in diff.items() if k != "of"]
-    lines += ["", "![trajectories](trajectories.png)", ""]
-    return "\n".join(lines)
+    _check_times(duration_s, 1.0)
+    kinds = plant_kinds(plants)
+    base = {**env_options_for(agent), **(env_options or {}), "glider": "vulture", "episode_s": duration_s}
+    observed = EnvConfig().replace(**base).observed_velocity
+    probe = EnvConfig().replace(**_env_options("air", base, observed))
+    atmosphere, initial = sample_start(probe, seeding.np_random(seed)[0], probe.wind_range_mps,
+                                       probe.start_distance_m, {"wind_mps": wind_mps})
+    flights: dict[str, Flight] = {}
+    for kind in kinds:
+        env = ThermalSoaringEnv(**_env_options(kind, base, observed))
+        try:
+            policy = load_policy(agent, env.config)
+            ic = equivalent_initial(initial, atmosphere, env.config.dynamics)
+            start = {k: getattr(ic, k) for k in ("north_m", "east_m", "height_m", "heading_rad", "airspeed_mps",
+                                                 "flight_path_rad")}
+            obs, info = env.reset(seed=seed, options={"wind_mps": wind_mps, "start": start})
+            flight = Flight([env.plant.state], [tuple(info["commands_rad"][:2])], "duration", env.atmosphere)
+            done = False
+            while not done:
+                obs, _, terminated, truncated, info = env.step(policy(obs, info))
+                done = terminated or truncated
+                if info["termination"] != "diverged":
+                    flight.states.append(env.plant.state)
+                    flight.commanded.append(tuple(info["commands_rad"][:2]))
+                if terminated:
+                    flight.ended = info["termination"]
+            flights[LABELS[kind]] = flight
+        finally:
+            env.close()
+    return write_report(Path(out_dir), flights, atmosphere, initial, duration_s, settle_s)
 
 
 # -- command line ------------------------------------------------------------------------
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     """Register ``compare`` on an argparse subparsers object."""
     p = subparsers.add_parser(
-        "compare", help="fly the same commands through the point-mass and the JSBSim plant",
+        "compare", help="fly the same commands or policy through JSBSim and the point-mass 'air' and 'paper' models",
         description=__doc__.splitlines()[0],
     )
     p.add_argument("--wind-mps", type=float, default=0.0, help="mean wind u (m/s)")
@@ -286,8 +255,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--duration-s", type=float, default=60.0)
     p.add_argument("--out", type=Path, default=Path("compare_out"), help="report folder")
     p.add_argument("--seed", type=int, default=0, help="seed of the start heading")
+    p.add_argument("--plants", nargs="+", choices=PLANT_KINDS, default=list(PLANT_KINDS),
+                   help="which to fly: JSBSim and the point-mass formulations 'air' and 'paper' (default: all)")
     p.add_argument("--agent", default=None,
-                   help="fly this policy through the env on both plants instead of fixed commands "
+                   help="fly this policy through the env on each plant instead of fixed commands "
                         "('circling', 'straight' or a model .zip; random start from --seed)")
     p.set_defaults(func=run_compare)
     return p
@@ -295,10 +266,11 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def run_compare(args: argparse.Namespace) -> int:
     """Circle from a random heading, 25 m from the thermal's start, at a fixed bank/AoA
-    (or, with --agent, fly that policy through the env on both plants)."""
+    (or, with --agent, fly that policy through the env on each plant)."""
     if args.agent:
-        report = compare_policy(args.agent, args.out, args.wind_mps, args.duration_s, args.seed)
-        _print_summaries(report, args.out)
+        report = compare_policy(args.agent, args.out, args.wind_mps, args.duration_s, args.seed,
+                                plants=args.plants)
+        print_summaries(report, args.out)
         return 0
     if not -50.0 <= args.bank_deg <= 50.0:
         raise ConfigError(f"--bank-deg must be in [-50, 50], got {args.bank_deg}")
@@ -314,14 +286,6 @@ def run_compare(args: argparse.Namespace) -> int:
     initial = InitialCondition(north_m=north, east_m=east, heading_rad=heading,
                                airspeed_mps=12.0, bank_rad=bank, alpha_rad=alpha)
     atm = Atmosphere(ThermalConfig(), wind_mps=args.wind_mps)
-    report = compare_plants([(0.0, bank, alpha)], args.out, initial, atm, args.duration_s)
-    _print_summaries(report, args.out)
+    report = compare_plants([(0.0, bank, alpha)], args.out, initial, atm, args.duration_s, plants=args.plants)
+    print_summaries(report, args.out)
     return 0
-
-
-def _print_summaries(report: dict[str, Any], out: Path) -> None:
-    for name, s in report["summaries"].items():
-        print(f"{name:10s} climb {s['mean_climb_mps']:+.2f} m/s  radius "
-              f"{s['mean_circling_radius_m']:.1f} m  airspeed {s['mean_airspeed_mps']:.1f} m/s"
-              f"  ({s['ended_by']})")
-    print(f"report written to {out}")

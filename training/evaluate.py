@@ -9,6 +9,11 @@ pipeline can be tested without training.
 
 Outputs in the output folder: ``evaluation.json`` (per-u table, bounds, per-episode
 rows), ``evaluation.csv`` (the per-u table) and the figures of :mod:`plots`.
+
+``--wind-check [U]`` flies the same episodes again with the observation's wind channel
+reporting U (default: the middle of the training wind range) and again with theta = 0
+in every frame, and reports the paired losses (:mod:`thermalsoar.training.wind_check`):
+``wind_check`` in the JSON, its columns in the CSV, a second printed table.
 """
 
 from __future__ import annotations
@@ -60,9 +65,12 @@ def controller_actor(name: str, env: Any) -> Actor:
 
 
 def run_episode(env: Any, act: Actor, wind_mps: float, seed: int, record: bool = False) -> dict[str, Any]:
-    """One seeded episode; the summary plus bank/alpha spread (and samples when ``record``)."""
+    """One seeded episode; the summary plus bank/alpha spread (and samples when ``record``).
+
+    ``env`` may be wrapped (the wind check's observation wrappers)."""
+    base = env.unwrapped
     obs, info = env.reset(seed=seed, options={"wind_mps": float(wind_mps)})
-    theta_i = env.config.observation.index("theta") if "theta" in env.config.observation else None
+    theta_i = base.config.observation.index("theta") if "theta" in base.config.observation else None
     banks, alphas, rel, climbs, thetas = [], [], [], [], []
     while True:
         obs, _, terminated, truncated, info = env.step(act(obs, info))
@@ -78,7 +86,7 @@ def run_episode(env: Any, act: Actor, wind_mps: float, seed: int, record: bool =
     row.update(seed=int(seed), bank_std_deg=float(np.degrees(np.std(banks))),
                alpha_std_deg=float(np.degrees(np.std(alphas))))
     if record:
-        tr = env.trajectory
+        tr = base.trajectory
         row["samples"] = {"relative_ne_m": np.asarray(rel).tolist(), "climb_mps": climbs, "theta_deg": thetas,
                           "trajectory": {k: list(map(float, tr[k])) for k in
                                          ("time_s", "north_m", "east_m", "height_m", "centre_north_m")}}
@@ -89,54 +97,81 @@ def run_episode(env: Any, act: Actor, wind_mps: float, seed: int, record: bool =
 _WORKER: dict[str, Any] = {}
 
 
-def _init_worker(source: dict[str, Any], env_options: dict[str, Any]) -> None:
+def _init_worker(source: dict[str, Any], env_options: dict[str, Any], check: tuple | None = None) -> None:
     import torch
 
     torch.set_num_threads(1)
     env = make_env(env_options)
+    envs = {"normal": env}
+    if check is not None:
+        from thermalsoar.training.wind_check import variant_envs
+
+        envs.update(variant_envs(env, *check))
     if source["kind"] == "controller":
         act = controller_actor(source["name"], env)
+    elif source["kind"] == "callable":  # tests and experiments: source["make"](env) -> actor
+        act = source["make"](env)
     else:
         from thermalsoar.training.policy import load_model
 
         act = policy_actor(load_model(source["path"], source["algorithm"]))
-    _WORKER.update(env=env, act=act)
+    _WORKER.update(env=env, envs=envs, act=act)
 
 
-def _work(job: tuple[float, int, int, bool]) -> dict[str, Any]:
-    wind, index, seed, record = job
-    row = run_episode(_WORKER["env"], _WORKER["act"], wind, seed, record)
+def _work(job: tuple[float, int, int, bool, str]) -> dict[str, Any]:
+    wind, index, seed, record, variant = job
+    row = run_episode(_WORKER["envs"][variant], _WORKER["act"], wind, seed, record)
     row["index"] = index
+    if variant != "normal":
+        row["variant"] = variant
     return row
 
 
 def evaluate(source: dict[str, Any], env_options: dict[str, Any], winds: Sequence[float], episodes: int,
-             base_seed: int = 0, workers: int = 1, record_episodes: int = 5) -> dict[str, Any]:
-    """Run the protocol; ``source`` is {"kind": "controller", "name"} or {"kind": "model", "path", "algorithm"}.
+             base_seed: int = 0, workers: int = 1, record_episodes: int = 5,
+             wind_check: float | None = None) -> dict[str, Any]:
+    """Run the protocol; ``source`` is {"kind": "controller", "name"}, {"kind": "model",
+    "path", "algorithm"} or {"kind": "callable", "name", "make"} (``make(env)`` -> actor).
 
     The first ``record_episodes`` episodes at each u keep their samples (positions,
-    climb rate, theta, trajectory) for the figures.
+    climb rate, theta, trajectory) for the figures. ``wind_check`` (a reported u, m/s)
+    also flies every episode with the wind channel reporting it and with theta = 0,
+    adding ``result["wind_check"]`` (see :mod:`thermalsoar.training.wind_check`).
     """
-    jobs = [(float(u), i, episode_seed(base_seed, u, i), i < record_episodes)
+    jobs = [(float(u), i, episode_seed(base_seed, u, i), i < record_episodes, "normal")
             for u in winds for i in range(episodes)]
+    check = None
+    if wind_check is not None:
+        from thermalsoar.envs.config import EnvConfig
+        from thermalsoar.training.wind_check import variants_for
+
+        check = (float(wind_check), variants_for(EnvConfig().replace(**env_options).observation))
+        jobs += [(u, i, seed, False, v) for v in check[1] for (u, i, seed, _, _) in jobs]
     if workers > 1:
         import multiprocessing as mp
 
-        with mp.get_context("fork").Pool(workers, _init_worker, (source, env_options)) as pool:
+        with mp.get_context("fork").Pool(workers, _init_worker, (source, env_options, check)) as pool:
             rows = pool.map(_work, jobs, chunksize=max(1, len(jobs) // (4 * workers)))
     else:
-        _init_worker(source, env_options)
+        _init_worker(source, env_options, check)
         rows = [_work(j) for j in jobs]
         _WORKER["env"].close()
+    checked = [r for r in rows if "variant" in r]
+    rows = [r for r in rows if "variant" not in r]
     env = make_env(env_options)
     bounds = env.bounds
     env.close()
     table = [summarize_wind(u, [r for r in rows if r["wind_mps"] == u], bounds) for u in map(float, winds)]
-    return {"source": {k: str(v) for k, v in source.items()}, "env_options": env_options,
-            "base_seed": base_seed, "episodes_per_wind": episodes,
-            "bounds": {"v_base_mps": bounds.v_base_mps, "v_opt_mps": bounds.v_opt_mps,
-                       "circle": bounds.circle.as_dict(), "glide": bounds.glide.as_dict()},
-            "table": table, "episodes": rows}
+    result = {"source": {k: str(v) for k, v in source.items()}, "env_options": env_options,
+              "base_seed": base_seed, "episodes_per_wind": episodes,
+              "bounds": {"v_base_mps": bounds.v_base_mps, "v_opt_mps": bounds.v_opt_mps,
+                         "circle": bounds.circle.as_dict(), "glide": bounds.glide.as_dict()},
+              "table": table, "episodes": rows}
+    if check is not None:
+        from thermalsoar.training.wind_check import summarize
+
+        result["wind_check"] = summarize(rows, checked, winds, *check)
+    return result
 
 
 def summarize_wind(u: float, rows: list[dict[str, Any]], bounds: Any) -> dict[str, Any]:
@@ -161,11 +196,19 @@ def write_results(result: dict[str, Any], out: Path, figures: bool = True) -> li
     out.mkdir(parents=True, exist_ok=True)
     slim = {**result, "episodes": [{k: v for k, v in r.items() if k != "samples"} for r in result["episodes"]]}
     (out / "evaluation.json").write_text(json.dumps(slim, indent=1))
+    fields, extra = list(TABLE_FIELDS), {}
+    if "wind_check" in result:  # its columns after the table's, row by row
+        from thermalsoar.training.wind_check import csv_fields
+
+        fields += csv_fields(result["wind_check"]["variants"])
+        extra = {r["wind_mps"]: r for r in result["wind_check"]["table"]}
     with (out / "evaluation.csv").open("w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=TABLE_FIELDS)
+        w = csv.DictWriter(fh, fieldnames=fields, extrasaction="ignore")
         w.writeheader()
         for row in result["table"]:
-            w.writerow({**row, "terminations": ";".join(f"{k}:{v}" for k, v in sorted(row["terminations"].items()))})
+            merged = {**extra.get(row["wind_mps"], {}), **row}
+            w.writerow({k: ";".join(f"{a}:{b}" for a, b in sorted(v.items())) if isinstance(v, dict) else v
+                        for k, v in merged.items()})
     paths = [out / "evaluation.json", out / "evaluation.csv"]
     if figures:
         from thermalsoar.training.plots import evaluation_figures
@@ -230,7 +273,10 @@ def _handler(args: argparse.Namespace) -> int:
         raise ConfigError(f"--episodes must be >= 1, got {args.episodes}")
     winds = [float(u) for u in args.winds]
     workers = args.workers or min(2, os.cpu_count() or 1)
-    result = evaluate(source, env_options, winds, args.episodes, args.seed, workers)
+    from thermalsoar.training.wind_check import reported_wind
+
+    check = reported_wind(args.wind_check, args.model if source["kind"] == "model" else None, env_options)
+    result = evaluate(source, env_options, winds, args.episodes, args.seed, workers, wind_check=check)
     if args.out:
         out = Path(args.out)
     elif source["kind"] == "model":
@@ -239,6 +285,10 @@ def _handler(args: argparse.Namespace) -> int:
         out = Path("runs") / f"eval-{args.controller}"
     write_results(result, out, figures=not args.no_figures)
     print(format_table(result))
+    if "wind_check" in result:
+        from thermalsoar.training.wind_check import format_table as format_check
+
+        print(format_check(result["wind_check"]))
     print(f"written to {out}")
     return 0
 
@@ -258,5 +308,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, default=0, help="processes (default: up to 2)")
     p.add_argument("--out", help="output folder (default: next to the model, or runs/eval-CONTROLLER)")
     p.add_argument("--no-figures", action="store_true", help="tables only")
+    p.add_argument("--wind-check", nargs="?", const="midpoint", default=None, metavar="U",
+                   help="also fly every episode told the wrong u (the wind channel reports U m/s; alone: the "
+                        "middle of the training wind range) and with theta = 0, and report the losses")
     p.set_defaults(func=_handler)
     return p

@@ -185,3 +185,41 @@ def learning_curve_figure(csv_path: Path, path: Path, bounds: dict[str, float] |
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def compare_figure(report: dict[str, Any], path: Path) -> Path:
+    """The plant comparison (:mod:`compare`): the track relative to the moving thermal
+    centre, height, climb rate, airspeed, the AoA the wing meets (solid) against the
+    commanded one (dashed), and bank (solid) against its command (dashed), per plant."""
+    fig, axes = plt.subplots(2, 3, figsize=(15, 8))
+    track, height, climb, speed, alpha, bank = axes.flat
+    for k, (name, s) in enumerate(report["series"].items()):
+        c = f"C{k}"
+        t = s["time_s"]
+        track.plot(s["rel_east_m"], s["rel_north_m"], color=c, lw=1, label=name)
+        track.plot(s["rel_east_m"][:1], s["rel_north_m"][:1], "o", color=c, ms=4)
+        height.plot(t, s["height_m"], color=c, label=name)
+        climb.plot(t, s["climb_mps"], color=c, label=name)
+        speed.plot(t, s["airspeed_mps"], color=c, label=name)
+        alpha.plot(t, s["aero_alpha_deg"], color=c, label=f"{name}: wing")
+        alpha.plot(t, s["alpha_cmd_deg"], color=c, ls="--", lw=1, label=f"{name}: commanded")
+        bank.plot(t, s["bank_deg"], color=c, label=name)
+        bank.plot(t, s["bank_cmd_deg"], color=c, ls="--", lw=1)
+    track.add_patch(plt.Circle((0.0, 0.0), 80.0, fill=False, ls=":", color="k", lw=1))
+    track.plot([0.0], [0.0], "k+", ms=10)
+    track.set(xlabel="east - centre (m)", ylabel="north - centre, downwind (m)",
+              title="track relative to the moving thermal centre (ring: 80 m)")
+    track.set_aspect("equal", adjustable="datalim")
+    height.set(xlabel="time (s)", ylabel="height (m)", title="height")
+    climb.set(xlabel="time (s)", ylabel="climb rate (m/s)", title="climb rate")
+    speed.set(xlabel="time (s)", ylabel="airspeed (m/s)", title="airspeed")
+    alpha.set(xlabel="time (s)", ylabel="deg", title="AoA the wing meets (solid) vs commanded (dashed)")
+    bank.set(xlabel="time (s)", ylabel="deg", title="bank (solid) vs commanded (dashed)")
+    for ax in axes.flat:
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle(f"plant comparison at u = {report['wind_mps']:g} m/s")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path

@@ -105,3 +105,97 @@ def test_untrained_policy_does_not_climb_on_the_shipped_protocol(tmp_path):
     source = {"kind": "model", "path": str(tmp_path / "untrained.zip"), "algorithm": "ppo"}
     row = evaluate(source, options, [3.0], episodes=10, base_seed=0, record_episodes=0)["table"][0]
     assert row["climb_mean_mps"] < 0.0
+
+
+# -- wind sensitivity check ------------------------------------------------------------------
+SHORT = {"episode_s": 30.0}
+
+
+def _wind_reader(env):
+    """A deterministic pilot whose bank target depends on the observed wind and theta."""
+    import math
+
+    import numpy as np
+
+    cfg = env.unwrapped.config
+    w, t = cfg.observation.index("wind"), cfg.observation.index("theta")
+    step = cfg.action_limits().bank_step_rad
+
+    def act(obs, info):
+        target = math.radians(25.0 + 15.0 * float(obs[w]) + 10.0 * float(obs[t]))
+        return np.array([np.clip((target - info["commands_rad"][0]) / step, -1.0, 1.0), 0.0], dtype=np.float32)
+
+    return act
+
+
+def test_wind_check_wrapper_rewrites_only_wind_and_theta_of_every_frame():
+    import numpy as np
+
+    from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+    from thermalsoar.training.wind_check import WindCheckObservation
+
+    env = ThermalSoaringEnv(memory=3)
+    shape = (4, len(env.config.observation))
+    w, t = env.config.observation.index("wind"), env.config.observation.index("theta")
+    raw, _ = env.reset(seed=5, options={"wind_mps": 3.0})
+    told = WindCheckObservation(env, reported_wind_mps=5.0)
+    lied, _ = told.reset(seed=5, options={"wind_mps": 3.0})
+    raw, lied = raw.reshape(shape), lied.reshape(shape)
+    assert raw[:, w] == pytest.approx((3.0 - 5.0) / 5.0) and lied[:, w] == pytest.approx(0.0, abs=1e-7)
+    others = [i for i in range(shape[1]) if i != w]
+    assert np.array_equal(lied[:, others], raw[:, others])
+    blind = WindCheckObservation(env, zero_theta=True)
+    obs, *_ = blind.step(np.zeros(2, np.float32))
+    obs = obs.reshape(shape)
+    assert np.all(obs[:, t] == 0.0) and obs[0, w] == pytest.approx(-0.4)
+    with pytest.raises(ConfigError, match="reported_wind_mps"):
+        WindCheckObservation(env, reported_wind_mps=25.0)
+    with pytest.raises(ConfigError, match="'wind'"):
+        WindCheckObservation(ThermalSoaringEnv(observation=("airspeed", "climb")), reported_wind_mps=3.0)
+
+
+def test_wind_check_costs_the_circling_controller_nothing(tmp_path):
+    """The controller ignores its observation: every paired difference is exactly zero,
+    and the normal figures are the evaluation's own."""
+    result = evaluate(CIRCLING, SHORT, [1.0, 3.0], episodes=2, record_episodes=0, wind_check=5.0)
+    check = result["wind_check"]
+    assert check["variants"] == ["wrong_u", "theta0"] and len(check["episodes"]) == 8
+    for row, normal in zip(check["table"], result["table"], strict=True):
+        assert row["climb_normal_mps"] == normal["climb_mean_mps"] and row["eta_normal"] == normal["eta_mean"]
+        for v in ("wrong_u", "theta0"):
+            assert row[f"d_climb_{v}_mps"] == 0.0 and row[f"d_eta_{v}"] == 0.0 and row[f"d_climb_{v}_se"] == 0.0
+    write_results(result, tmp_path, figures=False)
+    rows = list(csv.DictReader((tmp_path / "evaluation.csv").open()))
+    assert [float(r["d_climb_wrong_u_mps"]) for r in rows] == [0.0, 0.0]
+    assert float(rows[1]["reported_wind_mps"]) == 5.0
+    assert json.loads((tmp_path / "evaluation.json").read_text())["wind_check"]["reported_wind_mps"] == 5.0
+    plain = evaluate(CIRCLING, SHORT, [1.0, 3.0], episodes=2, record_episodes=0)
+    assert "wind_check" not in plain and plain["episodes"] == result["episodes"]
+
+
+def test_wind_check_sees_a_policy_that_reads_the_wind():
+    source = {"kind": "callable", "name": "wind-reader", "make": _wind_reader}
+    result = evaluate(source, SHORT, [3.0], episodes=2, record_episodes=0, wind_check=5.0)
+    row = result["wind_check"]["table"][0]
+    assert abs(row["d_climb_wrong_u_mps"]) > 1e-3 and abs(row["d_climb_theta0_mps"]) > 1e-3
+    b = result["bounds"]
+    assert row["d_eta_wrong_u"] == pytest.approx(row["d_climb_wrong_u_mps"] / (b["v_opt_mps"] - b["v_base_mps"]))
+    assert row["d_climb_theta0_mps"] == pytest.approx(row["climb_theta0_mps"] - row["climb_normal_mps"])
+    assert row["d_climb_wrong_u_se"] > 0.0
+    parallel = evaluate(source, SHORT, [3.0], episodes=2, record_episodes=0, wind_check=5.0, workers=2)
+    assert parallel["wind_check"] == result["wind_check"]
+
+
+def test_wind_check_option_and_its_reported_wind(tmp_path, capsys):
+    from thermalsoar.training.wind_check import reported_wind
+
+    assert reported_wind(None, None, {}) is None
+    assert reported_wind("midpoint", None, {}) == 3.0  # the env's default range, 0..6 m/s
+    assert reported_wind("midpoint", str(AGENTS / "pointmass_nominal" / "model.zip"), {}) == 4.0  # 0..8 m/s
+    with pytest.raises(ConfigError, match="--wind-check"):
+        reported_wind("-1", None, {})
+    argv = ["evaluate", "--controller", "circling", "--episodes", "1", "--winds", "3", "--workers", "1",
+            "--env", "episode_s=10", "--no-figures", "--out", str(tmp_path), "--wind-check", "2"]
+    assert cli.main(argv) == 0
+    assert "wind check: wrong u = the wind channel reports 2 m/s" in capsys.readouterr().out
+    assert "d_eta_theta0_se" in (tmp_path / "evaluation.csv").read_text().splitlines()[0]

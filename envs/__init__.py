@@ -1,9 +1,13 @@
 """Gymnasium environments, atmosphere and plants of thermalsoar.
 
 Importing this package registers ``thermalsoar/ThermalSoaring-v0``.
+:class:`PointMassVecEnv` (N point-mass envs stepped as arrays, an SB3 VecEnv) is
+imported on first use, so importing the package does not import Stable-Baselines3.
 """
 
 from __future__ import annotations
+
+from typing import Any
 
 import gymnasium
 
@@ -22,4 +26,12 @@ def register_envs() -> None:
 
 register_envs()
 
-__all__ = ["ENV_ID", "register_envs"]
+__all__ = ["ENV_ID", "PointMassVecEnv", "register_envs"]
+
+
+def __getattr__(name: str) -> Any:
+    if name == "PointMassVecEnv":
+        from thermalsoar.envs.vec_env import PointMassVecEnv
+
+        return PointMassVecEnv
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -11,6 +11,12 @@ the current frame with the ``memory`` previous ones (newest first).
 The scaling ranges are fixed (not taken from the run's limits) so that a policy keeps
 meaning the same thing when a curriculum widens the wind range or an evaluation uses
 other limits.
+
+The batched env (:mod:`thermalsoar.envs.vec_env`) builds the frames of N gliders at
+once with the array twins here (:func:`theta_rad_array`,
+:meth:`ObservationBuilder.physical_array`, :meth:`ObservationBuilder.scale`), which
+compute element by element what the scalar calls compute, so both envs see the same
+numbers.
 """
 
 from __future__ import annotations
@@ -70,6 +76,16 @@ def theta_rad(heading_rad: float, wind_north_mps: float, wind_east_mps: float, b
         wind_course = math.atan2(wind_east_mps, wind_north_mps)
     theta = (heading_rad - wind_course) % (2.0 * math.pi) - math.pi  # headwind -> 0
     return -theta if bank_rad < 0.0 else theta
+
+
+def theta_rad_array(
+    heading_rad: np.ndarray, wind_north_mps: np.ndarray, wind_east_mps: np.ndarray, bank_rad: np.ndarray
+) -> np.ndarray:
+    """:func:`theta_rad` of many samples at once (arrays that broadcast together)."""
+    calm = (wind_north_mps == 0.0) & (wind_east_mps == 0.0)
+    wind_course = np.where(calm, 0.0, np.arctan2(wind_east_mps, wind_north_mps))
+    theta = np.mod(heading_rad - wind_course, 2.0 * math.pi) - math.pi
+    return np.where(bank_rad < 0.0, -theta, theta)
 
 
 class ObservationBuilder:
@@ -138,16 +154,75 @@ class ObservationBuilder:
                 values.append(s.wing_updraft_diff_mps)
         return np.array(values)
 
+    def physical_array(
+        self,
+        airspeed_mps: np.ndarray,
+        climb_mps: np.ndarray,
+        bank_rad: np.ndarray,
+        alpha_rad: np.ndarray,
+        heading_rad: np.ndarray,
+        wind_north_mps: np.ndarray,
+        wind_east_mps: np.ndarray,
+        distance_m: np.ndarray | None = None,
+        wing_updraft_diff_mps: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """:meth:`physical` of n samples given as arrays of shape (n,): shape (n, variables).
+
+        The privileged inputs are only read when observed (None otherwise is fine).
+        """
+        columns = []
+        for v in self.variables:
+            if v == "airspeed":
+                columns.append(airspeed_mps)
+            elif v == "climb":
+                columns.append(climb_mps)
+            elif v == "bank":
+                columns.append(bank_rad)
+            elif v == "alpha":
+                columns.append(alpha_rad)
+            elif v == "theta":
+                columns.append(theta_rad_array(heading_rad, wind_north_mps, wind_east_mps, bank_rad))
+            elif v == "wind":
+                columns.append(np.hypot(wind_north_mps, wind_east_mps))
+            elif v == "distance":
+                columns.append(distance_m)
+            else:
+                columns.append(wing_updraft_diff_mps)
+        return np.stack([np.asarray(c, dtype=float) for c in columns], axis=-1)
+
+    @property
+    def has_noise(self) -> bool:
+        """Whether any variable has sensor noise (then frames need a generator)."""
+        return self._has_noise
+
+    def check_finite(self, x: np.ndarray) -> None:
+        """ValueError naming the variables of ``x`` (physical, last axis) that are not finite."""
+        finite = np.isfinite(x)
+        if not np.all(finite):
+            bad_columns = ~np.all(finite.reshape(-1, len(self.variables)), axis=0)
+            bad = [v for v, b in zip(self.variables, bad_columns) if b]
+            raise ValueError(f"non-finite sensor value(s) for {bad}")
+
+    def add_noise(self, x: np.ndarray, rng: np.random.Generator | None) -> np.ndarray:
+        """One frame's physical values plus the configured noise, drawn from ``rng``.
+
+        One ``normal`` draw per variable (also for noiseless ones), so a generator is
+        consumed the same way whichever variables are noisy.
+        """
+        if not self._has_noise:
+            return x
+        if rng is None:
+            raise ValueError("sensor noise is configured: pass the random generator")
+        return x + rng.normal(0.0, 1.0, size=x.shape) * self._noise
+
+    def scale(self, x: np.ndarray) -> np.ndarray:
+        """Physical values (last axis: the variables) scaled and clipped to [-1, 1]."""
+        return np.clip((x - self._centre) * self._inv_half, -1.0, 1.0)
+
     def _frame(self, s: SensorSample, rng: np.random.Generator | None) -> np.ndarray:
         x = self.physical(s)
-        if not np.all(np.isfinite(x)):
-            bad = [v for v, xi in zip(self.variables, x) if not math.isfinite(xi)]
-            raise ValueError(f"non-finite sensor value(s) for {bad}")
-        if self._has_noise:
-            if rng is None:
-                raise ValueError("sensor noise is configured: pass the random generator")
-            x = x + rng.normal(0.0, 1.0, size=x.shape) * self._noise
-        return np.clip((x - self._centre) * self._inv_half, -1.0, 1.0)
+        self.check_finite(x)
+        return self.scale(self.add_noise(x, rng))
 
     def reset(self, sample: SensorSample, rng: np.random.Generator | None = None) -> np.ndarray:
         """Start a new episode: the memory is filled with the first frame."""

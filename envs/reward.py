@@ -9,9 +9,13 @@
 
 The terms are returned separately so they can be logged; the reward is their sum.
 Disabled terms are reported as 0.0 so every step's dict has the same keys.
+:func:`reward_term_arrays` is the same for N envs at once (the batched env); element i
+of each array is what :func:`reward_terms` gives for env i.
 """
 
 from __future__ import annotations
+
+import numpy as np
 
 from thermalsoar.envs.config import REWARD_TERMS, EnvConfig
 
@@ -36,3 +40,36 @@ def reward_terms(
     if crashed and "crash" in enabled:
         terms["crash"] = -config.crash_penalty
     return terms
+
+
+def reward_term_arrays(
+    config: EnvConfig,
+    climb_mps: np.ndarray,
+    distance_m: np.ndarray,
+    unstable: np.ndarray,
+    crashed: np.ndarray,
+    seconds_left: np.ndarray,
+) -> dict[str, np.ndarray]:
+    """:func:`reward_terms` of n envs: arrays of shape (n,) in, one array per term out."""
+    enabled = config.reward_terms
+    zero = np.zeros(np.shape(climb_mps))
+    terms = dict.fromkeys(REWARD_TERMS, zero)
+    if "climb" in enabled:
+        terms["climb"] = np.asarray(climb_mps, dtype=float)
+    if "center" in enabled:
+        terms["center"] = -np.asarray(distance_m, dtype=float) / config.center_scale_m
+    if "stability" in enabled:
+        left = np.maximum(seconds_left, 0.0)
+        terms["stability"] = np.where(unstable, -config.stability_penalty_per_s * left, 0.0)
+    if "crash" in enabled:
+        terms["crash"] = np.where(crashed, -config.crash_penalty, 0.0)
+    return terms
+
+
+def total_reward(terms: dict[str, np.ndarray]) -> np.ndarray:
+    """The reward: the terms summed in :data:`REWARD_TERMS` order, as the scalar env's
+    ``sum(terms.values())`` adds them (floating-point sums depend on the order)."""
+    total = 0.0
+    for name in REWARD_TERMS:
+        total = total + terms[name]
+    return total

@@ -11,7 +11,7 @@ Layout of a config file::
     seed: 0
     plant: pointmass          # or jsbsim (overrides env.plant)
     n_envs: 1
-    vec_env: auto             # subproc, dummy, or auto (subproc for JSBSim only)
+    vec_env: auto             # batched, subproc, dummy, or auto (batched point-mass, subproc JSBSim)
     total_steps: null         # null: the sum of the curriculum stage lengths
     checkpoint_every: 50000   # env steps (= simulated seconds, decision_s = 1)
     algorithm: {name: ddpg, learning_rate: 1.0e-3, actor: [200, 200], critic: [200, 200], ...}
@@ -40,7 +40,7 @@ OFF_POLICY = ("ddpg", "td3", "sac")
 NOISE_TYPES = ("none", "normal", "ou")
 GATE_MODES = ("early", "required")
 PLANTS = ("pointmass", "jsbsim")
-VEC_ENVS = ("auto", "subproc", "dummy")
+VEC_ENVS = ("auto", "batched", "subproc", "dummy")
 LR_SCHEDULES = ("constant", "linear")
 
 
@@ -190,9 +190,10 @@ class TrainConfig:
     seed: int = 0
     plant: str = "pointmass"
     n_envs: int = 1
-    #: how n_envs > 1 run: "subproc" (one process each), "dummy" (in the learner's process:
-    #: best for the point-mass plant, whose step costs less than the inter-process hop) or
-    #: "auto" (subproc for JSBSim, dummy for the point-mass plant)
+    #: how the n_envs envs run: "batched" (point-mass only: all of them as arrays in the
+    #: learner's process, :class:`~thermalsoar.envs.vec_env.PointMassVecEnv`), "subproc"
+    #: (one process each, for JSBSim), "dummy" (one after the other in the learner's
+    #: process) or "auto" (batched for the point-mass plant, subproc for JSBSim)
     vec_env: str = "auto"
     total_steps: int | None = None
     checkpoint_every: int = 50_000
@@ -305,6 +306,9 @@ def from_dict(data: dict[str, Any]) -> TrainConfig:
         _num("monitor.every", m.every, 1, 10**10, integer=True)
         _num("monitor.episodes", m.episodes, 1, 10_000, integer=True)
         _num("monitor.wind_mps", m.wind_mps, 0.0, 20.0)
+    if cfg.vec_env == "batched" and cfg.plant != "pointmass":
+        raise ConfigError(f"vec_env 'batched' flies the point-mass plant only, got plant {cfg.plant!r}; "
+                          "use subproc, dummy or auto")
     env_cfg = cfg.env_config()  # unknown or out-of-range env options raise here, by name
     for i, s in enumerate(cfg.curriculum):
         try:

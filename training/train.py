@@ -37,16 +37,30 @@ def make_soaring_env(**options: Any):
     return ThermalSoaringEnv(**options)
 
 
-def build_vec_env(cfg: TrainConfig, seed: int, normalizer: Path | None = None):
-    """The training envs; with ``normalize_reward`` wrapped in a reward-only VecNormalize,
-    whose running statistics are reloaded from ``normalizer`` when resuming."""
-    from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
+def vec_env_kind(cfg: TrainConfig) -> str:
+    """How the config's envs run: "auto" is "batched" for the point-mass plant (N gliders as
+    arrays, no per-env Python) and "subproc" for JSBSim (the FDM is the cost: use every core)."""
+    if cfg.vec_env != "auto":
+        return cfg.vec_env
+    return "subproc" if cfg.plant == "jsbsim" else "batched"
 
-    kind = cfg.vec_env if cfg.vec_env != "auto" else ("subproc" if cfg.plant == "jsbsim" else "dummy")
-    vec_cls = SubprocVecEnv if cfg.n_envs > 1 and kind == "subproc" else DummyVecEnv
-    env = make_vec_env(make_soaring_env, n_envs=cfg.n_envs, seed=seed, vec_env_cls=vec_cls,
-                       env_kwargs=cfg.env_options())
+
+def build_vec_env(cfg: TrainConfig, seed: int, normalizer: Path | None = None):
+    """The training envs, env i seeded ``seed + i`` (VecMonitor/Monitor add SB3's episode
+    statistics); with ``normalize_reward`` wrapped in a reward-only VecNormalize, whose
+    running statistics are reloaded from ``normalizer`` when resuming."""
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecMonitor, VecNormalize
+
+    kind = vec_env_kind(cfg)
+    if kind == "batched":
+        from thermalsoar.envs.vec_env import PointMassVecEnv
+
+        env = VecMonitor(PointMassVecEnv(cfg.n_envs, seed=seed, **cfg.env_options()))
+    else:
+        vec_cls = SubprocVecEnv if cfg.n_envs > 1 and kind == "subproc" else DummyVecEnv
+        env = make_vec_env(make_soaring_env, n_envs=cfg.n_envs, seed=seed, vec_env_cls=vec_cls,
+                           env_kwargs=cfg.env_options())
     if not cfg.algorithm.normalize_reward:
         return env
     if normalizer is not None and normalizer.is_file():
@@ -116,9 +130,28 @@ def new_run_folder(out: Path, name: str) -> Path:
     return run
 
 
+def wall_clock_limit(seconds: float):
+    """An SB3 callback that stops learning once ``seconds`` of wall-clock time have passed
+    (benchmarks compare recipes at equal wall-clock time, not at equal steps)."""
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class WallClockLimit(BaseCallback):
+        def _on_training_start(self) -> None:
+            self.deadline = time.monotonic() + seconds
+
+        def _on_step(self) -> bool:
+            return time.monotonic() < self.deadline
+
+    return WallClockLimit()
+
+
 def train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool = True,
-          threads: int = 1) -> dict[str, Any]:
-    """Train (or continue) the run in folder ``run``; returns the summary dict."""
+          threads: int = 1, max_wall_s: float | None = None) -> dict[str, Any]:
+    """Train (or continue) the run in folder ``run``; returns the summary dict.
+
+    ``threads``: torch threads of the learner. ``max_wall_s``: stop after this much
+    wall-clock time (then checkpoint, model and summary are written as at the budget's end).
+    """
     import torch
 
     from thermalsoar.training.callbacks import (
@@ -170,6 +203,8 @@ def train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool =
         if progress:
             callbacks.append(ProgressCallback(cfg.budget, lambda: f"{curriculum.index + 1}/{len(cfg.curriculum)}",
                                               stats.recent_climb))
+        if max_wall_s is not None:
+            callbacks.append(wall_clock_limit(max_wall_s))
         remaining = cfg.budget - done
         if remaining > 0:
             model.learn(total_timesteps=remaining, callback=callbacks, reset_num_timesteps=not resume,

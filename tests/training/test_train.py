@@ -87,7 +87,7 @@ def test_other_algorithms_train(tmp_path, tiny_dict, algo):
     tiny_dict["curriculum"] = [{"u_min": 0, "u_max": 2, "steps": 300}]
     tiny_dict["monitor"] = None
     tiny_dict["n_envs"] = 2 if algo == "ppo" else 1
-    tiny_dict["vec_env"] = "subproc"  # the inter-process path (auto picks dummy for the point-mass plant)
+    tiny_dict["vec_env"] = "subproc"  # the inter-process path (auto picks batched for the point-mass plant)
     summary = train(from_dict(tiny_dict), tmp_path, progress=False)
     assert summary["num_timesteps"] >= 300
     assert (tmp_path / "model.zip").is_file()
@@ -136,14 +136,70 @@ def test_vec_env_choice(tiny_dict):
     from thermalsoar.training.train import build_vec_env
 
     tiny_dict["n_envs"] = 2
-    for kind, expected in (("auto", "DummyVecEnv"), ("dummy", "DummyVecEnv"), ("subproc", "SubprocVecEnv")):
+    for kind, expected in (("auto", "PointMassVecEnv"), ("batched", "PointMassVecEnv"), ("dummy", "DummyVecEnv"),
+                           ("subproc", "SubprocVecEnv")):
         env = build_vec_env(from_dict({**tiny_dict, "vec_env": kind}), seed=0)
         try:
-            assert type(env).__name__ == expected and env.num_envs == 2
+            assert type(env.unwrapped).__name__ == expected and env.num_envs == 2
         finally:
             env.close()
     with pytest.raises(ConfigError, match="vec_env"):
         from_dict({**tiny_dict, "vec_env": "threads"})
+    with pytest.raises(ConfigError, match="batched"):
+        from_dict({**tiny_dict, "vec_env": "batched", "plant": "jsbsim"})
+
+
+def test_batched_env_is_seeded_like_make_vec_env(tiny_dict):
+    """Env i of the batched training env starts as the scalar env seeded seed + i."""
+    from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+    from thermalsoar.training.train import build_vec_env
+
+    cfg = from_dict({**tiny_dict, "n_envs": 3, "vec_env": "batched"})
+    env = build_vec_env(cfg, seed=40)
+    obs = env.reset()
+    env.close()
+    assert obs[2].tolist() == ThermalSoaringEnv(**cfg.env_options()).reset(seed=42)[0].tolist()
+
+
+def test_wall_clock_limit_stops_training_and_still_saves(tmp_path, tiny_dict):
+    from thermalsoar.training.train import train
+
+    tiny_dict.update(n_envs=4, vec_env="batched", monitor=None,
+                     algorithm={"name": "ppo", "actor": [8], "critic": [8], "n_steps": 16, "batch_size": 32})
+    summary = train(from_dict(tiny_dict), tmp_path, progress=False, max_wall_s=0.0)
+    assert summary["num_timesteps"] == 4  # stopped after the first vector step, not at the 1200-step budget
+    assert (tmp_path / "model.zip").is_file()
+
+
+@pytest.mark.slow
+def test_batched_ppo_checkpoints_and_resumes(tmp_path, tiny_dict):
+    from stable_baselines3 import PPO
+
+    from thermalsoar.training.train import train
+
+    tiny_dict.update(
+        n_envs=16, vec_env="batched", checkpoint_every=512, env={"episode_s": 20.0},
+        algorithm={"name": "ppo", "actor": [16, 16], "critic": [16, 16], "n_steps": 32, "batch_size": 128,
+                   "n_epochs": 2, "normalize_reward": True},
+        curriculum=[{"u_min": 0, "u_max": 2, "steps": 512}, {"u_min": 3, "u_max": 4, "steps": 512}],
+        monitor={"every": 512, "episodes": 1, "wind_mps": 3.0})
+    cfg = from_dict(tiny_dict)
+    train(cfg, tmp_path, progress=False)
+    state = json.loads((tmp_path / "checkpoints" / "state.json").read_text())
+    assert state["num_timesteps"] == 1024 and state["curriculum"]["index"] == 1
+    assert state["episodes"] >= 16 * 3  # 64 s of flight per env in episodes of at most 20 s
+    assert (tmp_path / "checkpoints" / state["vec_normalize"]).is_file()
+    with (tmp_path / "checkpoints" / state["vec_normalize"]).open("rb") as fh:
+        count = float(pickle.load(fh).ret_rms.count)
+    summary = train(cfg.replace(total_steps=1536), tmp_path, resume=True, progress=False)
+    assert summary["num_timesteps"] == 1536
+    resumed = json.loads((tmp_path / "checkpoints" / "state.json").read_text())
+    assert resumed["episodes"] > state["episodes"] and resumed["curriculum"]["index"] == 1
+    with (tmp_path / "checkpoints" / resumed["vec_normalize"]).open("rb") as fh:
+        assert float(pickle.load(fh).ret_rms.count) > 1.4 * count  # reward statistics carried over
+    rows = list(csv.DictReader((tmp_path / "learning_curve.csv").open()))
+    assert [int(r["step"]) for r in rows] == [16, 512, 1024, 1536]
+    assert PPO.load(tmp_path / "model.zip", device="cpu").num_timesteps == 1536
 
 
 def test_stage_steps_override(tmp_path, tiny_dict):

@@ -1,5 +1,7 @@
-# PPO on the JSBSim plant (vulture-like glider with its attitude-hold loop), the config of
-# the shipped agent in training/agents/jsbsim_vulture/. PPO, not the paper's DDPG: on a
+# PPO on the JSBSim plant (vulture-like glider with its attitude-hold loop), the recipe of
+# the shipped agent in training/agents/jsbsim_vulture/ (its config.yaml is the exact one:
+# one process, minibatch 256, 10 epochs) with the learner retuned for wall-clock on a
+# 2-core CPU (configs/README.md). PPO, not the paper's DDPG: on a
 # CPU machine an off-policy learner with 200-200 networks manages about 100 env steps/s,
 # so an hour buys 3-4e5 s of flight; PPO learns from 20-30x more flight in the same time
 # (the paper notes PPO also learns, needing more simulated seconds). Same networks,
@@ -8,7 +10,11 @@ name: jsbsim_ppo
 seed: 0
 plant: jsbsim
 n_envs: 8
-vec_env: dummy   # the learner and eight JSBSim instances share one core; the other trains the point-mass agent
+# One process per JSBSim env, over both cores (the FDM, 120 steps per decision, is the
+# cost). Four envs per process instead cut the learner process's share of the
+# inter-process traffic from about 110 to 70 us per env step, under 5 % of a 1.4 ms
+# JSBSim step, and measured no faster: SB3's SubprocVecEnv it is.
+vec_env: subproc
 checkpoint_every: 400000
 algorithm:
   name: ppo
@@ -17,9 +23,9 @@ algorithm:
   learning_rate: 3.0e-4
   lr_schedule: linear      # see ppo.yaml
   normalize_reward: true
-  batch_size: 256
+  batch_size: 1024   # 8 minibatches per rollout: the update costs about a tenth of the rollout
   n_steps: 1024    # per env: 8192 decisions per update
-  n_epochs: 10
+  n_epochs: 5      # the shipped agent: minibatch 256, 10 epochs (a third of the wall-clock time in updates)
   gamma: 0.99
   gae_lambda: 0.95
   clip_range: 0.2

@@ -1,0 +1,500 @@
+"""N point-mass soaring envs stepped as arrays: an SB3 ``VecEnv`` for fast training.
+
+Training spends most of its wall-clock time stepping envs one at a time in Python;
+:class:`PointMassVecEnv` flies N gliders per NumPy call instead (the plant is
+:class:`~thermalsoar.envs.pointmass_batch.PointMassBatch`) and builds observations,
+rewards and terminations for all of them at once. Env i behaves exactly like a
+:class:`~thermalsoar.envs.soaring_env.ThermalSoaringEnv` with the same options:
+
+- it owns its own ``np.random.Generator``, made from a seed the way gymnasium makes
+  ``np_random``, and draws from it in the scalar env's order: the episode's start via
+  :func:`~thermalsoar.envs.soaring_env.sample_start`, gusts lazily in its own
+  :class:`~thermalsoar.envs.atmosphere.Atmosphere`, sensor noise after each step;
+- seeded with s (``PointMassVecEnv(n, seed=s)`` or SB3's ``seed(s)``), env i flies as
+  the scalar env reset with seed s + i, through SB3's auto-resets
+  (``terminal_observation``, ``TimeLimit.truncated`` in the step's info);
+- the curriculum hooks of the scalar env work through ``env_method`` / ``get_attr``
+  (``set_wind_range``, ``set_start_distance``, ``wind_range_mps``).
+
+Infos carry the scalar env's keys. Building a dict per env and step would cost as much
+as flying the gliders, so infos are :class:`StepInfo` dicts filled from a private copy of
+the step's numbers the first time they are read (``info.get("episode")`` of a key they
+will never have costs nothing); a finished episode's info holds ``episode_summary``,
+``terminal_observation`` and its termination from the start.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from gymnasium.utils import seeding
+from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices, VecEnvObs, VecEnvStepReturn
+
+from thermalsoar.envs.actions import CommandIntegrator
+from thermalsoar.envs.aero import glider_preset
+from thermalsoar.envs.atmosphere import Atmosphere
+from thermalsoar.envs.config import REWARD_TERMS, EnvConfig
+from thermalsoar.envs.errors import ConfigError
+from thermalsoar.envs.metrics import efficiency_bounds
+from thermalsoar.envs.observation import ObservationBuilder
+from thermalsoar.envs.pointmass_batch import BatchState, PointMassBatch
+from thermalsoar.envs.reward import reward_term_arrays, total_reward
+from thermalsoar.envs.soaring_env import sample_start
+
+#: info["termination"] by code (0: the episode goes on)
+TERMINATIONS = (None, "crash", "instability", "diverged", "time_limit")
+_CRASH, _INSTABILITY, _DIVERGED, _TIME_LIMIT = 1, 2, 3, 4
+#: the keys an info is filled with on first use (the scalar env's, plus SB3's
+#: TimeLimit.truncated); a finished episode's info also has episode_summary and
+#: terminal_observation from the start
+LAZY_INFO_KEYS = frozenset((
+    "time_s", "position_ned_m", "relative_position_ne_m", "distance_to_centre_m", "height_m", "climb_mps",
+    "airspeed_mps", "bank_rad", "alpha_rad", "commands_rad", "wind_ned_mps", "wind_mps", "termination",
+    "reward_terms", "TimeLimit.truncated",
+))
+
+
+class _Frame:
+    """The info values of some envs at one step or reset: a private copy (one column per
+    env), so that later steps cannot change what an unread info will say."""
+
+    __slots__ = ("east0_m", "step", "values")
+
+    def __init__(self, values: np.ndarray, east0_m: float, step: bool) -> None:
+        self.values = values
+        self.east0_m = east0_m
+        self.step = step  # a step's info (reward terms, TimeLimit.truncated), not a reset's
+
+    def info(self, j: int) -> dict[str, Any]:
+        """The scalar env's info of column j."""
+        t, n, e, h, cn, d, climb, v, bank, alpha, cb, ca, cs, wn, we, wd, wind, *terms = self.values[:, j].tolist()
+        info: dict[str, Any] = {
+            "time_s": t, "position_ned_m": (n, e, -h), "relative_position_ne_m": (n - cn, e - self.east0_m),
+            "distance_to_centre_m": d, "height_m": h, "climb_mps": climb, "airspeed_mps": v, "bank_rad": bank,
+            "alpha_rad": alpha, "commands_rad": (cb, ca, cs), "wind_ned_mps": (wn, we, wd), "wind_mps": wind,
+            "termination": None,
+        }
+        if self.step:
+            info["reward_terms"] = dict(zip(REWARD_TERMS, terms))
+            info["TimeLimit.truncated"] = False
+        return info
+
+
+class StepInfo(dict):
+    """An env's info, filled from its frame on first use (keys already set are kept).
+
+    It is a real ``dict`` (``isinstance``, ``json``, ``pickle``, ``copy`` and ``{**info}``
+    all see the filled contents); asking it for a key it will never be filled with
+    (SB3's ``info.get("episode")``) answers from what it holds, without filling it.
+    """
+
+    __slots__ = ("_frame", "_j")  # two slots, not a tuple: one GC-tracked object per env, not two
+
+    def _fill(self) -> None:
+        frame = self._frame
+        if frame is not None:
+            self._frame = None
+            for key, value in frame.info(self._j).items():
+                dict.setdefault(self, key, value)
+
+    def get(self, key: Any, default: Any = None) -> Any:
+        if self._frame is not None and key not in LAZY_INFO_KEYS:
+            return dict.get(self, key, default)
+        self._fill()
+        return dict.get(self, key, default)
+
+    def __contains__(self, key: object) -> bool:
+        if self._frame is not None and key not in LAZY_INFO_KEYS:
+            return dict.__contains__(self, key)
+        self._fill()
+        return dict.__contains__(self, key)
+
+    def __eq__(self, other: object) -> bool:  # dict's C comparison reads both raw tables
+        self._fill()
+        if isinstance(other, StepInfo):
+            other._fill()
+        return dict.__eq__(self, other)
+
+    def __ne__(self, other: object) -> bool:
+        equal = self.__eq__(other)
+        return equal if equal is NotImplemented else not equal
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __reduce_ex__(self, protocol: Any) -> Any:  # pickles (and deep-copies) as a plain dict
+        self._fill()
+        return dict, (dict.copy(self),)
+
+    def __copy__(self) -> dict[str, Any]:
+        self._fill()
+        return dict.copy(self)
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> dict[str, Any]:
+        self._fill()
+        return copy.deepcopy(dict.copy(self), memo)
+
+
+def _filling(name: str) -> Any:
+    base = getattr(dict, name)
+
+    def method(self: StepInfo, *args: Any, **kwargs: Any) -> Any:
+        self._fill()
+        return base(self, *args, **kwargs)
+
+    method.__name__ = name
+    method.__doc__ = base.__doc__
+    return method
+
+
+for _name in ("__getitem__", "__setitem__", "__delitem__", "__iter__", "__reversed__", "__len__", "__repr__",
+              "__or__", "__ror__", "__ior__", "keys", "values", "items", "copy", "pop", "popitem", "setdefault",
+              "update", "clear"):
+    setattr(StepInfo, _name, _filling(_name))
+
+
+def _lazy_infos(frame: _Frame, n: int) -> list[StepInfo]:
+    out = [StepInfo() for _ in range(n)]
+    for j, info in enumerate(out):
+        info._frame = frame
+        info._j = j
+    return out
+
+
+class SubEnv:
+    """Env i of a :class:`PointMassVecEnv` as ``get_attr`` / ``set_attr`` / ``env_method``
+    see it: the scalar env's curriculum hooks and read-only views of its state."""
+
+    render_mode: str | None = None
+
+    def __init__(self, vec: PointMassVecEnv, index: int) -> None:
+        self._vec = vec
+        self.index = index
+        self._wind_range = vec.config.wind_range_mps
+        self._start_distance = vec.config.start_distance_m
+
+    def set_wind_range(self, low_mps: float, high_mps: float) -> None:
+        """Change the range u is drawn from at this env's next reset (for curricula)."""
+        self._vec.config.replace(wind_range_mps=(low_mps, high_mps))  # validates
+        self._wind_range = (float(low_mps), float(high_mps))
+
+    def set_start_distance(self, low_m: float, high_m: float) -> None:
+        """Change how far from the thermal's centre this env's next episodes start."""
+        self._vec.config.replace(start_distance_m=(low_m, high_m))  # validates
+        self._start_distance = (float(low_m), float(high_m))
+
+    @property
+    def wind_range_mps(self) -> tuple[float, float]:
+        return self._wind_range
+
+    @property
+    def start_distance_m(self) -> tuple[float, float]:
+        return self._start_distance
+
+    @property
+    def config(self) -> EnvConfig:
+        return self._vec.config
+
+    @property
+    def np_random(self) -> np.random.Generator | None:
+        return self._vec._rngs[self.index]
+
+    @property
+    def atmosphere(self) -> Atmosphere | None:
+        return self._vec._atms[self.index]
+
+    @property
+    def wind_mps(self) -> float:
+        atm = self.atmosphere
+        return atm.mean_wind_mps if atm is not None else math.nan
+
+    @property
+    def bounds(self) -> Any:
+        return self._vec.bounds
+
+    @property
+    def observation_space(self) -> Any:
+        return self._vec.observation_space
+
+    @property
+    def action_space(self) -> Any:
+        return self._vec.action_space
+
+
+class PointMassVecEnv(VecEnv):
+    """N ThermalSoaring-v0 envs on the point-mass plant, stepped as arrays (SB3 ``VecEnv``).
+
+    Args:
+        n_envs: number of envs (gliders).
+        seed: seed of env 0 (env i gets ``seed + i``) at the first :meth:`reset`, as
+            SB3's ``seed()``; None draws fresh entropy per env.
+        config: a base :class:`EnvConfig` (as the scalar env's ``config=``).
+        **env_options: fields of :class:`EnvConfig`; the plant must be "pointmass".
+    """
+
+    def __init__(self, n_envs: int = 1, seed: int | None = None, config: EnvConfig | None = None,
+                 **env_options: Any) -> None:
+        if isinstance(n_envs, bool) or not isinstance(n_envs, (int, np.integer)) or not 1 <= n_envs <= 1_000_000:
+            raise ConfigError(f"n_envs must be an integer in [1, 1000000], got {n_envs!r}")
+        base = config if config is not None else EnvConfig()
+        cfg = base.replace(**env_options) if env_options else base
+        if cfg.plant != "pointmass":
+            raise ConfigError(f"plant must be 'pointmass' for PointMassVecEnv, got {cfg.plant!r} "
+                              "(JSBSim envs run in a SubprocVecEnv)")
+        if cfg.plant_options:
+            raise ConfigError(f"plant_options must be empty for PointMassVecEnv, got {cfg.plant_options!r}")
+        n = int(n_envs)
+        self.config = cfg
+        self.glider = glider_preset(cfg.glider)
+        self.limits = cfg.action_limits()
+        lim = self.limits
+        self.bounds = efficiency_bounds(self.glider, cfg.thermal(), cfg.start_height_m, lim.bank_limit_rad,
+                                        lim.alpha_limit_rad)
+        self.observer = ObservationBuilder(cfg.observation, cfg.memory, cfg.sensor_noise_std)
+        action_space = CommandIntegrator(cfg.actions, lim).action_space  # validates the action set
+        per_step = {"bank": lim.bank_step_rad, "alpha": lim.alpha_step_rad, "sideslip": lim.sideslip_step_rad}
+        self._steps = np.array([per_step[a] for a in cfg.actions])
+        self._cmd_limits = (lim.bank_limit_rad, lim.alpha_limit_rad, lim.sideslip_limit_rad)
+        self.batch = PointMassBatch(self.glider, n, cfg.dynamics, cfg.pointmass_step_s)
+        thermal = cfg.thermal()
+        self._n0, self._e0 = thermal.centre_start_ne_m
+        # Without gusts a thermal's drift is linear in time (rate * t, the rate set at reset);
+        # a gusty wind-drifting one follows each env's own gust schedule.
+        self._gusty_drift = thermal.gust_std_mps > 0.0 and thermal.drift == "wind"
+        self._wing_diff = "wing_updraft_diff" in cfg.observation
+        self.envs = [SubEnv(self, i) for i in range(n)]
+        self._rngs: list[np.random.Generator | None] = [None] * n
+        self._atms: list[Atmosphere | None] = [None] * n
+        super().__init__(n, self.observer.observation_space, action_space)
+        z = np.zeros(n)
+        self._cmd = [z.copy(), z.copy(), z.copy()]
+        self._hist = np.zeros((n, cfg.memory + 1, len(cfg.observation)))
+        self._returns = z.copy()
+        self._wind_mps, self._lean, self._drift_rate = z.copy(), z.copy(), z.copy()
+        self._last_cn, self._last_distance = z.copy(), z.copy()
+        self._k = np.zeros(n, dtype=np.int64)  # index of each env's last trajectory record
+        self._traj = np.zeros((3, n, math.ceil(cfg.episode_s / cfg.decision_s) + 3))  # height, distance, time
+        self._actions: np.ndarray | None = None
+        self._started = False
+        if seed is not None:
+            self.seed(seed)
+
+    # -- SB3 VecEnv API ------------------------------------------------------------------
+    def reset(self) -> VecEnvObs:
+        for i, s in enumerate(self._seeds):
+            if s is not None or self._rngs[i] is None:
+                self._rngs[i] = seeding.np_random(s)[0]
+        self._reset_envs(np.arange(self.num_envs), self._options)
+        self._reset_seeds()
+        self._reset_options()
+        self._started = True
+        return self._hist.reshape(self.num_envs, -1).astype(np.float32)
+
+    def step_async(self, actions: np.ndarray) -> None:
+        """Check the actions (ValueError if malformed or not finite; nothing changes then)."""
+        a = np.asarray(actions, dtype=float)
+        n, m = self.num_envs, len(self.config.actions)
+        if m == 1 and a.shape == (n,):
+            a = a.reshape(n, 1)
+        if a.shape != (n, m):
+            raise ValueError(f"actions must have shape ({n}, {m}) for {list(self.config.actions)}, got {a.shape}")
+        finite = np.isfinite(a).all(axis=1)
+        if not finite.all():
+            raise ValueError(f"actions must be finite; env(s) {np.flatnonzero(~finite)[:10].tolist()} are not")
+        self._actions = a
+
+    def step_wait(self) -> VecEnvStepReturn:
+        if not self._started:
+            raise RuntimeError("call reset() before step()")
+        if self._actions is None:
+            raise RuntimeError("call step_async() before step_wait()")
+        a, self._actions = self._actions, None
+        cfg, n = self.config, self.num_envs
+        delta = np.clip(a, -1.0, 1.0) * self._steps
+        cmd = list(self._cmd)
+        for j in range(delta.shape[1]):
+            cmd[j] = np.clip(cmd[j] + delta[:, j], -self._cmd_limits[j], self._cmd_limits[j])
+        self._cmd = cmd
+        self.batch.set_commands(*cmd)
+        before = self.batch.state  # advance() returns a new BatchState; this one stays as it is
+        s = self.batch.advance(cfg.decision_s)
+        diverged = s.diverged
+        ok = None if not diverged.any() else np.flatnonzero(~diverged)
+        if ok is not None:  # as the scalar env, a diverged env reports its state from before the step
+            s = BatchState(**{f.name: getattr(s, f.name) if f.name == "diverged" else
+                              np.where(diverged, getattr(before, f.name), getattr(s, f.name))
+                              for f in dataclasses.fields(BatchState)})
+        dt = s.time_s - before.time_s
+        climb = np.divide(s.height_m - before.height_m, dt, out=np.zeros(n), where=dt > 0.0)
+        crash = ~diverged & (s.ground_contact | (s.height_m <= 0.0))
+        instability = ~diverged & ~crash & s.pitch_loop
+        cn = self._centre_north(s.height_m, s.time_s, None)
+        distance = np.hypot(s.north_m - cn, s.east_m - self._e0)
+        if ok is not None:  # a diverged env keeps its last centre and distance, records nothing
+            cn = np.where(diverged, self._last_cn, cn)
+            distance = np.where(diverged, self._last_distance, distance)
+        self._last_cn, self._last_distance = cn, distance
+        self._record(s, distance, ok)
+        terms = reward_term_arrays(cfg, climb, distance, instability | diverged, crash, cfg.episode_s - s.time_s)
+        reward = total_reward(terms)
+        self._returns = self._returns + reward
+        terminated = diverged | crash | instability
+        truncated = ~terminated & (s.time_s >= cfg.episode_s - 1e-6)
+        frames = self._frames(s, ok, distance if ok is None else distance[ok])
+        if ok is None:
+            self._hist[:, 1:] = self._hist[:, :-1]
+            self._hist[:, 0] = frames
+        else:
+            self._hist[ok, 1:] = self._hist[ok, :-1]
+            self._hist[ok, 0] = frames
+        obs = self._hist.reshape(n, -1).astype(np.float32)
+        dones = terminated | truncated
+        infos: list[dict[str, Any]] = _lazy_infos(_Frame(self._info_values(s, cn, distance, terms), self._e0, True), n)
+        ended = np.flatnonzero(dones)
+        if ended.size:
+            code = np.select([crash, instability, diverged, truncated], [_CRASH, _INSTABILITY, _DIVERGED, _TIME_LIMIT])
+            names = [TERMINATIONS[c] for c in code[ended].tolist()]
+            for i, name, summary in zip(ended.tolist(), names, self._episode_summaries(ended, names)):
+                info = infos[i]
+                dict.update(info, termination=name, episode_summary=summary, terminal_observation=obs[i].copy())
+                dict.__setitem__(info, "TimeLimit.truncated", bool(truncated[i]))
+            self._reset_envs(ended, None)
+            obs[ended] = self._hist[ended].reshape(ended.size, -1).astype(np.float32)
+        return obs, reward.astype(np.float32), dones, infos
+
+    def close(self) -> None:
+        self._started = False
+
+    def get_images(self) -> Sequence[np.ndarray | None]:
+        return [None] * self.num_envs
+
+    def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
+        return [getattr(self.envs[i], attr_name) for i in self._get_indices(indices)]
+
+    def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
+        for i in self._get_indices(indices):
+            setattr(self.envs[i], attr_name, value)
+
+    def env_method(self, method_name: str, *method_args: Any, indices: VecEnvIndices = None,
+                   **method_kwargs: Any) -> list[Any]:
+        return [getattr(self.envs[i], method_name)(*method_args, **method_kwargs) for i in self._get_indices(indices)]
+
+    def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
+        return [False for _ in self._get_indices(indices)]
+
+    # -- helpers ---------------------------------------------------------------------------
+    def _reset_envs(self, indices: np.ndarray, options: list[dict[str, Any]] | None) -> None:
+        """New episodes for ``indices``, each drawn from its env's generator as the scalar
+        env's reset draws them (the start, gusts as they are needed, the first frame's noise)."""
+        cfg = self.config
+        start = np.empty((3, indices.size))
+        for j, i in enumerate(indices.tolist()):
+            sub = self.envs[i]
+            atm, ic = sample_start(cfg, self._rngs[i], sub.wind_range_mps, sub.start_distance_m,
+                                   options[i] if options is not None else None)
+            self._atms[i] = atm
+            self.batch.reset(i, ic, atm)
+            start[:, j] = ic.bank_rad, ic.alpha_rad, 0.0
+            self._wind_mps[i], self._lean[i], self._drift_rate[i] = atm.mean_wind_mps, atm.lean, atm.drift_rate_mps(0.0)
+        for j in range(3):  # CommandIntegrator.reset: the initial attitude clipped to the limits
+            self._cmd[j][indices] = np.clip(start[j], -self._cmd_limits[j], self._cmd_limits[j])
+        s = self.batch.state
+        cn = self._centre_north(s.height_m[indices], s.time_s[indices], indices)
+        distance = np.hypot(s.north_m[indices] - cn, s.east_m[indices] - self._e0)
+        self._last_cn[indices], self._last_distance[indices] = cn, distance
+        self._returns[indices] = 0.0
+        self._k[indices] = 0
+        self._traj[:, indices, 0] = (s.height_m[indices], distance, s.time_s[indices])
+        self._hist[indices] = self._frames(s, indices, distance)[:, None, :]
+        frame = _Frame(self._info_values(s, self._last_cn, self._last_distance, None)[:, indices], self._e0, False)
+        for info, i in zip(_lazy_infos(frame, indices.size), indices.tolist()):
+            self.reset_infos[i] = info
+
+    def _centre_north(self, height_m: np.ndarray, time_s: np.ndarray, indices: np.ndarray | None) -> np.ndarray:
+        """North of each env's thermal centre line at its height and time (Atmosphere.centre_ne_m)."""
+        sel = slice(None) if indices is None else indices
+        if self._gusty_drift:
+            atms = self._atms if indices is None else [self._atms[i] for i in indices.tolist()]
+            drift = np.array([atm.drift_m(t) for atm, t in zip(atms, time_s.tolist())])
+        else:
+            drift = self._drift_rate[sel] * time_s
+        return self._n0 + drift + self._lean[sel] * height_m
+
+    def _frames(self, s: BatchState, indices: np.ndarray | None, distance: np.ndarray) -> np.ndarray:
+        """Scaled observation frames of ``indices`` (None: every env), noise drawn per env."""
+        sel = slice(None) if indices is None else indices
+        if self.config.observed_velocity == "ground":  # as ThermalSoaringEnv._sample: 3-D ground speed
+            speed, course = np.hypot(s.ground_speed_mps[sel], s.climb_mps[sel]), s.ground_course_rad[sel]
+        else:
+            speed, course = s.airspeed_mps[sel], s.heading_rad[sel]
+        idx = np.arange(self.num_envs) if indices is None else indices
+        diff = self._wing_updraft_diff(s, idx) if self._wing_diff else None
+        x = self.observer.physical_array(speed, s.climb_mps[sel], s.bank_rad[sel], s.alpha_rad[sel], course,
+                                         s.wind_north_mps[sel], s.wind_east_mps[sel], distance, diff)
+        self.observer.check_finite(x)
+        if self.observer.has_noise:
+            for j, i in enumerate(idx.tolist()):
+                x[j] = self.observer.add_noise(x[j], self._rngs[i])
+        return self.observer.scale(x)
+
+    def _wing_updraft_diff(self, s: BatchState, indices: np.ndarray) -> np.ndarray:
+        """Right minus left wing-tip updraft (privileged; per env, as the scalar env's sample)."""
+        out = np.empty(len(indices))
+        for j, i in enumerate(indices.tolist()):
+            bank, heading = float(s.bank_rad[i]), float(s.heading_rad[i])
+            n, e = float(s.north_m[i]), float(s.east_m[i])
+            half = 0.5 * self.glider.span_m * math.cos(bank)
+            rn, re = -math.sin(heading) * half, math.cos(heading) * half
+            w = self._atms[i].wind_ned_mps(np.array([n + rn, n - rn]), np.array([e + re, e - re]),
+                                           float(s.height_m[i]), float(s.time_s[i]))
+            out[j] = float(w[1, 2] - w[0, 2])
+        return out
+
+    def _record(self, s: BatchState, distance: np.ndarray, ok: np.ndarray | None) -> None:
+        """Append the step to each (not diverged) env's trajectory, for its episode summary."""
+        rows = np.arange(self.num_envs) if ok is None else ok
+        k = self._k[rows] + 1
+        if k.max() >= self._traj.shape[2]:
+            self._traj = np.concatenate([self._traj, np.zeros_like(self._traj)], axis=2)
+        self._k[rows] = k
+        for j, values in enumerate((s.height_m, distance, s.time_s)):
+            self._traj[j, rows, k] = values[rows]
+
+    def _info_values(self, s: BatchState, cn: np.ndarray, distance: np.ndarray,
+                     terms: dict[str, np.ndarray] | None) -> np.ndarray:
+        """The numbers of every env's info (:meth:`_Frame.info`), one column per env."""
+        rows = [s.time_s, s.north_m, s.east_m, s.height_m, cn, distance, s.climb_mps, s.airspeed_mps, s.bank_rad,
+                s.alpha_rad, *self._cmd, s.wind_north_mps, s.wind_east_mps, s.wind_down_mps, self._wind_mps]
+        if terms is not None:
+            rows += [terms[k] for k in REWARD_TERMS]
+        return np.stack(rows)
+
+    def _episode_summaries(self, ended: np.ndarray, terminations: list[str]) -> list[dict[str, Any]]:
+        """``summarize_episode(...).as_dict()`` of the ended envs' trajectories, the
+        arithmetic done for all of them at once (a finished episode per step and 1,000
+        envs make the per-episode cost count)."""
+        k = self._k[ended]
+        height, dist, time_s = self._traj[:, ended]
+        rows = np.arange(ended.size)
+        duration = np.where(k > 0, time_s[rows, k] - time_s[:, 0], 0.0)
+        climb = np.divide(height[rows, k] - height[:, 0], duration, out=np.zeros(ended.size), where=duration > 0)
+        eta = self.bounds.eta(climb)
+        flown = np.arange(dist.shape[1])[None, :]
+        flown = np.where((k > 0)[:, None], (flown >= 1) & (flown <= k[:, None]), flown == 0)
+        near = np.count_nonzero(flown & (dist <= self.config.in_thermal_m), axis=1)
+        in_thermal = near / np.count_nonzero(flown, axis=1)
+        out = []
+        for j, (i, name) in enumerate(zip(ended.tolist(), terminations)):
+            kj = int(k[j])
+            out.append({
+                "wind_mps": float(self._wind_mps[i]), "duration_s": float(duration[j]),
+                "mean_climb_mps": float(climb[j]), "eta": float(eta[j]),
+                "time_in_thermal_frac": float(in_thermal[j]),
+                "mean_distance_m": float(np.mean(dist[j, 1:kj + 1] if kj > 0 else dist[j, :1])),
+                "termination": name, "episode_return": float(self._returns[i]),
+            })
+        return out

@@ -171,7 +171,11 @@ class EnvConfig:
 
     # -- derived objects ---------------------------------------------------------------
     def thermal(self) -> ThermalConfig:
-        return ThermalConfig(
+        """The thermal's config (built and validated once, then reused: every reset asks)."""
+        cached = self.__dict__.get("_thermal")
+        if cached is not None:
+            return cached
+        cached = ThermalConfig(
             w_star_mps=self.w_star_mps,
             z_star_m=self.z_star_m,
             lean_m_per_m=self.lean_m_per_m,
@@ -184,6 +188,8 @@ class EnvConfig:
             gust_std_mps=self.gust_std_mps,
             gust_period_s=self.gust_period_s,
         )
+        object.__setattr__(self, "_thermal", cached)
+        return cached
 
     def action_limits(self) -> ActionLimits:
         r = math.radians

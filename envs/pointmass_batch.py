@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -131,15 +132,24 @@ class PointMassBatch:
 
         In "paper" the initial speed, flight path and heading are of the ground velocity.
         """
-        if not 0 <= index < self.n:
-            raise IndexError(f"glider index {index} out of range [0, {self.n})")
+        self.reset_many([index], [initial], [atmosphere])
+
+    def reset_many(self, indices: Sequence[int], initials: Sequence[InitialCondition],
+                   atmospheres: Sequence[Atmosphere]) -> None:
+        """:meth:`reset` for several gliders at once (one state refresh for all)."""
+        for index, initial, atmosphere in zip(indices, initials, atmospheres, strict=True):
+            self._reset_one(int(index), initial, atmosphere)
+        self._refresh()
+
+    def _reset_one(self, i: int, initial: InitialCondition, atmosphere: Atmosphere) -> None:
+        if not 0 <= i < self.n:
+            raise IndexError(f"glider index {i} out of range [0, {self.n})")
         cfg = atmosphere.config
         if self._config is None:
             self._config = cfg
             self._th = cfg.kernel_params()
         elif cfg != self._config:
             raise ConfigError("every glider of a batch must fly the same thermal configuration (the wind may differ)")
-        i = index
         self._atms[i] = atmosphere
         self._x[i] = (initial.north_m, initial.east_m, initial.height_m, initial.airspeed_mps,
                       initial.flight_path_rad, initial.heading_rad)
@@ -152,7 +162,6 @@ class PointMassBatch:
         self._load_schedule(i, self._t[i])
         self._cmd[i] = (float(initial.bank_rad), float(initial.alpha_rad), 0.0)
         self._diverged[i] = False
-        self._refresh()
 
     def set_commands(self, bank_rad: np.ndarray, alpha_rad: np.ndarray, sideslip_rad: np.ndarray) -> None:
         """Commanded bank, AoA and sideslip of every glider (arrays of shape (n,)), rad;

@@ -144,9 +144,14 @@ def derivatives(dyn, x, t, cmd, coef, gp, th, lean, u_ref, atm):
     cl, cd, cc_side = coefficients(gp, alpha_a, beta_a)
     k = gp[0] * va * va
     fx, fy, fz = -k * cd, -k * cc_side, -k * cl  # per unit mass, air-velocity axes
-    # to body axes: R_z(-beta_a) R_y(alpha_a)
-    caa, saa = math.cos(alpha_a), math.sin(alpha_a)
-    cba, sba = math.cos(beta_a), math.sin(beta_a)
+    # to body axes: R_z(-beta_a) R_y(alpha_a), the sines and cosines straight from the
+    # velocity components (alpha_a = asin(w_b / V_a), beta_a = atan2(v_b, u_b))
+    horiz = math.sqrt(ub * ub + vb * vb)
+    caa, saa = horiz / va, wb / va
+    if horiz > 0.0:
+        cba, sba = ub / horiz, vb / horiz
+    else:
+        cba, sba = 1.0, 0.0
     fx, fz = caa * fx - saa * fz, saa * fx + caa * fz
     fx, fy = cba * fx - sba * fy, sba * fx + cba * fy
     # to the unbanked ground-velocity axes: R_x(-sigma) R_y(-alpha) R_z(beta)

@@ -68,6 +68,17 @@ from thermalsoar.envs.reward import reward_terms
 _START_KEYS = ("north_m", "east_m", "height_m", "heading_rad", "airspeed_mps", "flight_path_rad")
 
 
+def observed_speed_and_course(state: Any, observed_velocity: str) -> tuple[Any, Any]:
+    """The speed and course the observation uses, for a PlantState or a BatchState.
+
+    "ground": the paper's V, the ground speed with the climb included, and the course over
+    the ground; "air": the airspeed and the air-relative course (a pitot and a compass).
+    """
+    if observed_velocity == "ground":
+        return np.hypot(state.ground_speed_mps, state.climb_mps), state.ground_course_rad
+    return state.airspeed_mps, state.heading_rad
+
+
 def sample_start(
     cfg: EnvConfig,
     rng: np.random.Generator,
@@ -265,10 +276,7 @@ class ThermalSoaringEnv(gym.Env):
                 s.height_m, s.time_s,
             )
             diff = float(w[1, 2] - w[0, 2])  # down-wind components: right updraft - left updraft
-        if self.config.observed_velocity == "ground":  # the paper's V: the ground speed, climb included
-            speed, course = math.hypot(s.ground_speed_mps, s.climb_mps), s.ground_course_rad
-        else:
-            speed, course = s.airspeed_mps, s.heading_rad
+        speed, course = observed_speed_and_course(s, self.config.observed_velocity)
         return SensorSample(
             airspeed_mps=speed, climb_mps=s.climb_mps, bank_rad=s.bank_rad, alpha_rad=s.alpha_rad,
             heading_rad=course, wind_north_mps=s.wind_north_mps, wind_east_mps=s.wind_east_mps,

@@ -44,7 +44,7 @@ from thermalsoar.envs.metrics import efficiency_bounds
 from thermalsoar.envs.observation import ObservationBuilder
 from thermalsoar.envs.pointmass_batch import BatchState, PointMassBatch
 from thermalsoar.envs.reward import reward_term_arrays, total_reward
-from thermalsoar.envs.soaring_env import sample_start
+from thermalsoar.envs.soaring_env import observed_speed_and_course, sample_start
 
 #: info["termination"] by code (0: the episode goes on)
 TERMINATIONS = (None, "crash", "instability", "diverged", "time_limit")
@@ -392,14 +392,17 @@ class PointMassVecEnv(VecEnv):
         env's reset draws them (the start, gusts as they are needed, the first frame's noise)."""
         cfg = self.config
         start = np.empty((3, indices.size))
+        initials, atmospheres = [], []
         for j, i in enumerate(indices.tolist()):
             sub = self.envs[i]
             atm, ic = sample_start(cfg, self._rngs[i], sub.wind_range_mps, sub.start_distance_m,
                                    options[i] if options is not None else None)
             self._atms[i] = atm
-            self.batch.reset(i, ic, atm)
+            initials.append(ic)
+            atmospheres.append(atm)
             start[:, j] = ic.bank_rad, ic.alpha_rad, 0.0
             self._wind_mps[i], self._lean[i], self._drift_rate[i] = atm.mean_wind_mps, atm.lean, atm.drift_rate_mps(0.0)
+        self.batch.reset_many(indices.tolist(), initials, atmospheres)
         for j in range(3):  # CommandIntegrator.reset: the initial attitude clipped to the limits
             self._cmd[j][indices] = np.clip(start[j], -self._cmd_limits[j], self._cmd_limits[j])
         s = self.batch.state
@@ -427,10 +430,8 @@ class PointMassVecEnv(VecEnv):
     def _frames(self, s: BatchState, indices: np.ndarray | None, distance: np.ndarray) -> np.ndarray:
         """Scaled observation frames of ``indices`` (None: every env), noise drawn per env."""
         sel = slice(None) if indices is None else indices
-        if self.config.observed_velocity == "ground":  # as ThermalSoaringEnv._sample: 3-D ground speed
-            speed, course = np.hypot(s.ground_speed_mps[sel], s.climb_mps[sel]), s.ground_course_rad[sel]
-        else:
-            speed, course = s.airspeed_mps[sel], s.heading_rad[sel]
+        speed, course = observed_speed_and_course(s, self.config.observed_velocity)
+        speed, course = speed[sel], course[sel]
         idx = np.arange(self.num_envs) if indices is None else indices
         diff = self._wing_updraft_diff(s, idx) if self._wing_diff else None
         x = self.observer.physical_array(speed, s.climb_mps[sel], s.bank_rad[sel], s.alpha_rad[sel], course,

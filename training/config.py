@@ -203,6 +203,10 @@ class TrainConfig:
         StageConfig(0.0, 2.0, 300_000), StageConfig(0.0, 4.0, 300_000), StageConfig(0.0, 6.0, 300_000),
     )
     monitor: MonitorConfig | None = field(default_factory=MonitorConfig)
+    #: an SB3 model zip whose policy weights the new run starts from (fine-tuning, e.g. a
+    #: drifting-thermal agent retrained on an anchored thermal); same algorithm, network
+    #: and spaces required. Relative paths are from the working directory.
+    init_from: str | None = None
 
     @property
     def budget(self) -> int:
@@ -268,6 +272,14 @@ def _stage(i: int, data: Any) -> StageConfig:
     return StageConfig(u_min, u_max, steps, gate, start)
 
 
+def _init_from(value: Any) -> str | None:
+    if value is None:
+        return None
+    if not isinstance(value, str) or not value.endswith(".zip"):
+        raise ConfigError(f"init_from must be the path of an SB3 model .zip, got {value!r}")
+    return value
+
+
 def from_dict(data: dict[str, Any]) -> TrainConfig:
     """Validate a parsed config mapping; raises ConfigError naming the bad field."""
     if not isinstance(data, dict):
@@ -300,6 +312,7 @@ def from_dict(data: dict[str, Any]) -> TrainConfig:
         env={k: v for k, v in env.items() if k != "plant"},
         curriculum=tuple(_stage(i, s) for i, s in enumerate(stages)),
         monitor=_section(monitor, "monitor", MonitorConfig),
+        init_from=_init_from(data.get("init_from")),
     )
     if cfg.monitor is not None:
         m = cfg.monitor

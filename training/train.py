@@ -119,6 +119,26 @@ def build_model(cfg: TrainConfig, env, tensorboard_log: str | None):
     return algorithm_class("ddpg")("MlpPolicy", env, action_noise=noise, **off)
 
 
+def load_initial_weights(model: Any, cfg: TrainConfig) -> None:
+    """Copy the policy weights of ``cfg.init_from`` into a new model (fine-tuning)."""
+    path = Path(cfg.init_from)
+    if not path.is_file():
+        raise ConfigError(f"init_from: {str(path)!r} does not exist")
+    try:
+        source = algorithm_class(cfg.algorithm.name).load(path, device=cfg.algorithm.device)
+    except Exception as exc:  # SB3 raises many kinds on a foreign or broken zip
+        raise ConfigError(f"init_from: {path} is not a {cfg.algorithm.name} model ({exc})") from None
+    for space in ("observation_space", "action_space"):
+        if getattr(source, space).shape != getattr(model, space).shape:
+            raise ConfigError(f"init_from: {path} has {space} {getattr(source, space).shape}, the run's env has "
+                              f"{getattr(model, space).shape}")
+    mine, theirs = model.policy.state_dict(), source.policy.state_dict()
+    bad = sorted(k for k in mine if k not in theirs or theirs[k].shape != mine[k].shape)
+    if bad:
+        raise ConfigError(f"init_from: {path} has another network (differs in {bad[:3]}); use the same actor/critic")
+    model.policy.load_state_dict(theirs)
+
+
 def new_run_folder(out: Path, name: str) -> Path:
     stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
     run = out / f"{name}-{stamp}"
@@ -185,6 +205,8 @@ def train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool =
                 model.load_replay_buffer(ckpt_dir / state["replay_buffer"])
         else:
             model = build_model(cfg, env, tb)
+            if cfg.init_from is not None:
+                load_initial_weights(model, cfg)
         wall_before = float(state.get("wall_s", 0.0))
         t0 = time.monotonic()
         stats = EpisodeStatsCallback()

@@ -211,3 +211,33 @@ def test_stage_steps_override(tmp_path, tiny_dict):
     cfg = _apply_overrides(from_dict(tiny_dict), args)
     assert [s.steps for s in cfg.curriculum] == [50, 50] and cfg.n_envs == 2 and cfg.seed == 9
     assert cfg.budget == 100
+
+
+@pytest.mark.slow
+def test_init_from_starts_a_new_run_from_a_trained_policy(tiny_run, tiny_dict, tmp_path):
+    import numpy as np
+    from stable_baselines3 import DDPG
+
+    from thermalsoar.training.train import build_model, build_vec_env, load_initial_weights
+
+    source = DDPG.load(tiny_run / "model.zip", device="cpu")
+    cfg = from_dict({**tiny_dict, "init_from": str(tiny_run / "model.zip")})
+    env = build_vec_env(cfg, seed=0)
+    try:
+        fresh = build_model(cfg, env, None)
+        obs = np.random.default_rng(0).uniform(-1, 1, (5, *env.observation_space.shape)).astype(np.float32)
+        assert not np.allclose(fresh.predict(obs, deterministic=True)[0], source.predict(obs, deterministic=True)[0])
+        load_initial_weights(fresh, cfg)
+        np.testing.assert_allclose(fresh.predict(obs, deterministic=True)[0],
+                                   source.predict(obs, deterministic=True)[0], atol=1e-6)
+        other = from_dict({**tiny_dict, "init_from": str(tiny_run / "model.zip"),
+                           "algorithm": {**tiny_dict["algorithm"], "actor": [8, 8], "critic": [8, 8]}})
+        with pytest.raises(ConfigError, match="another network"):
+            load_initial_weights(build_model(other, env, None), other)
+        missing = from_dict({**tiny_dict, "init_from": str(tmp_path / "none.zip")})
+        with pytest.raises(ConfigError, match="does not exist"):
+            load_initial_weights(fresh, missing)
+    finally:
+        env.close()
+    with pytest.raises(ConfigError, match="init_from"):
+        from_dict({**tiny_dict, "init_from": 3})

@@ -1,19 +1,22 @@
 """Package a finished training run as a shipped agent, with its evaluations and baseline.
 
-    python scripts/train_package_agent.py runs/ppo-YYYYmmdd-HHMMSS \
-        --dest training/agents/pointmass_nominal --episodes 100 --extra-episodes 20
+    python scripts/train_package_agent.py runs/paper-YYYYmmdd-HHMMSS \
+        --dest training/agents/pointmass_paper --episodes 300 --extra-episodes 20
 
 Copies the small artefacts of the run (final model, resolved config, summary, learning
 curve), draws the learning curve, and evaluates, all on seeded episodes over u = 0..6 m/s
 with the deterministic policy:
 
-- ``evaluation/``: the agent on its own plant and start distance (``--episodes`` per u;
-  the paper's protocol is 100);
+- ``evaluation/``: the agent on its own plant, formulation and start (``--episodes`` per
+  u; the paper's protocol is 100);
 - ``baseline_circling/``: the scripted circling controller on exactly the same episodes;
-- ``evaluation_on_<other plant>/``: the agent flown on the other plant (the vulture glider
-  on the point-mass plant for a JSBSim agent), ``--extra-episodes`` per u;
+- ``evaluation_on_<plant>/``: the agent flown on the other plants and point-mass
+  formulations (JSBSim, point-mass "paper" and "air"; the vulture glider on the
+  point-mass plant for a JSBSim agent), ``--extra-episodes`` per u;
 - ``evaluation_search/``: the agent from the env's default start, 80-150 m out, in the
-  sinking ring outside the updraft (a search task), ``--extra-episodes`` per u.
+  sinking ring outside the updraft (a search task), ``--extra-episodes`` per u;
+- ``wind_check/``: what the agent loses when its observation reports the wrong u or
+  theta = 0 (``thermalsoar evaluate --wind-check``), ``--extra-episodes`` per u.
 
 It writes a README with all tables; ``--notes FILE`` appends a hand-written verdict.
 Replay buffers and TensorBoard logs stay in the run folder (too big to ship).
@@ -31,6 +34,8 @@ from thermalsoar.envs.config import EnvConfig
 from thermalsoar.training.config import load_config
 from thermalsoar.training.evaluate import evaluate, format_table, write_results
 from thermalsoar.training.plots import learning_curve_figure
+from thermalsoar.training.wind_check import format_table as format_check
+from thermalsoar.training.wind_check import training_midpoint_mps
 
 FILES = ("config.yaml", "summary.json", "learning_curve.csv")
 WINDS = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
@@ -81,50 +86,97 @@ def main() -> int:
     model = {"kind": "model", "path": str(args.dest / "model.zip"), "algorithm": summary["algorithm"]}
     own = load_config(args.dest / "config.yaml").env_options()
     own.pop("wind_range_mps", None)
+    own_cfg = EnvConfig().replace(**own)
     plant = own["plant"]
-    other = "pointmass" if plant == "jsbsim" else "jsbsim"
-    cross = {**own, "plant": other}
-    cross.pop("glider", None)
-    if other == "pointmass":
-        cross["glider"] = "vulture"  # the JSBSim aircraft's point-mass twin
+    label = plant if plant == "jsbsim" else f"pointmass-{own_cfg.dynamics}"
+    others: dict[str, dict[str, Any]] = {}
+    for name in ("jsbsim", "pointmass-paper", "pointmass-air"):
+        if name == label:
+            continue
+        options = {k: v for k, v in own.items() if k not in ("glider", "dynamics", "observed_velocity")}
+        if name == "jsbsim":
+            options["plant"] = "jsbsim"
+        else:
+            options["plant"], options["dynamics"] = "pointmass", name.split("-")[1]
+            if plant == "jsbsim":
+                options["glider"] = "vulture"  # the JSBSim aircraft's point-mass twin
+            else:
+                options["glider"] = own_cfg.glider
+        options["observed_velocity"] = own_cfg.observed_velocity  # the sensor the policy was trained with
+        others[name] = options
     search = {**own}
     search.pop("start_distance_m", None)
+    search.pop("start_shape", None)
+    search.pop("start_heading_deg", None)
     default_start = EnvConfig().start_distance_m
 
-    def run(source: dict[str, Any], options: dict[str, Any], episodes: int, folder: str) -> dict[str, Any]:
-        result = evaluate(source, options, WINDS, episodes, args.seed, args.workers)
+    def run(source: dict[str, Any], options: dict[str, Any], episodes: int, folder: str,
+            check: float | None = None) -> dict[str, Any]:
+        result = evaluate(source, options, WINDS, episodes, args.seed, args.workers, wind_check=check)
         write_results(result, args.dest / folder)
         print(f"{folder}:\n{format_table(result)}", flush=True)
         return result
 
+    def env_flags(options: dict[str, Any]) -> str:
+        """The --env flags that turn the env's defaults into ``options``."""
+        default = EnvConfig().replace(plant=options.get("plant", "pointmass")).to_dict()
+        resolved = EnvConfig().replace(**options).to_dict()
+        flags = []
+        for key, value in options.items():
+            if key == "plant" or resolved.get(key) == default.get(key):
+                continue
+            text = json.dumps(value).replace(" ", "")
+            flags.append(f"--env {key}={text}")
+        return " ".join(flags)
+
     agent = run(model, own, args.episodes, "evaluation")
     baseline = run({"kind": "controller", "name": "circling"}, own, args.episodes, "baseline_circling")
-    on_other = run(model, cross, args.extra_episodes, f"evaluation_on_{other}")
+    crossed = {name: run(model, options, args.extra_episodes, f"evaluation_on_{name}")
+               for name, options in others.items()}
     searching = run(model, search, args.extra_episodes, "evaluation_search")
+    check_u = training_midpoint_mps(str(args.dest / "model.zip"), own)
+    checked = run(model, own, args.extra_episodes, "wind_check", check=check_u)
+    print(format_check(checked["wind_check"]), flush=True)
     learning_curve_figure(args.dest / "learning_curve.csv", args.dest / "learning_curve.png", agent["bounds"])
-    start = own.get("start_distance_m", default_start)
-    cross_env = " --env glider=vulture" if other == "pointmass" else ""
+    if own_cfg.start_shape == "square":
+        half = own_cfg.start_distance_m[1]
+        start_text = (f"Episodes start uniformly within +-{half:g} m of the thermal's centre in north and east, "
+                      f"heading {own_cfg.start_heading_deg[0]:g} to {own_cfg.start_heading_deg[1]:g} deg from "
+                      f"downwind, flight path {own_cfg.start_flight_path_deg:+g} deg")
+    else:
+        start = own_cfg.start_distance_m
+        start_text = (f"Episodes start {start[0]:g}-{start[1]:g} m from the thermal's centre at a random bearing "
+                      "and heading")
+    speed = "ground speed" if own_cfg.observed_velocity == "ground" and plant == "pointmass" else "airspeed"
+    formulation = f", {own_cfg.dynamics} formulation" if plant == "pointmass" else ""
     readme = [
-        f"# Shipped agent: {summary['name']} ({summary['algorithm'].upper()}, {plant} plant)", "",
+        f"# Shipped agent: {summary['name']} ({summary['algorithm'].upper()}, {plant} plant{formulation})", "",
         f"Trained for {summary['simulated_s']:.3g} simulated seconds in {summary['wall_min']:.0f} minutes of "
         "wall-clock time on a 2-core CPU machine (config: `config.yaml`; learning curve: "
         "`learning_curve.csv`/`.png`, seeded deterministic evaluation at u = 3 m/s during training, "
         f"against simulated seconds and wall-clock time). Shipped policy: {which}.", "",
-        f"Episodes start {start[0]:g}-{start[1]:g} m from the thermal's centre at a random bearing and heading, "
-        "500 m up, 15 m/s; 200 s each; deterministic policy; seeds from (base seed, u, episode), so every "
-        "table row below flies the same starts as the agent's own row.", "",
+        f"{start_text}, 500 m up, 15 m/s {speed}; 200 s each; deterministic policy; seeds from (base seed, u, "
+        "episode), so every table row below flies the same starts as the agent's own row.", "",
         *_section(f"Agent, {args.episodes} seeded episodes per wind speed", agent,
                   f"thermalsoar evaluate {dest}/model.zip --episodes {args.episodes}"),
         *_section("Baseline: scripted circling (30 deg bank, 12 deg AoA), same episodes", baseline,
-                  f"thermalsoar evaluate --controller circling --plant {plant} --env start_distance_m=[{start[0]:g},"
-                  f"{start[1]:g}] --episodes {args.episodes}"),
-        *_section(f"Cross-plant: the same policy on the {other} plant, {args.extra_episodes} episodes per u",
-                  on_other, f"thermalsoar evaluate {dest}/model.zip --plant {other}{cross_env} "
-                  f"--episodes {args.extra_episodes} --out {dest}/evaluation_on_{other}"),
+                  f"thermalsoar evaluate --controller circling --plant {plant} {env_flags(own)} "
+                  f"--episodes {args.episodes}"),
+    ]
+    for name, result in crossed.items():
+        flags = env_flags({k: v for k, v in others[name].items() if k not in own or own[k] != v})
+        readme += _section(f"The same policy on {name}, {args.extra_episodes} episodes per u", result,
+                           f"thermalsoar evaluate {dest}/model.zip --plant {others[name]['plant']} {flags} "
+                           f"--episodes {args.extra_episodes} --out {dest}/evaluation_on_{name}")
+    readme += [
         *_section(f"Search: from the env's default start ({default_start[0]:g}-{default_start[1]:g} m, outside "
                   f"the updraft), {args.extra_episodes} episodes per u", searching,
-                  f"thermalsoar evaluate {dest}/model.zip --env start_distance_m=[{default_start[0]:g},"
-                  f"{default_start[1]:g}] --episodes {args.extra_episodes} --out {dest}/evaluation_search"),
+                  f"thermalsoar evaluate {dest}/model.zip --env start_shape=ring --env start_distance_m="
+                  f"[{default_start[0]:g},{default_start[1]:g}] --env start_heading_deg=[0,360] "
+                  f"--episodes {args.extra_episodes} --out {dest}/evaluation_search"),
+        f"## Wind check: told the wrong u ({check_u:g} m/s) or theta = 0, {args.extra_episodes} episodes per u", "",
+        f"Reproduce: `thermalsoar evaluate {dest}/model.zip --wind-check --episodes {args.extra_episodes} "
+        f"--out {dest}/wind_check`", "", "```", format_check(checked["wind_check"]), "```", "",
     ]
     if args.notes is not None:
         readme += [args.notes.read_text().rstrip(), ""]

@@ -60,7 +60,7 @@ def _section(title: str, result: dict[str, Any], command: str) -> list[str]:
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("run", type=Path)
-    p.add_argument("--dest", type=Path, default=Path("training/agents/pointmass_nominal"))
+    p.add_argument("--dest", type=Path, required=True, help="agent folder, e.g. training/agents/pointmass_paper")
     p.add_argument("--episodes", type=int, default=100, help="episodes per u on the agent's own protocol")
     p.add_argument("--extra-episodes", type=int, default=20, help="episodes per u, cross-plant and search")
     p.add_argument("--seed", type=int, default=0)

@@ -155,7 +155,7 @@ def test_shipped_agent_flies_over_mavlink_and_climbs(port, tmp_path):
     """The shipped point-mass agent, loaded by the bridge from its zip (and flown with its
     run's env options), climbs in the SITL's thermal, and every decision it sent is the
     policy's action on the logged observation."""
-    agent = Path(__file__).resolve().parents[2] / "training" / "agents" / "pointmass_nominal" / "model.zip"
+    agent = Path(__file__).resolve().parents[2] / "training" / "agents" / "pointmass_air" / "model.zip"
     sitl = start_sitl(port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP,
                       "--duration-s", "95", *START)
     bridge = start_bridge(port, tmp_path / "logs", "--agent", str(agent), "--allow-mode-switch",

@@ -79,7 +79,7 @@ def _shipped(name: str) -> tuple[dict, dict]:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["pointmass_nominal", "jsbsim_vulture"])
+@pytest.mark.parametrize("name", ["pointmass_air", "jsbsim_vulture"])
 def test_shipped_agent_climbs_at_3_mps_on_its_own_plant(name):
     """The issue's acceptance test: 10 seeded episodes at u = 3 m/s on the agent's own plant
     and start distance, deterministic policy: every episode flies its 200 s, the mean climb
@@ -99,7 +99,7 @@ def test_untrained_policy_does_not_climb_on_the_shipped_protocol(tmp_path):
 
     from thermalsoar.training.train import make_soaring_env
 
-    _, options = _shipped("pointmass_nominal")
+    _, options = _shipped("pointmass_air")
     model = PPO("MlpPolicy", make_soaring_env(**options), seed=0, device="cpu")
     model.save(tmp_path / "untrained.zip")
     source = {"kind": "model", "path": str(tmp_path / "untrained.zip"), "algorithm": "ppo"}
@@ -191,7 +191,7 @@ def test_wind_check_option_and_its_reported_wind(tmp_path, capsys):
 
     assert reported_wind(None, None, {}) is None
     assert reported_wind("midpoint", None, {}) == 3.0  # the env's default range, 0..6 m/s
-    assert reported_wind("midpoint", str(AGENTS / "pointmass_nominal" / "model.zip"), {}) == 4.0  # 0..8 m/s
+    assert reported_wind("midpoint", str(AGENTS / "pointmass_air" / "model.zip"), {}) == 4.0  # 0..8 m/s
     with pytest.raises(ConfigError, match="--wind-check"):
         reported_wind("-1", None, {})
     argv = ["evaluate", "--controller", "circling", "--episodes", "1", "--winds", "3", "--workers", "1",

@@ -7,7 +7,7 @@
 # configs/README.md): 128 envs flown as arrays in the learner's process (vec_env batched,
 # PointMassVecEnv), 128 steps each per rollout (16,384 decisions), 5 epochs of 4,096-sample
 # minibatches: about 10,000 simulated s per wall-clock second end to end, against 2,100
-# for the recipe that trained the shipped agent in training/agents/pointmass_nominal/
+# for the recipe that trained the shipped agent in training/agents/pointmass_air/
 # (8 envs x 1024 steps, minibatch 256, 10 epochs; its own config.yaml keeps it). Large
 # minibatches are what a CPU computes efficiently (55,000-90,000 sample-epochs/s against
 # 28,000 at 256), and per simulated second they learned no slower in one-seed comparison

@@ -1,7 +1,7 @@
 # A sample-efficient variant of the nominal configuration for small CPU budgets: SAC
 # instead of DDPG (same 200-200 networks, observation and reward terms), a short curriculum
 # (u_max 2 -> 4 -> 6 m/s over 8e4 + 8e4 + 1.6e5 s). This is the config that trained the
-# shipped agent in training/agents/pointmass_nominal/ (about an hour on 2 CPU cores);
+# shipped agent in training/agents/pointmass_air/ (about an hour on 2 CPU cores);
 # the paper-faithful config is nominal.yaml. One deliberate change to the reward below.
 name: sac_fast
 seed: 0

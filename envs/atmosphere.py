@@ -344,25 +344,6 @@ class Atmosphere:
         return out
 
     # -- per-step fast path -----------------------------------------------------------
-    def wind_and_rate(
-        self,
-        north_m: float,
-        east_m: float,
-        height_m: float,
-        t_s: float,
-        air_north_mps: float = 0.0,
-        air_east_mps: float = 0.0,
-        air_up_mps: float = 0.0,
-    ) -> tuple[float, float, float]:
-        """Wind (north, up) at one point and the rate of change of the updraft seen by a
-        body moving with the given *air-relative* velocity (dw/dt along its path).
-
-        Returns (u, w, dw_dt), u the horizontal wind at that height. The east wind is
-        always zero. See :meth:`wind_rates` for du/dt as well.
-        """
-        u, w, _, dw_dt = self.wind_rates(north_m, east_m, height_m, t_s, air_north_mps, air_east_mps, air_up_mps)
-        return u, w, dw_dt
-
     def wind_rates(
         self,
         north_m: float,

@@ -18,7 +18,7 @@ The thermal reaches JSBSim's wind properties (NED, ft/s) in one of two ways:
   base that moves at ``drift-wind-factor * u + drift-speed`` (see :func:`xml_drift`);
   the wind profile as an id and its parameters (:data:`WIND_PROFILE_IDS`).
 * ``thermal_source="python"``: before every FDM step the plant evaluates
-  :meth:`Atmosphere.wind_and_rate` at the aircraft's position and writes the wind. It is
+  :meth:`Atmosphere.wind_rates` at the aircraft's position and writes the wind. It is
   the reference the XML path is tested against, and it follows any Atmosphere subclass.
 
 Frames: the thermal frame's origin is at (``origin_lat_deg``, ``origin_lon_deg``) on the
@@ -413,7 +413,7 @@ class JSBSimPlant(Plant):
         """Wind at the aircraft from the Atmosphere (Python path; also used at reset)."""
         p = self._props
         atm = self._air
-        u, w, _ = atm.wind_and_rate(
+        u, w, _, _ = atm.wind_rates(
             p.north_m.get_double_value(),
             p.east_m.get_double_value(),
             p.height_m.get_double_value(),

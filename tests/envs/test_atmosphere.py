@@ -44,7 +44,7 @@ def test_scalar_fast_path_matches_vectorised_call():
     rng = np.random.default_rng(3)
     for _ in range(50):
         n, e, h, t = rng.uniform(-150, 150), rng.uniform(-150, 150), rng.uniform(1, 1300), rng.uniform(0, 100)
-        u, w, _ = atm.wind_and_rate(n, e, h, t)
+        u, w, _, _ = atm.wind_rates(n, e, h, t)
         ref = atm.wind_ned_mps(n, e, h, t)
         assert u == pytest.approx(ref[0])
         assert -w == pytest.approx(ref[2], abs=1e-12)
@@ -57,11 +57,11 @@ def test_updraft_rate_along_a_path_matches_finite_difference():
         p = np.array([rng.uniform(-120, 120), rng.uniform(-120, 120), rng.uniform(100, 1500)])
         air = rng.uniform(-15, 15, size=3)
         t = rng.uniform(0, 50)
-        u, w, dw_dt = atm.wind_and_rate(*p, t, *air)
+        u, w, _, dw_dt = atm.wind_rates(*p, t, *air)
         ground = air + np.array([u, 0.0, w])
         eps = 1e-4
-        _, w2, _ = atm.wind_and_rate(*(p + eps * ground), t + eps)
-        _, w1, _ = atm.wind_and_rate(*(p - eps * ground), t - eps)
+        _, w2, _, _ = atm.wind_rates(*(p + eps * ground), t + eps)
+        _, w1, _, _ = atm.wind_rates(*(p - eps * ground), t - eps)
         assert dw_dt == pytest.approx((w2 - w1) / (2 * eps), rel=1e-4, abs=1e-7)
 
 

@@ -79,7 +79,7 @@ def _shipped(name: str) -> tuple[dict, dict]:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["pointmass_air", "jsbsim_vulture"])
+@pytest.mark.parametrize("name", ["pointmass_paper", "pointmass_air", "jsbsim_vulture"])
 def test_shipped_agent_climbs_at_3_mps_on_its_own_plant(name):
     """The issue's acceptance test: 10 seeded episodes at u = 3 m/s on the agent's own plant
     and start distance, deterministic policy: every episode flies its 200 s, the mean climb
@@ -92,14 +92,15 @@ def test_shipped_agent_climbs_at_3_mps_on_its_own_plant(name):
     assert row["climb_mean_mps"] > circler["climb_mean_mps"] + 0.2
 
 
-def test_untrained_policy_does_not_climb_on_the_shipped_protocol(tmp_path):
+@pytest.mark.parametrize("name", ["pointmass_paper", "pointmass_air"])
+def test_untrained_policy_does_not_climb_on_the_shipped_protocol(tmp_path, name):
     """The climbing test above discriminates: the same episodes flown by a freshly
     initialised policy of the point-mass agent's kind sink on average."""
     from stable_baselines3 import PPO
 
     from thermalsoar.training.train import make_soaring_env
 
-    _, options = _shipped("pointmass_air")
+    _, options = _shipped(name)
     model = PPO("MlpPolicy", make_soaring_env(**options), seed=0, device="cpu")
     model.save(tmp_path / "untrained.zip")
     source = {"kind": "model", "path": str(tmp_path / "untrained.zip"), "algorithm": "ppo"}

@@ -50,21 +50,6 @@ def test_scalar_fast_path_matches_vectorised_call():
         assert -w == pytest.approx(ref[2], abs=1e-12)
 
 
-def test_updraft_rate_along_a_path_matches_finite_difference():
-    atm = Atmosphere(ThermalConfig(lean_m_per_m=0.2), 3.0)
-    rng = np.random.default_rng(0)
-    for _ in range(30):
-        p = np.array([rng.uniform(-120, 120), rng.uniform(-120, 120), rng.uniform(100, 1500)])
-        air = rng.uniform(-15, 15, size=3)
-        t = rng.uniform(0, 50)
-        u, w, _, dw_dt = atm.wind_rates(*p, t, *air)
-        ground = air + np.array([u, 0.0, w])
-        eps = 1e-4
-        _, w2, _, _ = atm.wind_rates(*(p + eps * ground), t + eps)
-        _, w1, _, _ = atm.wind_rates(*(p - eps * ground), t - eps)
-        assert dw_dt == pytest.approx((w2 - w1) / (2 * eps), rel=1e-4, abs=1e-7)
-
-
 def test_gusts_are_reproducible_piecewise_constant_and_carry_the_thermal():
     cfg = ThermalConfig(gust_std_mps=1.0, gust_period_s=20.0)
     a = Atmosphere(cfg, 3.0, rng=np.random.default_rng(7))
@@ -103,11 +88,12 @@ def test_bad_wind_is_rejected():
 @pytest.mark.parametrize(
     "cfg",
     [
+        ThermalConfig(lean_m_per_m=0.2),
         ThermalConfig(drift="anchored", wind_profile="power"),
         ThermalConfig(drift="mountain", wind_profile="log"),
         ThermalConfig(drift="speed", drift_speed_mps=1.5, lean_m_per_m=0.1),
     ],
-    ids=["anchored-power", "mountain-log", "speed-lean"],
+    ids=["wind-lean", "anchored-power", "mountain-log", "speed-lean"],
 )
 def test_wind_and_updraft_rates_along_a_path_match_finite_differences_in_every_drift_mode(cfg):
     atm = Atmosphere(cfg, 4.0)

@@ -29,6 +29,17 @@ OBSERVED_VELOCITIES = ("ground", "air")
 START_SHAPES = ("ring", "square")
 
 
+def options_on_plant(options: dict[str, Any], plant: str) -> dict[str, Any]:
+    """Env options moved to ``plant``: on JSBSim, which has one aircraft and 6-DOF
+    physics, the point-mass glider and formulation fall back to its defaults."""
+    out = {**options, "plant": plant}
+    if plant == "jsbsim":
+        out.pop("dynamics", None)
+        if out.get("glider") not in (None, "vulture"):
+            out.pop("glider")
+    return out
+
+
 @dataclass(frozen=True)
 class EnvConfig:
     """Everything the paper varies, as one validated, immutable record.

@@ -30,6 +30,7 @@ from typing import Any
 
 import numpy as np
 
+from thermalsoar.envs.config import options_on_plant
 from thermalsoar.envs.errors import ConfigError
 
 Actor = Callable[[np.ndarray, dict[str, Any]], np.ndarray]
@@ -252,7 +253,7 @@ def resolve_source(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, 
         source = {"kind": "model", "path": str(path), "algorithm": algo}
     env_options.pop("wind_range_mps", None)
     if args.plant:
-        env_options["plant"] = args.plant
+        env_options = options_on_plant(env_options, args.plant)
         env_options.pop("glider", None)
     for item in args.env or ():
         import yaml

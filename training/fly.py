@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from thermalsoar.envs.config import PLANTS
+from thermalsoar.envs.config import PLANTS, options_on_plant
 
 
 def fly_episodes(
@@ -35,7 +35,7 @@ def fly_episodes(
     from thermalsoar.envs.soaring_env import ThermalSoaringEnv
     from thermalsoar.training.policy import env_options_for, load_policy
 
-    options = {**env_options_for(agent), **(env_options or {}), "plant": plant}
+    options = options_on_plant({**env_options_for(agent), **(env_options or {})}, plant)
     env = ThermalSoaringEnv(**options)
     policy = load_policy(agent, env.config)
     out_dir.mkdir(parents=True, exist_ok=True)

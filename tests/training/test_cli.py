@@ -30,3 +30,20 @@ def test_fly_writes_plots_and_metrics(tmp_path, capsys):
 def test_no_command_prints_help(capsys):
     assert main([]) == 2
     assert "fly" in capsys.readouterr().out
+
+
+def test_a_paper_formulation_agent_flies_on_jsbsim_too(tmp_path, capsys):
+    """An agent trained on the point-mass "paper" formulation names its dynamics in its
+    config; flown or evaluated on JSBSim (one aircraft, 6-DOF physics) that option falls
+    back instead of failing."""
+    from thermalsoar.envs.config import EnvConfig, options_on_plant
+
+    moved = options_on_plant({"plant": "pointmass", "dynamics": "paper", "glider": "nominal", "memory": 4}, "jsbsim")
+    assert EnvConfig().replace(**moved).plant == "jsbsim" and moved["memory"] == 4
+    assert options_on_plant({"plant": "jsbsim", "glider": "vulture"}, "pointmass")["glider"] == "vulture"
+    from pathlib import Path
+
+    agent = str(Path(__file__).resolve().parents[2] / "training" / "agents" / "pointmass_paper" / "model.zip")
+    assert main(["fly", "--agent", agent, "--plant", "jsbsim", "--wind-mps", "3", "--episodes", "1",
+                 "--episode-s", "30", "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "metrics_jsbsim.json").is_file()

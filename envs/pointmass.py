@@ -3,7 +3,9 @@
 The equations, "paper" (ground-relative state and attitude, the paper's published
 simulator) and "air" (air-relative), are in :mod:`thermalsoar.envs.pointmass_dynamics`
 with the reasons each behaves as it does in wind; this module flies one glider with
-them, RK4 at a fixed step (``step_s``). In the "air" formulation the horizontal wind is
+them, RK4 at a fixed step (``step_s``), as a batch of one
+(:class:`~thermalsoar.envs.pointmass_batch.PointMassBatch`), so a single glider and
+glider i of a batch fly the same flight. In the "air" formulation the horizontal wind is
 piecewise constant in time (gusts jump every 20 s): at a jump the ground velocity is
 continuous and the air-relative one is re-expressed. gamma is not wrapped, so a loop in
 pitch shows up as |gamma - gamma_0| reaching 2 pi.
@@ -31,6 +33,8 @@ class PointMassPlant(Plant):
             the turn dynamics (periods of several seconds) well resolved.
         dynamics: "air" (air-relative state and attitude) or "paper" (ground-relative,
             the paper's published simulator); see :mod:`~thermalsoar.envs.pointmass_dynamics`.
+            The plant's default is the physical "air"; the env's is "paper", its
+            learning problem (``EnvConfig.dynamics``).
             In "paper" the initial condition's speed, flight path and heading are those
             of the ground velocity, as the paper's reset sets them.
     """

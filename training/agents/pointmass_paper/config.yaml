@@ -1,5 +1,5 @@
-name: paper_wind2
-seed: 2
+name: paper_wind3
+seed: 3
 plant: pointmass
 n_envs: 128
 vec_env: batched
@@ -49,7 +49,7 @@ env:
   - 100
   start_flight_path_deg: 5.0
 curriculum:
-- u_min: 2.0
+- u_min: 4.0
   u_max: 8.0
   steps: 8000000
   gate: null
@@ -59,4 +59,4 @@ monitor:
   episodes: 10
   wind_mps: 3.0
   seed: 12345
-init_from: runs/paper-ck/paper_wind.zip
+init_from: runs/paper-ck/paper_wind2.zip

@@ -142,7 +142,9 @@ class EpisodeSummary:
     episode_return: float
 
     def as_dict(self) -> dict[str, float | str]:
-        return asdict(self)
+        # a shallow copy (the fields are plain numbers and a string): dataclasses.asdict's
+        # deep copy cost 90 us per episode, which a thousand-env batch pays every step
+        return dict(self.__dict__)
 
 
 def summarize_episode(

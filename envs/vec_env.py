@@ -40,7 +40,7 @@ from thermalsoar.envs.aero import glider_preset
 from thermalsoar.envs.atmosphere import Atmosphere
 from thermalsoar.envs.config import REWARD_TERMS, EnvConfig
 from thermalsoar.envs.errors import ConfigError
-from thermalsoar.envs.metrics import efficiency_bounds
+from thermalsoar.envs.metrics import efficiency_bounds, summarize_episode
 from thermalsoar.envs.observation import ObservationBuilder
 from thermalsoar.envs.pointmass_batch import BatchState, PointMassBatch
 from thermalsoar.envs.reward import reward_term_arrays, total_reward
@@ -475,27 +475,11 @@ class PointMassVecEnv(VecEnv):
         return np.stack(rows)
 
     def _episode_summaries(self, ended: np.ndarray, terminations: list[str]) -> list[dict[str, Any]]:
-        """``summarize_episode(...).as_dict()`` of the ended envs' trajectories, the
-        arithmetic done for all of them at once (a finished episode per step and 1,000
-        envs make the per-episode cost count)."""
-        k = self._k[ended]
-        height, dist, time_s = self._traj[:, ended]
-        rows = np.arange(ended.size)
-        duration = np.where(k > 0, time_s[rows, k] - time_s[:, 0], 0.0)
-        climb = np.divide(height[rows, k] - height[:, 0], duration, out=np.zeros(ended.size), where=duration > 0)
-        eta = self.bounds.eta(climb)
-        flown = np.arange(dist.shape[1])[None, :]
-        flown = np.where((k > 0)[:, None], (flown >= 1) & (flown <= k[:, None]), flown == 0)
-        near = np.count_nonzero(flown & (dist <= self.config.in_thermal_m), axis=1)
-        in_thermal = near / np.count_nonzero(flown, axis=1)
+        """The ended envs' ``summarize_episode`` figures, from their recorded samples."""
         out = []
-        for j, (i, name) in enumerate(zip(ended.tolist(), terminations)):
-            kj = int(k[j])
-            out.append({
-                "wind_mps": float(self._wind_mps[i]), "duration_s": float(duration[j]),
-                "mean_climb_mps": float(climb[j]), "eta": float(eta[j]),
-                "time_in_thermal_frac": float(in_thermal[j]),
-                "mean_distance_m": float(np.mean(dist[j, 1:kj + 1] if kj > 0 else dist[j, :1])),
-                "termination": name, "episode_return": float(self._returns[i]),
-            })
+        for i, name in zip(ended.tolist(), terminations):
+            k = int(self._k[i]) + 1
+            height, dist, time_s = self._traj[:, i, :k]
+            out.append(summarize_episode(height, dist, time_s, self.bounds, float(self._wind_mps[i]), name,
+                                         float(self._returns[i]), self.config.in_thermal_m).as_dict())
         return out

@@ -14,7 +14,12 @@
       pitch: elevator = de_trim(alpha_cmd) + Cmq q c/(2V) / Cm_de
                         - s (3 e_alpha + 6 int(e_alpha) - 0.2 alphadot)
       yaw:   rudder   = dr_coord - s (1.5 e_beta + 1.5 int(e_beta) - 0.5 (r - r_turn))
-  The feed-forward terms invert the moment model of vulture.xml: de_trim balances
+  The feed-forward terms invert the aircraft's moment model, read from the coefficient
+  properties its <aerodynamics> section declares (aero/coefficient/Cm0, Cmalpha-per_rad,
+  Cmq, Cmde-per_rad, Clr-per_CL, Clda-per_rad, Cnr, Cnp-per_CL, Cndr-per_rad,
+  Cnda-per_rad), so retuning the aircraft retunes them, and g is JSBSim's own
+  accelerations/gravity-ft_sec2. An aircraft that uses this system must declare those
+  properties (vulture.xml does). de_trim balances
   Cm0 + Cm_alpha sin(alpha), the q term cancels pitch damping (so alpha, not pitch, is held
   through the phugoid), da_turn cancels the roll due to the yaw rate of a coordinated
   turn and dr_coord the adverse yaw of roll rate and aileron. The feedback loops then
@@ -50,7 +55,7 @@
       <function>
         <quotient>
           <product>
-            <value> 32.174 </value>
+            <property>accelerations/gravity-ft_sec2</property>
             <sin><property>attitude/phi-rad</property></sin>
             <cos><property>attitude/theta-rad</property></cos>
           </product>
@@ -93,10 +98,14 @@
     </integrator>
     <fcs_function name="fcs/aileron-turn-trim-rad">
       <description>Aileron that cancels the roll due to the yaw rate of a coordinated turn,
-        -Clr r b/(2V) / Cl_da = -(0.25 C_L / 0.18) r b/(2V)</description>
+        -Clr r b/(2V) / Cl_da with Clr = (Clr per C_L) C_L, both from the aircraft</description>
       <function>
         <product>
-          <value> -1.3889 </value>
+          <value> -1.0 </value>
+          <quotient>
+            <property>aero/coefficient/Clr-per_CL</property>
+            <property>aero/coefficient/Clda-per_rad</property>
+          </quotient>
           <property>aero/coefficient/CL_basic</property>
           <property>aero/bi2vel</property>
           <property>fcs/yaw-rate-coordinated-rad_sec</property>
@@ -120,7 +129,8 @@
       <function>
         <quotient>
           <product>
-            <value> -32.174 </value>
+            <value> -1.0 </value>
+            <property>accelerations/gravity-ft_sec2</property>
             <sin><property>attitude/phi-rad</property></sin>
             <sin><property>attitude/theta-rad</property></sin>
           </product>
@@ -180,15 +190,21 @@
       <clipto> <min> -0.1 </min> <max> 0.1 </max> </clipto>
     </integrator>
     <fcs_function name="fcs/elevator-trim-rad">
-      <description>Elevator that balances Cm0 + Cm_alpha sin(alpha_cmd): (0.06 - 0.6 sin a)/1.0</description>
+      <description>Elevator that balances Cm0 + Cm_alpha sin(alpha_cmd): -(Cm0 + Cm_alpha sin a) / Cm_de</description>
       <function>
-        <difference>
-          <value> 0.06 </value>
+        <quotient>
+          <sum>
+            <property>aero/coefficient/Cm0</property>
+            <product>
+              <property>aero/coefficient/Cmalpha-per_rad</property>
+              <sin><property>fcs/alpha-cmd-rad</property></sin>
+            </product>
+          </sum>
           <product>
-            <value> 0.6 </value>
-            <sin><property>fcs/alpha-cmd-rad</property></sin>
+            <value> -1.0 </value>
+            <property>aero/coefficient/Cmde-per_rad</property>
           </product>
-        </difference>
+        </quotient>
       </function>
     </fcs_function>
     <fcs_function name="fcs/elevator-cmd-rad">
@@ -196,7 +212,11 @@
         <sum>
           <property>fcs/elevator-trim-rad</property>
           <product>
-            <value> -10.0 </value>
+            <value> -1.0 </value>
+            <quotient>
+              <property>aero/coefficient/Cmq</property>
+              <property>aero/coefficient/Cmde-per_rad</property>
+            </quotient>
             <property>aero/ci2vel</property>
             <property>velocities/q-rad_sec</property>
           </product>
@@ -232,26 +252,32 @@
     </integrator>
     <fcs_function name="fcs/rudder-coordination-rad">
       <description>Rudder that cancels the adverse yaw of roll rate and aileron and the yaw
-        damping of the turn: -(Cnp p + Cnr r_coord) b/(2V) / Cn_dr - Cn_da da / Cn_dr
-        = -(1.25 C_L p + 0.8 r_coord) b/(2V) - 0.15 da</description>
+        damping of the turn: -((Cnp p + Cnr r_coord) b/(2V) + Cn_da da) / Cn_dr, with
+        Cnp = (Cnp per C_L) C_L, all from the aircraft</description>
       <function>
-        <sum>
+        <quotient>
+          <sum>
+            <product>
+              <property>aero/coefficient/Cnp-per_CL</property>
+              <property>aero/coefficient/CL_basic</property>
+              <property>aero/bi2vel</property>
+              <property>velocities/p-rad_sec</property>
+            </product>
+            <product>
+              <property>aero/coefficient/Cnr</property>
+              <property>aero/bi2vel</property>
+              <property>fcs/yaw-rate-coordinated-rad_sec</property>
+            </product>
+            <product>
+              <property>aero/coefficient/Cnda-per_rad</property>
+              <property>fcs/left-aileron-pos-rad</property>
+            </product>
+          </sum>
           <product>
-            <value> -1.25 </value>
-            <property>aero/coefficient/CL_basic</property>
-            <property>aero/bi2vel</property>
-            <property>velocities/p-rad_sec</property>
+            <value> -1.0 </value>
+            <property>aero/coefficient/Cndr-per_rad</property>
           </product>
-          <product>
-            <value> -0.8 </value>
-            <property>aero/bi2vel</property>
-            <property>fcs/yaw-rate-coordinated-rad_sec</property>
-          </product>
-          <product>
-            <value> -0.15 </value>
-            <property>fcs/left-aileron-pos-rad</property>
-          </product>
-        </sum>
+        </quotient>
       </function>
     </fcs_function>
     <fcs_function name="fcs/rudder-cmd-rad">

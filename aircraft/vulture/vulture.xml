@@ -123,6 +123,21 @@
 
   <aerodynamics>
 
+    <!-- Moment coefficients the inner attitude loop inverts (aircraft/systems/attitude_hold.xml
+         reads these properties for its feed-forward terms): retune them here, and the loop
+         follows. Units: per radian of the angle or surface deflection; the rate derivatives
+         are per unit of the non-dimensional rate (p b / 2V, q c / 2V, r b / 2V). -->
+    <property value="0.06">   aero/coefficient/Cm0 </property>
+    <property value="-0.6">   aero/coefficient/Cmalpha-per_rad </property>
+    <property value="-10.0">  aero/coefficient/Cmq </property>
+    <property value="-1.0">   aero/coefficient/Cmde-per_rad </property>
+    <property value="0.25">   aero/coefficient/Clr-per_CL </property>
+    <property value="0.18">   aero/coefficient/Clda-per_rad </property>
+    <property value="-0.08">  aero/coefficient/Cnr </property>
+    <property value="-0.125"> aero/coefficient/Cnp-per_CL </property>
+    <property value="-0.1">   aero/coefficient/Cndr-per_rad </property>
+    <property value="-0.015"> aero/coefficient/Cnda-per_rad </property>
+
     <function name="aero/coefficient/CL_basic">
       <description>Lift coefficient: Beeler's linear C_La (alpha - alpha0) from -12 to 32 deg
         (two points suffice, interpolation of a line is exact), flat-plate-like beyond</description>
@@ -254,7 +269,7 @@
           <property>aero/bi2vel</property>
           <property>velocities/r-aero-rad_sec</property>
           <property>aero/coefficient/CL_basic</property>
-          <value> 0.25 </value>
+          <property>aero/coefficient/Clr-per_CL</property>
         </product>
       </function>
       <function name="aero/moment/roll_aileron-lbsft">
@@ -264,7 +279,7 @@
           <property>metrics/Sw-sqft</property>
           <property>metrics/bw-ft</property>
           <property>fcs/left-aileron-pos-rad</property>
-          <value> 0.18 </value>
+          <property>aero/coefficient/Clda-per_rad</property>
         </product>
       </function>
     </axis>
@@ -278,9 +293,9 @@
           <property>metrics/Sw-sqft</property>
           <property>metrics/cbarw-ft</property>
           <sum>
-            <value> 0.06 </value>
+            <property>aero/coefficient/Cm0</property>
             <product>
-              <value> -0.6 </value>
+              <property>aero/coefficient/Cmalpha-per_rad</property>
               <sin><property>aero/alpha-rad</property></sin>
             </product>
           </sum>
@@ -294,7 +309,7 @@
           <property>metrics/cbarw-ft</property>
           <property>aero/ci2vel</property>
           <property>velocities/q-aero-rad_sec</property>
-          <value> -10.0 </value>
+          <property>aero/coefficient/Cmq</property>
         </product>
       </function>
       <function name="aero/moment/pitch_elevator-lbsft">
@@ -304,7 +319,7 @@
           <property>metrics/Sw-sqft</property>
           <property>metrics/cbarw-ft</property>
           <property>fcs/elevator-pos-rad</property>
-          <value> -1.0 </value>
+          <property>aero/coefficient/Cmde-per_rad</property>
         </product>
       </function>
     </axis>
@@ -328,7 +343,7 @@
           <property>metrics/bw-ft</property>
           <property>aero/bi2vel</property>
           <property>velocities/r-aero-rad_sec</property>
-          <value> -0.08 </value>
+          <property>aero/coefficient/Cnr</property>
         </product>
       </function>
       <function name="aero/moment/yaw_rollrate-lbsft">
@@ -340,7 +355,7 @@
           <property>aero/bi2vel</property>
           <property>velocities/p-aero-rad_sec</property>
           <property>aero/coefficient/CL_basic</property>
-          <value> -0.125 </value>
+          <property>aero/coefficient/Cnp-per_CL</property>
         </product>
       </function>
       <function name="aero/moment/yaw_rudder-lbsft">
@@ -350,7 +365,7 @@
           <property>metrics/Sw-sqft</property>
           <property>metrics/bw-ft</property>
           <property>fcs/rudder-pos-rad</property>
-          <value> -0.1 </value>
+          <property>aero/coefficient/Cndr-per_rad</property>
         </product>
       </function>
       <function name="aero/moment/yaw_aileron-lbsft">
@@ -360,7 +375,7 @@
           <property>metrics/Sw-sqft</property>
           <property>metrics/bw-ft</property>
           <property>fcs/left-aileron-pos-rad</property>
-          <value> -0.015 </value>
+          <property>aero/coefficient/Cnda-per_rad</property>
         </product>
       </function>
     </axis>

@@ -43,7 +43,6 @@ from thermalsoar.envs.jsbsim_properties import PropertyNodes, resolve_properties
 from thermalsoar.envs.plant import InitialCondition, Plant, PlantState
 
 THERMAL_SOURCES = ("xml", "python")
-_G_FPS2 = 32.174
 _WGS84_A_M = 6378137.0
 _WGS84_E2 = 0.00669438
 _MAX_AIRSPEED_FPS = un.m_to_ft(200.0)

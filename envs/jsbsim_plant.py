@@ -23,7 +23,7 @@ The thermal reaches JSBSim's wind properties (NED, ft/s) in one of two ways:
 
 Frames: the thermal frame's origin is at (``origin_lat_deg``, ``origin_lon_deg``) on the
 ground; north/east come from JSBSim's geodetic position with the WGS-84 radii of
-curvature at the origin (thermal.xml and this module use the same formula). Feet and
+curvature at the origin (thermal.xml and envs/units.py, the project's one Earth model, use the same formula). Feet and
 knots appear only here, at the JSBSim edge.
 """
 
@@ -43,8 +43,6 @@ from thermalsoar.envs.jsbsim_properties import PropertyNodes, resolve_properties
 from thermalsoar.envs.plant import InitialCondition, Plant, PlantState
 
 THERMAL_SOURCES = ("xml", "python")
-_WGS84_A_M = 6378137.0
-_WGS84_E2 = 0.00669438
 _MAX_AIRSPEED_FPS = un.m_to_ft(200.0)
 _MAX_BODY_RATE_RAD_S = 30.0
 _TWO_PI = 2.0 * math.pi
@@ -83,14 +81,6 @@ def available_aircraft() -> list[str]:
     """Names of the aircraft in aircraft/ (folders holding ``<name>/<name>.xml``)."""
     base = aircraft_root_dir() / "aircraft"
     return sorted(p.name for p in base.iterdir() if (p / f"{p.name}.xml").is_file())
-
-
-def local_radii_m(origin_lat_deg: float) -> tuple[float, float]:
-    """Metres per radian of latitude and of longitude at the origin (WGS-84), the same
-    numbers thermal.xml computes."""
-    lat = math.radians(origin_lat_deg)
-    k = 1.0 - _WGS84_E2 * math.sin(lat) ** 2
-    return _WGS84_A_M * (1.0 - _WGS84_E2) / k**1.5, _WGS84_A_M * math.cos(lat) / math.sqrt(k)
 
 
 def attitude_for(
@@ -142,8 +132,8 @@ class JSBSimPlant(Plant):
         aircraft: str = "vulture",
         fdm_rate_hz: float = 120.0,
         thermal_source: str = "xml",
-        origin_lat_deg: float = 32.9,
-        origin_lon_deg: float = 35.7,
+        origin_lat_deg: float = un.DEFAULT_ORIGIN[0],
+        origin_lon_deg: float = un.DEFAULT_ORIGIN[1],
         check_every_steps: int = 12,
         quiet: bool = True,
     ) -> None:
@@ -169,7 +159,7 @@ class JSBSimPlant(Plant):
         self.origin_lon_deg = float(origin_lon_deg)
         self.check_every_steps = check_every_steps
         self.quiet = quiet
-        self._m_per_rad_lat, self._m_per_rad_lon = local_radii_m(self.origin_lat_deg)
+        self._m_per_rad_lat, self._m_per_rad_lon = un.local_radii_m(self.origin_lat_deg)
         self._fdm: Any = None
         self._p: PropertyNodes | None = None
         self._atm: Atmosphere | None = None

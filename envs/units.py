@@ -20,8 +20,15 @@ SLUGFT2_PER_KGM2 = SLUG_PER_KG * FT2_PER_M2
 RAD_PER_DEG = math.pi / 180.0
 DEG_PER_RAD = 180.0 / math.pi
 
-#: Mean Earth radius used for the local flat-earth projection, m (WGS-84 mean radius).
-EARTH_RADIUS_M = 6_371_008.8
+#: The one Earth model of the project: WGS-84, in a local flat-earth projection about an
+#: origin with the ellipsoid's radii of curvature there (the JSBSim plant, thermal.xml, the
+#: SITL's GPS and the IGC analysis all use it).
+WGS84_A_M = 6378137.0
+WGS84_E2 = 0.00669438
+
+#: Where the local NED frame's origin is on Earth unless told otherwise (lat deg, lon deg,
+#: ground altitude AMSL m): the Hula valley, where the paper's vultures were tracked.
+DEFAULT_ORIGIN = (32.9, 35.7, 70.0)
 
 
 def m_to_ft(x_m: float) -> float:
@@ -62,27 +69,29 @@ def wrap_pi(angle_rad: float) -> float:
     return (angle_rad + math.pi) % (2.0 * math.pi) - math.pi
 
 
+def local_radii_m(origin_lat_deg: float) -> tuple[float, float]:
+    """Metres per radian of latitude and of longitude at the origin: the WGS-84 meridian
+    and prime-vertical radii of curvature (the latter times cos(lat))."""
+    lat = deg_to_rad(origin_lat_deg)
+    k = 1.0 - WGS84_E2 * math.sin(lat) ** 2
+    return WGS84_A_M * (1.0 - WGS84_E2) / k**1.5, WGS84_A_M * math.cos(lat) / math.sqrt(k)
+
+
 def ne_to_latlon(
     north_m: float, east_m: float, origin_lat_deg: float, origin_lon_deg: float
 ) -> tuple[float, float]:
-    """Local north/east offsets to geodetic latitude/longitude, flat-earth approximation.
-
-    Good to well under a metre over the few kilometres a soaring episode covers.
-    """
-    lat_deg = origin_lat_deg + rad_to_deg(north_m / EARTH_RADIUS_M)
-    coslat = math.cos(deg_to_rad(origin_lat_deg))
-    lon_deg = origin_lon_deg + rad_to_deg(east_m / (EARTH_RADIUS_M * coslat))
-    return lat_deg, lon_deg
+    """Local north/east offsets to geodetic latitude/longitude (flat earth, WGS-84 radii at
+    the origin): good to well under a metre over the few kilometres an episode covers."""
+    per_rad_lat, per_rad_lon = local_radii_m(origin_lat_deg)
+    return origin_lat_deg + rad_to_deg(north_m / per_rad_lat), origin_lon_deg + rad_to_deg(east_m / per_rad_lon)
 
 
 def latlon_to_ne(
     lat_deg: float, lon_deg: float, origin_lat_deg: float, origin_lon_deg: float
 ) -> tuple[float, float]:
     """Inverse of :func:`ne_to_latlon`."""
-    north_m = deg_to_rad(lat_deg - origin_lat_deg) * EARTH_RADIUS_M
-    coslat = math.cos(deg_to_rad(origin_lat_deg))
-    east_m = deg_to_rad(lon_deg - origin_lon_deg) * EARTH_RADIUS_M * coslat
-    return north_m, east_m
+    per_rad_lat, per_rad_lon = local_radii_m(origin_lat_deg)
+    return deg_to_rad(lat_deg - origin_lat_deg) * per_rad_lat, deg_to_rad(lon_deg - origin_lon_deg) * per_rad_lon
 
 
 # -- MAVLink's integer scalings (cm, mm, centidegrees, ms, us) ------------------------------

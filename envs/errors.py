@@ -33,3 +33,8 @@ class PropertyError(AircraftLoadError):
 
 class LinkTimeoutError(SoaringError):
     """A MAVLink peer did not answer within the allowed time."""
+
+
+class TrackError(SoaringError, ValueError):
+    """A flight log (IGC file, trajectory, SITL or bridge log) is missing, unreadable or
+    malformed; the message names the file and, where it applies, the line."""

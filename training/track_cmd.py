@@ -1,9 +1,12 @@
 """``thermalsoar track``: thermalling analysis of recorded flights (IGC), with plots.
 
-For each file: the thermalling segments (wind from drift, climb, bank from radial
-acceleration, radius by the paper's triangle method) as a CSV table, and a figure with
-the longest thermal in plan view, the distributions of radius and bank, and climb rate
-against theta (as the paper's Fig. 8 compares agent and vultures).
+For each file: what reading repaired (warnings), the flights found (take-off and landing),
+the thermalling segments (wind from drift, climb, bank from radial acceleration, radius by
+the paper's triangle method) as a CSV table, and a figure with the longest thermal in plan
+view, the distributions of radius and bank, and climb rate against theta (as the paper's
+Fig. 8 compares agent and vultures). Tracks are resampled to 1 Hz; where the fixes are
+further apart than ``--max-gap-s`` bank, radius and airspeed are left out (NaN) and the
+output says so. A missing, binary or malformed file is an error naming file and line.
 """
 
 from __future__ import annotations
@@ -26,18 +29,25 @@ def _figure(name: str, track: Any, thermals: list, path: Path) -> None:
     longest = max(thermals, key=lambda th: th.duration_s)
     sl = (track.time_s >= longest.start_s) & (track.time_s <= longest.end_s)
     ax = axes[0]
-    sc = ax.scatter(track.east_m[sl], track.north_m[sl], c=np.gradient(track.height_m[sl]), cmap="coolwarm",
-                    s=5, vmin=-3, vmax=3)
+    sc = ax.scatter(
+        track.east_m[sl], track.north_m[sl], c=np.gradient(track.height_m[sl]), cmap="coolwarm", s=5, vmin=-3, vmax=3
+    )
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_title(f"longest thermal ({longest.duration_s:.0f} s, wind {longest.wind_mps:.1f} m/s)")
     ax.set_xlabel("east (m)")
     ax.set_ylabel("north (m)")
     fig.colorbar(sc, ax=ax, label="climb (m/s per sample)")
-    axes[1].hist([th.radius_m for th in thermals], bins=12, color="tab:green")
-    axes[1].set_xlabel("thermalling radius (m)")
+    for ax, key, color, label in (
+        (axes[1], "radius_m", "tab:green", "thermalling radius (m)"),
+        (axes[2], "bank_deg", "tab:orange", "mean bank (deg)"),
+    ):
+        values = [getattr(th, key) for th in thermals if th.resolved]
+        if values:
+            ax.hist(values, bins=12, color=color)
+        else:
+            ax.text(0.5, 0.5, "not estimated:\nfixes too far apart", ha="center", va="center", transform=ax.transAxes)
+        ax.set_xlabel(label)
     axes[1].set_ylabel("thermals")
-    axes[2].hist([th.bank_deg for th in thermals], bins=12, color="tab:orange")
-    axes[2].set_xlabel("mean bank (deg)")
     theta = np.degrees(np.concatenate([th.theta_rad for th in thermals]))
     climb = np.concatenate([th.climb_series_mps for th in thermals])
     axes[3].hist2d(theta, climb, bins=(24, 24), range=((-180, 180), (-4, 6)), cmap="viridis")
@@ -49,27 +59,65 @@ def _figure(name: str, track: Any, thermals: list, path: Path) -> None:
     plt.close(fig)
 
 
-def _run(args: argparse.Namespace) -> int:
-    from thermalsoar.training.tracks import find_thermals, read_igc
+def _clock(track: Any, t_s: float) -> str:
+    if not np.isfinite(track.start_utc_s):
+        return f"t = {t_s:.0f} s"
+    s = round(float(track.start_utc_s + t_s)) % 86400
+    return f"{s // 3600:02d}:{s % 3600 // 60:02d}:{s % 60:02d} UTC"
 
+
+def _run(args: argparse.Namespace) -> int:
+    from thermalsoar.envs.errors import ConfigError
+    from thermalsoar.training.tracks import MAX_INTERP_GAP_S, FlightDetection, find_thermals, flight_segments, read_igc
+
+    max_gap_s = MAX_INTERP_GAP_S if args.max_gap_s is None else args.max_gap_s
+    if not 0.0 < max_gap_s <= 60.0:
+        raise ConfigError(f"--max-gap-s must be in (0, 60] s, got {max_gap_s}")
+    if not 0.0 <= args.min_duration_s <= 3600.0:
+        raise ConfigError(f"--min-duration-s must be in [0, 3600] s, got {args.min_duration_s}")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    detection = FlightDetection()
     for file in args.files:
-        track = read_igc(file)
-        thermals = find_thermals(track, min_duration_s=args.min_duration_s)
-        print(f"{track.name}: {len(track.time_s)} fixes over {track.time_s[-1] / 60:.0f} min, "
-              f"{len(thermals)} thermals of >= {args.min_duration_s:.0f} s")
+        track = read_igc(file, max_gap_s=max_gap_s)
+        thermals = find_thermals(track, min_duration_s=args.min_duration_s, flight=detection)
+        print(
+            f"{track.name}: {len(track.time_s)} samples at 1 Hz over {track.time_s[-1] / 60:.0f} min "
+            f"(fixes every {track.fix_interval_s:g} s), {len(thermals)} thermals of >= {args.min_duration_s:.0f} s"
+        )
+        for warning in track.warnings:
+            print(f"  warning: {warning}")
+        flights = flight_segments(track, detection)
+        for k, (a, b) in enumerate(flights, start=1):
+            print(
+                f"  flight {k}: take-off {_clock(track, track.time_s[a])}, landing {_clock(track, track.time_s[b - 1])}"
+                f" ({(track.time_s[b - 1] - track.time_s[a]) / 60:.0f} min)"
+            )
+        if not flights:
+            print("  no flight found (never above the ground-speed and height-change thresholds)")
         if not thermals:
             continue
+        if not all(th.resolved for th in thermals):
+            print(
+                f"  bank, radius and airspeed not estimated for {sum(not th.resolved for th in thermals)} thermals: "
+                f"fixes more than {max_gap_s:g} s apart (NaN in the table)"
+            )
         rows = [th.summary() for th in thermals]
         with open(out / f"{track.name}_thermals.csv", "w", newline="") as fh:
             writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
             writer.writeheader()
             writer.writerows(rows)
-        for key, unit in (("climb_mps", "m/s"), ("wind_mps", "m/s"), ("airspeed_mps", "m/s"),
-                          ("bank_deg", "deg"), ("radius_m", "m")):
-            values = [r[key] for r in rows]
-            print(f"  {key:13s} mean {np.mean(values):7.2f} {unit}, sd {np.std(values):6.2f}")
+        for key, unit in (
+            ("climb_mps", "m/s"),
+            ("wind_mps", "m/s"),
+            ("airspeed_mps", "m/s"),
+            ("bank_deg", "deg"),
+            ("radius_m", "m"),
+        ):
+            values = np.array([r[key] for r in rows], dtype=float)
+            values = values[np.isfinite(values)]
+            if len(values):
+                print(f"  {key:13s} mean {np.mean(values):7.2f} {unit}, sd {np.std(values):6.2f}")
         _figure(track.name, track, thermals, out / f"{track.name}_thermals.png")
     print(f"tables and figures written to {out}/")
     return 0
@@ -79,5 +127,11 @@ def add_parser(subparsers: Any) -> None:
     p = subparsers.add_parser("track", help="thermalling analysis of recorded flights (IGC files)")
     p.add_argument("files", nargs="+", help="IGC files")
     p.add_argument("--min-duration-s", type=float, default=100.0, help="shortest thermal kept (paper: 100 s)")
+    p.add_argument(
+        "--max-gap-s",
+        type=float,
+        default=None,
+        help="longest gap between fixes interpolated for bank, radius and airspeed (default: 2 s)",
+    )
     p.add_argument("--out", default="out/tracks")
     p.set_defaults(func=_run)

@@ -1,7 +1,8 @@
 """ArduPlane conventions the bridge and the SITL vehicle must agree on.
 
 Pure Python (no pymavlink): flight-mode numbers, the Euler/quaternion convention of
-SET_ATTITUDE_TARGET, and how ArduPlane reads that message's ``type_mask`` in GUIDED.
+SET_ATTITUDE_TARGET, how ArduPlane reads that message's ``type_mask`` in GUIDED, and
+the direction convention of its WIND message.
 Keeping them in one place means the bridge (which writes the message) and the SITL
 vehicle (which reads it the way ArduPlane does) cannot drift apart.
 """
@@ -24,9 +25,14 @@ MODE_NUMBERS: dict[str, int] = {name: number for number, name in MODE_NAMES.item
 #: ArduPlane drops each externally forced axis this long after its last message.
 GUIDED_AXIS_TIMEOUT_S = 3.0
 
-#: The bridge's type_mask: ignore body yaw rate (bit 2) and throttle (bit 6); the
-#: attitude bit (7) stays clear so roll and pitch come from the quaternion.
-ROLL_PITCH_TYPE_MASK = 0x44
+#: The bridge's type_mask: roll and pitch forced, yaw and throttle left to ArduPlane.
+#: ArduPlane takes the Euler roll and pitch from the quaternion whenever their axis is
+#: forced; with the attitude bit (7) clear it forces *all* three angles, and a forced yaw
+#: is not a heading but a rudder deflection (the quaternion's yaw in centidegrees, +-45
+#: deg = full rudder) that replaces its turn coordination. So the attitude bit is set
+#: and the roll- and pitch-rate bits (0, 1) left clear as per-axis selectors; yaw rate
+#: (bit 2) and throttle (bit 6) are ignored: 0xC4.
+ROLL_PITCH_TYPE_MASK = 0xC4
 
 _IGNORE_ROLL_RATE = 0x01
 _IGNORE_PITCH_RATE = 0x02
@@ -95,18 +101,6 @@ def quaternion_to_euler(q: tuple[float, float, float, float] | list[float]) -> t
     pitch = math.asin(max(-1.0, min(1.0, 2.0 * (w * y - z * x))))
     yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
     return roll, pitch, yaw
-
-
-def flight_path_rad(climb_mps: float, airspeed_mps: float) -> float:
-    """Flight-path angle gamma = asin(climb / airspeed), the one both sides use.
-
-    The bridge adds it to the commanded AoA to get a pitch target and the SITL vehicle
-    subtracts it again, so they must compute it identically from the same telemetry.
-    Below 1 m/s of airspeed the ratio means nothing and 0 is returned.
-    """
-    if not (math.isfinite(climb_mps) and math.isfinite(airspeed_mps)) or airspeed_mps < 1.0:
-        return 0.0
-    return math.asin(max(-1.0, min(1.0, climb_mps / airspeed_mps)))
 
 
 def wind_from_direction_deg(wind_north_mps: float, wind_east_mps: float) -> float:

@@ -5,8 +5,16 @@ Once per decision step (``decision_s`` of *vehicle* time, read from the telemetr
 bridge builds the observation with the env's :class:`ObservationBuilder`, asks the
 policy for an action and updates the commanded bank and AoA with the env's
 :class:`CommandIntegrator`. Between decisions it repeats SET_ATTITUDE_TARGET at a
-steady rate (roll = commanded bank, pitch = commanded AoA + current flight-path angle,
-yaw = current yaw), because ArduPlane drops each forced axis 3 s after its last message.
+steady rate, because ArduPlane drops each forced axis 3 s after its last message. The
+target is the Euler roll and pitch that fly the commanded bank and AoA, without
+sideslip, on the current air-relative flight path, which is measured from ATTITUDE and
+AOA_SSA (:func:`thermalsoar.hil.attitude.attitude_target`); only roll and pitch are
+forced (ArduPlane reads a forced yaw as rudder). The bank is the Euler roll for a
+policy trained on JSBSim and the wind-axis bank for a point-mass one, as each was
+trained.
+
+The telemetry rates are watched (:class:`~thermalsoar.hil.streams.StreamWatch`): when
+another ground station turns them down, the bridge asks again and logs it.
 
 Failsafes stop the commands at once; the autopilot then falls back by itself:
 
@@ -34,11 +42,13 @@ import numpy as np
 from thermalsoar.envs.actions import CommandIntegrator
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
-from thermalsoar.envs.observation import ObservationBuilder
+from thermalsoar.envs.observation import ObservationBuilder, SensorSample
 from thermalsoar.hil.ardupilot import GUIDED, mode_name
+from thermalsoar.hil.attitude import attitude_target
 from thermalsoar.hil.flightlog import DecisionLog
 from thermalsoar.hil.link import VehicleLink
 from thermalsoar.hil.policy import Policy, check_measurable
+from thermalsoar.hil.streams import StreamWatch
 from thermalsoar.hil.telemetry import TELEMETRY_MESSAGES, TelemetryCache
 
 log = logging.getLogger(__name__)
@@ -58,6 +68,7 @@ class BridgeOptions:
     connect_timeout_s: float = 30.0
     target_system: int | None = None
     climb_source: str = "vfr_hud"
+    stream_window_s: float = 2.0  # vehicle seconds the telemetry rate is measured over
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.command_rate_hz) and self.command_rate_hz >= 5.0):
@@ -70,6 +81,8 @@ class BridgeOptions:
             raise ConfigError(f"time scale must be in [0.01, 1000], got {self.time_scale}")
         if self.duration_s is not None and not (self.duration_s > 0 and math.isfinite(self.duration_s)):
             raise ConfigError(f"duration must be > 0 s, got {self.duration_s}")
+        if not (math.isfinite(self.stream_window_s) and 0.5 <= self.stream_window_s <= 60.0):
+            raise ConfigError(f"stream window must be in [0.5, 60] s, got {self.stream_window_s}")
 
 
 @dataclass
@@ -88,6 +101,7 @@ class BridgeSummary:
     first_vehicle_time_s: float = math.nan
     last_vehicle_time_s: float = math.nan
     ignored_messages: int = 0
+    stream_requests: list[tuple[float, str]] = field(default_factory=list)  # re-requests (vehicle time, why)
 
     @property
     def command_rate_hz(self) -> float:
@@ -120,6 +134,11 @@ class Bridge:
         self.builder = ObservationBuilder(config.observation, config.memory)
         self.commands = CommandIntegrator(config.actions, config.action_limits())
         self.telemetry = TelemetryCache(self.options.climb_source)
+        #: what the commanded bank is about: the body (JSBSim's loop holds Euler roll)
+        #: or the wind axes (the point-mass model's bank)
+        self.bank_axis = "wind" if config.plant == "pointmass" else "body"
+        self.streams = StreamWatch(self.options.telemetry_rate_hz, TELEMETRY_MESSAGES, self.options.time_scale,
+                                   self.options.stream_window_s)
         self.summary = BridgeSummary()
         self.mode: int | None = None
         self.commanding = False
@@ -159,14 +178,14 @@ class Bridge:
             reasons.append(f"telemetry stale (> {opt.telemetry_timeout_s:g} s): {','.join(stale)}")
         else:
             try:
-                values = self.builder.physical(self.telemetry.sample(self.config.observed_velocity))
-                extra = (self.telemetry.flight_path_rad(), self.telemetry.yaw_rad(), self.telemetry.climb_mps())
+                values = self.builder.physical(self._sample())
+                extra = (self.telemetry.flight_path_rad(), self.telemetry.climb_mps())
             except (KeyError, ValueError) as exc:
                 reasons.append(f"telemetry unusable: {exc}")
             else:
                 if not (np.all(np.isfinite(values)) and all(math.isfinite(x) for x in extra)):
                     bad = [v for v, x in zip(self.builder.variables, values) if not math.isfinite(x)]
-                    reasons.append(f"non-finite observation: {','.join(bad) or 'gamma/yaw'}")
+                    reasons.append(f"non-finite observation: {','.join(bad) or 'flight path/climb'}")
         return reasons
 
     def _set_health(self, reasons: list[str], now: float) -> None:
@@ -201,9 +220,13 @@ class Bridge:
                 self.summary.commanding_vehicle_s += max(0.0, vt - self._engaged_vt)
         self.commanding = False
 
+    def _sample(self) -> SensorSample:
+        """The newest telemetry as the policy's env observed it."""
+        return self.telemetry.sample(self.config.observed_velocity, self.bank_axis)
+
     def _engage(self, now: float) -> None:
         """Start (or restart) commanding from the measured attitude with fresh memory."""
-        s = self.telemetry.sample()
+        s = self._sample()
         self.commands.reset(s.bank_rad, s.alpha_rad, 0.0)
         self._need_reset = True
         self._next_decision_vt = -math.inf
@@ -229,7 +252,7 @@ class Bridge:
     # -- control ---------------------------------------------------------------------------
     def _decide(self, now: float) -> None:
         tel = self.telemetry
-        sample = tel.sample(self.config.observed_velocity)
+        sample = self._sample()
         prev = (self.commands.bank_rad, self.commands.alpha_rad, self.commands.sideslip_rad)
         reset = self._need_reset
         obs = self.builder.reset(sample) if reset else self.builder.push(sample)
@@ -241,7 +264,7 @@ class Bridge:
             self._set_health(self.health(now), now)
             return
         self._need_reset = False
-        pitch, gamma = self._send(now, restart=True)
+        roll, pitch, gamma = self._send(now, restart=True)
         sent = time.monotonic()
         latency_ms = (sent - tel.newest_arrival_s()) * 1000.0
         self.summary.latencies_ms.append(latency_ms)
@@ -254,21 +277,42 @@ class Bridge:
             self.decision_log.decision(
                 mono_s=now, vehicle_time_s=tel.vehicle_time_s, mode=mode_name(self.mode or 0), step=self._step,
                 obs_reset=reset, sample=sample, height_m=height, gamma_rad=gamma, prev_commands=prev,
-                action=action, commands=cmd, pitch_target_rad=pitch, latency_ms=latency_ms, observation=obs,
+                action=action, commands=cmd, roll_target_rad=roll, pitch_target_rad=pitch, latency_ms=latency_ms,
+                observation=obs,
             )
         self._step += 1
 
-    def _send(self, now: float, restart: bool = False) -> tuple[float, float]:
-        """One SET_ATTITUDE_TARGET from the held commands and the current gamma and yaw."""
+    def _send(self, now: float, restart: bool = False) -> tuple[float, float, float]:
+        """One SET_ATTITUDE_TARGET from the held commands on the current air path;
+        returns (roll, pitch, gamma_a)."""
         gamma = self.telemetry.flight_path_rad()
-        pitch = self.commands.alpha_rad + gamma
-        self.link.send_attitude_target(self.commands.bank_rad, pitch, self.telemetry.yaw_rad())
+        roll, pitch = attitude_target(self.commands.bank_rad, self.commands.alpha_rad, gamma, self.bank_axis,
+                                      roll_now_rad=self.telemetry.roll_rad())
+        self.link.send_attitude_target(roll, pitch)
         self.summary.commands_sent += 1
         period = self._scaled(1.0 / self.options.command_rate_hz)
         # keep a steady phase; after a decision (or a stall) restart it from now
         restart = restart or now - self._next_send > period
         self._next_send = now + period if restart else self._next_send + period
-        return pitch, gamma
+        return roll, pitch, gamma
+
+    def _watch_streams(self, now: float) -> None:
+        """Re-assert the telemetry rates when another station turned them down; log it."""
+        event = self.streams.check(self.telemetry, now)
+        if event is None:
+            return
+        vt = self.telemetry.vehicle_time_s
+        if event.kind == "low":
+            log.warning("%s", event.text)
+            self.link.reassert_streams(self.options.telemetry_rate_hz, TELEMETRY_MESSAGES, self.summary.stream_method)
+            self.streams.requested(now)
+            self.summary.stream_requests.append((vt, event.text))
+        else:
+            log.info("%s", event.text)
+        if self.decision_log is not None:
+            self.decision_log.event(kind="streams", mono_s=now, vehicle_time_s=vt,
+                                    mode=mode_name(self.mode) if self.mode is not None else "",
+                                    healthy=event.kind == "restored", reason=event.text)
 
     def stop(self) -> None:
         """Ask :meth:`run` to return after the current iteration (e.g. from a signal)."""
@@ -283,6 +327,7 @@ class Bridge:
         self.mode = int(hb.custom_mode)
         self.summary.stream_method = self.link.request_streams(opt.telemetry_rate_hz, TELEMETRY_MESSAGES)
         log.info("telemetry requested at %g Hz via %s", opt.telemetry_rate_hz, self.summary.stream_method)
+        self.streams.requested(time.monotonic())
         if self.mode != GUIDED:
             if opt.allow_mode_switch:
                 accepted = self.link.set_mode(GUIDED)
@@ -301,6 +346,7 @@ class Bridge:
                     self._handle(msg, time.monotonic())
                 now = time.monotonic()
                 self.link.heartbeat_tick()
+                self._watch_streams(now)
                 reasons = self.health(now)
                 self._set_health(reasons, now)
                 if not reasons and not self.commanding:

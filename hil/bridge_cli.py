@@ -33,7 +33,7 @@ def add_bridge_arguments(parser: argparse.ArgumentParser) -> None:
                    help="fly a vehicle over MAVLink: udpin:0.0.0.0:14550, udpout:HOST:PORT, tcp:HOST:PORT, "
                         "serial:/dev/ttyUSB0:57600")
     g.add_argument("--agent", default="circling",
-                   help="SB3 model zip, or 'circling' for the scripted circling controller")
+                   help="SB3 model zip, exported .onnx, or 'circling' for the scripted circling controller")
     g.add_argument("--allow-mode-switch", action="store_true",
                    help="switch the vehicle to GUIDED once at start (otherwise wait for the pilot to)")
     g.add_argument("--log-dir", default="hil_logs", help="where the decision CSV and the .tlog go")
@@ -41,7 +41,8 @@ def add_bridge_arguments(parser: argparse.ArgumentParser) -> None:
                    help="SET_ATTITUDE_TARGET rate (>= 5; ArduPlane drops an axis after 3 s)")
     g.add_argument("--telemetry-rate-hz", type=float, default=10.0, help="rate to request each message at")
     g.add_argument("--duration-s", type=float, default=None, help="stop after this much vehicle time")
-    g.add_argument("--source-system", type=int, default=255, help="our MAVLink system id")
+    g.add_argument("--source-system", type=int, default=None,
+                   help="our MAVLink system id (default: the vehicle's, as a companion computer's)")
     g.add_argument("--source-component", type=int, default=191, help="our MAVLink component id (onboard computer)")
     g.add_argument("--target-system", type=int, default=None, help="vehicle system id (default: first fixed wing)")
     g.add_argument("--time-scale", type=float, default=1.0,
@@ -95,9 +96,10 @@ def run_bridge(args: argparse.Namespace) -> int:
         decisions.close()
     log.info(
         "%d decisions, %d commands (%.1f Hz vehicle time), mean latency %.2f ms, %d failsafes, "
-        "height %.1f -> %.1f m, %d foreign messages ignored",
+        "height %.1f -> %.1f m, %d foreign messages ignored, telemetry rates re-requested %d times",
         summary.decisions, summary.commands_sent, summary.command_rate_hz, summary.mean_latency_ms,
         len(summary.failsafes), summary.first_height_m, summary.last_height_m, summary.ignored_messages,
+        len(summary.stream_requests),
     )
     return 0
 

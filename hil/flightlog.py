@@ -4,8 +4,10 @@ Each decision row holds everything needed to check the bridge offline against th
 env: the sensor sample the observation was built from, whether the observation memory
 was reset at that row, the observation itself, the commands held before the decision
 (the scripted controllers read them), the action and the new commands. Health rows
-(``kind`` = "failsafe" or "resume") carry the reason. The raw MAVLink traffic goes to
-a .tlog beside it (see :class:`thermalsoar.hil.mav.TlogWriter`).
+(``kind`` = "failsafe", "resume", "waiting" or "streams") carry the reason. Every row is
+flushed as it is written, so a bridge killed outright (SIGKILL, power loss of the
+companion) leaves every decision it made on disk. The raw MAVLink traffic goes to a
+.tlog beside it (see :class:`thermalsoar.hil.mav.TlogWriter`).
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ _HEAD = (
     *SAMPLE_FIELDS, "height_m", "gamma_rad",
     "prev_bank_rad", "prev_alpha_rad", "prev_sideslip_rad",
 )
-_TAIL = ("cmd_bank_rad", "cmd_alpha_rad", "cmd_sideslip_rad", "pitch_target_rad", "latency_ms")
+_TAIL = ("cmd_bank_rad", "cmd_alpha_rad", "cmd_sideslip_rad", "roll_target_rad", "pitch_target_rad", "latency_ms")
 
 
 class DecisionLog:
@@ -59,6 +61,7 @@ class DecisionLog:
         prev_commands: tuple[float, float, float],
         action: np.ndarray,
         commands: tuple[float, float, float],
+        roll_target_rad: float,
         pitch_target_rad: float,
         latency_ms: float,
         observation: np.ndarray,
@@ -69,7 +72,7 @@ class DecisionLog:
             "obs_reset": int(obs_reset), "height_m": height_m, "gamma_rad": gamma_rad,
             "prev_bank_rad": prev_commands[0], "prev_alpha_rad": prev_commands[1],
             "prev_sideslip_rad": prev_commands[2], "cmd_bank_rad": commands[0], "cmd_alpha_rad": commands[1],
-            "cmd_sideslip_rad": commands[2], "pitch_target_rad": pitch_target_rad,
+            "cmd_sideslip_rad": commands[2], "roll_target_rad": roll_target_rad, "pitch_target_rad": pitch_target_rad,
             "latency_ms": f"{latency_ms:.3f}",
         }
         for name in SAMPLE_FIELDS:
@@ -79,6 +82,7 @@ class DecisionLog:
         for i, o in enumerate(np.asarray(observation, dtype=np.float32).reshape(-1)):
             row[f"obs_{i}"] = repr(float(o))
         self._writer.writerow(row)
+        self._file.flush()  # a killed bridge loses no decision
 
     def event(self, *, kind: str, mono_s: float, vehicle_time_s: float, mode: str, healthy: bool, reason: str) -> None:
         self._writer.writerow({

@@ -4,6 +4,12 @@ One :class:`VehicleLink` talks to one ArduPlane. It locks onto the first heartbe
 a fixed-wing ArduPilot vehicle (or the given system id) and from then on drops every
 message from other system ids, so a second vehicle or a ground station on the same
 network cannot feed the controller. All waits are bounded and use ``time.monotonic``.
+
+Like any companion computer it speaks as a component of the vehicle it flies: once the
+vehicle's heartbeat is seen its system id is the vehicle's, its component id
+MAV_COMP_ID_ONBOARD_COMPUTER (191), unless a system id is given. Before that its
+heartbeat (which a vehicle listening on udpin needs to learn where to send) goes out as
+255, the id no vehicle uses.
 """
 
 from __future__ import annotations
@@ -26,8 +32,10 @@ STREAM_OF_MESSAGE = {
     "GLOBAL_POSITION_INT": "MAV_DATA_STREAM_POSITION",
     "VFR_HUD": "MAV_DATA_STREAM_EXTRA2",
     "WIND": "MAV_DATA_STREAM_EXTRA3",
-    "AOA_SSA": "MAV_DATA_STREAM_EXTRA3",
+    "AOA_SSA": "MAV_DATA_STREAM_EXTRA1",  # ArduPlane sends it with ATTITUDE
 }
+ONBOARD_COMPUTER_COMPID = 191
+_UNLOCKED_SYSID = 255
 _ACK_TIMEOUT_S = 1.0
 
 
@@ -36,19 +44,23 @@ class VehicleLink:
 
     Args:
         url: pymavlink connection string (udpin:, udpout:, tcp:, tcpin:, serial:).
-        source_system, source_component: our ids (default 255 / onboard computer).
+        source_system: our system id; None (default) takes the vehicle's once its
+            heartbeat is seen.
+        source_component: our component id (default the onboard computer's, 191).
         tlog_path: if given, every message in and out is written there in tlog format.
     """
 
     def __init__(
         self,
         url: str,
-        source_system: int = 255,
-        source_component: int = 191,
+        source_system: int | None = None,
+        source_component: int = ONBOARD_COMPUTER_COMPID,
         tlog_path: str | Path | None = None,
     ) -> None:
         self.url = url
-        self.conn = open_connection(url, source_system, source_component)
+        self.fixed_source_system = source_system
+        self.conn = open_connection(url, source_system if source_system is not None else _UNLOCKED_SYSID,
+                                    source_component)
         self.tlog = TlogWriter(tlog_path) if tlog_path is not None else None
         if self.tlog is not None:
             self.tlog.attach(self.conn)
@@ -110,10 +122,22 @@ class VehicleLink:
                 if self.is_fixed_wing_ardupilot(msg) and target_system in (None, sysid):
                     self.target_system = sysid
                     self.target_component = msg.get_srcComponent()
+                    if self.fixed_source_system is None:
+                        self._set_source_system(sysid)
                     log.info("vehicle %d/%d found, mode %s", sysid, self.target_component,
                              mode_name(msg.custom_mode))
                     return msg
                 others.add((sysid, msg.type, msg.autopilot))
+
+    @property
+    def source_system(self) -> int:
+        """The system id we send as."""
+        return int(self.conn.mav.srcSystem)
+
+    def _set_source_system(self, sysid: int) -> None:
+        self.conn.mav.srcSystem = sysid
+        self.conn.source_system = sysid
+        log.info("sending as %d/%d (the vehicle's system id)", sysid, self.conn.mav.srcComponent)
 
     # -- sending ----------------------------------------------------------------------------
     def heartbeat_tick(self) -> None:
@@ -146,21 +170,37 @@ class VehicleLink:
         MAV_CMD_SET_MESSAGE_INTERVAL per message first; if any is not acknowledged as
         accepted, fall back to the older REQUEST_DATA_STREAM groups.
         """
-        interval_us = 1e6 / rate_hz
         ok = True
         for name in names:
-            msg_id = getattr(mavlink, f"MAVLINK_MSG_ID_{name}")
-            result = self.command_long(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, [msg_id, interval_us])
+            result = self.command_long(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, self._interval_params(name, rate_hz))
             if result != mavlink.MAV_RESULT_ACCEPTED:
                 log.warning("SET_MESSAGE_INTERVAL %s: %s", name, "no ack" if result is None else f"result {result}")
                 ok = False
         if ok:
             return "message_interval"
+        self._request_data_streams(rate_hz, names)
+        return "data_stream"
+
+    def reassert_streams(self, rate_hz: float, names: tuple[str, ...], method: str) -> None:
+        """Ask again, by ``method``, without waiting for acks (the control loop must not
+        block; the acks arrive with the telemetry and are ignored)."""
+        if method == "message_interval":
+            for name in names:
+                p = self._interval_params(name, rate_hz) + [0.0] * 5
+                self.conn.mav.command_long_send(self._target(), self.target_component,
+                                                mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, 0, *p)
+        else:
+            self._request_data_streams(rate_hz, names)
+
+    @staticmethod
+    def _interval_params(name: str, rate_hz: float) -> list[float]:
+        return [float(getattr(mavlink, f"MAVLINK_MSG_ID_{name}")), 1e6 / rate_hz]
+
+    def _request_data_streams(self, rate_hz: float, names: tuple[str, ...]) -> None:
         for stream in sorted({STREAM_OF_MESSAGE[n] for n in names if n in STREAM_OF_MESSAGE}):
             self.conn.mav.request_data_stream_send(
                 self._target(), self.target_component, getattr(mavlink, stream), max(1, round(rate_hz)), 1
             )
-        return "data_stream"
 
     def set_mode(self, custom_mode: int) -> bool:
         """Ask for an ArduPlane mode (DO_SET_MODE, then legacy SET_MODE); True if accepted."""
@@ -171,9 +211,12 @@ class VehicleLink:
         self.conn.mav.set_mode_send(self._target(), flag, custom_mode)
         return False
 
-    def send_attitude_target(self, roll_rad: float, pitch_rad: float, yaw_rad: float) -> None:
-        """SET_ATTITUDE_TARGET with roll and pitch in use, yaw rate and throttle ignored."""
-        q = euler_to_quaternion(roll_rad, pitch_rad, yaw_rad)
+    def send_attitude_target(self, roll_rad: float, pitch_rad: float) -> None:
+        """SET_ATTITUDE_TARGET forcing Euler roll and pitch only (see ROLL_PITCH_TYPE_MASK).
+
+        The quaternion's yaw is 0: ArduPlane does not force yaw with this mask, and were
+        it to, it would read the yaw as a rudder deflection, of which 0 is neutral."""
+        q = euler_to_quaternion(roll_rad, pitch_rad, 0.0)
         boot_ms = int((time.monotonic() - self._boot) * 1000.0) & 0xFFFFFFFF
         self.conn.mav.set_attitude_target_send(
             boot_ms, self._target(), self.target_component, ROLL_PITCH_TYPE_MASK, q, 0.0, 0.0, 0.0, 0.0

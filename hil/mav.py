@@ -13,6 +13,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+from thermalsoar.envs.errors import ConfigError
+
 os.environ.setdefault("MAVLINK20", "1")
 
 from pymavlink import mavutil  # must follow the MAVLINK20 switch
@@ -26,23 +28,33 @@ _MAX_MESSAGES_PER_DRAIN = 2000
 
 
 def open_connection(url: str, source_system: int, source_component: int) -> Any:
-    """Open a pymavlink connection; 'serial:/dev/ttyX:57600' is accepted as well."""
+    """Open a pymavlink connection; 'serial:/dev/ttyX:57600' is accepted as well.
+
+    A malformed URL, bad ids or an endpoint that cannot be opened (unknown host, port
+    in use) raise :class:`ConfigError` naming the URL, so the command lines print one
+    line instead of a traceback.
+    """
     if not isinstance(url, str) or not url.startswith(URL_SCHEMES):
-        raise ValueError(
+        raise ConfigError(
             f"connection must look like udpin:HOST:PORT, udpout:HOST:PORT, tcp:HOST:PORT, "
             f"tcpin:HOST:PORT or serial:DEVICE[:BAUD], got {url!r}"
         )
     if not (1 <= source_system <= 255 and 0 <= source_component <= 255):
-        raise ValueError(f"source system/component must be 1..255 / 0..255, got {source_system}/{source_component}")
+        raise ConfigError(f"source system/component must be 1..255 / 0..255, got {source_system}/{source_component}")
     baud = 57600
-    if url.startswith("serial:"):
-        parts = url[len("serial:"):].split(":")
-        url = parts[0]
-        if len(parts) > 1:
-            baud = int(parts[1])
-    conn = mavutil.mavlink_connection(
-        url, baud=baud, source_system=source_system, source_component=source_component, dialect="ardupilotmega"
-    )
+    target = url
+    try:
+        if url.startswith("serial:"):
+            parts = url[len("serial:"):].split(":")
+            target = parts[0]
+            if len(parts) > 1:
+                baud = int(parts[1])
+        conn = mavutil.mavlink_connection(
+            target, baud=baud, source_system=source_system, source_component=source_component,
+            dialect="ardupilotmega",
+        )
+    except (OSError, ValueError, IndexError) as exc:
+        raise ConfigError(f"cannot open MAVLink connection {url!r}: {exc}") from None
     conn.mav.robust_parsing = True
     return conn
 

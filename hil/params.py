@@ -4,7 +4,8 @@ Ground stations download the whole list on connect and refuse to call a link hea
 until PARAM_VALUE messages arrive with consistent ``param_count``/``param_index``. The
 vehicle exposes a few read-only facts about the simulation and one tunable: the AoA
 it holds when no attitude target is in force. A PARAM_SET on a read-only or
-out-of-range value is answered, as ArduPilot does, with the unchanged value.
+out-of-range value is answered, as ArduPilot does, with the unchanged value, and with a
+PARAM_ERROR saying why for clients that read it.
 """
 
 from __future__ import annotations
@@ -68,15 +69,29 @@ class ParamTable:
         i = self._index.get(_clean(param_id))
         return self.value_message(mav, i) if i is not None else None
 
-    def set(self, mav: Any, param_id: str, value: float) -> Any | None:
-        """PARAM_SET: change a writable parameter within range; reply with its value."""
+    def set(self, mav: Any, param_id: str, value: float) -> tuple[Any | None, int]:
+        """PARAM_SET: change a writable parameter within range.
+
+        Returns the PARAM_VALUE to answer with (the new value, or the unchanged one as
+        ArduPilot answers a refused set; None for an unknown name, which ArduPilot
+        ignores) and a MAV_PARAM_ERROR code for a PARAM_ERROR (NO_ERROR when applied).
+        """
         i = self._index.get(_clean(param_id))
         if i is None:
-            return None
+            return None, mavlink.MAV_PARAM_ERROR_DOES_NOT_EXIST
         p = self._params[i]
-        if p.writable and math.isfinite(value) and p.low <= value <= p.high:
+        if not p.writable:
+            error = mavlink.MAV_PARAM_ERROR_READ_ONLY
+        elif not (math.isfinite(value) and p.low <= value <= p.high):
+            error = mavlink.MAV_PARAM_ERROR_VALUE_OUT_OF_RANGE
+        else:
             p.value = float(value)
-        return self.value_message(mav, i)
+            error = mavlink.MAV_PARAM_ERROR_NO_ERROR
+        return self.value_message(mav, i), error
+
+    def index_of(self, param_id: str) -> int:
+        """Index of a parameter by name, -1 if unknown."""
+        return self._index.get(_clean(param_id), -1)
 
 
 def _clean(param_id: Any) -> str:

@@ -1,20 +1,25 @@
 """A Plant flown as a MAVLink vehicle: the project's own ArduPlane-like SITL.
 
-Any :class:`~thermalsoar.envs.plant.Plant` (point mass today, JSBSim when it lands)
-in the drifting thermal is advanced in fixed frames of simulated time, at real time
-or a chosen speed-up, and speaks enough ArduPlane MAVLink for the bridge and a ground
-station: HEARTBEAT as a fixed-wing ArduPilot vehicle with ArduPlane's mode numbers,
-telemetry at rates in *simulated* time (changeable by SET_MESSAGE_INTERVAL or
-REQUEST_DATA_STREAM), mode changes with COMMAND_ACK, parameters, home position and
-autopilot version on request.
+Any :class:`~thermalsoar.envs.plant.Plant` (the point mass or the JSBSim glider) in the
+drifting thermal is advanced in fixed frames of simulated time, at real time or a chosen
+speed-up, and speaks enough ArduPlane MAVLink for the bridge and a ground station:
+HEARTBEAT as a fixed-wing ArduPilot vehicle with ArduPlane's mode numbers, telemetry at
+rates in *simulated* time (changeable by SET_MESSAGE_INTERVAL or REQUEST_DATA_STREAM,
+grouped in ArduPlane's streams), mode changes and arming with COMMAND_ACK (FAILED when
+a command handler fails), parameters (PARAM_ERROR for refused sets), home position,
+autopilot version, EXTENDED_SYS_STATE, and a MAVLink FTP server with no files (every
+request gets its NAK at once, so a ground station does not wait for a timeout).
 
 SET_ATTITUDE_TARGET is honoured only in GUIDED and read as ArduPlane reads it (see
 :func:`~thermalsoar.hil.ardupilot.attitude_target_axes`); each axis lapses 3 s after
-its last message. The roll target becomes the bank command; the pitch target is held
-as a pitch attitude and flown as AoA = pitch - gamma with gamma = asin(climb/airspeed)
-from the reported climb and airspeed, the exact inverse of the bridge. Without a
-forced axis (and in FBWA or MANUAL, which have no sticks here) the vehicle flies wings
-level at ``FBWA_AOA_DEG``; CIRCLE banks at a fixed angle.
+its last message. The roll and pitch targets are Euler angles, held as ArduPlane holds
+them (:mod:`thermalsoar.hil.autopilot`): the plant gets, each frame, the bank and AoA
+that put its body at that attitude on its current air-relative flight path. A forced
+yaw is ArduPlane's rudder command. Without a forced axis (and in FBWA or MANUAL, which
+have no sticks here) the vehicle flies wings level at ``FBWA_AOA_DEG``; CIRCLE banks at
+a fixed angle. ATTITUDE carries the true Euler angles (yaw = heading of the body x
+axis), as do VFR_HUD.heading and GLOBAL_POSITION_INT.hdg; GPS_RAW_INT.cog is the course
+over the ground.
 """
 
 from __future__ import annotations
@@ -29,46 +34,27 @@ from pathlib import Path
 from typing import Any
 
 from thermalsoar.envs.atmosphere import Atmosphere
-from thermalsoar.envs.errors import PlantDivergedError
+from thermalsoar.envs.errors import ConfigError, PlantDivergedError
 from thermalsoar.envs.plant import InitialCondition, Plant, PlantState
 from thermalsoar.envs.units import (
-    deg_to_degE7,
     deg_to_rad,
-    m_to_cm,
-    m_to_mm,
-    ne_to_latlon,
-    rad_to_cdeg,
-    rad_to_deg,
     s_to_ms,
-    s_to_us,
-    wrap_pi,
 )
 from thermalsoar.hil import ardupilot as ap
+from thermalsoar.hil import sitl_messages as sm
+from thermalsoar.hil.autopilot import PlantAttitude, rudder_sideslip_rad
 from thermalsoar.hil.mav import drain, mavlink, open_connection
 from thermalsoar.hil.params import Param, ParamTable
 
 log = logging.getLogger(__name__)
 
-#: messages the vehicle can stream, with their default rates (Hz of simulated time)
-STREAMS = ("ATTITUDE", "GLOBAL_POSITION_INT", "VFR_HUD", "WIND", "AOA_SSA", "SYS_STATUS", "GPS_RAW_INT")
-_DATA_STREAM_GROUPS = {
-    mavlink.MAV_DATA_STREAM_EXTENDED_STATUS: ("SYS_STATUS", "GPS_RAW_INT"),
-    mavlink.MAV_DATA_STREAM_POSITION: ("GLOBAL_POSITION_INT",),
-    mavlink.MAV_DATA_STREAM_EXTRA1: ("ATTITUDE",),
-    mavlink.MAV_DATA_STREAM_EXTRA2: ("VFR_HUD",),
-    mavlink.MAV_DATA_STREAM_EXTRA3: ("WIND", "AOA_SSA"),
-}
 _SUPPORTED_MODES = (ap.MANUAL, ap.CIRCLE, ap.FBWA, ap.GUIDED)
-_FLIGHT_SW_VERSION = (4 << 24) | (5 << 16) | (0 << 8) | 255  # "4.5.0 official", as ArduPilot encodes it
-_SENSORS = (
-    mavlink.MAV_SYS_STATUS_SENSOR_3D_GYRO | mavlink.MAV_SYS_STATUS_SENSOR_3D_ACCEL
-    | mavlink.MAV_SYS_STATUS_SENSOR_ABSOLUTE_PRESSURE | mavlink.MAV_SYS_STATUS_SENSOR_DIFFERENTIAL_PRESSURE
-    | mavlink.MAV_SYS_STATUS_SENSOR_GPS | mavlink.MAV_SYS_STATUS_AHRS
-)
+_FORCE_DISARM_MAGIC = 21196  # ArduPilot's param2 of a forced disarm
 _LOG_FIELDS = (
     "time_s", "mode", "north_m", "east_m", "height_m", "airspeed_mps", "climb_mps", "bank_rad", "alpha_rad",
     "heading_rad", "pitch_rad", "gamma_rad", "wind_north_mps", "wind_east_mps", "updraft_mps", "distance_m",
     "roll_forced", "pitch_forced", "cmd_bank_rad", "cmd_alpha_rad", "targets_rx", "last_target_rx_s",
+    "roll_rad", "euler_pitch_rad", "yaw_rad", "roll_target_rad", "pitch_target_rad", "beta_rad",
 )
 
 
@@ -96,14 +82,14 @@ class SitlOptions:
 
     def __post_init__(self) -> None:
         if not (0.01 <= self.speedup <= 1000.0):
-            raise ValueError(f"speedup must be in [0.01, 1000], got {self.speedup}")
+            raise ConfigError(f"speedup must be in [0.01, 1000], got {self.speedup}")
         if not (0.001 <= self.frame_s <= 0.2):
-            raise ValueError(f"frame_s must be in [0.001, 0.2] s, got {self.frame_s}")
+            raise ConfigError(f"frame_s must be in [0.001, 0.2] s, got {self.frame_s}")
         if self.initial_mode not in _SUPPORTED_MODES:
-            raise ValueError(f"initial mode must be one of {[ap.mode_name(m) for m in _SUPPORTED_MODES]}")
+            raise ConfigError(f"initial mode must be one of {[ap.mode_name(m) for m in _SUPPORTED_MODES]}")
         for name in ("telemetry_hz", "status_hz", "log_hz"):
             if not (0.0 < getattr(self, name) <= 1000.0):
-                raise ValueError(f"{name} must be in (0, 1000], got {getattr(self, name)}")
+                raise ConfigError(f"{name} must be in (0, 1000], got {getattr(self, name)}")
 
 
 class SitlVehicle:
@@ -122,7 +108,9 @@ class SitlVehicle:
         self.options = opt = options or SitlOptions()
         self.conn = open_connection(listen, opt.sysid, opt.compid)
         self.mav = self.conn.mav
+        self.attitude = PlantAttitude(plant)
         self.state: PlantState = plant.reset(initial, atmosphere)
+        self.euler = self.attitude.euler(self.state)
         self.t0 = self.state.time_s
         self.mode = opt.initial_mode
         self.params = ParamTable([
@@ -136,22 +124,26 @@ class SitlVehicle:
         ])
         interval = 1.0 / opt.telemetry_hz
         self.intervals: dict[str, float | None] = {
-            n: (1.0 / opt.status_hz if n in ("SYS_STATUS", "GPS_RAW_INT") else interval) for n in STREAMS
+            n: (1.0 / opt.status_hz if n in sm.STATUS_STREAMS else interval) for n in sm.STREAMS
         }
         self._defaults = dict(self.intervals)
-        self._next_due: dict[str, float] = dict.fromkeys(STREAMS, self.t0)
+        self._next_due: dict[str, float] = dict.fromkeys(sm.STREAMS, self.t0)
         self._next_heartbeat = self.t0
         self._next_log = self.t0
         self.forced_roll = (math.nan, -math.inf)  # (target rad, sim time received)
         self.forced_pitch = (math.nan, -math.inf)
+        self.forced_yaw = (math.nan, -math.inf)  # ArduPlane's rudder command
+        self.targets = (0.0, math.nan)  # Euler (roll, pitch) held this frame; NaN pitch = AoA hold
         self.targets_rx = 0
         self.last_target_rx_s = math.nan
-        self.commands = (0.0, deg_to_rad(opt.fallback_alpha_deg))
+        self.commands = (0.0, deg_to_rad(opt.fallback_alpha_deg))  # plant (bank, AoA)
+        self.armed = True  # a glider in the air; a disarm is refused while flying
         self.ground_contact = False
         self.malformed = 0
         self.foreign = 0
         self.peer_seen = False
-        self._prev_state = self.state
+        self.prev_state = self.state
+        self.prev_euler = self.euler
         self._log_file = None
         self._log: Any = None
         if opt.log_path is not None:
@@ -165,7 +157,7 @@ class SitlVehicle:
     def sim_time_s(self) -> float:
         return self.state.time_s - self.t0
 
-    def _boot_ms(self) -> int:
+    def boot_ms(self) -> int:
         return s_to_ms(self.sim_time_s) & 0xFFFFFFFF
 
     # -- main loop --------------------------------------------------------------------------
@@ -206,12 +198,14 @@ class SitlVehicle:
     def step(self) -> None:
         """Advance one frame: commands from the mode logic, plant, telemetry, log."""
         opt = self.options
-        self.commands = self._control()
+        bank, alpha, beta = self._control()
+        self.commands = (bank, alpha)
         if not self.ground_contact:
-            self.plant.set_commands(*self.commands)
-            self._prev_state = self.state
+            self.plant.set_commands(bank, alpha, beta)
+            self.prev_state, self.prev_euler = self.state, self.euler
             try:
                 self.state = self.plant.advance(opt.frame_s)
+                self.euler = self.attitude.euler(self.state)
             except PlantDivergedError as exc:
                 log.error("plant diverged: %s; holding the last state", exc)
                 self.ground_contact = True
@@ -219,6 +213,7 @@ class SitlVehicle:
                 log.warning("ground contact at t = %.1f s", self.sim_time_s)
                 self.ground_contact = True
         else:  # the clock keeps running so links stay alive, the aircraft does not move
+            self.prev_state, self.prev_euler = self.state, self.euler
             self.state = dataclasses.replace(self.state, time_s=self.state.time_s + opt.frame_s)
         self._send_due()
         if self._log is not None and self.sim_time_s + 1e-9 >= self._next_log - self.t0:
@@ -226,26 +221,32 @@ class SitlVehicle:
             self._write_log()
 
     # -- mode logic -------------------------------------------------------------------------
-    def _gamma(self, s: PlantState) -> float:
-        return ap.flight_path_rad(s.climb_mps, s.airspeed_mps)
+    def _forced(self, axis: tuple[float, float]) -> float | None:
+        value, t_rx = axis
+        return value if self.mode == ap.GUIDED and self.sim_time_s - t_rx < ap.GUIDED_AXIS_TIMEOUT_S else None
 
-    def _control(self) -> tuple[float, float]:
-        """(bank, alpha) commands for this frame from the mode and the forced axes."""
+    def _control(self) -> tuple[float, float, float]:
+        """Plant (bank, AoA, sideslip) for this frame from the mode and the forced axes.
+
+        The targets are Euler roll and pitch (pitch None: hold ``FBWA_AOA_DEG``), turned
+        into plant commands about the plant's current flight path by
+        :meth:`PlantAttitude.commands`; the plant's AoA is then limited to
+        ``alpha_limit_deg`` (the stall protection a pitch limit gives ArduPlane)."""
         opt = self.options
-        t = self.sim_time_s
         alpha_default = deg_to_rad(self.params["FBWA_AOA_DEG"])
-        bank, alpha = 0.0, alpha_default
+        roll, pitch, sideslip = 0.0, None, 0.0
         if self.mode == ap.CIRCLE:
-            bank = deg_to_rad(opt.circle_bank_deg)
+            roll = deg_to_rad(opt.circle_bank_deg)
         elif self.mode == ap.GUIDED:
-            roll, t_roll = self.forced_roll
-            pitch, t_pitch = self.forced_pitch
-            if t - t_roll < ap.GUIDED_AXIS_TIMEOUT_S:
-                bank = roll
-            if t - t_pitch < ap.GUIDED_AXIS_TIMEOUT_S:
-                alpha = pitch - self._gamma(self.state)
+            forced_roll, pitch, yaw = (self._forced(a) for a in (self.forced_roll, self.forced_pitch, self.forced_yaw))
+            roll = forced_roll if forced_roll is not None else 0.0
+            if yaw is not None:
+                sideslip = rudder_sideslip_rad(yaw)
         blim, alim = deg_to_rad(opt.bank_limit_deg), deg_to_rad(opt.alpha_limit_deg)
-        return max(-blim, min(blim, bank)), max(-alim, min(alim, alpha))
+        roll = max(-blim, min(blim, roll))
+        self.targets = (roll, math.nan if pitch is None else pitch)
+        bank, alpha, beta = self.attitude.commands(self.state, roll, pitch, alpha_default, sideslip)
+        return max(-blim, min(blim, bank)), max(-alim, min(alim, alpha)), beta
 
     def _set_mode(self, custom_mode: int) -> int:
         if custom_mode not in _SUPPORTED_MODES:
@@ -255,6 +256,7 @@ class SitlVehicle:
                      self.sim_time_s)
             self.forced_roll = (math.nan, -math.inf)  # ArduPlane clears forced axes on entering GUIDED
             self.forced_pitch = (math.nan, -math.inf)
+            self.forced_yaw = (math.nan, -math.inf)
         self.mode = custom_mode
         self._send_heartbeat()
         return mavlink.MAV_RESULT_ACCEPTED
@@ -281,9 +283,13 @@ class SitlVehicle:
             return
         if name == "SET_ATTITUDE_TARGET":
             self._on_attitude_target(msg)
-        elif name == "COMMAND_LONG":
-            result = self._on_command(msg)
-            self.mav.command_ack_send(msg.command, result, 0, 0, msg.get_srcSystem(), msg.get_srcComponent())
+        elif name in ("COMMAND_LONG", "COMMAND_INT"):
+            try:
+                result = self._on_command(msg)
+            except Exception as exc:  # never leave a command unanswered
+                log.warning("command %s failed: %s", getattr(msg, "command", "?"), exc)
+                result = mavlink.MAV_RESULT_FAILED
+            self.mav.command_ack_send(int(msg.command), result, 0, 0, msg.get_srcSystem(), msg.get_srcComponent())
         elif name == "SET_MODE":
             result = self._set_mode(int(msg.custom_mode)) if msg.base_mode & 1 else mavlink.MAV_RESULT_DENIED
             self.mav.command_ack_send(mavlink.MAVLINK_MSG_ID_SET_MODE, result, 0, 0, msg.get_srcSystem(),
@@ -294,13 +300,24 @@ class SitlVehicle:
             for m in self.params.all_messages(self.mav):
                 self.mav.send(m)
         elif name == "PARAM_REQUEST_READ":
-            reply = self.params.read(self.mav, msg.param_id, int(msg.param_index))
+            index = int(msg.param_index)
+            reply = self.params.read(self.mav, msg.param_id, index)
             if reply is not None:
                 self.mav.send(reply)
+            else:  # ArduPilot stays silent; PARAM_ERROR spares a client its retries
+                self._param_error(msg, index, mavlink.MAV_PARAM_ERROR_DOES_NOT_EXIST)
         elif name == "PARAM_SET":
-            reply = self.params.set(self.mav, msg.param_id, float(msg.param_value))
+            reply, error = self.params.set(self.mav, msg.param_id, float(msg.param_value))
             if reply is not None:
                 self.mav.send(reply)
+            if error != mavlink.MAV_PARAM_ERROR_NO_ERROR:
+                self._param_error(msg, self.params.index_of(msg.param_id), error)
+        elif name == "FILE_TRANSFER_PROTOCOL":
+            self._on_ftp(msg)
+
+    def _param_error(self, msg: Any, index: int, error: int) -> None:
+        name = msg.param_id.encode("ascii") if isinstance(msg.param_id, str) else bytes(msg.param_id)
+        self.mav.param_error_send(msg.get_srcSystem(), msg.get_srcComponent(), name, index, error)
 
     def _on_attitude_target(self, msg: Any) -> None:
         if self.mode != ap.GUIDED:
@@ -309,14 +326,16 @@ class SitlVehicle:
         if not all(math.isfinite(c) for c in q):
             self.malformed += 1
             return
-        roll, pitch, _ = ap.quaternion_to_euler(q)
+        roll, pitch, yaw = ap.quaternion_to_euler(q)
         axes = ap.attitude_target_axes(int(msg.type_mask))
         t = self.sim_time_s
         if axes.roll:
             self.forced_roll = (roll, t)
         if axes.pitch:
             self.forced_pitch = (pitch, t)
-        if axes.roll or axes.pitch:
+        if axes.yaw:
+            self.forced_yaw = (yaw, t)
+        if axes.roll or axes.pitch or axes.yaw:
             self.targets_rx += 1
             self.last_target_rx_s = t
 
@@ -326,8 +345,10 @@ class SitlVehicle:
         if cmd == mavlink.MAV_CMD_DO_SET_MODE:
             return self._set_mode(int(p2)) if int(p1) & 1 else mavlink.MAV_RESULT_DENIED
         if cmd == mavlink.MAV_CMD_SET_MESSAGE_INTERVAL:
-            name = _message_name(int(p1))
-            if name not in STREAMS:
+            if not (math.isfinite(p1) and math.isfinite(p2)):
+                return mavlink.MAV_RESULT_DENIED
+            name = sm.message_name(int(p1))
+            if name not in sm.STREAMS:
                 return mavlink.MAV_RESULT_DENIED
             if p2 < 0:
                 self.intervals[name] = None
@@ -337,6 +358,8 @@ class SitlVehicle:
                 self.intervals[name] = max(p2 * 1e-6, 0.001)
             self._next_due[name] = self.state.time_s
             return mavlink.MAV_RESULT_ACCEPTED
+        if cmd == mavlink.MAV_CMD_COMPONENT_ARM_DISARM:
+            return self._arm(p1, p2)
         if cmd == mavlink.MAV_CMD_REQUEST_MESSAGE:
             return mavlink.MAV_RESULT_ACCEPTED if self._send_once(int(p1)) else mavlink.MAV_RESULT_DENIED
         if cmd == mavlink.MAV_CMD_GET_HOME_POSITION:
@@ -347,10 +370,30 @@ class SitlVehicle:
             return mavlink.MAV_RESULT_ACCEPTED
         return mavlink.MAV_RESULT_UNSUPPORTED
 
+    def _arm(self, p1: float, p2: float) -> int:
+        """ARM_DISARM as ArduPlane answers it: arming an armed vehicle is accepted; a
+        disarm in flight fails unless forced (param2 21196), on the ground it is accepted.
+        A glider has no motor to stop: disarmed, it flies on (the heartbeat says so)."""
+        if p1 == 1.0:
+            self.armed = True
+        elif p1 == 0.0:
+            flying = not self.ground_contact
+            if flying and round(p2) != _FORCE_DISARM_MAGIC:
+                return mavlink.MAV_RESULT_FAILED
+            self.armed = False
+        else:
+            return mavlink.MAV_RESULT_DENIED
+        self._send_heartbeat()
+        return mavlink.MAV_RESULT_ACCEPTED
+
+    def _on_ftp(self, msg: Any) -> None:
+        if int(msg.target_network) == 0 and (reply := sm.ftp_reply(bytes(msg.payload))) is not None:
+            self.mav.file_transfer_protocol_send(0, msg.get_srcSystem(), msg.get_srcComponent(), reply)
+
     def _on_data_stream(self, msg: Any) -> None:
         stream, rate, on = int(msg.req_stream_id), float(msg.req_message_rate), bool(msg.start_stop)
-        groups = _DATA_STREAM_GROUPS.values() if stream == mavlink.MAV_DATA_STREAM_ALL else (
-            [_DATA_STREAM_GROUPS[stream]] if stream in _DATA_STREAM_GROUPS else [])
+        groups = sm.DATA_STREAM_GROUPS.values() if stream == mavlink.MAV_DATA_STREAM_ALL else (
+            [sm.DATA_STREAM_GROUPS[stream]] if stream in sm.DATA_STREAM_GROUPS else [])
         for names in groups:
             for name in names:
                 self.intervals[name] = (1.0 / rate) if on and rate > 0 else None
@@ -366,10 +409,12 @@ class SitlVehicle:
             if interval is not None and t + 1e-9 >= self._next_due[name]:
                 # keep the phase, but never queue a burst after a rate change
                 self._next_due[name] = max(self._next_due[name] + interval, t + 0.5 * interval)
-                self.mav.send(self._encode(name))
+                self.mav.send(sm.encode(self, name))
 
     def _send_heartbeat(self) -> None:
-        base = mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | mavlink.MAV_MODE_FLAG_SAFETY_ARMED
+        base = mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED
+        if self.armed:
+            base |= mavlink.MAV_MODE_FLAG_SAFETY_ARMED
         if self.mode == ap.MANUAL:
             base |= mavlink.MAV_MODE_FLAG_MANUAL_INPUT_ENABLED
         else:
@@ -382,60 +427,14 @@ class SitlVehicle:
         )
 
     def _send_once(self, msg_id: int) -> bool:
-        name = _message_name(msg_id)
-        if name in STREAMS or name in ("HOME_POSITION", "AUTOPILOT_VERSION"):
-            self.mav.send(self._encode(name))
+        name = sm.message_name(msg_id)
+        if name in sm.STREAMS or name in ("HOME_POSITION", "AUTOPILOT_VERSION"):
+            self.mav.send(sm.encode(self, name))
             return True
         if name == "HEARTBEAT":
             self._send_heartbeat()
             return True
         return False
-
-    def _encode(self, name: str) -> Any:
-        s, mav, opt = self.state, self.mav, self.options
-        lat, lon = ne_to_latlon(s.north_m, s.east_m, opt.origin[0], opt.origin[1])
-        alt_amsl = opt.origin[2] + s.height_m
-        ground_course = math.atan2(s.vel_east_mps, s.vel_north_mps) % (2.0 * math.pi)
-        if name == "ATTITUDE":
-            p, dt = self._prev_state, max(s.time_s - self._prev_state.time_s, 1e-6)
-            return mav.attitude_encode(
-                self._boot_ms(), s.bank_rad, s.pitch_rad, wrap_pi(s.heading_rad),
-                (s.bank_rad - p.bank_rad) / dt, (s.pitch_rad - p.pitch_rad) / dt,
-                wrap_pi(s.heading_rad - p.heading_rad) / dt,
-            )
-        if name == "GLOBAL_POSITION_INT":
-            return mav.global_position_int_encode(
-                self._boot_ms(), deg_to_degE7(lat), deg_to_degE7(lon), m_to_mm(alt_amsl), m_to_mm(s.height_m),
-                m_to_cm(s.vel_north_mps), m_to_cm(s.vel_east_mps), m_to_cm(-s.climb_mps),
-                rad_to_cdeg(ground_course) % 36000,
-            )
-        if name == "VFR_HUD":
-            return mav.vfr_hud_encode(
-                s.airspeed_mps, s.ground_speed_mps, int(rad_to_deg(s.heading_rad % (2.0 * math.pi))) % 360, 0,
-                alt_amsl, s.climb_mps,
-            )
-        if name == "WIND":  # ArduPilot estimates no vertical wind; neither do we report one
-            speed = math.hypot(s.wind_north_mps, s.wind_east_mps)
-            return mav.wind_encode(ap.wind_from_direction_deg(s.wind_north_mps, s.wind_east_mps), speed, 0.0)
-        if name == "AOA_SSA":
-            return mav.aoa_ssa_encode(s_to_us(self.sim_time_s), rad_to_deg(s.alpha_rad), rad_to_deg(s.beta_rad))
-        if name == "SYS_STATUS":
-            return mav.sys_status_encode(_SENSORS, _SENSORS, _SENSORS, 0, 12600, -1, -1, 0, 0, 0, 0, 0, 0)
-        if name == "GPS_RAW_INT":
-            return mav.gps_raw_int_encode(
-                s_to_us(self.sim_time_s), mavlink.GPS_FIX_TYPE_3D_FIX, deg_to_degE7(lat), deg_to_degE7(lon),
-                m_to_mm(alt_amsl), 100, 150, m_to_cm(s.ground_speed_mps), rad_to_cdeg(ground_course) % 36000, 12,
-            )
-        if name == "HOME_POSITION":
-            return mav.home_position_encode(
-                deg_to_degE7(opt.origin[0]), deg_to_degE7(opt.origin[1]), m_to_mm(opt.origin[2]),
-                0.0, 0.0, 0.0, [1.0, 0.0, 0.0, 0.0], 0.0, 0.0, 0.0, s_to_us(self.sim_time_s),
-            )
-        if name == "AUTOPILOT_VERSION":
-            caps = (mavlink.MAV_PROTOCOL_CAPABILITY_MAVLINK2 | mavlink.MAV_PROTOCOL_CAPABILITY_SET_ATTITUDE_TARGET
-                    | mavlink.MAV_PROTOCOL_CAPABILITY_PARAM_FLOAT | mavlink.MAV_PROTOCOL_CAPABILITY_COMMAND_INT)
-            return mav.autopilot_version_encode(caps, _FLIGHT_SW_VERSION, 0, 0, 0, [0] * 8, [0] * 8, [0] * 8, 0, 0, 0)
-        raise KeyError(name)
 
     # -- log --------------------------------------------------------------------------------
     def _write_log(self) -> None:
@@ -449,6 +448,7 @@ class SitlVehicle:
             int(self.mode == ap.GUIDED and t - self.forced_roll[1] < ap.GUIDED_AXIS_TIMEOUT_S),
             int(self.mode == ap.GUIDED and t - self.forced_pitch[1] < ap.GUIDED_AXIS_TIMEOUT_S),
             self.commands[0], self.commands[1], self.targets_rx, self.last_target_rx_s,
+            *self.euler, *self.targets, s.beta_rad,
         ])
 
     def close(self) -> None:
@@ -458,8 +458,3 @@ class SitlVehicle:
             self.conn.close()
         finally:
             self.plant.close()
-
-
-def _message_name(msg_id: int) -> str:
-    cls = mavlink.mavlink_map.get(msg_id)
-    return cls.msgname if cls is not None else ""

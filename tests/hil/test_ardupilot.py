@@ -23,9 +23,12 @@ def test_quaternion_rejects_zero():
 
 
 def test_type_mask_as_arduplane_reads_it():
-    # the bridge's mask: attitude in use -> every angle forced, throttle ignored
+    # the bridge's mask: roll and pitch forced; yaw (a rudder command) and throttle not
     axes = ap.attitude_target_axes(ap.ROLL_PITCH_TYPE_MASK)
-    assert (axes.roll, axes.pitch, axes.throttle) == (True, True, False)
+    assert (axes.roll, axes.pitch, axes.yaw, axes.throttle) == (True, True, False, False)
+    # attitude in use: ArduPlane forces every angle, yaw included
+    all_angles = ap.attitude_target_axes(0x44)
+    assert (all_angles.roll, all_angles.pitch, all_angles.yaw) == (True, True, True)
     # attitude ignored: the rate bits select axes
     roll_only = ap.attitude_target_axes(0x80 | 0x02 | 0x04 | 0x40)
     assert (roll_only.roll, roll_only.pitch, roll_only.yaw) == (True, False, False)
@@ -43,8 +46,5 @@ def test_wind_direction_is_where_it_comes_from():
     assert math.isclose(n, 1.5, abs_tol=1e-12) and math.isclose(e, -2.5, abs_tol=1e-12)
 
 
-def test_flight_path_angle():
-    assert math.isclose(ap.flight_path_rad(-1.0, 15.0), math.asin(-1.0 / 15.0))
-    assert ap.flight_path_rad(1.0, 0.2) == 0.0
-    assert ap.flight_path_rad(math.nan, 15.0) == 0.0
+def test_mode_names():
     assert ap.mode_name(15) == "GUIDED" and ap.mode_name(99) == "MODE_99"

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import subprocess
+import sys
 import time
 
 import numpy as np
@@ -13,6 +15,8 @@ from thermalsoar.envs.plant import InitialCondition
 from thermalsoar.envs.pointmass import PointMassPlant
 from thermalsoar.envs.units import deg_to_rad
 from thermalsoar.hil import ardupilot as ap
+from thermalsoar.hil import attitude as att
+from thermalsoar.hil.autopilot import FULL_RUDDER_SIDESLIP_RAD
 from thermalsoar.hil.mav import drain, mavlink, open_connection
 from thermalsoar.hil.sitl import SitlOptions, SitlVehicle
 
@@ -106,12 +110,16 @@ def test_modes_and_message_intervals(rig):
     collect(vehicle, gcs, frames=0, wait_s=0.1)
     assert vehicle.mode == ap.CIRCLE
     command(vehicle, gcs, mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, mavlink.MAVLINK_MSG_ID_ATTITUDE, 500_000)
-    gcs.mav.request_data_stream_send(1, 1, mavlink.MAV_DATA_STREAM_EXTRA3, 0, 0)  # stop WIND, AOA_SSA
+    gcs.mav.request_data_stream_send(1, 1, mavlink.MAV_DATA_STREAM_EXTRA3, 0, 0)  # stop WIND (ArduPlane's EXTRA3)
     collect(vehicle, gcs, frames=0, wait_s=0.1)
     msgs = collect(vehicle, gcs, frames=40)  # 2 s of simulated time
     assert len(of_type(msgs, "ATTITUDE")) in (4, 5)
-    assert not of_type(msgs, "WIND") and not of_type(msgs, "AOA_SSA")
-    assert len(of_type(msgs, "VFR_HUD")) >= 19
+    assert not of_type(msgs, "WIND")
+    assert len(of_type(msgs, "VFR_HUD")) >= 19 and len(of_type(msgs, "AOA_SSA")) >= 19  # AOA_SSA is in EXTRA1
+    gcs.mav.request_data_stream_send(1, 1, mavlink.MAV_DATA_STREAM_EXTRA1, 0, 0)
+    collect(vehicle, gcs, frames=0, wait_s=0.1)
+    msgs = collect(vehicle, gcs, frames=20)
+    assert not of_type(msgs, "ATTITUDE") and not of_type(msgs, "AOA_SSA")
 
 
 def send_target(gcs, roll, pitch, mask=ap.ROLL_PITCH_TYPE_MASK, target=1):
@@ -125,19 +133,37 @@ def test_attitude_target_only_in_guided_and_lapses_after_3_s(rig):
     assert vehicle.commands[0] == 0.0  # FBWA: ignored
     command(vehicle, gcs, mavlink.MAV_CMD_DO_SET_MODE, 1, ap.GUIDED)
     send_target(gcs, 0.5, 0.1)
-    collect(vehicle, gcs, frames=1)
+    collect(vehicle, gcs, frames=20)
+    # the Euler attitude is held (the point mass flies its commands at once, set on the
+    # flight path of the frame before: a lag of one frame while the path still changes)
+    roll, pitch, _ = vehicle.euler
+    assert roll == pytest.approx(0.5, abs=2e-3) and pitch == pytest.approx(0.1, abs=2e-3)
+    # by a wind-axis bank and an AoA that are not the Euler angles
+    bank, alpha = vehicle.commands
     s = vehicle.state
-    assert math.isclose(vehicle.commands[0], 0.5, rel_tol=1e-6)
-    # pitch held: alpha = pitch - asin(climb / airspeed) of the current state
-    assert math.isclose(vehicle.commands[1], 0.1 - ap.flight_path_rad(s.climb_mps, s.airspeed_mps), abs_tol=0.02)
-    collect(vehicle, gcs, frames=58)  # 2.95 s after the target
-    assert vehicle.commands[0] == pytest.approx(0.5, rel=1e-6)
+    assert abs(bank - 0.5) > 1e-3 and abs(alpha - (0.1 - s.flight_path_rad)) > 1e-3
+    assert alpha == pytest.approx(att.alpha_for_pitch(0.5, 0.1, s.flight_path_rad), abs=2e-3)
+    collect(vehicle, gcs, frames=39)  # 2.95 s after the target
+    assert vehicle.targets == pytest.approx((0.5, 0.1), rel=1e-6)
     collect(vehicle, gcs, frames=3)  # 3.05 s
     assert vehicle.commands == (0.0, deg_to_rad(6.0))  # wings level at the default AoA
-    # roll only (attitude ignored, pitch-rate bit ignored): pitch stays the default
+    assert vehicle.targets[0] == 0.0 and math.isnan(vehicle.targets[1])
+    # roll only (attitude ignored, pitch-rate bit ignored): the AoA stays the default
     send_target(gcs, -0.4, 0.3, mask=0x80 | 0x02 | 0x04 | 0x40)
-    collect(vehicle, gcs, frames=1)
-    assert vehicle.commands == (pytest.approx(-0.4, rel=1e-6), deg_to_rad(6.0))
+    collect(vehicle, gcs, frames=2)
+    assert vehicle.euler[0] == pytest.approx(-0.4, abs=3e-3) and vehicle.commands[1] == deg_to_rad(6.0)
+
+
+def test_forced_yaw_is_a_rudder_command(rig):
+    """ArduPlane reads a forced yaw as rudder (yaw in centidegrees, +-45 deg = full)."""
+    vehicle, gcs = rig
+    command(vehicle, gcs, mavlink.MAV_CMD_DO_SET_MODE, 1, ap.GUIDED)
+    gcs.mav.set_attitude_target_send(0, 1, 1, 0x44, ap.euler_to_quaternion(0.0, 0.05, math.radians(22.5)), 0, 0, 0, 0)
+    collect(vehicle, gcs, frames=2)
+    assert vehicle.state.beta_rad == pytest.approx(-0.5 * FULL_RUDDER_SIDESLIP_RAD)  # half right rudder
+    send_target(gcs, 0.0, 0.05)  # the bridge's mask leaves yaw alone: coordinated again
+    collect(vehicle, gcs, frames=62)
+    assert vehicle.state.beta_rad == 0.0
 
 
 def test_foreign_and_malformed_packets_change_nothing(rig, port):
@@ -145,7 +171,7 @@ def test_foreign_and_malformed_packets_change_nothing(rig, port):
     command(vehicle, gcs, mavlink.MAV_CMD_DO_SET_MODE, 1, ap.GUIDED)
     send_target(gcs, 0.5, 0.1)
     collect(vehicle, gcs, frames=1)
-    before = vehicle.commands
+    before = vehicle.targets
     send_target(gcs, -0.7, 0.0, target=7)  # addressed to another vehicle
     command(vehicle, gcs, mavlink.MAV_CMD_DO_SET_MODE, 1, ap.FBWA, target=7)
     assert vehicle.foreign == 2
@@ -159,5 +185,77 @@ def test_foreign_and_malformed_packets_change_nothing(rig, port):
     collect(vehicle, gcs, frames=1)
     collect(vehicle, gcs, frames=1)
     assert vehicle.mode == ap.GUIDED
-    assert vehicle.commands[0] == pytest.approx(before[0])
+    assert vehicle.targets == pytest.approx(before)
     assert (vehicle.forced_roll[0], vehicle.forced_pitch[0]) == pytest.approx((0.5, 0.1), abs=1e-6)
+
+
+def test_protocol_gaps_a_ground_station_trips_over(rig):
+    vehicle, gcs = rig
+    # a NaN interval is refused and the stream goes on
+    msgs = command(vehicle, gcs, mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, mavlink.MAVLINK_MSG_ID_ATTITUDE, math.nan)
+    assert ack_result(msgs, mavlink.MAV_CMD_SET_MESSAGE_INTERVAL) == mavlink.MAV_RESULT_DENIED
+    assert len(of_type(collect(vehicle, gcs, frames=20), "ATTITUDE")) >= 9  # 10 Hz for 1 s
+    # a command whose handler fails is still answered
+    assert ack_result(command(vehicle, gcs, mavlink.MAV_CMD_DO_SET_MODE, 1, math.nan),
+                      mavlink.MAV_CMD_DO_SET_MODE) == mavlink.MAV_RESULT_FAILED
+    # EXTENDED_SYS_STATE, and a fence that is neither there nor breached
+    msgs = collect(vehicle, gcs, frames=21)
+    ext = of_type(msgs, "EXTENDED_SYS_STATE")[-1]
+    assert (ext.landed_state, ext.vtol_state) == (mavlink.MAV_LANDED_STATE_IN_AIR, mavlink.MAV_VTOL_STATE_FW)
+    status = of_type(msgs, "SYS_STATUS")[-1]
+    fence = mavlink.MAV_SYS_STATUS_GEOFENCE
+    assert not status.onboard_control_sensors_present & fence and not status.onboard_control_sensors_enabled & fence
+    assert status.onboard_control_sensors_health & fence
+    # arming: accepted when armed; a disarm in flight fails unless forced
+    arm = mavlink.MAV_CMD_COMPONENT_ARM_DISARM
+    assert ack_result(command(vehicle, gcs, arm, 1), arm) == mavlink.MAV_RESULT_ACCEPTED
+    assert ack_result(command(vehicle, gcs, arm, 0), arm) == mavlink.MAV_RESULT_FAILED
+    assert of_type(collect(vehicle, gcs, frames=21), "HEARTBEAT")[-1].base_mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED
+    msgs = command(vehicle, gcs, arm, 0, 21196)
+    assert ack_result(msgs, arm) == mavlink.MAV_RESULT_ACCEPTED
+    assert not of_type(msgs, "HEARTBEAT")[-1].base_mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED
+
+
+def ftp_request(gcs, seq, opcode):
+    payload = seq.to_bytes(2, "little") + bytes([0, opcode, 0, 0, 0, 0]) + bytes(4)
+    gcs.mav.file_transfer_protocol_send(0, 1, 1, list(payload.ljust(251, b"\0")))
+
+
+def test_ftp_gets_a_nak_at_once(rig):
+    vehicle, gcs = rig
+    ftp_request(gcs, 7, mavlink.MAV_FTP_OPCODE_OPENFILERO)  # MAVProxy's @PARAM/param.pck
+    ftp_request(gcs, 8, 99)
+    ftp_request(gcs, 9, mavlink.MAV_FTP_OPCODE_RESETSESSION)
+    replies = [bytes(m.payload) for m in of_type(collect(vehicle, gcs, frames=0, wait_s=0.1), "FILE_TRANSFER_PROTOCOL")]
+    by_seq = {int.from_bytes(r[0:2], "little"): r for r in replies}
+    assert sorted(by_seq) == [8, 9, 10]  # the request's seq + 1
+    nak, err = mavlink.MAV_FTP_OPCODE_NAK, 12  # data starts after the 12-byte header
+    assert (by_seq[8][3], by_seq[8][5], by_seq[8][err]) == (nak, mavlink.MAV_FTP_OPCODE_OPENFILERO,
+                                                           mavlink.MAV_FTP_ERR_FILENOTFOUND)
+    assert (by_seq[9][3], by_seq[9][err]) == (nak, mavlink.MAV_FTP_ERR_UNKNOWNCOMMAND)
+    assert by_seq[10][3] == mavlink.MAV_FTP_OPCODE_ACK
+
+
+def test_refused_parameter_sets_are_answered(rig):
+    vehicle, gcs = rig
+    gcs.mav.param_set_send(1, 1, b"SIM_SPEEDUP", 50.0, mavlink.MAV_PARAM_TYPE_REAL32)  # read-only
+    gcs.mav.param_set_send(1, 1, b"FBWA_AOA_DEG", 45.0, mavlink.MAV_PARAM_TYPE_REAL32)  # out of range
+    gcs.mav.param_set_send(1, 1, b"NO_SUCH_PARAM", 1.0, mavlink.MAV_PARAM_TYPE_REAL32)
+    msgs = collect(vehicle, gcs, frames=0, wait_s=0.1)
+    values = {v.param_id: v.param_value for v in of_type(msgs, "PARAM_VALUE")}
+    assert values == {"SIM_SPEEDUP": 1.0, "FBWA_AOA_DEG": 6.0}  # unchanged, as ArduPilot answers
+    errors = {e.param_id: e.error for e in of_type(msgs, "PARAM_ERROR")}
+    assert errors == {"SIM_SPEEDUP": mavlink.MAV_PARAM_ERROR_READ_ONLY,
+                      "FBWA_AOA_DEG": mavlink.MAV_PARAM_ERROR_VALUE_OUT_OF_RANGE,
+                      "NO_SUCH_PARAM": mavlink.MAV_PARAM_ERROR_DOES_NOT_EXIST}
+    gcs.mav.param_request_read_send(1, 1, b"NO_SUCH_PARAM", -1)  # a read: no PARAM_VALUE, an error at once
+    msgs = collect(vehicle, gcs, frames=0, wait_s=0.1)
+    assert not of_type(msgs, "PARAM_VALUE")
+    assert [e.error for e in of_type(msgs, "PARAM_ERROR")] == [mavlink.MAV_PARAM_ERROR_DOES_NOT_EXIST]
+
+
+def test_a_bad_listen_url_is_a_clean_error():
+    out = subprocess.run([sys.executable, "-m", "thermalsoar.hil.sitl_cli", "--plant", "pointmass", "--listen",
+                          "bogus://x"], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 2 and "Traceback" not in out.stderr
+    assert out.stderr.strip().splitlines()[-1].startswith("thermalsoar sitl: error: connection must look like")

@@ -16,7 +16,7 @@ import numpy as np
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.observation import NOMINAL_VARIABLES
-from thermalsoar.training.policy import CONTROLLERS, Policy, env_config_for, find_run_config
+from thermalsoar.training.policy import CONTROLLERS, Policy, env_config_for, find_run_config, is_onnx
 from thermalsoar.training.policy import load_policy as load_env_policy
 
 __all__ = ["MEASURABLE", "Policy", "check_measurable", "load_policy", "replay_actions"]
@@ -35,8 +35,10 @@ def check_measurable(config: EnvConfig) -> None:
 def load_policy(agent: str, env_config: EnvConfig | None = None) -> tuple[Policy, EnvConfig, str]:
     """Policy, env configuration and a one-line description for ``--agent``.
 
-    ``agent`` is a controller name ("circling", "straight") or the path of an SB3 model
-    zip; ``env_config`` overrides the run config found beside the model.
+    ``agent`` is a controller name ("circling", "straight"), the path of an SB3 model
+    zip or of an exported ``.onnx`` policy (run by onnxruntime on one thread, without
+    torch); ``env_config`` overrides the run config found beside the model (or the
+    options in the ONNX file's metadata).
 
     A model runs torch on one intra-op thread: the bridge decides once a second and idles
     in between, and torch's default pool, asleep by then, took about 10 ms to wake for each
@@ -44,7 +46,9 @@ def load_policy(agent: str, env_config: EnvConfig | None = None) -> tuple[Policy
     200-200 policy gains nothing from more.
     """
     if agent not in CONTROLLERS and not Path(agent).is_file():
-        raise ConfigError(f"--agent must be one of {sorted(CONTROLLERS)} or an SB3 model zip, got {agent!r}")
+        raise ConfigError(
+            f"--agent must be one of {sorted(CONTROLLERS)}, an SB3 model zip or an exported .onnx, got {agent!r}"
+        )
     config = env_config or env_config_for(agent)
     if agent in CONTROLLERS and env_config is None:
         # a scripted controller has no training env: observe as an aircraft does, through
@@ -53,6 +57,10 @@ def load_policy(agent: str, env_config: EnvConfig | None = None) -> tuple[Policy
     check_measurable(config)
     if agent in CONTROLLERS:
         return load_env_policy(agent, config), config, f"scripted {agent} controller"
+    if is_onnx(agent):
+        policy = load_env_policy(agent, config)
+        source = "given env config" if env_config is not None else "its metadata"
+        return policy, config, f"{policy.description} ({source})"
     import torch
 
     torch.set_num_threads(1)

@@ -6,12 +6,22 @@ simulated time at --speedup, then flies the same controller in the env from the 
 start and prints the figures. Usage::
 
     python scripts/bench_mavlink.py [--duration-s 120] [--speedup 10] [--plant pointmass]
+
+With ``--policy-cost`` it measures instead what one decision of the bridge costs the
+companion computer, for an SB3 zip run by torch and the same agent exported to ONNX and
+run by onnxruntime: the time to build the observation and run the policy (median and
+p99 over ``--decisions`` decisions, ``--gap-ms`` apart as the bridge's idle polling
+leaves them), and the resident memory of a fresh process that has imported the bridge
+and loaded the policy (VmRSS from /proc/self/status)::
+
+    python scripts/bench_mavlink.py --policy-cost --agent training/agents/pointmass_air/model.zip
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import json
 import socket
 import subprocess
 import sys
@@ -19,6 +29,90 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
+
+#: run in a fresh interpreter per runtime: load the policy as the bridge does, then time
+#: observation build + policy call per decision on a circling-like sensor sequence
+POLICY_COST = r"""
+import json, math, sys, time
+import numpy as np
+
+def status_kb(key):
+    with open("/proc/self/status") as f:
+        return next(int(line.split()[1]) for line in f if line.startswith(key + ":"))
+
+agent, decisions, gap_s = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]) / 1000.0
+from thermalsoar.envs.observation import ObservationBuilder, SensorSample
+from thermalsoar.hil.bridge import Bridge  # what the bridge process imports before its policy
+from thermalsoar.hil.policy import load_policy
+before_kb = status_kb("VmRSS")
+t0 = time.perf_counter()
+policy, config, description = load_policy(agent)
+load_s = time.perf_counter() - t0
+loaded_kb = status_kb("VmRSS")
+builder = ObservationBuilder(config.observation, config.memory)
+rng = np.random.default_rng(0)
+def sample(i):
+    return SensorSample(airspeed_mps=15.0 + rng.normal(0.0, 0.5), climb_mps=1.0 + rng.normal(0.0, 1.0),
+                        bank_rad=0.6 + rng.normal(0.0, 0.1), alpha_rad=0.1 + rng.normal(0.0, 0.02),
+                        heading_rad=(0.4 * i) % (2 * math.pi), wind_north_mps=2.0, wind_east_mps=0.0)
+samples = [sample(i) for i in range(decisions + 50)]
+builder.reset(samples[0])
+info = {"commands_rad": (0.6, 0.1, 0.0)}
+times_ms, policy_ms = [], []
+for i, s in enumerate(samples[1:]):
+    t = time.perf_counter()
+    obs = builder.push(s)
+    t_obs = time.perf_counter()
+    action = policy(obs, info)
+    t_end = time.perf_counter()
+    if i >= 50:  # the first calls warm caches and lazy initialisation up
+        times_ms.append((t_end - t) * 1000.0)
+        policy_ms.append((t_end - t_obs) * 1000.0)
+    time.sleep(gap_s)
+print(json.dumps({"description": description, "load_s": load_s, "rss_before_mb": before_kb / 1024,
+                  "rss_mb": loaded_kb / 1024, "peak_rss_mb": status_kb("VmHWM") / 1024,
+                  "median_ms": float(np.median(times_ms)), "p99_ms": float(np.percentile(times_ms, 99)),
+                  "max_ms": float(np.max(times_ms)), "policy_median_ms": float(np.median(policy_ms)),
+                  "policy_p99_ms": float(np.percentile(policy_ms, 99)), "torch": "torch" in sys.modules,
+                  "action": np.asarray(action, dtype=float).tolist()}))
+"""
+
+
+def policy_cost(agent: str, decisions: int, gap_ms: float) -> dict:
+    """Decision latency and memory of ``agent`` as loaded by the bridge, in a fresh process."""
+    run = subprocess.run([sys.executable, "-c", POLICY_COST, agent, str(decisions), str(gap_ms)],
+                         capture_output=True, text=True, timeout=120 + decisions * (gap_ms / 1000.0 + 0.05))
+    if run.returncode != 0:
+        raise RuntimeError(f"measuring {agent} failed:\n{run.stderr}")
+    return json.loads(run.stdout.strip().splitlines()[-1])
+
+
+def report_policy_cost(agent: str, decisions: int, gap_ms: float) -> int:
+    """Torch (the zip) against onnxruntime (the same agent exported): latency and memory."""
+    agents = [agent]
+    with tempfile.TemporaryDirectory() as tmp:
+        if not agent.lower().endswith(".onnx"):
+            from thermalsoar.training.export import export_onnx
+
+            exported = Path(tmp) / (Path(agent).parent.name + ".onnx")
+            info = export_onnx(agent, exported)
+            print(f"exported {agent} -> ONNX; max |onnx - torch| action difference {info['max_action_difference']:.2e}"
+                  f" over {info['check_samples']} random observations")
+            agents.append(str(exported))
+        results = [policy_cost(a, decisions, gap_ms) for a in agents]
+    print(f"per decision (observation build + policy), {decisions} decisions {gap_ms:g} ms apart, one thread; "
+          f"memory of a fresh process that imported the bridge and loaded the policy")
+    print(f"{'runtime':12s} {'median ms':>9s} {'p99 ms':>7s} {'max ms':>7s} {'(policy alone: median':>22s} "
+          f"{'p99)':>5s} {'load s':>6s} {'RSS MB':>7s} {'(before load)':>13s} {'peak MB':>7s}  torch imported")
+    for a, r in zip(agents, results):
+        runtime = "onnxruntime" if a.lower().endswith(".onnx") else "torch"
+        print(f"{runtime:12s} {r['median_ms']:9.3f} {r['p99_ms']:7.3f} {r['max_ms']:7.3f} "
+              f"{r['policy_median_ms']:22.3f} {r['policy_p99_ms']:5.3f} {r['load_s']:6.2f} "
+              f"{r['rss_mb']:7.1f} {r['rss_before_mb']:13.1f} {r['peak_rss_mb']:7.1f}  {r['torch']}")
+    if len(results) == 2:
+        diff = np.abs(np.subtract(results[0]["action"], results[1]["action"])).max()
+        print(f"last action, torch vs onnxruntime: max difference {diff:.2e}")
+    return 0
 
 
 def free_port() -> int:
@@ -35,7 +129,13 @@ def main() -> int:
     p.add_argument("--agent", default="circling")
     p.add_argument("--wind-mps", type=float, default=2.0)
     p.add_argument("--command-rate-hz", type=float, default=10.0)
+    p.add_argument("--policy-cost", action="store_true",
+                   help="measure decision latency and memory of --agent, torch vs onnxruntime (no flight)")
+    p.add_argument("--decisions", type=int, default=1000, help="decisions timed with --policy-cost")
+    p.add_argument("--gap-ms", type=float, default=10.0, help="idle time between timed decisions")
     args = p.parse_args()
+    if args.policy_cost:
+        return report_policy_cost(args.agent, args.decisions, args.gap_ms)
 
     from thermalsoar.envs.soaring_env import ThermalSoaringEnv
     from thermalsoar.hil.flightlog import decision_arrays, read_log

@@ -1,0 +1,341 @@
+"""``thermalsoar experiment``: the registry's configs, the claims, the report, the runner."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from pathlib import Path
+
+import pytest
+import yaml
+
+from thermalsoar.envs.config import EnvConfig
+from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training import cli
+from thermalsoar.training.experiments import claims as c
+from thermalsoar.training.experiments import registry, report, runner
+from thermalsoar.training.experiments.job import eval_env_options, run_job
+from thermalsoar.training.experiments.registry import HEADROOM, REFERENCE_RATE, job_config
+
+EXPERIMENTS = registry.experiments()
+TRAINING = [e for e in EXPERIMENTS.values() if e.trains]
+
+
+def _cfg(name: str, variant: str, budget_s: float = 60.0):
+    exp = EXPERIMENTS[name]
+    return job_config(exp, exp.variant(variant), 0, budget_s)
+
+
+def _flat(data: dict, prefix: str = "") -> dict:
+    out = {}
+    for k, v in data.items():
+        if isinstance(v, dict) and k in ("env", "algorithm"):
+            out.update(_flat(v, f"{k}."))
+        else:
+            out[prefix + k] = v
+    return out
+
+
+# -- registry --------------------------------------------------------------------------------------
+def test_the_paper_experiments_are_registered():
+    assert list(EXPERIMENTS) == ["rewards", "state-u", "memory", "actions", "curriculum", "algorithms", "robustness"]
+
+
+@pytest.mark.parametrize("exp", TRAINING, ids=lambda e: e.name)
+def test_every_variant_is_a_valid_config_and_each_override_takes_effect(exp):
+    base_cfg = job_config(exp, registry.Variant("base", "base"), 0, 60.0)
+    base_env = base_cfg.env_config()
+    for v in exp.variants:
+        cfg = job_config(exp, v, 2, 60.0)
+        assert cfg.seed == 2 and cfg.name == f"{exp.name}-{v.name}-s2" and cfg.monitor is None
+        env = cfg.env_config()  # the env options build
+        got = _flat(cfg.to_dict())
+        for key, value in _flat(dict(v.overrides)).items():
+            if key == "curriculum":  # stage lengths are sized to the budget; the ranges are the override's
+                assert [(s.u_min, s.u_max) for s in cfg.curriculum] == [(s["u_min"], s["u_max"]) for s in value]
+                assert [(s.u_min, s.u_max) for s in base_cfg.curriculum] != [(s.u_min, s.u_max) for s in cfg.curriculum]
+            elif key.startswith("env."):  # what the env is built with, defaults included
+                name = key.removeprefix("env.")
+                want = tuple(value) if isinstance(value, list) else value
+                assert getattr(env, name) == want, (v.name, key)
+                assert getattr(base_env, name) != want, f"{exp.name}/{v.name}: {key} override changes nothing"
+            elif key != "algorithm.buffer_size":  # a learner's recipe, whole (the buffer is sized: below)
+                assert got[key] == value, (v.name, key)
+
+
+def test_state_u_variant_lacks_the_wind_and_nothing_else_changes():
+    with_u, without = _cfg("state-u", "with_u"), _cfg("state-u", "without_u")
+    assert "wind" in with_u.env_config().observation
+    assert "wind" not in without.env_config().observation
+    assert without.env_config().observation == ("airspeed", "climb", "bank", "alpha", "theta")
+    assert without.env_config().memory == with_u.env_config().memory == 8
+    a, b = with_u.to_dict(), without.to_dict()
+    a["env"].pop("observation", None), b["env"].pop("observation")
+    a.pop("name"), b.pop("name")
+    assert a == b
+
+
+def test_reward_variants_match_the_shipped_reward_configs_and_fly_without_curriculum():
+    files = {"vz": "vz_only", "vz_stab": "vz_stab", "vz_center": "vz_center", "vz_stab_center": "all"}
+    for variant, name in files.items():
+        shipped = yaml.safe_load((registry.CONFIG_DIR / f"{name}.yaml").read_text())["env"]["reward_terms"]
+        cfg = _cfg("rewards", variant)
+        assert list(cfg.env_config().reward_terms) == shipped
+        assert [(s.u_min, s.u_max) for s in cfg.curriculum] == [(2.5, 3.5)]
+        assert cfg.env_config().dynamics == "paper"  # the paper's formulation (paper.yaml)
+
+
+def test_memory_actions_curriculum_and_algorithm_variants():
+    for k in range(1, 10):
+        cfg = _cfg("memory", f"memory_{k}")
+        assert cfg.env_config().memory == k and [(s.u_min, s.u_max) for s in cfg.curriculum] == [(1.0, 3.0)]
+    assert _cfg("actions", "bank").env_config().actions == ("bank",)
+    assert _cfg("actions", "bank_alpha").env_config().actions == ("bank", "alpha")
+    assert _cfg("actions", "bank_alpha_sideslip").env_config().actions == ("bank", "alpha", "sideslip")
+    stages = _cfg("curriculum", "curriculum").curriculum
+    assert len(stages) >= 3 and [s.u_max for s in stages] == sorted(s.u_max for s in stages)
+    assert [(s.u_min, s.u_max) for s in _cfg("curriculum", "no_curriculum").curriculum] == [(0.0, stages[-1].u_max)]
+    nominal = registry.load_recipe("nominal")["algorithm"]
+    ddpg = _cfg("algorithms", "ddpg").to_dict()["algorithm"]
+    assert {k: v for k, v in ddpg.items() if k != "buffer_size"} == {
+        k: v for k, v in nominal.items() if k != "buffer_size"
+    }
+    envs = {name: _cfg("algorithms", name).to_dict()["env"] for name in ("ddpg", "ppo", "sac", "td3")}
+    assert all(e == envs["ddpg"] for e in envs.values())  # one problem, four learners
+    assert {n: _cfg("algorithms", n).algorithm.name for n in envs} == {n: n for n in envs}
+
+
+def test_budget_sizing_keeps_the_stage_proportions_and_lets_the_wall_clock_end_the_run():
+    cfg = _cfg("curriculum", "curriculum", budget_s=120.0)
+    expected = 120.0 * REFERENCE_RATE["ppo"]
+    steps = [s.steps for s in cfg.curriculum]
+    assert sum(steps) == pytest.approx(expected, rel=1e-3)
+    shipped = [s["steps"] for s in registry.load_recipe("paper")["curriculum"]]
+    assert [s / steps[0] for s in steps] == pytest.approx([s / shipped[0] for s in shipped])
+    assert cfg.total_steps == math.ceil(expected * HEADROOM)
+    ddpg = _cfg("algorithms", "ddpg", budget_s=120.0)
+    assert ddpg.algorithm.buffer_size == ddpg.total_steps  # never wraps, so it behaves as the 1e6 buffer
+    assert sum(s.steps for s in ddpg.curriculum) == pytest.approx(120.0 * REFERENCE_RATE["ddpg"], rel=1e-2)
+    with pytest.raises(ConfigError, match="budget"):
+        _cfg("rewards", "vz", budget_s=0.0)
+
+
+def test_robustness_variants_build_valid_evaluation_envs():
+    from thermalsoar.training.experiments.robustness import SENSOR_STD
+    from thermalsoar.training.policy import env_options_for
+
+    exp = EXPERIMENTS["robustness"]
+    assert Path(exp.model).is_file()
+    agent = env_options_for(exp.model)
+    for v in exp.variants:
+        EnvConfig().replace(**eval_env_options(agent, dict(v.eval_env)))
+    noise = exp.variant("noise_theta_0.65").eval_env["sensor_noise_std"]
+    assert noise == {"theta": pytest.approx(0.65 * SENSOR_STD["theta"])}
+    assert exp.variant("gusts_3").eval_env["gust_std_mps"] == 3.0
+    assert len([v for v in exp.variants if v.params.get("group") == "thermal"]) == 15
+
+
+def test_bad_names_are_config_errors():
+    with pytest.raises(ConfigError, match="unknown experiment"):
+        registry.get("nope")
+    with pytest.raises(ConfigError, match="no variant"):
+        EXPERIMENTS["rewards"].variant("nope")
+    with pytest.raises(ConfigError, match="duplicate"):
+        registry.Experiment("x", "", "", "", (registry.Variant("a", "a"),) * 2, (3.0,), (), (), dict)
+
+
+# -- claims ----------------------------------------------------------------------------------------
+def _job(variant: str, seed: int, etas: dict[float, list[float]], length_s: float = 200.0) -> dict:
+    episodes = [
+        {
+            "wind_mps": u,
+            "index": i,
+            "eta": e,
+            "mean_climb_mps": e - 0.7,
+            "time_in_thermal_frac": 0.9,
+            "duration_s": length_s,
+            "termination": "time_limit",
+        }
+        for u, es in etas.items()
+        for i, e in enumerate(es)
+    ]
+    return {
+        "experiment": "x",
+        "variant": variant,
+        "seed": seed,
+        "episode_s": 200.0,
+        "model": "m.zip",
+        "training": {"simulated_s": 1000, "wall_s": 10.0},
+        "budget_s": 10.0,
+        "curve": [],
+        "evaluation": {"bounds": {"v_base_mps": -0.75, "v_opt_mps": 0.73}, "episodes": episodes},
+    }
+
+
+def test_claims_compare_seed_means_and_pair_single_seeds():
+    m = c.Measured(
+        {
+            "a": [_job("a", s, {3.0: [0.8 + 0.01 * s, 0.82]}) for s in range(3)],
+            "b": [_job("b", s, {3.0: [0.2 + 0.02 * s, 0.25]}) for s in range(3)],
+        }
+    )
+    assert c.greater(m, "a", "b").held is True
+    assert c.greater(m, "b", "a").held is False
+    assert c.not_greater(m, "b", "a").held is True
+    e = m.value("a", "eta")
+    assert e.seeds == 3 and e.episodes == 6 and e.mean == pytest.approx(0.815)
+    assert e.se == pytest.approx(0.005 / math.sqrt(3))  # the spread of the seed means 0.81, 0.815, 0.82
+    # one seed each: paired by episode; a constant offset over noisy starts is significant
+    noisy = [0.1, 0.9, 0.4, 0.7, 0.2]
+    m1 = c.Measured({"a": [_job("a", 0, {3.0: [x + 0.05 for x in noisy]})], "b": [_job("b", 0, {3.0: noisy})]})
+    assert m1.difference("a", "b", "eta").mean == pytest.approx(0.05)
+    assert c.greater(m1, "a", "b").held is True
+    assert c.each(m1, ["a"], "length", ">=", 0.9).held is True
+    assert c.each(m1, ["a"], "length", "<", 0.9).held is False
+    assert c.greater(m1, "a", "missing").held is None
+    assert c.both(c.each(m1, ["a"], "eta", ">", 0), c.MISSING).held is None
+
+
+# -- report ----------------------------------------------------------------------------------------
+def test_report_of_robustness_results_writes_tables_figures_and_claims(tmp_path):
+    exp = EXPERIMENTS["robustness"]
+    jobs = [_job(v.name, 0, {3.0: [0.9 - 0.1 * i for i in range(3)]}) for v in exp.variants]
+    results = report.write(
+        exp,
+        jobs,
+        tmp_path,
+        {
+            "budget_s": 0,
+            "seeds": 1,
+            "episodes": 3,
+            "backend": "local",
+            "workers": 1,
+            "command_wall_s": 1.0,
+            "failed": [],
+        },
+    )
+    for name in (
+        "results.json",
+        "results.csv",
+        "curves.csv",
+        "README.md",
+        "thermal_grid.png",
+        "sensor_noise.png",
+        "wind_noise.png",
+    ):
+        assert (tmp_path / name).is_file(), name
+    assert len(results["claims"]) == len(exp.claims) and all(v["held"] is not None for v in results["claims"])
+    text = (tmp_path / "README.md").read_text()
+    assert "| paper | tested here | measured | held |" in text
+    assert all(claim.paper in text for claim in exp.claims)
+    assert json.loads((tmp_path / "results.json").read_text())["variants"][0]["table"][0]["episodes"] == 3
+
+
+# -- runner ----------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def tiny_experiment(tmp_path_factory):
+    """rewards, two variants, 3 s of training each, one seed, two episodes, on the local pool."""
+    out = tmp_path_factory.mktemp("exp") / "rewards"
+    argv = [
+        "experiment",
+        "rewards",
+        "--budget-s",
+        "3",
+        "--seeds",
+        "1",
+        "--episodes",
+        "2",
+        "--address",
+        "local",
+        "--workers",
+        "2",
+        "--variants",
+        "vz,vz_stab_center",
+        "--curve-points",
+        "2",
+        "--curve-episodes",
+        "1",
+        "--out",
+        str(out),
+    ]
+    assert cli.main(argv) == 0
+    return out, argv
+
+
+@pytest.mark.slow
+def test_tiny_experiment_writes_results_figure_and_claims(tiny_experiment):
+    out, _ = tiny_experiment
+    for name in ("results.json", "results.csv", "curves.csv", "learning_curves.png", "README.md", ".gitignore"):
+        assert (out / name).is_file(), name
+    results = json.loads((out / "results.json").read_text())
+    assert [v["name"] for v in results["variants"]] == ["vz", "vz_stab_center"]
+    assert all(v["table"][0]["episodes"] == 2 and v["training"][0]["simulated_s"] > 0 for v in results["variants"])
+    held = {cl["paper"]: cl["held"] for cl in results["claims"]}
+    assert held["v_z + P_center does not overcome the stabilisation bottleneck"] is None  # not run
+    assert held["v_z alone does not stabilise: the agent crashes early"] in (True, False)
+    text = (out / "README.md").read_text()
+    assert "| paper | tested here | measured | held |" in text and "not measured" in text
+    run = out / "runs" / "vz" / "seed_0"
+    for name in ("config.yaml", "model.zip", "curve.csv", "result.json", "checkpoints/state.json"):
+        assert (run / name).is_file(), name
+    assert len((out / "curves.csv").read_text().splitlines()) > 2
+
+
+@pytest.mark.slow
+def test_rerun_skips_finished_jobs(tiny_experiment, capsys):
+    out, argv = tiny_experiment
+    model = out / "runs" / "vz" / "seed_0" / "model.zip"
+    stamp = model.stat().st_mtime_ns
+    p = runner.plan(EXPERIMENTS["rewards"], out, seeds=1, budget_s=3, episodes=2, variants=["vz", "vz_stab_center"])
+    assert not p.pending and len(p.finished) == 2
+    assert cli.main(argv) == 0
+    assert "0 job(s) to run, 2 already finished" in capsys.readouterr().out
+    assert model.stat().st_mtime_ns == stamp
+
+
+@pytest.mark.slow
+def test_a_killed_job_resumes_from_its_checkpoint(tiny_experiment, tmp_path):
+    import shutil
+
+    out, _ = tiny_experiment
+    run = tmp_path / "seed_0"
+    shutil.copytree(out / "runs" / "vz" / "seed_0", run)
+    state = json.loads((run / "checkpoints" / "state.json").read_text())
+    for name in ("result.json", "summary.json", "model.zip"):  # killed before the end
+        (run / name).unlink()
+    job = runner.plan(
+        EXPERIMENTS["rewards"], tmp_path / "fresh", seeds=1, budget_s=state["wall_s"], episodes=1, variants=["vz"]
+    ).pending[0]
+    job["run_dir"] = str(run)
+    result = run_job(job)  # no budget left: resumes, stops at once, evaluates
+    assert result["training"]["num_timesteps"] >= state["num_timesteps"]
+    assert (run / "result.json").is_file() and (run / "model.zip").is_file()
+    assert all(r["step"] <= result["training"]["num_timesteps"] for r in result["curve"])
+
+
+@pytest.mark.parametrize("address", ["local", pytest.param(None, marks=pytest.mark.slow, id="ray")])
+def test_fan_out_reports_results_and_failures(address):
+    got, failed = {}, []
+    backend = runner.fan_out(
+        math.factorial,
+        [3, -1, 4],
+        address=address,
+        workers=2,
+        on_result=lambda i, r: got.update({i: r}),
+        on_error=lambda i, tb: failed.append((i, tb)),
+    )
+    assert backend == ("local" if address == "local" else "ray")
+    assert got == {3: 6, 4: 24}
+    assert [i for i, _ in failed] == [-1] and "ValueError" in failed[0][1]
+
+
+def test_cli_lists_plans_and_refuses_bad_input(tmp_path, capsys):
+    assert cli.main(["experiment", "--list"]) == 0
+    listed = capsys.readouterr().out
+    assert all(name in listed for name in EXPERIMENTS)
+    assert cli.main(["experiment", "memory", "--dry-run", "--seeds", "2", "--out", str(tmp_path)]) == 0
+    assert "18 job(s) to run" in capsys.readouterr().out
+    assert cli.main(["experiment", "rewards", "--variants", "nope", "--out", str(tmp_path)]) == 2
+    assert "no variant" in capsys.readouterr().err
+    assert not os.listdir(tmp_path)  # nothing written by a dry run or a refused command

@@ -1,0 +1,17 @@
+"""The paper's experiments, one command each: ``thermalsoar experiment NAME``.
+
+Each experiment (Flato et al. 2024, Figs. 4-6 and the text around them) is a set of
+variants of one base config, trained for a wall-clock budget with K seeds each, evaluated
+on the paper's protocol with fixed seeds, and reported beside the paper's claims.
+
+- :mod:`.registry`: what an experiment is (variants as overrides of a base config, the
+  evaluation, the claims) and how a variant becomes a validated training config;
+- :mod:`.paper` and :mod:`.robustness`: the experiments themselves;
+- :mod:`.claims`: measured quantities with their standard errors, and the tests of claims;
+- :mod:`.curve`: the learning-curve callback (episode length, time within 80 m, eta);
+- :mod:`.job`: one variant and seed: train (or resume), then evaluate, then result.json;
+- :mod:`.runner`: fans the jobs out on Ray (or a local process pool), skipping finished ones;
+- :mod:`.report`: results.json, results.csv, curves.csv and README.md;
+- :mod:`.plots`: the figures, in the style of the paper's;
+- :mod:`.cli`: the ``experiment`` subcommand.
+"""

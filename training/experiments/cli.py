@@ -1,0 +1,98 @@
+"""``thermalsoar experiment NAME``: one of the paper's experiments, end to end.
+
+Trains every variant with K seeds for a wall-clock budget each (fanned out on Ray, or a
+local process pool), evaluates them on the paper's protocol with fixed seeds, and writes
+results.json, results.csv, curves.csv, the figures and README.md (the measured numbers
+beside the paper's claims) into the output folder. Rerunning the command skips finished
+jobs and resumes killed ones.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from thermalsoar.envs.errors import ConfigError
+
+
+def _handler(args: argparse.Namespace) -> int:
+    from thermalsoar.training.experiments import registry, runner
+
+    if args.list:
+        for exp in registry.experiments().values():
+            print(f"{exp.name:12s} {exp.figure:10s} {len(exp.variants):3d} variants  {exp.title}")
+        return 0
+    if args.name is None:
+        raise ConfigError("give an experiment NAME (--list shows them)")
+    if args.budget_s <= 0:
+        raise ConfigError(f"--budget-s must be > 0, got {args.budget_s}")
+    if args.workers is not None and args.workers < 1:
+        raise ConfigError(f"--workers must be >= 1, got {args.workers}")
+    exp = registry.get(args.name)
+    out = Path(args.out) if args.out else Path("results") / "experiments" / exp.name
+    variants = [v for v in args.variants.split(",") if v] if args.variants else None
+    p = runner.plan(
+        exp,
+        out,
+        seeds=args.seeds,
+        budget_s=args.budget_s,
+        episodes=args.episodes,
+        variants=variants,
+        rate_scale=args.rate_scale,
+        model=args.model,
+        curve_points=runner.CURVE_POINTS if args.curve_points is None else args.curve_points,
+        curve_episodes=runner.CURVE_EPISODES if args.curve_episodes is None else args.curve_episodes,
+    )
+    if args.dry_run:
+        workers = args.workers or runner.available_cores()
+        print(
+            f"{exp.name}: {len(p.pending)} job(s) to run, {len(p.finished)} finished; about "
+            f"{p.estimate_s(workers) / 60:.1f} min on {workers} slot(s)"
+        )
+        for job in p.pending:
+            print(f"  {job['variant']} seed {job['seed']} -> {job['run_dir']}")
+        return 0
+    results = runner.run(p, address=args.address, workers=args.workers)
+    for c in results["claims"]:
+        held = {True: "held", False: "NOT held", None: "not measured"}[c["held"]]
+        print(f"  [{held}] {c['paper']}: {c['measured']}")
+    return 1 if results.get("failed") else 0
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    p = subparsers.add_parser(
+        "experiment",
+        help="run one of the paper's experiments (train variants, evaluate, report)",
+        description="Train an experiment's variants (K seeds, a wall-clock budget each) on Ray or a local pool, "
+        "evaluate them on the paper's protocol and write results and figures beside the paper's claims.",
+    )
+    p.add_argument("name", nargs="?", help="rewards, state-u, memory, actions, curriculum, algorithms, robustness")
+    p.add_argument("--list", action="store_true", help="list the experiments and exit")
+    p.add_argument("--seeds", type=int, default=3, help="training seeds per variant (default 3)")
+    p.add_argument(
+        "--budget-s", type=float, default=300.0, help="wall-clock training seconds per variant and seed (default 300)"
+    )
+    p.add_argument("--episodes", type=int, help="evaluation episodes per wind speed (default: the experiment's)")
+    p.add_argument(
+        "--address",
+        help="Ray cluster to join ('auto', 'ray://host:10001'); 'local': a process pool "
+        "instead of Ray; default: a local Ray instance",
+    )
+    p.add_argument("--workers", type=int, help="parallel jobs on a local instance or pool (default: available cores)")
+    p.add_argument("--out", help="output folder (default results/experiments/NAME)")
+    p.add_argument("--variants", help="comma-separated subset of the variants (default all)")
+    p.add_argument("--model", help="experiments without training: the model to evaluate (default: theirs)")
+    p.add_argument(
+        "--rate-scale",
+        type=float,
+        default=1.0,
+        help="this machine's speed against the reference rates that size curricula (default 1)",
+    )
+    p.add_argument(
+        "--curve-points", type=int, help="learning-curve evaluations per run, evenly in wall-clock time (default 20)"
+    )
+    p.add_argument("--curve-episodes", type=int, help="seeded episodes per learning-curve point (default 5)")
+    p.add_argument("--dry-run", action="store_true", help="list the jobs and the time estimate, run nothing")
+    p.set_defaults(func=_handler)
+    return p

@@ -1,0 +1,212 @@
+"""Experiments as data: variants of a base config, an evaluation, and the paper's claims.
+
+An :class:`Experiment` names a base training config (a plain mapping, as in a YAML file)
+and its :class:`Variant` s, each a set of overrides of that base; the ``env`` and
+``algorithm`` sections are merged key by key, every other field is replaced. A variant
+becomes a validated :class:`~thermalsoar.training.config.TrainConfig` only through
+:func:`job_config`, which also sizes the run for a wall-clock budget:
+
+- the learner recipe has a reference rate (simulated seconds per wall-clock second of one
+  job on one core, measured on the project's 2-core machine, :data:`REFERENCE_RATE`), so a
+  budget of S seconds is expected to fly ``S x rate`` simulated seconds;
+- curriculum stages keep their proportions and are scaled to that expectation (the last
+  stage never ends, so a faster machine spends longer in it, a slower one less);
+- ``total_steps`` is the expectation times :data:`HEADROOM`: the wall clock, not the step
+  count, ends a run (equal wall-clock comparisons), while a linearly decaying learning rate
+  still decays over about the expected run;
+- checkpoints every tenth of the expected run (a killed job loses at most that), and the
+  replay buffer no larger than the run can fill (a buffer that never wraps behaves the same
+  whatever its size; a smaller one keeps checkpoints small).
+
+Experiments that evaluate one trained agent without training (``trains=False``) put their
+changes in ``eval_env``: env options applied at evaluation only.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import re
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import yaml
+
+from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training.config import TrainConfig, from_dict
+
+if TYPE_CHECKING:
+    from thermalsoar.training.experiments.claims import Measured, Verdict
+
+CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
+
+#: simulated seconds per wall-clock second of one job on one core, by learner. PPO: the
+#: CPU-tuned batched recipe of ppo.yaml (configs/README.md measured 12,000 with a core
+#: free); the off-policy learners make one 200-200 gradient step per env step (7-11 ms).
+REFERENCE_RATE = {"ppo": 10_000.0, "ddpg": 100.0, "td3": 120.0, "sac": 80.0}
+HEADROOM = 1.5
+CHECKPOINTS_PER_RUN = 10
+_NAME = re.compile(r"^[a-z0-9][a-z0-9_.-]*$")
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One arm of an experiment.
+
+    ``overrides``: changes to the base training config; ``eval_env``: env options used
+    only when evaluating (robustness studies of one agent); ``params``: the values the
+    figures put on their axes (e.g. ``{"memory": 3}``).
+    """
+
+    name: str
+    label: str
+    overrides: Mapping[str, Any] = field(default_factory=dict)
+    eval_env: Mapping[str, Any] = field(default_factory=dict)
+    params: Mapping[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Claim:
+    """A finding of the paper (``paper``), how it is tested here (``test``, with its
+    thresholds) and the test itself, on the measured results."""
+
+    paper: str
+    test: str
+    check: Callable[[Measured], Verdict]
+
+
+@dataclass(frozen=True)
+class Experiment:
+    name: str
+    title: str
+    #: where the paper shows it, e.g. "Fig. 4"
+    figure: str
+    summary: str
+    variants: tuple[Variant, ...]
+    #: wind speeds of the evaluation, m/s
+    winds: tuple[float, ...]
+    claims: tuple[Claim, ...]
+    #: names of figure functions in :mod:`.plots`
+    figures: tuple[str, ...]
+    base: Callable[[], dict[str, Any]]
+    #: evaluation episodes per wind speed and model (the paper: 100; 20 for Fig. 6)
+    episodes: int = 100
+    #: the wind of the learning-curve episodes, m/s
+    curve_wind_mps: float = 3.0
+    trains: bool = True
+    #: for experiments without training: the model they evaluate (path from the repository root)
+    model: str | None = None
+    #: deviations from the paper and other things a reader must know, one sentence each
+    notes: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        names = [v.name for v in self.variants]
+        if not names:
+            raise ConfigError(f"experiment {self.name!r} has no variants")
+        if len(set(names)) != len(names):
+            raise ConfigError(f"experiment {self.name!r} has duplicate variant names {names}")
+        for n in [self.name, *names]:
+            if not _NAME.match(n):
+                raise ConfigError(f"experiment/variant name {n!r} must be lower case letters, digits, '_.-'")
+        if not self.winds or any(not (0.0 <= u <= 20.0) for u in self.winds):
+            raise ConfigError(f"experiment {self.name!r}: winds must be in [0, 20] m/s, got {self.winds}")
+        if not self.trains and self.model is None:
+            raise ConfigError(f"experiment {self.name!r} does not train, so it needs a model to evaluate")
+
+    def variant(self, name: str) -> Variant:
+        for v in self.variants:
+            if v.name == name:
+                return v
+        raise ConfigError(f"experiment {self.name!r} has no variant {name!r}; it has {[v.name for v in self.variants]}")
+
+
+# -- base configs ----------------------------------------------------------------------------------
+def load_recipe(name: str) -> dict[str, Any]:
+    """The shipped training config ``configs/NAME.yaml``, validated, as a full mapping."""
+    path = CONFIG_DIR / f"{name}.yaml"
+    if not path.is_file():
+        raise ConfigError(f"no training config {path.name} in {CONFIG_DIR}")
+    return from_dict(yaml.safe_load(path.read_text())).to_dict()
+
+
+def learner(name: str) -> dict[str, Any]:
+    """The learner of a shipped config (``n_envs``, ``vec_env`` and the whole algorithm
+    section), so a variant can swap learners without inheriting the base's settings."""
+    cfg = load_recipe(name)
+    return {"n_envs": cfg["n_envs"], "vec_env": cfg["vec_env"], "algorithm": cfg["algorithm"]}
+
+
+def paper_base() -> dict[str, Any]:
+    """The paper's nominal problem: ``paper.yaml`` (its formulation, reset, reward terms and
+    wind curriculum) with the CPU-tuned PPO learner of ``ppo.yaml`` (128 batched envs,
+    minibatch 4,096, 5 epochs), the learner of the shipped ``pointmass_paper`` fine-tunings."""
+    return merge(load_recipe("paper"), learner("ppo"))
+
+
+def merge(base: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
+    """``base`` with ``overrides``: ``env`` and ``algorithm`` key by key, the rest replaced."""
+    out = copy.deepcopy(dict(base))
+    for key, value in overrides.items():
+        if key in ("env", "algorithm") and isinstance(value, Mapping):
+            out[key] = {**out.get(key, {}), **copy.deepcopy(dict(value))}
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def variant_dict(experiment: Experiment, variant: Variant) -> dict[str, Any]:
+    """The variant's training config as a mapping, before any budget sizing."""
+    return merge(experiment.base(), variant.overrides)
+
+
+def sized(data: Mapping[str, Any], budget_s: float, rate_scale: float = 1.0) -> dict[str, Any]:
+    """A config mapping sized for ``budget_s`` of wall-clock training (module docstring)."""
+    if not (budget_s > 0 and math.isfinite(budget_s)):
+        raise ConfigError(f"budget must be a positive number of seconds, got {budget_s}")
+    if not (rate_scale > 0 and math.isfinite(rate_scale)):
+        raise ConfigError(f"rate scale must be a positive number, got {rate_scale}")
+    out = copy.deepcopy(dict(data))
+    algo = out.get("algorithm", {}).get("name", "ddpg")
+    expected = max(1, round(budget_s * REFERENCE_RATE[algo] * rate_scale))
+    stages = out["curriculum"]
+    total = sum(int(s["steps"]) for s in stages)
+    out["curriculum"] = [{**s, "steps": max(1, round(int(s["steps"]) * expected / total))} for s in stages]
+    out["total_steps"] = max(1, math.ceil(expected * HEADROOM))
+    out["checkpoint_every"] = max(1, expected // CHECKPOINTS_PER_RUN)
+    if algo != "ppo":
+        out["algorithm"] = {
+            **out["algorithm"],
+            "buffer_size": min(int(out["algorithm"]["buffer_size"]), out["total_steps"]),
+        }
+    out["monitor"] = None  # the experiment's own learning curve replaces it (curve.py)
+    return out
+
+
+def job_config(
+    experiment: Experiment, variant: Variant, seed: int, budget_s: float, rate_scale: float = 1.0
+) -> TrainConfig:
+    """The validated config of one training job (a ConfigError names a bad override)."""
+    data = sized(variant_dict(experiment, variant), budget_s, rate_scale)
+    data.update(name=f"{experiment.name}-{variant.name}-s{seed}", seed=int(seed))
+    try:
+        return from_dict(data)
+    except ConfigError as exc:
+        raise ConfigError(f"experiment {experiment.name!r}, variant {variant.name!r}: {exc}") from None
+
+
+# -- lookup ----------------------------------------------------------------------------------------
+def experiments() -> dict[str, Experiment]:
+    """Every registered experiment, by name, in the order the paper presents them."""
+    from thermalsoar.training.experiments import paper, robustness
+
+    found = [*paper.EXPERIMENTS, *robustness.EXPERIMENTS]
+    return {e.name: e for e in found}
+
+
+def get(name: str) -> Experiment:
+    found = experiments()
+    if name not in found:
+        raise ConfigError(f"unknown experiment {name!r}; known: {sorted(found)}")
+    return found[name]

@@ -1,0 +1,273 @@
+"""Run an experiment: plan its jobs, fan them out, collect their results, write the report.
+
+Jobs (one per variant and seed) run as Ray tasks of one CPU each: on a local Ray instance
+started with one slot per available core, or on an existing cluster (``address``; every
+node needs this package installed, and resuming needs ``out`` on a filesystem all nodes
+see, while the results themselves come back with the tasks). Without Ray, or with
+``address="local"``, the same jobs run in a local process pool. Finished jobs (their
+``result.json`` exists) are not run again, so rerunning a command after a kill continues
+where it stopped; the report is rewritten from every finished job each time.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+import traceback
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training.experiments.job import RESULT_NAME
+from thermalsoar.training.experiments.registry import Experiment, job_config
+
+#: wall-clock seconds per evaluation step of one job (policy + env on one core, the 200-200
+#: PPO policy: 1.9 ms measured with both cores shared by four processes), and the start-up of a
+#: job (imports, env, model)
+EVAL_S_PER_STEP = 1.5e-3
+JOB_START_S = 8.0
+CURVE_POINTS = 20
+CURVE_EPISODES = 5
+
+
+def available_cores() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+@dataclass
+class Plan:
+    """The jobs of one command: those still to run and the results already there."""
+
+    experiment: Experiment
+    out: Path
+    seeds: int
+    budget_s: float
+    episodes: int
+    pending: list[dict[str, Any]] = field(default_factory=list)
+    finished: list[dict[str, Any]] = field(default_factory=list)
+
+    def estimate_s(self, workers: int) -> float:
+        """Wall-clock time the pending jobs should take on ``workers`` parallel slots."""
+        if not self.pending:
+            return 0.0
+        episode_s = 200.0
+        train = self.budget_s if self.experiment.trains else 0.0
+        evaluation = self.episodes * len(self.experiment.winds) * episode_s * EVAL_S_PER_STEP
+        return math.ceil(len(self.pending) / max(1, workers)) * (train + evaluation + JOB_START_S)
+
+
+def plan(
+    experiment: Experiment,
+    out: Path,
+    *,
+    seeds: int = 3,
+    budget_s: float = 300.0,
+    episodes: int | None = None,
+    variants: Sequence[str] | None = None,
+    rate_scale: float = 1.0,
+    model: str | None = None,
+    eval_seed: int = 0,
+    curve_points: int = CURVE_POINTS,
+    curve_episodes: int = CURVE_EPISODES,
+) -> Plan:
+    """The jobs of ``experiment`` with these settings; configs are validated here, before
+    anything starts, so a bad override fails in the first second."""
+    import json
+
+    if seeds < 1:
+        raise ConfigError(f"--seeds must be >= 1, got {seeds}")
+    episodes = experiment.episodes if episodes is None else int(episodes)
+    if episodes < 1:
+        raise ConfigError(f"--episodes must be >= 1, got {episodes}")
+    if curve_points < 1 or curve_episodes < 1:
+        raise ConfigError("curve points and episodes must be >= 1")
+    chosen = [experiment.variant(v) for v in variants] if variants else list(experiment.variants)
+    out = Path(out).resolve()
+    p = Plan(experiment, out, seeds if experiment.trains else 1, float(budget_s), episodes)
+    for variant in chosen:
+        for seed in range(p.seeds):
+            run = out / "runs" / variant.name / (f"seed_{seed}" if experiment.trains else "eval")
+            job: dict[str, Any] = {
+                "experiment": experiment.name,
+                "variant": variant.name,
+                "seed": seed,
+                "budget_s": p.budget_s,
+                "run_dir": str(run),
+                "episodes": episodes,
+                "winds": list(experiment.winds),
+                "eval_seed": eval_seed,
+                "eval_env": dict(variant.eval_env),
+                "config": None,
+                "model": None,
+                "curve": {
+                    "interval_s": p.budget_s / curve_points,
+                    "episodes": curve_episodes,
+                    "wind_mps": experiment.curve_wind_mps,
+                },
+            }
+            if experiment.trains:
+                job["config"] = job_config(experiment, variant, seed, p.budget_s, rate_scale).to_dict()
+            else:
+                job["model"] = str(Path(model or experiment.model).resolve())
+            if (run / RESULT_NAME).is_file():
+                p.finished.append(json.loads((run / RESULT_NAME).read_text()))
+            else:
+                p.pending.append(job)
+    return p
+
+
+# -- fan-out ---------------------------------------------------------------------------------------
+def ray_available() -> bool:
+    try:
+        import ray  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def fan_out(
+    func: Callable[[Any], Any],
+    items: Iterable[Any],
+    *,
+    address: str | None = None,
+    workers: int | None = None,
+    on_result: Callable[[Any, Any], None] | None = None,
+    on_error: Callable[[Any, str], None] | None = None,
+) -> str:
+    """Run ``func`` on every item, one CPU each, calling ``on_result(item, result)`` as
+    each finishes (``on_error(item, traceback)`` when one fails; the others go on).
+
+    ``address``: None for a local Ray instance with ``workers`` slots (default: the
+    available cores), a Ray address ("auto", "ray://host:10001") to join a cluster,
+    "local" for a process pool. Without Ray installed the pool is used. Returns the
+    backend used ("ray" or "local").
+    """
+    items = list(items)
+    workers = workers or available_cores()
+    on_result = on_result or (lambda item, result: None)
+    on_error = on_error or (lambda item, tb: None)
+    if not items:
+        return "none"
+    if address != "local" and ray_available():
+        _fan_out_ray(func, items, address, workers, on_result, on_error)
+        return "ray"
+    if address not in (None, "local"):
+        raise ConfigError(
+            f"--address {address!r} needs Ray: pip install 'thermalsoar[experiments]' (or use --address local)"
+        )
+    with ProcessPoolExecutor(max_workers=min(workers, len(items)), mp_context=_spawn()) as pool:
+        futures = {pool.submit(func, item): item for item in items}
+        for future in as_completed(futures):
+            try:
+                result = future.result()
+            except Exception:  # a failed job is reported and the others go on
+                on_error(futures[future], traceback.format_exc())
+                continue
+            on_result(futures[future], result)
+    return "local"
+
+
+def _spawn():
+    import multiprocessing as mp
+
+    return mp.get_context("spawn")  # fresh interpreters: no forked torch or numba state
+
+
+def _call(func: Callable[[Any], Any], item: Any) -> Any:
+    """A Ray task: ``func(item)`` (``func`` travels by reference, builtins included)."""
+    return func(item)
+
+
+def _fan_out_ray(func, items, address, workers, on_result, on_error) -> None:
+    import ray
+
+    started = not ray.is_initialized()
+    if started:
+        if address is None:
+            ray.init(
+                num_cpus=workers,
+                include_dashboard=False,
+                object_store_memory=256 * 2**20,
+                configure_logging=False,
+                log_to_driver=True,
+            )
+        else:
+            ray.init(address=address, include_dashboard=False, configure_logging=False)
+    try:
+        task = ray.remote(num_cpus=1, max_retries=0)(_call)
+        pending = {task.remote(func, item): item for item in items}
+        while pending:
+            ready, _ = ray.wait(list(pending), num_returns=1)
+            item = pending.pop(ready[0])
+            try:
+                result = ray.get(ready[0])
+            except Exception:
+                on_error(item, traceback.format_exc())
+                continue
+            on_result(item, result)
+    finally:
+        if started:
+            ray.shutdown()
+
+
+# -- one command -----------------------------------------------------------------------------------
+def run(
+    p: Plan, *, address: str | None = None, workers: int | None = None, log: Callable[[str], None] = print
+) -> dict[str, Any]:
+    """Run the plan's pending jobs and write the report; returns the report's results."""
+    from thermalsoar.training.callbacks import write_atomic
+    from thermalsoar.training.experiments import report
+
+    workers = workers or available_cores()
+    exp = p.experiment
+    log(
+        f"experiment {exp.name}: {len(p.pending)} job(s) to run, {len(p.finished)} already finished; "
+        f"{workers} slot(s), about {p.estimate_s(workers) / 60:.1f} min"
+    )
+    finished = list(p.finished)
+    failures: list[str] = []
+    total = len(p.pending) + len(p.finished)
+    t0 = time.monotonic()
+
+    def done(job: dict[str, Any], result: dict[str, Any]) -> None:
+        import json
+
+        path = Path(job["run_dir"]) / RESULT_NAME  # also written by the job; again for a remote worker's
+        path.parent.mkdir(parents=True, exist_ok=True)
+        write_atomic(path, lambda f: f.write_text(json.dumps(result, indent=1)))
+        finished.append(result)
+        table = result["evaluation"]["table"]
+        eta = sum(r["eta_mean"] for r in table) / len(table)
+        steps = (result.get("training") or {}).get("num_timesteps")
+        trained = f", {steps:.3g} simulated s in {result['train_wall_s']:.0f} s" if steps else ""
+        log(
+            f"  {job['variant']} seed {job['seed']}: eta {eta:+.3f}{trained}, evaluated in "
+            f"{result['eval_wall_s']:.0f} s ({len(finished)}/{total})"
+        )
+
+    def failed(job: dict[str, Any], tb: str) -> None:
+        failures.append(f"{job['variant']} seed {job['seed']}")
+        log(f"  {job['variant']} seed {job['seed']} FAILED:\n{tb}")
+
+    from thermalsoar.training.experiments.job import run_job
+
+    backend = fan_out(run_job, p.pending, address=address, workers=workers, on_result=done, on_error=failed)
+    meta = {
+        "budget_s": p.budget_s,
+        "seeds": p.seeds,
+        "episodes": p.episodes,
+        "backend": backend,
+        "workers": workers,
+        "command_wall_s": round(time.monotonic() - t0, 1),
+        "failed": failures,
+    }
+    results = report.write(exp, finished, p.out, meta)
+    log(f"written to {p.out} ({len(failures)} failed)" if failures else f"written to {p.out}")
+    return results

@@ -1,0 +1,414 @@
+"""``thermalsoar replay``: any flight as a Tacview ACMI replay and as an IGC file.
+
+Simulated and real flights then go through the same tools: Tacview (or any ACMI viewer)
+for a look, ``thermalsoar track`` for the thermalling figures. Sources, told apart by
+their columns:
+
+* an env episode: the env's ``trajectory`` dict, saved as .npz or .csv by
+  :func:`save_trajectory` (columns time_s, north_m, east_m, height_m; bank_rad and
+  alpha_rad used when present), or flown on the spot with ``--agent``;
+* a SITL run log (``thermalsoar sitl --log``, hil/sitl.py): positions, heading, pitch,
+  bank, AoA and airspeed;
+* a bridge decision log (hil/flightlog.py): it has no positions, so north/east are
+  dead-reckoned from airspeed, heading, flight-path angle and the reported wind (or from
+  the ground speed and course for a policy that observed ground velocity,
+  ``--bridge-velocity ground``); the error grows with time, the .tlog beside it has GPS.
+
+Local north/east/height (height = -down) become latitude, longitude and altitude through
+:func:`thermalsoar.envs.units.ne_to_latlon` around ``--origin LAT,LON[,ALT]`` (default
+ArduPilot SITL's home, which the project's SITL reports too). The IGC file has 1 Hz fixes
+at whole seconds (fixes at the source's own times when it is sparser), validity A, and
+the pressure altitude equal to the GNSS one (the simulations fly a standard atmosphere).
+The ACMI file (Tacview's text format 2.1) has one object with
+``T=lon|lat|alt|roll|pitch|yaw`` at every source sample: roll is the bank, yaw the
+heading (the course over the ground when the source has none), pitch the source's or
+gamma + alpha cos(bank).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import datetime as dt
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from thermalsoar.envs.config import PLANTS
+from thermalsoar.envs.errors import ConfigError, TrackError
+from thermalsoar.envs.units import ne_to_latlon, rad_to_deg
+
+#: ArduPilot SITL's default home (CMAC, Canberra), also hil.sitl.SitlOptions.origin: lat, lon deg, alt m AMSL
+DEFAULT_ORIGIN = (-35.363261, 149.165230, 584.0)
+DEFAULT_START = "2024-06-21T12:00:00Z"
+ACMI_OBJECT_ID = "101"
+_POSITION = ("time_s", "north_m", "east_m", "height_m")
+
+
+@dataclass(frozen=True)
+class Flight:
+    """A flight in local north/east/height metres, with attitude where the source has it."""
+
+    time_s: np.ndarray
+    north_m: np.ndarray
+    east_m: np.ndarray
+    height_m: np.ndarray
+    roll_rad: np.ndarray | None = None  # the bank where the source has no Euler roll
+    pitch_rad: np.ndarray | None = None
+    yaw_rad: np.ndarray | None = None  # the heading where the source has no Euler yaw
+    alpha_rad: np.ndarray | None = None
+    airspeed_mps: np.ndarray | None = None
+    name: str = "flight"
+    source: str = "env"
+
+    def __post_init__(self) -> None:
+        n = len(self.time_s)
+        if n < 2:
+            raise TrackError(f"{self.name}: {n} samples, a flight needs at least 2")
+        for key in ("north_m", "east_m", "height_m", "roll_rad", "pitch_rad", "yaw_rad", "alpha_rad", "airspeed_mps"):
+            value = getattr(self, key)
+            if value is None:
+                continue
+            if len(value) != n:
+                raise TrackError(f"{self.name}: {key} has {len(value)} samples, time_s has {n}")
+            if key in _POSITION and not np.all(np.isfinite(value)):
+                raise TrackError(f"{self.name}: {key} has non-finite values")
+        if np.any(np.diff(self.time_s) <= 0.0):
+            raise TrackError(f"{self.name}: time_s must increase")
+
+
+def _column(data: Mapping[str, Any], *keys: str) -> np.ndarray | None:
+    """The first of ``keys`` that ``data`` has, as floats."""
+    for key in keys:
+        if key in data:
+            return np.asarray(data[key], dtype=float)
+    return None
+
+
+def flight_from_trajectory(
+    trajectory: Mapping[str, Sequence[float]], name: str = "episode", source: str = "env"
+) -> Flight:
+    """A Flight from an env ``trajectory`` dict (or a SITL log's columns): the Euler
+    attitude (roll_rad, euler_pitch_rad, yaw_rad) where logged, else bank, pitch, heading."""
+    missing = [k for k in _POSITION if k not in trajectory]
+    if missing:
+        raise TrackError(f"{name}: no column(s) {missing}; a trajectory needs {list(_POSITION)}")
+    return Flight(
+        *(np.asarray(trajectory[k], dtype=float) for k in _POSITION),
+        roll_rad=_column(trajectory, "roll_rad", "bank_rad"),
+        pitch_rad=_column(trajectory, "euler_pitch_rad", "pitch_rad"),
+        yaw_rad=_column(trajectory, "yaw_rad", "heading_rad"),
+        alpha_rad=_column(trajectory, "alpha_rad"),
+        airspeed_mps=_column(trajectory, "airspeed_mps"),
+        name=name,
+        source=source,
+    )
+
+
+def save_trajectory(trajectory: Mapping[str, Sequence[float]], path: str | Path) -> Path:
+    """An env's trajectory dict as .npz (arrays) or .csv (one row per step), for replay."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    columns = {k: np.asarray(v, dtype=float) for k, v in trajectory.items()}
+    if path.suffix == ".npz":
+        np.savez(path, **columns)
+    elif path.suffix == ".csv":
+        with open(path, "w", newline="") as fh:
+            writer = csv.writer(fh)
+            writer.writerow(list(columns))
+            writer.writerows(zip(*(map(repr, map(float, c)) for c in columns.values())))
+    else:
+        raise ConfigError(f"trajectory file must end in .npz or .csv, got {str(path)!r}")
+    return path
+
+
+def _read_csv(path: Path) -> dict[str, np.ndarray | list[str]]:
+    with open(path, newline="") as fh:
+        reader = csv.reader(fh)
+        header = next(reader, None)
+        if not header:
+            raise TrackError(f"{path}: empty CSV, no header row")
+        rows = list(reader)
+    columns: dict[str, Any] = {}
+    for k, name in enumerate(header):
+        values = [row[k] if k < len(row) else "" for row in rows]
+        try:
+            columns[name] = np.array([float(v) if v != "" else math.nan for v in values])
+        except ValueError:
+            columns[name] = values  # a text column (mode, kind, reason)
+    return columns
+
+
+def _dead_reckoned(columns: Mapping[str, Any], path: Path, velocity: str) -> Flight:
+    """A bridge decision log's flight: positions integrated from the logged velocity."""
+    need = (
+        "vehicle_time_s",
+        "airspeed_mps",
+        "heading_rad",
+        "climb_mps",
+        "height_m",
+        "wind_north_mps",
+        "wind_east_mps",
+        "gamma_rad",
+        "bank_rad",
+        "alpha_rad",
+    )
+    missing = [k for k in need if k not in columns]
+    if missing:
+        raise TrackError(f"{path}: bridge log without column(s) {missing}")
+    rows = np.array([kind == "decision" for kind in columns["kind"]])
+    data = {k: np.asarray(columns[k], dtype=float)[rows] for k in need}
+    rows = np.all([np.isfinite(v) for v in data.values()], axis=0)
+    data = {k: v[rows] for k, v in data.items()}
+    if velocity == "air":  # airspeed along the yaw, plus the wind
+        horizontal = data["airspeed_mps"] * np.cos(data["gamma_rad"])
+        vn = horizontal * np.cos(data["heading_rad"]) + data["wind_north_mps"]
+        ve = horizontal * np.sin(data["heading_rad"]) + data["wind_east_mps"]
+    elif velocity == "ground":  # 3-D ground speed along the course over the ground
+        horizontal = np.sqrt(np.maximum(data["airspeed_mps"] ** 2 - data["climb_mps"] ** 2, 0.0))
+        vn, ve = horizontal * np.cos(data["heading_rad"]), horizontal * np.sin(data["heading_rad"])
+    else:
+        raise ConfigError(f"bridge velocity must be 'air' or 'ground', got {velocity!r}")
+    t = data["vehicle_time_s"]
+    step = np.diff(t)
+    north = np.r_[0.0, np.cumsum(0.5 * (vn[1:] + vn[:-1]) * step)]
+    east = np.r_[0.0, np.cumsum(0.5 * (ve[1:] + ve[:-1]) * step)]
+    return Flight(
+        t,
+        north,
+        east,
+        data["height_m"],
+        roll_rad=data["bank_rad"],
+        pitch_rad=data["gamma_rad"] + data["alpha_rad"],
+        yaw_rad=data["heading_rad"] if velocity == "air" else None,
+        alpha_rad=data["alpha_rad"],
+        airspeed_mps=data["airspeed_mps"] if velocity == "air" else None,
+        name=path.stem,
+        source="bridge",
+    )
+
+
+def read_flight(path: str | Path, bridge_velocity: str = "air") -> Flight:
+    """A Flight from a trajectory (.npz/.csv), a SITL log or a bridge decision log."""
+    path = Path(path)
+    if not path.is_file():
+        raise TrackError(f"{path}: no such file")
+    try:
+        if path.suffix == ".npz":
+            with np.load(path) as data:
+                return flight_from_trajectory({k: data[k] for k in data.files}, path.stem)
+        columns = _read_csv(path)
+    except (OSError, ValueError, UnicodeDecodeError) as exc:
+        if isinstance(exc, TrackError):
+            raise
+        raise TrackError(f"{path}: cannot be read as a trajectory or log ({exc})") from None
+    if "kind" in columns and "vehicle_time_s" in columns:
+        return _dead_reckoned(columns, path, bridge_velocity)
+    return flight_from_trajectory(columns, path.stem, source="sitl" if "mode" in columns else "env")
+
+
+def fly_flight(
+    agent: str = "circling",
+    wind_mps: float = 0.0,
+    episode_s: float = 120.0,
+    plant: str = "pointmass",
+    seed: int = 0,
+    env_options: Mapping[str, Any] | None = None,
+) -> tuple[Flight, dict[str, list[float]]]:
+    """One env episode of ``agent`` (a controller name or a model .zip), as a Flight and
+    the env's trajectory dict."""
+    from thermalsoar.envs.config import options_on_plant
+    from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+    from thermalsoar.training.policy import env_options_for, load_policy
+
+    options = options_on_plant({**env_options_for(agent), "episode_s": episode_s, **(env_options or {})}, plant)
+    env = ThermalSoaringEnv(**options)
+    policy = load_policy(agent, env.config)
+    obs, info = env.reset(seed=seed, options={"wind_mps": wind_mps})
+    done = False
+    while not done:
+        obs, _, terminated, truncated, info = env.step(policy(obs, info))
+        done = terminated or truncated
+    env.close()
+    name = f"{Path(agent).stem}_{plant}_u{wind_mps:g}"
+    return flight_from_trajectory(env.trajectory, name), env.trajectory
+
+
+# -- geodetic output ------------------------------------------------------------------------
+def geodetic(flight: Flight, origin: tuple[float, float, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Latitude, longitude (deg) and altitude (m AMSL) of every sample."""
+    lat, lon = np.array([ne_to_latlon(n, e, origin[0], origin[1]) for n, e in zip(flight.north_m, flight.east_m)]).T
+    return lat, lon, origin[2] + flight.height_m
+
+
+def attitude_deg(flight: Flight) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Roll (bank, right wing down positive), pitch and yaw (0-360, clockwise from north)."""
+    t = flight.time_s
+    vn, ve, vu = (np.gradient(x, t) for x in (flight.north_m, flight.east_m, flight.height_m))
+    bank = flight.roll_rad if flight.roll_rad is not None else np.zeros_like(t)
+    if flight.pitch_rad is not None:
+        pitch = flight.pitch_rad
+    else:
+        alpha = flight.alpha_rad if flight.alpha_rad is not None else np.zeros_like(t)
+        pitch = np.arctan2(vu, np.hypot(vn, ve)) + alpha * np.cos(bank)
+    heading = flight.yaw_rad if flight.yaw_rad is not None else np.arctan2(ve, vn)
+    return (
+        rad_to_deg(np.nan_to_num(bank)),
+        rad_to_deg(np.nan_to_num(pitch)),
+        rad_to_deg(np.mod(np.nan_to_num(heading), 2.0 * math.pi)),
+    )
+
+
+def parse_start(text: str) -> dt.datetime:
+    """An ISO 8601 UTC time (``2024-06-21T12:00:00Z``) as an aware datetime."""
+    try:
+        start = dt.datetime.fromisoformat(text.replace("Z", "+00:00"))
+    except ValueError:
+        raise ConfigError(f"start time must be ISO 8601 like {DEFAULT_START!r}, got {text!r}") from None
+    return start.replace(tzinfo=dt.timezone.utc) if start.tzinfo is None else start.astimezone(dt.timezone.utc)
+
+
+def parse_origin(text: str) -> tuple[float, float, float]:
+    """``LAT,LON`` or ``LAT,LON,ALT`` (deg, deg, m AMSL), validated."""
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        values = []
+    if len(values) not in (2, 3) or not all(math.isfinite(v) for v in values):
+        raise ConfigError(f"origin must be LAT,LON or LAT,LON,ALT in degrees and metres, got {text!r}")
+    if not (-85.0 <= values[0] <= 85.0 and -180.0 <= values[1] <= 180.0):
+        raise ConfigError(f"origin latitude must be in [-85, 85] and longitude in [-180, 180], got {text!r}")
+    return values[0], values[1], values[2] if len(values) == 3 else DEFAULT_ORIGIN[2]
+
+
+def write_igc(
+    flight: Flight,
+    path: str | Path,
+    origin: tuple[float, float, float] = DEFAULT_ORIGIN,
+    start: dt.datetime | None = None,
+) -> Path:
+    """The flight as an IGC file readable by ``thermalsoar track`` (see the module docstring)."""
+    from thermalsoar.training.igc import igc_text
+
+    start = start or parse_start(DEFAULT_START)
+    t = flight.time_s
+    if np.median(np.diff(t)) <= 1.0 + 1e-6:  # at least 1 Hz: whole seconds, interpolated
+        grid = np.arange(math.ceil(t[0] - 1e-6), math.floor(t[-1] + 1e-6) + 1, dtype=float)
+    else:  # sparser: the source's own times, to the second
+        grid = np.unique(np.round(t))
+    resampled = Flight(
+        grid, *(np.interp(grid, t, x) for x in (flight.north_m, flight.east_m, flight.height_m)), name=flight.name
+    )
+    lat, lon, alt = geodetic(resampled, origin)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(igc_text(start, grid, lat, lon, alt, glider=flight.source, pilot=flight.name))
+    return path
+
+
+def _acmi_value(text: str) -> str:
+    """A text property for ACMI: commas (the property separator) escaped, one line."""
+    return " ".join(str(text).split()).replace(",", "\\,")
+
+
+def acmi_text(
+    flight: Flight, origin: tuple[float, float, float] = DEFAULT_ORIGIN, start: dt.datetime | None = None
+) -> str:
+    """The flight in Tacview's ACMI 2.1 text format (see the module docstring)."""
+    start = start or parse_start(DEFAULT_START)
+    lat, lon, alt = geodetic(flight, origin)
+    roll, pitch, yaw = attitude_deg(flight)
+    lines = [
+        "FileType=text/acmi/tacview",
+        "FileVersion=2.1",
+        f"0,ReferenceTime={start:%Y-%m-%dT%H:%M:%SZ}",
+        "0,DataRecorder=thermalsoar replay",
+        f"0,DataSource=thermalsoar {_acmi_value(flight.source)}",
+        f"0,Title={_acmi_value(flight.name)}",
+    ]
+    for k, t in enumerate(flight.time_s):
+        lines.append(f"#{t:.2f}")
+        record = f"{ACMI_OBJECT_ID},T={lon[k]:.7f}|{lat[k]:.7f}|{alt[k]:.2f}|{roll[k]:.1f}|{pitch[k]:.1f}|{yaw[k]:.1f}"
+        if flight.airspeed_mps is not None and math.isfinite(flight.airspeed_mps[k]):
+            record += f",TAS={flight.airspeed_mps[k]:.2f}"
+        if flight.alpha_rad is not None and math.isfinite(flight.alpha_rad[k]):
+            record += f",AOA={rad_to_deg(flight.alpha_rad[k]):.1f}"
+        if k == 0:
+            record += f",Type=Air+FixedWing,Name=Glider,Pilot={_acmi_value(flight.name)},Color=Blue"
+        lines.append(record)
+    return "\n".join(lines) + "\n"
+
+
+def write_acmi(
+    flight: Flight,
+    path: str | Path,
+    origin: tuple[float, float, float] = DEFAULT_ORIGIN,
+    start: dt.datetime | None = None,
+) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(acmi_text(flight, origin, start), encoding="utf-8")
+    return path
+
+
+# -- command line ---------------------------------------------------------------------------
+def _run(args: argparse.Namespace) -> int:
+    if not (args.igc or args.acmi or args.save_trajectory):
+        raise ConfigError("nothing to write: give --igc, --acmi and/or --save-trajectory")
+    if (args.source is None) == (args.agent is None):
+        raise ConfigError("give either a SOURCE file or --agent (a controller name or a model .zip), not both")
+    origin = parse_origin(args.origin) if args.origin else DEFAULT_ORIGIN
+    start = parse_start(args.start)
+    if args.agent is not None:
+        flight, trajectory = fly_flight(args.agent, args.wind_mps, args.episode_s, args.plant, args.seed)
+        if args.save_trajectory:
+            print(f"trajectory written to {save_trajectory(trajectory, args.save_trajectory)}")
+    else:
+        if args.save_trajectory:
+            raise ConfigError("--save-trajectory is for flights flown with --agent")
+        flight = read_flight(args.source, args.bridge_velocity)
+    duration = flight.time_s[-1] - flight.time_s[0]
+    print(
+        f"{flight.name} ({flight.source}): {len(flight.time_s)} samples over {duration:.0f} s, "
+        f"origin {origin[0]:.6f}, {origin[1]:.6f}, {origin[2]:.0f} m"
+    )
+    if args.igc:
+        print(f"IGC written to {write_igc(flight, args.igc, origin, start)}")
+    if args.acmi:
+        print(f"ACMI written to {write_acmi(flight, args.acmi, origin, start)}")
+    return 0
+
+
+def add_parser(subparsers: Any) -> None:
+    p = subparsers.add_parser("replay", help="export a flight (env episode, SITL or bridge log) as IGC and ACMI")
+    p.add_argument(
+        "source",
+        nargs="?",
+        default=None,
+        help="trajectory .npz/.csv, SITL log (sitl --log) or bridge decision log (.csv)",
+    )
+    p.add_argument("--agent", default=None, help="fly one env episode instead: 'circling', 'straight' or a model .zip")
+    p.add_argument("--wind-mps", type=float, default=0.0, help="with --agent: wind speed (m/s)")
+    p.add_argument("--episode-s", type=float, default=120.0, help="with --agent: episode length (s)")
+    p.add_argument("--plant", default="pointmass", choices=list(PLANTS), help="with --agent")
+    p.add_argument("--seed", type=int, default=0, help="with --agent")
+    p.add_argument("--save-trajectory", default=None, help="with --agent: also save the trajectory (.npz or .csv)")
+    p.add_argument(
+        "--bridge-velocity",
+        default="air",
+        choices=["air", "ground"],
+        help="bridge logs: the velocity the policy observed (env option observed_velocity)",
+    )
+    p.add_argument("--igc", default=None, help="IGC file to write")
+    p.add_argument("--acmi", default=None, help="Tacview ACMI text file to write")
+    p.add_argument(
+        "--origin",
+        default=None,
+        help="LAT,LON[,ALT] of the local origin (default: ArduPilot SITL's home, -35.363261,149.165230,584)",
+    )
+    p.add_argument("--start", default=DEFAULT_START, help="UTC time of t = 0 (ISO 8601, default %(default)s)")
+    p.set_defaults(func=_run)

@@ -30,6 +30,14 @@ u ln(z / z0) / ln(z_ref / z0), with u the wind at the reference height z_ref (th
 thermal's drift differs from the wind at the glider's height does the wind change the
 soaring problem in an air-relative model (see :mod:`thermalsoar.envs.pointmass`).
 
+Several thermals (``ThermalConfig.field``, a :class:`~thermalsoar.envs.thermal_field.FieldConfig`)
+make a field: thermals at random positions that grow, mature, decay and are replaced,
+all drifting with the same X(t) (see :mod:`thermalsoar.envs.thermal_field`). The single
+thermal stays the default. In a field, "the centre" of the distance queries is that of
+the nearest living thermal (:meth:`Atmosphere.nearest_centre`); :meth:`Atmosphere.centre_ne_m`
+and the radial profile (:meth:`Atmosphere.updraft_mps`) stay those of the reference
+thermal (slot 0 at the origin, w* = ``w_star_mps``).
+
 The per-point formulas (:func:`wind_at`) are plain scalar arithmetic compiled by
 :mod:`thermalsoar.envs.jit`, so the point-mass plants, single and batched, call them
 from compiled code; the public methods of :class:`Atmosphere` take NumPy arrays.
@@ -45,6 +53,17 @@ import numpy as np
 
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.jit import jit
+from thermalsoar.envs.thermal_field import (
+    LEAN,
+    W_STAR,
+    FieldConfig,
+    ThermalField,
+    core_profile,
+    envelope,
+    field_updraft,
+    nearest_row,
+    wrap,
+)
 from thermalsoar.envs.validation import check_number
 
 ArrayLike = Any
@@ -76,6 +95,8 @@ class ThermalConfig:
         roughness_length_m: z0 of the log law.
         gust_std_mps: standard deviation of the gusts; 0 disables them.
         gust_period_s: how often the horizontal wind is redrawn when gusts are on.
+        field: a field of thermals instead of the single one (None: the paper's single
+            thermal, which is then this config's w*, z*, centre and lean).
     """
 
     w_star_mps: float = 5.0
@@ -90,8 +111,11 @@ class ThermalConfig:
     roughness_length_m: float = 0.1
     gust_std_mps: float = 0.0
     gust_period_s: float = 20.0
+    field: FieldConfig | None = None
 
     def __post_init__(self) -> None:
+        if self.field is not None and not isinstance(self.field, FieldConfig):
+            raise ConfigError(f"field must be a FieldConfig or None, got {self.field!r}")
         check_number("w_star_mps", self.w_star_mps, 0.0, 30.0)
         check_number("z_star_m", self.z_star_m, 100.0, 10000.0)
         if len(self.centre_start_ne_m) != 2:
@@ -201,6 +225,22 @@ def wind_at(th, lean, u_ref, drift_m, drift_rate_mps, north_m, east_m, height_m,
     return u, w, u_ref * df_dz * climb, dw_dt
 
 
+@jit
+def field_wind_at(th, rows, m, size, u_ref, drift_m, drift_rate_mps, t, north_m, east_m, height_m,
+                  air_north_mps, air_east_mps, air_up_mps):
+    """:func:`wind_at` of a field: the wind at one point from the first ``m`` thermal rows
+    (:data:`thermal_field.ROW`, leans filled in, positions relative to the field's origin
+    th[2:4]) on a square of side ``size`` tiled in north and east; the rates include each
+    thermal's growth or decay."""
+    if height_m <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0
+    f, df_dz = profile_at(int(th[4]), th[5], th[6], th[7], height_m)
+    u = u_ref * f
+    w, dw_dt = field_updraft(rows, m, size, th[1], drift_m, drift_rate_mps, t, north_m - th[2], east_m - th[3],
+                             height_m, air_north_mps, air_east_mps, air_up_mps, u)
+    return u, w, u_ref * df_dz * (air_up_mps + w), dw_dt
+
+
 def _updraft(r2: Any, w_core: Any, radius: Any, exp: Any) -> tuple[Any, Any]:
     """Updraft w and the factor f = exp(-q)(q - 2) w_core / R^2 with dw/dr = 2 r f."""
     q = r2 / (radius * radius)
@@ -234,6 +274,13 @@ class Atmosphere:
         self._seg_drift: list[float] = [0.0]
         if self.config.gust_std_mps == 0.0:
             self._seg_wind.append(self.mean_wind_mps)
+        #: the field's thermals (None for the single thermal); its generator is seeded by
+        #: one draw from ``rng``, so the single thermal's random stream is unchanged
+        self.field: ThermalField | None = None
+        self._rows_cache: tuple[np.ndarray, np.ndarray, float, float] = (np.zeros((0, 8)), np.zeros(0, int), 1.0, 0.0)
+        if self.config.field is not None:
+            seed = int(self._rng.integers(0, 2**63 - 1))
+            self.field = ThermalField(self.config.field, self.config.w_star_mps, seed)
 
     # -- wind schedule ---------------------------------------------------------------
     def _segment(self, t_s: float) -> int:
@@ -291,8 +338,78 @@ class Atmosphere:
         )(z)
         return self.horizontal_wind_mps(t_s) * f
 
+    # -- the field ------------------------------------------------------------------------
+    @property
+    def field_size_m(self) -> float:
+        """Side of the field's repeating square, m (0 for the single thermal)."""
+        return self.config.field.size_m if self.config.field is not None else 0.0
+
+    def field_rows(self, t0_s: float, t1_s: float) -> tuple[np.ndarray, np.ndarray]:
+        """(rows, instance ids) of the field's thermals alive at some time in [t0, t1],
+        leans filled in (positions relative to the field's origin, as the kernels take them)."""
+        if self.field is None:
+            raise ConfigError("field_rows needs a thermal field (thermals='field')")
+        rows, ids = self.field.rows(t0_s, t1_s)
+        if self.config.drift == "mountain":
+            w = rows[:, W_STAR]
+            rows[:, LEAN] = np.where(w > 0.0, self.mean_wind_mps / (MOUNTAIN_UPDRAFT_FACTOR * np.maximum(w, 1e-9)), 0.0)
+        else:
+            rows[:, LEAN] = self.config.lean_m_per_m
+        return rows, ids
+
+    #: how far ahead the rows cached for point queries reach, s
+    ROWS_WINDOW_S = 60.0
+
+    def _rows_at(self, t_s: float) -> tuple[np.ndarray, np.ndarray]:
+        rows, ids, t0, t1 = self._rows_cache
+        if not t0 <= t_s <= t1:
+            rows, ids = self.field_rows(t_s, t_s + self.ROWS_WINDOW_S)
+            self._rows_cache = (rows, ids, t_s, t_s + self.ROWS_WINDOW_S)
+        return rows, ids
+
+    def nearest_centre(self, north_m: float, east_m: float, height_m: float,
+                       t_s: float) -> tuple[float, float, float, int]:
+        """(north, east) of the nearest living thermal's centre line at the point's height
+        (its copy nearest to the point), the horizontal distance to it and its instance id.
+
+        The single thermal is always the nearest (id 0). In a field this is the centre of
+        the env's "center" reward term, distance and time in thermal.
+        """
+        if self.field is None:
+            cn, ce = self.centre_ne_m(height_m, t_s)
+            return cn, ce, math.hypot(north_m - cn, east_m - ce), 0
+        rows, ids = self._rows_at(t_s)
+        n0, e0 = self.config.centre_start_ne_m
+        j, dn, de = nearest_row(rows, len(rows), self.field_size_m, self.drift_m(t_s), t_s, float(north_m) - n0,
+                                float(east_m) - e0, float(height_m))
+        return float(north_m) - dn, float(east_m) - de, math.hypot(dn, de), int(ids[j])
+
+    def field_snapshot(self, t_s: float, height_m: float, near_ne_m: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
+        """The living thermals at one time, for drawing the field: rows (instance id, centre
+        north, centre east, core updraft at ``height_m``), each thermal's copy nearest to
+        ``near_ne_m``; the single thermal as one row."""
+        zeta = max(float(height_m), 1e-9) / self.config.z_star_m
+        core1 = core_profile(zeta, self.config.z_star_m)[0]
+        if self.field is None:
+            cn, ce = self.centre_ne_m(height_m, t_s)
+            return np.array([[0.0, cn, ce, self.config.w_star_mps * core1]])
+        rows, ids = self._rows_at(t_s)
+        n0, e0 = self.config.centre_start_ne_m
+        out = []
+        for row, i in zip(rows, ids):
+            s, _ = envelope(t_s, row[4], row[5], row[6], row[7])
+            if s <= 0.0:
+                continue
+            cn = n0 + row[0] + self.drift_m(t_s) + row[LEAN] * height_m
+            ce = e0 + row[1]
+            cn = near_ne_m[0] - wrap(near_ne_m[0] - cn, self.field_size_m)
+            ce = near_ne_m[1] - wrap(near_ne_m[1] - ce, self.field_size_m)
+            out.append((float(i), cn, ce, s * row[W_STAR] * core1))
+        return np.array(out).reshape(-1, 4)
+
     def centre_ne_m(self, height_m: float, t_s: float) -> tuple[float, float]:
-        """(north, east) of the thermal's centre line at a height and time, m."""
+        """(north, east) of the thermal's centre line at a height and time, m (in a field:
+        the reference thermal's place, the field's origin)."""
         n0, e0 = self.config.centre_start_ne_m
         return n0 + self.drift_m(t_s) + self.lean * height_m, e0
 
@@ -321,7 +438,12 @@ class Atmosphere:
     def distance_to_centre_m(
         self, north_m: ArrayLike, east_m: ArrayLike, height_m: ArrayLike, t_s: float
     ) -> np.ndarray:
-        """Horizontal distance from the (moving) centre line, m."""
+        """Horizontal distance from the (moving) centre line, m (in a field: from the
+        nearest living thermal's)."""
+        if self.field is not None:
+            n, e, h = np.broadcast_arrays(*(np.asarray(a, float) for a in (north_m, east_m, height_m)))
+            flat = [self.nearest_centre(a, b, c, t_s)[2] for a, b, c in zip(n.ravel(), e.ravel(), h.ravel())]
+            return np.array(flat).reshape(n.shape)
         n0, e0 = self.config.centre_start_ne_m
         dn = np.asarray(north_m, float) - (n0 + self.drift_m(t_s) + self.lean * np.asarray(height_m, float))
         de = np.asarray(east_m, float) - e0
@@ -335,6 +457,14 @@ class Atmosphere:
         Inputs broadcast against each other; the result has their shape plus a last axis
         of 3. This is the call the plants use to drive their atmosphere.
         """
+        if self.field is not None:
+            n, e, h = np.broadcast_arrays(*(np.asarray(a, float) for a in (north_m, east_m, height_m)))
+            out = np.zeros((*n.shape, 3))
+            flat = out.reshape(-1, 3)
+            for k, (a, b, c) in enumerate(zip(n.ravel(), e.ravel(), h.ravel())):
+                u, w, _, _ = self.wind_rates(a, b, c, t_s)
+                flat[k] = (u, 0.0, -w)
+            return out
         r = self.distance_to_centre_m(north_m, east_m, height_m, t_s)
         w = self.updraft_mps(r, height_m)
         out = np.empty((*w.shape, 3))
@@ -356,6 +486,13 @@ class Atmosphere:
     ) -> tuple[float, float, float, float]:
         """(u, w, du_dt, dw_dt) at one point, rates along the path of a body with the
         given air-relative velocity (see :func:`wind_at`)."""
+        if self.field is not None:
+            rows, _ = self._rows_at(t_s)
+            return field_wind_at(
+                self._kernel_params, rows, len(rows), self.field_size_m, self.horizontal_wind_mps(t_s),
+                self.drift_m(t_s), self.drift_rate_mps(t_s), float(t_s), float(north_m), float(east_m),
+                float(height_m), float(air_north_mps), float(air_east_mps), float(air_up_mps),
+            )
         return wind_at(
             self._kernel_params, self.lean, self.horizontal_wind_mps(t_s), self.drift_m(t_s),
             self.drift_rate_mps(t_s), float(north_m), float(east_m), float(height_m),

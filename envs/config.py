@@ -11,7 +11,11 @@ drawn per episode from [0, 6] m/s.
 from __future__ import annotations
 
 import dataclasses
+import functools
+import inspect
 import math
+import types
+import typing
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -19,6 +23,7 @@ from thermalsoar.envs.actions import ACTION_SETS, ActionLimits
 from thermalsoar.envs.atmosphere import ThermalConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.observation import NOMINAL_VARIABLES, OBSERVATION_VARIABLES
+from thermalsoar.envs.thermal_field import FieldConfig
 from thermalsoar.envs.validation import check_number as _number
 from thermalsoar.envs.validation import check_pair as _pair
 
@@ -27,12 +32,87 @@ REWARD_TERMS = ("climb", "center", "stability", "crash")
 DYNAMICS = ("paper", "air")
 OBSERVED_VELOCITIES = ("ground", "air")
 START_SHAPES = ("ring", "square")
+THERMALS = ("single", "field")
+#: largest per-step change of a commanded angle (what ActionLimits accepts), deg
+MAX_STEP_DEG = 89.0
+#: constructor arguments of each plant that the env sets from its own options
+ENV_SET_PLANT_ARGS = {"pointmass": {"glider": "glider", "step_s": "pointmass_step_s", "dynamics": "dynamics"},
+                      "jsbsim": {}}
+
+
+def _names(option: str, value: Any) -> tuple[str, ...]:
+    """A list of names as a tuple; a lone string is refused rather than read letter by letter."""
+    if isinstance(value, str):
+        raise ConfigError(f"{option} must be a list of names, got the string {value!r} (write [{value}])")
+    if not isinstance(value, (list, tuple)):
+        raise ConfigError(f"{option} must be a list of names, got {value!r}")
+    return tuple(value)
+
+
+@functools.cache
+def _plant_arguments(plant: str) -> tuple[list[str], dict[str, Any]]:
+    """Keyword arguments of a plant's constructor and their type hints (read once)."""
+    if plant == "pointmass":
+        from thermalsoar.envs.pointmass import PointMassPlant
+
+        cls: type = PointMassPlant
+    else:
+        from thermalsoar.envs.jsbsim_plant import JSBSimPlant
+
+        cls = JSBSimPlant
+    params = [p.name for p in inspect.signature(cls.__init__).parameters.values()
+              if p.name != "self" and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)]
+    return params, typing.get_type_hints(cls.__init__)
+
+
+def _is_a(value: Any, hint: Any) -> bool:
+    """Whether ``value`` fits a constructor's type hint (bool is no number; int is a float)."""
+    if hint is Any:
+        return True
+    if typing.get_origin(hint) in (typing.Union, types.UnionType):
+        return any(_is_a(value, h) for h in typing.get_args(hint))
+    if hint is type(None):
+        return value is None
+    if hint is float:
+        return isinstance(value, (int, float)) and not isinstance(value, bool)
+    if hint is int:
+        return isinstance(value, int) and not isinstance(value, bool)
+    origin = typing.get_origin(hint) or hint
+    return isinstance(origin, type) and isinstance(value, origin)
+
+
+def check_plant_options(plant: str, options: Any) -> None:
+    """``plant_options`` against the plant's constructor: every key one of its arguments
+    (not one the env sets itself) and every value of the argument's type, so a typo fails
+    when the config is made, not when the first env is built. Ranges are the plant's to
+    check (it raises ConfigError naming the argument)."""
+    if not isinstance(options, dict):
+        raise ConfigError(f"plant_options must be a mapping, got {options!r}")
+    if not options:
+        return
+    params, hints = _plant_arguments(plant)
+    owned = ENV_SET_PLANT_ARGS.get(plant, {})
+    allowed = [p for p in params if p not in owned]
+    for key in options:
+        if key in owned:
+            raise ConfigError(f"plant_options[{key!r}] is set by the env option {owned[key]!r}; set that instead")
+        if key not in allowed:
+            raise ConfigError(f"unknown plant_options key {key!r} for plant {plant!r}; "
+                              f"known: {allowed if allowed else 'none (give no plant_options)'}")
+    for key, value in options.items():
+        hint = hints.get(key, Any)
+        if not _is_a(value, hint):
+            raise ConfigError(f"plant_options[{key!r}] must be of type {getattr(hint, '__name__', hint)}, "
+                              f"got {type(value).__name__} {value!r}")
 
 
 def options_on_plant(options: dict[str, Any], plant: str) -> dict[str, Any]:
     """Env options moved to ``plant``: on JSBSim, which has one aircraft and 6-DOF
-    physics, the point-mass glider and formulation fall back to its defaults."""
+    physics, the point-mass glider and formulation fall back to its defaults; the other
+    plant's constructor options (``plant_options``) are dropped."""
     out = {**options, "plant": plant}
+    if options.get("plant", "pointmass") != plant:
+        out.pop("plant_options", None)
     if plant == "jsbsim":
         out.pop("dynamics", None)
         if out.get("glider") not in (None, "vulture"):
@@ -81,6 +161,18 @@ class EnvConfig:
     wind_ref_height_m: float = 500.0
     wind_profile_exponent: float = 1.0 / 7.0
     roughness_length_m: float = 0.1
+    #: "single": the paper's one thermal (default); "field": several thermals at random
+    #: places that grow, mature, decay and are replaced (thermalsoar.envs.thermal_field;
+    #: the field_* options). In a field the "center" reward term, the distance and the
+    #: time in thermal refer to the nearest living thermal.
+    thermals: str = "single"
+    field_density_per_km2: float = 1.0
+    field_size_m: float = 3000.0
+    field_min_spacing_m: float = 300.0
+    field_w_star_mps: tuple[float, float] = (3.0, 7.0)
+    field_growth_s: float = 120.0
+    field_mature_s: tuple[float, float] = (300.0, 900.0)
+    field_decay_s: float = 180.0
     sensor_noise_std: dict[str, float] = field(default_factory=dict)
     episode_s: float = 200.0
     decision_s: float = 1.0
@@ -126,7 +218,7 @@ class EnvConfig:
                 f"observed_velocity must be one of {list(OBSERVED_VELOCITIES)} (or None), got {velocity!r}"
             )
         object.__setattr__(self, "observed_velocity", velocity)
-        obs = tuple(self.observation)
+        obs = _names("observation", self.observation)
         if not obs or len(set(obs)) != len(obs) or any(v not in OBSERVATION_VARIABLES for v in obs):
             raise ConfigError(
                 f"observation must be distinct names from {list(OBSERVATION_VARIABLES)}, got {list(obs)}"
@@ -134,16 +226,16 @@ class EnvConfig:
         object.__setattr__(self, "observation", obs)
         if isinstance(self.memory, bool) or not isinstance(self.memory, int) or not 0 <= self.memory <= 16:
             raise ConfigError(f"memory must be an integer in [0, 16], got {self.memory!r}")
-        acts = tuple(self.actions)
+        acts = _names("actions", self.actions)
         if acts not in ACTION_SETS:
             raise ConfigError(f"actions must be one of {[list(a) for a in ACTION_SETS]}, got {list(acts)}")
         object.__setattr__(self, "actions", acts)
         for name in ("bank_step_deg", "alpha_step_deg", "sideslip_step_deg"):
-            _number(name, getattr(self, name), 0.0, 90.0, low_open=True)
+            _number(name, getattr(self, name), 0.0, MAX_STEP_DEG, low_open=True)
         _number("bank_limit_deg", self.bank_limit_deg, 0.0, 80.0, low_open=True)
         _number("alpha_limit_deg", self.alpha_limit_deg, 0.0, 45.0, low_open=True)
         _number("sideslip_limit_deg", self.sideslip_limit_deg, 0.0, 30.0, low_open=True)
-        terms = tuple(self.reward_terms)
+        terms = _names("reward_terms", self.reward_terms)
         if len(set(terms)) != len(terms) or any(t not in REWARD_TERMS for t in terms):
             raise ConfigError(f"reward_terms must be distinct names from {list(REWARD_TERMS)}, got {list(terms)}")
         object.__setattr__(self, "reward_terms", terms)
@@ -175,9 +267,11 @@ class EnvConfig:
             if name not in obs:
                 raise ConfigError(f"sensor_noise_std has {name!r}, which is not in observation {list(obs)}")
             _number(f"sensor_noise_std[{name!r}]", std, 0.0, 1e3)
-        if not isinstance(self.plant_options, dict):
-            raise ConfigError(f"plant_options must be a mapping, got {self.plant_options!r}")
-        self.thermal()  # validates w*, z*, lean and gusts with their own messages
+        check_plant_options(self.plant, self.plant_options)
+        for name in ("field_w_star_mps", "field_mature_s"):  # YAML lists as pairs (FieldConfig checks them)
+            if isinstance(getattr(self, name), list):
+                object.__setattr__(self, name, tuple(getattr(self, name)))
+        self.thermal()  # validates w*, z*, lean, gusts and the field with their own messages
         self.action_limits()
 
     # -- derived objects ---------------------------------------------------------------
@@ -186,7 +280,15 @@ class EnvConfig:
         cached = self.__dict__.get("_thermal")
         if cached is not None:
             return cached
+        if self.thermals not in THERMALS:
+            raise ConfigError(f"thermals must be one of {list(THERMALS)}, got {self.thermals!r}")
+        field_config = FieldConfig(  # validates the field_* options whether a field is flown or not
+            density_per_km2=self.field_density_per_km2, size_m=self.field_size_m,
+            min_spacing_m=self.field_min_spacing_m, w_star_mps=self.field_w_star_mps,
+            growth_s=self.field_growth_s, mature_s=self.field_mature_s, decay_s=self.field_decay_s,
+        )
         cached = ThermalConfig(
+            field=field_config if self.thermals == "field" else None,
             w_star_mps=self.w_star_mps,
             z_star_m=self.z_star_m,
             lean_m_per_m=self.lean_m_per_m,

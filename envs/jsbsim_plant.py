@@ -17,6 +17,9 @@ The thermal reaches JSBSim's wind properties (NED, ft/s) in one of two ways:
   effective lean (:attr:`Atmosphere.lean`, which is where "mountain" differs), and a
   base that moves at ``drift-wind-factor * u + drift-speed`` (see :func:`xml_drift`);
   the wind profile as an id and its parameters (:data:`WIND_PROFILE_IDS`).
+  A field of thermals (``ThermalConfig.field``) runs in ``thermal_field.xml``'s slots,
+  which the plant fills every second of simulated time with the thermals nearest to the
+  aircraft (:mod:`thermalsoar.envs.jsbsim_field`).
 * ``thermal_source="python"``: before every FDM step the plant evaluates
   :meth:`Atmosphere.wind_rates` at the aircraft's position and writes the wind. It is
   the reference the XML path is tested against, and it follows any Atmosphere subclass.
@@ -39,6 +42,13 @@ import jsbsim
 import thermalsoar.envs.units as un
 from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
 from thermalsoar.envs.errors import AircraftLoadError, ConfigError, PlantDivergedError
+from thermalsoar.envs.jsbsim_field import (
+    FIELD_REFRESH_S,
+    FIELD_SLOTS,
+    SLOT_PROPERTIES,
+    field_property_names,
+    slot_values,
+)
 from thermalsoar.envs.jsbsim_properties import PropertyNodes, resolve_properties
 from thermalsoar.envs.plant import InitialCondition, Plant, PlantState
 
@@ -169,6 +179,8 @@ class JSBSimPlant(Plant):
         self._gust_segment = -1
         self._drift_wind_factor = 1.0
         self._drift_speed_mps = 0.0
+        self._fp: PropertyNodes | None = None  # thermal_field.xml's properties
+        self._field_next_s = math.inf  # simulated time of the next slot refresh
         self._load()
 
     # -- loading -----------------------------------------------------------------------
@@ -197,6 +209,7 @@ class JSBSimPlant(Plant):
         fdm.set_dt(self.dt_s)
         self._fdm = fdm
         self._p = resolve_properties(fdm)
+        self._fp = resolve_properties(fdm, field_property_names())
         self._diverged = False
 
     def close(self) -> None:
@@ -283,6 +296,9 @@ class JSBSimPlant(Plant):
             # suspended integration.
             self._fdm.reset_to_initial_conditions(0)
             self._write_thermal(atmosphere)
+            self._field_next_s = math.inf
+            if self._xml_field:  # the slots before the refreshing steps below, from the start position
+                self._write_field_slots((initial.north_m, initial.east_m, initial.height_m))
             self._write_commands()
             self._gust_segment = -1
             self._update_gust(0.0)
@@ -320,6 +336,8 @@ class JSBSimPlant(Plant):
         k = self.check_every_steps
         done = 0
         while done < n_total:
+            if p.sim_time_s.get_double_value() >= self._field_next_s - 1e-9:
+                self._write_field_slots()
             n = min(k, n_total - done)
             if gusty:  # end the chunk at the next gust change, to hand it over in time
                 n = min(n, self._steps_to_gust_change(p.sim_time_s.get_double_value()))
@@ -339,6 +357,32 @@ class JSBSimPlant(Plant):
         return self._state
 
     # -- internals ---------------------------------------------------------------------
+    @property
+    def _xml_field(self) -> bool:
+        """Whether thermal_field.xml flies the atmosphere's field."""
+        return self._atm is not None and self._atm.field is not None and self.thermal_source == "xml"
+
+    def _write_field_slots(self, position: tuple[float, float, float] | None = None) -> None:
+        """Fill thermal_field.xml's slots with the thermals nearest to the aircraft (at
+        ``position``, north, east, height, or where JSBSim has it) over the next seconds
+        (see :mod:`thermalsoar.envs.jsbsim_field`)."""
+        p, fp = self._props, self._field_props
+        sim_t = p.sim_time_s.get_double_value()
+        if position is None:
+            position = (p.north_m.get_double_value(), p.east_m.get_double_value(), p.height_m.get_double_value())
+        values = slot_values(self._air, self._t0 + sim_t, *position, self._t0)
+        nodes = fp.nodes
+        for k in range(FIELD_SLOTS):
+            for j, (column, _, _) in enumerate(SLOT_PROPERTIES):
+                nodes[f"slot{k}_{column}"].set_double_value(float(values[k, j]))
+        self._field_next_s = sim_t + FIELD_REFRESH_S
+
+    @property
+    def _field_props(self) -> PropertyNodes:
+        if self._fp is None:
+            raise RuntimeError("reset() the JSBSim plant before using it")
+        return self._fp
+
     def _write_thermal(self, atmosphere: Atmosphere) -> None:
         """The thermal's parameters for thermal.xml (its time-varying part, the wind speed
         and drift offset, is :meth:`_update_gust`'s)."""
@@ -358,6 +402,7 @@ class JSBSimPlant(Plant):
         p.roughness_length_m.set_double_value(cfg.roughness_length_m)
         p.origin_lat_deg.set_double_value(self.origin_lat_deg)
         p.origin_lon_deg.set_double_value(self.origin_lon_deg)
+        self._field_props.field_enabled.set_double_value(1.0 if self._xml_field else 0.0)
 
     def _write_commands(self) -> None:
         p = self._props

@@ -27,6 +27,7 @@ from thermalsoar.envs.aero import GliderParams, nominal_glider
 from thermalsoar.envs.atmosphere import DRIFT_CODES, Atmosphere, ThermalConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.plant import InitialCondition, PlantState
+from thermalsoar.envs.thermal_field import N_COLS
 
 TWO_PI = 2.0 * math.pi
 _PLANT_FIELDS = tuple(f.name for f in dataclasses.fields(PlantState))
@@ -116,6 +117,11 @@ class PointMassBatch:
         self._seg_d = np.zeros((n, 4))
         self._nseg = np.ones(n, dtype=np.int64)
         self._out = np.zeros((n, len(dyn.OUTPUTS)))
+        # field rows per glider (nfld 0: the single thermal), valid through fld_until
+        self._fld = np.zeros((n, 1, N_COLS))
+        self._nfld = np.zeros(n, dtype=np.int64)
+        self._fld_until = np.full(n, -np.inf)
+        self._field_size = 0.0
         self._atms: list[Atmosphere | None] = [None] * n
         self._config: ThermalConfig | None = None
         self._th: tuple[float, ...] = ()
@@ -148,6 +154,7 @@ class PointMassBatch:
         if self._config is None:
             self._config = cfg
             self._th = cfg.kernel_params()
+            self._field_size = cfg.field.size_m if cfg.field is not None else 0.0
         elif cfg != self._config:
             raise ConfigError("every glider of a batch must fly the same thermal configuration (the wind may differ)")
         self._atms[i] = atmosphere
@@ -160,6 +167,10 @@ class PointMassBatch:
         self._u_ref[i] = atmosphere.horizontal_wind_mps(self._t[i] + 1e-9)
         self._nseg[i] = 0
         self._load_schedule(i, self._t[i])
+        self._nfld[i] = 0
+        self._fld_until[i] = -np.inf
+        if atmosphere.field is not None:
+            self._load_field(i, self._t[i], 0.0)
         self._cmd[i] = (float(initial.bank_rad), float(initial.alpha_rad), 0.0)
         self._diverged[i] = False
 
@@ -192,6 +203,20 @@ class PointMassBatch:
         self._seg_d[i, :k] = drifts[:k]
         self._nseg[i] = k
 
+    #: how far ahead a glider's field rows reach when they are loaded, s
+    FIELD_WINDOW_S = 30.0
+
+    def _load_field(self, i: int, t_s: float, duration_s: float) -> None:
+        """Glider i's field rows of the thermals alive over [t, t + max(duration, window)]."""
+        until = t_s + max(duration_s, self.FIELD_WINDOW_S)
+        rows, _ = self._atms[i].field_rows(t_s, until)
+        m = rows.shape[0]
+        if m > self._fld.shape[1]:
+            self._fld = np.pad(self._fld, ((0, 0), (0, max(m, 2 * self._fld.shape[1]) - self._fld.shape[1]), (0, 0)))
+        self._fld[i, :m] = rows
+        self._nfld[i] = m
+        self._fld_until[i] = until
+
     def advance(self, duration_s: float) -> BatchState:
         """Fly every glider for ``duration_s`` seconds (each stops early at ground
         contact or a completed loop in pitch) and return the new states."""
@@ -204,11 +229,14 @@ class PointMassBatch:
         h = duration_s / n_steps
         for i in np.flatnonzero(self._gusty):  # the schedule the whole advance may ask for
             self._load_schedule(int(i), float(self._t[i]) + duration_s + 1e-9)
+        if self._field_size > 0.0:  # field rows covering the whole advance
+            for i in np.flatnonzero(self._t + duration_s > self._fld_until):
+                self._load_field(int(i), float(self._t[i]), duration_s + 1e-9)
         cfg = self._config
         dyn.advance_gliders(
             self._x, self._t, self._gamma0, self._u_ref, self._lean, self._cmd, self._active, self._status,
             n_steps, h, self._dyn, self._gp, self._th, DRIFT_CODES[cfg.drift], cfg.drift_speed_mps, self._gusty,
-            cfg.gust_period_s, self._seg_u, self._seg_d, self._nseg,
+            cfg.gust_period_s, self._seg_u, self._seg_d, self._nseg, self._fld, self._nfld, self._field_size,
         )
         self._diverged = self._status == dyn.DIVERGED
         self._refresh()
@@ -218,7 +246,8 @@ class PointMassBatch:
         cfg = self._config
         dyn.glider_outputs(
             self._x, self._t, self._u_ref, self._lean, self._cmd, self._dyn, self._th, DRIFT_CODES[cfg.drift],
-            cfg.drift_speed_mps, self._gusty, cfg.gust_period_s, self._seg_u, self._seg_d, self._nseg, self._out,
+            cfg.drift_speed_mps, self._gusty, cfg.gust_period_s, self._seg_u, self._seg_d, self._nseg, self._fld,
+            self._nfld, self._field_size, self._out,
         )
         x, o = self._x, self._out
         cols = {name: o[:, j].copy() for j, name in enumerate(dyn.OUTPUTS)}

@@ -41,6 +41,10 @@ constant commands is a circle over the ground: it does not stay in a thermal tha
 drifts with the wind. The paper's wind findings come from this formulation. Unlike the
 published code, dchi/dt keeps Eq. 2's 1/cos(gamma) and a 1 s step integrates 1 s.
 
+A field of thermals (:mod:`thermalsoar.envs.thermal_field`) reaches the kernels as each
+glider's rows of the thermals alive over the advance (``fld[i, :nfld[i]]``, all gliders
+padded to one width); ``nfld[i] = 0`` is the single thermal of ``th``.
+
 Everything here is scalar arithmetic on floats and tuples, compiled by
 :mod:`thermalsoar.envs.jit`; :class:`~thermalsoar.envs.pointmass_batch.PointMassBatch`
 runs :func:`advance_gliders` over N gliders and the single plant is a batch of one.
@@ -51,7 +55,7 @@ from __future__ import annotations
 import math
 
 from thermalsoar.envs.aero import G_MPS2, coefficients
-from thermalsoar.envs.atmosphere import profile_at, wind_at
+from thermalsoar.envs.atmosphere import field_wind_at, profile_at, wind_at
 from thermalsoar.envs.jit import jit
 
 DYNAMICS = ("paper", "air")
@@ -112,12 +116,21 @@ def _drift(t, drift_code, drift_speed, gusty, period, seg_u, seg_d, nseg):
 
 
 @jit
+def _wind(th, lean, u_ref, drift, rate, t, atm, n, e, h, air_n, air_e, air_up):
+    """wind_at of the single thermal, or field_wind_at of the glider's field rows."""
+    if atm[8] > 0:
+        return field_wind_at(th, atm[7], atm[8], atm[9], u_ref, drift, rate, t, n, e, h, air_n, air_e, air_up)
+    return wind_at(th, lean, u_ref, drift, rate, n, e, h, air_n, air_e, air_up)
+
+
+@jit
 def derivatives(dyn, x, t, cmd, coef, gp, th, lean, u_ref, atm):
     """d/dt of the state ``x`` (a 6-tuple) at time t under the held commands.
 
     ``coef`` are (C_L, C_D, C_C) at the commands (used by "air"), ``gp`` the glider's
     kernel parameters, ``th`` the thermal's, ``atm`` = (drift code, drift speed,
-    gusty, gust period, segment winds, segment drifts, segment count).
+    gusty, gust period, segment winds, segment drifts, segment count, field rows,
+    field row count, field size).
     """
     n, e, h, v, gamma, chi = x
     drift, rate = _drift(t, atm[0], atm[1], atm[2], atm[3], atm[4], atm[5], atm[6])
@@ -125,7 +138,7 @@ def derivatives(dyn, x, t, cmd, coef, gp, th, lean, u_ref, atm):
     cc, sc = math.cos(chi), math.sin(chi)
     if dyn == AIR:
         air_n, air_e, air_up = v * cg * cc, v * cg * sc, v * sg
-        u, w, du_dt, dw_dt = wind_at(th, lean, u_ref, drift, rate, n, e, h, air_n, air_e, air_up)
+        u, w, du_dt, dw_dt = _wind(th, lean, u_ref, drift, rate, t, atm, n, e, h, air_n, air_e, air_up)
         k = gp[0] * v * v
         lift, drag, side = k * coef[0], k * coef[1], k * coef[2]
         cs, ss = cmd[3], cmd[4]
@@ -138,7 +151,7 @@ def derivatives(dyn, x, t, cmd, coef, gp, th, lean, u_ref, atm):
             (lift * cs + side * ss - g_eff * cg + du_dt * sg * cc) / v,
             (lift * ss - side * cs + du_dt * sc) / (v * _safe_cos(cg)),
         )
-    u, w, _, _ = wind_at(th, lean, u_ref, drift, rate, n, e, h, 0.0, 0.0, 0.0)
+    u, w, _, _ = _wind(th, lean, u_ref, drift, rate, t, atm, n, e, h, 0.0, 0.0, 0.0)
     ub, vb, wb = air_velocity_body(v, gamma, chi, u, w, cmd)
     va, alpha_a, beta_a = aerodynamic_angles(ub, vb, wb)
     cl, cd, cc_side = coefficients(gp, alpha_a, beta_a)
@@ -212,11 +225,13 @@ def _commands(sigma, alpha, beta):
 
 @jit
 def advance_gliders(x, t, gamma0, u_ref, lean, cmd, active, status, n_steps, h, dyn, gp, th,
-                    drift_code, drift_speed, gusty, period, seg_u, seg_d, nseg):
+                    drift_code, drift_speed, gusty, period, seg_u, seg_d, nseg, fld, nfld, size):
     """Fly every active glider ``n_steps`` RK4 steps of ``h`` seconds, in place.
 
     Arrays: x (n, 6), t, gamma0, u_ref, lean (n,), cmd (n, 3), active and status (n,),
-    seg_u, seg_d (n, K) and nseg (n,): each glider's gust schedule, drawn far enough.
+    seg_u, seg_d (n, K) and nseg (n,): each glider's gust schedule, drawn far enough;
+    fld (n, M, 8) and nfld (n,): each glider's field rows (nfld 0: the single thermal)
+    on a square of side ``size``.
     A glider that reaches the ground or completes a loop in pitch stops at that step
     (status ENDED); one whose state leaves the valid domain (non-finite, or slower
     than MIN_SPEED_MPS) keeps its starting state (status DIVERGED).
@@ -227,7 +242,7 @@ def advance_gliders(x, t, gamma0, u_ref, lean, cmd, active, status, n_steps, h, 
             continue
         c = _commands(cmd[i, 0], cmd[i, 1], cmd[i, 2])
         coef = coefficients(gp, cmd[i, 1], cmd[i, 2])
-        atm = (drift_code, drift_speed, gusty[i], period, seg_u[i], seg_d[i], nseg[i])
+        atm = (drift_code, drift_speed, gusty[i], period, seg_u[i], seg_d[i], nseg[i], fld[i], nfld[i], size)
         xi = (x[i, 0], x[i, 1], x[i, 2], x[i, 3], x[i, 4], x[i, 5])
         t0 = t[i]
         ti = t0
@@ -263,7 +278,7 @@ def advance_gliders(x, t, gamma0, u_ref, lean, cmd, active, status, n_steps, h, 
 
 @jit
 def glider_outputs(x, t, u_ref, lean, cmd, dyn, th, drift_code, drift_speed, gusty, period,
-                   seg_u, seg_d, nseg, out):
+                   seg_u, seg_d, nseg, fld, nfld, size, out):
     """The plant-state figures of every glider into ``out`` (n, len(OUTPUTS)).
 
     Whatever the formulation, airspeed, heading (course of the air-relative velocity)
@@ -273,7 +288,8 @@ def glider_outputs(x, t, u_ref, lean, cmd, dyn, th, drift_code, drift_speed, gus
     for i in range(x.shape[0]):
         n, e, h, v, gamma, chi = x[i, 0], x[i, 1], x[i, 2], x[i, 3], x[i, 4], x[i, 5]
         drift, rate = _drift(t[i], drift_code, drift_speed, gusty[i], period, seg_u[i], seg_d[i], nseg[i])
-        u, w, _, _ = wind_at(th, lean[i], u_ref[i], drift, rate, n, e, h, 0.0, 0.0, 0.0)
+        atm = (drift_code, drift_speed, gusty[i], period, seg_u[i], seg_d[i], nseg[i], fld[i], nfld[i], size)
+        u, w, _, _ = _wind(th, lean[i], u_ref[i], drift, rate, t[i], atm, n, e, h, 0.0, 0.0, 0.0)
         cg, sg = math.cos(gamma), math.sin(gamma)
         vn, ve, vup = v * cg * math.cos(chi), v * cg * math.sin(chi), v * sg
         c = _commands(cmd[i, 0], cmd[i, 1], cmd[i, 2])

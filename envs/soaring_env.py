@@ -34,6 +34,19 @@ Values outside [-1, 1] are clipped; non-finite values raise ValueError.
 ``info["reward_terms"]`` holds climb, center, stability and crash (see
 :mod:`thermalsoar.envs.reward`); the reward is their sum.
 
+## Info
+Ground truth for rewards and analysis: ``relative_position_ne_m`` and
+``distance_to_centre_m`` (to the thermal's centre line; in a field, ``thermals="field"``,
+to the nearest living thermal's), ``wind_ned_mps`` (its down part is the updraft),
+``reward_terms``. What an aircraft's own sensors give, and all a controller that is to
+fly a real aircraft may use (:data:`SENSOR_INFO_KEYS`): ``time_s``, ``position_ned_m``
+and ``ground_velocity_ned_mps`` (GPS, in the thermal frame), ``height_m``,
+``airspeed_mps`` (pitot), ``climb_mps`` (variometer), ``bank_rad``, ``alpha_rad`` and
+``heading_rad`` (attitude, AoA vane; the heading is the course of the air-relative
+velocity, the compass heading at zero sideslip), ``wind_estimate_ne_mps`` (the
+autopilot's horizontal wind estimate; here the true horizontal wind at the aircraft)
+and ``commands_rad`` (the held bank, AoA and sideslip commands).
+
 ## Episode end
 ``terminated`` on reaching the ground ("crash"), a loop in pitch ("instability") or a
 diverged flight model ("diverged", the plant is reset cleanly at the next reset);
@@ -66,6 +79,11 @@ from thermalsoar.envs.plant import InitialCondition, Plant, PlantState
 from thermalsoar.envs.reward import reward_terms
 
 _START_KEYS = ("north_m", "east_m", "height_m", "heading_rad", "airspeed_mps", "flight_path_rad")
+#: info entries an aircraft measures itself (see "Info" above); the rest is simulation truth
+SENSOR_INFO_KEYS = ("time_s", "position_ned_m", "ground_velocity_ned_mps", "height_m", "airspeed_mps", "climb_mps",
+                    "bank_rad", "alpha_rad", "heading_rad", "wind_estimate_ne_mps", "commands_rad")
+#: how often a field's thermals are recorded in the trajectory (for the plots), s
+FIELD_RECORD_EVERY_S = 10.0
 
 
 def observed_speed_and_course(state: Any, observed_velocity: str) -> tuple[Any, Any]:
@@ -95,6 +113,8 @@ def sample_start(
     wind = options.pop("wind_mps", None)
     if wind is None:
         wind = float(rng.uniform(*wind_range_mps))
+    elif isinstance(wind, bool) or not isinstance(wind, (int, float, np.number)) or not math.isfinite(wind):
+        raise ConfigError(f"reset option 'wind_mps' must be a finite number (m/s), got {wind!r}")
     start = options.pop("start", None)
     if options:
         raise ConfigError(f"unknown reset option(s) {sorted(options)}; known: ['start', 'wind_mps']")
@@ -168,7 +188,8 @@ class ThermalSoaringEnv(gym.Env):
         self._obs: np.ndarray | None = None
         self._return = 0.0
         self._done = True
-        self.trajectory: dict[str, list[float]] = {}
+        self._field_recorded_s = -math.inf
+        self.trajectory: dict[str, list[Any]] = {}
 
     # -- curriculum hook -----------------------------------------------------------------
     def set_wind_range(self, low_mps: float, high_mps: float) -> None:
@@ -194,7 +215,10 @@ class ThermalSoaringEnv(gym.Env):
         self._return = 0.0
         self._done = False
         self.trajectory = {k: [] for k in ("time_s", "north_m", "east_m", "height_m", "distance_m",
-                                           "climb_mps", "bank_rad", "alpha_rad", "centre_north_m")}
+                                           "climb_mps", "bank_rad", "alpha_rad", "centre_north_m",
+                                           "centre_east_m", "thermal_id")}
+        if self.atmosphere.field is not None:
+            self.trajectory["field"] = []  # rows (time, id, north, east, core updraft) every FIELD_RECORD_EVERY_S
         distance = self._record(self._state)
         self._obs = self.observer.reset(self._sample(self._state, distance), self.np_random)
         return self._obs, self._info(self._state, distance, None, None)
@@ -252,9 +276,12 @@ class ThermalSoaringEnv(gym.Env):
         return self.atmosphere.mean_wind_mps if self.atmosphere is not None else math.nan
 
     def _record(self, s: PlantState) -> float:
-        cn, ce = self.atmosphere.centre_ne_m(s.height_m, s.time_s)
-        distance = math.hypot(s.north_m - cn, s.east_m - ce)
+        cn, ce, distance, thermal_id = self.atmosphere.nearest_centre(s.north_m, s.east_m, s.height_m, s.time_s)
         tr = self.trajectory
+        if "field" in tr and (not tr["time_s"] or s.time_s >= self._field_recorded_s + FIELD_RECORD_EVERY_S - 1e-6):
+            snap = self.atmosphere.field_snapshot(s.time_s, s.height_m, (s.north_m, s.east_m))
+            tr["field"].extend([float(s.time_s), *map(float, row)] for row in snap)
+            self._field_recorded_s = s.time_s
         tr["time_s"].append(s.time_s)
         tr["north_m"].append(s.north_m)
         tr["east_m"].append(s.east_m)
@@ -264,6 +291,8 @@ class ThermalSoaringEnv(gym.Env):
         tr["bank_rad"].append(s.bank_rad)
         tr["alpha_rad"].append(s.alpha_rad)
         tr["centre_north_m"].append(cn)
+        tr["centre_east_m"].append(ce)
+        tr["thermal_id"].append(thermal_id)
         return distance
 
     def _sample(self, s: PlantState, distance: float) -> SensorSample:
@@ -284,10 +313,13 @@ class ThermalSoaringEnv(gym.Env):
         )
 
     def _info(self, s: PlantState, distance: float, terms: dict[str, float] | None, termination: str | None):
-        cn, ce = self.trajectory["centre_north_m"][-1], self.atmosphere.config.centre_start_ne_m[1]
+        cn, ce = self.trajectory["centre_north_m"][-1], self.trajectory["centre_east_m"][-1]
         info: dict[str, Any] = {
             "time_s": s.time_s,
             "position_ned_m": (s.north_m, s.east_m, -s.height_m),
+            "ground_velocity_ned_mps": (s.vel_north_mps, s.vel_east_mps, -s.climb_mps),
+            "heading_rad": s.heading_rad,
+            "wind_estimate_ne_mps": (s.wind_north_mps, s.wind_east_mps),
             "relative_position_ne_m": (s.north_m - cn, s.east_m - ce),
             "distance_to_centre_m": distance,
             "height_m": s.height_m,

@@ -14,7 +14,10 @@ rewards and terminations for all of them at once. Env i behaves exactly like a
   the scalar env reset with seed s + i, through SB3's auto-resets
   (``terminal_observation``, ``TimeLimit.truncated`` in the step's info);
 - the curriculum hooks of the scalar env work through ``env_method`` / ``get_attr``
-  (``set_wind_range``, ``set_start_distance``, ``wind_range_mps``).
+  (``set_wind_range``, ``set_start_distance``, ``wind_range_mps``);
+- a field of thermals (``thermals="field"``) flies too: the batch holds each glider's
+  living thermals as rows for its kernels, and the distances (reward, info, episode
+  summary) are to each env's nearest living thermal, as the scalar env's.
 
 Infos carry the scalar env's keys. Building a dict per env and step would cost as much
 as flying the gliders, so infos are :class:`StepInfo` dicts filled from a private copy of
@@ -45,6 +48,7 @@ from thermalsoar.envs.observation import ObservationBuilder
 from thermalsoar.envs.pointmass_batch import BatchState, PointMassBatch
 from thermalsoar.envs.reward import reward_term_arrays, total_reward
 from thermalsoar.envs.soaring_env import observed_speed_and_course, sample_start
+from thermalsoar.envs.thermal_field import nearest_rows_batch
 
 #: info["termination"] by code (0: the episode goes on)
 TERMINATIONS = (None, "crash", "instability", "diverged", "time_limit")
@@ -55,7 +59,7 @@ _CRASH, _INSTABILITY, _DIVERGED, _TIME_LIMIT = 1, 2, 3, 4
 LAZY_INFO_KEYS = frozenset((
     "time_s", "position_ned_m", "relative_position_ne_m", "distance_to_centre_m", "height_m", "climb_mps",
     "airspeed_mps", "bank_rad", "alpha_rad", "commands_rad", "wind_ned_mps", "wind_mps", "termination",
-    "reward_terms", "TimeLimit.truncated",
+    "reward_terms", "TimeLimit.truncated", "ground_velocity_ned_mps", "heading_rad", "wind_estimate_ne_mps",
 ))
 
 
@@ -63,18 +67,19 @@ class _Frame:
     """The info values of some envs at one step or reset: a private copy (one column per
     env), so that later steps cannot change what an unread info will say."""
 
-    __slots__ = ("east0_m", "step", "values")
+    __slots__ = ("step", "values")
 
-    def __init__(self, values: np.ndarray, east0_m: float, step: bool) -> None:
+    def __init__(self, values: np.ndarray, step: bool) -> None:
         self.values = values
-        self.east0_m = east0_m
         self.step = step  # a step's info (reward terms, TimeLimit.truncated), not a reset's
 
     def info(self, j: int) -> dict[str, Any]:
         """The scalar env's info of column j."""
-        t, n, e, h, cn, d, climb, v, bank, alpha, cb, ca, cs, wn, we, wd, wind, *terms = self.values[:, j].tolist()
+        (t, n, e, h, cn, ce, d, climb, v, bank, alpha, cb, ca, cs, wn, we, wd, wind, vn, ve, heading,
+         *terms) = self.values[:, j].tolist()
         info: dict[str, Any] = {
-            "time_s": t, "position_ned_m": (n, e, -h), "relative_position_ne_m": (n - cn, e - self.east0_m),
+            "time_s": t, "position_ned_m": (n, e, -h), "ground_velocity_ned_mps": (vn, ve, -climb),
+            "heading_rad": heading, "wind_estimate_ne_mps": (wn, we), "relative_position_ne_m": (n - cn, e - ce),
             "distance_to_centre_m": d, "height_m": h, "climb_mps": climb, "airspeed_mps": v, "bank_rad": bank,
             "alpha_rad": alpha, "commands_rad": (cb, ca, cs), "wind_ned_mps": (wn, we, wd), "wind_mps": wind,
             "termination": None,
@@ -265,6 +270,8 @@ class PointMassVecEnv(VecEnv):
         # Without gusts a thermal's drift is linear in time (rate * t, the rate set at reset);
         # a gusty wind-drifting one follows each env's own gust schedule.
         self._gusty_drift = thermal.gust_std_mps > 0.0 and thermal.drift == "wind"
+        # a field: the nearest living thermal of each env, from the batch's field rows
+        self._field = thermal.field is not None
         self._wing_diff = "wing_updraft_diff" in cfg.observation
         self.envs = [SubEnv(self, i) for i in range(n)]
         self._rngs: list[np.random.Generator | None] = [None] * n
@@ -275,7 +282,7 @@ class PointMassVecEnv(VecEnv):
         self._hist = np.zeros((n, cfg.memory + 1, len(cfg.observation)))
         self._returns = z.copy()
         self._wind_mps, self._lean, self._drift_rate = z.copy(), z.copy(), z.copy()
-        self._last_cn, self._last_distance = z.copy(), z.copy()
+        self._last_cn, self._last_ce, self._last_distance = z.copy(), z.copy(), z.copy()
         self._k = np.zeros(n, dtype=np.int64)  # index of each env's last trajectory record
         self._traj = np.zeros((3, n, math.ceil(cfg.episode_s / cfg.decision_s) + 3))  # height, distance, time
         self._actions: np.ndarray | None = None
@@ -332,12 +339,12 @@ class PointMassVecEnv(VecEnv):
         climb = np.divide(s.height_m - before.height_m, dt, out=np.zeros(n), where=dt > 0.0)
         crash = ~diverged & (s.ground_contact | (s.height_m <= 0.0))
         instability = ~diverged & ~crash & s.pitch_loop
-        cn = self._centre_north(s.height_m, s.time_s, None)
-        distance = np.hypot(s.north_m - cn, s.east_m - self._e0)
+        cn, ce, distance = self._centres(s, None)
         if ok is not None:  # a diverged env keeps its last centre and distance, records nothing
             cn = np.where(diverged, self._last_cn, cn)
+            ce = np.where(diverged, self._last_ce, ce)
             distance = np.where(diverged, self._last_distance, distance)
-        self._last_cn, self._last_distance = cn, distance
+        self._last_cn, self._last_ce, self._last_distance = cn, ce, distance
         self._record(s, distance, ok)
         terms = reward_term_arrays(cfg, climb, distance, instability | diverged, crash, cfg.episode_s - s.time_s)
         reward = total_reward(terms)
@@ -353,7 +360,7 @@ class PointMassVecEnv(VecEnv):
             self._hist[ok, 0] = frames
         obs = self._hist.reshape(n, -1).astype(np.float32)
         dones = terminated | truncated
-        infos: list[dict[str, Any]] = _lazy_infos(_Frame(self._info_values(s, cn, distance, terms), self._e0, True), n)
+        infos: list[dict[str, Any]] = _lazy_infos(_Frame(self._info_values(s, cn, ce, distance, terms), True), n)
         ended = np.flatnonzero(dones)
         if ended.size:
             code = np.select([crash, instability, diverged, truncated], [_CRASH, _INSTABILITY, _DIVERGED, _TIME_LIMIT])
@@ -406,26 +413,34 @@ class PointMassVecEnv(VecEnv):
         for j in range(3):  # CommandIntegrator.reset: the initial attitude clipped to the limits
             self._cmd[j][indices] = np.clip(start[j], -self._cmd_limits[j], self._cmd_limits[j])
         s = self.batch.state
-        cn = self._centre_north(s.height_m[indices], s.time_s[indices], indices)
-        distance = np.hypot(s.north_m[indices] - cn, s.east_m[indices] - self._e0)
-        self._last_cn[indices], self._last_distance[indices] = cn, distance
+        cn, ce, distance = self._centres(s, indices)
+        self._last_cn[indices], self._last_ce[indices], self._last_distance[indices] = cn, ce, distance
         self._returns[indices] = 0.0
         self._k[indices] = 0
         self._traj[:, indices, 0] = (s.height_m[indices], distance, s.time_s[indices])
         self._hist[indices] = self._frames(s, indices, distance)[:, None, :]
-        frame = _Frame(self._info_values(s, self._last_cn, self._last_distance, None)[:, indices], self._e0, False)
+        frame = _Frame(self._info_values(s, self._last_cn, self._last_ce, self._last_distance, None)[:, indices], False)
         for info, i in zip(_lazy_infos(frame, indices.size), indices.tolist()):
             self.reset_infos[i] = info
 
-    def _centre_north(self, height_m: np.ndarray, time_s: np.ndarray, indices: np.ndarray | None) -> np.ndarray:
-        """North of each env's thermal centre line at its height and time (Atmosphere.centre_ne_m)."""
+    def _centres(self, s: BatchState, indices: np.ndarray | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(north, east) of each env's thermal centre line at its height and time and the
+        distance to it (Atmosphere.nearest_centre: in a field, the nearest living thermal)."""
         sel = slice(None) if indices is None else indices
+        height_m, time_s, north_m, east_m = s.height_m[sel], s.time_s[sel], s.north_m[sel], s.east_m[sel]
         if self._gusty_drift:
             atms = self._atms if indices is None else [self._atms[i] for i in indices.tolist()]
             drift = np.array([atm.drift_m(t) for atm, t in zip(atms, time_s.tolist())])
         else:
             drift = self._drift_rate[sel] * time_s
-        return self._n0 + drift + self._lean[sel] * height_m
+        if self._field:
+            b = self.batch
+            out = np.empty((len(north_m), 3))
+            nearest_rows_batch(b._fld[sel], b._nfld[sel], b._field_size, drift, time_s, north_m - self._n0,
+                               east_m - self._e0, height_m, out)
+            return out[:, 0] + self._n0, out[:, 1] + self._e0, out[:, 2]
+        cn = self._n0 + drift + self._lean[sel] * height_m
+        return cn, np.full(cn.shape, self._e0), np.hypot(north_m - cn, east_m - self._e0)
 
     def _frames(self, s: BatchState, indices: np.ndarray | None, distance: np.ndarray) -> np.ndarray:
         """Scaled observation frames of ``indices`` (None: every env), noise drawn per env."""
@@ -465,11 +480,12 @@ class PointMassVecEnv(VecEnv):
         for j, values in enumerate((s.height_m, distance, s.time_s)):
             self._traj[j, rows, k] = values[rows]
 
-    def _info_values(self, s: BatchState, cn: np.ndarray, distance: np.ndarray,
+    def _info_values(self, s: BatchState, cn: np.ndarray, ce: np.ndarray, distance: np.ndarray,
                      terms: dict[str, np.ndarray] | None) -> np.ndarray:
         """The numbers of every env's info (:meth:`_Frame.info`), one column per env."""
-        rows = [s.time_s, s.north_m, s.east_m, s.height_m, cn, distance, s.climb_mps, s.airspeed_mps, s.bank_rad,
-                s.alpha_rad, *self._cmd, s.wind_north_mps, s.wind_east_mps, s.wind_down_mps, self._wind_mps]
+        rows = [s.time_s, s.north_m, s.east_m, s.height_m, cn, ce, distance, s.climb_mps, s.airspeed_mps, s.bank_rad,
+                s.alpha_rad, *self._cmd, s.wind_north_mps, s.wind_east_mps, s.wind_down_mps, self._wind_mps,
+                s.vel_north_mps, s.vel_east_mps, s.heading_rad]
         if terms is not None:
             rows += [terms[k] for k in REWARD_TERMS]
         return np.stack(rows)

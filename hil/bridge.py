@@ -48,6 +48,7 @@ from thermalsoar.hil.attitude import attitude_target
 from thermalsoar.hil.flightlog import DecisionLog
 from thermalsoar.hil.link import VehicleLink
 from thermalsoar.hil.policy import Policy, check_measurable
+from thermalsoar.hil.sensor_info import SensorInfo
 from thermalsoar.hil.streams import StreamWatch
 from thermalsoar.hil.telemetry import TELEMETRY_MESSAGES, TelemetryCache
 
@@ -137,6 +138,7 @@ class Bridge:
         #: what the commanded bank is about: the body (JSBSim's loop holds Euler roll)
         #: or the wind axes (the point-mass model's bank)
         self.bank_axis = "wind" if config.plant == "pointmass" else "body"
+        self.sensor_info = SensorInfo()
         self.streams = StreamWatch(self.options.telemetry_rate_hz, TELEMETRY_MESSAGES, self.options.time_scale,
                                    self.options.stream_window_s)
         self.summary = BridgeSummary()
@@ -256,7 +258,8 @@ class Bridge:
         prev = (self.commands.bank_rad, self.commands.alpha_rad, self.commands.sideslip_rad)
         reset = self._need_reset
         obs = self.builder.reset(sample) if reset else self.builder.push(sample)
-        action = np.asarray(self.policy(obs, {"commands_rad": prev}), dtype=np.float32).reshape(-1)
+        info = self.sensor_info(tel, prev, self.bank_axis)  # the env's sensor entries (rule-based controllers)
+        action = np.asarray(self.policy(obs, info), dtype=np.float32).reshape(-1)
         try:
             cmd = self.commands.apply(action)
         except ValueError as exc:  # a non-finite action: stop, never send it; retry next step

@@ -76,8 +76,14 @@ def trajectory_figure(result: dict[str, Any], path: Path, winds: tuple[float, ..
         ax = fig.add_subplot(1, len(chosen), k + 1, projection="3d")
         tr = _recorded(groups, u)["samples"]["trajectory"]
         ax.plot(tr["north_m"], tr["east_m"], tr["height_m"], lw=1, label="glider")
-        ax.plot(tr["centre_north_m"], np.zeros(len(tr["height_m"])), tr["height_m"], "r--", lw=1,
-                label="thermal centre")
+        if tr.get("field"):  # a field: each thermal's centre over time at the glider's height, by strength
+            rows = np.asarray(tr["field"], float).reshape(-1, 5)
+            heights = np.interp(rows[:, 0], tr["time_s"], tr["height_m"])
+            ax.scatter(rows[:, 2], rows[:, 3], heights, c=rows[:, 4], cmap="YlOrRd", s=6, marker="s",
+                       label="thermal centres")
+        else:
+            ax.plot(tr["centre_north_m"], tr.get("centre_east_m", np.zeros(len(tr["height_m"]))), tr["height_m"],
+                    "r--", lw=1, label="thermal centre")
         ax.set_xlabel("x, downwind (m)")
         ax.set_ylabel("y (m)")
         ax.set_zlabel("z (m)")

@@ -119,6 +119,7 @@
   <!-- No propulsion: a pure glider. -->
 
   <system file="../systems/thermal"/>
+  <system file="../systems/thermal_field"/>
   <system file="../systems/attitude_hold"/>
 
   <aerodynamics>

@@ -81,6 +81,23 @@ def test_each_env_flies_as_the_scalar_env_through_auto_resets(dynamics):
     assert seen == {"time_limit", "crash", "instability", "diverged"}, seen
 
 
+@pytest.mark.parametrize("dynamics", ["paper", "air"])
+def test_a_field_of_thermals_flies_as_in_the_scalar_env(dynamics):
+    # short-lived thermals on a small square (several generations per episode), gusts and
+    # noise: the batch's field rows and nearest-thermal centres are the scalar env's
+    options = dict(thermals="field", field_size_m=1000.0, field_density_per_km2=8.0, field_min_spacing_m=150.0,
+                   field_growth_s=5.0, field_mature_s=(3.0, 10.0), field_decay_s=4.0, episode_s=40.0,
+                   start_distance_m=(0.0, 60.0), gust_std_mps=1.0, gust_period_s=7.0, memory=2,
+                   sensor_noise_std={"climb": 0.2}, thermal_drift="mountain", dynamics=dynamics)
+    centres = set()
+    for (v_obs, _, _, v_infos), expected in fly_both(options, steps=90):
+        for i, (o, _, _, info) in enumerate(expected):
+            np.testing.assert_allclose(v_obs[i], o, rtol=0, atol=1e-9)
+            assert_same(info, dict(v_infos[i]), f"step info[{i}]")
+            centres.add(round(info["relative_position_ne_m"][0] - info["position_ned_m"][0]))
+    assert len(centres) > 20  # the centre moved from thermal to thermal
+
+
 def test_privileged_observations_and_air_velocity_match():
     options = dict(observed_velocity="air", memory=1, episode_s=12.0, dynamics="paper",
                    observation=("airspeed", "climb", "bank", "alpha", "theta", "wind", "distance",
@@ -195,7 +212,7 @@ def test_step_infos_are_filled_on_first_use_and_behave_as_dicts():
     _, _, _, again = env.step(np.zeros((2, 2)))
     assert again[0] != again[1] and again[0] == dict(again[0]) and again[1] == again[1]
     plain = dict(infos[1])
-    assert plain == infos[1] and {**infos[1]} == plain and len(plain) == 15
+    assert plain == infos[1] and {**infos[1]} == plain and len(plain) == 18
     assert json.loads(json.dumps(plain))["height_m"] == pytest.approx(plain["height_m"])
     for clone in (pickle.loads(pickle.dumps(infos[1])), copy.deepcopy(infos[1]), copy.copy(infos[1])):
         assert type(clone) is dict and clone == plain

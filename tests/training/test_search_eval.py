@@ -1,0 +1,89 @@
+"""evaluate --task search|field: seeded episodes shared by every source, the thermals-used
+count, the outputs and the command line."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training.search_eval import (
+    SEARCH_BANDS_M,
+    case_options,
+    evaluate_task,
+    task_seed,
+    thermals_used,
+    write_results,
+)
+
+
+def test_a_thermal_is_used_when_one_stay_near_it_gains_the_height() -> None:
+    tr = {"thermal_id": [0, 0, 0, 0, 0, 3, 3, 3, 3, 0, 0],
+          "distance_m": [50, 50, 50, 90, 50, 40, 40, 40, 40, 40, 40],
+          "height_m": [500, 520, 525, 540, 540, 500, 520, 540, 560, 600, 601]}
+    # thermal 0: 25 m in its first stay (broken by 90 m), 1 m in its last; thermal 3: 60 m
+    assert thermals_used(tr, 80.0, gain_m=30.0) == 1
+    assert thermals_used(tr, 80.0, gain_m=20.0) == 2
+    assert thermals_used(tr, 100.0, gain_m=30.0) == 2  # within 100 m thermal 0's stay is unbroken
+
+
+def test_the_cases_and_their_seeds() -> None:
+    assert case_options("search", 1)["start_distance_m"] == SEARCH_BANDS_M[1] == (150.0, 300.0)
+    assert case_options("field", 0)["thermals"] == "field" and case_options("field", 0)["episode_s"] == 1800.0
+    seeds = {task_seed(0, t, c, u, i) for t, c in (("search", 0), ("search", 1), ("field", 0))
+             for u in (0.0, 3.0) for i in range(3)}
+    assert len(seeds) == 18
+    with pytest.raises(ConfigError, match="task"):
+        case_options("race", 0)
+
+
+def test_every_source_flies_the_same_episodes(tmp_path) -> None:
+    result = evaluate_task("search", [("ardusoar", "ardusoar"), ("circling", "circling")], {"episode_s": 50.0},
+                           [3.0], episodes=1, base_seed=4)
+    rows = result["rows"]
+    assert len(rows) == 2 * 2 and all(r["duration_s"] == pytest.approx(200.0) for r in rows)  # the task's length
+    for case in ("80-150 m", "150-300 m"):
+        by_source = {s: sorted(r["seed"] for r in rows if r["source"] == s and r["case"] == case)
+                     for s in ("ardusoar", "circling")}
+        assert by_source["ardusoar"] == by_source["circling"]
+    table = {(r["source"], r["case"]): r for r in result["table"]}
+    assert table[("ardusoar", "80-150 m")]["climb_mean_mps"] > table[("circling", "80-150 m")]["climb_mean_mps"]
+    write_results(result, tmp_path, figures=False)
+    saved = json.loads((tmp_path / "search_eval.json").read_text())
+    assert saved["task"] == "search" and len(saved["table"]) == 4 and "trajectory" not in saved["rows"][0]
+
+
+@pytest.mark.slow
+def test_the_field_task_counts_thermals_and_height(tmp_path) -> None:
+    result = evaluate_task("field", [("ardusoar", "ardusoar")], {}, [0.0], episodes=1, base_seed=1)
+    (row,) = result["rows"]
+    assert row["duration_s"] == pytest.approx(1800.0) or row["termination"] != "time_limit"
+    assert row["thermals_used"] >= 1  # the start is next to the reference thermal
+    if row["flying_at_end"]:
+        assert row["height_kept_m"] == pytest.approx(row["mean_climb_mps"] * row["duration_s"], abs=1e-6)
+    else:
+        assert row["height_kept_m"] == -500.0
+    assert "field" in row["trajectory"] and np.asarray(row["trajectory"]["field"]).shape[1] == 5
+    paths = write_results(result, tmp_path)
+    assert (tmp_path / "climb.png") in paths and (tmp_path / "trajectory_ardusoar_field_u0.png") in paths
+
+
+def test_bad_options_name_the_option() -> None:
+    with pytest.raises(ConfigError, match="field_size_m"):
+        evaluate_task("field", [("ardusoar", "ardusoar")], {"field_size_m": 1.0}, [0.0], episodes=1)
+    with pytest.raises(ConfigError, match="episodes"):
+        evaluate_task("search", [("ardusoar", "ardusoar")], {}, [0.0], episodes=0)
+
+
+def test_the_command_line(tmp_path, capsys) -> None:
+    from thermalsoar.training.cli import main
+
+    out = tmp_path / "search"
+    assert main(["evaluate", "--task", "search", "--controller", "ardusoar", "--baselines", "--episodes", "1",
+                 "--winds", "2", "--workers", "1", "--no-figures", "--out", str(out)]) == 0
+    saved = json.loads((out / "search_eval.json").read_text())
+    assert [s["label"] for s in saved["sources"]] == ["ardusoar"] and len(saved["rows"]) == 2
+    assert "80-150 m" in capsys.readouterr().out
+    assert main(["evaluate", "--task", "search", "--baselines", "no-such-controller", "--out", str(out)]) == 2

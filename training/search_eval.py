@@ -1,0 +1,330 @@
+"""``thermalsoar evaluate --task search|field``: finding thermals, not only climbing in one.
+
+The paper's protocol starts within reach of the thermal; these tasks ask whether a
+policy finds lift. Every source (a trained agent, the rule-based ``ardusoar`` baseline,
+the ``circling`` one, ...) flies the same seeded episodes: episode i of a case is reset
+with a seed made only from (base seed, task, case, u, i), and all sources fly one set
+of env options (the agent's run config, if an agent is given, with the task's start and
+length and the command line's overrides), so the physics and the starts are the same.
+
+- ``search``: the single thermal, 200 s episodes from a start 80-150 m and 150-300 m
+  from its centre (a ring, any heading), at each u. Reported: the mean climb rate, eta,
+  the time within ``in_thermal_m`` and the share of episodes that used the thermal.
+- ``field``: a field of thermals (``thermals="field"``, the env's field options), 1800 s
+  episodes from the env's default start. Reported: the height kept (final minus start
+  height; an episode that ends early, on the ground or out of control, keeps minus the
+  start height), the mean climb rate, the share of episodes still flying at the end, and
+  the number of thermals used.
+
+A thermal counts as *used* when the glider gained at least :data:`USED_GAIN_M` during
+one stay within ``in_thermal_m`` of it (nearest living thermal, by instance: a thermal
+replaced by a new one elsewhere is another thermal).
+
+Outputs in the output folder: ``search_eval.json`` (table and episode rows),
+``search_eval.csv`` (the table), ``climb.png`` (climb rate against u, per source and
+case) and ``trajectory_*.png`` (the first episode of each source at a few u; the field
+drawn as its thermal centres over time, coloured by strength).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import os
+from collections import Counter
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from thermalsoar.envs.config import options_on_plant
+from thermalsoar.envs.errors import ConfigError
+
+TASKS = ("search", "field")
+SEARCH_BANDS_M = ((80.0, 150.0), (150.0, 300.0))
+SEARCH_EPISODE_S = 200.0
+FIELD_EPISODE_S = 1800.0
+#: height gained in one stay near a thermal for it to count as used, m
+USED_GAIN_M = 30.0
+DEFAULT_BASELINES = ("ardusoar", "circling")
+#: winds whose first episode is drawn, per source and case
+FIGURE_WINDS = (0.0, 3.0, 6.0)
+
+
+def case_options(task: str, case: int) -> dict[str, Any]:
+    """The env options a task's case sets (cases: the search's start bands; the field has one)."""
+    if task == "search":
+        return {"thermals": "single", "start_distance_m": SEARCH_BANDS_M[case], "start_shape": "ring",
+                "start_heading_deg": (0.0, 360.0), "episode_s": SEARCH_EPISODE_S}
+    if task == "field":
+        return {"thermals": "field", "episode_s": FIELD_EPISODE_S}
+    raise ConfigError(f"task must be one of {list(TASKS)}, got {task!r}")
+
+
+def case_names(task: str) -> list[str]:
+    if task == "search":
+        return [f"{lo:g}-{hi:g} m" for lo, hi in SEARCH_BANDS_M]
+    return ["field"]
+
+
+def task_seed(base_seed: int, task: str, case: int, wind_mps: float, index: int) -> int:
+    """Seed of one episode: the same for every source."""
+    key = [int(base_seed), TASKS.index(task), int(case), round(wind_mps * 1000), int(index)]
+    return int(np.random.SeedSequence(key).generate_state(1)[0])
+
+
+def thermals_used(trajectory: dict[str, Sequence[float]], in_thermal_m: float, gain_m: float = USED_GAIN_M) -> int:
+    """Distinct thermals (instances) in which the glider gained ``gain_m`` in one stay
+    within ``in_thermal_m`` of them."""
+    ids, dist, height = trajectory["thermal_id"], trajectory["distance_m"], trajectory["height_m"]
+    used: set[int] = set()
+    current, low = None, 0.0
+    for i, d, h in zip(ids, dist, height):
+        if d > in_thermal_m:
+            current = None
+            continue
+        if i != current:
+            current, low = i, h
+        low = min(low, h)
+        if h - low >= gain_m:
+            used.add(int(i))
+    return len(used)
+
+
+def run_task_episode(env: Any, policy: Any, wind_mps: float, seed: int, record: bool = False) -> dict[str, Any]:
+    """One episode; the env's summary plus the task's figures (and the trajectory when
+    ``record``)."""
+    obs, info = env.reset(seed=seed, options={"wind_mps": float(wind_mps)})
+    start_height = info["height_m"]
+    while True:
+        obs, _, terminated, truncated, info = env.step(policy(obs, info))
+        if terminated or truncated:
+            break
+    row = dict(info["episode_summary"])
+    tr = env.trajectory
+    used = thermals_used(tr, env.config.in_thermal_m)
+    flying = info["termination"] == "time_limit"
+    row.update(seed=int(seed), thermals_used=used, found=used > 0, flying_at_end=flying,
+               height_kept_m=float(info["height_m"] - start_height) if flying else -float(start_height))
+    if record:
+        keys = ("time_s", "north_m", "east_m", "height_m", "climb_mps", "centre_north_m", "centre_east_m")
+        row["trajectory"] = {k: [float(x) for x in tr[k]] for k in keys}
+        if "field" in tr:
+            row["trajectory"]["field"] = [list(map(float, r)) for r in tr["field"]]
+    return row
+
+
+# -- workers ------------------------------------------------------------------------------------
+_WORKER: dict[str, Any] = {}
+
+
+def _init_worker(env_options: dict[str, Any], models: bool = True) -> None:
+    if models:  # one torch thread per worker process (controllers alone need no torch)
+        import torch
+
+        torch.set_num_threads(1)
+    _WORKER.clear()
+    _WORKER["options"] = env_options
+
+
+def _work(job: tuple[str, str, str, int, float, int, int, bool]) -> dict[str, Any]:
+    label, spec, task, case, wind, index, seed, record = job
+    key = (spec, case)
+    if key not in _WORKER:
+        from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+        from thermalsoar.training.policy import load_policy
+
+        env = ThermalSoaringEnv(**{**_WORKER["options"], **case_options(task, case)})
+        _WORKER[key] = (env, load_policy(spec, env.config))
+    env, policy = _WORKER[key]
+    row = run_task_episode(env, policy, wind, seed, record)
+    row.update(source=label, case=case_names(task)[case], index=index)
+    return row
+
+
+def evaluate_task(task: str, sources: Sequence[tuple[str, str]], env_options: dict[str, Any],
+                  winds: Sequence[float], episodes: int, base_seed: int = 0, workers: int = 1) -> dict[str, Any]:
+    """Fly every source (label, controller name or model path) on the task's seeded episodes."""
+    if task not in TASKS:
+        raise ConfigError(f"task must be one of {list(TASKS)}, got {task!r}")
+    if episodes < 1:
+        raise ConfigError(f"episodes must be >= 1, got {episodes}")
+    from thermalsoar.envs.config import EnvConfig
+
+    for case in range(len(case_names(task))):
+        EnvConfig().replace(**{**env_options, **case_options(task, case)})  # validate, naming the option
+    figure_winds = {min(winds, key=lambda u, f=f: abs(u - f)) for f in FIGURE_WINDS}
+    jobs = [(label, spec, task, case, float(u), i, task_seed(base_seed, task, case, u, i), i == 0 and u in figure_winds)
+            for label, spec in sources for case in range(len(case_names(task))) for u in winds
+            for i in range(episodes)]
+    from thermalsoar.training.policy import CONTROLLERS
+
+    models = any(spec not in CONTROLLERS for _, spec in sources)
+    if workers > 1:
+        import multiprocessing as mp
+
+        with mp.get_context("fork").Pool(workers, _init_worker, (env_options, models)) as pool:
+            rows = pool.map(_work, jobs, chunksize=max(1, len(jobs) // (8 * workers)))
+    else:
+        _init_worker(env_options, models)
+        rows = [_work(j) for j in jobs]
+    table = []
+    for label, _ in sources:
+        for case in case_names(task):
+            for u in map(float, winds):
+                sel = [r for r in rows if r["source"] == label and r["case"] == case and r["wind_mps"] == u]
+                table.append(summarize(label, case, u, sel))
+    return {"task": task, "sources": [{"label": a, "spec": b} for a, b in sources], "env_options": env_options,
+            "base_seed": base_seed, "episodes": episodes, "table": table, "rows": rows}
+
+
+def summarize(label: str, case: str, wind_mps: float, rows: list[dict[str, Any]]) -> dict[str, Any]:
+    def mean(key: str) -> float:
+        return float(np.mean([float(r[key]) for r in rows]))
+
+    climbs = [r["mean_climb_mps"] for r in rows]
+    return {
+        "source": label, "case": case, "wind_mps": wind_mps, "episodes": len(rows),
+        "climb_mean_mps": mean("mean_climb_mps"), "climb_std_mps": float(np.std(climbs)),
+        "climb_median_mps": float(np.median(climbs)), "eta_mean": mean("eta"),
+        "time_in_thermal_mean": mean("time_in_thermal_frac"), "found_frac": mean("found"),
+        "thermals_used_mean": mean("thermals_used"), "height_kept_mean_m": mean("height_kept_m"),
+        "flying_at_end_frac": mean("flying_at_end"),
+        "terminations": dict(Counter(r["termination"] for r in rows)),
+    }
+
+
+# -- output -------------------------------------------------------------------------------------
+TABLE_FIELDS = ("source", "case", "wind_mps", "episodes", "climb_mean_mps", "climb_std_mps", "climb_median_mps",
+                "eta_mean", "time_in_thermal_mean", "found_frac", "thermals_used_mean", "height_kept_mean_m",
+                "flying_at_end_frac", "terminations")
+
+
+def format_table(result: dict[str, Any]) -> str:
+    field = result["task"] == "field"
+    head = ("source        case         u   climb (mean, median)   height kept   thermals   flying"
+            if field else "source        case         u   climb (mean, median)   eta     in thermal  found")
+    lines = [f"task {result['task']}, {result['episodes']} episodes per case and u", head]
+    for r in result["table"]:
+        start = (f"{r['source'][:12]:12s}  {r['case']:10s} {r['wind_mps']:4.1f}   "
+                 f"{r['climb_mean_mps']:+.3f}, {r['climb_median_mps']:+.3f}     ")
+        if field:
+            lines.append(start + f"{r['height_kept_mean_m']:+8.0f} m    {r['thermals_used_mean']:5.2f}    "
+                                 f"{r['flying_at_end_frac']:.2f}")
+        else:
+            lines.append(start + f"{r['eta_mean']:+.3f}   {r['time_in_thermal_mean']:.2f}        "
+                                 f"{r['found_frac']:.2f}")
+    return "\n".join(lines)
+
+
+def write_results(result: dict[str, Any], out: Path, figures: bool = True) -> list[Path]:
+    out.mkdir(parents=True, exist_ok=True)
+    slim = {**result, "rows": [{k: v for k, v in r.items() if k != "trajectory"} for r in result["rows"]]}
+    (out / "search_eval.json").write_text(json.dumps(slim, indent=1))
+    with (out / "search_eval.csv").open("w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=TABLE_FIELDS)
+        writer.writeheader()
+        for row in result["table"]:
+            writer.writerow({k: ";".join(f"{a}:{b}" for a, b in sorted(v.items())) if isinstance(v, dict) else v
+                             for k, v in row.items()})
+    paths = [out / "search_eval.json", out / "search_eval.csv"]
+    if figures:
+        paths += _figures(result, out)
+    return paths
+
+
+def _figures(result: dict[str, Any], out: Path) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from thermalsoar.envs.rendering import trajectory_figure
+
+    cases = sorted({r["case"] for r in result["table"]}, key=str)
+    key = "height_kept_mean_m" if result["task"] == "field" else "climb_mean_mps"
+    fig, axes = plt.subplots(1, len(cases), figsize=(5.5 * len(cases), 4.0), squeeze=False)
+    for ax, case in zip(axes[0], cases):
+        for src in result["sources"]:
+            rows = [r for r in result["table"] if r["source"] == src["label"] and r["case"] == case]
+            ax.plot([r["wind_mps"] for r in rows], [r[key] for r in rows], "o-", label=src["label"])
+        ax.axhline(0.0, color="k", lw=0.8)
+        ax.set(xlabel="wind u (m/s)", ylabel="height kept (m)" if key == "height_kept_mean_m" else
+               "mean climb rate (m/s)", title=f"{result['task']}: {case}")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    paths = [out / "climb.png"]
+    fig.savefig(paths[0], dpi=100)
+    plt.close(fig)
+    for r in result["rows"]:
+        if "trajectory" not in r:
+            continue
+        name = f"trajectory_{r['source']}_{r['case'].replace(' ', '').replace('-', 'to')}_u{r['wind_mps']:g}.png"
+        case = "" if r["case"] == result["task"] else f" {r['case']}"
+        title = (f"{r['source']}, {result['task']}{case}, u = {r['wind_mps']:g} m/s: "
+                 f"climb {r['mean_climb_mps']:+.2f} m/s")
+        fig = trajectory_figure(r["trajectory"], title=title)
+        fig.savefig(out / name)
+        plt.close(fig)
+        paths.append(out / name)
+    return paths
+
+
+# -- command line ----------------------------------------------------------------------------------
+def add_task_arguments(p: argparse.ArgumentParser) -> None:
+    """``evaluate``'s task options (the parser's other options are shared)."""
+    p.add_argument("--task", choices=("paper", *TASKS), default="paper",
+                   help="paper: the paper's protocol (default); search: 200 s from 80-150 and 150-300 m; "
+                        "field: 1800 s in a field of thermals (see thermalsoar.training.search_eval)")
+    p.add_argument("--baselines", nargs="*", default=list(DEFAULT_BASELINES), metavar="CONTROLLER",
+                   help=f"controllers flown on the same episodes with --task search|field "
+                        f"(default: {' '.join(DEFAULT_BASELINES)}; none: --baselines)")
+
+
+def sources_and_options(args: argparse.Namespace) -> tuple[list[tuple[str, str]], dict[str, Any]]:
+    """The sources to fly (the model, the controller, the baselines) and the shared env options."""
+    from thermalsoar.training.policy import CONTROLLERS, env_options_for
+
+    sources: list[tuple[str, str]] = []
+    options: dict[str, Any] = {}
+    if getattr(args, "model", None):
+        if not Path(args.model).is_file():
+            raise ConfigError(f"model {args.model!r} does not exist")
+        options = dict(env_options_for(args.model))
+        sources.append((Path(args.model).parent.name or "model", str(args.model)))
+    for name in ([args.controller] if getattr(args, "controller", None) else []) + list(args.baselines or []):
+        if name not in CONTROLLERS:
+            raise ConfigError(f"controller must be one of {sorted(CONTROLLERS)}, got {name!r}")
+        if name not in [s for _, s in sources]:
+            sources.append((name, name))
+    if not sources:
+        raise ConfigError("give a MODEL, --controller NAME or --baselines NAME ...")
+    for key in ("wind_range_mps", "start_distance_m", "start_shape", "start_heading_deg", "episode_s"):
+        options.pop(key, None)
+    if getattr(args, "plant", None):
+        options = options_on_plant(options, args.plant)
+        options.pop("glider", None)
+    for item in getattr(args, "env", None) or ():
+        import yaml
+
+        k, sep, value = item.partition("=")
+        if not sep:
+            raise ConfigError(f"--env expects KEY=VALUE, got {item!r}")
+        options[k] = yaml.safe_load(value)
+    return sources, options
+
+
+def run_task(args: argparse.Namespace) -> int:
+    """The ``evaluate --task search|field`` command."""
+    sources, options = sources_and_options(args)
+    winds = [float(u) for u in args.winds]
+    workers = args.workers or min(2, os.cpu_count() or 1)
+    result = evaluate_task(args.task, sources, options, winds, args.episodes, args.seed, workers)
+    out = Path(args.out) if args.out else Path("runs") / f"eval-{args.task}"
+    write_results(result, out, figures=not getattr(args, "no_figures", False))
+    print(format_table(result))
+    print(f"written to {out}")
+    return 0

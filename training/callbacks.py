@@ -112,12 +112,12 @@ class MonitorCallback(BaseCallback):
         self._next = (self.num_timesteps // self.every + 1) * self.every if self.num_timesteps else 0
 
     def evaluate_now(self) -> dict[str, float]:
-        from thermalsoar.training.evaluate import make_env, policy_actor, run_episode
+        from thermalsoar.training.evaluate import episode_row, make_env, policy_actor
 
         if self._env is None:
             self._env = make_env(self.env_options)
         act = policy_actor(self.model)
-        rows = [run_episode(self._env, act, self.wind_mps, self.seed + i) for i in range(self.episodes)]
+        rows = [episode_row(self._env, act, self.wind_mps, self.seed + i) for i in range(self.episodes)]
         climbs = np.array([r["mean_climb_mps"] for r in rows])
         row = {
             "step": int(self.num_timesteps),
@@ -162,14 +162,20 @@ class CheckpointCallback(BaseCallback):
     """Policy + replay buffer + counters every ``every`` steps, written atomically.
 
     ``state.json`` is written last and names the files of its checkpoint, so a run killed
-    while saving resumes from the previous complete checkpoint.
+    while saving resumes from the previous complete checkpoint. With ``best_path`` (the
+    monitor's best_model.zip) the checkpoint also keeps a copy of the best policy so far
+    (``best_model_STEP.zip``, named with its row in the state as ``best_model``/``best``),
+    so a resumed run can put back the best at or before its checkpoint
+    (:mod:`thermalsoar.training.resume`).
     """
 
-    def __init__(self, folder: Path, every: int, extra_state: Callable[[], dict[str, Any]]) -> None:
+    def __init__(self, folder: Path, every: int, extra_state: Callable[[], dict[str, Any]],
+                 best_path: Path | None = None) -> None:
         super().__init__()
         self.folder = Path(folder)
         self.every = every
         self.extra_state = extra_state
+        self.best_path = None if best_path is None else Path(best_path)
         self._next = 0
 
     def _on_training_start(self) -> None:
@@ -197,13 +203,26 @@ class CheckpointCallback(BaseCallback):
             write_atomic(self.folder / norm_name, lambda p: normalizer.save(str(p)))
         state = {"num_timesteps": step, "model": model_name, "replay_buffer": buffer_name,
                  "vec_normalize": norm_name, **self.extra_state()}
+        if self.best_path is not None:
+            state["best_model"], state["best"] = self._keep_best()
         write_atomic(self.folder / "state.json",
                      lambda p: p.write_text(json.dumps(state, indent=2)))
-        keep = {model_name, buffer_name, norm_name, "state.json"}
+        keep = {model_name, buffer_name, norm_name, state.get("best_model"), "state.json"}
         for old in self.folder.iterdir():
             if old.name not in keep and not old.name.startswith("."):
                 old.unlink()
         return self.folder / "state.json"
+
+    def _keep_best(self) -> tuple[str | None, dict[str, Any] | None]:
+        """A copy of the best policy so far in the checkpoint folder, and its row."""
+        info = self.best_path.with_suffix(".json")
+        if not (info.is_file() and self.best_path.is_file()):
+            return None, None
+        row = json.loads(info.read_text())
+        name = f"best_model_{int(row['step'])}.zip"
+        if not (self.folder / name).is_file():
+            write_atomic(self.folder / name, lambda p: p.write_bytes(self.best_path.read_bytes()))
+        return name, row
 
 
 class ProgressCallback(BaseCallback):

@@ -11,6 +11,7 @@ import argparse
 import importlib
 import sys
 from collections.abc import Sequence
+from typing import NoReturn
 
 from thermalsoar.envs.errors import SoaringError
 
@@ -19,15 +20,29 @@ COMMAND_MODULES = (
     "thermalsoar.training.fly",
     "thermalsoar.training.metrics_cmd",
     "thermalsoar.training.track_cmd",
+    "thermalsoar.training.replay",
     "thermalsoar.training.compare",
     "thermalsoar.training.train",
     "thermalsoar.training.evaluate",
+    "thermalsoar.training.experiments.cli",
+    "thermalsoar.training.export",
     "thermalsoar.hil.sitl_cli",
 )
 
 
+class _Parser(argparse.ArgumentParser):
+    """An argument error is one line (``thermalsoar CMD: error: ...``), like every other error."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split()) or type(exc).__name__
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="thermalsoar",
         description="Learn, fly and analyse autonomous thermal soaring in wind.",
     )
@@ -51,8 +66,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     try:
         return int(args.func(args) or 0)
-    except SoaringError as exc:
-        print(f"thermalsoar {args.command}: error: {exc}", file=sys.stderr)
+    except SoaringError as exc:  # every error the project raises on purpose
+        print(f"thermalsoar {args.command}: error: {_one_line(exc)}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # a file or folder that cannot be read or written
+        print(f"thermalsoar {args.command}: error: {_one_line(exc)}", file=sys.stderr)
+        return 2
+    except UnicodeDecodeError as exc:  # a binary file where a text file was expected
+        print(f"thermalsoar {args.command}: error: a file is not text ({_one_line(exc)})", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"thermalsoar {args.command}: interrupted", file=sys.stderr)

@@ -199,8 +199,9 @@ def compare_policy(
     """Fly one policy (controller name or model .zip) through the env on each plant.
 
     Every episode uses the vulture glider, the same fixed wind and the start the env
-    draws from ``seed``, read as air-relative and passed to every plant as its equivalent
-    (:func:`equivalent_initial`), so all start from one physical state. The policy sees
+    draws for episode 0 at this u from ``seed`` (the start ``fly`` and ``evaluate`` give
+    it, :func:`~thermalsoar.training.episodes.episode_seed`), read as air-relative and passed
+    to every plant as its equivalent (:func:`equivalent_initial`), so all start from one physical state. The policy sees
     each plant's own observations through the sensor it was trained with (the
     observed velocity of its run config), so the report shows how it transfers.
     """
@@ -208,10 +209,12 @@ def compare_policy(
 
     from thermalsoar.envs.config import EnvConfig
     from thermalsoar.envs.soaring_env import ThermalSoaringEnv, sample_start
+    from thermalsoar.training.episodes import episode_seed, run_episode
     from thermalsoar.training.policy import env_options_for, load_policy
 
     _check_times(duration_s, 1.0)
     kinds = plant_kinds(plants)
+    seed = episode_seed(seed, wind_mps, 0)  # the start of episode 0 of fly and evaluate at this u
     base = {**env_options_for(agent), **(env_options or {}), "glider": "vulture", "episode_s": duration_s}
     observed = EnvConfig().replace(**base).observed_velocity
     probe = EnvConfig().replace(**_env_options("air", base, observed))
@@ -225,17 +228,17 @@ def compare_policy(
             ic = equivalent_initial(initial, atmosphere, env.config.dynamics)
             start = {k: getattr(ic, k) for k in ("north_m", "east_m", "height_m", "heading_rad", "airspeed_mps",
                                                  "flight_path_rad")}
-            obs, info = env.reset(seed=seed, options={"wind_mps": wind_mps, "start": start})
-            flight = Flight([env.plant.state], [tuple(info["commands_rad"][:2])], "duration", env.atmosphere)
-            done = False
-            while not done:
-                obs, _, terminated, truncated, info = env.step(policy(obs, info))
-                done = terminated or truncated
-                if info["termination"] != "diverged":
+            flight = Flight([], [], "duration", None)
+
+            def keep(obs: np.ndarray, info: dict[str, Any], env: Any = env, flight: Flight = flight) -> None:
+                if info["termination"] != "diverged":  # a diverged step leaves no state
                     flight.states.append(env.plant.state)
                     flight.commanded.append(tuple(info["commands_rad"][:2]))
-                if terminated:
+                if info["termination"] not in (None, "time_limit"):
                     flight.ended = info["termination"]
+
+            run_episode(env, policy, seed, {"wind_mps": wind_mps, "start": start}, keep)
+            flight.atmosphere = env.atmosphere
             flights[LABELS[kind]] = flight
         finally:
             env.close()
@@ -272,6 +275,8 @@ def run_compare(args: argparse.Namespace) -> int:
                                 plants=args.plants)
         print_summaries(report, args.out)
         return 0
+    if args.seed < 0:
+        raise ConfigError(f"--seed must be >= 0, got {args.seed}")
     if not -50.0 <= args.bank_deg <= 50.0:
         raise ConfigError(f"--bank-deg must be in [-50, 50], got {args.bank_deg}")
     if not -5.0 <= args.alpha_deg <= 30.0:

@@ -183,6 +183,13 @@ class MonitorConfig:
     wind_mps: float = 3.0
     seed: int = 12345
 
+    def __post_init__(self) -> None:
+        set_ = object.__setattr__
+        set_(self, "every", _num("monitor.every", self.every, 1, 10**10, integer=True))
+        set_(self, "episodes", _num("monitor.episodes", self.episodes, 1, 10_000, integer=True))
+        set_(self, "wind_mps", float(_num("monitor.wind_mps", self.wind_mps, 0.0, 20.0)))
+        set_(self, "seed", _num("monitor.seed", self.seed, 0, 2**31 - 1, integer=True))
+
 
 @dataclass(frozen=True)
 class TrainConfig:
@@ -314,11 +321,6 @@ def from_dict(data: dict[str, Any]) -> TrainConfig:
         monitor=_section(monitor, "monitor", MonitorConfig),
         init_from=_init_from(data.get("init_from")),
     )
-    if cfg.monitor is not None:
-        m = cfg.monitor
-        _num("monitor.every", m.every, 1, 10**10, integer=True)
-        _num("monitor.episodes", m.episodes, 1, 10_000, integer=True)
-        _num("monitor.wind_mps", m.wind_mps, 0.0, 20.0)
     if cfg.vec_env == "batched" and cfg.plant != "pointmass":
         raise ConfigError(f"vec_env 'batched' flies the point-mass plant only, got plant {cfg.plant!r}; "
                           "use subproc, dummy or auto")
@@ -337,11 +339,18 @@ def load_config(path: str | Path) -> TrainConfig:
     if not path.is_file():
         raise ConfigError(f"training config {str(path)!r} does not exist")
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except UnicodeDecodeError:
+        raise ConfigError(f"{path.name} is not a text file (a YAML training config is expected)") from None
     except yaml.YAMLError as exc:
         raise ConfigError(f"{path.name} is not valid YAML: {exc}") from None
+    except OSError as exc:
+        raise ConfigError(f"cannot read training config {str(path)!r}: {exc.strerror or exc}") from None
+    if data is None:  # an empty file would silently train the defaults
+        raise ConfigError(f"{path.name} is empty or holds only comments; a training config needs at least "
+                          "one option (see training/configs/)")
     try:
-        return from_dict(data or {})
+        return from_dict(data)
     except ConfigError as exc:
         raise ConfigError(f"{path.name}: {exc}") from None
 

@@ -2,7 +2,8 @@
 
 N episodes (default 100) with a random start at each wind speed u (default 0..6 m/s),
 deterministic policy. Episode i at wind u is reset with a seed derived only from
-(base_seed, u, i), so two agents evaluated with the same base seed meet exactly the same
+(base_seed, u, i) (:func:`~thermalsoar.training.episodes.episode_seed`, which ``fly`` and
+``compare`` use too), so two agents evaluated with the same base seed meet exactly the same
 starts and can be compared episode by episode. A scripted controller
 (``--controller circling``) goes through the same pipeline, as a baseline and so the
 pipeline can be tested without training.
@@ -32,17 +33,16 @@ import numpy as np
 
 from thermalsoar.envs.config import options_on_plant
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training.episodes import episode_plan, episode_seed, run_episode
+
+__all__ = ["controller_actor", "episode_row", "episode_seed", "evaluate", "format_table", "make_env", "policy_actor",
+           "resolve_source", "source_actor", "summarize_wind", "write_results"]
 
 Actor = Callable[[np.ndarray, dict[str, Any]], np.ndarray]
 TRAJECTORY_WINDS = (1.0, 3.0, 5.0)
 TABLE_FIELDS = ("wind_mps", "episodes", "climb_mean_mps", "climb_std_mps", "climb_median_mps", "eta_mean",
                 "eta_std", "time_in_thermal_mean", "time_in_thermal_std", "bank_std_deg", "alpha_std_deg",
                 "v_base_mps", "v_opt_mps", "terminations")
-
-
-def episode_seed(base_seed: int, wind_mps: float, index: int) -> int:
-    """Seed of episode ``index`` at wind ``wind_mps``: the same for every agent."""
-    return int(np.random.SeedSequence([int(base_seed), round(wind_mps * 1000), int(index)]).generate_state(1)[0])
 
 
 def make_env(options: dict[str, Any]):
@@ -65,30 +65,43 @@ def controller_actor(name: str, env: Any) -> Actor:
     return controller_policy(name, env.config)
 
 
-def run_episode(env: Any, act: Actor, wind_mps: float, seed: int, record: bool = False) -> dict[str, Any]:
-    """One seeded episode; the summary plus bank/alpha spread (and samples when ``record``).
+def source_actor(source: dict[str, Any], env: Any) -> Actor:
+    """The actor a source describes, for ``env``. A model goes through the one loader of
+    fly and evaluate, which refuses a model of another observation shape by name."""
+    if source["kind"] == "controller":
+        return controller_actor(source["name"], env)
+    if source["kind"] == "callable":  # tests and experiments: source["make"](env) -> actor
+        return source["make"](env)
+    from thermalsoar.training.policy import load_policy
 
-    ``env`` may be wrapped (the wind check's observation wrappers)."""
-    base = env.unwrapped
-    obs, info = env.reset(seed=seed, options={"wind_mps": float(wind_mps)})
-    theta_i = base.config.observation.index("theta") if "theta" in base.config.observation else None
-    banks, alphas, rel, climbs, thetas = [], [], [], [], []
-    while True:
-        obs, _, terminated, truncated, info = env.step(act(obs, info))
-        banks.append(info["bank_rad"])
-        alphas.append(info["alpha_rad"])
-        if record:
-            rel.append(info["relative_position_ne_m"])
-            climbs.append(info["climb_mps"])
-            thetas.append(float(obs[theta_i]) * 180.0 if theta_i is not None else math.nan)
-        if terminated or truncated:
-            break
-    row = dict(info["episode_summary"])
-    row.update(seed=int(seed), bank_std_deg=float(np.degrees(np.std(banks))),
-               alpha_std_deg=float(np.degrees(np.std(alphas))))
-    if record:
-        tr = base.trajectory
-        row["samples"] = {"relative_ne_m": np.asarray(rel).tolist(), "climb_mps": climbs, "theta_deg": thetas,
+    return load_policy(source["path"], env.unwrapped.config)
+
+
+class _Samples:
+    """Per-step samples of a recorded episode (the figures' positions, climb and theta)."""
+
+    def __init__(self, env: Any) -> None:
+        obs = env.unwrapped.config.observation
+        self.theta_i = obs.index("theta") if "theta" in obs else None
+        self.rel: list = []
+        self.climbs: list[float] = []
+        self.thetas: list[float] = []
+
+    def __call__(self, obs: np.ndarray, info: dict[str, Any]) -> None:
+        if "reward_terms" not in info:  # the reset's observation: the figures show decisions only
+            return
+        self.rel.append(info["relative_position_ne_m"])
+        self.climbs.append(info["climb_mps"])
+        self.thetas.append(float(obs[self.theta_i]) * 180.0 if self.theta_i is not None else math.nan)
+
+
+def episode_row(env: Any, act: Actor, wind_mps: float, seed: int, record: bool = False) -> dict[str, Any]:
+    """One seeded episode at u = ``wind_mps``: its summary (and samples when ``record``)."""
+    samples = _Samples(env) if record else None
+    row, tr = run_episode(env, act, seed, {"wind_mps": float(wind_mps)}, samples)
+    if samples is not None:
+        row["samples"] = {"relative_ne_m": np.asarray(samples.rel).tolist(), "climb_mps": samples.climbs,
+                          "theta_deg": samples.thetas,
                           "trajectory": {k: list(map(float, tr[k])) for k in
                                          ("time_s", "north_m", "east_m", "height_m", "centre_north_m")}}
     return row
@@ -108,20 +121,23 @@ def _init_worker(source: dict[str, Any], env_options: dict[str, Any], check: tup
         from thermalsoar.training.wind_check import variant_envs
 
         envs.update(variant_envs(env, *check))
-    if source["kind"] == "controller":
-        act = controller_actor(source["name"], env)
-    elif source["kind"] == "callable":  # tests and experiments: source["make"](env) -> actor
-        act = source["make"](env)
-    else:
-        from thermalsoar.training.policy import load_model
+    _WORKER.update(env=env, envs=envs, act=source_actor(source, env))
 
-        act = policy_actor(load_model(source["path"], source["algorithm"]))
-    _WORKER.update(env=env, envs=envs, act=act)
+
+def _init_pool_worker(*args: Any) -> None:
+    """A pool's initialiser: a failure is kept and raised by the first job, so the pool
+    reports it to the parent instead of restarting the worker without end."""
+    try:
+        _init_worker(*args)
+    except Exception as exc:  # re-raised, with its type, by the first job (_work)
+        _WORKER["error"] = exc
 
 
 def _work(job: tuple[float, int, int, bool, str]) -> dict[str, Any]:
+    if "error" in _WORKER:
+        raise _WORKER["error"]
     wind, index, seed, record, variant = job
-    row = run_episode(_WORKER["envs"][variant], _WORKER["act"], wind, seed, record)
+    row = episode_row(_WORKER["envs"][variant], _WORKER["act"], wind, seed, record)
     row["index"] = index
     if variant != "normal":
         row["variant"] = variant
@@ -139,8 +155,9 @@ def evaluate(source: dict[str, Any], env_options: dict[str, Any], winds: Sequenc
     also flies every episode with the wind channel reporting it and with theta = 0,
     adding ``result["wind_check"]`` (see :mod:`thermalsoar.training.wind_check`).
     """
-    jobs = [(float(u), i, episode_seed(base_seed, u, i), i < record_episodes, "normal")
-            for u in winds for i in range(episodes)]
+    jobs = [(u, i, seed, i < record_episodes, "normal") for u, i, seed in episode_plan(base_seed, winds, episodes)]
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ConfigError(f"workers must be an integer >= 1, got {workers!r}")
     check = None
     if wind_check is not None:
         from thermalsoar.envs.config import EnvConfig
@@ -148,20 +165,26 @@ def evaluate(source: dict[str, Any], env_options: dict[str, Any], winds: Sequenc
 
         check = (float(wind_check), variants_for(EnvConfig().replace(**env_options).observation))
         jobs += [(u, i, seed, False, v) for v in check[1] for (u, i, seed, _, _) in jobs]
+    env = make_env(env_options)  # bad options, a bad model or one of another shape fail here, once
+    try:
+        bounds = env.bounds
+        if workers > 1:
+            source_actor(source, env)
+    finally:
+        env.close()
     if workers > 1:
         import multiprocessing as mp
 
-        with mp.get_context("fork").Pool(workers, _init_worker, (source, env_options, check)) as pool:
+        with mp.get_context("fork").Pool(workers, _init_pool_worker, (source, env_options, check)) as pool:
             rows = pool.map(_work, jobs, chunksize=max(1, len(jobs) // (4 * workers)))
     else:
         _init_worker(source, env_options, check)
-        rows = [_work(j) for j in jobs]
-        _WORKER["env"].close()
+        try:
+            rows = [_work(j) for j in jobs]
+        finally:
+            _WORKER["env"].close()
     checked = [r for r in rows if "variant" in r]
     rows = [r for r in rows if "variant" not in r]
-    env = make_env(env_options)
-    bounds = env.bounds
-    env.close()
     table = [summarize_wind(u, [r for r in rows if r["wind_mps"] == u], bounds) for u in map(float, winds)]
     result = {"source": {k: str(v) for k, v in source.items()}, "env_options": env_options,
               "base_seed": base_seed, "episodes_per_wind": episodes,
@@ -261,7 +284,10 @@ def resolve_source(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, 
         key, sep, value = item.partition("=")
         if not sep:
             raise ConfigError(f"--env expects KEY=VALUE, got {item!r}")
-        env_options[key] = yaml.safe_load(value)
+        try:
+            env_options[key] = yaml.safe_load(value)
+        except yaml.YAMLError as exc:
+            raise ConfigError(f"--env {key}: {value!r} is not a YAML value ({exc})") from None
     from thermalsoar.envs.config import EnvConfig
 
     EnvConfig().replace(**env_options)  # validate, naming the option
@@ -269,9 +295,15 @@ def resolve_source(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, 
 
 
 def _handler(args: argparse.Namespace) -> int:
+    if getattr(args, "task", "paper") != "paper":  # --task search|field: thermalsoar.training.search_eval
+        from thermalsoar.training.search_eval import run_task
+
+        return run_task(args)
     source, env_options = resolve_source(args)
     if args.episodes < 1:
         raise ConfigError(f"--episodes must be >= 1, got {args.episodes}")
+    if args.workers < 0:
+        raise ConfigError(f"--workers must be >= 0 (0: up to 2), got {args.workers}")
     winds = [float(u) for u in args.winds]
     workers = args.workers or min(2, os.cpu_count() or 1)
     from thermalsoar.training.wind_check import reported_wind
@@ -298,7 +330,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p = subparsers.add_parser("evaluate", help="evaluate a model or controller over wind speeds (paper protocol)",
                               description="Evaluate a trained model (or a scripted controller) on seeded episodes.")
     p.add_argument("model", nargs="?", help="model zip (a run's model.zip or an agent folder's)")
-    p.add_argument("--controller", choices=("circling", "straight"),
+    p.add_argument("--controller", choices=("circling", "straight", "ardusoar"),
                    help="evaluate a scripted controller instead of a model")
     p.add_argument("--algorithm", choices=("ddpg", "td3", "sac", "ppo"), help="needed when no run config is found")
     p.add_argument("--episodes", type=int, default=100, help="episodes per wind speed (default 100)")
@@ -312,5 +344,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--wind-check", nargs="?", const="midpoint", default=None, metavar="U",
                    help="also fly every episode told the wrong u (the wind channel reports U m/s; alone: the "
                         "middle of the training wind range) and with theta = 0, and report the losses")
+    from thermalsoar.training.search_eval import add_task_arguments
+
+    add_task_arguments(p)  # --task paper|search|field, --baselines
     p.set_defaults(func=_handler)
     return p

@@ -30,24 +30,25 @@ def fly_episodes(
     env_options: dict[str, Any] | None = None,
     verbose: bool = True,
 ) -> dict[str, Any]:
-    """Fly ``episodes`` seeded episodes per wind speed and write plots and summaries."""
+    """Fly ``episodes`` seeded episodes per wind speed and write plots and summaries.
+
+    Episode i at wind u starts from :func:`~thermalsoar.training.episodes.episode_seed`
+    (seed, u, i), as ``evaluate`` does: the same seed gives the same starts in both."""
     from thermalsoar.envs.rendering import trajectory_figure
     from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+    from thermalsoar.training.episodes import episode_plan, run_episode
     from thermalsoar.training.policy import env_options_for, load_policy
 
+    plan = episode_plan(seed, winds_mps, episodes)  # bad counts, seeds or winds fail before any work
     options = options_on_plant({**env_options_for(agent), **(env_options or {})}, plant)
     env = ThermalSoaringEnv(**options)
-    policy = load_policy(agent, env.config)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    rows: list[dict[str, Any]] = []
-    for u in winds_mps:
-        for episode in range(episodes):
-            obs, info = env.reset(seed=seed + 1000 * episode + round(10 * u), options={"wind_mps": u})
-            done = False
-            while not done:
-                obs, _, terminated, truncated, info = env.step(policy(obs, info))
-                done = terminated or truncated
-            row = {"plant": plant, "episode": episode, **info["episode_summary"]}
+    try:
+        policy = load_policy(agent, env.config)
+        out_dir.mkdir(parents=True, exist_ok=True)
+        rows: list[dict[str, Any]] = []
+        for u, episode, episode_seed in plan:
+            flown, trajectory = run_episode(env, policy, episode_seed, {"wind_mps": u})
+            row = {"plant": plant, "episode": episode, **flown}
             rows.append(row)
             if verbose:
                 print(
@@ -57,12 +58,13 @@ def fly_episodes(
                     flush=True,
                 )
             if episode == 0:
-                fig = trajectory_figure(env.trajectory, title=f"{agent} on {plant}, u = {u:.1f} m/s")
+                fig = trajectory_figure(trajectory, title=f"{agent} on {plant}, u = {u:.1f} m/s")
                 fig.savefig(out_dir / f"trajectory_{plant}_u{u:.1f}.png")
                 import matplotlib.pyplot as plt
 
                 plt.close(fig)
-    env.close()
+    finally:
+        env.close()
     summary = {
         "plant": plant,
         "agent": agent,
@@ -74,7 +76,7 @@ def fly_episodes(
                 key: float(np.mean([r[key] for r in rows if r["wind_mps"] == u]))
                 for key in ("mean_climb_mps", "eta", "time_in_thermal_frac", "mean_distance_m")
             }
-            for u in winds_mps
+            for u in map(float, winds_mps)
         },
         "episodes": rows,
     }
@@ -111,7 +113,8 @@ def add_parser(subparsers: Any) -> None:
     p = subparsers.add_parser(
         "fly", conflict_handler="resolve", help="fly a controller or agent in the env (or over MAVLink with --connect)"
     )
-    p.add_argument("--agent", default="circling", help="'circling', 'straight' or a model .zip (default: circling)")
+    p.add_argument("--agent", default="circling",
+                   help="'circling', 'straight', a model .zip or an exported .onnx (default: circling)")
     p.add_argument("--plant", default="pointmass", choices=[*PLANTS, "both"])
     p.add_argument("--wind-mps", type=float, nargs="+", default=[0.0, 3.0], help="wind speeds to fly (m/s)")
     p.add_argument("--episodes", type=int, default=2, help="episodes per wind speed")

@@ -10,9 +10,14 @@ from typing import Any
 from thermalsoar.envs.aero import GLIDER_PRESETS, glider_preset
 from thermalsoar.envs.atmosphere import ThermalConfig
 from thermalsoar.envs.metrics import efficiency_bounds
+from thermalsoar.envs.validation import check_number
 
 
 def _run(args: argparse.Namespace) -> int:
+    # the ranges the env accepts for its start height and limits (EnvConfig)
+    check_number("--height-m", args.height_m, 0.0, 10000.0, low_open=True)
+    check_number("--bank-limit-deg", args.bank_limit_deg, 0.0, 80.0, low_open=True)
+    check_number("--alpha-limit-deg", args.alpha_limit_deg, 0.0, 45.0, low_open=True)
     glider = glider_preset(args.glider)
     thermal = ThermalConfig(w_star_mps=args.w_star_mps, z_star_m=args.z_star_m)
     b = efficiency_bounds(glider, thermal, args.height_m, math.radians(args.bank_limit_deg),

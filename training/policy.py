@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from thermalsoar.envs.ardusoar import ardusoar_controller
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.controllers import AttitudeController, circling_controller, straight_controller
 from thermalsoar.envs.errors import ConfigError
@@ -26,6 +27,7 @@ Policy = Callable[[np.ndarray, dict[str, Any]], np.ndarray]
 CONTROLLERS: dict[str, Callable[..., AttitudeController]] = {
     "circling": circling_controller,
     "straight": straight_controller,
+    "ardusoar": ardusoar_controller,  # rule-based thermalling and search (envs/ardusoar.py)
 }
 ALGORITHMS = ("DDPG", "TD3", "SAC", "PPO")
 RUN_CONFIG_NAME = "config.yaml"
@@ -42,6 +44,11 @@ class ModelPolicy:
         return np.asarray(action, dtype=np.float32).reshape(-1)
 
 
+def is_onnx(spec: str | Path) -> bool:
+    """Whether an agent spec names an exported ONNX policy (by its suffix)."""
+    return Path(str(spec)).suffix.lower() == ".onnx"
+
+
 def find_run_config(model_path: str | Path) -> Path | None:
     """The run config stored beside a model (agent folder) or one level up (run folder)."""
     path = Path(model_path)
@@ -55,6 +62,10 @@ def env_options_for(model_path: str | Path) -> dict[str, Any]:
     """Env options a model was trained with ({} for a controller or without run config)."""
     if str(model_path) in CONTROLLERS:
         return {}
+    if is_onnx(model_path):  # an exported policy carries its options in its metadata
+        from thermalsoar.training.onnx_policy import OnnxPolicy
+
+        return dict(OnnxPolicy(model_path).env_options)
     cfg_path = find_run_config(model_path)
     if cfg_path is None:
         return {}
@@ -108,6 +119,8 @@ def controller_policy(name: str, config: EnvConfig | None = None) -> AttitudeCon
     config = config or EnvConfig()
     controller = CONTROLLERS[name](n_actions=len(config.actions))
     controller.limits = config.action_limits()
+    if hasattr(controller, "configure"):  # a controller that also needs the glider's polar
+        controller.configure(config)
     return controller
 
 
@@ -120,18 +133,27 @@ def load_policy(spec: str, config: EnvConfig | None = None) -> Policy:
     if spec in CONTROLLERS:
         return controller_policy(spec, config)
     if not Path(spec).is_file():
-        raise ConfigError(f"agent must be one of {sorted(CONTROLLERS)} or a model .zip file, got {spec!r}")
-    model = load_model(spec)
+        raise ConfigError(
+            f"agent must be one of {sorted(CONTROLLERS)}, a model .zip or an exported .onnx file, got {spec!r}"
+        )
+    if is_onnx(spec):  # exported with `thermalsoar export`: onnxruntime, no torch
+        from thermalsoar.training.onnx_policy import OnnxPolicy
+
+        policy: Any = OnnxPolicy(spec)
+        shape = policy.observation_shape
+    else:
+        policy = ModelPolicy(load_model(spec))
+        shape = tuple(policy.model.observation_space.shape)
     if config is not None:
         from thermalsoar.envs.observation import ObservationBuilder
 
         expected = ObservationBuilder(config.observation, config.memory).observation_space.shape
-        if tuple(model.observation_space.shape) != tuple(expected):
+        if shape != tuple(expected):
             raise ConfigError(
-                f"model {spec!r} expects observations of shape {tuple(model.observation_space.shape)}, "
+                f"model {spec!r} expects observations of shape {shape}, "
                 f"the env config gives {tuple(expected)}; fly it with the options it was trained with"
             )
-    return ModelPolicy(model)
+    return policy
 
 
 def env_config_from_file(path: str | Path) -> EnvConfig:

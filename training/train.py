@@ -12,7 +12,8 @@ A run folder holds everything needed to understand and continue a run::
 
 ``thermalsoar train --resume RUN`` reloads the latest checkpoint and continues the same
 counters, curriculum stage and learning curve, so a killed run loses at most one
-checkpoint interval.
+checkpoint interval; what that interval wrote (learning-curve rows, a best model,
+temporary files) is removed first (:mod:`thermalsoar.training.resume`).
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from collections.abc import Sequence
 from datetime import datetime
 from pathlib import Path
 from typing import Any
@@ -166,11 +168,13 @@ def wall_clock_limit(seconds: float):
 
 
 def train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool = True,
-          threads: int = 1, max_wall_s: float | None = None) -> dict[str, Any]:
+          threads: int = 1, max_wall_s: float | None = None, extra_callbacks: Sequence[Any] = ()) -> dict[str, Any]:
     """Train (or continue) the run in folder ``run``; returns the summary dict.
 
     ``threads``: torch threads of the learner. ``max_wall_s``: stop after this much
     wall-clock time (then checkpoint, model and summary are written as at the budget's end).
+    ``extra_callbacks``: SB3 callbacks run after the run's own (the experiments' learning
+    curves record what a study needs without changing what every run writes).
     """
     import torch
 
@@ -187,20 +191,30 @@ def train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool =
     ckpt_dir = run / "checkpoints"
     curriculum = Curriculum(cfg.curriculum)
     state: dict[str, Any] = {}
+    last_row: dict[str, Any] | None = None
     if resume:
-        state_path = ckpt_dir / "state.json"
-        if not state_path.is_file():
-            raise ConfigError(f"resume: {run} has no checkpoints/state.json to continue from")
-        state = json.loads(state_path.read_text())
-        curriculum.load_state_dict(state["curriculum"])
+        from thermalsoar.training.resume import read_learning_curve, read_state, tidy_resumed_run
+
+        state = read_state(ckpt_dir)  # a truncated state or a missing file is a ConfigError
+        try:
+            curriculum.load_state_dict(state["curriculum"])
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ConfigError(f"resume: checkpoints/state.json has a damaged curriculum state ({exc!r})") from None
+        for note in tidy_resumed_run(run, ckpt_dir, state):  # drop what the lost interval left
+            print(f"resume: {note}")
+        last_row = (read_learning_curve(run / "learning_curve.csv") or [None])[-1]
     done = int(state.get("num_timesteps", 0))
     normalizer = ckpt_dir / state["vec_normalize"] if state.get("vec_normalize") else None
     env = build_vec_env(cfg, seed=cfg.seed + done, normalizer=normalizer)
     tb = str(run / "tb")
     try:
         if resume:
-            model = algorithm_class(cfg.algorithm.name).load(ckpt_dir / state["model"], env=env,
-                                                              device=cfg.algorithm.device, tensorboard_log=tb)
+            try:
+                model = algorithm_class(cfg.algorithm.name).load(ckpt_dir / state["model"], env=env,
+                                                                  device=cfg.algorithm.device, tensorboard_log=tb)
+            except Exception as exc:  # SB3 raises many kinds on a damaged zip
+                raise ConfigError(f"resume: cannot load checkpoints/{state['model']} as a "
+                                  f"{cfg.algorithm.name} model ({exc})") from None
             if state.get("replay_buffer"):
                 model.load_replay_buffer(ckpt_dir / state["replay_buffer"])
         else:
@@ -216,24 +230,40 @@ def train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool =
             return {"curriculum": curriculum.state_dict(), "episodes": stats.n_episodes,
                     "wall_s": round(wall_before + time.monotonic() - t0, 1), "seed": cfg.seed}
 
-        callbacks = [CurriculumCallback(curriculum), stats,
-                     CheckpointCallback(ckpt_dir, cfg.checkpoint_every, extra_state)]
+        # the monitor runs before the checkpoint of the same step, so the checkpoint keeps its best
+        monitor = None
         if cfg.monitor is not None:
             m = cfg.monitor
-            callbacks.append(MonitorCallback(cfg.env_options(), run / "learning_curve.csv", m.every, m.episodes,
-                                             m.wind_mps, m.seed, lambda: curriculum.index, wall_before))
+            monitor = MonitorCallback(cfg.env_options(), run / "learning_curve.csv", m.every, m.episodes,
+                                      m.wind_mps, m.seed, lambda: curriculum.index, wall_before)
+            if last_row is not None:
+                monitor.last = dict(last_row)
+        checkpoint = CheckpointCallback(ckpt_dir, cfg.checkpoint_every, extra_state,
+                                        None if monitor is None else monitor.best_path)
+        callbacks = [CurriculumCallback(curriculum), stats, *([monitor] if monitor else []), checkpoint]
         if progress:
             callbacks.append(ProgressCallback(cfg.budget, lambda: f"{curriculum.index + 1}/{len(cfg.curriculum)}",
                                               stats.recent_climb))
         if max_wall_s is not None:
             callbacks.append(wall_clock_limit(max_wall_s))
+        callbacks.extend(extra_callbacks)
         remaining = cfg.budget - done
         if remaining > 0:
             model.learn(total_timesteps=remaining, callback=callbacks, reset_num_timesteps=not resume,
                         tb_log_name="run", log_interval=1 if cfg.algorithm.name == "ppo" else 10)
-        callbacks[2].save()
-        if cfg.monitor is not None and callbacks[3].last.get("step") != model.num_timesteps:
-            callbacks[3].evaluate_now()
+        else:  # a finished run resumed (killed while writing its last files): nothing to learn
+            from stable_baselines3.common.logger import Logger
+
+            model.set_logger(Logger(None, []))
+            for cb in (monitor, checkpoint):
+                if cb is not None:
+                    cb.init_callback(model)
+                    cb.num_timesteps = model.num_timesteps
+        final_row = monitor is not None and monitor.last.get("step") != model.num_timesteps
+        if final_row:
+            monitor.evaluate_now()
+        if final_row or state.get("num_timesteps") != model.num_timesteps:
+            checkpoint.save()  # after the last row, so the checkpoint keeps the final best
         if (run / "learning_curve.csv").is_file():
             from thermalsoar.training.plots import learning_curve_figure
 
@@ -264,6 +294,8 @@ def _apply_overrides(cfg: TrainConfig, args: argparse.Namespace) -> TrainConfig:
 
 
 def _handler(args: argparse.Namespace) -> int:
+    if args.threads < 1:
+        raise ConfigError(f"--threads must be >= 1, got {args.threads}")
     if (args.config is None) == (args.resume is None):
         raise ConfigError("give either a CONFIG file or --resume RUN (not both)")
     if args.resume is not None:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import importlib
 import inspect
 import math
 import types
@@ -27,7 +28,36 @@ from thermalsoar.envs.thermal_field import FieldConfig
 from thermalsoar.envs.validation import check_number as _number
 from thermalsoar.envs.validation import check_pair as _pair
 
-PLANTS = ("pointmass", "jsbsim")
+
+@dataclass(frozen=True)
+class PlantEntry:
+    """A plant the env can fly: where its class lives (imported only when used, so JSBSim
+    is loaded only by JSBSim envs) and the constructor arguments the env sets from its own
+    options, as {argument: env option}, with the function that builds them."""
+
+    module: str
+    class_name: str
+    env_set_args: dict[str, str]
+    env_kwargs: typing.Callable[[EnvConfig], dict[str, Any]]
+
+    def plant_class(self) -> type:
+        return getattr(importlib.import_module(self.module), self.class_name)
+
+
+def _pointmass_kwargs(config: EnvConfig) -> dict[str, Any]:
+    from thermalsoar.envs.aero import glider_preset
+
+    return {"glider": glider_preset(config.glider), "step_s": config.pointmass_step_s, "dynamics": config.dynamics}
+
+
+#: The one registry of plants: adding a plant is an entry here (and its tests).
+PLANT_REGISTRY: dict[str, PlantEntry] = {
+    "pointmass": PlantEntry("thermalsoar.envs.pointmass", "PointMassPlant",
+                            {"glider": "glider", "step_s": "pointmass_step_s", "dynamics": "dynamics"},
+                            _pointmass_kwargs),
+    "jsbsim": PlantEntry("thermalsoar.envs.jsbsim_plant", "JSBSimPlant", {}, lambda config: {}),
+}
+PLANTS = tuple(PLANT_REGISTRY)
 REWARD_TERMS = ("climb", "center", "stability", "crash")
 DYNAMICS = ("paper", "air")
 OBSERVED_VELOCITIES = ("ground", "air")
@@ -35,9 +65,6 @@ START_SHAPES = ("ring", "square")
 THERMALS = ("single", "field")
 #: largest per-step change of a commanded angle (what ActionLimits accepts), deg
 MAX_STEP_DEG = 89.0
-#: constructor arguments of each plant that the env sets from its own options
-ENV_SET_PLANT_ARGS = {"pointmass": {"glider": "glider", "step_s": "pointmass_step_s", "dynamics": "dynamics"},
-                      "jsbsim": {}}
 
 
 def _names(option: str, value: Any) -> tuple[str, ...]:
@@ -52,14 +79,7 @@ def _names(option: str, value: Any) -> tuple[str, ...]:
 @functools.cache
 def _plant_arguments(plant: str) -> tuple[list[str], dict[str, Any]]:
     """Keyword arguments of a plant's constructor and their type hints (read once)."""
-    if plant == "pointmass":
-        from thermalsoar.envs.pointmass import PointMassPlant
-
-        cls: type = PointMassPlant
-    else:
-        from thermalsoar.envs.jsbsim_plant import JSBSimPlant
-
-        cls = JSBSimPlant
+    cls = PLANT_REGISTRY[plant].plant_class()
     params = [p.name for p in inspect.signature(cls.__init__).parameters.values()
               if p.name != "self" and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)]
     return params, typing.get_type_hints(cls.__init__)
@@ -91,7 +111,7 @@ def check_plant_options(plant: str, options: Any) -> None:
     if not options:
         return
     params, hints = _plant_arguments(plant)
-    owned = ENV_SET_PLANT_ARGS.get(plant, {})
+    owned = PLANT_REGISTRY[plant].env_set_args
     allowed = [p for p in params if p not in owned]
     for key in options:
         if key in owned:

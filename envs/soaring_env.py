@@ -71,7 +71,7 @@ import numpy as np
 from thermalsoar.envs.actions import CommandIntegrator
 from thermalsoar.envs.aero import glider_preset
 from thermalsoar.envs.atmosphere import Atmosphere
-from thermalsoar.envs.config import EnvConfig
+from thermalsoar.envs.config import PLANT_REGISTRY, EnvConfig
 from thermalsoar.envs.errors import ConfigError, PlantDivergedError
 from thermalsoar.envs.metrics import efficiency_bounds, summarize_episode
 from thermalsoar.envs.observation import ObservationBuilder, SensorSample
@@ -150,14 +150,8 @@ def sample_start(
 
 def make_plant(config: EnvConfig) -> Plant:
     """The plant an env config asks for (JSBSim is imported only when used)."""
-    if config.plant == "pointmass":
-        from thermalsoar.envs.pointmass import PointMassPlant
-
-        return PointMassPlant(glider_preset(config.glider), step_s=config.pointmass_step_s,
-                              dynamics=config.dynamics, **config.plant_options)
-    from thermalsoar.envs.jsbsim_plant import JSBSimPlant
-
-    return JSBSimPlant(**config.plant_options)
+    entry = PLANT_REGISTRY[config.plant]
+    return entry.plant_class()(**entry.env_kwargs(config), **config.plant_options)
 
 
 class ThermalSoaringEnv(gym.Env):

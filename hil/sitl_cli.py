@@ -14,11 +14,13 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
+from thermalsoar.envs.config import PLANTS
+
 DEFAULT_LISTEN = "udpin:127.0.0.1:14550"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--plant", choices=("jsbsim", "pointmass"), default="jsbsim",
+    p.add_argument("--plant", choices=PLANTS, default="jsbsim",
                    help="flight model (default: jsbsim, the vulture-like glider)")
     p.add_argument("--glider", choices=("nominal", "vulture"), default=None,
                    help="point-mass glider (default as the env: nominal on pointmass)")

@@ -30,6 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
+from thermalsoar.envs.config import PLANTS
+
 #: run in a fresh interpreter per runtime: load the policy as the bridge does, then time
 #: observation build + policy call per decision on a circling-like sensor sequence
 POLICY_COST = r"""
@@ -125,7 +127,7 @@ def main() -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--duration-s", type=float, default=120.0)
     p.add_argument("--speedup", type=float, default=10.0)
-    p.add_argument("--plant", choices=("pointmass", "jsbsim"), default="pointmass")
+    p.add_argument("--plant", choices=PLANTS, default="pointmass")
     p.add_argument("--agent", default="circling")
     p.add_argument("--wind-mps", type=float, default=2.0)
     p.add_argument("--command-rate-hz", type=float, default=10.0)

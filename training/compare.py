@@ -228,7 +228,7 @@ def compare_policy(
             ic = equivalent_initial(initial, atmosphere, env.config.dynamics)
             start = {k: getattr(ic, k) for k in ("north_m", "east_m", "height_m", "heading_rad", "airspeed_mps",
                                                  "flight_path_rad")}
-            flight = Flight([], [], "duration", None)
+            flight = Flight([], [], "time_limit", None)
 
             def keep(obs: np.ndarray, info: dict[str, Any], env: Any = env, flight: Flight = flight) -> None:
                 if info["termination"] != "diverged":  # a diverged step leaves no state

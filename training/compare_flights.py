@@ -122,7 +122,7 @@ def fly_plant(plant: Plant, initial: InitialCondition, atmosphere: Atmosphere, c
               duration_s: float, step_s: float = 1.0) -> Flight:
     """Fly one plant from ``initial`` as given (see :func:`equivalent_initial`)."""
     state = plant.reset(initial, atmosphere)
-    flight = Flight([state], [(initial.bank_rad, initial.alpha_rad)], "duration")
+    flight = Flight([state], [(initial.bank_rad, initial.alpha_rad)], "time_limit")
     for _ in range(round(duration_s / step_s)):
         cmd = _command_at(commands, state.time_s - initial.time_s, state)
         plant.set_commands(*cmd)
@@ -134,10 +134,10 @@ def fly_plant(plant: Plant, initial: InitialCondition, atmosphere: Atmosphere, c
         flight.states.append(state)
         flight.commanded.append((float(cmd[0]), float(cmd[1])))
         if state.ground_contact:
-            flight.ended = "ground"
+            flight.ended = "crash"  # the env's termination names (envs/vec_env.TERMINATIONS)
             break
         if state.pitch_loop:
-            flight.ended = "pitch loop"
+            flight.ended = "instability"
             break
     return flight
 

@@ -32,14 +32,16 @@ from typing import Any
 
 import yaml
 
-from thermalsoar.envs.config import EnvConfig
+from thermalsoar.envs.config import PLANTS, EnvConfig
 from thermalsoar.envs.errors import ConfigError
 
-ALGORITHMS = ("ddpg", "td3", "sac", "ppo")
+#: The one registry of learners: config name -> Stable-Baselines3 class name. Adding an
+#: algorithm is an entry here (and its defaults in AlgorithmConfig, and a test).
+SB3_CLASSES = {"ddpg": "DDPG", "td3": "TD3", "sac": "SAC", "ppo": "PPO"}
+ALGORITHMS = tuple(SB3_CLASSES)
 OFF_POLICY = ("ddpg", "td3", "sac")
 NOISE_TYPES = ("none", "normal", "ou")
 GATE_MODES = ("early", "required")
-PLANTS = ("pointmass", "jsbsim")
 VEC_ENVS = ("auto", "batched", "subproc", "dummy")
 LR_SCHEDULES = ("constant", "linear")
 

@@ -31,9 +31,11 @@ from typing import Any
 
 import numpy as np
 
-from thermalsoar.envs.config import options_on_plant
+from thermalsoar.envs.config import PLANTS, options_on_plant
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training.config import ALGORITHMS
 from thermalsoar.training.episodes import episode_plan, episode_seed, run_episode
+from thermalsoar.training.policy import CONTROLLERS
 
 __all__ = ["controller_actor", "episode_row", "episode_seed", "evaluate", "format_table", "make_env", "policy_actor",
            "resolve_source", "source_actor", "summarize_wind", "write_results"]
@@ -330,13 +332,13 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p = subparsers.add_parser("evaluate", help="evaluate a model or controller over wind speeds (paper protocol)",
                               description="Evaluate a trained model (or a scripted controller) on seeded episodes.")
     p.add_argument("model", nargs="?", help="model zip (a run's model.zip or an agent folder's)")
-    p.add_argument("--controller", choices=("circling", "straight", "ardusoar"),
+    p.add_argument("--controller", choices=sorted(CONTROLLERS),
                    help="evaluate a scripted controller instead of a model")
-    p.add_argument("--algorithm", choices=("ddpg", "td3", "sac", "ppo"), help="needed when no run config is found")
+    p.add_argument("--algorithm", choices=ALGORITHMS, help="needed when no run config is found")
     p.add_argument("--episodes", type=int, default=100, help="episodes per wind speed (default 100)")
     p.add_argument("--winds", type=float, nargs="+", default=[0, 1, 2, 3, 4, 5, 6], help="wind speeds, m/s")
     p.add_argument("--seed", type=int, default=0, help="base seed of the episode seeds (default 0)")
-    p.add_argument("--plant", choices=("pointmass", "jsbsim"), help="override the run's plant")
+    p.add_argument("--plant", choices=PLANTS, help="override the run's plant")
     p.add_argument("--env", action="append", metavar="KEY=VALUE", help="override an env option (repeatable)")
     p.add_argument("--workers", type=int, default=0, help="processes (default: up to 2)")
     p.add_argument("--out", help="output folder (default: next to the model, or runs/eval-CONTROLLER)")

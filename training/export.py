@@ -34,6 +34,7 @@ import numpy as np
 
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError, SoaringError
+from thermalsoar.training.config import ALGORITHMS
 from thermalsoar.training.onnx_policy import (
     FORMAT,
     FORMAT_VERSION,
@@ -323,7 +324,7 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("--onnx", required=True, metavar="POLICY.onnx", help="where to write the ONNX policy")
     p.add_argument(
         "--algorithm",
-        choices=("ppo", "sac", "td3", "ddpg"),
+        choices=ALGORITHMS,
         default=None,
         help="the algorithm that saved the model (default: from its run config or the zip)",
     )

@@ -22,6 +22,7 @@ from thermalsoar.envs.ardusoar import ardusoar_controller
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.controllers import AttitudeController, circling_controller, straight_controller
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training.config import SB3_CLASSES
 
 Policy = Callable[[np.ndarray, dict[str, Any]], np.ndarray]
 CONTROLLERS: dict[str, Callable[..., AttitudeController]] = {
@@ -29,7 +30,7 @@ CONTROLLERS: dict[str, Callable[..., AttitudeController]] = {
     "straight": straight_controller,
     "ardusoar": ardusoar_controller,  # rule-based thermalling and search (envs/ardusoar.py)
 }
-ALGORITHMS = ("DDPG", "TD3", "SAC", "PPO")
+ALGORITHMS = tuple(SB3_CLASSES.values())  # SB3 class names, from the one registry
 RUN_CONFIG_NAME = "config.yaml"
 
 

@@ -27,7 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from thermalsoar.envs.errors import ConfigError
-from thermalsoar.training.config import TrainConfig, load_config, save_config
+from thermalsoar.training.config import SB3_CLASSES, TrainConfig, load_config, save_config
 
 CONFIG_NAME = "config.yaml"
 
@@ -85,9 +85,9 @@ class LinearSchedule:
 
 
 def algorithm_class(name: str):
-    from stable_baselines3 import DDPG, PPO, SAC, TD3
+    import stable_baselines3
 
-    return {"ddpg": DDPG, "td3": TD3, "sac": SAC, "ppo": PPO}[name]
+    return getattr(stable_baselines3, SB3_CLASSES[name])
 
 
 def build_model(cfg: TrainConfig, env, tensorboard_log: str | None):

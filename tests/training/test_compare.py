@@ -25,7 +25,7 @@ def test_report_for_a_fixed_command_sequence(tmp_path: Path) -> None:
     on_disk = json.loads((tmp_path / "report.json").read_text())
     assert set(on_disk["summaries"]) == {"pointmass-air", "jsbsim"}
     pm, js = report["summaries"]["pointmass-air"], report["summaries"]["jsbsim"]
-    assert pm["ended_by"] == js["ended_by"] == "duration"
+    assert pm["ended_by"] == js["ended_by"] == "time_limit"
     # both circle at similar radius and airspeed: the same glider, the same commands
     assert js["mean_circling_radius_m"] == pytest.approx(pm["mean_circling_radius_m"], rel=0.3)
     assert js["mean_airspeed_mps"] == pytest.approx(pm["mean_airspeed_mps"], rel=0.15)

@@ -263,11 +263,13 @@ def resolve_source(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, 
         path = Path(args.model)
         if not path.is_file():
             raise ConfigError(f"model {str(path)!r} does not exist")
-        from thermalsoar.training.policy import find_run_config
+        from thermalsoar.training.policy import env_options_for, find_run_config, is_onnx
 
         algo = args.algorithm
-        cfg_path = find_run_config(path)
-        if cfg_path is not None:
+        cfg_path = None if is_onnx(path) else find_run_config(path)
+        if is_onnx(path):  # an exported policy carries its env options in its metadata
+            env_options, algo = env_options_for(path), "onnx"
+        elif cfg_path is not None:
             from thermalsoar.training.config import load_config
 
             cfg = load_config(cfg_path)
@@ -331,7 +333,7 @@ def _handler(args: argparse.Namespace) -> int:
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p = subparsers.add_parser("evaluate", help="evaluate a model or controller over wind speeds (paper protocol)",
                               description="Evaluate a trained model (or a scripted controller) on seeded episodes.")
-    p.add_argument("model", nargs="?", help="model zip (a run's model.zip or an agent folder's)")
+    p.add_argument("model", nargs="?", help="model zip (a run's model.zip or an agent folder's) or exported .onnx")
     p.add_argument("--controller", choices=sorted(CONTROLLERS),
                    help="evaluate a scripted controller instead of a model")
     p.add_argument("--algorithm", choices=ALGORITHMS, help="needed when no run config is found")

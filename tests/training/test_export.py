@@ -340,3 +340,16 @@ def test_onnx_policy_flies_and_loads_without_importing_torch(shipped, observatio
     zip_flight = json.loads((tmp_path / "zip" / "metrics_pointmass.json").read_text())["episodes"][0]
     assert onnx_flight["mean_climb_mps"] == pytest.approx(zip_flight["mean_climb_mps"], abs=1e-3)
     assert onnx_flight["mean_distance_m"] == pytest.approx(zip_flight["mean_distance_m"], abs=0.05)
+
+
+def test_evaluate_flies_an_exported_policy_as_its_zip(shipped, tmp_path):
+    """`thermalsoar evaluate POLICY.onnx` takes the env options from the file's metadata
+    and scores exactly what the zip scores on the same seeded episodes."""
+    rows = {}
+    for name, model in (("zip", AGENT), ("onnx", shipped)):
+        out = tmp_path / name
+        assert main(["evaluate", str(model), "--episodes", "2", "--winds", "3", "--workers", "1",
+                     "--no-figures", "--out", str(out)]) == 0
+        rows[name] = json.loads((out / "evaluation.json").read_text())["table"][0]
+    assert rows["onnx"]["climb_mean_mps"] == pytest.approx(rows["zip"]["climb_mean_mps"], abs=1e-4)
+    assert rows["onnx"]["terminations"] == rows["zip"]["terminations"]

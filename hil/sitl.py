@@ -36,10 +36,7 @@ from typing import Any
 from thermalsoar.envs.atmosphere import Atmosphere
 from thermalsoar.envs.errors import ConfigError, PlantDivergedError
 from thermalsoar.envs.plant import InitialCondition, Plant, PlantState
-from thermalsoar.envs.units import (
-    deg_to_rad,
-    s_to_ms,
-)
+from thermalsoar.envs.units import DEFAULT_ORIGIN, deg_to_rad, s_to_ms
 from thermalsoar.hil import ardupilot as ap
 from thermalsoar.hil import sitl_messages as sm
 from thermalsoar.hil.autopilot import PlantAttitude, rudder_sideslip_rad
@@ -68,7 +65,7 @@ class SitlOptions:
     frame_s: float = 0.05
     telemetry_hz: float = 10.0  # ATTITUDE, GLOBAL_POSITION_INT, VFR_HUD, WIND, AOA_SSA
     status_hz: float = 1.0  # SYS_STATUS, GPS_RAW_INT
-    origin: tuple[float, float, float] = (-35.363261, 149.165230, 584.0)  # lat, lon deg, alt AMSL m
+    origin: tuple[float, float, float] = DEFAULT_ORIGIN  # lat, lon deg, alt AMSL m: the project's one default
     initial_mode: int = ap.FBWA
     fallback_alpha_deg: float = 6.0
     circle_bank_deg: float = 25.0

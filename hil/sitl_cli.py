@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from thermalsoar.envs.config import PLANTS
+from thermalsoar.envs.units import DEFAULT_ORIGIN
 
 DEFAULT_LISTEN = "udpin:127.0.0.1:14550"
 
@@ -57,7 +58,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--frame-s", type=float, default=0.05, help="simulation frame, s")
     p.add_argument("--sysid", type=int, default=1, help="vehicle system id")
     p.add_argument("--gcs-sysid", type=int, default=None, help="accept commands only from this system id")
-    p.add_argument("--origin", default="-35.363261,149.165230,584",
+    p.add_argument("--origin", default=",".join(f"{x:g}" for x in DEFAULT_ORIGIN),
                    help="LAT,LON,ALT_AMSL of the thermal frame's origin (also home)")
     p.add_argument("--wait-for-gcs", action="store_true",
                    help="hold the simulation clock until a ground station or bridge sends its first message")

@@ -16,8 +16,8 @@ their columns:
 
 Local north/east/height (height = -down) become latitude, longitude and altitude through
 :func:`thermalsoar.envs.units.ne_to_latlon` around ``--origin LAT,LON[,ALT]`` (default
-ArduPilot SITL's home, which the project's SITL reports too). The IGC file has 1 Hz fixes
-at whole seconds (fixes at the source's own times when it is sparser), validity A, and
+the project's one origin, ``envs.units.DEFAULT_ORIGIN``, which the plants and the SITL use
+too). The IGC file has 1 Hz fixes at whole seconds (fixes at the source's own times when it is sparser), validity A, and
 the pressure altitude equal to the GNSS one (the simulations fly a standard atmosphere).
 The ACMI file (Tacview's text format 2.1) has one object with
 ``T=lon|lat|alt|roll|pitch|yaw`` at every source sample: roll is the bank, yaw the
@@ -40,10 +40,8 @@ import numpy as np
 
 from thermalsoar.envs.config import PLANTS
 from thermalsoar.envs.errors import ConfigError, TrackError
-from thermalsoar.envs.units import ne_to_latlon, rad_to_deg
+from thermalsoar.envs.units import DEFAULT_ORIGIN, ne_to_latlon, rad_to_deg
 
-#: ArduPilot SITL's default home (CMAC, Canberra), also hil.sitl.SitlOptions.origin: lat, lon deg, alt m AMSL
-DEFAULT_ORIGIN = (-35.363261, 149.165230, 584.0)
 DEFAULT_START = "2024-06-21T12:00:00Z"
 ACMI_OBJECT_ID = "101"
 _POSITION = ("time_s", "north_m", "east_m", "height_m")
@@ -408,7 +406,7 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument(
         "--origin",
         default=None,
-        help="LAT,LON[,ALT] of the local origin (default: ArduPilot SITL's home, -35.363261,149.165230,584)",
+        help="LAT,LON[,ALT] of the local origin (default: the project's, envs.units.DEFAULT_ORIGIN, as the SITL's)",
     )
     p.add_argument("--start", default=DEFAULT_START, help="UTC time of t = 0 (ISO 8601, default %(default)s)")
     p.set_defaults(func=_run)

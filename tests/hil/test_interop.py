@@ -23,6 +23,7 @@ from mavsdk.plugins.offboard import Attitude, Offboard
 from mavsdk.plugins.param import Param, ParamError, ParamResult
 from mavsdk.plugins.telemetry import FlightMode, LandedState, Telemetry
 
+from thermalsoar.envs.units import DEFAULT_ORIGIN
 from thermalsoar.hil import ardupilot as ap
 
 from .conftest import finish, start_sitl
@@ -59,7 +60,7 @@ def test_mavsdk_reads_commands_and_flies_the_sitl(port, tmp_path, quiet_mavsdk):
         wait_for(lambda: tel.landed_state() == LandedState.IN_AIR and math.isfinite(tel.position().latitude_deg)
                  and tel.armed(), 10.0, "telemetry")
         pos = tel.position()
-        assert pos.latitude_deg == pytest.approx(-35.363261, abs=0.01)
+        assert pos.latitude_deg == pytest.approx(DEFAULT_ORIGIN[0], abs=0.01)
         assert pos.relative_altitude_m == pytest.approx(500.0, abs=20.0)
         assert tel.armed() and tel.in_air() and tel.flight_mode() == FlightMode.MANUAL
 

@@ -13,7 +13,7 @@ import pytest
 from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
 from thermalsoar.envs.plant import InitialCondition
 from thermalsoar.envs.pointmass import PointMassPlant
-from thermalsoar.envs.units import deg_to_rad
+from thermalsoar.envs.units import DEFAULT_ORIGIN, deg_to_rad
 from thermalsoar.hil import ardupilot as ap
 from thermalsoar.hil import attitude as att
 from thermalsoar.hil.autopilot import FULL_RUDDER_SIDESLIP_RAD
@@ -77,7 +77,7 @@ def test_heartbeat_and_ground_station_basics(rig):
     wind = of_type(msgs, "WIND")[-1]
     assert math.isclose(wind.direction, 180.0, abs_tol=1e-3) and math.isclose(wind.speed, 2.0, rel_tol=1e-6)
     home = of_type(command(vehicle, gcs, mavlink.MAV_CMD_GET_HOME_POSITION), "HOME_POSITION")
-    assert home and home[0].latitude == round(-35.363261e7)
+    assert home and home[0].latitude == round(DEFAULT_ORIGIN[0] * 1e7)
     msgs = command(vehicle, gcs, mavlink.MAV_CMD_REQUEST_MESSAGE, mavlink.MAVLINK_MSG_ID_AUTOPILOT_VERSION)
     assert of_type(msgs, "AUTOPILOT_VERSION")
     assert ack_result(msgs, mavlink.MAV_CMD_REQUEST_MESSAGE) == mavlink.MAV_RESULT_ACCEPTED

@@ -216,6 +216,11 @@ class TrainConfig:
     #: drifting-thermal agent retrained on an anchored thermal); same algorithm, network
     #: and spaces required. Relative paths are from the working directory.
     init_from: str | None = None
+    #: with ``init_from``: reset the policy's action noise to this standard deviation (in
+    #: the [-1, 1] action units; PPO's state-independent Gaussian). A converged policy's
+    #: noise has shrunk (0.016 for the paper agent), so fine-tuning on a harder task
+    #: barely explores; re-injecting it is what taught the paper agent u = 6 m/s.
+    init_action_std: float | None = None
 
     @property
     def budget(self) -> int:
@@ -322,7 +327,12 @@ def from_dict(data: dict[str, Any]) -> TrainConfig:
         curriculum=tuple(_stage(i, s) for i, s in enumerate(stages)),
         monitor=_section(monitor, "monitor", MonitorConfig),
         init_from=_init_from(data.get("init_from")),
+        init_action_std=None if data.get("init_action_std") is None
+        else _num("init_action_std", data["init_action_std"], 1e-4, 2.0),
     )
+    if cfg.init_action_std is not None and (cfg.init_from is None or cfg.algorithm.name != "ppo"):
+        raise ConfigError("init_action_std resets a PPO policy's noise after init_from: give init_from and "
+                          f"algorithm ppo (got init_from {cfg.init_from!r}, algorithm {cfg.algorithm.name!r})")
     if cfg.vec_env == "batched" and cfg.plant != "pointmass":
         raise ConfigError(f"vec_env 'batched' flies the point-mass plant only, got plant {cfg.plant!r}; "
                           "use subproc, dummy or auto")

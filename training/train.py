@@ -139,6 +139,13 @@ def load_initial_weights(model: Any, cfg: TrainConfig) -> None:
     if bad:
         raise ConfigError(f"init_from: {path} has another network (differs in {bad[:3]}); use the same actor/critic")
     model.policy.load_state_dict(theirs)
+    if cfg.init_action_std is not None:
+        import math
+
+        import torch
+
+        with torch.no_grad():
+            model.policy.log_std.fill_(math.log(cfg.init_action_std))
 
 
 def new_run_folder(out: Path, name: str) -> Path:

@@ -3,6 +3,7 @@ from __future__ import annotations
 import csv
 import json
 import pickle
+from pathlib import Path
 
 import pytest
 
@@ -241,3 +242,34 @@ def test_init_from_starts_a_new_run_from_a_trained_policy(tiny_run, tiny_dict, t
         env.close()
     with pytest.raises(ConfigError, match="init_from"):
         from_dict({**tiny_dict, "init_from": 3})
+
+
+def test_init_action_std_re_injects_exploration_after_init_from(tiny_dict):
+    """A fine-tuning run may reset a converged PPO policy's action noise: the mean actions
+    stay the source's, the noise becomes init_action_std."""
+    import numpy as np
+    import yaml
+    from stable_baselines3 import PPO
+
+    from thermalsoar.training.train import build_model, build_vec_env, load_initial_weights
+
+    agent = Path(__file__).resolve().parents[2] / "training" / "agents" / "pointmass_air"
+    data = yaml.safe_load((agent / "config.yaml").read_text())
+    data.update(n_envs=2, vec_env="dummy", init_from=str(agent / "model.zip"), init_action_std=0.2)
+    cfg = from_dict(data)
+    env = build_vec_env(cfg, seed=0)
+    try:
+        model = build_model(cfg, env, None)
+        load_initial_weights(model, cfg)
+        source = PPO.load(agent / "model.zip", device="cpu")
+        obs = np.random.default_rng(1).uniform(-1, 1, (5, *env.observation_space.shape)).astype(np.float32)
+        np.testing.assert_allclose(model.predict(obs, deterministic=True)[0],
+                                   source.predict(obs, deterministic=True)[0], atol=1e-6)
+        np.testing.assert_allclose(model.policy.log_std.exp().detach().numpy(), 0.2, rtol=1e-6)
+        assert float(source.policy.log_std.exp().max()) < 0.1  # the source's noise had shrunk
+    finally:
+        env.close()
+    with pytest.raises(ConfigError, match="init_action_std"):
+        from_dict({**tiny_dict, "init_action_std": 0.2})  # no init_from
+    with pytest.raises(ConfigError, match="init_action_std"):
+        from_dict({**data, "init_action_std": 5.0})  # out of range

@@ -8,10 +8,14 @@ if [ ! -x .venv/bin/python ]; then
   "$PY" -m venv .venv
 fi
 stamp=.venv/.thermalsoar-setup
-want=$(sha256sum pyproject.toml | cut -d' ' -f1)
+want=$(cat pyproject.toml scripts/setup.sh | sha256sum | cut -d' ' -f1)
 if [ "$(cat "$stamp" 2>/dev/null || true)" != "$want" ]; then
   .venv/bin/python -m pip install --quiet --upgrade pip
   .venv/bin/python -m pip install --quiet "torch==2.13.0"
   .venv/bin/python -m pip install --quiet -e ".[dev,experiments]"
+  # MAVProxy, the router of the interop test (tests/hil/test_mavproxy.py), without its
+  # declared dependencies: they are its GUI modules' (vtk, opencv, wx: about 250 MB),
+  # which a daemon router does not load; pymavlink is already here.
+  .venv/bin/python -m pip install --quiet --no-deps "MAVProxy==1.8.75" "pyserial>=3.5"
   echo "$want" > "$stamp"
 fi

@@ -1,13 +1,13 @@
-name: paper_wind3
-seed: 3
+name: paper_wind6
+seed: 6
 plant: pointmass
 n_envs: 128
 vec_env: batched
 total_steps: null
-checkpoint_every: 500000
+checkpoint_every: 1000000
 algorithm:
   name: ppo
-  learning_rate: 0.0001
+  learning_rate: 3.0e-05
   lr_schedule: linear
   normalize_reward: true
   actor:
@@ -49,9 +49,9 @@ env:
   - 100
   start_flight_path_deg: 5.0
 curriculum:
-- u_min: 4.0
-  u_max: 8.0
-  steps: 8000000
+- u_min: 0.0
+  u_max: 6.5
+  steps: 6000000
   gate: null
   start_distance_m: null
 monitor:
@@ -59,4 +59,4 @@ monitor:
   episodes: 10
   wind_mps: 3.0
   seed: 12345
-init_from: runs/paper-ck/paper_wind2.zip
+init_from: runs/paper-ck/paper_wind5.zip

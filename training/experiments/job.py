@@ -27,6 +27,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+from thermalsoar.training.experiments.registry import shown_path
+
 RESULT_NAME = "result.json"
 CURVE_NAME = "curve.csv"
 EPISODE_KEYS = (
@@ -165,7 +167,7 @@ def run_job(job: dict[str, Any]) -> dict[str, Any]:
         "seed": int(job["seed"]),
         "budget_s": float(job["budget_s"]) if summary is not None else None,
         "episode_s": EnvConfig().replace(**options).episode_s,
-        "model": source["path"],
+        "model": shown_path(source["path"]),
         "env_options": options,
         "training": summary,
         "curve": read_curve(run / CURVE_NAME),

@@ -123,6 +123,19 @@ class Experiment:
 
 
 # -- base configs ----------------------------------------------------------------------------------
+def shown_path(path: str | Path | None) -> str | None:
+    """A path as results files show it: relative to the working directory (the project's
+    root, where the command runs) when it lies below it, so no machine's folders end up
+    in committed results."""
+    if path is None:
+        return None
+    p = Path(path)
+    try:
+        return p.resolve().relative_to(Path.cwd().resolve()).as_posix()
+    except ValueError:
+        return p.name if p.is_absolute() else p.as_posix()
+
+
 def load_recipe(name: str) -> dict[str, Any]:
     """The shipped training config ``configs/NAME.yaml``, validated, as a full mapping."""
     path = CONFIG_DIR / f"{name}.yaml"

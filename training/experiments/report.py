@@ -16,7 +16,7 @@ from typing import Any
 from thermalsoar.training.experiments.claims import Measured
 from thermalsoar.training.experiments.curve import CURVE_FIELDS
 from thermalsoar.training.experiments.job import finite
-from thermalsoar.training.experiments.registry import Experiment
+from thermalsoar.training.experiments.registry import Experiment, shown_path
 
 TABLE_FIELDS = (
     "variant",
@@ -122,7 +122,7 @@ def aggregate(experiment: Experiment, jobs: list[dict[str, Any]], meta: dict[str
             "summary": experiment.summary,
             "notes": list(experiment.notes),
             "winds": list(experiment.winds),
-            "model": jobs[0]["model"] if jobs and not experiment.trains else None,
+            "model": shown_path(jobs[0]["model"]) if jobs and not experiment.trains else None,
             **meta,
             "variants": variants,
             "claims": verdicts,

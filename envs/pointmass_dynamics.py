@@ -55,7 +55,7 @@ from __future__ import annotations
 import math
 
 from thermalsoar.envs.aero import G_MPS2, coefficients
-from thermalsoar.envs.atmosphere import field_wind_at, profile_at, wind_at
+from thermalsoar.envs.atmosphere_kernels import field_wind_at, profile_at, wind_at
 from thermalsoar.envs.jit import jit
 
 DYNAMICS = ("paper", "air")

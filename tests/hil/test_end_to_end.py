@@ -32,6 +32,15 @@ def read_sitl(path: Path) -> dict[str, np.ndarray]:
     return out
 
 
+def targets_per_vehicle_second(sitl_log: Path) -> np.ndarray:
+    """Attitude targets the vehicle received in each second of vehicle time while GUIDED,
+    up to the last one."""
+    veh = read_sitl(sitl_log)
+    guided = (veh["mode"] == "GUIDED") & (veh["time_s"] <= np.nanmax(veh["last_target_rx_s"]))
+    tg, rx = veh["time_s"][guided], veh["targets_rx"][guided]
+    return np.diff(np.interp(np.arange(tg[0] + 1.0, tg[-1], 1.0), tg, rx))
+
+
 def bridge_csv(log_dir: Path) -> Path:
     found = sorted(log_dir.glob("bridge-*.csv"))
     assert found, f"no bridge log in {log_dir}"

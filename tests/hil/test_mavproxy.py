@@ -17,7 +17,7 @@ from thermalsoar.hil.flightlog import read_log
 from thermalsoar.hil.mav import drain, mavlink, open_connection
 
 from .conftest import finish, free_udp_port, start_bridge, start_sitl
-from .test_end_to_end import START, bridge_csv, read_sitl, wait_for_decisions
+from .test_end_to_end import START, bridge_csv, targets_per_vehicle_second, wait_for_decisions
 
 MAVPROXY = shutil.which("mavproxy.py") or str(Path(sys.executable).with_name("mavproxy.py"))
 
@@ -73,8 +73,5 @@ def test_bridge_flies_through_mavproxy_and_reasserts_over_a_second_gcs(port, tmp
     later = t[(t > t0 + 5.0) & (t < t0 + 9.0)]
     assert len(later) >= 0.8 * 10 * 4.0, np.diff(later)
     # and the vehicle got attitude targets through the router at >= 5 Hz of vehicle time
-    veh = read_sitl(tmp_path / "sitl.csv")
-    guided = (veh["mode"] == "GUIDED") & (veh["time_s"] <= np.nanmax(veh["last_target_rx_s"]))
-    tg, rx = veh["time_s"][guided], veh["targets_rx"][guided]
-    per_s = np.diff(np.interp(np.arange(tg[0] + 1.0, tg[-1], 1.0), tg, rx))
+    per_s = targets_per_vehicle_second(tmp_path / "sitl.csv")
     assert per_s.min() >= 5.0, per_s

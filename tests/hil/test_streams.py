@@ -14,7 +14,7 @@ from thermalsoar.hil.streams import MAX_RETRY_S, StreamWatch
 from thermalsoar.hil.telemetry import TELEMETRY_MESSAGES, TelemetryCache
 
 from .conftest import finish, start_bridge, start_sitl
-from .test_end_to_end import START, bridge_csv, read_sitl, wait_for_decisions
+from .test_end_to_end import START, bridge_csv, targets_per_vehicle_second, wait_for_decisions
 
 
 def feed(cache: TelemetryCache, t0: float, t1: float, rate_hz: float) -> None:
@@ -94,8 +94,5 @@ def test_bridge_reasserts_its_rates_over_a_second_ground_station(port, tmp_path)
         later = t[(t > t0 + 6.0) & (t < t0 + 10.0)]
         assert len(later) >= 0.9 * 10 * 4.0, np.diff(later)
     # commanding went on at >= 5 Hz of vehicle time throughout
-    veh = read_sitl(tmp_path / "sitl.csv")
-    guided = (veh["mode"] == "GUIDED") & (veh["time_s"] <= np.nanmax(veh["last_target_rx_s"]))
-    tg, rx = veh["time_s"][guided], veh["targets_rx"][guided]
-    per_s = np.diff(np.interp(np.arange(tg[0] + 1.0, tg[-1], 1.0), tg, rx))
+    per_s = targets_per_vehicle_second(tmp_path / "sitl.csv")
     assert per_s.min() >= 5.0, per_s

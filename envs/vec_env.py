@@ -473,6 +473,8 @@ class PointMassVecEnv(VecEnv):
     def _record(self, s: BatchState, distance: np.ndarray, ok: np.ndarray | None) -> None:
         """Append the step to each (not diverged) env's trajectory, for its episode summary."""
         rows = np.arange(self.num_envs) if ok is None else ok
+        if rows.size == 0:  # every env diverged this step: nothing to record
+            return
         k = self._k[rows] + 1
         if k.max() >= self._traj.shape[2]:
             self._traj = np.concatenate([self._traj, np.zeros_like(self._traj)], axis=2)

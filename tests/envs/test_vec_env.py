@@ -239,3 +239,15 @@ def test_bad_options_name_the_option():
     with pytest.raises(ConfigError, match="unknown env option"):
         PointMassVecEnv(2, wind_speed=3.0)
     assert math.isnan(PointMassVecEnv(1).get_attr("wind_mps")[0])  # before the first reset
+
+
+def test_every_env_diverging_in_one_step_ends_them_all_cleanly():
+    """With one env (as the off-policy learners run) or all envs diverging at once, the
+    step records nothing and ends every episode as diverged."""
+    start = {"airspeed_mps": 1.0, "flight_path_rad": 1.4, "east_m": 30.0, "north_m": 0.0}
+    for n in (1, 2):
+        vec = PointMassVecEnv(n, seed=3, episode_s=20.0)
+        vec.set_options([{"start": start}] * n)
+        vec.reset()
+        _, _, done, infos = vec.step(np.zeros((n, 2)))
+        assert done.all() and all(i["termination"] == "diverged" for i in infos)

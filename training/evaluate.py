@@ -167,21 +167,21 @@ def evaluate(source: dict[str, Any], env_options: dict[str, Any], winds: Sequenc
 
         check = (float(wind_check), variants_for(EnvConfig().replace(**env_options).observation))
         jobs += [(u, i, seed, False, v) for v in check[1] for (u, i, seed, _, _) in jobs]
-    env = make_env(env_options)  # bad options, a bad model or one of another shape fail here, once
-    try:
-        bounds = env.bounds
-        if workers > 1:
-            source_actor(source, env)
-    finally:
-        env.close()
     if workers > 1:
         import multiprocessing as mp
 
+        env = make_env(env_options)  # bad options, a bad model or one of another shape fail here, once
+        try:
+            bounds = env.bounds
+            source_actor(source, env)
+        finally:
+            env.close()
         with mp.get_context("fork").Pool(workers, _init_pool_worker, (source, env_options, check)) as pool:
             rows = pool.map(_work, jobs, chunksize=max(1, len(jobs) // (4 * workers)))
-    else:
+    else:  # in this process: the worker's env and actor are the check
         _init_worker(source, env_options, check)
         try:
+            bounds = _WORKER["env"].bounds
             rows = [_work(j) for j in jobs]
         finally:
             _WORKER["env"].close()

@@ -186,13 +186,14 @@ class EnvConfig:
     #: the field_* options). In a field the "center" reward term, the distance and the
     #: time in thermal refer to the nearest living thermal.
     thermals: str = "single"
-    field_density_per_km2: float = 1.0
-    field_size_m: float = 3000.0
-    field_min_spacing_m: float = 300.0
-    field_w_star_mps: tuple[float, float] = (3.0, 7.0)
-    field_growth_s: float = 120.0
-    field_mature_s: tuple[float, float] = (300.0, 900.0)
-    field_decay_s: float = 180.0
+    # the field's defaults are FieldConfig's, stated once there
+    field_density_per_km2: float = FieldConfig.density_per_km2
+    field_size_m: float = FieldConfig.size_m
+    field_min_spacing_m: float = FieldConfig.min_spacing_m
+    field_w_star_mps: tuple[float, float] = FieldConfig.w_star_mps
+    field_growth_s: float = FieldConfig.growth_s
+    field_mature_s: tuple[float, float] = FieldConfig.mature_s
+    field_decay_s: float = FieldConfig.decay_s
     sensor_noise_std: dict[str, float] = field(default_factory=dict)
     episode_s: float = 200.0
     decision_s: float = 1.0

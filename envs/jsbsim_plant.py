@@ -41,6 +41,7 @@ import jsbsim
 
 import thermalsoar.envs.units as un
 from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
+from thermalsoar.envs.attitude import axes_from_air_path, euler_of_axes
 from thermalsoar.envs.errors import AircraftLoadError, ConfigError, PlantDivergedError
 from thermalsoar.envs.jsbsim_field import (
     FIELD_REFRESH_S,
@@ -99,21 +100,8 @@ def attitude_for(
     """Body axes (rows: x, y, z in NED) and Euler angles (phi, theta, psi) of an aircraft
     whose air-relative velocity has the given course and flight-path angle, banked by
     ``bank_rad`` about that velocity, at angle of attack ``alpha_rad`` and no sideslip."""
-    cg, sg = math.cos(flight_path_rad), math.sin(flight_path_rad)
-    cx, sx = math.cos(heading_rad), math.sin(heading_rad)
-    cs, ss = math.cos(bank_rad), math.sin(bank_rad)
-    ca, sa = math.cos(alpha_rad), math.sin(alpha_rad)
-    x_w = (cg * cx, cg * sx, -sg)
-    y_0 = (-sx, cx, 0.0)
-    z_0 = (sg * cx, sg * sx, cg)  # x_w cross y_0
-    y_w = tuple(cs * a + ss * b for a, b in zip(y_0, z_0))
-    z_w = tuple(-ss * a + cs * b for a, b in zip(y_0, z_0))
-    x_b = tuple(ca * a - sa * b for a, b in zip(x_w, z_w))
-    z_b = tuple(sa * a + ca * b for a, b in zip(x_w, z_w))
-    theta = -math.asin(max(-1.0, min(1.0, x_b[2])))
-    phi = math.atan2(y_w[2], z_b[2])
-    psi = math.atan2(x_b[1], x_b[0])
-    return (x_b, y_w, z_b), (phi, theta, psi)
+    axes = axes_from_air_path(heading_rad, flight_path_rad, bank_rad, alpha_rad)
+    return axes, euler_of_axes(*axes)
 
 
 def _dot(a: tuple[float, ...], b: tuple[float, ...]) -> float:

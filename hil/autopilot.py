@@ -14,7 +14,7 @@ between them, so the vehicle reports true Euler angles and flies Euler targets:
   the ground velocity ("paper", as that model builds its attitude).
 * **Pitch hold**: each frame the plant gets the AoA that puts the target Euler pitch on
   the plant's *current true* flight path at the current roll
-  (:func:`~thermalsoar.hil.attitude.alpha_for_pitch`), which is what holding a pitch
+  (:func:`~thermalsoar.envs.attitude.alpha_for_pitch`), which is what holding a pitch
   attitude does to the AoA; the plant's AoA loop then flies it. The flight path is the
   plant's own air-relative velocity (never the telemetry, and never the climb rate), so
   the vehicle does not undo whatever formula a companion used to pick its pitch.
@@ -29,8 +29,8 @@ from __future__ import annotations
 
 import math
 
+from thermalsoar.envs import attitude as att
 from thermalsoar.envs.plant import Plant, PlantState
-from thermalsoar.hil import attitude as att
 
 #: sideslip flown at full forced rudder (ArduPlane's forced yaw of 45 deg or more)
 FULL_RUDDER_SIDESLIP_RAD = math.radians(10.0)

@@ -8,7 +8,7 @@ policy for an action and updates the commanded bank and AoA with the env's
 steady rate, because ArduPlane drops each forced axis 3 s after its last message. The
 target is the Euler roll and pitch that fly the commanded bank and AoA, without
 sideslip, on the current air-relative flight path, which is measured from ATTITUDE and
-AOA_SSA (:func:`thermalsoar.hil.attitude.attitude_target`); only roll and pitch are
+AOA_SSA (:func:`thermalsoar.envs.attitude.attitude_target`); only roll and pitch are
 forced (ArduPlane reads a forced yaw as rudder). The bank is the Euler roll for a
 policy trained on JSBSim and the wind-axis bank for a point-mass one, as each was
 trained.
@@ -40,11 +40,11 @@ from typing import Any
 import numpy as np
 
 from thermalsoar.envs.actions import CommandIntegrator
+from thermalsoar.envs.attitude import attitude_target
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.observation import ObservationBuilder, SensorSample
 from thermalsoar.hil.ardupilot import GUIDED, mode_name
-from thermalsoar.hil.attitude import attitude_target
 from thermalsoar.hil.flightlog import DecisionLog
 from thermalsoar.hil.link import VehicleLink
 from thermalsoar.hil.policy import Policy, check_measurable

@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING, Any
 
+from thermalsoar.envs import attitude as att
 from thermalsoar.envs.units import (
     deg_to_degE7,
     m_to_cm,
@@ -23,7 +24,6 @@ from thermalsoar.envs.units import (
     wrap_pi,
 )
 from thermalsoar.hil import ardupilot as ap
-from thermalsoar.hil import attitude as att
 from thermalsoar.hil.mav import mavlink
 
 if TYPE_CHECKING:

@@ -46,10 +46,10 @@ from collections import deque
 from dataclasses import dataclass
 from typing import Any
 
+from thermalsoar.envs.attitude import BANK_AXES, AirPath, air_path
 from thermalsoar.envs.observation import SensorSample
 from thermalsoar.envs.units import cm_to_m, deg_to_rad, degE7_to_deg, mm_to_m
 from thermalsoar.hil.ardupilot import wind_ne_from_direction
-from thermalsoar.hil.attitude import BANK_AXES, AirPath, air_path
 
 #: messages the observation is built from (all must be fresh to command)
 TELEMETRY_MESSAGES = ("ATTITUDE", "GLOBAL_POSITION_INT", "VFR_HUD", "WIND", "AOA_SSA")
@@ -134,7 +134,7 @@ class TelemetryCache:
 
     def air_path(self) -> AirPath:
         """Course, flight-path angle and wind-axis bank of the air-relative velocity, from
-        ATTITUDE and AOA_SSA (see :func:`thermalsoar.hil.attitude.air_path`)."""
+        ATTITUDE and AOA_SSA (see :func:`thermalsoar.envs.attitude.air_path`)."""
         att = self._require("ATTITUDE")
         aoa = self._require("AOA_SSA")
         return air_path(float(att.roll), float(att.pitch), float(att.yaw), deg_to_rad(float(aoa.AOA)),

@@ -12,12 +12,12 @@ import numpy as np
 import pytest
 
 from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
+from thermalsoar.envs.attitude import attitude_target
 from thermalsoar.envs.jsbsim_plant import JSBSimPlant
 from thermalsoar.envs.observation import theta_rad
 from thermalsoar.envs.plant import InitialCondition
 from thermalsoar.hil import ardupilot as ap
 from thermalsoar.hil import sitl_messages as sm
-from thermalsoar.hil.attitude import attitude_target
 from thermalsoar.hil.mav import mavlink
 from thermalsoar.hil.sitl import SitlOptions, SitlVehicle
 from thermalsoar.hil.telemetry import TELEMETRY_MESSAGES, TelemetryCache

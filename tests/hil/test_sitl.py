@@ -10,12 +10,12 @@ import time
 import numpy as np
 import pytest
 
+from thermalsoar.envs import attitude as att
 from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
 from thermalsoar.envs.plant import InitialCondition
 from thermalsoar.envs.pointmass import PointMassPlant
 from thermalsoar.envs.units import DEFAULT_ORIGIN, deg_to_rad
 from thermalsoar.hil import ardupilot as ap
-from thermalsoar.hil import attitude as att
 from thermalsoar.hil.autopilot import FULL_RUDDER_SIDESLIP_RAD
 from thermalsoar.hil.mav import drain, mavlink, open_connection
 from thermalsoar.hil.sitl import SitlOptions, SitlVehicle

@@ -8,7 +8,7 @@ from types import SimpleNamespace
 
 import pytest
 
-from thermalsoar.hil.attitude import euler_from_air_path
+from thermalsoar.envs.attitude import euler_from_air_path
 from thermalsoar.hil.telemetry import TelemetryCache
 
 # a right turn: air path at course 80 deg, 4 deg down, wind-axis bank 40 deg, AoA 15 deg

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from thermalsoar.hil import attitude as att
+from thermalsoar.envs import attitude as att
 
 rad = math.radians
 

@@ -28,7 +28,8 @@ Three solutions of that relation are used:
   and e = atan2(cos(theta) cos(phi), sin(theta)), a = acos((sin(gamma_a) / cos(b) +
   tan(b) sin(phi) cos(theta)) / R) - e (of the two roots +-acos, the one nearer theta - gamma_a).
 
-Pure Python (no pymavlink, no numpy), so the bridge, the SITL and the tests share it.
+Pure Python (no pymavlink, no numpy), so the JSBSim plant, the bridge, the SITL and the
+tests share it.
 """
 
 from __future__ import annotations
@@ -97,6 +98,13 @@ def euler_from_air_path(
     """Euler (roll, pitch, yaw) of an aircraft whose air-relative velocity has the given
     course and flight-path angle, banked by ``bank_rad`` about it (wind-axis bank), at
     the given AoA and sideslip: the inverse of :func:`air_path`."""
+    return euler_of_axes(*axes_from_air_path(course_rad, gamma_rad, bank_rad, alpha_rad, beta_rad))
+
+
+def axes_from_air_path(
+    course_rad: float, gamma_rad: float, bank_rad: float, alpha_rad: float, beta_rad: float = 0.0
+) -> tuple[Vec, Vec, Vec]:
+    """Body x, y, z axes in NED of the aircraft of :func:`euler_from_air_path`."""
     cg, sg = math.cos(gamma_rad), math.sin(gamma_rad)
     cx, sx = math.cos(course_rad), math.sin(course_rad)
     cm, sm = math.cos(bank_rad), math.sin(bank_rad)
@@ -109,7 +117,7 @@ def euler_from_air_path(
     xb = _comb(ca * cb, xw, -ca * sb, yw, -sa, zw)
     yb = _comb(sb, xw, cb, yw)
     zb = _comb(sa * cb, xw, -sa * sb, yw, ca, zw)
-    return euler_of_axes(xb, yb, zb)
+    return xb, yb, zb
 
 
 def pitch_for_alpha(roll_rad: float, alpha_rad: float, gamma_rad: float, beta_rad: float = 0.0) -> float:

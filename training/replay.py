@@ -221,19 +221,18 @@ def fly_flight(
     the env's trajectory dict."""
     from thermalsoar.envs.config import options_on_plant
     from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+    from thermalsoar.training.episodes import run_episode
     from thermalsoar.training.policy import env_options_for, load_policy
 
     options = options_on_plant({**env_options_for(agent), "episode_s": episode_s, **(env_options or {})}, plant)
     env = ThermalSoaringEnv(**options)
     policy = load_policy(agent, env.config)
-    obs, info = env.reset(seed=seed, options={"wind_mps": wind_mps})
-    done = False
-    while not done:
-        obs, _, terminated, truncated, info = env.step(policy(obs, info))
-        done = terminated or truncated
-    env.close()
+    try:
+        _, trajectory = run_episode(env, policy, seed, {"wind_mps": wind_mps})
+    finally:
+        env.close()
     name = f"{Path(agent).stem}_{plant}_u{wind_mps:g}"
-    return flight_from_trajectory(env.trajectory, name), env.trajectory
+    return flight_from_trajectory(trajectory, name), trajectory
 
 
 # -- geodetic output ------------------------------------------------------------------------

@@ -96,18 +96,14 @@ def thermals_used(trajectory: dict[str, Sequence[float]], in_thermal_m: float, g
 def run_task_episode(env: Any, policy: Any, wind_mps: float, seed: int, record: bool = False) -> dict[str, Any]:
     """One episode; the env's summary plus the task's figures (and the trajectory when
     ``record``)."""
-    obs, info = env.reset(seed=seed, options={"wind_mps": float(wind_mps)})
-    start_height = info["height_m"]
-    while True:
-        obs, _, terminated, truncated, info = env.step(policy(obs, info))
-        if terminated or truncated:
-            break
-    row = dict(info["episode_summary"])
-    tr = env.trajectory
+    from thermalsoar.training.episodes import run_episode
+
+    row, tr = run_episode(env, policy, seed, {"wind_mps": float(wind_mps)})
+    start_height = float(tr["height_m"][0])
     used = thermals_used(tr, env.config.in_thermal_m)
-    flying = info["termination"] == "time_limit"
-    row.update(seed=int(seed), thermals_used=used, found=used > 0, flying_at_end=flying,
-               height_kept_m=float(info["height_m"] - start_height) if flying else -float(start_height))
+    flying = row["termination"] == "time_limit"
+    row.update(thermals_used=used, found=used > 0, flying_at_end=flying,
+               height_kept_m=float(tr["height_m"][-1]) - start_height if flying else -start_height)
     if record:
         keys = ("time_s", "north_m", "east_m", "height_m", "climb_mps", "centre_north_m", "centre_east_m")
         row["trajectory"] = {k: [float(x) for x in tr[k]] for k in keys}

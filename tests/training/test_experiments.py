@@ -39,7 +39,8 @@ def _flat(data: dict, prefix: str = "") -> dict:
 
 # -- registry --------------------------------------------------------------------------------------
 def test_the_paper_experiments_are_registered():
-    assert list(EXPERIMENTS) == ["rewards", "state-u", "memory", "actions", "curriculum", "algorithms", "robustness"]
+    paper = ["rewards", "state-u", "memory", "actions", "curriculum", "algorithms", "robustness", "clusters"]
+    assert list(EXPERIMENTS) == [*paper, "tracks"]
 
 
 @pytest.mark.parametrize("exp", TRAINING, ids=lambda e: e.name)
@@ -280,6 +281,77 @@ def test_tiny_experiment_writes_results_figure_and_claims(tiny_experiment):
     for name in ("config.yaml", "model.zip", "curve.csv", "result.json", "checkpoints/state.json"):
         assert (run / name).is_file(), name
     assert len((out / "curves.csv").read_text().splitlines()) > 2
+
+
+@pytest.mark.slow
+def test_each_trained_job_leaves_its_final_policy_as_onnx_flying_as_the_model(tiny_experiment):
+    import numpy as np
+
+    from thermalsoar.training.evaluate import make_env
+    from thermalsoar.training.onnx_policy import OnnxPolicy
+    from thermalsoar.training.policy import load_model
+
+    out, _ = tiny_experiment
+    results = json.loads((out / "results.json").read_text())
+    assert sorted(p.name for p in (out / "policies").iterdir()) == ["vz-s0.onnx", "vz_stab_center-s0.onnx"]
+    assert [(p["variant"], p["path"]) for p in results["policies"]] == [
+        ("vz", "policies/vz-s0.onnx"),
+        ("vz_stab_center", "policies/vz_stab_center-s0.onnx"),
+    ]
+    text = (out / "README.md").read_text()
+    assert "## Final policies" in text and "(policies/vz-s0.onnx)" in text and "thermalsoar evaluate " in text
+    for variant in ("vz", "vz_stab_center"):
+        run = out / "runs" / variant / "seed_0"
+        onnx = out / "policies" / f"{variant}-s0.onnx"
+        assert onnx.stat().st_size < 0.5 * (run / "model.zip").stat().st_size  # the actor alone
+        policy = OnnxPolicy(onnx)
+        model = load_model(run / "model.zip", "ppo")
+        assert (
+            policy.env_options["reward_terms"]
+            == yaml.safe_load((run / "config.yaml").read_text())["env"]["reward_terms"]
+        )
+        env = make_env(policy.env_options)
+        obs, _ = env.reset(seed=7)
+        seen = [obs]
+        for _ in range(5):  # observations of a real flight, the zip flying
+            action, _ = model.predict(obs, deterministic=True)
+            obs, *_ = env.step(action)
+            seen.append(obs)
+        want, _ = model.predict(np.array(seen), deterministic=True)
+        np.testing.assert_allclose(policy.predict_batch(np.array(seen)), want, atol=1e-5)
+
+
+@pytest.mark.slow
+def test_the_report_exports_the_policy_of_a_job_finished_without_one(tiny_experiment, tmp_path):
+    import shutil
+
+    from thermalsoar.training.experiments import policies
+
+    out, _ = tiny_experiment
+    copy = tmp_path / "rewards"
+    shutil.copytree(out, copy, ignore=shutil.ignore_patterns("tb"))
+    shutil.rmtree(copy / "policies")
+    (copy / "runs" / "vz" / "seed_0" / "policy.onnx").unlink()  # as in runs made before policies were exported
+    jobs = [json.loads((copy / "runs" / v / "seed_0" / "result.json").read_text()) for v in ("vz", "vz_stab_center")]
+    placed = policies.place(jobs, copy)
+    assert [p["path"] for p in placed] == ["policies/vz-s0.onnx", "policies/vz_stab_center-s0.onnx"]
+    assert (copy / "runs" / "vz" / "seed_0" / "policy.onnx").is_file() and (copy / "policies" / "vz-s0.onnx").is_file()
+    (copy / "runs" / "vz" / "seed_0" / "policy.onnx").unlink()
+    (copy / "runs" / "vz" / "seed_0" / "model.zip").unlink()  # nothing to export from: listed, not placed anew
+    assert policies.place(jobs, copy)[0] == {"variant": "vz", "seed": 0, "path": None, "sha256": None}
+
+
+def test_policy_bytes_from_a_remote_worker_land_in_the_run_folder(tmp_path):
+    from thermalsoar.training.experiments import policies
+
+    run = tmp_path / "runs" / "a" / "seed_0"
+    result = {"variant": "a", policies.PAYLOAD_KEY: b"onnx bytes"}
+    policies.receive(result, run)
+    assert policies.PAYLOAD_KEY not in result and (run / "policy.onnx").read_bytes() == b"onnx bytes"
+    policies.receive({policies.PAYLOAD_KEY: b"other"}, run)  # the worker's own file is kept
+    assert (run / "policy.onnx").read_bytes() == b"onnx bytes"
+    assert policies.attach({"x": 1}, run) == {"x": 1, policies.PAYLOAD_KEY: b"onnx bytes"}
+    assert policies.attach({"x": 1}, tmp_path) == {"x": 1}
 
 
 @pytest.mark.slow

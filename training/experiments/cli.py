@@ -23,6 +23,13 @@ def _handler(args: argparse.Namespace) -> int:
         for exp in registry.experiments().values():
             print(f"{exp.name:12s} {exp.figure:10s} {len(exp.variants):3d} variants  {exp.title}")
         return 0
+    if args.overview:
+        from thermalsoar.training.experiments import overview
+
+        if args.name is not None:
+            raise ConfigError("--overview covers every experiment: give no NAME")
+        print(f"written {overview.write(Path(args.out) if args.out else overview.DEFAULT_OUT)}")
+        return 0
     if args.name is None:
         raise ConfigError("give an experiment NAME (--list shows them)")
     if args.budget_s <= 0:
@@ -30,7 +37,16 @@ def _handler(args: argparse.Namespace) -> int:
     if args.workers is not None and args.workers < 1:
         raise ConfigError(f"--workers must be >= 1, got {args.workers}")
     exp = registry.get(args.name)
-    out = Path(args.out) if args.out else Path("results") / "experiments" / exp.name
+    if args.plant == "jsbsim":  # the JSBSim agent in place of the default model; refused for training
+        args.model = args.model or registry.jsbsim_model(exp)
+    suffix = "-jsbsim" if args.plant == "jsbsim" else ""
+    out = Path(args.out) if args.out else Path("results") / "experiments" / f"{exp.name}{suffix}"
+    if exp.run is not None:  # its own protocol (tracks): no variants, seeds or training jobs
+        options = {"episodes": args.episodes, "model": args.model, "igc": args.igc, "plant": args.plant}
+        results = exp.run(exp, out, **options, address=args.address, workers=args.workers, dry_run=args.dry_run)
+        return 0 if results is None else _claims(results)
+    if args.igc:
+        raise ConfigError(f"--igc is for the experiments that compare with recorded flights (tracks), not {exp.name}")
     variants = [v for v in args.variants.split(",") if v] if args.variants else None
     p = runner.plan(
         exp,
@@ -43,6 +59,7 @@ def _handler(args: argparse.Namespace) -> int:
         model=args.model,
         curve_points=runner.CURVE_POINTS if args.curve_points is None else args.curve_points,
         curve_episodes=runner.CURVE_EPISODES if args.curve_episodes is None else args.curve_episodes,
+        plant=args.plant,
     )
     if args.dry_run:
         workers = args.workers or runner.available_cores()
@@ -54,6 +71,11 @@ def _handler(args: argparse.Namespace) -> int:
             print(f"  {job['variant']} seed {job['seed']} -> {job['run_dir']}")
         return 0
     results = runner.run(p, address=args.address, workers=args.workers)
+    return _claims(results)
+
+
+def _claims(results: dict[str, Any]) -> int:
+    """Print the claims' verdicts; the exit status (1 when a job failed)."""
     for c in results["claims"]:
         held = {True: "held", False: "NOT held", None: "not measured"}[c["held"]]
         print(f"  [{held}] {c['paper']}: {c['measured']}")
@@ -69,11 +91,33 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     p.add_argument("name", nargs="?", help="rewards, state-u, memory, actions, curriculum, algorithms, robustness")
     p.add_argument("--list", action="store_true", help="list the experiments and exit")
+    p.add_argument(
+        "--overview",
+        action="store_true",
+        help="rewrite OUT/README.md (default results/experiments) from every experiment's results.json and exit",
+    )
+    p.add_argument(
+        "--plant",
+        choices=("pointmass", "jsbsim"),
+        default="pointmass",
+        help="jsbsim: for the experiments that evaluate one agent (robustness, tracks), fly the shipped JSBSim "
+        "agent (jsbsim_vulture; jsbsim_anchored in an anchored thermal) and write to NAME-jsbsim/ by default",
+    )
     p.add_argument("--seeds", type=int, default=3, help="training seeds per variant (default 3)")
     p.add_argument(
         "--budget-s", type=float, default=300.0, help="wall-clock training seconds per variant and seed (default 300)"
     )
-    p.add_argument("--episodes", type=int, help="evaluation episodes per wind speed (default: the experiment's)")
+    p.add_argument(
+        "--episodes", type=int, help="evaluation episodes per wind speed (tracks: in all; default: the experiment's)"
+    )
+    p.add_argument(
+        "--igc",
+        nargs="+",
+        action="extend",
+        metavar="PATH",
+        help="tracks: IGC logs (files or folders) whose thermalling segments the agent is compared with "
+        "(default: the vulture figures the paper states)",
+    )
     p.add_argument(
         "--address",
         help="Ray cluster to join ('auto', 'ray://host:10001'); 'local': a process pool "

@@ -10,6 +10,10 @@ about the same number of points whatever its learner's speed.
 
 On a resumed run the rows after the checkpoint it resumes from are dropped (those steps
 are flown again), so the curve never runs backwards.
+
+With ``snapshot_dir`` the policy of every row is saved there too, as
+``snapshot_STEP.zip`` (before its row is written, so every row's snapshot is whole): the
+agent at each age, for analyses of how it changes while it learns (:mod:`.clusters`).
 """
 
 from __future__ import annotations
@@ -41,6 +45,8 @@ CURVE_FIELDS = (
 )
 
 _COUNTS = ("step", "episodes", "train_episodes")
+SNAPSHOT_DIR = "snapshots"
+SNAPSHOT_NAME = "snapshot_{step}.zip"
 
 
 def read_curve(path: Path) -> list[dict[str, float]]:
@@ -62,7 +68,8 @@ class LearningCurveCallback(BaseCallback):
     """Seeded deterministic episodes every ``interval_s`` of wall-clock time -> ``path``.
 
     ``resume_step``: the step the run resumes from (None for a new run, whose old file is
-    replaced); ``wall_offset_s``: the wall-clock time the run had trained before.
+    replaced); ``wall_offset_s``: the wall-clock time the run had trained before;
+    ``snapshot_dir``: where to save the policy of every row (None: nowhere).
     """
 
     def __init__(
@@ -75,8 +82,10 @@ class LearningCurveCallback(BaseCallback):
         seed: int = 12345,
         wall_offset_s: float = 0.0,
         resume_step: int | None = None,
+        snapshot_dir: Path | None = None,
     ) -> None:
         super().__init__()
+        self.snapshot_dir = None if snapshot_dir is None else Path(snapshot_dir)
         self.env_options = {k: v for k, v in env_options.items() if k != "wind_range_mps"}
         self.path = Path(path)
         self.interval_s = float(interval_s)
@@ -145,6 +154,9 @@ class LearningCurveCallback(BaseCallback):
             "train_time_in_thermal_frac": mean(train, "time_in_thermal_frac"),
             "train_eta_mean": mean(train, "eta"),
         }
+        if self.snapshot_dir is not None:
+            self.snapshot_dir.mkdir(parents=True, exist_ok=True)
+            self.model.save(self.snapshot_dir / SNAPSHOT_NAME.format(step=row["step"]))
         with self.path.open("a", newline="") as fh:
             csv.DictWriter(fh, fieldnames=CURVE_FIELDS).writerow(row)
         self._last_step = row["step"]

@@ -14,6 +14,14 @@ Resuming, in order:
   the checkpoint);
 - otherwise the folder (if any) holds nothing reusable and the run starts afresh.
 
+A trained job exports its final policy (the deterministic actor alone, as ONNX) to
+``RUN/policy.onnx`` before evaluating it, and returns its bytes with the result
+(:mod:`.policies`).
+
+An experiment with an ``analysis`` (the clusters experiment's, :mod:`.clusters`) runs it
+after the evaluation, and its result goes into ``result.json`` as ``analysis``; with
+``snapshots`` the learning curve also saves the policy at every point (:mod:`.curve`).
+
 Once a job is finished its replay buffer is deleted: it is only needed to resume, and it
 is most of the run folder's size.
 """
@@ -27,6 +35,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from thermalsoar.training.experiments import policies
 from thermalsoar.training.experiments.registry import shown_path
 
 RESULT_NAME = "result.json"
@@ -73,7 +82,7 @@ def eval_env_options(base: dict[str, Any], changes: dict[str, Any]) -> dict[str,
 def _train(job: dict[str, Any], run: Path) -> dict[str, Any]:
     """Train the job's run to its wall-clock budget (new, resumed, or already done)."""
     from thermalsoar.training.config import from_dict, load_config, save_config
-    from thermalsoar.training.experiments.curve import LearningCurveCallback
+    from thermalsoar.training.experiments.curve import SNAPSHOT_DIR, LearningCurveCallback
     from thermalsoar.training.train import CONFIG_NAME, train
 
     if (run / "summary.json").is_file() and (run / "model.zip").is_file():
@@ -100,6 +109,7 @@ def _train(job: dict[str, Any], run: Path) -> dict[str, Any]:
         curve["wind_mps"],
         wall_offset_s=done_s,
         resume_step=resume_step,
+        snapshot_dir=run / SNAPSHOT_DIR if curve.get("snapshots") else None,
     )
     return train(
         cfg,
@@ -131,6 +141,16 @@ def _source(job: dict[str, Any], run: Path) -> tuple[dict[str, Any], dict[str, A
     return {"kind": "model", "path": str(model), "algorithm": algorithm}, env_options_for(model)
 
 
+def _analyse(job: dict[str, Any], run: Path, options: dict[str, Any]) -> dict[str, Any] | None:
+    """The experiment's analysis of the finished job (``job["analysis"]``: "module:function"), or None."""
+    if not job.get("analysis"):
+        return None
+    import importlib
+
+    module, _, name = job["analysis"].partition(":")
+    return getattr(importlib.import_module(module), name)(job, run, options)
+
+
 def run_job(job: dict[str, Any]) -> dict[str, Any]:
     """Run one job to its result (see the module docstring for what is reused)."""
     from thermalsoar.training.callbacks import write_atomic
@@ -144,6 +164,8 @@ def run_job(job: dict[str, Any]) -> dict[str, Any]:
     summary = None
     if job.get("config") is not None:
         summary = _train(job, run)
+        if not (run / policies.POLICY_NAME).is_file():
+            policies.export_run(run)  # the final policy alone, committed with the results (policies.py)
     else:
         run.mkdir(parents=True, exist_ok=True)
     t_eval = time.monotonic()
@@ -178,6 +200,7 @@ def run_job(job: dict[str, Any]) -> dict[str, Any]:
             "table": result["table"],
             "episodes": [_slim(r) for r in result["episodes"]],
         },
+        "analysis": _analyse(job, run, options),
         "train_wall_s": round(t_eval - t0, 1),
         "eval_wall_s": round(time.monotonic() - t_eval, 1),
     }
@@ -186,4 +209,4 @@ def run_job(job: dict[str, Any]) -> dict[str, Any]:
     write_atomic(result_path, lambda p: p.write_text(text))
     for buffer in (run / "checkpoints").glob("replay_buffer_*.pkl"):
         buffer.unlink()
-    return out
+    return policies.attach(out, run)

@@ -1,4 +1,4 @@
-"""The experiments' figures, after the paper's Figs. 4, 5 and 6.
+"""The experiments' figures, after the paper's Figs. 4, 5, 6, 8 and 9.
 
 Each function takes the aggregated results (:func:`.report.aggregate`), the job results
 by variant (for the learning curves) and the path to write, and returns the path, or
@@ -214,6 +214,107 @@ def wind_noise(results: Results, jobs: Jobs, path: Path) -> Path | None:
     return _save(fig, path, "robustness: u-sensor noise against gusts")
 
 
+# -- the tracks experiment (paper Figs. 8 and 9): results["agent"] and results["reference"] --------------
+def _sides(results: Results) -> list[tuple[str, dict[str, Any], str]]:
+    ref = results["reference"]
+    where = "the paper's vultures" if ref["source"] == "paper" else f"IGC logs, {len(ref['segments'])} segments"
+    return [
+        (f"reference ({where})", ref, "C1"),
+        (f"agent ({len(results['agent']['segments'])} segments)", results["agent"], "C0"),
+    ]
+
+
+def _values(side: dict[str, Any], key: str) -> np.ndarray:
+    v = np.array([r[key] for r in side.get("segments") or () if r.get(key) is not None], float)
+    return v[np.isfinite(v)]
+
+
+def radius_hist(results: Results, jobs: Jobs, path: Path) -> Path | None:
+    """The segments' circling radii, reference and agent (paper Fig. 8a, b)."""
+    if "agent" not in results:
+        return None
+    sides = _sides(results)
+    top = max([60.0, *(float(_values(s, "radius_m").max()) for _, s, _ in sides if len(_values(s, "radius_m")))])
+    bins = np.linspace(0.0, 5.0 * np.ceil(top / 5.0), 31)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharex=True)
+    for ax, (title, side, color) in zip(axes, sides):
+        v = _values(side, "radius_m")
+        if len(v):
+            ax.hist(v, bins=bins, color=color)
+        mean = side["stats"]["radius_m"]["mean"]
+        if mean is not None:
+            ax.axvline(mean, color="k", ls="--", lw=1, label=f"mean {mean:.1f} m")
+            ax.legend(fontsize=8)
+        if not len(v):
+            ax.text(
+                0.5,
+                0.5,
+                "no segments drawn:\nthe paper's text gives the mean only",
+                ha="center",
+                va="center",
+                transform=ax.transAxes,
+            )
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel("thermalling radius (m)")
+        ax.set_ylabel("segments")
+    return _save(fig, path, "tracks: circling radius per thermalling segment (Fig. 8a, b)")
+
+
+def theta_hist(results: Results, jobs: Jobs, path: Path) -> Path | None:
+    """Time at each theta in the segments, reference and agent (paper Fig. 8c, d): bars from
+    the ground velocity (the paper's theta), dashed with the segment's drift removed."""
+    if "agent" not in results:
+        return None
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
+    for ax, (title, side, color) in zip(axes, _sides(results)):
+        ground, air = side.get("theta_ground"), side.get("theta_air")
+        if ground and sum(ground):
+            edges = np.linspace(-180.0, 180.0, len(ground) + 1)
+            ax.bar(
+                edges[:-1],
+                np.asarray(ground) / sum(ground),
+                width=np.diff(edges),
+                align="edge",
+                color=color,
+                label="ground velocity",
+            )
+            ax.stairs(np.asarray(air) / max(1, sum(air)), edges, color="k", ls="--", label="drift removed")
+            ax.legend(fontsize=8)
+        else:
+            ax.text(0.5, 0.5, "the paper: a peak around 180 deg", ha="center", va="center", transform=ax.transAxes)
+        peak = side.get("theta_peak_deg")
+        if peak is not None:
+            ax.axvline(peak, color="tab:red", lw=1)
+        ax.set_title(title, fontsize=10)
+        ax.set_xlim(-180, 180)
+        ax.set_xticks(range(-180, 181, 90))
+        ax.set_xlabel("theta (deg; 0 headwind, +-180 tailwind)")
+    axes[0].set_ylabel("fraction of the time")
+    return _save(fig, path, "tracks: theta in the thermalling segments (Fig. 8c, d)")
+
+
+def track_means(results: Results, jobs: Jobs, path: Path) -> Path | None:
+    """Mean and standard deviation over segments of V, radius, v_z and bank (paper Fig. 9)."""
+    if "agent" not in results:
+        return None
+    from thermalsoar.training.experiments.track_segments import STATS
+
+    fig, axes = plt.subplots(1, 4, figsize=(13, 3.8))
+    sides = _sides(results)
+    for ax, (key, label) in zip(axes, STATS[:4]):
+        for i, (_, side, color) in enumerate(sides):
+            s = side["stats"][key]
+            if s["mean"] is None:
+                ax.text(i, 0.5, "n/a", ha="center", va="center", transform=ax.get_xaxis_transform())
+                continue
+            ax.bar(i, s["mean"], yerr=s["std"] or 0.0, capsize=5, color=color)
+        ax.set_xticks([0, 1], ["reference", "agent"])
+        ax.set_xlim(-0.6, 1.6)
+        ax.set_title(label, fontsize=10)
+        ax.axhline(0.0, color="k", lw=0.8)
+    return _save(fig, path, "tracks: mean +- std over thermalling segments (Fig. 9)")
+
+
 FIGURES: dict[str, Callable[[Results, Jobs, Path], Path | None]] = {
     "learning_curves": learning_curves,
     "eta_vs_wind": eta_vs_wind,
@@ -221,4 +322,21 @@ FIGURES: dict[str, Callable[[Results, Jobs, Path], Path | None]] = {
     "thermal_grid": thermal_grid,
     "sensor_noise": sensor_noise,
     "wind_noise": wind_noise,
+    "radius_hist": radius_hist,
+    "theta_hist": theta_hist,
+    "track_means": track_means,
 }
+
+
+def _clusters_figure(name: str) -> Callable[[Results, Jobs, Path], Path | None]:
+    """A figure of :mod:`.cluster_plots`, imported when drawn (that module imports this one)."""
+
+    def draw(results: Results, jobs: Jobs, path: Path) -> Path | None:
+        from thermalsoar.training.experiments import cluster_plots
+
+        return cluster_plots.FIGURES[name](results, jobs, path)
+
+    return draw
+
+
+FIGURES.update({name: _clusters_figure(name) for name in ("cluster_sse", "cluster_tracks", "cluster_theta")})

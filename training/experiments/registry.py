@@ -41,6 +41,18 @@ if TYPE_CHECKING:
     from thermalsoar.training.experiments.claims import Measured, Verdict
 
 CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
+AGENT_DIR = Path(__file__).resolve().parent.parent / "agents"
+#: the shipped JSBSim agents: trained in a drifting thermal (the paper's), and fine-tuned in
+#: a ground-anchored one
+JSBSIM_AGENT = AGENT_DIR / "jsbsim_vulture" / "model.zip"
+JSBSIM_ANCHORED_AGENT = AGENT_DIR / "jsbsim_anchored" / "model.zip"
+#: why ``--plant jsbsim`` evaluates but does not train (see :func:`jsbsim_model`)
+JSBSIM_TRAINING = (
+    "training on JSBSim is not offered: the training experiments vary the paper's point-mass problem "
+    "(its formulation, dynamics 'paper'), and JSBSim flies about 700 simulated s per wall-clock second "
+    "on one core against the point mass's 10,000, so an equal budget would test far less learning; "
+    "--plant jsbsim runs the experiments that evaluate one trained agent"
+)
 
 #: simulated seconds per wall-clock second of one job on one core, by learner. PPO: the
 #: CPU-tuned batched recipe of ppo.yaml (configs/README.md measured 12,000 with a core
@@ -98,8 +110,21 @@ class Experiment:
     trains: bool = True
     #: for experiments without training: the model they evaluate (path from the repository root)
     model: str | None = None
+    #: for experiments without training: the agent ``--plant jsbsim`` evaluates instead
+    #: (default: :func:`jsbsim_model`'s choice)
+    jsbsim_model: str | None = None
     #: deviations from the paper and other things a reader must know, one sentence each
     notes: tuple[str, ...] = ()
+    #: an experiment with its own protocol instead of the variants' evaluation table (tracks):
+    #: ``run(experiment, out, **options) -> results``, or None (a dry run); the CLI calls it
+    #: in place of :func:`.runner.plan` and :func:`.runner.run`
+    run: Callable[..., dict[str, Any] | None] | None = None
+    #: save the policy at every learning-curve point (``RUN/snapshots/``, :mod:`.curve`)
+    snapshots: bool = False
+    #: an analysis of each finished job, ``"module:function"`` called as
+    #: ``function(job, run_dir, env_options) -> dict`` after the evaluation; its result goes
+    #: into the job's result as ``analysis`` (the clusters experiment's, :mod:`.clusters`)
+    analysis: str | None = None
 
     def __post_init__(self) -> None:
         names = [v.name for v in self.variants]
@@ -169,6 +194,26 @@ def merge(base: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, An
     return out
 
 
+def jsbsim_model(experiment: Experiment) -> str:
+    """The JSBSim agent an experiment without training evaluates with ``--plant jsbsim``.
+
+    Its own ``jsbsim_model`` if it names one; else the ground-anchored agent where the
+    experiment flies an anchored thermal (its model was trained in one, or a variant
+    evaluates in one), since only that agent learnt to hold against the wind; else the
+    drifting-thermal ``jsbsim_vulture``, which flies the paper's problem. Raises
+    ConfigError (:data:`JSBSIM_TRAINING`) for an experiment that trains.
+    """
+    if experiment.trains:
+        raise ConfigError(f"experiment {experiment.name!r}: {JSBSIM_TRAINING}")
+    if experiment.jsbsim_model is not None:
+        return experiment.jsbsim_model
+    from thermalsoar.training.policy import env_options_for
+
+    drifts = [env_options_for(experiment.model).get("thermal_drift")] if experiment.model else []
+    drifts += [v.eval_env.get("thermal_drift") for v in experiment.variants]
+    return str(JSBSIM_ANCHORED_AGENT if "anchored" in drifts else JSBSIM_AGENT)
+
+
 def variant_dict(experiment: Experiment, variant: Variant) -> dict[str, Any]:
     """The variant's training config as a mapping, before any budget sizing."""
     return merge(experiment.base(), variant.overrides)
@@ -212,9 +257,9 @@ def job_config(
 # -- lookup ----------------------------------------------------------------------------------------
 def experiments() -> dict[str, Experiment]:
     """Every registered experiment, by name, in the order the paper presents them."""
-    from thermalsoar.training.experiments import paper, robustness
+    from thermalsoar.training.experiments import interpretation, paper, robustness, tracks
 
-    found = [*paper.EXPERIMENTS, *robustness.EXPERIMENTS]
+    found = [*paper.EXPERIMENTS, *robustness.EXPERIMENTS, *interpretation.EXPERIMENTS, *tracks.EXPERIMENTS]
     return {e.name: e for e in found}
 
 

@@ -13,6 +13,7 @@ from collections import Counter
 from pathlib import Path
 from typing import Any
 
+from thermalsoar.training.experiments import policies
 from thermalsoar.training.experiments.claims import Measured
 from thermalsoar.training.experiments.curve import CURVE_FIELDS
 from thermalsoar.training.experiments.job import finite
@@ -108,6 +109,10 @@ def aggregate(experiment: Experiment, jobs: list[dict[str, Any]], meta: dict[str
                 "overall": _row(m, name, None),
                 "table": table,
                 "training": training,
+                # an experiment's own analysis (clusters): its summary rows, one per seed and row
+                "analysis": [
+                    {"seed": j["seed"], **row} for j in runs for row in (j.get("analysis") or {}).get("table", ())
+                ],
             }
         )
     verdicts = []
@@ -161,7 +166,56 @@ def write_tables(results: dict[str, Any], grouped: dict[str, list[dict[str, Any]
     return paths
 
 
-def readme(results: dict[str, Any], figures: list[Path]) -> str:
+def _analysis(r: dict[str, Any]) -> list[str]:
+    """The README's table of an experiment's own analysis (the variants' ``analysis`` rows)."""
+    rows = [{"variant": v["label"], **row} for v in r["variants"] for row in v.get("analysis") or ()]
+    if not rows:
+        return []
+    keys = list(rows[0])
+    lines = ["", "## Analysis", "", "| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
+    for row in rows:
+        cells = ["n/a" if x is None else f"{x:.3f}" if isinstance(x, float) else str(x) for x in map(row.get, keys)]
+        lines.append("| " + " | ".join(cells) + " |")
+    return lines
+
+
+def _policies(r: dict[str, Any], out: Path | None) -> list[str]:
+    """The README's list of the final policies and how to re-check one."""
+    placed = r.get("policies") or []
+    if not placed:
+        return []
+    labels = {v["name"]: v["label"] for v in r["variants"]}
+    lines = [
+        "",
+        "## Final policies",
+        "",
+        "The final policy of each trained job: its deterministic actor alone (no optimiser state, no replay "
+        "buffer) as ONNX, with the env options and the observation/action specification in its metadata, its "
+        "actions checked against the trained model's when exported.",
+        "",
+        "| variant | seed | policy |",
+        "|---|---|---|",
+    ]
+    for p in placed:
+        cell = f"[`{p['path']}`]({p['path']})" if p["path"] else "not on this machine (its run folder lacks it)"
+        lines.append(f"| {labels.get(p['variant'], p['variant'])} | {p['seed']} | {cell} |")
+    first = next((p for p in placed if p["path"]), None)
+    if first is not None:
+        where = first["path"]  # from this folder, or from the project's root when the folder is below it
+        if out is not None and Path(out).resolve().is_relative_to(Path.cwd().resolve()):
+            where = shown_path(Path(out) / first["path"])
+        stem = Path(first["path"]).stem
+        lines += [
+            "",
+            "Re-check a number without torch (the same seeded starts as above):",
+            "",
+            f"    thermalsoar evaluate {where} --winds {' '.join(f'{u:g}' for u in r['winds'])} "
+            f"--episodes {r['episodes']} --out runs/recheck-{stem}",
+        ]
+    return lines
+
+
+def readme(results: dict[str, Any], figures: list[Path], out: Path | None = None) -> str:
     r = results
     exp = r["experiment"]
     lines = [
@@ -172,7 +226,7 @@ def readme(results: dict[str, Any], figures: list[Path]) -> str:
         "Reproduce (resumes, skipping finished jobs):",
         "",
         f"    thermalsoar experiment {exp} --seeds {r['seeds']} --budget-s {r['budget_s']:g} "
-        f"--episodes {r['episodes']}",
+        f"--episodes {r['episodes']}" + (" --plant jsbsim" if r.get("plant") == "jsbsim" else ""),
         "",
     ]
     trains = any(v["training"] for v in r["variants"])
@@ -222,9 +276,18 @@ def readme(results: dict[str, Any], figures: list[Path]) -> str:
             for t in v["training"]:
                 rate = "n/a" if t["sim_s_per_wall_s"] is None else f"{t['sim_s_per_wall_s']:.0f}"
                 lines.append(f"| {v['label']} | {t['seed']} | {t['simulated_s']:.3g} | {t['wall_s']:.0f} | {rate} |")
+    lines += _analysis(r)
+    lines += _policies(r, out)
     if figures:
         lines += ["", "## Figures", ""] + [f"![{p.stem}]({p.name})" for p in figures]
-    lines += ["", "## Notes", ""] + [f"- {n}" for n in r["notes"]]
+    notes = list(r["notes"])
+    if r.get("plant") == "jsbsim":
+        notes.insert(
+            0,
+            f"Run with --plant jsbsim: the agent is `{r.get('model')}` on the JSBSim plant, whatever agent "
+            "the notes below name for the default run.",
+        )
+    lines += ["", "## Notes", ""] + [f"- {n}" for n in notes]
     lines += [
         "",
         "## Files",
@@ -234,8 +297,9 @@ def readme(results: dict[str, Any], figures: list[Path]) -> str:
         "- `curves.csv`: the learning curves, one row per evaluation point and seed "
         f"({', '.join(f'`{k}`' for k in ('length_frac', 'time_in_thermal_frac', 'eta_mean'))} and the "
         "training episodes' `train_*`)",
-        "- `runs/VARIANT/seed_K/`: the run folders (config.yaml, model.zip, curve.csv, result.json with every "
-        "evaluation episode); checkpoints and TensorBoard logs are not kept in git",
+        *(["- `policies/VARIANT-sSEED.onnx`: the final policies (above)"] if r.get("policies") else []),
+        "- `runs/VARIANT/seed_K/`: the run folders (config.yaml, model.zip, policy.onnx, curve.csv, result.json "
+        "with every evaluation episode, checkpoints, TensorBoard logs); not kept in git",
         "",
     ]
     return "\n".join(lines)
@@ -245,7 +309,8 @@ def write(experiment: Experiment, jobs: list[dict[str, Any]], out: Path, meta: d
     """Write every report file into ``out``; returns the aggregated results."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    results = aggregate(experiment, jobs, meta)
+    placed = policies.place(jobs, out) if experiment.trains else []
+    results = aggregate(experiment, jobs, {**meta, "policies": placed})
     grouped = by_variant(experiment, jobs)
     write_tables(results, grouped, out)
     figures: list[Path] = []
@@ -256,7 +321,7 @@ def write(experiment: Experiment, jobs: list[dict[str, Any]], out: Path, meta: d
             path = plots.FIGURES[name](results, grouped, out / f"{name}.png")
             if path is not None:
                 figures.append(path)
-    (out / "README.md").write_text(readme(results, figures))
+    (out / "README.md").write_text(readme(results, figures, out))
     ignore = out / ".gitignore"
     if not ignore.exists():  # run folders: keep the small files, not checkpoints, models or logs
         ignore.write_text("runs/**/checkpoints/\nruns/**/tb/\nruns/**/*.zip\nruns/**/.*.tmp\n")

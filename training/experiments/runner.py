@@ -23,12 +23,14 @@ from typing import Any
 
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.training.experiments.job import RESULT_NAME
-from thermalsoar.training.experiments.registry import Experiment, job_config
+from thermalsoar.training.experiments.registry import Experiment, job_config, jsbsim_model, shown_path
 
 #: wall-clock seconds per evaluation step of one job (policy + env on one core, the 200-200
 #: PPO policy: 1.9 ms measured with both cores shared by four processes), and the start-up of a
 #: job (imports, env, model)
 EVAL_S_PER_STEP = 1.5e-3
+#: what a JSBSim step adds (120 FDM steps of 1/120 s, configs/README.md)
+JSBSIM_S_PER_STEP = 1.4e-3
 JOB_START_S = 8.0
 CURVE_POINTS = 20
 CURVE_EPISODES = 5
@@ -50,6 +52,8 @@ class Plan:
     seeds: int
     budget_s: float
     episodes: int
+    #: "pointmass", or "jsbsim": an experiment without training evaluating a JSBSim agent
+    plant: str = "pointmass"
     pending: list[dict[str, Any]] = field(default_factory=list)
     finished: list[dict[str, Any]] = field(default_factory=list)
 
@@ -59,7 +63,8 @@ class Plan:
             return 0.0
         episode_s = 200.0
         train = self.budget_s if self.experiment.trains else 0.0
-        evaluation = self.episodes * len(self.experiment.winds) * episode_s * EVAL_S_PER_STEP
+        step_s = EVAL_S_PER_STEP + (JSBSIM_S_PER_STEP if self.plant == "jsbsim" else 0.0)
+        evaluation = self.episodes * len(self.experiment.winds) * episode_s * step_s
         return math.ceil(len(self.pending) / max(1, workers)) * (train + evaluation + JOB_START_S)
 
 
@@ -76,9 +81,14 @@ def plan(
     eval_seed: int = 0,
     curve_points: int = CURVE_POINTS,
     curve_episodes: int = CURVE_EPISODES,
+    plant: str = "pointmass",
 ) -> Plan:
     """The jobs of ``experiment`` with these settings; configs are validated here, before
-    anything starts, so a bad override fails in the first second."""
+    anything starts, so a bad override fails in the first second.
+
+    ``plant="jsbsim"``: an experiment without training evaluates the JSBSim agent of
+    :func:`~.registry.jsbsim_model` (or ``model``, which must be a JSBSim one); for a
+    training experiment a ConfigError says why that is not offered."""
     import json
 
     if seeds < 1:
@@ -88,9 +98,21 @@ def plan(
         raise ConfigError(f"--episodes must be >= 1, got {episodes}")
     if curve_points < 1 or curve_episodes < 1:
         raise ConfigError("curve points and episodes must be >= 1")
+    if plant not in ("pointmass", "jsbsim"):
+        raise ConfigError(f"--plant must be 'pointmass' or 'jsbsim', got {plant!r}")
+    if plant == "jsbsim":
+        model = model or jsbsim_model(experiment)  # a training experiment: ConfigError
+        from thermalsoar.training.policy import env_options_for
+
+        trained_on = env_options_for(model).get("plant", "pointmass")
+        if trained_on != "jsbsim":
+            raise ConfigError(
+                f"--plant jsbsim evaluates a JSBSim agent; {shown_path(model)} was trained on {trained_on!r} "
+                "(fly a point-mass agent on JSBSim with 'thermalsoar evaluate MODEL --plant jsbsim')"
+            )
     chosen = [experiment.variant(v) for v in variants] if variants else list(experiment.variants)
     out = Path(out).resolve()
-    p = Plan(experiment, out, seeds if experiment.trains else 1, float(budget_s), episodes)
+    p = Plan(experiment, out, seeds if experiment.trains else 1, float(budget_s), episodes, plant)
     for variant in chosen:
         for seed in range(p.seeds):
             run = out / "runs" / variant.name / (f"seed_{seed}" if experiment.trains else "eval")
@@ -110,7 +132,9 @@ def plan(
                     "interval_s": p.budget_s / curve_points,
                     "episodes": curve_episodes,
                     "wind_mps": experiment.curve_wind_mps,
+                    "snapshots": experiment.snapshots,
                 },
+                "analysis": experiment.analysis,
             }
             if experiment.trains:
                 job["config"] = job_config(experiment, variant, seed, p.budget_s, rate_scale).to_dict()
@@ -239,6 +263,9 @@ def run(
     def done(job: dict[str, Any], result: dict[str, Any]) -> None:
         import json
 
+        from thermalsoar.training.experiments import policies
+
+        policies.receive(result, Path(job["run_dir"]))  # a remote worker's policy file
         path = Path(job["run_dir"]) / RESULT_NAME  # also written by the job; again for a remote worker's
         path.parent.mkdir(parents=True, exist_ok=True)
         write_atomic(path, lambda f: f.write_text(json.dumps(result, indent=1)))
@@ -263,6 +290,7 @@ def run(
         "budget_s": p.budget_s,
         "seeds": p.seeds,
         "episodes": p.episodes,
+        "plant": p.plant,
         "backend": backend,
         "workers": workers,
         "command_wall_s": round(time.monotonic() - t0, 1),

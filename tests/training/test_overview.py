@@ -1,0 +1,114 @@
+"""``thermalsoar experiment --overview`` and ``--plant jsbsim``."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import pytest
+
+from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training import cli
+from thermalsoar.training.experiments import overview, registry, runner
+
+EXPERIMENTS = registry.experiments()
+
+
+def _results(path: Path, claims: list[dict], **meta) -> None:
+    path.mkdir(parents=True)
+    data = {"claims": claims, "variants": [{"name": "a", "training": meta.pop("training", [])}], **meta}
+    (path / "results.json").write_text(json.dumps(data))
+
+
+def _rows(text: str) -> list[list[str]]:
+    table = text.split("## Claims")[1].split("\n\n")[1]
+    return [[c.strip() for c in line.strip("|").split(" | ")] for line in table.splitlines()[2:]]
+
+
+def test_overview_lists_every_claim_of_every_experiment_and_marks_missing_ones_not_run(tmp_path):
+    rewards, robustness = EXPERIMENTS["rewards"], EXPERIMENTS["robustness"]
+    first, second = rewards.claims[0].paper, rewards.claims[1].paper
+    _results(
+        tmp_path / "rewards",
+        [
+            {"paper": first, "held": True, "measured": "length 0.04"},
+            {"paper": second, "held": None, "measured": "vz_center not run"},
+        ],
+        seeds=2,
+        budget_s=3.0,
+        episodes=5,
+        training=[{"seed": 0}],
+    )
+    gusts = robustness.claims[-1].paper
+    _results(
+        tmp_path / "robustness-jsbsim",
+        [{"paper": gusts, "held": False, "measured": "climb | 0.1"}],
+        episodes=20,
+        model="training/agents/jsbsim_vulture/model.zip",
+    )
+    assert cli.main(["experiment", "--overview", "--out", str(tmp_path)]) == 0
+    text = (tmp_path / "README.md").read_text()
+    assert text.startswith("# The paper's experiments: measured results\n\nEach folder holds")
+    rows = _rows(text)
+    assert len(rows) == sum(max(1, len(e.claims)) for e in EXPERIMENTS.values())
+    for exp in EXPERIMENTS.values():
+        assert any(exp.name in r[0] for r in rows), exp.name
+        for claim in exp.claims:
+            assert any(r[2] == claim.paper for r in rows if exp.name in r[0]), claim.paper
+    by_claim = {(r[0], r[2]): r[3:] for r in rows}
+    assert by_claim[("[`rewards`](rewards/README.md)", first)] == ["length 0.04", "held", "not run", "not run"]
+    assert by_claim[("[`rewards`](rewards/README.md)", second)] == ["not run"] * 4  # its variant was not run
+    assert by_claim[("`robustness`", gusts)] == ["not run", "not run", "climb \\| 0.1", "not held"]
+    untouched = [r for r in rows if "rewards" not in r[0] and r[2] != gusts]
+    assert untouched and all(r[3:] == ["not run"] * 4 for r in untouched)
+    runs = text.split("## Runs")[1]
+    assert "| `rewards` | Fig. 4 | 2 seeds x 3 s of training per variant, 5 episodes per u | not run |" in runs
+    assert "| `robustness` | Fig. 6 | not run | `jsbsim_vulture`, evaluated only, 20 episodes per u |" in runs
+
+
+def test_overview_refuses_a_name_and_reports_broken_results(tmp_path, capsys):
+    assert cli.main(["experiment", "rewards", "--overview", "--out", str(tmp_path)]) == 2
+    assert "give no NAME" in capsys.readouterr().err
+    (tmp_path / "memory").mkdir()
+    (tmp_path / "memory" / "results.json").write_text("{not json")
+    with pytest.raises(ConfigError, match=r"memory.*not valid JSON"):
+        overview.write(tmp_path)
+
+
+def test_plant_jsbsim_evaluates_the_jsbsim_agent_into_its_own_folder(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # the default output folder is relative: nothing may be written
+    robustness = EXPERIMENTS["robustness"]
+    assert registry.jsbsim_model(robustness) == str(registry.JSBSIM_AGENT)
+    assert cli.main(["experiment", "robustness", "--plant", "jsbsim", "--dry-run"]) == 0
+    printed = capsys.readouterr().out
+    assert "results/experiments/robustness-jsbsim/runs/nominal/eval" in printed
+    p = runner.plan(robustness, tmp_path / "r", episodes=1, plant="jsbsim")
+    assert {j["model"] for j in p.pending} == {str(registry.JSBSIM_AGENT.resolve())}
+    assert p.plant == "jsbsim" and p.estimate_s(1) > runner.plan(robustness, tmp_path / "r", episodes=1).estimate_s(1)
+    assert not os.listdir(tmp_path)
+    # a point-mass agent is refused by name; a training experiment with the reason
+    assert cli.main(["experiment", "robustness", "--plant", "jsbsim", "--model", robustness.model, "--dry-run"]) == 2
+    assert "trained on 'pointmass'" in capsys.readouterr().err
+    assert cli.main(["experiment", "rewards", "--plant", "jsbsim", "--dry-run"]) == 2
+    err = capsys.readouterr().err
+    assert "training on JSBSim is not offered" in err and len(err.splitlines()) == 1
+
+
+def test_an_experiment_in_an_anchored_thermal_gets_the_anchored_jsbsim_agent():
+    base = EXPERIMENTS["robustness"]
+    anchored = registry.Experiment(
+        "x",
+        "",
+        "",
+        "",
+        (registry.Variant("a", "a", eval_env={"thermal_drift": "anchored"}),),
+        (3.0,),
+        (),
+        (),
+        dict,
+        trains=False,
+        model=base.model,
+    )
+    assert registry.jsbsim_model(anchored) == str(registry.JSBSIM_ANCHORED_AGENT)
+    assert Path(registry.JSBSIM_ANCHORED_AGENT).is_file() and Path(registry.JSBSIM_AGENT).is_file()

@@ -1,0 +1,140 @@
+"""``thermalsoar experiment --overview``: the table of every claim of every experiment.
+
+``results/experiments/README.md`` is generated here from each registered experiment's
+``results.json``: one row per claim, with what was measured on the paper's formulation
+(the folder ``NAME/``) and on the JSBSim plant (``NAME-jsbsim/``, written by
+``thermalsoar experiment NAME --plant jsbsim``) and whether the claim held on each, then
+the seeds, budgets and episodes behind each experiment's numbers. An experiment, or a
+claim, without results reads "not run", so the page always lists everything registered.
+Rerun the command after any experiment to bring the page up to date; edit this module,
+not the page.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training.experiments.registry import Experiment
+
+DEFAULT_OUT = Path("results") / "experiments"
+JSBSIM_SUFFIX = "-jsbsim"
+NOT_RUN = "not run"
+HELD = {True: "held", False: "not held", None: NOT_RUN}
+INTRO = (
+    "# The paper's experiments: measured results",
+    "",
+    "Each folder holds one experiment's `README.md`, with the paper's claims beside the measured numbers and "
+    "whether each held, plus `results.json`/`.csv`, `curves.csv`, figures and, for the experiments that train, "
+    "the final policies (`policies/*.onnx`, flown by `thermalsoar evaluate`). `thermalsoar experiment NAME` "
+    "writes them (with `--plant jsbsim`, into `NAME-jsbsim/`: the experiments that evaluate one trained agent, "
+    "flown with a shipped JSBSim agent); the README at the top of the project tells how to run them. This page "
+    "is generated from their `results.json` files by `thermalsoar experiment --overview`.",
+)
+OUTRO = (
+    "Rerun with more seeds and budget (`--seeds 3 --budget-s 1200` or a Ray cluster via `--address`); "
+    "finished jobs are skipped. Then `thermalsoar experiment --overview` rewrites this page."
+)
+
+
+def load(folder: Path) -> dict[str, Any] | None:
+    """An experiment's results (None when it has not been run there)."""
+    path = Path(folder) / "results.json"
+    if not path.is_file():
+        return None
+    try:
+        return json.loads(path.read_text())
+    except ValueError as exc:
+        raise ConfigError(f"{path} is not valid JSON ({exc}); rerun its experiment to rewrite it") from None
+
+
+def _claim(results: dict[str, Any] | None, paper: str) -> dict[str, Any] | None:
+    for c in (results or {}).get("claims") or ():
+        if c.get("paper") == paper:
+            return c
+    return None
+
+
+def _cell(text: Any) -> str:
+    """Table-safe text: one line, no column breaks."""
+    return " ".join(str(text).split()).replace("|", "\\|")
+
+
+def _measured(claim: dict[str, Any] | None) -> tuple[str, str]:
+    if claim is None:
+        return NOT_RUN, NOT_RUN
+    held = claim.get("held")
+    measured = claim.get("measured")
+    return (_cell(measured) if held is not None and measured else NOT_RUN), HELD[held]
+
+
+def runs(results: dict[str, Any] | None) -> str:
+    """What an experiment's numbers rest on: seeds and training budget, or the agent
+    evaluated, and the evaluation episodes."""
+    if results is None:
+        return NOT_RUN
+    episodes = results.get("episodes")
+    per_u = f"{episodes} episodes per u" if episodes is not None else "episodes n/a"
+    trained = any(v.get("training") for v in results.get("variants") or ())
+    if trained:
+        budget = results.get("budget_s")
+        wall = f"{budget:g} s" if isinstance(budget, (int, float)) else "n/a"
+        seeds = results.get("seeds")
+        count = f"{seeds} seed{'' if seeds == 1 else 's'}" if seeds is not None else "n/a seeds"
+        return f"{count} x {wall} of training per variant, {per_u}"
+    model = results.get("model")
+    agent = f"`{Path(model).parent.name or model}`" if model else "one agent"
+    return f"{agent}, evaluated only, {per_u}"
+
+
+def render(experiments: list[Experiment], out: Path) -> str:
+    out = Path(out)
+    lines = [
+        *INTRO,
+        "",
+        "## Claims",
+        "",
+        "| experiment | paper | claim | measured (paper formulation) | held | measured (JSBSim) | held |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    found = {}
+    for exp in experiments:
+        point, jsbsim = load(out / exp.name), load(out / f"{exp.name}{JSBSIM_SUFFIX}")
+        found[exp.name] = (point, jsbsim)
+        name = f"[`{exp.name}`]({exp.name}/README.md)" if point is not None else f"`{exp.name}`"
+        for claim in exp.claims or ():
+            pm, pm_held = _measured(_claim(point, claim.paper))
+            js, js_held = _measured(_claim(jsbsim, claim.paper))
+            lines.append(f"| {name} | {exp.figure} | {_cell(claim.paper)} | {pm} | {pm_held} | {js} | {js_held} |")
+        if not exp.claims:
+            lines.append(f"| {name} | {exp.figure} | (no claims: {_cell(exp.title)}) | | | | |")
+    lines += [
+        "",
+        "'held' and 'not held' are the claims' tests on the measured numbers (each experiment's README gives the "
+        "test and its thresholds); 'not run': no results for that experiment, plant or claim's variants yet.",
+        "",
+        "## Runs",
+        "",
+        "| experiment | paper | paper formulation | JSBSim |",
+        "|---|---|---|---|",
+    ]
+    for exp in experiments:
+        point, jsbsim = found[exp.name]
+        lines.append(f"| `{exp.name}` | {exp.figure} | {runs(point)} | {runs(jsbsim)} |")
+    lines += ["", OUTRO, ""]
+    return "\n".join(lines)
+
+
+def write(out: Path = DEFAULT_OUT, experiments: list[Experiment] | None = None) -> Path:
+    """Write ``OUT/README.md`` for ``experiments`` (default: every registered one)."""
+    from thermalsoar.training.experiments import registry
+
+    if experiments is None:
+        experiments = list(registry.experiments().values())
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "README.md"
+    path.write_text(render(experiments, out))
+    return path

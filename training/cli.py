@@ -25,6 +25,7 @@ COMMAND_MODULES = (
     "thermalsoar.training.train",
     "thermalsoar.training.evaluate",
     "thermalsoar.training.experiments.cli",
+    "thermalsoar.training.experiments.sweep",
     "thermalsoar.training.export",
     "thermalsoar.hil.sitl_cli",
 )

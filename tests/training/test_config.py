@@ -10,7 +10,10 @@ from thermalsoar.training.config import from_dict, load_config, save_config
 CONFIGS = Path(__file__).resolve().parents[2] / "training" / "configs"
 
 
-@pytest.mark.parametrize("path", sorted(CONFIGS.glob("*.yaml")), ids=lambda p: p.name)
+# sweep_*.yaml are search spaces of `thermalsoar sweep`, not training configs (tests/training/test_sweep.py)
+@pytest.mark.parametrize(
+    "path", sorted(p for p in CONFIGS.glob("*.yaml") if not p.name.startswith("sweep_")), ids=lambda p: p.name
+)
 def test_shipped_configs_load(path):
     cfg = load_config(path)
     assert cfg.budget > 0

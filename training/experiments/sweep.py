@@ -1,0 +1,354 @@
+"""``thermalsoar sweep CONFIG --space SPACE.yaml``: a hyperparameter search on the experiments' machinery.
+
+The paper tuned its learning rate, learner (DDPG/PPO), number of layers and layer size
+(Methods; ``training/configs/sweep_paper.yaml`` is that space here). A sweep samples
+trials from a space (:mod:`.space`), and each trial is one job of :mod:`.job`, as an
+experiment's variant is: the config with the trial's values, sized for a wall-clock budget
+(:func:`~.registry.sized`), trained, its final policy exported, then evaluated on seeded
+episodes (base seed 0, the same starts for every trial) at the config's monitor wind or
+``--winds``. The jobs go through :func:`~.runner.fan_out`: Ray tasks of one CPU each on a
+local instance or a cluster (``--address``), or a local process pool (``--address
+local``, or without Ray). These are plain Ray tasks, as the experiments use, not Ray
+Tune trials: a random or grid search needs none of Tune's schedulers, Tune would bring
+pandas and pyarrow (``ray[tune]``), and its own trial checkpoints would duplicate the
+jobs' resuming (a killed trial resumes from its checkpoint, a finished one is skipped:
+``runs/TRIAL/result.json``).
+
+A trial's folder is named after its index and a digest of its config and budget, so a
+rerun of the same command skips what is done, a larger ``--trials`` with the same seed
+adds trials, and a changed space or config never reuses a stale result.
+
+Written to the output folder (:mod:`.sweep_report`): ``results.json`` and ``results.csv`` (trials ranked by the
+metric), ``sweep.png`` (the metric against each hyperparameter), ``README.md`` with the
+best config, ``best.yaml`` (the best trial's config, unsized: train it with ``thermalsoar
+train``) and ``best.onnx`` (its final policy).
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training.experiments import space as sp
+from thermalsoar.training.experiments.registry import shown_path
+
+#: what a trial is ranked by (higher is better), from its evaluation
+METRICS = {
+    "eta": "soaring efficiency eta",
+    "climb": "climb rate (m/s)",
+    "in_thermal": "time within 80 m (fraction)",
+    "length": "episode length / episode duration",
+}
+CURVE_POINTS = 4
+CURVE_EPISODES = 2
+
+
+@dataclass
+class Sweep:
+    config: Path
+    space_file: Path
+    space: tuple[sp.Dimension, ...]
+    out: Path
+    budget_s: float
+    episodes: int
+    winds: list[float]
+    metric: str
+    seed: int
+    grid: bool
+    trials: list[dict[str, Any]] = field(default_factory=list)  # name, index, params, config (unsized)
+    pending: list[dict[str, Any]] = field(default_factory=list)
+    finished: list[dict[str, Any]] = field(default_factory=list)
+
+    def estimate_s(self, workers: int) -> float:
+        from thermalsoar.training.experiments.runner import EVAL_S_PER_STEP, JOB_START_S
+
+        one = self.budget_s + self.episodes * len(self.winds) * 200.0 * EVAL_S_PER_STEP + JOB_START_S
+        return math.ceil(len(self.pending) / max(1, workers)) * one if self.pending else 0.0
+
+
+def _digest(data: Any) -> str:
+    return hashlib.sha256(json.dumps(data, sort_keys=True, default=str).encode()).hexdigest()[:8]
+
+
+def plan(
+    config: str | Path,
+    space_path: str | Path,
+    out: str | Path,
+    *,
+    trials: int | None = None,
+    budget_s: float = 300.0,
+    episodes: int = 20,
+    winds: list[float] | None = None,
+    metric: str = "eta",
+    seed: int = 0,
+    rate_scale: float = 1.0,
+    curve_points: int = CURVE_POINTS,
+    curve_episodes: int = CURVE_EPISODES,
+) -> Sweep:
+    """The sweep's trials and their jobs, every config validated before anything runs."""
+    from thermalsoar.training.config import from_dict, load_config
+    from thermalsoar.training.experiments.job import RESULT_NAME
+    from thermalsoar.training.experiments.registry import sized
+
+    if not (budget_s > 0 and math.isfinite(budget_s)):
+        raise ConfigError(f"--budget-s must be > 0, got {budget_s}")
+    if episodes < 1 or curve_points < 1 or curve_episodes < 1:
+        raise ConfigError("--episodes, curve points and curve episodes must be >= 1")
+    if metric not in METRICS:
+        raise ConfigError(f"--metric must be one of {list(METRICS)}, got {metric!r}")
+    cfg = load_config(config)
+    base = cfg.to_dict()
+    dims = sp.load(space_path)
+    sp.check(base, dims)
+    wind = cfg.monitor.wind_mps if cfg.monitor is not None else 3.0
+    winds = [float(u) for u in (winds or [wind])]
+    if any(not 0.0 <= u <= 20.0 for u in winds):
+        raise ConfigError(f"--winds must be in [0, 20] m/s, got {winds}")
+    out = Path(out).resolve()
+    s = Sweep(
+        Path(config),
+        Path(space_path),
+        dims,
+        out,
+        float(budget_s),
+        int(episodes),
+        winds,
+        metric,
+        int(seed),
+        sp.is_grid(dims),
+    )
+    for index, params in enumerate(sp.trials(dims, trials, seed)):
+        data = sp.apply(base, params)
+        name = f"t{index:03d}-{_digest([data, s.budget_s])}"
+        job_data = sized(data, s.budget_s, rate_scale)
+        job_data["name"] = f"sweep-{name}"
+        try:
+            from_dict(data)
+            job_cfg = from_dict(job_data)
+        except ConfigError as exc:
+            raise ConfigError(f"sweep trial {index} ({params}): {exc}") from None
+        s.trials.append({"name": name, "index": index, "params": params, "config": data})
+        run = out / "runs" / name
+        job = {
+            "experiment": "sweep",
+            "variant": name,
+            "seed": job_cfg.seed,
+            "budget_s": s.budget_s,
+            "run_dir": str(run),
+            "episodes": s.episodes,
+            "winds": winds,
+            "eval_seed": 0,
+            "eval_env": {},
+            "config": job_cfg.to_dict(),
+            "model": None,
+            "curve": {"interval_s": s.budget_s / curve_points, "episodes": curve_episodes, "wind_mps": wind},
+        }
+        if (run / RESULT_NAME).is_file():
+            s.finished.append(json.loads((run / RESULT_NAME).read_text()))
+        else:
+            s.pending.append(job)
+    return s
+
+
+# -- scores ----------------------------------------------------------------------------------------
+def scores(result: dict[str, Any]) -> dict[str, float | None]:
+    """A trial's figures over its evaluation winds (each metric's mean over the winds)."""
+    table = result["evaluation"]["table"]
+
+    def mean(key: str) -> float | None:
+        xs = [r.get(key) for r in table]
+        xs = [x for x in xs if isinstance(x, (int, float)) and math.isfinite(x)]
+        return sum(xs) / len(xs) if xs else None
+
+    episodes = result["evaluation"]["episodes"]
+    length = [r["duration_s"] / result["episode_s"] for r in episodes if r.get("duration_s") is not None]
+    return {
+        "eta": mean("eta_mean"),
+        "climb": mean("climb_mean_mps"),
+        "in_thermal": mean("time_in_thermal_mean"),
+        "length": sum(length) / len(length) if length else None,
+    }
+
+
+def ranking(s: Sweep, results: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """One row per finished trial of this sweep, best first (trials without a score last)."""
+    by_name = {r["variant"]: r for r in results}
+    rows = []
+    for t in s.trials:
+        r = by_name.get(t["name"])
+        if r is None:
+            continue
+        training = r.get("training") or {}
+        rows.append(
+            {
+                "trial": t["name"],
+                "params": t["params"],
+                **scores(r),
+                "per_wind": [
+                    {"wind_mps": w["wind_mps"], "eta": w.get("eta_mean"), "climb_mps": w.get("climb_mean_mps")}
+                    for w in r["evaluation"]["table"]
+                ],
+                "simulated_s": training.get("simulated_s"),
+                "train_wall_s": training.get("wall_s"),
+                "budget_s": r.get("budget_s"),
+                "episodes_per_wind": r["evaluation"].get("episodes_per_wind"),
+            }
+        )
+    rows.sort(key=lambda row: (row[s.metric] is None, -(row[s.metric] or 0.0)))
+    for rank, row in enumerate(rows, 1):
+        row["rank"] = rank
+    return rows
+
+
+def shown_value(v: Any) -> str:
+    """A trial's value as tables and logs show it."""
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    return json.dumps(v) if isinstance(v, (list, dict)) else str(v)
+
+
+# -- one command -----------------------------------------------------------------------------------
+def run(s: Sweep, *, address: str | None = None, workers: int | None = None, log=print) -> dict[str, Any]:
+    """Run the sweep's pending trials and write the report."""
+    from thermalsoar.training.callbacks import write_atomic
+    from thermalsoar.training.experiments import policies, runner
+    from thermalsoar.training.experiments.job import RESULT_NAME, run_job
+
+    workers = workers or runner.available_cores()
+    log(
+        f"sweep {s.out.name}: {len(s.pending)} trial(s) to run, {len(s.finished)} already finished; "
+        f"{workers} slot(s), about {s.estimate_s(workers) / 60:.1f} min"
+    )
+    finished, failures = list(s.finished), []
+    params = {t["name"]: t["params"] for t in s.trials}
+    t0 = time.monotonic()
+
+    def done(job: dict[str, Any], result: dict[str, Any]) -> None:
+        run_dir = Path(job["run_dir"])
+        policies.receive(result, run_dir)
+        path = run_dir / RESULT_NAME
+        path.parent.mkdir(parents=True, exist_ok=True)
+        text = json.dumps(result, indent=1)
+        write_atomic(path, lambda p: p.write_text(text))
+        finished.append(result)
+        value = scores(result)[s.metric]
+        shown = ", ".join(f"{k}={shown_value(v)}" for k, v in params[job["variant"]].items())
+        log(f"  {job['variant']}: {s.metric} {'n/a' if value is None else f'{value:+.3f}'} ({shown})")
+
+    def failed(job: dict[str, Any], tb: str) -> None:
+        failures.append(job["variant"])
+        log(f"  {job['variant']} FAILED:\n{tb}")
+
+    backend = runner.fan_out(run_job, s.pending, address=address, workers=workers, on_result=done, on_error=failed)
+    meta = {
+        "space_file": shown_path(s.space_file),
+        "backend": backend,
+        "workers": workers,
+        "command_wall_s": round(time.monotonic() - t0, 1),
+        "failed": failures,
+    }
+    from thermalsoar.training.experiments.sweep_report import write
+
+    data = write(s, finished, meta)
+    best = data["best"]
+    if best is not None:
+        log(f"best: {best['trial']} {s.metric} {best[s.metric]:+.3f}; written to {s.out}")
+    else:
+        log(f"no trial finished; written to {s.out}")
+    return data
+
+
+def _handler(args: argparse.Namespace) -> int:
+    from thermalsoar.training.experiments import runner
+
+    if args.workers is not None and args.workers < 1:
+        raise ConfigError(f"--workers must be >= 1, got {args.workers}")
+    default = Path("results") / "sweeps" / f"{Path(args.config).stem}-{Path(args.space).stem}"
+    s = plan(
+        args.config,
+        args.space,
+        Path(args.out) if args.out else default,
+        trials=args.trials,
+        budget_s=args.budget_s,
+        episodes=args.episodes,
+        winds=args.winds,
+        metric=args.metric,
+        seed=args.seed,
+        rate_scale=args.rate_scale,
+        curve_points=args.curve_points,
+        curve_episodes=args.curve_episodes,
+    )
+    if args.dry_run:
+        workers = args.workers or runner.available_cores()
+        print(
+            f"sweep {s.out.name}: {len(s.trials)} trial(s) ({'grid' if s.grid else 'random'}), "
+            f"{len(s.pending)} to run, {len(s.finished)} finished; about {s.estimate_s(workers) / 60:.1f} min "
+            f"on {workers} slot(s)"
+        )
+        for t in s.trials:
+            print(f"  {t['name']}: " + ", ".join(f"{k}={shown_value(v)}" for k, v in t["params"].items()))
+        return 0
+    data = run(s, address=args.address, workers=args.workers)
+    return 1 if data.get("failed") else 0
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    p = subparsers.add_parser(
+        "sweep",
+        help="hyperparameter search: train and evaluate trials sampled from a space (Ray or a local pool)",
+        description="Sample trials from SPACE.yaml (dotted config keys mapped to {choice: [...]}, {uniform: [lo, hi]}, "
+        "{loguniform: [lo, hi]} or {randint: [lo, hi]}; a grid when all are choices), train each for a wall-clock "
+        "budget, evaluate it, and write the trials ranked, a figure, README.md and the best config as best.yaml. "
+        "Rerunning skips finished trials.",
+    )
+    p.add_argument("config", help="the training config the trials vary (e.g. training/configs/paper.yaml)")
+    p.add_argument(
+        "--space", required=True, metavar="SPACE.yaml", help="the search space (training/configs/sweep_paper.yaml)"
+    )
+    p.add_argument(
+        "--trials",
+        type=int,
+        help=f"trials to sample (default {sp.DEFAULT_TRIALS}; a space of choices only: the whole grid, or a subset)",
+    )
+    p.add_argument("--budget-s", type=float, default=300.0, help="wall-clock training seconds per trial (default 300)")
+    p.add_argument("--episodes", type=int, default=20, help="evaluation episodes per wind speed (default 20)")
+    p.add_argument(
+        "--winds", type=float, nargs="+", help="evaluation wind speeds, m/s (default: the config's monitor wind)"
+    )
+    p.add_argument("--metric", choices=tuple(METRICS), default="eta", help="what ranks the trials (default eta)")
+    p.add_argument("--seed", type=int, default=0, help="the sampling seed (default 0)")
+    p.add_argument(
+        "--address",
+        help="Ray cluster to join ('auto', 'ray://host:10001'); 'local': a process pool instead of Ray; "
+        "default: a local Ray instance",
+    )
+    p.add_argument("--workers", type=int, help="parallel trials on a local instance or pool (default: available cores)")
+    p.add_argument("--out", help="output folder (default results/sweeps/CONFIG-SPACE)")
+    p.add_argument(
+        "--rate-scale",
+        type=float,
+        default=1.0,
+        help="this machine's speed against the reference rates that size curricula (default 1)",
+    )
+    p.add_argument(
+        "--curve-points",
+        type=int,
+        default=CURVE_POINTS,
+        help=f"learning-curve points per trial (default {CURVE_POINTS})",
+    )
+    p.add_argument(
+        "--curve-episodes",
+        type=int,
+        default=CURVE_EPISODES,
+        help=f"episodes per learning-curve point (default {CURVE_EPISODES})",
+    )
+    p.add_argument("--dry-run", action="store_true", help="list the trials and the time estimate, run nothing")
+    p.set_defaults(func=_handler)
+    return p

@@ -1,0 +1,182 @@
+"""A sweep's report: the trials ranked (results.json, results.csv), the metric against each
+hyperparameter (sweep.png), README.md with the best config, and the best trial's config
+(best.yaml, unsized: the full curriculum) and final policy (best.onnx).
+
+Everything is recomputed from the trials' ``result.json`` files, so the report always
+covers every trial of the sweep finished so far.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import shutil
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from thermalsoar.training.experiments import space as sp
+from thermalsoar.training.experiments.registry import shown_path
+from thermalsoar.training.experiments.sweep import METRICS, Sweep, ranking, shown_value
+
+
+def figure(s: Sweep, rows: list[dict[str, Any]], path: Path) -> Path | None:
+    """The metric against each hyperparameter, one panel each, the best trial marked."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from matplotlib.ticker import NullFormatter
+
+    scored = [r for r in rows if r[s.metric] is not None]
+    if not scored:
+        return None
+    fig, axes = plt.subplots(1, len(s.space), figsize=(4.2 * len(s.space), 3.8), squeeze=False)
+    y = np.array([r[s.metric] for r in scored], float)
+    for ax, d in zip(axes[0], s.space):
+        numbers = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in d.values)
+        if d.form == "choice" and not numbers:  # names or lists: one position each
+            labels = [shown_value(v) for v in d.values]
+            x = np.array([labels.index(shown_value(r["params"][d.key])) for r in scored], float)
+            ax.set_xticks(range(len(labels)), labels, rotation=20 if len(labels) > 3 else 0)
+            ax.set_xlim(-0.5, len(labels) - 0.5)
+        else:
+            x = np.array([r["params"][d.key] for r in scored], float)
+            ticks = np.array(sorted(d.values), float) if d.form == "choice" else None
+            if d.form == "loguniform" or (d.form == "choice" and ticks[0] > 0 and ticks[-1] / ticks[0] >= 20):
+                ax.set_xscale("log")
+                ax.xaxis.set_minor_formatter(NullFormatter())
+                if ticks is None:
+                    ticks = np.geomspace(*d.values, 4)
+            if ticks is not None:
+                ax.set_xticks(ticks, [f"{t:.2g}" for t in ticks])
+            if d.form != "choice":  # the whole searched range, a little margin either side
+                low, high = d.values
+                pad = (high / low) ** 0.05 if d.form == "loguniform" else None
+                ax.set_xlim(
+                    *((low / pad, high * pad) if pad else (low - 0.05 * (high - low), high + 0.05 * (high - low)))
+                )
+        ax.scatter(x, y, color="C0", alpha=0.8)
+        ax.scatter(x[:1], y[:1], color="C3", marker="*", s=160, zorder=3, label="best")
+        ax.set_xlabel(d.key)
+        ax.set_ylabel(METRICS[s.metric])
+    axes[0][0].legend(fontsize=8)
+    fig.suptitle(
+        f"sweep {s.out.name}: {len(scored)} trial(s), {s.budget_s:g} s each, u = "
+        f"{', '.join(f'{u:g}' for u in s.winds)} m/s"
+    )
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _readme(s: Sweep, rows: list[dict[str, Any]], meta: dict[str, Any], has_figure: bool, has_policy: bool) -> str:
+    keys = [d.key for d in s.space]
+    winds = " ".join(f"{u:g}" for u in s.winds)
+    lines = [
+        f"# Sweep `{s.out.name}`: {shown_path(s.config)}",
+        "",
+        f"{len(s.trials)} trial(s) ({'grid' if s.grid else f'random, seed {s.seed}'}), each trained for "
+        f"{s.budget_s:g} s of wall-clock time and evaluated on {s.episodes} seeded episodes per wind speed at "
+        f"u = {', '.join(f'{u:g}' for u in s.winds)} m/s; ranked by {METRICS[s.metric]} (mean over the winds). "
+        f"Ran on {meta['workers']} slot(s) ({meta['backend']}); this command took {meta['command_wall_s']:.0f} s.",
+        "",
+        "Reproduce (resumes, skipping finished trials):",
+        "",
+        f"    thermalsoar sweep {shown_path(s.config)} --space {meta['space_file']} --trials {len(s.trials)} "
+        f"--budget-s {s.budget_s:g} --episodes {s.episodes} --winds {winds} --metric {s.metric} --seed {s.seed}",
+        "",
+        "## Space",
+        "",
+        "| key | searched |",
+        "|---|---|",
+        *(f"| `{d.key}` | {d.describe()} |" for d in s.space),
+    ]
+    if meta["failed"]:
+        lines += ["", f"**Failed trials** (rerun the command to retry): {', '.join(meta['failed'])}"]
+    if rows and rows[0][s.metric] is not None:
+        best = rows[0]
+        lines += ["", "## Best trial", "", f"`{best['trial']}`: {s.metric} {best[s.metric]:+.3f}", ""]
+        lines += [f"- `{k}`: {shown_value(best['params'][k])}" for k in keys]
+        lines += ["", "Its whole config (unsized, the full curriculum) is `best.yaml`: `thermalsoar train best.yaml`."]
+        if has_policy:
+            lines[-1] += " Its final policy is `best.onnx`."
+    lines += ["", "## Trials", ""]
+    head = ["rank", "trial", *keys, "eta", "climb (m/s)", "within 80 m", "length", "simulated s"]
+    lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        cells = [str(r["rank"]), f"`{r['trial']}`", *(shown_value(r["params"][k]) for k in keys)]
+        cells += [shown_value(r[m]) if r[m] is not None else "n/a" for m in METRICS]
+        cells.append(f"{r['simulated_s']:.3g}" if r["simulated_s"] else "n/a")
+        lines.append("| " + " | ".join(cells) + " |")
+    if len(rows) < len(s.trials):
+        lines += ["", f"{len(s.trials) - len(rows)} trial(s) not finished yet."]
+    if has_figure:
+        lines += ["", "## Figure", "", "![sweep](sweep.png)"]
+    lines += [
+        "",
+        "## Files",
+        "",
+        "- `results.json`, `results.csv`: the trials ranked, with their values and figures",
+        "- `best.yaml`, `best.onnx`: the best trial's config and final policy",
+        "- `runs/TRIAL/`: the trials' run folders (config.yaml sized to the budget, model.zip, policy.onnx, "
+        "curve.csv, result.json); not kept in git",
+        "",
+        "Trials are plain Ray tasks (or local processes), as the experiments' jobs are; see "
+        "`training/experiments/sweep.py`.",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def write(s: Sweep, results: list[dict[str, Any]], meta: dict[str, Any]) -> dict[str, Any]:
+    """Write every report file; returns the results (as in results.json)."""
+    from thermalsoar.training.config import from_dict
+    from thermalsoar.training.experiments.job import finite
+
+    s.out.mkdir(parents=True, exist_ok=True)
+    rows = ranking(s, results)
+    best = rows[0] if rows and rows[0][s.metric] is not None else None
+    data = finite(
+        {
+            "config": shown_path(s.config),
+            "space": sp.as_mapping(s.space),
+            "sampling": "grid" if s.grid else "random",
+            "seed": s.seed,
+            "metric": s.metric,
+            "budget_s": s.budget_s,
+            "episodes": s.episodes,
+            "winds": s.winds,
+            "trials_total": len(s.trials),
+            **meta,
+            "best": best,
+            "trials": rows,
+        }
+    )
+    (s.out / "results.json").write_text(json.dumps(data, indent=1, allow_nan=False))
+    keys = [d.key for d in s.space]
+    with (s.out / "results.csv").open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["rank", "trial", *keys, *METRICS, "simulated_s", "train_wall_s", "budget_s"])
+        for r in rows:
+            w.writerow(
+                [r["rank"], r["trial"], *(shown_value(r["params"][k]) for k in keys)]
+                + [r[m] for m in METRICS]
+                + [r["simulated_s"], r["train_wall_s"], r["budget_s"]]
+            )
+    has_policy = False
+    if best is not None:
+        trial = next(t for t in s.trials if t["name"] == best["trial"])
+        cfg = from_dict({**trial["config"], "name": f"{s.out.name}-best"})
+        header = f"# the best trial ({best['trial']}, {s.metric} {best[s.metric]:+.3f}) of the sweep in this folder\n"
+        (s.out / "best.yaml").write_text(header + yaml.safe_dump(cfg.to_dict(), sort_keys=False))
+        policy = s.out / "runs" / best["trial"] / "policy.onnx"
+        if policy.is_file():
+            shutil.copyfile(policy, s.out / "best.onnx")
+            has_policy = True
+    has_figure = figure(s, rows, s.out / "sweep.png") is not None
+    (s.out / "README.md").write_text(_readme(s, rows, meta, has_figure, has_policy))
+    return data

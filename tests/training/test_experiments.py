@@ -359,11 +359,15 @@ def test_rerun_skips_finished_jobs(tiny_experiment, capsys):
     out, argv = tiny_experiment
     model = out / "runs" / "vz" / "seed_0" / "model.zip"
     stamp = model.stat().st_mtime_ns
+    before = json.loads((out / "results.json").read_text())
     p = runner.plan(EXPERIMENTS["rewards"], out, seeds=1, budget_s=3, episodes=2, variants=["vz", "vz_stab_center"])
     assert not p.pending and len(p.finished) == 2
     assert cli.main(argv) == 0
     assert "0 job(s) to run, 2 already finished" in capsys.readouterr().out
     assert model.stat().st_mtime_ns == stamp
+    after = json.loads((out / "results.json").read_text())
+    # the redrawn report keeps how the jobs were run, not the rerun's 0 s on no backend
+    assert after["backend"] == before["backend"] and after["command_wall_s"] == before["command_wall_s"] > 0
 
 
 @pytest.mark.slow

@@ -242,6 +242,18 @@ def _fan_out_ray(func, items, address, workers, on_result, on_error) -> None:
 
 
 # -- one command -----------------------------------------------------------------------------------
+def _previous_run(out: Path) -> dict[str, Any]:
+    """How the jobs in ``out`` were run (backend, slots, wall-clock), from its results.json,
+    so a rerun that only redraws the report does not claim they took 0 s on no backend."""
+    import json
+
+    try:
+        old = json.loads((out / "results.json").read_text())
+    except (OSError, ValueError):
+        return {}
+    return {k: old[k] for k in ("backend", "workers", "command_wall_s") if k in old}
+
+
 def run(
     p: Plan, *, address: str | None = None, workers: int | None = None, log: Callable[[str], None] = print
 ) -> dict[str, Any]:
@@ -296,6 +308,8 @@ def run(
         "command_wall_s": round(time.monotonic() - t0, 1),
         "failed": failures,
     }
+    if not p.pending:  # a report redrawn from finished jobs: keep how they were run
+        meta.update(_previous_run(p.out))
     results = report.write(exp, finished, p.out, meta)
     log(f"written to {p.out} ({len(failures)} failed)" if failures else f"written to {p.out}")
     return results

@@ -198,6 +198,20 @@ def test_claims_compare_seed_means_and_pair_single_seeds():
     assert c.both(c.each(m1, ["a"], "eta", ">", 0), c.MISSING).held is None
 
 
+def test_memory_claims_test_the_memories_that_were_run():
+    """A subset of the memory sweep (--variants) still tests both claims, on the memories run."""
+    exp = EXPERIMENTS["memory"]
+    etas = {1: 0.1, 3: 0.2, 5: 0.6, 9: 0.7}
+    m = c.Measured(
+        {f"memory_{k}": [_job(f"memory_{k}", s, {2.0: [e + 0.01 * s, e]}) for s in range(3)] for k, e in etas.items()}
+    )
+    stay, soar = (claim.check(m) for claim in exp.claims)
+    assert soar.held is True and "memory_5" in soar.measured and "memory_2" not in soar.measured
+    assert stay.held is not None and "memory_1" not in stay.measured
+    only_long = c.Measured({"memory_9": m.jobs["memory_9"]})
+    assert exp.claims[1].check(only_long).held is None  # nothing on the short side: not measured
+
+
 # -- report ----------------------------------------------------------------------------------------
 def test_report_of_robustness_results_writes_tables_figures_and_claims(tmp_path):
     exp = EXPERIMENTS["robustness"]

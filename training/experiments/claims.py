@@ -74,6 +74,11 @@ class Measured:
     def has(self, *variants: str) -> bool:
         return all(v in self.jobs for v in variants)
 
+    def present(self, variants: Sequence[str]) -> list[str]:
+        """The ``variants`` that were run, in order: for claims over a sweep of which a
+        subset (``--variants``) still tests the claim, with the variants named in the text."""
+        return [v for v in variants if v in self.jobs]
+
     def _per_episode(self, job: Mapping[str, Any], metric: str, winds: Iterable[float] | None) -> dict:
         """(wind, index) -> value, for one job's episodes at ``winds`` (all when None)."""
         read = METRICS[metric][1]

@@ -89,7 +89,11 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         description="Train an experiment's variants (K seeds, a wall-clock budget each) on Ray or a local pool, "
         "evaluate them on the paper's protocol and write results and figures beside the paper's claims.",
     )
-    p.add_argument("name", nargs="?", help="rewards, state-u, memory, actions, curriculum, algorithms, robustness")
+    p.add_argument(
+        "name",
+        nargs="?",
+        help="rewards, state-u, memory, actions, curriculum, algorithms, robustness, clusters, tracks (--list)",
+    )
     p.add_argument("--list", action="store_true", help="list the experiments and exit")
     p.add_argument(
         "--overview",

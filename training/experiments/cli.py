@@ -57,8 +57,8 @@ def _handler(args: argparse.Namespace) -> int:
         variants=variants,
         rate_scale=args.rate_scale,
         model=args.model,
-        curve_points=runner.CURVE_POINTS if args.curve_points is None else args.curve_points,
-        curve_episodes=runner.CURVE_EPISODES if args.curve_episodes is None else args.curve_episodes,
+        curve_points=args.curve_points,
+        curve_episodes=args.curve_episodes,
         plant=args.plant,
     )
     if args.dry_run:
@@ -122,25 +122,12 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="tracks: IGC logs (files or folders) whose thermalling segments the agent is compared with "
         "(default: the vulture figures the paper states)",
     )
-    p.add_argument(
-        "--address",
-        help="Ray cluster to join ('auto', 'ray://host:10001'); 'local': a process pool "
-        "instead of Ray; default: a local Ray instance",
-    )
-    p.add_argument("--workers", type=int, help="parallel jobs on a local instance or pool (default: available cores)")
     p.add_argument("--out", help="output folder (default results/experiments/NAME)")
     p.add_argument("--variants", help="comma-separated subset of the variants (default all)")
     p.add_argument("--model", help="experiments without training: the model to evaluate (default: theirs)")
-    p.add_argument(
-        "--rate-scale",
-        type=float,
-        default=1.0,
-        help="this machine's speed against the reference rates that size curricula (default 1)",
-    )
-    p.add_argument(
-        "--curve-points", type=int, help="learning-curve evaluations per run, evenly in wall-clock time (default 20)"
-    )
-    p.add_argument("--curve-episodes", type=int, help="seeded episodes per learning-curve point (default 5)")
+    from thermalsoar.training.experiments import runner
+
+    runner.add_run_arguments(p, "jobs")
     p.add_argument("--dry-run", action="store_true", help="list the jobs and the time estimate, run nothing")
     p.set_defaults(func=_handler)
     return p

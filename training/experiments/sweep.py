@@ -324,31 +324,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     p.add_argument("--metric", choices=tuple(METRICS), default="eta", help="what ranks the trials (default eta)")
     p.add_argument("--seed", type=int, default=0, help="the sampling seed (default 0)")
-    p.add_argument(
-        "--address",
-        help="Ray cluster to join ('auto', 'ray://host:10001'); 'local': a process pool instead of Ray; "
-        "default: a local Ray instance",
-    )
-    p.add_argument("--workers", type=int, help="parallel trials on a local instance or pool (default: available cores)")
     p.add_argument("--out", help="output folder (default results/sweeps/CONFIG-SPACE)")
-    p.add_argument(
-        "--rate-scale",
-        type=float,
-        default=1.0,
-        help="this machine's speed against the reference rates that size curricula (default 1)",
-    )
-    p.add_argument(
-        "--curve-points",
-        type=int,
-        default=CURVE_POINTS,
-        help=f"learning-curve points per trial (default {CURVE_POINTS})",
-    )
-    p.add_argument(
-        "--curve-episodes",
-        type=int,
-        default=CURVE_EPISODES,
-        help=f"episodes per learning-curve point (default {CURVE_EPISODES})",
-    )
+    from thermalsoar.training.experiments import runner
+
+    runner.add_run_arguments(p, "trials", CURVE_POINTS, CURVE_EPISODES)
     p.add_argument("--dry-run", action="store_true", help="list the trials and the time estimate, run nothing")
     p.set_defaults(func=_handler)
     return p

@@ -88,8 +88,14 @@ def algorithm_of(model_path: str | Path) -> str | None:
         module = str(data.get("policy_class", {}).get("__module__", ""))
     except (OSError, KeyError, ValueError, zipfile.BadZipFile):
         return None
+    if "clip_range" in data and "PPO" in ALGORITHMS:  # PPO saves the shared ActorCriticPolicy class
+        return "PPO"
     for name in ALGORITHMS:
         if f".{name.lower()}." in module:
+            # SB3's DDPG is TD3 with TD3's two additions switched off (its policy class is
+            # TD3's): no delayed actor update, target-policy noise clipped to nothing
+            if name == "TD3" and data.get("policy_delay") == 1 and data.get("target_noise_clip") == 0.0:
+                return "DDPG"
             return name
     return None
 

@@ -87,3 +87,22 @@ def test_the_command_line(tmp_path, capsys) -> None:
     assert [s["label"] for s in saved["sources"]] == ["ardusoar"] and len(saved["rows"]) == 2
     assert "80-150 m" in capsys.readouterr().out
     assert main(["evaluate", "--task", "search", "--baselines", "no-such-controller", "--out", str(out)]) == 2
+
+
+def test_the_shipped_searching_agent_senses_only_what_an_aircraft_measures() -> None:
+    """search_vulture flies over MAVLink: its observation has no distance or wing-updraft
+    channel, and its search results name the baseline it was measured against."""
+    from pathlib import Path
+
+    from thermalsoar.envs.observation import NOMINAL_VARIABLES
+    from thermalsoar.training.config import load_config
+
+    agent = Path(__file__).resolve().parents[2] / "training" / "agents" / "search_vulture"
+    env = load_config(agent / "config.yaml").env_config()
+    assert set(env.observation) <= set(NOMINAL_VARIABLES)
+    assert "center" not in env.reward_terms  # rewarded for climb alone (its config says why)
+    for folder in ("search_task", "search_task_jsbsim"):
+        table = json.loads((agent / folder / "search_eval.json").read_text())["table"]
+        sources = {row["source"] for row in table}
+        assert {"search_vulture", "ardusoar", "circling"} <= sources
+        assert {row["wind_mps"] for row in table} == {float(u) for u in range(7)}

@@ -266,7 +266,7 @@ def test_init_action_std_re_injects_exploration_after_init_from(tiny_dict):
         np.testing.assert_allclose(model.predict(obs, deterministic=True)[0],
                                    source.predict(obs, deterministic=True)[0], atol=1e-6)
         np.testing.assert_allclose(model.policy.log_std.exp().detach().numpy(), 0.2, rtol=1e-6)
-        assert float(source.policy.log_std.exp().max()) < 0.1  # the source's noise had shrunk
+        assert float(source.policy.log_std.detach().exp().max()) < 0.1  # the source's noise had shrunk
     finally:
         env.close()
     with pytest.raises(ConfigError, match="init_action_std"):

@@ -38,7 +38,7 @@ def file_name(variant: str, seed: int) -> str:
 
 
 def run_folder(out: Path, variant: str, seed: int) -> Path:
-    """A trained job's run folder below an experiment's output folder (as the runner lays it out)."""
+    """A trained job's run folder below an experiment's output folder (the runner's layout)."""
     return Path(out) / "runs" / variant / f"seed_{int(seed)}"
 
 

@@ -23,6 +23,7 @@ from typing import Any
 
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.training.experiments.job import RESULT_NAME
+from thermalsoar.training.experiments.policies import run_folder
 from thermalsoar.training.experiments.registry import Experiment, job_config, jsbsim_model, shown_path
 
 #: wall-clock seconds per evaluation step of one job (policy + env on one core, the 200-200
@@ -115,7 +116,7 @@ def plan(
     p = Plan(experiment, out, seeds if experiment.trains else 1, float(budget_s), episodes, plant)
     for variant in chosen:
         for seed in range(p.seeds):
-            run = out / "runs" / variant.name / (f"seed_{seed}" if experiment.trains else "eval")
+            run = run_folder(out, variant.name, seed) if experiment.trains else out / "runs" / variant.name / "eval"
             job: dict[str, Any] = {
                 "experiment": experiment.name,
                 "variant": variant.name,

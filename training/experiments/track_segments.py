@@ -206,7 +206,9 @@ def fly_chunk(job: dict[str, Any]) -> dict[str, Any]:
     result = finite(
         {"spec": job["spec"], "episodes": episodes, **pooled(parts), "wall_s": round(time.monotonic() - t0, 1)}
     )
-    path = Path(job["run_dir"]) / "result.json"
+    from thermalsoar.training.experiments.job import RESULT_NAME
+
+    path = Path(job["run_dir"]) / RESULT_NAME
     path.parent.mkdir(parents=True, exist_ok=True)
     write_atomic(path, lambda p: p.write_text(json.dumps(result, indent=1, allow_nan=False)))
     return result

@@ -36,6 +36,7 @@ from typing import Any
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.training.experiments import track_segments as ts
 from thermalsoar.training.experiments.claims import Verdict
+from thermalsoar.training.experiments.job import RESULT_NAME
 from thermalsoar.training.experiments.registry import Claim, Experiment, Variant, shown_path
 
 AGENT = Path(__file__).resolve().parent.parent / "agents" / "pointmass_paper" / "model.zip"
@@ -114,7 +115,7 @@ def fig9_claim(r: dict[str, Any]) -> Verdict:
 # -- the protocol ------------------------------------------------------------------------------------
 def _finished(run_dir: Path, spec: dict[str, Any]) -> dict[str, Any] | None:
     """A job's stored result when it flew exactly ``spec`` (model, winds and seeds)."""
-    path = run_dir / "result.json"
+    path = run_dir / RESULT_NAME
     if not path.is_file():
         return None
     result = json.loads(path.read_text())
@@ -179,7 +180,7 @@ def run(
     failures: list[str] = []
 
     def done(job: dict[str, Any], result: dict[str, Any]) -> None:
-        path = Path(job["run_dir"]) / "result.json"  # also written by the job; again for a remote worker's
+        path = Path(job["run_dir"]) / RESULT_NAME  # also written by the job; again for a remote worker's
         path.parent.mkdir(parents=True, exist_ok=True)
         write_atomic(path, lambda f: f.write_text(json.dumps(result, indent=1)))
         finished.append(result)

@@ -14,7 +14,7 @@ from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.training import cli
 from thermalsoar.training.experiments import claims as c
-from thermalsoar.training.experiments import registry, report, runner
+from thermalsoar.training.experiments import engine, registry, report, runner
 from thermalsoar.training.experiments.job import eval_env_options, run_job
 from thermalsoar.training.experiments.registry import HEADROOM, REFERENCE_RATE, job_config
 
@@ -250,7 +250,7 @@ def test_report_of_robustness_results_writes_tables_figures_and_claims(tmp_path)
 # -- runner ----------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def tiny_experiment(tmp_path_factory):
-    """rewards, two variants, 3 s of training each, one seed, two episodes, on the local pool."""
+    """rewards, two variants, 3 s of training each, one seed, two episodes, as Ray Tune trials."""
     out = tmp_path_factory.mktemp("exp") / "rewards"
     argv = [
         "experiment",
@@ -261,8 +261,6 @@ def tiny_experiment(tmp_path_factory):
         "1",
         "--episodes",
         "2",
-        "--address",
-        "local",
         "--workers",
         "2",
         "--variants",
@@ -295,6 +293,13 @@ def test_tiny_experiment_writes_results_figure_and_claims(tiny_experiment):
     for name in ("config.yaml", "model.zip", "curve.csv", "result.json", "checkpoints/state.json"):
         assert (run / name).is_file(), name
     assert len((out / "curves.csv").read_text().splitlines()) > 2
+    assert results["backend"] == "ray"
+    # each job was a Tune trial that reported its learning-curve points as they came
+    progress = sorted((out / "runs" / "tune").glob("rewards-*/*/result.json"))
+    assert sorted(p.parent.name for p in progress) == ["vz-s0", "vz_stab_center-s0"]
+    for path in progress:
+        rows = [json.loads(line) for line in path.read_text().splitlines()]
+        assert len([r for r in rows if "eta_mean" in r]) >= 2 and rows[-1]["finished"] == 1
 
 
 @pytest.mark.slow
@@ -407,7 +412,7 @@ def test_a_killed_job_resumes_from_its_checkpoint(tiny_experiment, tmp_path):
 @pytest.mark.parametrize("address", ["local", pytest.param(None, marks=pytest.mark.slow, id="ray")])
 def test_fan_out_reports_results_and_failures(address):
     got, failed = {}, []
-    backend = runner.fan_out(
+    backend = engine.fan_out(
         math.factorial,
         [3, -1, 4],
         address=address,
@@ -418,6 +423,17 @@ def test_fan_out_reports_results_and_failures(address):
     assert backend == ("local" if address == "local" else "ray")
     assert got == {3: 6, 4: 24}
     assert [i for i, _ in failed] == [-1] and "ValueError" in failed[0][1]
+
+
+def test_trial_results_travel_through_their_checkpoint(tmp_path):
+    # a Tune trial's result comes back to the driver as a checkpoint folder: JSON, with
+    # bytes (an exported policy) as files, so a trial on another node returns its policy
+    result = {"variant": "vz", "eta": 0.25, "policy_bytes": b"\x00onnx\xff"}
+    engine.write_checkpoint(result, tmp_path)
+    assert engine.read_checkpoint(tmp_path) == result
+    (tmp_path / "other").mkdir()
+    engine.write_checkpoint(24, tmp_path / "other")
+    assert engine.read_checkpoint(tmp_path / "other") == 24
 
 
 def test_cli_lists_plans_and_refuses_bad_input(tmp_path, capsys):

@@ -27,6 +27,7 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
 from thermalsoar.training.callbacks import UNSTABLE
+from thermalsoar.training.experiments import engine
 
 CURVE_FIELDS = (
     "step",
@@ -160,4 +161,5 @@ class LearningCurveCallback(BaseCallback):
         with self.path.open("a", newline="") as fh:
             csv.DictWriter(fh, fieldnames=CURVE_FIELDS).writerow(row)
         self._last_step = row["step"]
+        engine.emit(row)  # a Tune trial's progress (nothing outside Tune)
         return row

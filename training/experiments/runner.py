@@ -1,10 +1,10 @@
 """Run an experiment: plan its jobs, fan them out, collect their results, write the report.
 
-Jobs (one per variant and seed) run as Ray tasks of one CPU each: on a local Ray instance
-started with one slot per available core, or on an existing cluster (``address``; every
-node needs this package installed, and resuming needs ``out`` on a filesystem all nodes
-see, while the results themselves come back with the tasks). Without Ray, or with
-``address="local"``, the same jobs run in a local process pool. Finished jobs (their
+Jobs (one per variant and seed) run as Ray Tune trials of one CPU each (:mod:`.engine`):
+on a local Ray instance started with one slot per available core, or on an existing
+cluster (``address``; every node needs this package installed, and resuming needs ``out``
+on a filesystem all nodes see). Tune's trial logs go to ``OUT/runs/tune/``. Without Ray, or
+with ``address="local"``, the same jobs run in a local process pool. Finished jobs (their
 ``result.json`` exists) are not run again, so rerunning a command after a kill continues
 where it stopped; the report is rewritten from every finished job each time.
 """
@@ -12,16 +12,14 @@ where it stopped; the report is rewritten from every finished job each time.
 from __future__ import annotations
 
 import math
-import os
 import time
-import traceback
-from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training.experiments.engine import available_cores, fan_out
 from thermalsoar.training.experiments.job import RESULT_NAME
 from thermalsoar.training.experiments.policies import run_folder
 from thermalsoar.training.experiments.registry import Experiment, job_config, jsbsim_model, shown_path
@@ -35,13 +33,8 @@ JSBSIM_S_PER_STEP = 1.4e-3
 JOB_START_S = 8.0
 CURVE_POINTS = 20
 CURVE_EPISODES = 5
-
-
-def available_cores() -> int:
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # not on Linux
-        return os.cpu_count() or 1
+#: the Tune trials' own logs, below the experiment's ``runs/`` (:mod:`.engine`)
+TUNE_DIR = "tune"
 
 
 @dataclass
@@ -148,100 +141,6 @@ def plan(
     return p
 
 
-# -- fan-out ---------------------------------------------------------------------------------------
-def ray_available() -> bool:
-    try:
-        import ray  # noqa: F401
-    except ImportError:
-        return False
-    return True
-
-
-def fan_out(
-    func: Callable[[Any], Any],
-    items: Iterable[Any],
-    *,
-    address: str | None = None,
-    workers: int | None = None,
-    on_result: Callable[[Any, Any], None] | None = None,
-    on_error: Callable[[Any, str], None] | None = None,
-) -> str:
-    """Run ``func`` on every item, one CPU each, calling ``on_result(item, result)`` as
-    each finishes (``on_error(item, traceback)`` when one fails; the others go on).
-
-    ``address``: None for a local Ray instance with ``workers`` slots (default: the
-    available cores), a Ray address ("auto", "ray://host:10001") to join a cluster,
-    "local" for a process pool. Without Ray installed the pool is used. Returns the
-    backend used ("ray" or "local").
-    """
-    items = list(items)
-    workers = workers or available_cores()
-    on_result = on_result or (lambda item, result: None)
-    on_error = on_error or (lambda item, tb: None)
-    if not items:
-        return "none"
-    if address != "local" and ray_available():
-        _fan_out_ray(func, items, address, workers, on_result, on_error)
-        return "ray"
-    if address not in (None, "local"):
-        raise ConfigError(
-            f"--address {address!r} needs Ray: pip install 'thermalsoar[experiments]' (or use --address local)"
-        )
-    with ProcessPoolExecutor(max_workers=min(workers, len(items)), mp_context=_spawn()) as pool:
-        futures = {pool.submit(func, item): item for item in items}
-        for future in as_completed(futures):
-            try:
-                result = future.result()
-            except Exception:  # a failed job is reported and the others go on
-                on_error(futures[future], traceback.format_exc())
-                continue
-            on_result(futures[future], result)
-    return "local"
-
-
-def _spawn():
-    import multiprocessing as mp
-
-    return mp.get_context("spawn")  # fresh interpreters: no forked torch or numba state
-
-
-def _call(func: Callable[[Any], Any], item: Any) -> Any:
-    """A Ray task: ``func(item)`` (``func`` travels by reference, builtins included)."""
-    return func(item)
-
-
-def _fan_out_ray(func, items, address, workers, on_result, on_error) -> None:
-    import ray
-
-    started = not ray.is_initialized()
-    if started:
-        if address is None:
-            ray.init(
-                num_cpus=workers,
-                include_dashboard=False,
-                object_store_memory=256 * 2**20,
-                configure_logging=False,
-                log_to_driver=True,
-            )
-        else:
-            ray.init(address=address, include_dashboard=False, configure_logging=False)
-    try:
-        task = ray.remote(num_cpus=1, max_retries=0)(_call)
-        pending = {task.remote(func, item): item for item in items}
-        while pending:
-            ready, _ = ray.wait(list(pending), num_returns=1)
-            item = pending.pop(ready[0])
-            try:
-                result = ray.get(ready[0])
-            except Exception:
-                on_error(item, traceback.format_exc())
-                continue
-            on_result(item, result)
-    finally:
-        if started:
-            ray.shutdown()
-
-
 # -- the command lines' shared options -------------------------------------------------------------
 def add_run_arguments(
     p: Any, unit: str = "jobs", curve_points: int = CURVE_POINTS, curve_episodes: int = CURVE_EPISODES
@@ -331,7 +230,16 @@ def run(
 
     from thermalsoar.training.experiments.job import run_job
 
-    backend = fan_out(run_job, p.pending, address=address, workers=workers, on_result=done, on_error=failed)
+    backend = fan_out(
+        run_job,
+        p.pending,
+        address=address,
+        workers=workers,
+        on_result=done,
+        on_error=failed,
+        storage=p.out / "runs" / TUNE_DIR,
+        name=exp.name,
+    )
     meta = {
         "budget_s": p.budget_s,
         "seeds": p.seeds,

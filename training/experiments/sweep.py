@@ -6,13 +6,12 @@ trials from a space (:mod:`.space`), and each trial is one job of :mod:`.job`, a
 experiment's variant is: the config with the trial's values, sized for a wall-clock budget
 (:func:`~.registry.sized`), trained, its final policy exported, then evaluated on seeded
 episodes (base seed 0, the same starts for every trial) at the config's monitor wind or
-``--winds``. The jobs go through :func:`~.runner.fan_out`: Ray tasks of one CPU each on a
-local instance or a cluster (``--address``), or a local process pool (``--address
-local``, or without Ray). These are plain Ray tasks, as the experiments use, not Ray
-Tune trials: a random or grid search needs none of Tune's schedulers, Tune would bring
-pandas and pyarrow (``ray[tune]``), and its own trial checkpoints would duplicate the
-jobs' resuming (a killed trial resumes from its checkpoint, a finished one is skipped:
-``runs/TRIAL/result.json``).
+``--winds``. The jobs go through :func:`~.engine.fan_out`: Ray Tune trials of one CPU each
+on a local instance or a cluster (``--address``), or a local process pool (``--address
+local``, or without Ray). The sampling is the space's own (seeded, reproducible, and the
+same with or without Ray), so Tune runs the sampled trials and reports their learning
+curves, and a killed trial resumes from its own checkpoint while a finished one is
+skipped (``runs/TRIAL/result.json``).
 
 A trial's folder is named after its index and a digest of its config and budget, so a
 rerun of the same command skips what is done, a larger ``--trials`` with the same seed
@@ -218,7 +217,7 @@ def shown_value(v: Any) -> str:
 def run(s: Sweep, *, address: str | None = None, workers: int | None = None, log=print) -> dict[str, Any]:
     """Run the sweep's pending trials and write the report."""
     from thermalsoar.training.callbacks import write_atomic
-    from thermalsoar.training.experiments import policies, runner
+    from thermalsoar.training.experiments import engine, policies, runner
     from thermalsoar.training.experiments.job import RESULT_NAME, run_job
 
     workers = workers or runner.available_cores()
@@ -246,7 +245,16 @@ def run(s: Sweep, *, address: str | None = None, workers: int | None = None, log
         failures.append(job["variant"])
         log(f"  {job['variant']} FAILED:\n{tb}")
 
-    backend = runner.fan_out(run_job, s.pending, address=address, workers=workers, on_result=done, on_error=failed)
+    backend = engine.fan_out(
+        run_job,
+        s.pending,
+        address=address,
+        workers=workers,
+        on_result=done,
+        on_error=failed,
+        storage=s.out / "runs" / runner.TUNE_DIR,
+        name="sweep",
+    )
     meta = {
         "space_file": shown_path(s.space_file),
         "backend": backend,

@@ -125,8 +125,8 @@ def _readme(s: Sweep, rows: list[dict[str, Any]], meta: dict[str, Any], has_figu
         "- `runs/TRIAL/`: the trials' run folders (config.yaml sized to the budget, model.zip, policy.onnx, "
         "curve.csv, result.json); not kept in git",
         "",
-        "Trials are plain Ray tasks (or local processes), as the experiments' jobs are; see "
-        "`training/experiments/sweep.py`.",
+        "Trials are Ray Tune trials (or local processes with `--address local`), as the experiments' jobs "
+        "are; Tune's own trial logs are in `runs/tune/`. See `training/experiments/sweep.py` and `engine.py`.",
         "",
     ]
     return "\n".join(lines)

@@ -139,7 +139,7 @@ def run(
     results (None for a dry run, which lists the jobs and writes nothing). ``plant``
     "jsbsim" asks for a JSBSim agent (the CLI's ``--plant jsbsim`` passes one as ``model``)."""
     from thermalsoar.training.callbacks import write_atomic
-    from thermalsoar.training.experiments import runner, tracks_report
+    from thermalsoar.training.experiments import engine, runner, tracks_report
     from thermalsoar.training.experiments.job import eval_env_options
     from thermalsoar.training.policy import env_options_for
 
@@ -190,7 +190,16 @@ def run(
         failures.append(Path(job["run_dir"]).name)
         log(f"  {Path(job['run_dir']).name} FAILED:\n{tb}")
 
-    backend = runner.fan_out(ts.fly_chunk, jobs, address=address, workers=workers, on_result=done, on_error=failed)
+    backend = engine.fan_out(
+        ts.fly_chunk,
+        jobs,
+        address=address,
+        workers=workers,
+        on_result=done,
+        on_error=failed,
+        storage=out / "runs" / runner.TUNE_DIR,
+        name=experiment.name,
+    )
     flown = sorted((e for r in finished for e in r["episodes"]), key=lambda e: (e["wind_mps"], e["index"]))
     agent = {
         "source": "agent",

@@ -23,7 +23,7 @@ from typing import Any
 from thermalsoar.envs.actions import ACTION_SETS, ActionLimits
 from thermalsoar.envs.atmosphere import ThermalConfig
 from thermalsoar.envs.errors import ConfigError
-from thermalsoar.envs.observation import NOMINAL_VARIABLES, OBSERVATION_VARIABLES
+from thermalsoar.envs.observation import MAX_MEMORY, NOMINAL_VARIABLES, OBSERVATION_VARIABLES
 from thermalsoar.envs.thermal_field import FieldConfig
 from thermalsoar.envs.validation import check_number as _number
 from thermalsoar.envs.validation import check_pair as _pair
@@ -245,8 +245,8 @@ class EnvConfig:
                 f"observation must be distinct names from {list(OBSERVATION_VARIABLES)}, got {list(obs)}"
             )
         object.__setattr__(self, "observation", obs)
-        if isinstance(self.memory, bool) or not isinstance(self.memory, int) or not 0 <= self.memory <= 16:
-            raise ConfigError(f"memory must be an integer in [0, 16], got {self.memory!r}")
+        if isinstance(self.memory, bool) or not isinstance(self.memory, int) or not 0 <= self.memory <= MAX_MEMORY:
+            raise ConfigError(f"memory must be an integer in [0, {MAX_MEMORY}], got {self.memory!r}")
         acts = _names("actions", self.actions)
         if acts not in ACTION_SETS:
             raise ConfigError(f"actions must be one of {[list(a) for a in ACTION_SETS]}, got {list(acts)}")

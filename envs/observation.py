@@ -42,6 +42,9 @@ SCALES: dict[str, tuple[float, float]] = {
 }
 OBSERVATION_VARIABLES = tuple(SCALES)
 NOMINAL_VARIABLES = ("airspeed", "climb", "bank", "alpha", "theta", "wind")
+#: the longest memory, in previous frames: a minute of 1 s decisions, about two or three
+#: circles, so that a searching policy can see how long it has circled without lift
+MAX_MEMORY = 60
 
 
 @dataclass(frozen=True, slots=True)
@@ -111,8 +114,8 @@ class ObservationBuilder:
                 f"observation must be a non-empty list of distinct names from "
                 f"{list(OBSERVATION_VARIABLES)}, got {list(variables)}"
             )
-        if not isinstance(memory, int) or isinstance(memory, bool) or not 0 <= memory <= 16:
-            raise ConfigError(f"memory must be an integer in [0, 16], got {memory!r}")
+        if not isinstance(memory, int) or isinstance(memory, bool) or not 0 <= memory <= MAX_MEMORY:
+            raise ConfigError(f"memory must be an integer in [0, {MAX_MEMORY}], got {memory!r}")
         noise = dict(noise_std or {})
         for name, std in noise.items():
             if name not in variables:

@@ -26,6 +26,7 @@ from datetime import datetime
 from pathlib import Path
 from typing import Any
 
+from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.training.config import SB3_CLASSES, TrainConfig, load_config, save_config
 
@@ -130,11 +131,14 @@ def load_initial_weights(model: Any, cfg: TrainConfig) -> None:
         source = algorithm_class(cfg.algorithm.name).load(path, device=cfg.algorithm.device)
     except Exception as exc:  # SB3 raises many kinds on a foreign or broken zip
         raise ConfigError(f"init_from: {path} is not a {cfg.algorithm.name} model ({exc})") from None
-    for space in ("observation_space", "action_space"):
-        if getattr(source, space).shape != getattr(model, space).shape:
-            raise ConfigError(f"init_from: {path} has {space} {getattr(source, space).shape}, the run's env has "
-                              f"{getattr(model, space).shape}")
-    mine, theirs = model.policy.state_dict(), source.policy.state_dict()
+    if source.action_space.shape != model.action_space.shape:
+        raise ConfigError(f"init_from: {path} has action_space {source.action_space.shape}, the run's env has "
+                          f"{model.action_space.shape}")
+    theirs = dict(source.policy.state_dict())
+    n_source, n_mine = source.observation_space.shape[0], model.observation_space.shape[0]
+    if n_source != n_mine:
+        theirs = widened_memory(theirs, path, n_source, cfg)
+    mine = model.policy.state_dict()
     bad = sorted(k for k in mine if k not in theirs or theirs[k].shape != mine[k].shape)
     if bad:
         raise ConfigError(f"init_from: {path} has another network (differs in {bad[:3]}); use the same actor/critic")
@@ -146,6 +150,33 @@ def load_initial_weights(model: Any, cfg: TrainConfig) -> None:
 
         with torch.no_grad():
             model.policy.log_std.fill_(math.log(cfg.init_action_std))
+
+
+def widened_memory(weights: dict[str, Any], path: Path, n_source: int, cfg: TrainConfig) -> dict[str, Any]:
+    """A policy's weights for a longer observation memory: the new, older frames enter the
+    first layers with zero weights, so the widened policy acts exactly as its source until
+    training finds a use for them (frames are stacked newest first, so the source's
+    observation is the start of the new one). Only the memory may differ: the same
+    variables per frame, more frames; anything else raises ConfigError."""
+    from thermalsoar.training.policy import env_options_for
+
+    variables = cfg.env_config().observation
+    source_options = env_options_for(path)
+    theirs = source_options.get("observation") or EnvConfig().observation
+    source_memory = int(source_options.get("memory", EnvConfig().memory))
+    mine = cfg.env_config().memory
+    if list(theirs) != list(variables) or n_source != (source_memory + 1) * len(variables) or source_memory > mine:
+        raise ConfigError(
+            f"init_from: {path} observes {list(theirs)} over {source_memory + 1} frames ({n_source} values); the run "
+            f"observes {list(variables)} over {mine + 1}: only a longer memory of the same variables can be widened"
+        )
+    out = dict(weights)
+    for key, w in weights.items():
+        if w.ndim == 2 and w.shape[1] == n_source:
+            wide = w.new_zeros((w.shape[0], (mine + 1) * len(variables)))
+            wide[:, :n_source] = w
+            out[key] = wide
+    return out
 
 
 def new_run_folder(out: Path, name: str) -> Path:

@@ -273,3 +273,38 @@ def test_init_action_std_re_injects_exploration_after_init_from(tiny_dict):
         from_dict({**tiny_dict, "init_action_std": 0.2})  # no init_from
     with pytest.raises(ConfigError, match="init_action_std"):
         from_dict({**data, "init_action_std": 5.0})  # out of range
+
+
+def test_init_from_widens_the_memory_with_zero_weights(tiny_dict):
+    """A longer memory of the same variables: the older frames enter with zero weights, so
+    the widened policy acts as its source on the frames they share, whatever the rest."""
+    import numpy as np
+    import yaml
+    from stable_baselines3 import PPO
+
+    from thermalsoar.training.train import build_model, build_vec_env, load_initial_weights
+
+    agent = Path(__file__).resolve().parents[2] / "training" / "agents" / "pointmass_air"
+    data = yaml.safe_load((agent / "config.yaml").read_text())
+    memory = data.get("env", {}).get("memory", 8)
+    data.update(n_envs=2, vec_env="dummy", init_from=str(agent / "model.zip"))
+    data["env"] = {**data.get("env", {}), "memory": memory + 12}
+    cfg = from_dict(data)
+    env = build_vec_env(cfg, seed=0)
+    try:
+        model = build_model(cfg, env, None)
+        load_initial_weights(model, cfg)
+        source = PPO.load(agent / "model.zip", device="cpu")
+        n = source.observation_space.shape[0]
+        assert env.observation_space.shape[0] == n + 12 * (n // (memory + 1))
+        obs = np.random.default_rng(2).uniform(-1, 1, (6, *env.observation_space.shape)).astype(np.float32)
+        np.testing.assert_allclose(model.predict(obs, deterministic=True)[0],
+                                   source.predict(obs[:, :n], deterministic=True)[0], atol=1e-6)
+        values = model.policy.predict_values(model.policy.obs_to_tensor(obs)[0]).detach().numpy()
+        theirs = source.policy.predict_values(source.policy.obs_to_tensor(obs[:, :n])[0]).detach().numpy()
+        np.testing.assert_allclose(values, theirs, rtol=1e-5, atol=1e-5)
+        shorter = from_dict({**data, "env": {**data["env"], "memory": 2}})
+        with pytest.raises(ConfigError, match="only a longer memory"):
+            load_initial_weights(build_model(shorter, build_vec_env(shorter, seed=0), None), shorter)
+    finally:
+        env.close()

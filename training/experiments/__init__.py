@@ -12,7 +12,8 @@ on the paper's protocol with fixed seeds, and reported beside the paper's claims
 - :mod:`.claims`: measured quantities with their standard errors, and the tests of claims;
 - :mod:`.curve`: the learning-curve callback (episode length, time within 80 m, eta);
 - :mod:`.job`: one variant and seed: train (or resume), then evaluate, then result.json;
-- :mod:`.runner`: fans the jobs out on Ray (or a local process pool), skipping finished ones;
+- :mod:`.runner`: plans the jobs, skipping finished ones, and collects their results;
+- :mod:`.engine`: where jobs run: Ray Tune trials (locally or on a cluster) or a process pool;
 - :mod:`.report`: results.json, results.csv, curves.csv and README.md;
 - :mod:`.policies`: each trained job's final policy as ONNX, in ``policies/`` beside the results;
 - :mod:`.plots`: the figures, in the style of the paper's;

@@ -82,7 +82,7 @@ def test_plant_jsbsim_evaluates_the_jsbsim_agent_into_its_own_folder(tmp_path, c
     assert registry.jsbsim_model(robustness) == str(registry.JSBSIM_AGENT)
     assert cli.main(["experiment", "robustness", "--plant", "jsbsim", "--dry-run"]) == 0
     printed = capsys.readouterr().out
-    assert "results/experiments/robustness-jsbsim/runs/nominal/eval" in printed
+    assert "training/experiments/robustness-jsbsim/runs/nominal/eval" in printed
     p = runner.plan(robustness, tmp_path / "r", episodes=1, plant="jsbsim")
     assert {j["model"] for j in p.pending} == {str(registry.JSBSIM_AGENT.resolve())}
     assert p.plant == "jsbsim" and p.estimate_s(1) > runner.plan(robustness, tmp_path / "r", episodes=1).estimate_s(1)
@@ -90,9 +90,29 @@ def test_plant_jsbsim_evaluates_the_jsbsim_agent_into_its_own_folder(tmp_path, c
     # a point-mass agent is refused by name; a training experiment with the reason
     assert cli.main(["experiment", "robustness", "--plant", "jsbsim", "--model", robustness.model, "--dry-run"]) == 2
     assert "trained on 'pointmass'" in capsys.readouterr().err
-    assert cli.main(["experiment", "rewards", "--plant", "jsbsim", "--dry-run"]) == 2
+    assert cli.main(["experiment", "algorithms", "--plant", "jsbsim", "--dry-run"]) == 2
     err = capsys.readouterr().err
-    assert "training on JSBSim is not offered" in err and len(err.splitlines()) == 1
+    assert "does not train on JSBSim" in err and "off-policy" in err and len(err.splitlines()) == 1
+
+
+def test_a_training_experiment_trains_its_question_on_jsbsim(tmp_path):
+    """--plant jsbsim keeps what the experiment varies and swaps what belongs to the plant."""
+    actions = EXPERIMENTS["actions"]
+    p = runner.plan(actions, tmp_path / "a", seeds=2, budget_s=900, episodes=1, plant="jsbsim")
+    assert len(p.pending) == 2 * len(actions.variants) and p.plant == "jsbsim"
+    configs = {(j["variant"], j["seed"]): j["config"] for j in p.pending}
+    bank = configs[("bank", 0)]
+    assert bank["plant"] == "jsbsim" and bank["env"]["actions"] == ["bank"]
+    assert "dynamics" not in bank["env"] and bank["env"]["alpha_limit_deg"] == 20.0
+    assert bank["algorithm"]["name"] == "ppo" and bank["vec_env"] == "dummy"
+    paper = runner.plan(actions, tmp_path / "b", seeds=1, budget_s=900, episodes=1).pending[0]["config"]
+    assert bank["env"]["reward_terms"] == paper["env"]["reward_terms"]
+    assert bank["env"]["start_distance_m"] == paper["env"]["start_distance_m"]
+    # sized for JSBSim's rate: about 400 simulated s per wall-clock second, not the point mass's 10,000
+    expected = 900 * registry.JSBSIM_REFERENCE_RATE["ppo"]
+    assert sum(s["steps"] for s in bank["curriculum"]) == pytest.approx(expected, rel=0.01)
+    assert "sideslip" in configs[("bank_alpha_sideslip", 1)]["env"]["actions"]
+    assert not os.listdir(tmp_path)
 
 
 def test_an_experiment_in_an_anchored_thermal_gets_the_anchored_jsbsim_agent():

@@ -37,10 +37,10 @@ def _handler(args: argparse.Namespace) -> int:
     if args.workers is not None and args.workers < 1:
         raise ConfigError(f"--workers must be >= 1, got {args.workers}")
     exp = registry.get(args.name)
-    if args.plant == "jsbsim":  # the JSBSim agent in place of the default model; refused for training
+    if args.plant == "jsbsim" and not exp.trains:  # the JSBSim agent in place of the default model
         args.model = args.model or registry.jsbsim_model(exp)
     suffix = "-jsbsim" if args.plant == "jsbsim" else ""
-    out = Path(args.out) if args.out else Path("results") / "experiments" / f"{exp.name}{suffix}"
+    out = Path(args.out) if args.out else Path("training") / "experiments" / f"{exp.name}{suffix}"
     if exp.run is not None:  # its own protocol (tracks): no variants, seeds or training jobs
         options = {"episodes": args.episodes, "model": args.model, "igc": args.igc, "plant": args.plant}
         results = exp.run(exp, out, **options, address=args.address, workers=args.workers, dry_run=args.dry_run)
@@ -98,14 +98,15 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument(
         "--overview",
         action="store_true",
-        help="rewrite OUT/README.md (default results/experiments) from every experiment's results.json and exit",
+        help="rewrite OUT/README.md (default training/experiments) from every experiment's results.json and exit",
     )
     p.add_argument(
         "--plant",
         choices=("pointmass", "jsbsim"),
         default="pointmass",
-        help="jsbsim: for the experiments that evaluate one agent (robustness, tracks), fly the shipped JSBSim "
-        "agent (jsbsim_vulture; jsbsim_anchored in an anchored thermal) and write to NAME-jsbsim/ by default",
+        help="jsbsim: train the variants on the JSBSim glider (its PPO recipe, 8 FDMs per job), or, for the "
+        "experiments that evaluate one agent (robustness, tracks), fly the shipped JSBSim agent (jsbsim_vulture; "
+        "jsbsim_anchored in an anchored thermal); writes to NAME-jsbsim/ by default",
     )
     p.add_argument("--seeds", type=int, default=3, help="training seeds per variant (default 3)")
     p.add_argument(
@@ -122,7 +123,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="tracks: IGC logs (files or folders) whose thermalling segments the agent is compared with "
         "(default: the vulture figures the paper states)",
     )
-    p.add_argument("--out", help="output folder (default results/experiments/NAME)")
+    p.add_argument("--out", help="output folder (default training/experiments/NAME)")
     p.add_argument("--variants", help="comma-separated subset of the variants (default all)")
     p.add_argument("--model", help="experiments without training: the model to evaluate (default: theirs)")
     from thermalsoar.training.experiments import runner

@@ -265,6 +265,10 @@ ALGORITHMS = Experiment(
     winds=ALL_WINDS,
     base=paper_base,
     figures=("eta_vs_wind", "learning_curves"),
+    jsbsim_training=(
+        "it compares learners, and on JSBSim every job flies jsbsim_ppo.yaml's PPO; the off-policy learners "
+        "would manage about 50 simulated s per wall-clock second there"
+    ),
     claims=(
         Claim("DDPG learns to soar", "eta over u = 0..6 m/s > 0", lambda m: c.each(m, ["ddpg"], "eta", ">", 0.0)),
         Claim("PPO also learns to soar", "eta over u = 0..6 m/s > 0", lambda m: c.each(m, ["ppo"], "eta", ">", 0.0)),

@@ -46,13 +46,14 @@ AGENT_DIR = Path(__file__).resolve().parent.parent / "agents"
 #: a ground-anchored one
 JSBSIM_AGENT = AGENT_DIR / "jsbsim_vulture" / "model.zip"
 JSBSIM_ANCHORED_AGENT = AGENT_DIR / "jsbsim_anchored" / "model.zip"
-#: why ``--plant jsbsim`` evaluates but does not train (see :func:`jsbsim_model`)
+#: why an experiment may refuse to train on JSBSim (``Experiment.jsbsim_training``)
 JSBSIM_TRAINING = (
-    "training on JSBSim is not offered: the training experiments vary the paper's point-mass problem "
-    "(its formulation, dynamics 'paper'), and JSBSim flies about 700 simulated s per wall-clock second "
-    "on one core against the point mass's 10,000, so an equal budget would test far less learning; "
-    "--plant jsbsim runs the experiments that evaluate one trained agent"
+    "JSBSim flies about 400 simulated s per wall-clock second on one core against the point mass's "
+    "10,000, so a budget that trains the point mass buys JSBSim far less learning"
 )
+#: simulated seconds per wall-clock second of one JSBSim job on one core (8 FDMs in the learner's
+#: process, jsbsim_ppo.yaml's PPO; configs/README.md: 1.4 ms per decision of 120 FDM steps)
+JSBSIM_REFERENCE_RATE = {"ppo": 400.0}
 
 #: simulated seconds per wall-clock second of one job on one core, by learner. PPO: the
 #: CPU-tuned batched recipe of ppo.yaml (configs/README.md measured 12,000 with a core
@@ -121,6 +122,9 @@ class Experiment:
     run: Callable[..., dict[str, Any] | None] | None = None
     #: save the policy at every learning-curve point (``RUN/snapshots/``, :mod:`.curve`)
     snapshots: bool = False
+    #: training on JSBSim (``--plant jsbsim``, :func:`on_jsbsim`): None where it is offered,
+    #: else why not
+    jsbsim_training: str | None = None
     #: an analysis of each finished job, ``"module:function"`` called as
     #: ``function(job, run_dir, env_options) -> dict`` after the evaluation; its result goes
     #: into the job's result as ``analysis`` (the clusters experiment's, :mod:`.clusters`)
@@ -201,10 +205,10 @@ def jsbsim_model(experiment: Experiment) -> str:
     experiment flies an anchored thermal (its model was trained in one, or a variant
     evaluates in one), since only that agent learnt to hold against the wind; else the
     drifting-thermal ``jsbsim_vulture``, which flies the paper's problem. Raises
-    ConfigError (:data:`JSBSIM_TRAINING`) for an experiment that trains.
+    ConfigError for an experiment that trains (it trains on JSBSim instead, :func:`on_jsbsim`).
     """
     if experiment.trains:
-        raise ConfigError(f"experiment {experiment.name!r}: {JSBSIM_TRAINING}")
+        raise ConfigError(f"experiment {experiment.name!r} trains its own agents: it has no agent to evaluate")
     if experiment.jsbsim_model is not None:
         return experiment.jsbsim_model
     from thermalsoar.training.policy import env_options_for
@@ -214,9 +218,36 @@ def jsbsim_model(experiment: Experiment) -> str:
     return str(JSBSIM_ANCHORED_AGENT if "anchored" in drifts else JSBSIM_AGENT)
 
 
-def variant_dict(experiment: Experiment, variant: Variant) -> dict[str, Any]:
-    """The variant's training config as a mapping, before any budget sizing."""
-    return merge(experiment.base(), variant.overrides)
+def on_jsbsim(data: Mapping[str, Any]) -> dict[str, Any]:
+    """A point-mass experiment's training config flown on the JSBSim glider instead.
+
+    What the experiment varies stays: reward terms, observation, memory, actions,
+    curriculum, start and episode. What belongs to the plant changes: the plant (its
+    vulture-like glider; the point mass's ``dynamics`` and glider go, JSBSim's moving air
+    is the "air" formulation), AoA commands within +-20 deg (jsbsim_ppo.yaml: its wing
+    stalls near 30), and the learner, jsbsim_ppo.yaml's PPO with 8 FDMs in the job's one
+    process (a job has one CPU).
+    """
+    recipe = load_recipe("jsbsim_ppo")
+    out = merge(data, {"plant": "jsbsim", "n_envs": recipe["n_envs"], "vec_env": "dummy"})
+    out["algorithm"] = copy.deepcopy(recipe["algorithm"])
+    env = {k: v for k, v in out.get("env", {}).items() if k not in ("dynamics", "glider", "observed_velocity")}
+    env["alpha_limit_deg"] = recipe["env"]["alpha_limit_deg"]
+    out["env"] = env
+    return out
+
+
+def variant_dict(experiment: Experiment, variant: Variant, plant: str = "pointmass") -> dict[str, Any]:
+    """The variant's training config as a mapping, before any budget sizing; on JSBSim
+    through :func:`on_jsbsim` (a ConfigError where the experiment does not offer it)."""
+    data = merge(experiment.base(), variant.overrides)
+    if plant == "pointmass":
+        return data
+    if plant != "jsbsim":
+        raise ConfigError(f"--plant must be 'pointmass' or 'jsbsim', got {plant!r}")
+    if experiment.jsbsim_training is not None:
+        raise ConfigError(f"experiment {experiment.name!r} does not train on JSBSim: {experiment.jsbsim_training}")
+    return on_jsbsim(data)
 
 
 def sized(data: Mapping[str, Any], budget_s: float, rate_scale: float = 1.0) -> dict[str, Any]:
@@ -227,7 +258,10 @@ def sized(data: Mapping[str, Any], budget_s: float, rate_scale: float = 1.0) -> 
         raise ConfigError(f"rate scale must be a positive number, got {rate_scale}")
     out = copy.deepcopy(dict(data))
     algo = out.get("algorithm", {}).get("name", "ddpg")
-    expected = max(1, round(budget_s * REFERENCE_RATE[algo] * rate_scale))
+    rates = JSBSIM_REFERENCE_RATE if out.get("plant") == "jsbsim" else REFERENCE_RATE
+    if algo not in rates:
+        raise ConfigError(f"no reference rate for {algo} on {out.get('plant')}: it has {sorted(rates)}")
+    expected = max(1, round(budget_s * rates[algo] * rate_scale))
     stages = out["curriculum"]
     total = sum(int(s["steps"]) for s in stages)
     out["curriculum"] = [{**s, "steps": max(1, round(int(s["steps"]) * expected / total))} for s in stages]
@@ -243,10 +277,15 @@ def sized(data: Mapping[str, Any], budget_s: float, rate_scale: float = 1.0) -> 
 
 
 def job_config(
-    experiment: Experiment, variant: Variant, seed: int, budget_s: float, rate_scale: float = 1.0
+    experiment: Experiment,
+    variant: Variant,
+    seed: int,
+    budget_s: float,
+    rate_scale: float = 1.0,
+    plant: str = "pointmass",
 ) -> TrainConfig:
     """The validated config of one training job (a ConfigError names a bad override)."""
-    data = sized(variant_dict(experiment, variant), budget_s, rate_scale)
+    data = sized(variant_dict(experiment, variant, plant), budget_s, rate_scale)
     data.update(name=f"{experiment.name}-{variant.name}-s{seed}", seed=int(seed))
     try:
         return from_dict(data)

@@ -81,8 +81,9 @@ def plan(
     anything starts, so a bad override fails in the first second.
 
     ``plant="jsbsim"``: an experiment without training evaluates the JSBSim agent of
-    :func:`~.registry.jsbsim_model` (or ``model``, which must be a JSBSim one); for a
-    training experiment a ConfigError says why that is not offered."""
+    :func:`~.registry.jsbsim_model` (or ``model``, which must be a JSBSim one); a training
+    experiment trains its variants on JSBSim (:func:`~.registry.on_jsbsim`), or a
+    ConfigError says why it does not."""
     import json
 
     if seeds < 1:
@@ -94,8 +95,8 @@ def plan(
         raise ConfigError("curve points and episodes must be >= 1")
     if plant not in ("pointmass", "jsbsim"):
         raise ConfigError(f"--plant must be 'pointmass' or 'jsbsim', got {plant!r}")
-    if plant == "jsbsim":
-        model = model or jsbsim_model(experiment)  # a training experiment: ConfigError
+    if plant == "jsbsim" and not experiment.trains:
+        model = model or jsbsim_model(experiment)
         from thermalsoar.training.policy import env_options_for
 
         trained_on = env_options_for(model).get("plant", "pointmass")
@@ -131,7 +132,7 @@ def plan(
                 "analysis": experiment.analysis,
             }
             if experiment.trains:
-                job["config"] = job_config(experiment, variant, seed, p.budget_s, rate_scale).to_dict()
+                job["config"] = job_config(experiment, variant, seed, p.budget_s, rate_scale, plant).to_dict()
             else:
                 job["model"] = str(Path(model or experiment.model).resolve())
             if (run / RESULT_NAME).is_file():

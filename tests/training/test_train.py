@@ -244,24 +244,33 @@ def test_init_from_starts_a_new_run_from_a_trained_policy(tiny_run, tiny_dict, t
         from_dict({**tiny_dict, "init_from": 3})
 
 
+AIR_AGENT = Path(__file__).resolve().parents[2] / "training" / "agents" / "pointmass_air"
+
+
+def _fine_tuning(**changes):
+    """The shipped pointmass_air agent's config, two envs in one process, fine-tuning it."""
+    import yaml
+
+    data = yaml.safe_load((AIR_AGENT / "config.yaml").read_text())
+    data.update(n_envs=2, vec_env="dummy", init_from=str(AIR_AGENT / "model.zip"), **changes)
+    return data
+
+
 def test_init_action_std_re_injects_exploration_after_init_from(tiny_dict):
     """A fine-tuning run may reset a converged PPO policy's action noise: the mean actions
     stay the source's, the noise becomes init_action_std."""
     import numpy as np
-    import yaml
     from stable_baselines3 import PPO
 
     from thermalsoar.training.train import build_model, build_vec_env, load_initial_weights
 
-    agent = Path(__file__).resolve().parents[2] / "training" / "agents" / "pointmass_air"
-    data = yaml.safe_load((agent / "config.yaml").read_text())
-    data.update(n_envs=2, vec_env="dummy", init_from=str(agent / "model.zip"), init_action_std=0.2)
+    data = _fine_tuning(init_action_std=0.2)
     cfg = from_dict(data)
     env = build_vec_env(cfg, seed=0)
     try:
         model = build_model(cfg, env, None)
         load_initial_weights(model, cfg)
-        source = PPO.load(agent / "model.zip", device="cpu")
+        source = PPO.load(AIR_AGENT / "model.zip", device="cpu")
         obs = np.random.default_rng(1).uniform(-1, 1, (5, *env.observation_space.shape)).astype(np.float32)
         np.testing.assert_allclose(model.predict(obs, deterministic=True)[0],
                                    source.predict(obs, deterministic=True)[0], atol=1e-6)
@@ -279,22 +288,19 @@ def test_init_from_widens_the_memory_with_zero_weights(tiny_dict):
     """A longer memory of the same variables: the older frames enter with zero weights, so
     the widened policy acts as its source on the frames they share, whatever the rest."""
     import numpy as np
-    import yaml
     from stable_baselines3 import PPO
 
     from thermalsoar.training.train import build_model, build_vec_env, load_initial_weights
 
-    agent = Path(__file__).resolve().parents[2] / "training" / "agents" / "pointmass_air"
-    data = yaml.safe_load((agent / "config.yaml").read_text())
+    data = _fine_tuning()
     memory = data.get("env", {}).get("memory", 8)
-    data.update(n_envs=2, vec_env="dummy", init_from=str(agent / "model.zip"))
     data["env"] = {**data.get("env", {}), "memory": memory + 12}
     cfg = from_dict(data)
     env = build_vec_env(cfg, seed=0)
     try:
         model = build_model(cfg, env, None)
         load_initial_weights(model, cfg)
-        source = PPO.load(agent / "model.zip", device="cpu")
+        source = PPO.load(AIR_AGENT / "model.zip", device="cpu")
         n = source.observation_space.shape[0]
         assert env.observation_space.shape[0] == n + 12 * (n // (memory + 1))
         obs = np.random.default_rng(2).uniform(-1, 1, (6, *env.observation_space.shape)).astype(np.float32)

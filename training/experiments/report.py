@@ -281,7 +281,15 @@ def readme(results: dict[str, Any], figures: list[Path], out: Path | None = None
     if figures:
         lines += ["", "## Figures", ""] + [f"![{p.stem}]({p.name})" for p in figures]
     notes = list(r["notes"])
-    if r.get("plant") == "jsbsim":
+    if r.get("plant") == "jsbsim" and trains:
+        notes.insert(
+            0,
+            "Run with --plant jsbsim: every variant trained and flew on the JSBSim glider (registry.on_jsbsim: "
+            "the variants' reward terms, observation, actions, curriculum and start kept; the learner is "
+            "jsbsim_ppo.yaml's PPO with 8 FDMs in one process, AoA commands within +-20 deg); the notes "
+            "below describe the point-mass run, where they name the plant or the learner.",
+        )
+    elif r.get("plant") == "jsbsim":
         notes.insert(
             0,
             f"Run with --plant jsbsim: the agent is `{r.get('model')}` on the JSBSim plant, whatever agent "

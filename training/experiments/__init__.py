@@ -17,7 +17,7 @@ on the paper's protocol with fixed seeds, and reported beside the paper's claims
 - :mod:`.report`: results.json, results.csv, curves.csv and README.md;
 - :mod:`.policies`: each trained job's final policy as ONNX, in ``policies/`` beside the results;
 - :mod:`.plots`: the figures, in the style of the paper's;
-- :mod:`.overview`: ``results/experiments/README.md``, every claim of every experiment;
+- :mod:`.overview`: ``training/experiments/README.md``, every claim of every experiment;
 - :mod:`.cli`: the ``experiment`` subcommand;
 - :mod:`.space`, :mod:`.sweep` and :mod:`.sweep_report`: ``thermalsoar sweep``, hyperparameter
   search on the same jobs and fan-out.

@@ -1,6 +1,6 @@
 """``thermalsoar experiment --overview``: the table of every claim of every experiment.
 
-``results/experiments/README.md`` is generated here from each registered experiment's
+``training/experiments/README.md`` is generated here from each registered experiment's
 ``results.json``: one row per claim, with what was measured on the paper's formulation
 (the folder ``NAME/``) and on the JSBSim plant (``NAME-jsbsim/``, written by
 ``thermalsoar experiment NAME --plant jsbsim``) and whether the claim held on each, then
@@ -19,7 +19,7 @@ from typing import Any
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.training.experiments.registry import Experiment
 
-DEFAULT_OUT = Path("results") / "experiments"
+DEFAULT_OUT = Path("training") / "experiments"
 JSBSIM_SUFFIX = "-jsbsim"
 NOT_RUN = "not run"
 HELD = {True: "held", False: "not held", None: NOT_RUN}
@@ -29,8 +29,9 @@ INTRO = (
     "Each folder holds one experiment's `README.md`, with the paper's claims beside the measured numbers and "
     "whether each held, plus `results.json`/`.csv`, `curves.csv`, figures and, for the experiments that train, "
     "the final policies (`policies/*.onnx`, flown by `thermalsoar evaluate`). `thermalsoar experiment NAME` "
-    "writes them (with `--plant jsbsim`, into `NAME-jsbsim/`: the experiments that evaluate one trained agent, "
-    "flown with a shipped JSBSim agent); the README at the top of the project tells how to run them. This page "
+    "writes them (with `--plant jsbsim`, into `NAME-jsbsim/`: a training experiment's variants trained and flown "
+    "on the JSBSim glider, or an evaluation-only experiment flown with a shipped JSBSim agent); the README at "
+    "the top of the project tells how to run them. This page "
     "is generated from their `results.json` files by `thermalsoar experiment --overview`.",
 )
 OUTRO = (

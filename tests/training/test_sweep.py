@@ -40,7 +40,7 @@ def _space(tmp_path: Path, text: str) -> Path:
         ("network.width: {uniform: [16, 64]}\n", "'network.width': layer counts and sizes are integers"),
         ("network.layers: {choice: [2, two]}\n", "'network.layers': choices must be integers >= 1"),
         ("algorithm.learning_rate: {choice: [1.0e-3, 2.0]}\n", "value 2.0: algorithm.learning_rate must be in"),
-        ("env.memory: {randint: [0, 40]}\n", "'env.memory', value 40: memory must be"),
+        ("env.memory: {randint: [0, 80]}\n", "'env.memory', value 80: memory must be"),
         ("algorithm.name: {choice: [ppo, dqn]}\n", "value 'dqn': algorithm.name must be one of"),
         ("network.width: {choice: [64]}\nalgorithm.actor: {choice: [[64]]}\n", "drop algorithm.actor/critic"),
     ],

@@ -173,7 +173,7 @@ def test_wind_range_is_drawn_per_episode_and_curriculum_hook_changes_it():
 @pytest.mark.parametrize(
     ("options", "match"),
     [
-        ({"memory": 40}, "memory"),
+        ({"memory": 61}, "memory"),
         ({"observation": ("airspeed", "altitude")}, "observation"),
         ({"actions": ("alpha",)}, "actions"),
         ({"bank_limit_deg": -5}, "bank_limit_deg"),

@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import pickle
@@ -256,28 +257,35 @@ def _fine_tuning(**changes):
     return data
 
 
-def test_init_action_std_re_injects_exploration_after_init_from(tiny_dict):
-    """A fine-tuning run may reset a converged PPO policy's action noise: the mean actions
-    stay the source's, the noise becomes init_action_std."""
-    import numpy as np
+@contextlib.contextmanager
+def _fine_tuned(data):
+    """(env, the new model with the source's weights loaded, the source model)."""
     from stable_baselines3 import PPO
 
     from thermalsoar.training.train import build_model, build_vec_env, load_initial_weights
 
-    data = _fine_tuning(init_action_std=0.2)
     cfg = from_dict(data)
     env = build_vec_env(cfg, seed=0)
     try:
         model = build_model(cfg, env, None)
         load_initial_weights(model, cfg)
-        source = PPO.load(AIR_AGENT / "model.zip", device="cpu")
+        yield env, model, PPO.load(AIR_AGENT / "model.zip", device="cpu")
+    finally:
+        env.close()
+
+
+def test_init_action_std_re_injects_exploration_after_init_from(tiny_dict):
+    """A fine-tuning run may reset a converged PPO policy's action noise: the mean actions
+    stay the source's, the noise becomes init_action_std."""
+    import numpy as np
+
+    data = _fine_tuning(init_action_std=0.2)
+    with _fine_tuned(data) as (env, model, source):
         obs = np.random.default_rng(1).uniform(-1, 1, (5, *env.observation_space.shape)).astype(np.float32)
         np.testing.assert_allclose(model.predict(obs, deterministic=True)[0],
                                    source.predict(obs, deterministic=True)[0], atol=1e-6)
         np.testing.assert_allclose(model.policy.log_std.exp().detach().numpy(), 0.2, rtol=1e-6)
         assert float(source.policy.log_std.detach().exp().max()) < 0.1  # the source's noise had shrunk
-    finally:
-        env.close()
     with pytest.raises(ConfigError, match="init_action_std"):
         from_dict({**tiny_dict, "init_action_std": 0.2})  # no init_from
     with pytest.raises(ConfigError, match="init_action_std"):
@@ -288,19 +296,13 @@ def test_init_from_widens_the_memory_with_zero_weights(tiny_dict):
     """A longer memory of the same variables: the older frames enter with zero weights, so
     the widened policy acts as its source on the frames they share, whatever the rest."""
     import numpy as np
-    from stable_baselines3 import PPO
 
     from thermalsoar.training.train import build_model, build_vec_env, load_initial_weights
 
     data = _fine_tuning()
     memory = data.get("env", {}).get("memory", 8)
     data["env"] = {**data.get("env", {}), "memory": memory + 12}
-    cfg = from_dict(data)
-    env = build_vec_env(cfg, seed=0)
-    try:
-        model = build_model(cfg, env, None)
-        load_initial_weights(model, cfg)
-        source = PPO.load(AIR_AGENT / "model.zip", device="cpu")
+    with _fine_tuned(data) as (env, model, source):
         n = source.observation_space.shape[0]
         assert env.observation_space.shape[0] == n + 12 * (n // (memory + 1))
         obs = np.random.default_rng(2).uniform(-1, 1, (6, *env.observation_space.shape)).astype(np.float32)
@@ -312,5 +314,3 @@ def test_init_from_widens_the_memory_with_zero_weights(tiny_dict):
         shorter = from_dict({**data, "env": {**data["env"], "memory": 2}})
         with pytest.raises(ConfigError, match="only a longer memory"):
             load_initial_weights(build_model(shorter, build_vec_env(shorter, seed=0), None), shorter)
-    finally:
-        env.close()

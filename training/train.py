@@ -153,28 +153,32 @@ def load_initial_weights(model: Any, cfg: TrainConfig) -> None:
 
 
 def widened_memory(weights: dict[str, Any], path: Path, n_source: int, cfg: TrainConfig) -> dict[str, Any]:
-    """A policy's weights for a longer observation memory: the new, older frames enter the
-    first layers with zero weights, so the widened policy acts exactly as its source until
-    training finds a use for them (frames are stacked newest first, so the source's
-    observation is the start of the new one). Only the memory may differ: the same
-    variables per frame, more frames; anything else raises ConfigError."""
+    """A PPO policy's weights for a longer observation memory: the new, older frames enter
+    the first layers of the actor and the critic with zero weights, so the widened policy
+    acts exactly as its source until training finds a use for them (frames are stacked
+    newest first, so the source's observation is the start of the new one). Only the
+    memory may differ: the same variables per frame, more frames; anything else raises
+    ConfigError. (The off-policy critics take observation and action in one layer, so they
+    would need the zeros between the two; widening them is not offered.)"""
     from thermalsoar.training.policy import env_options_for
 
-    variables = cfg.env_config().observation
-    source_options = env_options_for(path)
-    theirs = source_options.get("observation") or EnvConfig().observation
-    source_memory = int(source_options.get("memory", EnvConfig().memory))
-    mine = cfg.env_config().memory
-    if list(theirs) != list(variables) or n_source != (source_memory + 1) * len(variables) or source_memory > mine:
+    if cfg.algorithm.name != "ppo":
+        raise ConfigError(f"init_from: {path} observes another memory; widening a memory is offered for PPO only, "
+                          f"the run is {cfg.algorithm.name}")
+    theirs, mine = EnvConfig().replace(**env_options_for(path)), cfg.env_config()
+    n_vars = len(mine.observation)
+    same_frames = theirs.observation == mine.observation and n_source == (theirs.memory + 1) * n_vars
+    if not same_frames or theirs.memory > mine.memory:
         raise ConfigError(
-            f"init_from: {path} observes {list(theirs)} over {source_memory + 1} frames ({n_source} values); the run "
-            f"observes {list(variables)} over {mine + 1}: only a longer memory of the same variables can be widened"
+            f"init_from: {path} observes {list(theirs.observation)} over {theirs.memory + 1} frames ({n_source} "
+            f"values); the run observes {list(mine.observation)} over {mine.memory + 1}: only a longer memory of "
+            "the same variables can be widened"
         )
     out = dict(weights)
-    for key, w in weights.items():
-        if w.ndim == 2 and w.shape[1] == n_source:
-            wide = w.new_zeros((w.shape[0], (mine + 1) * len(variables)))
-            wide[:, :n_source] = w
+    for key in ("mlp_extractor.policy_net.0.weight", "mlp_extractor.value_net.0.weight"):
+        if key in weights and weights[key].shape[1] == n_source:
+            wide = weights[key].new_zeros((weights[key].shape[0], (mine.memory + 1) * n_vars))
+            wide[:, :n_source] = weights[key]
             out[key] = wide
     return out
 

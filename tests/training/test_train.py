@@ -236,6 +236,15 @@ def test_init_from_starts_a_new_run_from_a_trained_policy(tiny_run, tiny_dict, t
                            "algorithm": {**tiny_dict["algorithm"], "actor": [8, 8], "critic": [8, 8]}})
         with pytest.raises(ConfigError, match="another network"):
             load_initial_weights(build_model(other, env, None), other)
+        env_options = tiny_dict.get("env", {})
+        wider = from_dict({**tiny_dict, "init_from": str(tiny_run / "model.zip"),
+                           "env": {**env_options, "memory": env_options.get("memory", 8) + 4}})
+        wider_env = build_vec_env(wider, seed=0)
+        try:  # an off-policy critic takes observation and action in one layer: not widened
+            with pytest.raises(ConfigError, match="PPO only"):
+                load_initial_weights(build_model(wider, wider_env, None), wider)
+        finally:
+            wider_env.close()
         missing = from_dict({**tiny_dict, "init_from": str(tmp_path / "none.zip")})
         with pytest.raises(ConfigError, match="does not exist"):
             load_initial_weights(fresh, missing)

@@ -425,6 +425,15 @@ def test_fan_out_reports_results_and_failures(address):
     assert [i for i, _ in failed] == [-1] and "ValueError" in failed[0][1]
 
 
+@pytest.mark.slow
+def test_tune_trials_run_in_the_commands_folder():
+    # jobs show paths relative to where the command runs, so Tune must not move a trial
+    # into its own log folder
+    got = {}
+    assert engine.fan_out(os.path.abspath, ["."], workers=1, on_result=lambda i, r: got.update({i: r})) == "ray"
+    assert got == {".": os.getcwd()}
+
+
 def test_trial_results_travel_through_their_checkpoint(tmp_path):
     # a Tune trial's result comes back to the driver as a checkpoint folder: JSON, with
     # bytes (an exported policy) as files, so a trial on another node returns its policy

@@ -39,6 +39,8 @@ from thermalsoar.envs.errors import ConfigError
 RESULT_FILE = "result.json"
 BYTES_DIR = "bytes"
 VALUE_KEY = "__value__"
+#: the Tune trials' logs of a command, below its output folder's ``runs/`` (not kept in git)
+TUNE_DIR = Path("runs") / "tune"
 _sink: Callable[[dict[str, Any]], None] | None = None
 
 
@@ -62,6 +64,11 @@ def emit(row: dict[str, Any]) -> None:
     under Tune, nothing elsewhere. Only numbers are reported."""
     if _sink is not None:
         _sink({k: v for k, v in row.items() if isinstance(v, (int, float)) and not isinstance(v, bool)})
+
+
+def tune_storage(out: Path) -> Path:
+    """Where the Tune trials of a command writing to ``out`` keep their logs."""
+    return Path(out) / TUNE_DIR
 
 
 def default_label(item: Any, index: int) -> str:
@@ -201,7 +208,6 @@ def _fan_out_tune(func, items, address, workers, on_result, on_error, storage, n
     from ray import tune
 
     env = {"RAY_CHDIR_TO_TRIAL_DIR": "0"}  # jobs show paths relative to the command's folder
-    os.environ.update(env)
     started = not ray.is_initialized()
     if started:
         common = {"include_dashboard": False, "configure_logging": False, "runtime_env": {"env_vars": env}}

@@ -46,13 +46,9 @@ AGENT_DIR = Path(__file__).resolve().parent.parent / "agents"
 #: a ground-anchored one
 JSBSIM_AGENT = AGENT_DIR / "jsbsim_vulture" / "model.zip"
 JSBSIM_ANCHORED_AGENT = AGENT_DIR / "jsbsim_anchored" / "model.zip"
-#: why an experiment may refuse to train on JSBSim (``Experiment.jsbsim_training``)
-JSBSIM_TRAINING = (
-    "JSBSim flies about 400 simulated s per wall-clock second on one core against the point mass's "
-    "10,000, so a budget that trains the point mass buys JSBSim far less learning"
-)
 #: simulated seconds per wall-clock second of one JSBSim job on one core (8 FDMs in the learner's
-#: process, jsbsim_ppo.yaml's PPO; configs/README.md: 1.4 ms per decision of 120 FDM steps)
+#: process, jsbsim_ppo.yaml's PPO): 440-560 measured by the actions-jsbsim jobs with the
+#: project's 2 cores shared by two jobs, against the point mass's 10,000
 JSBSIM_REFERENCE_RATE = {"ppo": 400.0}
 
 #: simulated seconds per wall-clock second of one job on one core, by learner. PPO: the

@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from thermalsoar.envs.errors import ConfigError
-from thermalsoar.training.experiments.engine import available_cores, fan_out
+from thermalsoar.training.experiments.engine import available_cores, fan_out, tune_storage
 from thermalsoar.training.experiments.job import RESULT_NAME
 from thermalsoar.training.experiments.policies import run_folder
 from thermalsoar.training.experiments.registry import Experiment, job_config, jsbsim_model, shown_path
@@ -33,8 +33,6 @@ JSBSIM_S_PER_STEP = 1.4e-3
 JOB_START_S = 8.0
 CURVE_POINTS = 20
 CURVE_EPISODES = 5
-#: the Tune trials' own logs, below the experiment's ``runs/`` (:mod:`.engine`)
-TUNE_DIR = "tune"
 
 
 @dataclass
@@ -238,7 +236,7 @@ def run(
         workers=workers,
         on_result=done,
         on_error=failed,
-        storage=p.out / "runs" / TUNE_DIR,
+        storage=tune_storage(p.out),
         name=exp.name,
     )
     meta = {

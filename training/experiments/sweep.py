@@ -252,7 +252,7 @@ def run(s: Sweep, *, address: str | None = None, workers: int | None = None, log
         workers=workers,
         on_result=done,
         on_error=failed,
-        storage=s.out / "runs" / runner.TUNE_DIR,
+        storage=engine.tune_storage(s.out),
         name="sweep",
     )
     meta = {

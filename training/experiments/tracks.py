@@ -197,7 +197,7 @@ def run(
         workers=workers,
         on_result=done,
         on_error=failed,
-        storage=out / "runs" / runner.TUNE_DIR,
+        storage=engine.tune_storage(out),
         name=experiment.name,
     )
     flown = sorted((e for r in finished for e in r["episodes"]), key=lambda e: (e["wind_mps"], e["index"]))

@@ -72,7 +72,8 @@ def load_policy(agent: str, env_config: EnvConfig | None = None) -> tuple[Policy
         source = f"run config {found}"
     else:
         source = "default env config"
-    return policy, config, f"{type(policy.model).__name__} model {Path(agent).name} ({source})"
+    kind = policy.description if hasattr(policy, "description") else f"{type(policy.model).__name__} model"
+    return policy, config, f"{kind} {Path(agent).name} ({source})"
 
 
 def replay_actions(policy: Policy, observations: np.ndarray, prev_commands: np.ndarray) -> np.ndarray:

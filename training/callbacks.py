@@ -87,8 +87,10 @@ class MonitorCallback(BaseCallback):
     """
 
     def __init__(self, env_options: dict[str, Any], path: Path, every: int, episodes: int,
-                 wind_mps: float, seed: int, stage_of: Callable[[], int], wall_offset_s: float = 0.0) -> None:
+                 wind_mps: float, seed: int, stage_of: Callable[[], int], wall_offset_s: float = 0.0,
+                 residual: Any = None) -> None:
         super().__init__()
+        self.residual = residual  # a ResidualConfig: the model is a residual agent's network
         self.env_options = env_options
         self.path = Path(path)
         self.every = every
@@ -117,6 +119,10 @@ class MonitorCallback(BaseCallback):
         if self._env is None:
             self._env = make_env(self.env_options)
         act = policy_actor(self.model)
+        if self.residual is not None:
+            from thermalsoar.training.residual import ResidualPolicy
+
+            act = ResidualPolicy(act, self.residual.base, self.residual.scale, self._env.unwrapped.config)
         rows = [episode_row(self._env, act, self.wind_mps, self.seed + i) for i in range(self.episodes)]
         climbs = np.array([r["mean_climb_mps"] for r in rows])
         row = {

@@ -44,6 +44,8 @@ NOISE_TYPES = ("none", "normal", "ou")
 GATE_MODES = ("early", "required")
 VEC_ENVS = ("auto", "batched", "subproc", "dummy")
 LR_SCHEDULES = ("constant", "linear")
+#: rule-based controllers a residual agent can learn on top of (training/residual.py)
+RESIDUAL_BASES = ("ardusoar",)
 
 
 def _num(name: str, value: Any, low: float, high: float, *, integer: bool = False, low_open: bool = False):
@@ -177,6 +179,24 @@ class StageConfig:
 
 
 @dataclass(frozen=True)
+class ResidualConfig:
+    """A residual agent (training/residual.py): the network's action is a correction,
+    ``scale`` times its output, added to the ``base`` controller's action for the step.
+    Its observation is the env's plus what the base knows (its action, mode and thermal
+    estimate), so a residual agent starts flying as well as its base."""
+
+    base: str = "ardusoar"
+    scale: float = 1.0
+    #: the exploration noise the untrained agent starts with, in [-1, 1] action units
+    action_std: float = 0.2
+
+    def __post_init__(self) -> None:
+        _choice("residual.base", self.base, RESIDUAL_BASES)
+        object.__setattr__(self, "scale", float(_num("residual.scale", self.scale, 0.0, 2.0, low_open=True)))
+        object.__setattr__(self, "action_std", float(_num("residual.action_std", self.action_std, 1e-4, 2.0)))
+
+
+@dataclass(frozen=True)
 class MonitorConfig:
     """Periodic deterministic evaluation at one wind speed (the learning curve)."""
 
@@ -221,6 +241,8 @@ class TrainConfig:
     #: noise has shrunk (0.016 for the paper agent), so fine-tuning on a harder task
     #: barely explores; re-injecting it is what taught the paper agent u = 6 m/s.
     init_action_std: float | None = None
+    #: learn a correction on top of a rule-based controller (None: the network flies alone)
+    residual: ResidualConfig | None = None
 
     @property
     def budget(self) -> int:
@@ -329,7 +351,11 @@ def from_dict(data: dict[str, Any]) -> TrainConfig:
         init_from=_init_from(data.get("init_from")),
         init_action_std=None if data.get("init_action_std") is None
         else _num("init_action_std", data["init_action_std"], 1e-4, 2.0),
+        residual=_section(data.get("residual"), "residual", ResidualConfig),
     )
+    if cfg.residual is not None and cfg.algorithm.name != "ppo":
+        raise ConfigError(f"residual agents are trained with PPO (its action layer starts at zero, so the "
+                          f"untrained agent flies as its base), got algorithm {cfg.algorithm.name!r}")
     if cfg.init_action_std is not None and (cfg.init_from is None or cfg.algorithm.name != "ppo"):
         raise ConfigError("init_action_std resets a PPO policy's noise after init_from: give init_from and "
                           f"algorithm ppo (got init_from {cfg.init_from!r}, algorithm {cfg.algorithm.name!r})")

@@ -229,7 +229,7 @@ def export_onnx(
     differ from the model's by more than :data:`TOLERANCE` on ``check_samples`` random
     observations.
     """
-    from thermalsoar.training.policy import env_options_for, load_model
+    from thermalsoar.training.policy import env_options_for, load_model, residual_of
 
     source = Path(model_path)
     if not source.is_file():
@@ -241,6 +241,11 @@ def export_onnx(
     options = dict(env_options_for(source) if env_options is None else env_options)
     config = EnvConfig().replace(**{k: tuple(v) if isinstance(v, list) else v for k, v in options.items()})
     n_obs = (config.memory + 1) * len(config.observation)
+    residual = residual_of(source)
+    if residual is not None:  # its network also sees what its base knows
+        from thermalsoar.training.residual import n_features
+
+        n_obs += n_features(config)
     obs_shape, act_shape = tuple(model.observation_space.shape), tuple(model.action_space.shape)
     if obs_shape != (n_obs,) or act_shape != (len(config.actions),):
         raise ConfigError(
@@ -264,6 +269,7 @@ def export_onnx(
         "observation_scales": observation_scales(config.observation),
         "observation_shape": [n_obs],
         "action_shape": [len(config.actions)],
+        **({} if residual is None else {"residual": residual}),
         "observation_normalization": "none" if normalizer is None else {"kind": "vec_normalize", **normalizer},
         "action_output": {
             "kind": "unscale" if squash else "clip",

@@ -8,7 +8,9 @@ file's metadata (ONNX ``metadata_props``, each value JSON) says what the policy 
 be flown: the run's env options, the resolved observation and action specification
 (variables, memory, actions, step sizes, limits, dynamics, observed velocity, decision
 step), the scales the observation was built with, the algorithm, the source model's
-sha256 and the project version.
+sha256 and the project version. A residual agent's file also names its base controller
+and scale (``residual``); :func:`thermalsoar.training.policy.load_policy` then flies
+the network on top of that controller.
 
 This module imports neither torch nor Stable-Baselines3, so the MAVLink bridge and
 ``thermalsoar fly`` can run a policy on a computer that has only onnxruntime (tens of MB
@@ -175,7 +177,13 @@ class OnnxPolicy:
         self.algorithm = str(self.metadata["algorithm"])
         self.observation_shape = tuple(int(n) for n in self.metadata["observation_shape"])
         self.action_shape = tuple(int(n) for n in self.metadata["action_shape"])
+        #: a residual agent's base and scale (training/residual.py), None for a network alone
+        self.residual = self.metadata.get("residual")
         expected = ((self.env_config.memory + 1) * len(self.env_config.observation),)
+        if self.residual is not None:
+            from thermalsoar.training.residual import n_features
+
+            expected = (expected[0] + n_features(self.env_config),)
         if self.observation_shape != expected or self.action_shape != (len(self.env_config.actions),):
             raise ConfigError(
                 f"{source}: its network takes {self.observation_shape} and gives {self.action_shape}, but its "

@@ -148,19 +148,41 @@ def load_policy(spec: str, config: EnvConfig | None = None) -> Policy:
 
         policy: Any = OnnxPolicy(spec)
         shape = policy.observation_shape
+        residual = policy.residual
     else:
         policy = ModelPolicy(load_model(spec))
         shape = tuple(policy.model.observation_space.shape)
+        residual = residual_of(spec)
     if config is not None:
         from thermalsoar.envs.observation import ObservationBuilder
 
         expected = ObservationBuilder(config.observation, config.memory).observation_space.shape
+        if residual is not None:  # the network also sees what its base knows
+            from thermalsoar.training.residual import n_features
+
+            expected = (expected[0] + n_features(config),)
         if shape != tuple(expected):
             raise ConfigError(
                 f"model {spec!r} expects observations of shape {shape}, "
                 f"the env config gives {tuple(expected)}; fly it with the options it was trained with"
             )
+    if residual is not None:
+        from thermalsoar.training.residual import ResidualPolicy
+
+        policy = ResidualPolicy(policy, residual["base"], residual["scale"], config or env_config_for(spec))
     return policy
+
+
+def residual_of(model_path: str | Path) -> dict[str, Any] | None:
+    """A residual agent's base and scale, from its run config (None for a network that
+    flies alone, or a model without run config)."""
+    cfg_path = find_run_config(model_path)
+    if cfg_path is None:
+        return None
+    from thermalsoar.training.config import load_config
+
+    residual = load_config(cfg_path).residual
+    return None if residual is None else {"base": residual.base, "scale": residual.scale}
 
 
 def env_config_from_file(path: str | Path) -> EnvConfig:

@@ -64,6 +64,12 @@ def build_vec_env(cfg: TrainConfig, seed: int, normalizer: Path | None = None):
         vec_cls = SubprocVecEnv if cfg.n_envs > 1 and kind == "subproc" else DummyVecEnv
         env = make_vec_env(make_soaring_env, n_envs=cfg.n_envs, seed=seed, vec_env_cls=vec_cls,
                            env_kwargs=cfg.env_options())
+    if cfg.residual is not None:  # below VecMonitor's episode statistics, above the raw envs' reset infos
+        from thermalsoar.training.residual_vec_env import ResidualVecEnv
+
+        inner = env.venv if isinstance(env, VecMonitor) else env
+        wrapped = ResidualVecEnv(inner, cfg.residual.base, cfg.residual.scale, cfg.env_config())
+        env = VecMonitor(wrapped) if isinstance(env, VecMonitor) else wrapped
     if not cfg.algorithm.normalize_reward:
         return env
     if normalizer is not None and normalizer.is_file():
@@ -263,6 +269,10 @@ def train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool =
             model = build_model(cfg, env, tb)
             if cfg.init_from is not None:
                 load_initial_weights(model, cfg)
+            elif cfg.residual is not None:  # the untrained residual agent flies as its base
+                from thermalsoar.training.residual import zero_last_layer
+
+                zero_last_layer(model, cfg.residual.action_std)
         wall_before = float(state.get("wall_s", 0.0))
         t0 = time.monotonic()
         stats = EpisodeStatsCallback()
@@ -277,7 +287,8 @@ def train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool =
         if cfg.monitor is not None:
             m = cfg.monitor
             monitor = MonitorCallback(cfg.env_options(), run / "learning_curve.csv", m.every, m.episodes,
-                                      m.wind_mps, m.seed, lambda: curriculum.index, wall_before)
+                                      m.wind_mps, m.seed, lambda: curriculum.index, wall_before,
+                                      residual=cfg.residual)
             if last_row is not None:
                 monitor.last = dict(last_row)
         checkpoint = CheckpointCallback(ckpt_dir, cfg.checkpoint_every, extra_state,

@@ -20,8 +20,14 @@ A thermal counts as *used* when the glider gained at least :data:`USED_GAIN_M` d
 one stay within ``in_thermal_m`` of it (nearest living thermal, by instance: a thermal
 replaced by a new one elsewhere is another thermal).
 
-Outputs in the output folder: ``search_eval.json`` (table and episode rows),
-``search_eval.csv`` (the table), ``climb.png`` (climb rate against u, per source and
+Every other source is also compared with ``ardusoar``, when it is flown, episode by
+episode (:func:`paired`: the mean difference of climb, or of height kept in the field,
+with its standard error and the episodes won), since two means alone cannot say which
+of two close sources is better.
+
+Outputs in the output folder: ``search_eval.json`` (table, paired comparison and episode
+rows), ``search_eval.csv`` (the table), ``search_paired.csv`` (the paired comparison),
+``climb.png`` (climb rate against u, per source and
 case) and ``trajectory_*.png`` (the first episode of each source at a few u; the field
 drawn as its thermal centres over time, coloured by strength).
 """
@@ -49,6 +55,8 @@ FIELD_EPISODE_S = 1800.0
 #: height gained in one stay near a thermal for it to count as used, m
 USED_GAIN_M = 30.0
 DEFAULT_BASELINES = ("ardusoar", "circling")
+#: the source every other is compared with episode by episode, when it is flown
+PAIRED_REFERENCE = "ardusoar"
 #: winds whose first episode is drawn, per source and case
 FIGURE_WINDS = (0.0, 3.0, 6.0)
 
@@ -172,8 +180,12 @@ def evaluate_task(task: str, sources: Sequence[tuple[str, str]], env_options: di
             for u in map(float, winds):
                 sel = [r for r in rows if r["source"] == label and r["case"] == case and r["wind_mps"] == u]
                 table.append(summarize(label, case, u, sel))
-    return {"task": task, "sources": [{"label": a, "spec": b} for a, b in sources], "env_options": env_options,
-            "base_seed": base_seed, "episodes": episodes, "table": table, "rows": rows}
+    result = {"task": task, "sources": [{"label": a, "spec": b} for a, b in sources], "env_options": env_options,
+              "base_seed": base_seed, "episodes": episodes, "table": table, "rows": rows}
+    labels = [a for a, _ in sources]
+    reference = PAIRED_REFERENCE if PAIRED_REFERENCE in labels else None
+    result["paired"] = paired(result, reference) if reference is not None and len(labels) > 1 else []
+    return result
 
 
 def summarize(label: str, case: str, wind_mps: float, rows: list[dict[str, Any]]) -> dict[str, Any]:
@@ -188,19 +200,49 @@ def summarize(label: str, case: str, wind_mps: float, rows: list[dict[str, Any]]
         "time_in_thermal_mean": mean("time_in_thermal_frac"), "found_frac": mean("found"),
         "thermals_used_mean": mean("thermals_used"), "height_kept_mean_m": mean("height_kept_m"),
         "flying_at_end_frac": mean("flying_at_end"),
+        "kept_height_frac": float(np.mean([float(r["height_kept_m"]) >= 0.0 for r in rows])),
         "terminations": dict(Counter(r["termination"] for r in rows)),
     }
+
+
+def paired(result: dict[str, Any], reference: str) -> list[dict[str, Any]]:
+    """Each other source against ``reference`` on the same episodes, per case and u.
+
+    The sources fly identical starts, so the per-episode difference removes what the
+    start contributes: its mean with a standard error, and the episodes won, say whether
+    one source is better than another where the two means alone could not.
+    """
+    key = "height_kept_m" if result["task"] == "field" else "mean_climb_mps"
+    by = {(r["source"], r["case"], r["wind_mps"], r["index"]): float(r[key]) for r in result["rows"]}
+    out = []
+    for src in result["sources"]:
+        label = src["label"]
+        if label == reference:
+            continue
+        for case in dict.fromkeys(r["case"] for r in result["table"]):
+            for u in dict.fromkeys(float(r["wind_mps"]) for r in result["table"]):
+                d = np.array([v - by[(reference, c, w, i)] for (lab, c, w, i), v in by.items()
+                              if lab == label and c == case and w == u and (reference, c, w, i) in by])
+                if not d.size:
+                    continue
+                se = float(d.std(ddof=1) / np.sqrt(d.size)) if d.size > 1 else float("nan")
+                out.append({"source": label, "reference": reference, "case": case, "wind_mps": u,
+                            "episodes": int(d.size), "quantity": key, "difference_mean": float(d.mean()),
+                            "difference_se": se, "wins": int((d > 0).sum()), "losses": int((d < 0).sum())})
+    return out
 
 
 # -- output -------------------------------------------------------------------------------------
 TABLE_FIELDS = ("source", "case", "wind_mps", "episodes", "climb_mean_mps", "climb_std_mps", "climb_median_mps",
                 "eta_mean", "time_in_thermal_mean", "found_frac", "thermals_used_mean", "height_kept_mean_m",
-                "flying_at_end_frac", "terminations")
+                "flying_at_end_frac", "kept_height_frac", "terminations")
+PAIRED_FIELDS = ("source", "reference", "case", "wind_mps", "episodes", "quantity", "difference_mean",
+                 "difference_se", "wins", "losses")
 
 
 def format_table(result: dict[str, Any]) -> str:
     field = result["task"] == "field"
-    head = ("source        case         u   climb (mean, median)   height kept   thermals   flying"
+    head = ("source        case         u   climb (mean, median)   height kept   thermals   flying   kept"
             if field else "source        case         u   climb (mean, median)   eta     in thermal  found")
     lines = [f"task {result['task']}, {result['episodes']} episodes per case and u", head]
     for r in result["table"]:
@@ -208,10 +250,17 @@ def format_table(result: dict[str, Any]) -> str:
                  f"{r['climb_mean_mps']:+.3f}, {r['climb_median_mps']:+.3f}     ")
         if field:
             lines.append(start + f"{r['height_kept_mean_m']:+8.0f} m    {r['thermals_used_mean']:5.2f}    "
-                                 f"{r['flying_at_end_frac']:.2f}")
+                                 f"{r['flying_at_end_frac']:.2f}     {r['kept_height_frac']:.2f}")
         else:
             lines.append(start + f"{r['eta_mean']:+.3f}   {r['time_in_thermal_mean']:.2f}        "
                                  f"{r['found_frac']:.2f}")
+    if result.get("paired"):
+        unit = "m of height kept" if field else "m/s of climb"
+        lines.append(f"paired with {result['paired'][0]['reference']} on the same episodes ({unit}):")
+        for p in result["paired"]:
+            lines.append(f"{p['source'][:12]:12s}  {p['case']:10s} {p['wind_mps']:4.1f}   "
+                         f"{p['difference_mean']:+.3f} +- {p['difference_se']:.3f} (se), "
+                         f"better in {p['wins']} of {p['episodes']}")
     return "\n".join(lines)
 
 
@@ -226,6 +275,12 @@ def write_results(result: dict[str, Any], out: Path, figures: bool = True) -> li
             writer.writerow({k: ";".join(f"{a}:{b}" for a, b in sorted(v.items())) if isinstance(v, dict) else v
                              for k, v in row.items()})
     paths = [out / "search_eval.json", out / "search_eval.csv"]
+    if result.get("paired"):
+        with (out / "search_paired.csv").open("w", newline="") as fh:
+            writer = csv.DictWriter(fh, fieldnames=PAIRED_FIELDS)
+            writer.writeheader()
+            writer.writerows(result["paired"])
+        paths.append(out / "search_paired.csv")
     if figures:
         paths += _figures(result, out)
     return paths

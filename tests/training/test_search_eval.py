@@ -13,6 +13,7 @@ from thermalsoar.training.search_eval import (
     SEARCH_BANDS_M,
     case_options,
     evaluate_task,
+    paired,
     task_seed,
     thermals_used,
     write_results,
@@ -50,9 +51,26 @@ def test_every_source_flies_the_same_episodes(tmp_path) -> None:
         assert by_source["ardusoar"] == by_source["circling"]
     table = {(r["source"], r["case"]): r for r in result["table"]}
     assert table[("ardusoar", "80-150 m")]["climb_mean_mps"] > table[("circling", "80-150 m")]["climb_mean_mps"]
+    (near,) = [p for p in result["paired"] if p["case"] == "80-150 m"]
+    assert near["source"] == "circling" and near["reference"] == "ardusoar" and near["episodes"] == 1
+    assert near["difference_mean"] == pytest.approx(table[("circling", "80-150 m")]["climb_mean_mps"]
+                                                    - table[("ardusoar", "80-150 m")]["climb_mean_mps"])
     write_results(result, tmp_path, figures=False)
     saved = json.loads((tmp_path / "search_eval.json").read_text())
     assert saved["task"] == "search" and len(saved["table"]) == 4 and "trajectory" not in saved["rows"][0]
+    assert (tmp_path / "search_paired.csv").read_text().startswith("source,reference,case")
+
+
+def test_the_paired_comparison_matches_episodes_by_their_index() -> None:
+    rows = [{"source": s, "case": "field", "wind_mps": 0.0, "index": i, "height_kept_m": h}
+            for s, hs in (("ardusoar", [10.0, -50.0, 30.0]), ("agent", [40.0, -20.0, 20.0])) for i, h in enumerate(hs)]
+    result = {"task": "field", "sources": [{"label": "ardusoar"}, {"label": "agent"}], "rows": rows,
+              "table": [{"case": "field", "wind_mps": 0.0}]}
+    (p,) = paired(result, "ardusoar")
+    assert p["quantity"] == "height_kept_m" and p["episodes"] == 3
+    assert p["difference_mean"] == pytest.approx((30.0 + 30.0 - 10.0) / 3)
+    assert p["difference_se"] == pytest.approx(np.std([30.0, 30.0, -10.0], ddof=1) / np.sqrt(3))
+    assert (p["wins"], p["losses"]) == (2, 1)
 
 
 @pytest.mark.slow
@@ -65,6 +83,7 @@ def test_the_field_task_counts_thermals_and_height(tmp_path) -> None:
         assert row["height_kept_m"] == pytest.approx(row["mean_climb_mps"] * row["duration_s"], abs=1e-6)
     else:
         assert row["height_kept_m"] == -500.0
+    assert result["table"][0]["kept_height_frac"] == float(row["height_kept_m"] >= 0.0)
     assert "field" in row["trajectory"] and np.asarray(row["trajectory"]["field"]).shape[1] == 5
     paths = write_results(result, tmp_path)
     assert (tmp_path / "climb.png") in paths and (tmp_path / "trajectory_ardusoar_field_u0.png") in paths

@@ -20,6 +20,7 @@ Layout of a config file::
       - {u_min: 0, u_max: 2, steps: 300000}
       - {u_min: 0, u_max: 4, steps: 300000, gate: {window: 50, min_climb_mps: 0.0, mode: early}}
     monitor: {every: 20000, episodes: 10, wind_mps: 3.0}
+    residual: {base: ardusoar, scale: 1.0}   # optional: learn a correction on top of a controller
 """
 
 from __future__ import annotations

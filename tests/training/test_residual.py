@@ -180,3 +180,25 @@ def test_a_trained_residual_agent_is_loaded_flown_and_exported(tmp_path):
     a, _ = run_episode(env, policy, seed=11)
     b, _ = run_episode(env, exported, seed=11)
     assert a["mean_climb_mps"] == pytest.approx(b["mean_climb_mps"], abs=1e-3)
+
+
+@pytest.mark.slow
+def test_a_residual_run_resumes(tmp_path):
+    import json
+
+    from thermalsoar.training import cli
+    from thermalsoar.training.config import save_config
+    from thermalsoar.training.train import train
+
+    cfg = from_dict(RESIDUAL_RUN)
+    run = tmp_path / "run"
+    run.mkdir()
+    save_config(cfg, run / "config.yaml")
+    train(cfg, run, progress=False)
+    assert cli.main(["train", "--resume", str(run), "--total-steps", "1024", "--no-progress"]) == 0
+    state = json.loads((run / "checkpoints" / "state.json").read_text())
+    assert state["num_timesteps"] == 1024
+    from stable_baselines3 import PPO
+
+    model = PPO.load(run / "model.zip", device="cpu")
+    assert model.observation_space.shape == (54 + n_features(cfg.env_config()),)

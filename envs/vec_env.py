@@ -19,16 +19,12 @@ rewards and terminations for all of them at once. Env i behaves exactly like a
   living thermals as rows for its kernels, and the distances (reward, info, episode
   summary) are to each env's nearest living thermal, as the scalar env's.
 
-Infos carry the scalar env's keys. Building a dict per env and step would cost as much
-as flying the gliders, so infos are :class:`StepInfo` dicts filled from a private copy of
-the step's numbers the first time they are read (``info.get("episode")`` of a key they
-will never have costs nothing); a finished episode's info holds ``episode_summary``,
-``terminal_observation`` and its termination from the start.
+Infos carry the scalar env's keys, as lazily filled
+:class:`~thermalsoar.envs.step_info.StepInfo` dicts (why: that module).
 """
 
 from __future__ import annotations
 
-import copy
 import dataclasses
 import math
 from collections.abc import Sequence
@@ -48,128 +44,12 @@ from thermalsoar.envs.observation import ObservationBuilder
 from thermalsoar.envs.pointmass_batch import BatchState, PointMassBatch
 from thermalsoar.envs.reward import reward_term_arrays, total_reward
 from thermalsoar.envs.soaring_env import observed_speed_and_course, sample_start
+from thermalsoar.envs.step_info import Frame, lazy_infos
 from thermalsoar.envs.thermal_field import nearest_rows_batch
 
 #: info["termination"] by code (0: the episode goes on)
 TERMINATIONS = (None, "crash", "instability", "diverged", "time_limit")
 _CRASH, _INSTABILITY, _DIVERGED, _TIME_LIMIT = 1, 2, 3, 4
-#: the keys an info is filled with on first use (the scalar env's, plus SB3's
-#: TimeLimit.truncated); a finished episode's info also has episode_summary and
-#: terminal_observation from the start
-LAZY_INFO_KEYS = frozenset((
-    "time_s", "position_ned_m", "relative_position_ne_m", "distance_to_centre_m", "height_m", "climb_mps",
-    "airspeed_mps", "bank_rad", "alpha_rad", "commands_rad", "wind_ned_mps", "wind_mps", "termination",
-    "reward_terms", "TimeLimit.truncated", "ground_velocity_ned_mps", "heading_rad", "wind_estimate_ne_mps",
-))
-
-
-class _Frame:
-    """The info values of some envs at one step or reset: a private copy (one column per
-    env), so that later steps cannot change what an unread info will say."""
-
-    __slots__ = ("step", "values")
-
-    def __init__(self, values: np.ndarray, step: bool) -> None:
-        self.values = values
-        self.step = step  # a step's info (reward terms, TimeLimit.truncated), not a reset's
-
-    def info(self, j: int) -> dict[str, Any]:
-        """The scalar env's info of column j."""
-        (t, n, e, h, cn, ce, d, climb, v, bank, alpha, cb, ca, cs, wn, we, wd, wind, vn, ve, heading,
-         *terms) = self.values[:, j].tolist()
-        info: dict[str, Any] = {
-            "time_s": t, "position_ned_m": (n, e, -h), "ground_velocity_ned_mps": (vn, ve, -climb),
-            "heading_rad": heading, "wind_estimate_ne_mps": (wn, we), "relative_position_ne_m": (n - cn, e - ce),
-            "distance_to_centre_m": d, "height_m": h, "climb_mps": climb, "airspeed_mps": v, "bank_rad": bank,
-            "alpha_rad": alpha, "commands_rad": (cb, ca, cs), "wind_ned_mps": (wn, we, wd), "wind_mps": wind,
-            "termination": None,
-        }
-        if self.step:
-            info["reward_terms"] = dict(zip(REWARD_TERMS, terms))
-            info["TimeLimit.truncated"] = False
-        return info
-
-
-class StepInfo(dict):
-    """An env's info, filled from its frame on first use (keys already set are kept).
-
-    It is a real ``dict`` (``isinstance``, ``json``, ``pickle``, ``copy`` and ``{**info}``
-    all see the filled contents); asking it for a key it will never be filled with
-    (SB3's ``info.get("episode")``) answers from what it holds, without filling it.
-    """
-
-    __slots__ = ("_frame", "_j")  # two slots, not a tuple: one GC-tracked object per env, not two
-
-    def _fill(self) -> None:
-        frame = self._frame
-        if frame is not None:
-            self._frame = None
-            for key, value in frame.info(self._j).items():
-                dict.setdefault(self, key, value)
-
-    def get(self, key: Any, default: Any = None) -> Any:
-        if self._frame is not None and key not in LAZY_INFO_KEYS:
-            return dict.get(self, key, default)
-        self._fill()
-        return dict.get(self, key, default)
-
-    def __contains__(self, key: object) -> bool:
-        if self._frame is not None and key not in LAZY_INFO_KEYS:
-            return dict.__contains__(self, key)
-        self._fill()
-        return dict.__contains__(self, key)
-
-    def __eq__(self, other: object) -> bool:  # dict's C comparison reads both raw tables
-        self._fill()
-        if isinstance(other, StepInfo):
-            other._fill()
-        return dict.__eq__(self, other)
-
-    def __ne__(self, other: object) -> bool:
-        equal = self.__eq__(other)
-        return equal if equal is NotImplemented else not equal
-
-    __hash__ = None  # type: ignore[assignment]
-
-    def __reduce_ex__(self, protocol: Any) -> Any:  # pickles (and deep-copies) as a plain dict
-        self._fill()
-        return dict, (dict.copy(self),)
-
-    def __copy__(self) -> dict[str, Any]:
-        self._fill()
-        return dict.copy(self)
-
-    def __deepcopy__(self, memo: dict[int, Any]) -> dict[str, Any]:
-        self._fill()
-        return copy.deepcopy(dict.copy(self), memo)
-
-
-def _filling(name: str) -> Any:
-    base = getattr(dict, name)
-
-    def method(self: StepInfo, *args: Any, **kwargs: Any) -> Any:
-        self._fill()
-        return base(self, *args, **kwargs)
-
-    method.__name__ = name
-    method.__doc__ = base.__doc__
-    return method
-
-
-for _name in ("__getitem__", "__setitem__", "__delitem__", "__iter__", "__reversed__", "__len__", "__repr__",
-              "__or__", "__ror__", "__ior__", "keys", "values", "items", "copy", "pop", "popitem", "setdefault",
-              "update", "clear"):
-    setattr(StepInfo, _name, _filling(_name))
-
-
-def _lazy_infos(frame: _Frame, n: int) -> list[StepInfo]:
-    out = [StepInfo() for _ in range(n)]
-    for j, info in enumerate(out):
-        info._frame = frame
-        info._j = j
-    return out
-
-
 class SubEnv:
     """Env i of a :class:`PointMassVecEnv` as ``get_attr`` / ``set_attr`` / ``env_method``
     see it: the scalar env's curriculum hooks and read-only views of its state."""
@@ -360,7 +240,7 @@ class PointMassVecEnv(VecEnv):
             self._hist[ok, 0] = frames
         obs = self._hist.reshape(n, -1).astype(np.float32)
         dones = terminated | truncated
-        infos: list[dict[str, Any]] = _lazy_infos(_Frame(self._info_values(s, cn, ce, distance, terms), True), n)
+        infos: list[dict[str, Any]] = lazy_infos(Frame(self._info_values(s, cn, ce, distance, terms), True), n)
         ended = np.flatnonzero(dones)
         if ended.size:
             code = np.select([crash, instability, diverged, truncated], [_CRASH, _INSTABILITY, _DIVERGED, _TIME_LIMIT])
@@ -419,8 +299,8 @@ class PointMassVecEnv(VecEnv):
         self._k[indices] = 0
         self._traj[:, indices, 0] = (s.height_m[indices], distance, s.time_s[indices])
         self._hist[indices] = self._frames(s, indices, distance)[:, None, :]
-        frame = _Frame(self._info_values(s, self._last_cn, self._last_ce, self._last_distance, None)[:, indices], False)
-        for info, i in zip(_lazy_infos(frame, indices.size), indices.tolist()):
+        frame = Frame(self._info_values(s, self._last_cn, self._last_ce, self._last_distance, None)[:, indices], False)
+        for info, i in zip(lazy_infos(frame, indices.size), indices.tolist()):
             self.reset_infos[i] = info
 
     def _centres(self, s: BatchState, indices: np.ndarray | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -484,7 +364,7 @@ class PointMassVecEnv(VecEnv):
 
     def _info_values(self, s: BatchState, cn: np.ndarray, ce: np.ndarray, distance: np.ndarray,
                      terms: dict[str, np.ndarray] | None) -> np.ndarray:
-        """The numbers of every env's info (:meth:`_Frame.info`), one column per env."""
+        """The numbers of every env's info (:meth:`Frame.info`), one column per env."""
         rows = [s.time_s, s.north_m, s.east_m, s.height_m, cn, ce, distance, s.climb_mps, s.airspeed_mps, s.bank_rad,
                 s.alpha_rad, *self._cmd, s.wind_north_mps, s.wind_east_mps, s.wind_down_mps, self._wind_mps,
                 s.vel_north_mps, s.vel_east_mps, s.heading_rad]

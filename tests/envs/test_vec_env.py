@@ -14,7 +14,7 @@ from thermalsoar.envs import PointMassVecEnv
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.observation import theta_rad, theta_rad_array
 from thermalsoar.envs.soaring_env import ThermalSoaringEnv
-from thermalsoar.envs.vec_env import StepInfo
+from thermalsoar.envs.step_info import StepInfo
 
 # memory, sensor noise (its draws interleave with the gusts' and the starts' in each
 # env's generator), gusts, a low start so that episodes end in every way within the test

@@ -1,0 +1,134 @@
+"""The batched env's infos: the scalar env's info dicts, filled on first use.
+
+Building a dict per env and step would cost :class:`~thermalsoar.envs.vec_env.PointMassVecEnv`
+as much as flying the gliders, so its infos are :class:`StepInfo` dicts filled from a
+private copy of the step's numbers (a :class:`Frame`) the first time they are read
+(``info.get("episode")`` of a key they will never have costs nothing); a finished
+episode's info holds ``episode_summary``, ``terminal_observation`` and its termination
+from the start.
+"""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+import numpy as np
+
+from thermalsoar.envs.config import REWARD_TERMS
+
+#: the keys an info is filled with on first use (the scalar env's, plus SB3's
+#: TimeLimit.truncated); a finished episode's info also has episode_summary and
+#: terminal_observation from the start
+LAZY_INFO_KEYS = frozenset((
+    "time_s", "position_ned_m", "relative_position_ne_m", "distance_to_centre_m", "height_m", "climb_mps",
+    "airspeed_mps", "bank_rad", "alpha_rad", "commands_rad", "wind_ned_mps", "wind_mps", "termination",
+    "reward_terms", "TimeLimit.truncated", "ground_velocity_ned_mps", "heading_rad", "wind_estimate_ne_mps",
+))
+
+
+class Frame:
+    """The info values of some envs at one step or reset: a private copy (one column per
+    env), so that later steps cannot change what an unread info will say."""
+
+    __slots__ = ("step", "values")
+
+    def __init__(self, values: np.ndarray, step: bool) -> None:
+        self.values = values
+        self.step = step  # a step's info (reward terms, TimeLimit.truncated), not a reset's
+
+    def info(self, j: int) -> dict[str, Any]:
+        """The scalar env's info of column j."""
+        (t, n, e, h, cn, ce, d, climb, v, bank, alpha, cb, ca, cs, wn, we, wd, wind, vn, ve, heading,
+         *terms) = self.values[:, j].tolist()
+        info: dict[str, Any] = {
+            "time_s": t, "position_ned_m": (n, e, -h), "ground_velocity_ned_mps": (vn, ve, -climb),
+            "heading_rad": heading, "wind_estimate_ne_mps": (wn, we), "relative_position_ne_m": (n - cn, e - ce),
+            "distance_to_centre_m": d, "height_m": h, "climb_mps": climb, "airspeed_mps": v, "bank_rad": bank,
+            "alpha_rad": alpha, "commands_rad": (cb, ca, cs), "wind_ned_mps": (wn, we, wd), "wind_mps": wind,
+            "termination": None,
+        }
+        if self.step:
+            info["reward_terms"] = dict(zip(REWARD_TERMS, terms))
+            info["TimeLimit.truncated"] = False
+        return info
+
+
+class StepInfo(dict):
+    """An env's info, filled from its frame on first use (keys already set are kept).
+
+    It is a real ``dict`` (``isinstance``, ``json``, ``pickle``, ``copy`` and ``{**info}``
+    all see the filled contents); asking it for a key it will never be filled with
+    (SB3's ``info.get("episode")``) answers from what it holds, without filling it.
+    """
+
+    __slots__ = ("_frame", "_j")  # two slots, not a tuple: one GC-tracked object per env, not two
+
+    def _fill(self) -> None:
+        frame = self._frame
+        if frame is not None:
+            self._frame = None
+            for key, value in frame.info(self._j).items():
+                dict.setdefault(self, key, value)
+
+    def get(self, key: Any, default: Any = None) -> Any:
+        if self._frame is not None and key not in LAZY_INFO_KEYS:
+            return dict.get(self, key, default)
+        self._fill()
+        return dict.get(self, key, default)
+
+    def __contains__(self, key: object) -> bool:
+        if self._frame is not None and key not in LAZY_INFO_KEYS:
+            return dict.__contains__(self, key)
+        self._fill()
+        return dict.__contains__(self, key)
+
+    def __eq__(self, other: object) -> bool:  # dict's C comparison reads both raw tables
+        self._fill()
+        if isinstance(other, StepInfo):
+            other._fill()
+        return dict.__eq__(self, other)
+
+    def __ne__(self, other: object) -> bool:
+        equal = self.__eq__(other)
+        return equal if equal is NotImplemented else not equal
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __reduce_ex__(self, protocol: Any) -> Any:  # pickles (and deep-copies) as a plain dict
+        self._fill()
+        return dict, (dict.copy(self),)
+
+    def __copy__(self) -> dict[str, Any]:
+        self._fill()
+        return dict.copy(self)
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> dict[str, Any]:
+        self._fill()
+        return copy.deepcopy(dict.copy(self), memo)
+
+
+def _filling(name: str) -> Any:
+    base = getattr(dict, name)
+
+    def method(self: StepInfo, *args: Any, **kwargs: Any) -> Any:
+        self._fill()
+        return base(self, *args, **kwargs)
+
+    method.__name__ = name
+    method.__doc__ = base.__doc__
+    return method
+
+
+for _name in ("__getitem__", "__setitem__", "__delitem__", "__iter__", "__reversed__", "__len__", "__repr__",
+              "__or__", "__ror__", "__ior__", "keys", "values", "items", "copy", "pop", "popitem", "setdefault",
+              "update", "clear"):
+    setattr(StepInfo, _name, _filling(_name))
+
+
+def lazy_infos(frame: Frame, n: int) -> list[StepInfo]:
+    out = [StepInfo() for _ in range(n)]
+    for j, info in enumerate(out):
+        info._frame = frame
+        info._j = j
+    return out

@@ -307,9 +307,11 @@ def _run(args: argparse.Namespace) -> int:
         args.model, args.onnx, env_options=env_options, algorithm=args.algorithm, vec_normalize=args.vec_normalize
     )
     size_kb = Path(args.onnx).stat().st_size / 1024
+    residual = info.get("residual")
+    on_top = "" if residual is None else f" (a residual agent: then its {residual['base']} controller's features)"
     print(
         f"wrote {args.onnx} ({size_kb:.0f} kB): {info['algorithm']} actor, observation "
-        f"{info['observation']} x {info['memory'] + 1} frames, actions {info['actions']}, "
+        f"{info['observation']} x {info['memory'] + 1} frames{on_top}, actions {info['actions']}, "
         f"output {info['action_output']['kind']}"
     )
     print(

@@ -202,3 +202,27 @@ def test_a_residual_run_resumes(tmp_path):
 
     model = PPO.load(run / "model.zip", device="cpu")
     assert model.observation_space.shape == (54 + n_features(cfg.env_config()),)
+
+
+def test_the_shipped_residual_agent_senses_only_what_an_aircraft_measures():
+    """search_residual flies over MAVLink from its ONNX file as from its zip, sees no
+    privileged channel, and its search results are paired with its own base."""
+    import json
+    from pathlib import Path
+
+    from thermalsoar.envs.observation import NOMINAL_VARIABLES
+    from thermalsoar.training.config import load_config
+    from thermalsoar.training.policy import load_policy
+
+    agent = Path(__file__).resolve().parents[2] / "training" / "agents" / "search_residual"
+    cfg = load_config(agent / "config.yaml")
+    assert cfg.residual is not None and cfg.residual.base == "ardusoar"
+    assert set(cfg.env_config().observation) <= set(NOMINAL_VARIABLES)
+    env = ThermalSoaringEnv(**{**cfg.env_options(), "episode_s": 30.0})
+    a, _ = run_episode(env, load_policy(str(agent / "model.zip"), env.config), seed=2)
+    b, _ = run_episode(env, load_policy(str(agent / "policy.onnx"), env.config), seed=2)
+    assert a["mean_climb_mps"] == pytest.approx(b["mean_climb_mps"], abs=1e-3)
+    for folder in ("search_task", "search_task_jsbsim", "field_jsbsim"):
+        saved = json.loads((agent / folder / "search_eval.json").read_text())
+        assert {p["reference"] for p in saved["paired"]} == {"ardusoar"}
+        assert "search_residual" in {p["source"] for p in saved["paired"]}

@@ -37,8 +37,7 @@ def _handler(args: argparse.Namespace) -> int:
     if args.workers is not None and args.workers < 1:
         raise ConfigError(f"--workers must be >= 1, got {args.workers}")
     exp = registry.get(args.name)
-    if args.plant == "jsbsim" and not exp.trains:  # the JSBSim agent in place of the default model
-        args.model = args.model or registry.jsbsim_model(exp)
+    args.model = registry.agent_for(exp, args.plant, args.model)  # on JSBSim, its JSBSim agent
     suffix = "-jsbsim" if args.plant == "jsbsim" else ""
     out = Path(args.out) if args.out else Path("training") / "experiments" / f"{exp.name}{suffix}"
     if exp.run is not None:  # its own protocol (tracks): no variants, seeds or training jobs

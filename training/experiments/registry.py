@@ -194,6 +194,25 @@ def merge(base: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, An
     return out
 
 
+#: the plants an experiment runs on (``--plant``)
+EXPERIMENT_PLANTS = ("pointmass", "jsbsim")
+
+
+def check_plant(plant: str) -> str:
+    """``plant`` if an experiment can run on it, else a ConfigError naming ``--plant``."""
+    if plant not in EXPERIMENT_PLANTS:
+        raise ConfigError(f"--plant must be one of {list(EXPERIMENT_PLANTS)}, got {plant!r}")
+    return plant
+
+
+def agent_for(experiment: Experiment, plant: str, model: str | None) -> str | None:
+    """The agent an experiment evaluates: ``model`` if given; on JSBSim, for an experiment
+    without training, its JSBSim agent (:func:`jsbsim_model`); else None (its default)."""
+    if model is None and check_plant(plant) == "jsbsim" and not experiment.trains:
+        return jsbsim_model(experiment)
+    return model
+
+
 def jsbsim_model(experiment: Experiment) -> str:
     """The JSBSim agent an experiment without training evaluates with ``--plant jsbsim``.
 
@@ -237,10 +256,8 @@ def variant_dict(experiment: Experiment, variant: Variant, plant: str = "pointma
     """The variant's training config as a mapping, before any budget sizing; on JSBSim
     through :func:`on_jsbsim` (a ConfigError where the experiment does not offer it)."""
     data = merge(experiment.base(), variant.overrides)
-    if plant == "pointmass":
+    if check_plant(plant) == "pointmass":
         return data
-    if plant != "jsbsim":
-        raise ConfigError(f"--plant must be 'pointmass' or 'jsbsim', got {plant!r}")
     if experiment.jsbsim_training is not None:
         raise ConfigError(f"experiment {experiment.name!r} does not train on JSBSim: {experiment.jsbsim_training}")
     return on_jsbsim(data)

@@ -22,7 +22,7 @@ from thermalsoar.envs.errors import ConfigError
 from thermalsoar.training.experiments.engine import available_cores, fan_out, tune_storage
 from thermalsoar.training.experiments.job import RESULT_NAME
 from thermalsoar.training.experiments.policies import run_folder
-from thermalsoar.training.experiments.registry import Experiment, job_config, jsbsim_model, shown_path
+from thermalsoar.training.experiments.registry import Experiment, agent_for, job_config, shown_path
 
 #: wall-clock seconds per evaluation step of one job (policy + env on one core, the 200-200
 #: PPO policy: 1.9 ms measured with both cores shared by four processes), and the start-up of a
@@ -91,10 +91,8 @@ def plan(
         raise ConfigError(f"--episodes must be >= 1, got {episodes}")
     if curve_points < 1 or curve_episodes < 1:
         raise ConfigError("curve points and episodes must be >= 1")
-    if plant not in ("pointmass", "jsbsim"):
-        raise ConfigError(f"--plant must be 'pointmass' or 'jsbsim', got {plant!r}")
+    model = agent_for(experiment, plant, model)  # checks the plant
     if plant == "jsbsim" and not experiment.trains:
-        model = model or jsbsim_model(experiment)
         from thermalsoar.training.policy import env_options_for
 
         trained_on = env_options_for(model).get("plant", "pointmass")

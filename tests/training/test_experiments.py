@@ -454,3 +454,20 @@ def test_cli_lists_plans_and_refuses_bad_input(tmp_path, capsys):
     assert cli.main(["experiment", "rewards", "--variants", "nope", "--out", str(tmp_path)]) == 2
     assert "no variant" in capsys.readouterr().err
     assert not os.listdir(tmp_path)  # nothing written by a dry run or a refused command
+
+
+def test_one_rule_picks_the_plant_and_the_agent_to_evaluate(tmp_path):
+    from thermalsoar.training.experiments import registry
+    from thermalsoar.training.experiments.runner import plan
+
+    robustness, memory = registry.get("robustness"), registry.get("memory")
+    assert registry.agent_for(robustness, "jsbsim", None) == registry.jsbsim_model(robustness)
+    assert registry.agent_for(robustness, "jsbsim", "mine.zip") == "mine.zip"  # given: kept
+    assert registry.agent_for(robustness, "pointmass", None) is None  # its own default model
+    assert registry.agent_for(memory, "jsbsim", None) is None  # it trains on JSBSim instead
+    with pytest.raises(ConfigError, match="--plant"):
+        registry.agent_for(robustness, "xplane", None)
+    with pytest.raises(ConfigError, match="--plant"):
+        plan(memory, tmp_path, plant="xplane")
+    with pytest.raises(ConfigError, match="--plant"):
+        registry.variant_dict(memory, memory.variants[0], "xplane")

@@ -1,6 +1,6 @@
-# search_residual.yaml trained in a field of thermals (the env's field defaults: 3 per
-# km^2, at least 300 m apart, w* 3-7 m/s, each growing 2 min, mature 5-15 min, decaying
-# 3 min), for the field task's 30 minutes of flight: the correction can learn when to stay
+# search_residual.yaml trained in a field of thermals (3 per km^2, as the field task is
+# evaluated; the env's field defaults otherwise: at least 300 m apart, w* 3-7 m/s, each
+# growing 2 min, mature 5-15 min, decaying 3 min), for the field task's 30 minutes of flight: the correction can learn when to stay
 # in a thermal, when to leave it and how to cruise, on top of the controller's own rules.
 # gamma 0.995 (a horizon of about 200 s): leaving a thermal too early is paid for minutes
 # later. The rest as search_residual.yaml.
@@ -29,6 +29,7 @@ env:
   glider: vulture
   dynamics: air
   thermals: field
+  field_density_per_km2: 3.0
   episode_s: 1800.0
   reward_terms: [climb, stability, crash]
   stability_penalty_per_s: 10.0

@@ -143,12 +143,9 @@ def test_residual_config_errors_name_the_field(change, field):
         from_dict(data)
 
 
-@pytest.mark.slow
-def test_a_trained_residual_agent_is_loaded_flown_and_exported(tmp_path):
+def _trained_run(tmp_path):
+    """The tiny residual run, trained in ``tmp_path / "run"``: (its config, its folder)."""
     from thermalsoar.training.config import save_config
-    from thermalsoar.training.export import export_onnx
-    from thermalsoar.training.onnx_policy import OnnxPolicy
-    from thermalsoar.training.policy import load_policy
     from thermalsoar.training.train import train
 
     cfg = from_dict(RESIDUAL_RUN)
@@ -156,6 +153,16 @@ def test_a_trained_residual_agent_is_loaded_flown_and_exported(tmp_path):
     run.mkdir()
     save_config(cfg, run / "config.yaml")
     train(cfg, run, progress=False)
+    return cfg, run
+
+
+@pytest.mark.slow
+def test_a_trained_residual_agent_is_loaded_flown_and_exported(tmp_path):
+    from thermalsoar.training.export import export_onnx
+    from thermalsoar.training.onnx_policy import OnnxPolicy
+    from thermalsoar.training.policy import load_policy
+
+    cfg, run = _trained_run(tmp_path)
     env = ThermalSoaringEnv(**cfg.env_options())
     # the monitor's first row, before any update, is the base's own climb on its episode
     import csv
@@ -187,14 +194,8 @@ def test_a_residual_run_resumes(tmp_path):
     import json
 
     from thermalsoar.training import cli
-    from thermalsoar.training.config import save_config
-    from thermalsoar.training.train import train
 
-    cfg = from_dict(RESIDUAL_RUN)
-    run = tmp_path / "run"
-    run.mkdir()
-    save_config(cfg, run / "config.yaml")
-    train(cfg, run, progress=False)
+    cfg, run = _trained_run(tmp_path)
     assert cli.main(["train", "--resume", str(run), "--total-steps", "1024", "--no-progress"]) == 0
     state = json.loads((run / "checkpoints" / "state.json").read_text())
     assert state["num_timesteps"] == 1024

@@ -21,10 +21,13 @@ import time
 from collections import deque
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
+
+if TYPE_CHECKING:
+    from thermalsoar.training.config import ResidualConfig
 
 UNSTABLE = ("instability", "diverged")
 LEARNING_CURVE_FIELDS = ("step", "wall_s", "stage", "wind_mps", "episodes", "climb_mean_mps",
@@ -88,9 +91,9 @@ class MonitorCallback(BaseCallback):
 
     def __init__(self, env_options: dict[str, Any], path: Path, every: int, episodes: int,
                  wind_mps: float, seed: int, stage_of: Callable[[], int], wall_offset_s: float = 0.0,
-                 residual: Any = None) -> None:
+                 residual: ResidualConfig | None = None) -> None:
         super().__init__()
-        self.residual = residual  # a ResidualConfig: the model is a residual agent's network
+        self.residual = residual  # the model is a residual agent's network
         self.env_options = env_options
         self.path = Path(path)
         self.every = every

@@ -240,12 +240,10 @@ def export_onnx(
     model = load_model(source, algorithm)
     options = dict(env_options_for(source) if env_options is None else env_options)
     config = EnvConfig().replace(**{k: tuple(v) if isinstance(v, list) else v for k, v in options.items()})
-    n_obs = (config.memory + 1) * len(config.observation)
-    residual = residual_of(source)
-    if residual is not None:  # its network also sees what its base knows
-        from thermalsoar.training.residual import n_features
+    from thermalsoar.training.residual import network_input_size
 
-        n_obs += n_features(config)
+    residual = residual_of(source)
+    n_obs = network_input_size(config, residual is not None)  # a residual net also sees its base
     obs_shape, act_shape = tuple(model.observation_space.shape), tuple(model.action_space.shape)
     if obs_shape != (n_obs,) or act_shape != (len(config.actions),):
         raise ConfigError(

@@ -179,11 +179,9 @@ class OnnxPolicy:
         self.action_shape = tuple(int(n) for n in self.metadata["action_shape"])
         #: a residual agent's base and scale (training/residual.py), None for a network alone
         self.residual = self.metadata.get("residual")
-        expected = ((self.env_config.memory + 1) * len(self.env_config.observation),)
-        if self.residual is not None:
-            from thermalsoar.training.residual import n_features
+        from thermalsoar.training.residual import network_input_size
 
-            expected = (expected[0] + n_features(self.env_config),)
+        expected = (network_input_size(self.env_config, self.residual is not None),)
         if self.observation_shape != expected or self.action_shape != (len(self.env_config.actions),):
             raise ConfigError(
                 f"{source}: its network takes {self.observation_shape} and gives {self.action_shape}, but its "

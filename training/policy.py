@@ -154,22 +154,19 @@ def load_policy(spec: str, config: EnvConfig | None = None) -> Policy:
         shape = tuple(policy.model.observation_space.shape)
         residual = residual_of(spec)
     if config is not None:
-        from thermalsoar.envs.observation import ObservationBuilder
+        from thermalsoar.training.residual import network_input_size
 
-        expected = ObservationBuilder(config.observation, config.memory).observation_space.shape
-        if residual is not None:  # the network also sees what its base knows
-            from thermalsoar.training.residual import n_features
-
-            expected = (expected[0] + n_features(config),)
-        if shape != tuple(expected):
+        expected = (network_input_size(config, residual is not None),)  # a residual net also sees its base
+        if shape != expected:
             raise ConfigError(
                 f"model {spec!r} expects observations of shape {shape}, "
-                f"the env config gives {tuple(expected)}; fly it with the options it was trained with"
+                f"the env config gives {expected}; fly it with the options it was trained with"
             )
     if residual is not None:
         from thermalsoar.training.residual import ResidualPolicy
 
-        policy = ResidualPolicy(policy, residual["base"], residual["scale"], config or env_config_for(spec))
+        flown = config or (policy.env_config if is_onnx(spec) else env_config_for(spec))
+        policy = ResidualPolicy(policy, residual["base"], residual["scale"], flown)
     return policy
 
 

@@ -61,6 +61,12 @@ def n_features(config: EnvConfig) -> int:
     return len(config.actions) + N_STATE_FEATURES
 
 
+def network_input_size(config: EnvConfig, residual: bool) -> int:
+    """How many values a policy network flying ``config`` takes: the env's observation,
+    then, for a residual agent, its base's features."""
+    return (config.memory + 1) * len(config.observation) + (n_features(config) if residual else 0)
+
+
 def residual_action(base: np.ndarray, correction: np.ndarray, scale: float) -> np.ndarray:
     """The action flown: the base's plus the scaled correction, within [-1, 1]."""
     return np.clip(np.asarray(base, dtype=np.float32) + np.float32(scale) * np.clip(correction, -1.0, 1.0),

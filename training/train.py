@@ -59,17 +59,17 @@ def build_vec_env(cfg: TrainConfig, seed: int, normalizer: Path | None = None):
     if kind == "batched":
         from thermalsoar.envs.vec_env import PointMassVecEnv
 
-        env = VecMonitor(PointMassVecEnv(cfg.n_envs, seed=seed, **cfg.env_options()))
-    else:
+        env = PointMassVecEnv(cfg.n_envs, seed=seed, **cfg.env_options())
+    else:  # each env in a Monitor
         vec_cls = SubprocVecEnv if cfg.n_envs > 1 and kind == "subproc" else DummyVecEnv
         env = make_vec_env(make_soaring_env, n_envs=cfg.n_envs, seed=seed, vec_env_cls=vec_cls,
                            env_kwargs=cfg.env_options())
-    if cfg.residual is not None:  # below VecMonitor's episode statistics, above the raw envs' reset infos
+    if cfg.residual is not None:  # on the raw envs, whose reset infos the base needs
         from thermalsoar.training.residual_vec_env import ResidualVecEnv
 
-        inner = env.venv if isinstance(env, VecMonitor) else env
-        wrapped = ResidualVecEnv(inner, cfg.residual.base, cfg.residual.scale, cfg.env_config())
-        env = VecMonitor(wrapped) if isinstance(env, VecMonitor) else wrapped
+        env = ResidualVecEnv(env, cfg.residual.base, cfg.residual.scale, cfg.env_config())
+    if kind == "batched":
+        env = VecMonitor(env)
     if not cfg.algorithm.normalize_reward:
         return env
     if normalizer is not None and normalizer.is_file():

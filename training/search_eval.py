@@ -182,9 +182,8 @@ def evaluate_task(task: str, sources: Sequence[tuple[str, str]], env_options: di
                 table.append(summarize(label, case, u, sel))
     result = {"task": task, "sources": [{"label": a, "spec": b} for a, b in sources], "env_options": env_options,
               "base_seed": base_seed, "episodes": episodes, "table": table, "rows": rows}
-    labels = [a for a, _ in sources]
-    reference = PAIRED_REFERENCE if PAIRED_REFERENCE in labels else None
-    result["paired"] = paired(result, reference) if reference is not None and len(labels) > 1 else []
+    flown = [label for label, _ in sources]
+    result["paired"] = paired(result, PAIRED_REFERENCE) if PAIRED_REFERENCE in flown else []
     return result
 
 
@@ -213,22 +212,20 @@ def paired(result: dict[str, Any], reference: str) -> list[dict[str, Any]]:
     one source is better than another where the two means alone could not.
     """
     key = "height_kept_m" if result["task"] == "field" else "mean_climb_mps"
-    by = {(r["source"], r["case"], r["wind_mps"], r["index"]): float(r[key]) for r in result["rows"]}
+    rows = result["rows"]
+    ref = {(r["case"], r["wind_mps"], r["index"]): float(r[key]) for r in rows if r["source"] == reference}
+    groups: dict[tuple[str, str, float], list[float]] = {}  # in the rows' order: source, case, u
+    for r in rows:
+        episode = (r["case"], r["wind_mps"], r["index"])
+        if r["source"] != reference and episode in ref:
+            groups.setdefault((r["source"], r["case"], float(r["wind_mps"])), []).append(float(r[key]) - ref[episode])
     out = []
-    for src in result["sources"]:
-        label = src["label"]
-        if label == reference:
-            continue
-        for case in dict.fromkeys(r["case"] for r in result["table"]):
-            for u in dict.fromkeys(float(r["wind_mps"]) for r in result["table"]):
-                d = np.array([v - by[(reference, c, w, i)] for (lab, c, w, i), v in by.items()
-                              if lab == label and c == case and w == u and (reference, c, w, i) in by])
-                if not d.size:
-                    continue
-                se = float(d.std(ddof=1) / np.sqrt(d.size)) if d.size > 1 else float("nan")
-                out.append({"source": label, "reference": reference, "case": case, "wind_mps": u,
-                            "episodes": int(d.size), "quantity": key, "difference_mean": float(d.mean()),
-                            "difference_se": se, "wins": int((d > 0).sum()), "losses": int((d < 0).sum())})
+    for (label, case, u), values in groups.items():
+        d = np.array(values)
+        se = float(d.std(ddof=1) / np.sqrt(d.size)) if d.size > 1 else float("nan")
+        out.append({"source": label, "reference": reference, "case": case, "wind_mps": u,
+                    "episodes": int(d.size), "quantity": key, "difference_mean": float(d.mean()),
+                    "difference_se": se, "wins": int((d > 0).sum()), "losses": int((d < 0).sum())})
     return out
 
 

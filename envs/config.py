@@ -342,12 +342,24 @@ class EnvConfig:
         unknown = sorted(set(changes) - known)
         if unknown:
             raise ConfigError(f"unknown env option(s) {unknown}; known options: {sorted(known)}")
-        if "plant" in changes:
-            changes.setdefault("glider", None)
-            changes.setdefault("dynamics", None)
-        if "dynamics" in changes or "plant" in changes:
+        # options that depend on the plant or the formulation follow them only when these
+        # really change: re-stating the current value changes nothing
+        if "plant" in changes and changes["plant"] != self.plant:
+            new_plant = changes["plant"]
+            if new_plant == "jsbsim":  # a 6-DOF model: no formulation, the vulture glider only
+                changes.setdefault("dynamics", None)
+                if self.glider != "vulture":
+                    changes.setdefault("glider", None)
+            elif self.plant == "jsbsim":  # JSBSim's physics is air-relative: keep that
+                changes.setdefault("dynamics", "air")
+        if changes.get("dynamics", self.dynamics) != self.dynamics:
             changes.setdefault("observed_velocity", None)
         return dataclasses.replace(self, **changes)
+
+    def differences(self, other: EnvConfig) -> dict[str, tuple[Any, Any]]:
+        """The options whose values differ from ``other``'s: name -> (other's, this one's)."""
+        return {f.name: (getattr(other, f.name), getattr(self, f.name)) for f in dataclasses.fields(self)
+                if getattr(other, f.name) != getattr(self, f.name)}
 
     def to_dict(self) -> dict[str, Any]:
         d = dataclasses.asdict(self)

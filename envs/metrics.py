@@ -128,9 +128,21 @@ def efficiency_bounds(
     return EfficiencyBounds(glide.climb_mps, circle.climb_mps, glide, circle)
 
 
+#: the episode endings that fly the whole episode; every other ending is an early end
+FULL_EPISODE_ENDINGS = ("time_limit",)
+
+
 @dataclass(frozen=True)
 class EpisodeSummary:
-    """The per-episode figures of the paper's evaluation."""
+    """The per-episode figures of the paper's evaluation.
+
+    ``mean_climb_mps`` and ``eta`` are over the whole episode (``episode_s``), so an
+    episode that ends early can never score above one that flies to the end: an early
+    end (a crash, a loop, a diverged or a stalled flight) counts as the loss of the
+    aircraft, its start height lost over the episode, which is exactly a crash's figure
+    and below that of any flight that is still in the air at the end.
+    ``flown_climb_mps`` is the climb over the time actually flown, for analysis only.
+    """
 
     wind_mps: float
     duration_s: float
@@ -140,8 +152,10 @@ class EpisodeSummary:
     mean_distance_m: float
     termination: str
     episode_return: float
+    flown_climb_mps: float
+    ended_early: bool
 
-    def as_dict(self) -> dict[str, float | str]:
+    def as_dict(self) -> dict[str, float | str | bool]:
         # a shallow copy (the fields are plain numbers and a string): dataclasses.asdict's
         # deep copy cost 90 us per episode, which a thousand-env batch pays every step
         return dict(self.__dict__)
@@ -156,25 +170,33 @@ def summarize_episode(
     termination: str,
     episode_return: float,
     in_thermal_m: float = 80.0,
+    episode_s: float | None = None,
 ) -> EpisodeSummary:
     """Figures of one episode from its samples (the start sample first).
 
-    The mean climb rate is the height gained over the time flown, so it agrees with the
-    sum of the per-step climb rewards.
+    ``episode_s`` is the episode's full length (default: the time flown). A flight that
+    lasts it has the height gained over that time as its mean climb, which agrees with the
+    sum of the per-step climb rewards; one that ends early (``termination`` not in
+    :data:`FULL_EPISODE_ENDINGS`) has ``-start height / episode_s`` (see EpisodeSummary).
     """
     h = np.asarray(heights_m, float)
     d = np.asarray(distances_m, float)
     t = np.asarray(times_s, float)
     duration = float(t[-1] - t[0]) if len(t) > 1 else 0.0
-    climb = float((h[-1] - h[0]) / duration) if duration > 0 else 0.0
-    flown = d[1:] if len(d) > 1 else d
+    flown = float((h[-1] - h[0]) / duration) if duration > 0 else 0.0
+    full_s = duration if episode_s is None else float(episode_s)
+    early = termination not in FULL_EPISODE_ENDINGS
+    climb = -float(h[0]) / full_s if early and full_s > 0 else flown
+    near = d[1:] if len(d) > 1 else d
     return EpisodeSummary(
         wind_mps=float(wind_mps),
         duration_s=duration,
         mean_climb_mps=climb,
         eta=float(bounds.eta(climb)),
-        time_in_thermal_frac=float(np.mean(flown <= in_thermal_m)),
-        mean_distance_m=float(np.mean(flown)),
+        time_in_thermal_frac=float(np.mean(near <= in_thermal_m)),
+        mean_distance_m=float(np.mean(near)),
         termination=termination,
         episode_return=float(episode_return),
+        flown_climb_mps=flown,
+        ended_early=early,
     )

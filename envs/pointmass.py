@@ -8,7 +8,8 @@ them, RK4 at a fixed step (``step_s``), as a batch of one
 glider i of a batch fly the same flight. In the "air" formulation the horizontal wind is
 piecewise constant in time (gusts jump every 20 s): at a jump the ground velocity is
 continuous and the air-relative one is re-expressed. gamma is not wrapped, so a loop in
-pitch shows up as |gamma - gamma_0| reaching 2 pi.
+pitch shows up as |gamma - gamma_0| reaching 2 pi (in "air" the flight stops there; in
+"paper" it flies on, as the published simulator does, and the env ends the episode).
 
 The commanded bank, AoA and sideslip act at once (the paper's model has no attitude
 dynamics); the JSBSim plant is the one with an inner loop.
@@ -77,7 +78,7 @@ class PointMassPlant(Plant):
         if state.diverged[0]:
             self._ready = False
             raise PlantDivergedError(
-                f"point-mass state left its domain (non-finite, or slower than 0.5 m/s) within "
+                f"point-mass state left its domain (non-finite, or in 'air' slower than 0.5 m/s) within "
                 f"{duration_s:g} s of t = {before.time_s:.2f} s (V = {before.airspeed_mps:.3g} m/s, "
                 f"h = {before.height_m:.3g} m)"
             )

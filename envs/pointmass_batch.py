@@ -8,8 +8,8 @@ exactly as a single plant reset with the same initial condition and atmosphere.
 
 Each glider has its own clock, wind and gust schedule (its own :class:`Atmosphere`), so
 gliders can be reset independently, as a vectorised env's auto-reset needs. Within one
-:meth:`PointMassBatch.advance` a glider that reaches the ground or completes a loop in
-pitch stops at that substep, as the single plant does; one whose state leaves the valid
+:meth:`PointMassBatch.advance` a glider that reaches the ground (in "air" also one that
+completes a loop in pitch) stops at that substep, as the single plant does; one whose state leaves the valid
 domain is flagged ``diverged`` and keeps its state from before the advance.
 """
 

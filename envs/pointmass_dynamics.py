@@ -38,8 +38,14 @@ vertical plane) the forces per unit mass F give Eq. 2 as::
 with no apparent force (the state is inertial). A tailwind raises the aerodynamic AoA, a
 headwind lowers it, an updraft w adds about w cos(sigma) / V_a to it, and a circle at
 constant commands is a circle over the ground: it does not stay in a thermal that
-drifts with the wind. The paper's wind findings come from this formulation. Unlike the
-published code, dchi/dt keeps Eq. 2's 1/cos(gamma) and a 1 s step integrates 1 s.
+drifts with the wind. The paper's wind findings come from this formulation. As in the
+published code, dchi/dt has no 1/cos(gamma) (Eq. 2 as printed has one) and the glider
+flies on through loops in pitch and near-zero ground speed: only a non-finite state
+diverges, and the env ends the episode on a completed loop ("instability") or a ground
+speed below the wind speed ("movement_error"), as that code's env does. Unlike that
+code, a 1 s step integrates 1 s (its solver span stops 0.01 s short). RK4 at 0.1 s
+reproduces the code's flights at tight solver tolerance to under 0.5 m over 120 s
+(tests/envs/test_paper_formulation.py has the figures).
 
 A field of thermals (:mod:`thermalsoar.envs.thermal_field`) reaches the kernels as each
 glider's rows of the thermals alive over the advance (``fld[i, :nfld[i]]``, all gliders
@@ -61,7 +67,7 @@ from thermalsoar.envs.jit import jit
 DYNAMICS = ("paper", "air")
 PAPER, AIR = 0, 1
 MIN_COS_GAMMA = 1e-4
-MIN_SPEED_MPS = 0.5  # below this the course is undefined: the flight model diverged
+MIN_SPEED_MPS = 0.5  # "air": below this airspeed the course is undefined: the flight model diverged
 TWO_PI = 2.0 * math.pi
 #: status codes of :func:`advance_gliders`
 FLYING, ENDED, DIVERGED = 0, 1, 2
@@ -172,7 +178,8 @@ def derivatives(dyn, x, t, cmd, coef, gp, th, lean, u_ref, atm):
     fx, fy = cb * fx + sb * fy, cb * fy - sb * fx
     fx, fz = ca * fx + sa * fz, ca * fz - sa * fx
     fy, fz = cs * fy - ss * fz, ss * fy + cs * fz
-    return (v * cg * cc, v * cg * sc, v * sg, fx - G_MPS2 * sg, -(fz + G_MPS2 * cg) / v, fy / (v * _safe_cos(cg)))
+    # the published code's dchi/dt has no 1/cos(gamma) (Eq. 2 as printed has one)
+    return (v * cg * cc, v * cg * sc, v * sg, fx - G_MPS2 * sg, -(fz + G_MPS2 * cg) / v, fy / v)
 
 
 @jit
@@ -232,9 +239,11 @@ def advance_gliders(x, t, gamma0, u_ref, lean, cmd, active, status, n_steps, h, 
     seg_u, seg_d (n, K) and nseg (n,): each glider's gust schedule, drawn far enough;
     fld (n, M, 8) and nfld (n,): each glider's field rows (nfld 0: the single thermal)
     on a square of side ``size``.
-    A glider that reaches the ground or completes a loop in pitch stops at that step
-    (status ENDED); one whose state leaves the valid domain (non-finite, or slower
-    than MIN_SPEED_MPS) keeps its starting state (status DIVERGED).
+    A glider that reaches the ground, or in "air" completes a loop in pitch, stops at
+    that step (status ENDED); one whose state leaves the valid domain (non-finite, or in
+    "air" slower than MIN_SPEED_MPS) keeps its starting state (status DIVERGED). In
+    "paper" the glider flies on through loops and low ground speed, as the published
+    simulator does.
     """
     for i in range(x.shape[0]):
         status[i] = FLYING
@@ -262,10 +271,10 @@ def advance_gliders(x, t, gamma0, u_ref, lean, cmd, active, status, n_steps, h, 
             for j in range(6):
                 if not math.isfinite(xi[j]):
                     finite = False
-            if not finite or xi[3] < MIN_SPEED_MPS:
+            if not finite or (dyn == AIR and xi[3] < MIN_SPEED_MPS):
                 status[i] = DIVERGED
                 break
-            if xi[2] <= 0.0 or abs(xi[4] - gamma0[i]) >= TWO_PI:
+            if xi[2] <= 0.0 or (dyn == AIR and abs(xi[4] - gamma0[i]) >= TWO_PI):
                 status[i] = ENDED
                 break
         if status[i] == DIVERGED:

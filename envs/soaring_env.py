@@ -48,8 +48,10 @@ autopilot's horizontal wind estimate; here the true horizontal wind at the aircr
 and ``commands_rad`` (the held bank, AoA and sideslip commands).
 
 ## Episode end
-``terminated`` on reaching the ground ("crash"), a loop in pitch ("instability") or a
-diverged flight model ("diverged", the plant is reset cleanly at the next reset);
+``terminated`` on reaching the ground ("crash"), a loop in pitch ("instability"), in the
+"paper" formulation a ground speed below the wind speed ("movement_error", the published
+simulator's own ending) or a diverged flight model ("diverged", the plant is reset
+cleanly at the next reset); every one but the crash costs the stability penalty;
 ``truncated`` when ``episode_s`` has been flown ("time_limit"). ``info["termination"]``
 names the cause and the last step's ``info["episode_summary"]`` has the paper's figures.
 
@@ -82,6 +84,8 @@ _START_KEYS = ("north_m", "east_m", "height_m", "heading_rad", "airspeed_mps", "
 #: info entries an aircraft measures itself (see "Info" above); the rest is simulation truth
 SENSOR_INFO_KEYS = ("time_s", "position_ned_m", "ground_velocity_ned_mps", "height_m", "airspeed_mps", "climb_mps",
                     "bank_rad", "alpha_rad", "heading_rad", "wind_estimate_ne_mps", "commands_rad")
+#: the endings the stability penalty applies to (the paper's P_stab: the flight went out of control)
+UNSTABLE_ENDINGS = ("instability", "movement_error", "diverged")
 #: how often a field's thermals are recorded in the trajectory (for the plots), s
 FIELD_RECORD_EVERY_S = 10.0
 
@@ -95,6 +99,13 @@ def observed_speed_and_course(state: Any, observed_velocity: str) -> tuple[Any, 
     if observed_velocity == "ground":
         return np.hypot(state.ground_speed_mps, state.climb_mps), state.ground_course_rad
     return state.airspeed_mps, state.heading_rad
+
+
+def movement_error(dynamics: str | None, speed_mps: Any, wind_mps: Any) -> Any:
+    """The published simulator's "movement error": in the "paper" formulation an episode
+    ends when the ground speed (the state's V, climb included) falls below the wind speed,
+    where that code's equations stop making sense. Works on floats and on arrays."""
+    return (dynamics == "paper") & (np.asarray(speed_mps) < np.abs(wind_mps))
 
 
 def sample_start(
@@ -236,10 +247,12 @@ class ThermalSoaringEnv(gym.Env):
                 termination = "crash"
             elif state.pitch_loop:
                 termination = "instability"
+            elif movement_error(cfg.dynamics, math.hypot(state.ground_speed_mps, state.climb_mps), self.wind_mps):
+                termination = "movement_error"
         distance = self._record(state) if termination != "diverged" else self.trajectory["distance_m"][-1]
         seconds_left = cfg.episode_s - state.time_s
         terms = reward_terms(
-            cfg, climb, distance, termination in ("instability", "diverged"), termination == "crash", seconds_left
+            cfg, climb, distance, termination in UNSTABLE_ENDINGS, termination == "crash", seconds_left
         )
         reward = sum(terms.values())
         self._return += reward
@@ -332,7 +345,7 @@ class ThermalSoaringEnv(gym.Env):
             tr = self.trajectory
             info["episode_summary"] = summarize_episode(
                 tr["height_m"], tr["distance_m"], tr["time_s"], self.bounds, self.wind_mps, termination,
-                self._return, self.config.in_thermal_m,
+                self._return, self.config.in_thermal_m, self.config.episode_s,
             ).as_dict()
         return info
 

@@ -43,13 +43,13 @@ from thermalsoar.envs.metrics import efficiency_bounds, summarize_episode
 from thermalsoar.envs.observation import ObservationBuilder
 from thermalsoar.envs.pointmass_batch import BatchState, PointMassBatch
 from thermalsoar.envs.reward import reward_term_arrays, total_reward
-from thermalsoar.envs.soaring_env import observed_speed_and_course, sample_start
+from thermalsoar.envs.soaring_env import movement_error, observed_speed_and_course, sample_start
 from thermalsoar.envs.step_info import Frame, lazy_infos
 from thermalsoar.envs.thermal_field import nearest_rows_batch
 
 #: info["termination"] by code (0: the episode goes on)
-TERMINATIONS = (None, "crash", "instability", "diverged", "time_limit")
-_CRASH, _INSTABILITY, _DIVERGED, _TIME_LIMIT = 1, 2, 3, 4
+TERMINATIONS = (None, "crash", "instability", "diverged", "time_limit", "movement_error")
+_CRASH, _INSTABILITY, _DIVERGED, _TIME_LIMIT, _MOVEMENT = 1, 2, 3, 4, 5
 class SubEnv:
     """Env i of a :class:`PointMassVecEnv` as ``get_attr`` / ``set_attr`` / ``env_method``
     see it: the scalar env's curriculum hooks and read-only views of its state."""
@@ -219,6 +219,8 @@ class PointMassVecEnv(VecEnv):
         climb = np.divide(s.height_m - before.height_m, dt, out=np.zeros(n), where=dt > 0.0)
         crash = ~diverged & (s.ground_contact | (s.height_m <= 0.0))
         instability = ~diverged & ~crash & s.pitch_loop
+        stalled = ~diverged & ~crash & ~instability & movement_error(
+            cfg.dynamics, np.hypot(s.ground_speed_mps, s.climb_mps), self._wind_mps)
         cn, ce, distance = self._centres(s, None)
         if ok is not None:  # a diverged env keeps its last centre and distance, records nothing
             cn = np.where(diverged, self._last_cn, cn)
@@ -226,10 +228,11 @@ class PointMassVecEnv(VecEnv):
             distance = np.where(diverged, self._last_distance, distance)
         self._last_cn, self._last_ce, self._last_distance = cn, ce, distance
         self._record(s, distance, ok)
-        terms = reward_term_arrays(cfg, climb, distance, instability | diverged, crash, cfg.episode_s - s.time_s)
+        terms = reward_term_arrays(cfg, climb, distance, instability | stalled | diverged, crash,
+                                   cfg.episode_s - s.time_s)
         reward = total_reward(terms)
         self._returns = self._returns + reward
-        terminated = diverged | crash | instability
+        terminated = diverged | crash | instability | stalled
         truncated = ~terminated & (s.time_s >= cfg.episode_s - 1e-6)
         frames = self._frames(s, ok, distance if ok is None else distance[ok])
         if ok is None:
@@ -243,7 +246,8 @@ class PointMassVecEnv(VecEnv):
         infos: list[dict[str, Any]] = lazy_infos(Frame(self._info_values(s, cn, ce, distance, terms), True), n)
         ended = np.flatnonzero(dones)
         if ended.size:
-            code = np.select([crash, instability, diverged, truncated], [_CRASH, _INSTABILITY, _DIVERGED, _TIME_LIMIT])
+            code = np.select([crash, instability, stalled, diverged, truncated],
+                             [_CRASH, _INSTABILITY, _MOVEMENT, _DIVERGED, _TIME_LIMIT])
             names = [TERMINATIONS[c] for c in code[ended].tolist()]
             for i, name, summary in zip(ended.tolist(), names, self._episode_summaries(ended, names)):
                 info = infos[i]
@@ -379,5 +383,6 @@ class PointMassVecEnv(VecEnv):
             k = int(self._k[i]) + 1
             height, dist, time_s = self._traj[:, i, :k]
             out.append(summarize_episode(height, dist, time_s, self.bounds, float(self._wind_mps[i]), name,
-                                         float(self._returns[i]), self.config.in_thermal_m).as_dict())
+                                         float(self._returns[i]), self.config.in_thermal_m,
+                                         self.config.episode_s).as_dict())
         return out

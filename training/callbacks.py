@@ -26,10 +26,12 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
+from thermalsoar.envs.soaring_env import UNSTABLE_ENDINGS
+
 if TYPE_CHECKING:
     from thermalsoar.training.config import ResidualConfig
 
-UNSTABLE = ("instability", "diverged")
+UNSTABLE = UNSTABLE_ENDINGS
 LEARNING_CURVE_FIELDS = ("step", "wall_s", "stage", "wind_mps", "episodes", "climb_mean_mps",
                          "climb_std_mps", "eta_mean", "time_in_thermal_frac", "stable_frac")
 

@@ -224,3 +224,22 @@ def test_render_draws_the_trajectory():
     image = env.render()
     assert image.ndim == 3 and image.shape[2] == 3 and image.dtype == np.uint8
     assert image.std() > 5  # not a blank canvas
+
+
+def test_restating_the_plant_keeps_the_glider_and_formulation():
+    """``replace(plant=...)`` with the current plant changes nothing; switching plant keeps
+    what the new plant can fly (the vulture glider, the air-relative physics of JSBSim)."""
+    from thermalsoar.envs.config import EnvConfig
+
+    cfg = EnvConfig(glider="vulture", dynamics="air")
+    assert cfg.replace(plant="pointmass") == cfg
+    assert cfg.replace(dynamics="air") == cfg
+    on_jsbsim = cfg.replace(plant="jsbsim")
+    assert on_jsbsim.glider == "vulture" and on_jsbsim.dynamics is None
+    back = on_jsbsim.replace(plant="pointmass")
+    assert back.glider == "vulture" and back.dynamics == "air"
+    nominal = EnvConfig()
+    assert nominal.replace(plant="jsbsim").glider == "vulture"  # the only JSBSim glider
+    assert cfg.replace(dynamics="paper").observed_velocity == "ground"
+    assert cfg.differences(nominal) == {"glider": ("nominal", "vulture"), "dynamics": ("paper", "air"),
+                                        "observed_velocity": ("ground", "air")}

@@ -77,8 +77,10 @@ def test_each_env_flies_as_the_scalar_env_through_auto_resets(dynamics):
             assert_same(info, dict(v_infos[i]), f"step info[{i}]")
             if done:
                 seen.add(info["termination"])
-    # every way an episode ends was flown (and auto-reset) in the comparison
-    assert seen == {"time_limit", "crash", "instability", "diverged"}, seen
+    # every way an episode ends was flown (and auto-reset) in the comparison: "paper" flies on
+    # where "air" diverges (low speed) and ends on the published simulator's movement error
+    last = "movement_error" if dynamics == "paper" else "diverged"
+    assert seen == {"time_limit", "crash", "instability", last}, seen
 
 
 @pytest.mark.parametrize("dynamics", ["paper", "air"])
@@ -115,12 +117,13 @@ def test_other_action_sets_match(actions):
 
 
 def test_a_diverged_flight_ends_and_resets_as_in_the_scalar_env():
-    """A start at 1 m/s climbing steeply stalls out of the flight model's domain at once."""
+    """A start at 1 m/s climbing steeply stalls out of the "air" flight model's domain at once
+    (the "paper" formulation flies on, as the published simulator does)."""
     start = {"airspeed_mps": 1.0, "flight_path_rad": 1.4, "east_m": 30.0, "north_m": 0.0}
-    vec = PointMassVecEnv(2, seed=3, episode_s=20.0)
+    vec = PointMassVecEnv(2, seed=3, episode_s=20.0, dynamics="air")
     vec.set_options([{"start": start}, {}])
     obs0 = vec.reset()
-    env = ThermalSoaringEnv(episode_s=20.0)
+    env = ThermalSoaringEnv(episode_s=20.0, dynamics="air")
     first, _ = env.reset(seed=3, options={"start": start})
     _, rew, done, infos = vec.step(np.zeros((2, 2)))
     o, r, terminated, _, info = env.step(np.zeros(2))
@@ -246,7 +249,7 @@ def test_every_env_diverging_in_one_step_ends_them_all_cleanly():
     step records nothing and ends every episode as diverged."""
     start = {"airspeed_mps": 1.0, "flight_path_rad": 1.4, "east_m": 30.0, "north_m": 0.0}
     for n in (1, 2):
-        vec = PointMassVecEnv(n, seed=3, episode_s=20.0)
+        vec = PointMassVecEnv(n, seed=3, episode_s=20.0, dynamics="air")
         vec.set_options([{"start": start}] * n)
         vec.reset()
         _, _, done, infos = vec.step(np.zeros((n, 2)))

@@ -176,14 +176,16 @@ def test_wind_check_costs_the_circling_controller_nothing(tmp_path):
 
 def test_wind_check_sees_a_policy_that_reads_the_wind():
     source = {"kind": "callable", "name": "wind-reader", "make": _wind_reader}
-    result = evaluate(source, SHORT, [3.0], episodes=2, record_episodes=0, wind_check=5.0)
+    # "air": this pilot loops in the "paper" formulation, and two early ends score alike
+    options = {**SHORT, "dynamics": "air"}
+    result = evaluate(source, options, [3.0], episodes=2, record_episodes=0, wind_check=5.0)
     row = result["wind_check"]["table"][0]
     assert abs(row["d_climb_wrong_u_mps"]) > 1e-3 and abs(row["d_climb_theta0_mps"]) > 1e-3
     b = result["bounds"]
     assert row["d_eta_wrong_u"] == pytest.approx(row["d_climb_wrong_u_mps"] / (b["v_opt_mps"] - b["v_base_mps"]))
     assert row["d_climb_theta0_mps"] == pytest.approx(row["climb_theta0_mps"] - row["climb_normal_mps"])
     assert row["d_climb_wrong_u_se"] > 0.0
-    parallel = evaluate(source, SHORT, [3.0], episodes=2, record_episodes=0, wind_check=5.0, workers=2)
+    parallel = evaluate(source, options, [3.0], episodes=2, record_episodes=0, wind_check=5.0, workers=2)
     assert parallel["wind_check"] == result["wind_check"]
 
 

@@ -471,3 +471,79 @@ def test_one_rule_picks_the_plant_and_the_agent_to_evaluate(tmp_path):
         plan(memory, tmp_path, plant="xplane")
     with pytest.raises(ConfigError, match="--plant"):
         registry.variant_dict(memory, memory.variants[0], "xplane")
+
+
+@pytest.mark.slow
+def test_a_simulated_seconds_budget_flies_the_same_whatever_the_learners_speed(tmp_path, monkeypatch):
+    """--sim-s fixes the env steps of a job (to the next whole PPO rollout of 128 x 128
+    decisions), not its wall clock: a learner slowed down flies exactly as far, and the
+    learning curve's points are at the same ages."""
+    import time
+
+    from stable_baselines3 import PPO
+
+    exp = EXPERIMENTS["rewards"]
+
+    def job(folder: str) -> dict:
+        p = runner.plan(exp, tmp_path / folder, seeds=1, budget_s=None, sim_s=20_000, episodes=1, variants=["vz"],
+                        curve_points=2, curve_episodes=1)
+        assert p.sim_s == 20_000 and p.budget_s is None
+        return p.pending[0]
+
+    fast = run_job(job("fast"))
+    original = PPO.train
+    slowed = []
+
+    def slow_train(self):
+        slowed.append(self.num_timesteps)
+        time.sleep(1.0)
+        return original(self)
+
+    monkeypatch.setattr(PPO, "train", slow_train)
+    slow = run_job(job("slow"))
+    assert fast["training"]["num_timesteps"] == slow["training"]["num_timesteps"] == 2 * 128 * 128
+    assert len(slowed) == 2  # every update of the slow job waited a second
+    assert fast["sim_s"] == 20_000 and fast["budget_s"] is None
+    assert [r["step"] for r in fast["curve"]] == [r["step"] for r in slow["curve"]]
+    # a folder trained for one budget is not reported as another's
+    with pytest.raises(ConfigError, match="give another --out"):
+        runner.plan(exp, tmp_path / "fast", seeds=1, budget_s=None, sim_s=40_000, episodes=1, variants=["vz"])
+
+
+def test_sim_s_sizes_the_run_in_env_steps_with_no_headroom():
+    exp = EXPERIMENTS["curriculum"]
+    cfg = job_config(exp, exp.variant("curriculum"), 0, None, sim_s=1_000_000)
+    assert cfg.budget == 1_000_000
+    assert sum(s.steps for s in cfg.curriculum) == pytest.approx(1_000_000, rel=1e-5)
+    with pytest.raises(ConfigError, match="--sim-s"):
+        job_config(exp, exp.variant("curriculum"), 0, None, sim_s=-5)
+    with pytest.raises(ConfigError, match="training budget"):
+        runner.plan(exp, Path("unused"), seeds=1, budget_s=None, sim_s=None)
+
+
+def test_welchs_test_gives_the_known_interval_on_a_synthetic_result():
+    """Seed means 1.0, 1.2, 0.8 against 0.0, 0.2, -0.2: difference 1.0, standard error
+    sqrt(0.04/3 + 0.04/3) = 0.1633, t = 6.124 with 4 degrees of freedom (equal variances
+    and sizes), one-sided p = 0.0018 (Student's t table: t_0.995,4 = 4.604, t_0.999,4 = 7.173)."""
+    r = c.welch([1.0, 1.2, 0.8], [0.0, 0.2, -0.2])
+    assert r.difference == pytest.approx(1.0)
+    assert r.se == pytest.approx(math.sqrt(0.08 / 3))
+    assert r.t == pytest.approx(6.1237, abs=1e-3) and r.df == pytest.approx(4.0)
+    assert 0.001 < r.p < 0.005
+    # the same difference with a wide spread is not significant
+    assert c.welch([2.0, 0.0, 1.0], [1.0, -1.0, 0.0]).p > 0.05
+    d = c.paired([0.1, 0.3, 0.2, 0.2])
+    assert d.difference == pytest.approx(0.2) and d.df == 3.0 and d.p < 0.01
+
+
+def test_a_greater_claim_reports_welchs_p_value_across_seeds():
+    def job(seed, etas):
+        return {"seed": seed, "episode_s": 200.0, "evaluation": {"episodes": [
+            {"wind_mps": 3.0, "index": i, "eta": e, "mean_climb_mps": 0.0, "time_in_thermal_frac": 1.0,
+             "duration_s": 200.0} for i, e in enumerate(etas)]}}
+
+    m = c.Measured({"a": [job(0, [1.0, 1.0]), job(1, [1.2, 1.2]), job(2, [0.8, 0.8])],
+                    "b": [job(0, [0.0, 0.0]), job(1, [0.2, 0.2]), job(2, [-0.2, -0.2])]})
+    v = c.greater(m, "a", "b")
+    assert v.held and "df 4.0" in v.measured and "p = 0.00" in v.measured
+    assert not c.greater(m, "b", "a").held

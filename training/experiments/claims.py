@@ -8,8 +8,12 @@ seed there is no such spread, so the error is that of the episodes, and two vari
 compared episode by episode: every variant meets the same seeded starts, so paired
 differences remove the spread of the starts.
 
-"Significantly greater" means greater by more than two standard errors. A claim whose
-variants were not run (``--variants``) is "not measured" (``held`` None).
+"Significantly greater" is a one-sided test at the 5 % level: across seeds (both variants
+with >= 2 seeds) Welch's t-test on the seed means, which does not assume equal spreads;
+with one seed a paired t-test over the shared episodes. The table states t, its degrees
+of freedom and the p-value beside the difference. Where the errors are combined from
+several estimates (pooled claims, trends), "significant" is more than two standard errors.
+A claim whose variants were not run (``--variants``) is "not measured" (``held`` None).
 """
 
 from __future__ import annotations
@@ -30,6 +34,8 @@ METRICS: dict[str, tuple[str, Callable[[Mapping[str, Any], float], float]]] = {
     "length": ("episode length (fraction of the episode)", lambda r, T: float(r["duration_s"]) / T),
 }
 SIGNIFICANT_SE = 2.0
+#: one-sided significance level of the "greater" tests
+ALPHA = 0.05
 
 
 @dataclass(frozen=True)
@@ -52,6 +58,57 @@ class Verdict:
 
 
 MISSING = Verdict(None, "not measured (variant not run)")
+
+
+@dataclass(frozen=True)
+class TTest:
+    """A one-sided t-test of "a > b": the difference, its standard error, t, the degrees of
+    freedom and the p-value (NaN where there is no spread to test against)."""
+
+    difference: float
+    se: float
+    t: float
+    df: float
+    p: float
+
+    def __str__(self) -> str:
+        if not math.isfinite(self.p):
+            return f"difference {self.difference:+.3f} (no spread to test)"
+        return (f"difference {self.difference:+.3f} ± {self.se:.3f}, t = {self.t:.2f} (df {self.df:.1f}), "
+                f"p = {self.p:.3g}")
+
+
+def _t_sf(t: float, df: float) -> float:
+    """P(T > t) for Student's t with ``df`` degrees of freedom."""
+    from scipy import stats
+
+    return float(stats.t.sf(t, df))
+
+
+def welch(a: Sequence[float], b: Sequence[float]) -> TTest:
+    """Welch's t-test of mean(a) > mean(b) (unequal variances; Welch-Satterthwaite df)."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    if len(a) < 2 or len(b) < 2:
+        raise ValueError("Welch's test needs at least two values on each side")
+    va, vb = a.var(ddof=1) / len(a), b.var(ddof=1) / len(b)
+    d, se = float(a.mean() - b.mean()), math.sqrt(va + vb)
+    if se == 0.0:
+        return TTest(d, 0.0, math.nan, math.nan, math.nan)
+    df = (va + vb) ** 2 / (va**2 / (len(a) - 1) + vb**2 / (len(b) - 1))
+    t = d / se
+    return TTest(d, se, t, df, _t_sf(t, df))
+
+
+def paired(d: Sequence[float]) -> TTest:
+    """The paired t-test of mean(d) > 0 over paired differences ``d``."""
+    d = np.asarray(d, float)
+    if len(d) < 2:
+        return TTest(float(d.mean()) if len(d) else math.nan, math.inf, math.nan, math.nan, math.nan)
+    se = float(d.std(ddof=1) / math.sqrt(len(d)))
+    if se == 0.0:
+        return TTest(float(d.mean()), 0.0, math.nan, math.nan, math.nan)
+    t = float(d.mean()) / se
+    return TTest(float(d.mean()), se, t, float(len(d) - 1), _t_sf(t, len(d) - 1))
 
 
 def _se(values: np.ndarray) -> float:
@@ -100,6 +157,28 @@ class Measured:
         se = _se(means) if len(means) > 1 else _se(per_seed[0])
         return Estimate(float(means.mean()), se, len(means), int(sum(len(v) for v in per_seed)))
 
+    def seed_means(self, variant: str, metric: str, winds: Iterable[float] | None = None) -> list[float]:
+        """The variant's per-seed means of the metric (the values the across-seed test uses)."""
+        winds = None if winds is None else list(winds)
+        out = []
+        for j in self.jobs[variant]:
+            v = list(self._per_episode(j, metric, winds).values())
+            if v:
+                out.append(float(np.mean(v)))
+        return out
+
+    def test(self, a: str, b: str, metric: str, winds: Iterable[float] | None = None) -> TTest:
+        """The one-sided test of a > b: Welch's over seed means (both >= 2 seeds), else a
+        paired t-test over the first seeds' shared episodes."""
+        winds = None if winds is None else list(winds)
+        ma, mb = self.seed_means(a, metric, winds), self.seed_means(b, metric, winds)
+        if len(ma) >= 2 and len(mb) >= 2:
+            return welch(ma, mb)
+        pa = self._per_episode(self.jobs[a][0], metric, winds)
+        pb = self._per_episode(self.jobs[b][0], metric, winds)
+        common = sorted(set(pa) & set(pb))
+        return paired([pa[k] - pb[k] for k in common])
+
     def difference(self, a: str, b: str, metric: str, winds: Iterable[float] | None = None) -> Estimate:
         """a - b: over seed means (both with >= 2 seeds), else paired by episode."""
         winds = None if winds is None else list(winds)
@@ -126,13 +205,14 @@ def greater(m: Measured, a: str, b: str, metric: str = "eta", winds: Sequence[fl
     """a's metric significantly above b's."""
     if not m.has(a, b):
         return MISSING
-    d = m.difference(a, b, metric, winds)
+    test = m.test(a, b, metric, winds)
     name = METRICS[metric][0]
     text = (
         f"{name}{_where(winds)}: {m.label(a)} {m.value(a, metric, winds)}, {m.label(b)} "
-        f"{m.value(b, metric, winds)}; difference {d}"
+        f"{m.value(b, metric, winds)}; {test}"
     )
-    return Verdict(bool(d.mean > SIGNIFICANT_SE * d.se), text)
+    held = test.difference > 0 and (test.p < ALPHA if math.isfinite(test.p) else test.se == 0.0)
+    return Verdict(bool(held), text)
 
 
 def not_greater(m: Measured, a: str, b: str, metric: str = "eta", winds: Sequence[float] | None = None) -> Verdict:

@@ -1,6 +1,7 @@
 """``thermalsoar experiment NAME``: one of the paper's experiments, end to end.
 
-Trains every variant with K seeds for a wall-clock budget each (fanned out on Ray, or a
+Trains every variant with K seeds for a budget each, in simulated seconds (``--sim-s``) or
+wall-clock seconds (``--budget-s``) (fanned out on Ray, or a
 local process pool), evaluates them on the paper's protocol with fixed seeds, and writes
 results.json, results.csv, curves.csv, the figures and README.md (the measured numbers
 beside the paper's claims) into the output folder. Rerunning the command skips finished
@@ -14,6 +15,9 @@ from pathlib import Path
 from typing import Any
 
 from thermalsoar.envs.errors import ConfigError
+
+#: the wall-clock budget per job of an experiment with no simulated-seconds default, s
+DEFAULT_BUDGET_S = 300.0
 
 
 def _handler(args: argparse.Namespace) -> int:
@@ -32,8 +36,10 @@ def _handler(args: argparse.Namespace) -> int:
         return 0
     if args.name is None:
         raise ConfigError("give an experiment NAME (--list shows them)")
-    if args.budget_s <= 0:
+    if args.budget_s is not None and args.budget_s <= 0:
         raise ConfigError(f"--budget-s must be > 0, got {args.budget_s}")
+    if args.sim_s is not None and args.sim_s <= 0:
+        raise ConfigError(f"--sim-s must be > 0, got {args.sim_s}")
     if args.workers is not None and args.workers < 1:
         raise ConfigError(f"--workers must be >= 1, got {args.workers}")
     exp = registry.get(args.name)
@@ -47,11 +53,17 @@ def _handler(args: argparse.Namespace) -> int:
     if args.igc:
         raise ConfigError(f"--igc is for the experiments that compare with recorded flights (tracks), not {exp.name}")
     variants = [v for v in args.variants.split(",") if v] if args.variants else None
+    if variants is not None and len(set(variants)) != len(variants):
+        raise ConfigError(f"--variants names a variant twice: {args.variants}")
+    sim_s, budget_s = args.sim_s, args.budget_s
+    if sim_s is None and budget_s is None:  # the experiment's measured default, else the old wall clock
+        sim_s, budget_s = (exp.sim_s, None) if exp.sim_s is not None else (None, DEFAULT_BUDGET_S)
     p = runner.plan(
         exp,
         out,
         seeds=args.seeds,
-        budget_s=args.budget_s,
+        budget_s=budget_s,
+        sim_s=sim_s,
         episodes=args.episodes,
         variants=variants,
         rate_scale=args.rate_scale,
@@ -109,7 +121,16 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     p.add_argument("--seeds", type=int, default=3, help="training seeds per variant (default 3)")
     p.add_argument(
-        "--budget-s", type=float, default=300.0, help="wall-clock training seconds per variant and seed (default 300)"
+        "--sim-s",
+        type=float,
+        help="simulated seconds of training per variant and seed: every job flies exactly that many, whatever "
+        "the machine's speed (default: the experiment's converged budget where measured)",
+    )
+    p.add_argument(
+        "--budget-s",
+        type=float,
+        help=f"wall-clock training seconds per variant and seed; with --sim-s a cap (default {DEFAULT_BUDGET_S:g} "
+        "when the experiment has no simulated-seconds default)",
     )
     p.add_argument(
         "--episodes", type=int, help="evaluation episodes per wind speed (tracks: in all; default: the experiment's)"

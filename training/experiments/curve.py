@@ -5,7 +5,8 @@ policy flies ``episodes`` seeded deterministic episodes at one wind speed; a row
 ``curve.csv`` records their mean episode length (as a fraction of the episode),
 time within 80 m of the centre, eta, climb rate and stable fraction, next to the same
 figures of the training episodes finished since the previous row (exploration included).
-The interval is in wall-clock time because the experiments' budgets are: every run gets
+The interval is in simulated seconds when the job's budget is (``--sim-s``), so every seed's
+points are at the same ages, and in wall-clock time when the budget is: every run then gets
 about the same number of points whatever its learner's speed.
 
 On a resumed run the rows after the checkpoint it resumes from are dropped (those steps
@@ -66,7 +67,8 @@ def _write(path: Path, rows: list[dict[str, Any]]) -> None:
 
 
 class LearningCurveCallback(BaseCallback):
-    """Seeded deterministic episodes every ``interval_s`` of wall-clock time -> ``path``.
+    """Seeded deterministic episodes every ``interval_s`` of wall-clock time (or, with
+    ``interval_steps``, every that many simulated seconds) -> ``path``.
 
     ``resume_step``: the step the run resumes from (None for a new run, whose old file is
     replaced); ``wall_offset_s``: the wall-clock time the run had trained before;
@@ -84,8 +86,13 @@ class LearningCurveCallback(BaseCallback):
         wall_offset_s: float = 0.0,
         resume_step: int | None = None,
         snapshot_dir: Path | None = None,
+        interval_steps: int | None = None,
     ) -> None:
         super().__init__()
+        self.interval_steps = None if interval_steps is None else max(1, int(interval_steps))
+        # the index of the last interval recorded (rows at multiples of interval_steps)
+        every = self.interval_steps
+        self._mark = 0 if resume_step is None or every is None else int(resume_step) // every
         self.snapshot_dir = None if snapshot_dir is None else Path(snapshot_dir)
         self.env_options = {k: v for k, v in env_options.items() if k != "wind_range_mps"}
         self.path = Path(path)
@@ -114,7 +121,11 @@ class LearningCurveCallback(BaseCallback):
             summary = info.get("episode_summary")
             if summary is not None:
                 self._train.append(summary)
-        if time.monotonic() - self._t0 >= self._next:
+        if self.interval_steps is not None:
+            if self.num_timesteps // self.interval_steps > self._mark:
+                self.record()
+                self._mark = self.num_timesteps // self.interval_steps
+        elif time.monotonic() - self._t0 >= self._next:
             self.record()
             self._next = (time.monotonic() - self._t0) + self.interval_s
         return True

@@ -10,8 +10,8 @@ Resuming, in order:
 - ``result.json`` exists: nothing to do, the stored result is returned;
 - ``summary.json`` and ``model.zip`` exist: training finished, only the evaluation runs;
 - ``checkpoints/state.json`` exists: the run was killed; it resumes from that checkpoint
-  with the rest of its wall-clock budget (the budget minus the training time recorded in
-  the checkpoint);
+  with the rest of its budget (its simulated seconds, or the wall-clock budget minus the
+  training time recorded in the checkpoint);
 - otherwise the folder (if any) holds nothing reusable and the run starts afresh.
 
 A trained job exports its final policy (the deterministic actor alone, as ONNX) to
@@ -88,7 +88,7 @@ def _train(job: dict[str, Any], run: Path) -> dict[str, Any]:
     if (run / "summary.json").is_file() and (run / "model.zip").is_file():
         return json.loads((run / "summary.json").read_text())
     state_path = run / "checkpoints" / "state.json"
-    budget = float(job["budget_s"])
+    budget = None if job.get("budget_s") is None else float(job["budget_s"])  # with sim_s: a cap, or none
     if state_path.is_file() and (run / CONFIG_NAME).is_file():
         cfg = load_config(run / CONFIG_NAME)
         state = json.loads(state_path.read_text())
@@ -110,6 +110,7 @@ def _train(job: dict[str, Any], run: Path) -> dict[str, Any]:
         wall_offset_s=done_s,
         resume_step=resume_step,
         snapshot_dir=run / SNAPSHOT_DIR if curve.get("snapshots") else None,
+        interval_steps=curve.get("interval_steps"),
     )
     return train(
         cfg,
@@ -117,7 +118,7 @@ def _train(job: dict[str, Any], run: Path) -> dict[str, Any]:
         resume=resume,
         progress=False,
         threads=1,
-        max_wall_s=max(budget - done_s, 0.0),
+        max_wall_s=None if budget is None else max(budget - done_s, 0.0),
         extra_callbacks=[callback],
     )
 
@@ -187,7 +188,8 @@ def run_job(job: dict[str, Any]) -> dict[str, Any]:
         "experiment": job["experiment"],
         "variant": job["variant"],
         "seed": int(job["seed"]),
-        "budget_s": float(job["budget_s"]) if summary is not None else None,
+        "budget_s": job.get("budget_s") if summary is not None else None,
+        "sim_s": job.get("sim_s") if summary is not None else None,
         "episode_s": EnvConfig().replace(**options).episode_s,
         "model": shown_path(source["path"]),
         "env_options": options,

@@ -35,7 +35,8 @@ INTRO = (
     "is generated from their `results.json` files by `thermalsoar experiment --overview`.",
 )
 OUTRO = (
-    "Rerun with more seeds and budget (`--seeds 3 --budget-s 1200` or a Ray cluster via `--address`); "
+    "Rerun with more seeds and budget (`--seeds 5 --sim-s 4e6`, simulated seconds per job, or a Ray cluster via "
+    "`--address`); "
     "finished jobs are skipped. Then `thermalsoar experiment --overview` rewrites this page."
 )
 
@@ -80,11 +81,11 @@ def runs(results: dict[str, Any] | None) -> str:
     per_u = f"{episodes} episodes per u" if episodes is not None else "episodes n/a"
     trained = any(v.get("training") for v in results.get("variants") or ())
     if trained:
-        budget = results.get("budget_s")
-        wall = f"{budget:g} s" if isinstance(budget, (int, float)) else "n/a"
+        from thermalsoar.training.experiments.report import budget_text
+
         seeds = results.get("seeds")
         count = f"{seeds} seed{'' if seeds == 1 else 's'}" if seeds is not None else "n/a seeds"
-        return f"{count} x {wall} of training per variant, {per_u}"
+        return f"{count} x {budget_text(results)} of training per variant, {per_u}"
     model = results.get("model")
     agent = f"`{Path(model).parent.name or model}`" if model else "one agent"
     return f"{agent}, evaluated only, {per_u}"

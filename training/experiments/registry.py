@@ -4,7 +4,9 @@ An :class:`Experiment` names a base training config (a plain mapping, as in a YA
 and its :class:`Variant` s, each a set of overrides of that base; the ``env`` and
 ``algorithm`` sections are merged key by key, every other field is replaced. A variant
 becomes a validated :class:`~thermalsoar.training.config.TrainConfig` only through
-:func:`job_config`, which also sizes the run for a wall-clock budget:
+:func:`job_config`, which also sizes the run: for ``sim_s`` simulated seconds (exactly that
+many env steps, so a job flies the same whatever the machine's speed, with any wall-clock
+budget only a cap), or for a wall-clock budget:
 
 - the learner recipe has a reference rate (simulated seconds per wall-clock second of one
   job on one core, measured on the project's 2-core machine, :data:`REFERENCE_RATE`), so a
@@ -121,6 +123,9 @@ class Experiment:
     #: training on JSBSim (``--plant jsbsim``, :func:`on_jsbsim`): None where it is offered,
     #: else why not
     jsbsim_training: str | None = None
+    #: the default training budget of each job, simulated seconds (None: a wall-clock
+    #: default); where measured, one at which the nominal variant's learning curve is flat
+    sim_s: float | None = None
     #: an analysis of each finished job, ``"module:function"`` called as
     #: ``function(job, run_dir, env_options) -> dict`` after the evaluation; its result goes
     #: into the job's result as ``analysis`` (the clusters experiment's, :mod:`.clusters`)
@@ -263,24 +268,41 @@ def variant_dict(experiment: Experiment, variant: Variant, plant: str = "pointma
     return on_jsbsim(data)
 
 
-def sized(data: Mapping[str, Any], budget_s: float, rate_scale: float = 1.0) -> dict[str, Any]:
-    """A config mapping sized for ``budget_s`` of wall-clock training (module docstring)."""
-    if not (budget_s > 0 and math.isfinite(budget_s)):
-        raise ConfigError(f"budget must be a positive number of seconds, got {budget_s}")
+def reference_rate(data: Mapping[str, Any], rate_scale: float = 1.0) -> float:
+    """Expected simulated seconds per wall-clock second of one job of this config."""
     if not (rate_scale > 0 and math.isfinite(rate_scale)):
         raise ConfigError(f"rate scale must be a positive number, got {rate_scale}")
-    out = copy.deepcopy(dict(data))
-    algo = out.get("algorithm", {}).get("name", "ddpg")
-    rates = JSBSIM_REFERENCE_RATE if out.get("plant") == "jsbsim" else REFERENCE_RATE
+    algo = data.get("algorithm", {}).get("name", "ddpg")
+    rates = JSBSIM_REFERENCE_RATE if data.get("plant") == "jsbsim" else REFERENCE_RATE
     if algo not in rates:
-        raise ConfigError(f"no reference rate for {algo} on {out.get('plant')}: it has {sorted(rates)}")
-    expected = max(1, round(budget_s * rates[algo] * rate_scale))
+        raise ConfigError(f"no reference rate for {algo} on {data.get('plant')}: it has {sorted(rates)}")
+    return rates[algo] * rate_scale
+
+
+def sized(data: Mapping[str, Any], budget_s: float | None, rate_scale: float = 1.0,
+          sim_s: float | None = None) -> dict[str, Any]:
+    """A config mapping sized for ``sim_s`` simulated seconds of training (exactly that many
+    env steps, whatever the machine's speed) or, without it, for ``budget_s`` of wall-clock
+    training (module docstring)."""
+    out = copy.deepcopy(dict(data))
+    rate = reference_rate(out, rate_scale)
+    if sim_s is not None:
+        if not (sim_s > 0 and math.isfinite(sim_s)):
+            raise ConfigError(f"--sim-s must be a positive number of simulated seconds, got {sim_s}")
+        decision_s = float(out.get("env", {}).get("decision_s", 1.0))
+        expected = max(1, round(sim_s / decision_s))
+        total_steps = expected
+    else:
+        if budget_s is None or not (budget_s > 0 and math.isfinite(budget_s)):
+            raise ConfigError(f"budget must be a positive number of seconds, got {budget_s}")
+        expected = max(1, round(budget_s * rate))
+        total_steps = max(1, math.ceil(expected * HEADROOM))
     stages = out["curriculum"]
     total = sum(int(s["steps"]) for s in stages)
     out["curriculum"] = [{**s, "steps": max(1, round(int(s["steps"]) * expected / total))} for s in stages]
-    out["total_steps"] = max(1, math.ceil(expected * HEADROOM))
+    out["total_steps"] = total_steps
     out["checkpoint_every"] = max(1, expected // CHECKPOINTS_PER_RUN)
-    if algo != "ppo":
+    if out.get("algorithm", {}).get("name", "ddpg") != "ppo":
         out["algorithm"] = {
             **out["algorithm"],
             "buffer_size": min(int(out["algorithm"]["buffer_size"]), out["total_steps"]),
@@ -293,12 +315,13 @@ def job_config(
     experiment: Experiment,
     variant: Variant,
     seed: int,
-    budget_s: float,
+    budget_s: float | None,
     rate_scale: float = 1.0,
     plant: str = "pointmass",
+    sim_s: float | None = None,
 ) -> TrainConfig:
     """The validated config of one training job (a ConfigError names a bad override)."""
-    data = sized(variant_dict(experiment, variant, plant), budget_s, rate_scale)
+    data = sized(variant_dict(experiment, variant, plant), budget_s, rate_scale, sim_s)
     data.update(name=f"{experiment.name}-{variant.name}-s{seed}", seed=int(seed))
     try:
         return from_dict(data)

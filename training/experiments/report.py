@@ -96,6 +96,7 @@ def aggregate(experiment: Experiment, jobs: list[dict[str, Any]], meta: dict[str
                         "wall_s": wall,
                         "sim_s_per_wall_s": t["simulated_s"] / wall if wall > 0 else None,
                         "budget_s": j.get("budget_s"),
+                        "sim_s": j.get("sim_s"),
                     }
                 )
         variants.append(
@@ -215,23 +216,49 @@ def _policies(r: dict[str, Any], out: Path | None) -> list[str]:
     return lines
 
 
+def _committed(exp: str, jsbsim: bool) -> str:
+    return f"training/experiments/{exp}{'-jsbsim' if jsbsim else ''}"
+
+
+def budget_flags(results: dict[str, Any]) -> str:
+    """The command-line flags of a run's training budget."""
+    sim, wall = results.get("sim_s"), results.get("budget_s")
+    flags = [f"--sim-s {sim:g}"] if isinstance(sim, (int, float)) else []
+    if isinstance(wall, (int, float)):
+        flags.append(f"--budget-s {wall:g}")
+    return " ".join(flags)
+
+
+def budget_text(results: dict[str, Any]) -> str:
+    """A run's training budget per job, in words: simulated seconds (with any wall-clock
+    cap), or wall-clock seconds."""
+    sim, wall = results.get("sim_s"), results.get("budget_s")
+    if isinstance(sim, (int, float)):
+        cap = f" (wall-clock cap {wall:g} s)" if isinstance(wall, (int, float)) else ""
+        return f"{sim:.3g} simulated s{cap}"
+    return f"{wall:g} s (wall clock)" if isinstance(wall, (int, float)) else "n/a"
+
+
 def readme(results: dict[str, Any], figures: list[Path], out: Path | None = None) -> str:
     r = results
     exp = r["experiment"]
+    jsbsim = r.get("plant") == "jsbsim"
+    folder = f"runs/experiments/{exp}{'-jsbsim' if jsbsim else ''}"
     lines = [
         f"# Experiment `{exp}`: {r['title']} (paper: {r['figure']})",
         "",
         r["summary"],
         "",
-        "Reproduce (resumes, skipping finished jobs):",
+        f"Reproduce into a new folder (rerunning it resumes, skipping finished jobs; `--out {_committed(exp, jsbsim)}` "
+        "would add to the committed results):",
         "",
-        f"    thermalsoar experiment {exp} --seeds {r['seeds']} --budget-s {r['budget_s']:g} "
-        f"--episodes {r['episodes']}" + (" --plant jsbsim" if r.get("plant") == "jsbsim" else ""),
+        f"    thermalsoar experiment {exp} --seeds {r['seeds']} {budget_flags(r)} "
+        f"--episodes {r['episodes']}" + (" --plant jsbsim" if jsbsim else "") + f" --out {folder}",
         "",
     ]
     trains = any(v["training"] for v in r["variants"])
     if trains:
-        lines.append(f"Each variant: {r['seeds']} seed(s), {r['budget_s']:g} s of wall-clock training each; ")
+        lines.append(f"Each variant: {r['seeds']} seed(s), {budget_text(r)} of training each; ")
     else:
         lines.append(f"One trained agent, evaluated only: `{r.get('model')}`; ")
     lines[-1] += (

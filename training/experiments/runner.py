@@ -42,19 +42,32 @@ class Plan:
     experiment: Experiment
     out: Path
     seeds: int
-    budget_s: float
+    #: wall-clock training seconds per job: the budget, or with ``sim_s`` a cap (None: none)
+    budget_s: float | None
     episodes: int
     #: "pointmass", or "jsbsim": an experiment without training evaluating a JSBSim agent
     plant: str = "pointmass"
+    #: simulated seconds of training per job (None: sized by the wall clock)
+    sim_s: float | None = None
+    #: expected simulated seconds per wall-clock second of one job (for the estimate)
+    rate: float = math.inf
     pending: list[dict[str, Any]] = field(default_factory=list)
     finished: list[dict[str, Any]] = field(default_factory=list)
+
+    def train_estimate_s(self) -> float:
+        """Expected wall-clock training time of one job."""
+        if not self.experiment.trains:
+            return 0.0
+        if self.sim_s is None:
+            return float(self.budget_s)
+        return min(self.sim_s / self.rate, self.budget_s if self.budget_s is not None else math.inf)
 
     def estimate_s(self, workers: int) -> float:
         """Wall-clock time the pending jobs should take on ``workers`` parallel slots."""
         if not self.pending:
             return 0.0
         episode_s = 200.0
-        train = self.budget_s if self.experiment.trains else 0.0
+        train = self.train_estimate_s()
         step_s = EVAL_S_PER_STEP + (JSBSIM_S_PER_STEP if self.plant == "jsbsim" else 0.0)
         evaluation = self.episodes * len(self.experiment.winds) * episode_s * step_s
         return math.ceil(len(self.pending) / max(1, workers)) * (train + evaluation + JOB_START_S)
@@ -65,7 +78,7 @@ def plan(
     out: Path,
     *,
     seeds: int = 3,
-    budget_s: float = 300.0,
+    budget_s: float | None = 300.0,
     episodes: int | None = None,
     variants: Sequence[str] | None = None,
     rate_scale: float = 1.0,
@@ -74,9 +87,15 @@ def plan(
     curve_points: int = CURVE_POINTS,
     curve_episodes: int = CURVE_EPISODES,
     plant: str = "pointmass",
+    sim_s: float | None = None,
 ) -> Plan:
     """The jobs of ``experiment`` with these settings; configs are validated here, before
     anything starts, so a bad override fails in the first second.
+
+    ``sim_s``: train every job for exactly this many simulated seconds (``budget_s`` is
+    then a wall-clock cap, or None for none); without it ``budget_s`` sizes the jobs by
+    the learner's reference rate. A folder whose finished jobs were trained for another
+    budget is refused (their results would be reported as this budget's).
 
     ``plant="jsbsim"``: an experiment without training evaluates the JSBSim agent of
     :func:`~.registry.jsbsim_model` (or ``model``, which must be a JSBSim one); a training
@@ -103,7 +122,18 @@ def plan(
             )
     chosen = [experiment.variant(v) for v in variants] if variants else list(experiment.variants)
     out = Path(out).resolve()
-    p = Plan(experiment, out, seeds if experiment.trains else 1, float(budget_s), episodes, plant)
+    if sim_s is None and budget_s is None:
+        raise ConfigError("give a training budget: --sim-s (simulated seconds) or --budget-s (wall clock)")
+    if budget_s is not None and not (budget_s > 0 and math.isfinite(budget_s)):
+        raise ConfigError(f"--budget-s must be a positive number of seconds, got {budget_s}")
+    if sim_s is not None and not (sim_s > 0 and math.isfinite(sim_s)):
+        raise ConfigError(f"--sim-s must be a positive number of simulated seconds, got {sim_s}")
+    p = Plan(experiment, out, seeds if experiment.trains else 1, None if budget_s is None else float(budget_s),
+             episodes, plant, None if sim_s is None else float(sim_s))
+    if experiment.trains and chosen:
+        from thermalsoar.training.experiments.registry import reference_rate, variant_dict
+
+        p.rate = reference_rate(variant_dict(experiment, chosen[0], plant), rate_scale)
     for variant in chosen:
         for seed in range(p.seeds):
             run = run_folder(out, variant.name, seed) if experiment.trains else out / "runs" / variant.name / "eval"
@@ -112,6 +142,7 @@ def plan(
                 "variant": variant.name,
                 "seed": seed,
                 "budget_s": p.budget_s,
+                "sim_s": p.sim_s,
                 "run_dir": str(run),
                 "episodes": episodes,
                 "winds": list(experiment.winds),
@@ -120,7 +151,8 @@ def plan(
                 "config": None,
                 "model": None,
                 "curve": {
-                    "interval_s": p.budget_s / curve_points,
+                    "interval_s": p.train_estimate_s() / curve_points,
+                    "interval_steps": None if p.sim_s is None else max(1, round(p.sim_s / curve_points)),
                     "episodes": curve_episodes,
                     "wind_mps": experiment.curve_wind_mps,
                     "snapshots": experiment.snapshots,
@@ -128,11 +160,18 @@ def plan(
                 "analysis": experiment.analysis,
             }
             if experiment.trains:
-                job["config"] = job_config(experiment, variant, seed, p.budget_s, rate_scale, plant).to_dict()
+                job["config"] = job_config(experiment, variant, seed, p.budget_s, rate_scale, plant,
+                                           p.sim_s).to_dict()
             else:
                 job["model"] = str(Path(model or experiment.model).resolve())
             if (run / RESULT_NAME).is_file():
-                p.finished.append(json.loads((run / RESULT_NAME).read_text()))
+                old = json.loads((run / RESULT_NAME).read_text())
+                if experiment.trains and (old.get("sim_s"), old.get("budget_s")) != (p.sim_s, p.budget_s):
+                    raise ConfigError(
+                        f"{shown_path(run)} was trained for sim_s={old.get('sim_s')}, budget_s={old.get('budget_s')}, "
+                        f"not sim_s={p.sim_s}, budget_s={p.budget_s}: give another --out (or the same budget)"
+                    )
+                p.finished.append(old)
             else:
                 p.pending.append(job)
     return p
@@ -239,6 +278,7 @@ def run(
     )
     meta = {
         "budget_s": p.budget_s,
+        "sim_s": p.sim_s,
         "seeds": p.seeds,
         "episodes": p.episodes,
         "plant": p.plant,

@@ -113,7 +113,7 @@ def main() -> int:
     def run(source: dict[str, Any], options: dict[str, Any], episodes: int, folder: str,
             check: float | None = None) -> dict[str, Any]:
         result = evaluate(source, options, WINDS, episodes, args.seed, args.workers, wind_check=check)
-        write_results(result, args.dest / folder)
+        write_results(result, args.dest / folder, view=False)  # a 2 MB page per table: regenerable, not shipped
         print(f"{folder}:\n{format_table(result)}", flush=True)
         return result
 

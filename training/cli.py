@@ -20,6 +20,7 @@ COMMAND_MODULES = (
     "thermalsoar.training.fly",
     "thermalsoar.training.metrics_cmd",
     "thermalsoar.training.track_cmd",
+    "thermalsoar.training.view",
     "thermalsoar.training.replay",
     "thermalsoar.training.compare",
     "thermalsoar.training.train",

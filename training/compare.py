@@ -8,7 +8,8 @@ The report puts the three side by side in one thermal, so a user sees where the 
 model departs from 6-DOF physics: the AoA the wing actually meets against the commanded
 one, climb rate, airspeed, the track relative to the moving thermal centre and bank, with
 per-plant summaries and their differences from the reference (JSBSim when flown):
-``report.json``, ``report.md``, ``trajectories.png``.
+``report.json``, ``report.md``, ``trajectories.png`` and the viewer page ``view.html``
+(every plant's flight in 3-D, ``--no-view``: none).
 
 Plants are chosen by name: "jsbsim", "air", "paper" (reported as ``jsbsim``,
 ``pointmass-air``, ``pointmass-paper``), or given as a ``{label: Plant}`` mapping.
@@ -77,6 +78,7 @@ def compare_plants(
     step_s: float = 1.0,
     settle_s: float = 10.0,
     plants: dict[str, Plant] | Sequence[str] | None = None,
+    view: bool = True,
 ) -> dict[str, Any]:
     """Fly ``commands`` through the plants from one physical start; write the report.
 
@@ -101,12 +103,13 @@ def compare_plants(
         if own:
             for plant in chosen.values():
                 plant.close()
-    return write_report(Path(out_dir), flights, atmosphere, initial, duration_s, settle_s)
+    return write_report(Path(out_dir), flights, atmosphere, initial, duration_s, settle_s, view)
 
 
 def write_report(out: Path, flights: dict[str, Flight], atmosphere: Atmosphere, initial: InitialCondition,
-                 duration_s: float, settle_s: float = 10.0) -> dict[str, Any]:
-    """Summarise flights already flown; write report.json, report.md and trajectories.png.
+                 duration_s: float, settle_s: float = 10.0, view: bool = True) -> dict[str, Any]:
+    """Summarise flights already flown; write report.json, report.md, trajectories.png
+    and (with ``view``) view.html.
 
     ``differences`` holds each plant minus the reference (JSBSim if flown, else the
     first); with exactly two plants ``difference`` is the last minus the first, as before.
@@ -139,6 +142,12 @@ def write_report(out: Path, flights: dict[str, Flight], atmosphere: Atmosphere, 
 
     compare_figure(report, out / "trajectories.png")
     (out / "report.md").write_text(_markdown(report))
+    if view:
+        from thermalsoar.training.view_page import write_page
+        from thermalsoar.training.view_sources import plant_flight_source
+
+        write_page([plant_flight_source(n, f, atm[n]) for n, f in flights.items()], out / "view.html",
+                   f"compare: u = {atmosphere.mean_wind_mps:g} m/s")
     return report
 
 
@@ -195,6 +204,7 @@ def compare_policy(
     env_options: dict[str, Any] | None = None,
     settle_s: float = 10.0,
     plants: Sequence[str] | None = None,
+    view: bool = True,
 ) -> dict[str, Any]:
     """Fly one policy (controller name or model .zip) through the env on each plant.
 
@@ -242,7 +252,7 @@ def compare_policy(
             flights[LABELS[kind]] = flight
         finally:
             env.close()
-    return write_report(Path(out_dir), flights, atmosphere, initial, duration_s, settle_s)
+    return write_report(Path(out_dir), flights, atmosphere, initial, duration_s, settle_s, view)
 
 
 # -- command line ------------------------------------------------------------------------
@@ -260,6 +270,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0, help="seed of the start heading")
     p.add_argument("--plants", nargs="+", choices=PLANT_KINDS, default=list(PLANT_KINDS),
                    help="which to fly: JSBSim and the point-mass formulations 'air' and 'paper' (default: all)")
+    p.add_argument("--no-view", action="store_true", help="no viewer page (view.html) beside the figure")
     p.add_argument("--agent", default=None,
                    help="fly this policy through the env on each plant instead of fixed commands "
                         "('circling', 'straight' or a model .zip; random start from --seed)")
@@ -272,7 +283,7 @@ def run_compare(args: argparse.Namespace) -> int:
     (or, with --agent, fly that policy through the env on each plant)."""
     if args.agent:
         report = compare_policy(args.agent, args.out, args.wind_mps, args.duration_s, args.seed,
-                                plants=args.plants)
+                                plants=args.plants, view=not args.no_view)
         print_summaries(report, args.out)
         return 0
     if args.seed < 0:
@@ -291,6 +302,7 @@ def run_compare(args: argparse.Namespace) -> int:
     initial = InitialCondition(north_m=north, east_m=east, heading_rad=heading,
                                airspeed_mps=12.0, bank_rad=bank, alpha_rad=alpha)
     atm = Atmosphere(ThermalConfig(), wind_mps=args.wind_mps)
-    report = compare_plants([(0.0, bank, alpha)], args.out, initial, atm, args.duration_s, plants=args.plants)
+    report = compare_plants([(0.0, bank, alpha)], args.out, initial, atm, args.duration_s, plants=args.plants,
+                            view=not args.no_view)
     print_summaries(report, args.out)
     return 0

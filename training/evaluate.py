@@ -9,7 +9,8 @@ starts and can be compared episode by episode. A scripted controller
 pipeline can be tested without training.
 
 Outputs in the output folder: ``evaluation.json`` (per-u table, bounds, per-episode
-rows), ``evaluation.csv`` (the per-u table) and the figures of :mod:`plots`.
+rows), ``evaluation.csv`` (the per-u table), the figures of :mod:`plots` and the viewer page
+``view.html`` of episode 0 at u = 1, 3, 5 (:mod:`thermalsoar.training.view`; ``--no-view``: none).
 
 ``--wind-check [U]`` flies the same episodes again with the observation's wind channel
 reporting U (default: the middle of the training wind range) and again with theta = 0
@@ -42,6 +43,9 @@ __all__ = ["controller_actor", "episode_row", "episode_seed", "evaluate", "forma
 
 Actor = Callable[[np.ndarray, dict[str, Any]], np.ndarray]
 TRAJECTORY_WINDS = (1.0, 3.0, 5.0)
+#: what a recorded episode keeps of the env's trajectory (the figures' and the viewer's)
+VIEW_KEYS = ("time_s", "north_m", "east_m", "height_m", "climb_mps", "bank_rad", "alpha_rad", "distance_m",
+             "centre_north_m", "centre_east_m")
 TABLE_FIELDS = ("wind_mps", "episodes", "climb_mean_mps", "climb_std_mps", "climb_median_mps", "eta_mean",
                 "eta_std", "time_in_thermal_mean", "time_in_thermal_std", "bank_std_deg", "alpha_std_deg",
                 "v_base_mps", "v_opt_mps", "terminations")
@@ -88,8 +92,11 @@ class _Samples:
         self.rel: list = []
         self.climbs: list[float] = []
         self.thetas: list[float] = []
+        self.commands: list[tuple[float, float]] = []  # one per trajectory sample, for the viewer
 
     def __call__(self, obs: np.ndarray, info: dict[str, Any]) -> None:
+        if info["termination"] != "diverged":  # a diverged step records no trajectory sample
+            self.commands.append((float(info["commands_rad"][0]), float(info["commands_rad"][1])))
         if "reward_terms" not in info:  # the reset's observation: the figures show decisions only
             return
         self.rel.append(info["relative_position_ne_m"])
@@ -102,10 +109,10 @@ def episode_row(env: Any, act: Actor, wind_mps: float, seed: int, record: bool =
     samples = _Samples(env) if record else None
     row, tr = run_episode(env, act, seed, {"wind_mps": float(wind_mps)}, samples)
     if samples is not None:
+        trajectory = {k: list(map(float, tr[k])) for k in VIEW_KEYS}
+        trajectory["bank_cmd_rad"], trajectory["alpha_cmd_rad"] = (list(c) for c in zip(*samples.commands))
         row["samples"] = {"relative_ne_m": np.asarray(samples.rel).tolist(), "climb_mps": samples.climbs,
-                          "theta_deg": samples.thetas,
-                          "trajectory": {k: list(map(float, tr[k])) for k in
-                                         ("time_s", "north_m", "east_m", "height_m", "centre_north_m")}}
+                          "theta_deg": samples.thetas, "trajectory": trajectory}
     return row
 
 
@@ -217,8 +224,10 @@ def summarize_wind(u: float, rows: list[dict[str, Any]], bounds: Any) -> dict[st
     }
 
 
-def write_results(result: dict[str, Any], out: Path, figures: bool = True) -> list[Path]:
-    """evaluation.json (without bulky samples), evaluation.csv and the figures."""
+def write_results(result: dict[str, Any], out: Path, figures: bool = True, view: bool = True) -> list[Path]:
+    """evaluation.json (without bulky samples), evaluation.csv, the figures and, with
+    ``view`` too, the viewer page ``view.html`` of the first recorded episode at the
+    figures' winds."""
     out.mkdir(parents=True, exist_ok=True)
     slim = {**result, "episodes": [{k: v for k, v in r.items() if k != "samples"} for r in result["episodes"]]}
     (out / "evaluation.json").write_text(json.dumps(slim, indent=1))
@@ -240,7 +249,21 @@ def write_results(result: dict[str, Any], out: Path, figures: bool = True) -> li
         from thermalsoar.training.plots import evaluation_figures
 
         paths += evaluation_figures(result, out)
+    if figures and view:
+        paths += _view_page(result, out)
     return paths
+
+
+def _view_page(result: dict[str, Any], out: Path) -> list[Path]:
+    from thermalsoar.training.view_page import write_page
+    from thermalsoar.training.view_sources import agent_label, recorded_source
+
+    rows = [r for r in result["episodes"] if r.get("index") == 0 and "samples" in r]
+    shown = [r for r in rows if float(r["wind_mps"]) in TRAJECTORY_WINDS] or rows
+    name = agent_label(result["source"].get("name") or result["source"].get("path", "policy"))
+    sources = [recorded_source(r["samples"]["trajectory"], f"{name} u={r['wind_mps']:g} m/s", result["env_options"],
+                               float(r["wind_mps"])) for r in shown]
+    return [write_page(sources, out / "view.html", f"{name}: evaluation episode 0")] if sources else []
 
 
 def format_table(result: dict[str, Any]) -> str:
@@ -320,7 +343,7 @@ def _handler(args: argparse.Namespace) -> int:
         out = Path(args.model).parent / "evaluation"
     else:
         out = Path("runs") / f"eval-{args.controller}"
-    write_results(result, out, figures=not args.no_figures)
+    write_results(result, out, figures=not args.no_figures, view=not args.no_view)
     print(format_table(result))
     if "wind_check" in result:
         from thermalsoar.training.wind_check import format_table as format_check
@@ -345,6 +368,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, default=0, help="processes (default: up to 2)")
     p.add_argument("--out", help="output folder (default: next to the model, or runs/eval-CONTROLLER)")
     p.add_argument("--no-figures", action="store_true", help="tables only")
+    p.add_argument("--no-view", action="store_true", help="no viewer page (view.html) beside the figures")
     p.add_argument("--wind-check", nargs="?", const="midpoint", default=None, metavar="U",
                    help="also fly every episode told the wrong u (the wind channel reports U m/s; alone: the "
                         "middle of the training wind range) and with theta = 0, and report the losses")

@@ -29,15 +29,18 @@ def fly_episodes(
     out_dir: Path,
     env_options: dict[str, Any] | None = None,
     verbose: bool = True,
+    view: bool = True,
 ) -> dict[str, Any]:
     """Fly ``episodes`` seeded episodes per wind speed and write plots and summaries.
 
     Episode i at wind u starts from :func:`~thermalsoar.training.episodes.episode_seed`
-    (seed, u, i), as ``evaluate`` does: the same seed gives the same starts in both."""
+    (seed, u, i), as ``evaluate`` does: the same seed gives the same starts in both.
+    With ``view``, episode 0 of every wind also goes on one viewer page, ``view_PLANT.html``."""
     from thermalsoar.envs.rendering import trajectory_figure
     from thermalsoar.envs.soaring_env import ThermalSoaringEnv
     from thermalsoar.training.episodes import episode_plan, run_episode
     from thermalsoar.training.policy import env_options_for, load_policy
+    from thermalsoar.training.view_data import EpisodeRecorder, from_trajectory
 
     plan = episode_plan(seed, winds_mps, episodes)  # bad counts, seeds or winds fail before any work
     options = options_on_plant({**env_options_for(agent), **(env_options or {})}, plant)
@@ -46,8 +49,13 @@ def fly_episodes(
         policy = load_policy(agent, env.config)
         out_dir.mkdir(parents=True, exist_ok=True)
         rows: list[dict[str, Any]] = []
+        viewed: list[Any] = []
         for u, episode, episode_seed in plan:
-            flown, trajectory = run_episode(env, policy, episode_seed, {"wind_mps": u})
+            recorder = EpisodeRecorder() if view and episode == 0 else None
+            flown, trajectory = run_episode(env, policy, episode_seed, {"wind_mps": u}, recorder)
+            if recorder is not None:
+                viewed.append(from_trajectory(trajectory, f"{agent} on {plant}, u={u:g} m/s",
+                                              atmosphere=env.atmosphere, extra=recorder.series()))
             row = {"plant": plant, "episode": episode, **flown}
             rows.append(row)
             if verbose:
@@ -65,6 +73,10 @@ def fly_episodes(
                 plt.close(fig)
     finally:
         env.close()
+    if viewed:
+        from thermalsoar.training.view_page import write_page
+
+        write_page(viewed, out_dir / f"view_{plant}.html", f"{agent} on {plant}")
     summary = {
         "plant": plant,
         "agent": agent,
@@ -99,13 +111,13 @@ def _run(args: argparse.Namespace) -> int:
         start = time.monotonic()
         print(f"flying {args.agent!r} on the {plant} plant ...", flush=True)
         s = fly_episodes(plant, args.agent, args.wind_mps, args.episodes, args.seed, out,
-                         {"episode_s": args.episode_s})
+                         {"episode_s": args.episode_s}, view=not args.no_view)
         print(f"{plant}: glider {s['glider']}, v_base {s['v_base_mps']:+.3f} m/s, v_opt {s['v_opt_mps']:+.3f} m/s "
               f"({time.monotonic() - start:.1f} s)")
         for u, m in s["per_wind"].items():
             print(f"  u = {u} m/s: climb {m['mean_climb_mps']:+.3f} m/s, eta {m['eta']:+.3f}, "
                   f"in thermal {100 * m['time_in_thermal_frac']:.0f} %, mean distance {m['mean_distance_m']:.1f} m")
-    print(f"plots and metrics written to {out}/")
+    print(f"plots, metrics{'' if args.no_view else ' and viewer pages'} written to {out}/")
     return 0
 
 
@@ -121,6 +133,7 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("--episode-s", type=float, default=200.0, help="episode length (s)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", default="out/fly", help="output folder for plots and metrics")
+    p.add_argument("--no-view", action="store_true", help="no viewer page (view_PLANT.html) beside the plots")
     try:
         from thermalsoar.hil.bridge_cli import add_bridge_arguments
     except ModuleNotFoundError:

@@ -1,7 +1,8 @@
 """``thermalsoar replay``: any flight as a Tacview ACMI replay and as an IGC file.
 
 Simulated and real flights then go through the same tools: Tacview (or any ACMI viewer)
-for a look, ``thermalsoar track`` for the thermalling figures. Sources, told apart by
+for a look, ``thermalsoar track`` for the thermalling figures; a viewer page ``view.html``
+(``thermalsoar view``) goes beside the files written (``--no-view``: none). Sources, told apart by
 their columns:
 
 * an env episode: the env's ``trajectory`` dict, saved as .npz or .csv by
@@ -377,7 +378,26 @@ def _run(args: argparse.Namespace) -> int:
         print(f"IGC written to {write_igc(flight, args.igc, origin, start)}")
     if args.acmi:
         print(f"ACMI written to {write_acmi(flight, args.acmi, origin, start)}")
+    if not args.no_view:
+        print(f"viewer page written to {_view_page(args, flight, trajectory if args.agent else None)}")
     return 0
+
+
+def _view_page(args: argparse.Namespace, flight: Flight, trajectory: Mapping[str, Any] | None) -> Path:
+    """view.html beside the first file written: the episode (with its thermal) or the log."""
+    from thermalsoar.training.view_page import write_page
+    from thermalsoar.training.view_sources import flight_file_source, recorded_source
+
+    if trajectory is not None:
+        from thermalsoar.envs.config import options_on_plant
+        from thermalsoar.training.policy import env_options_for
+
+        options = options_on_plant({**env_options_for(args.agent), "episode_s": args.episode_s}, args.plant)
+        source = recorded_source(trajectory, flight.name, options, args.wind_mps)
+    else:
+        source = flight_file_source(Path(args.source), args.bridge_velocity)
+    folder = Path(next(p for p in (args.igc, args.acmi, args.save_trajectory) if p)).parent
+    return write_page([source], folder / "view.html", f"replay: {flight.name}")
 
 
 def add_parser(subparsers: Any) -> None:
@@ -407,5 +427,6 @@ def add_parser(subparsers: Any) -> None:
         default=None,
         help="LAT,LON[,ALT] of the local origin (default: the project's, envs.units.DEFAULT_ORIGIN, as the SITL's)",
     )
+    p.add_argument("--no-view", action="store_true", help="no viewer page (view.html) beside the files written")
     p.add_argument("--start", default=DEFAULT_START, help="UTC time of t = 0 (ISO 8601, default %(default)s)")
     p.set_defaults(func=_run)

@@ -28,8 +28,9 @@ of two close sources is better.
 Outputs in the output folder: ``search_eval.json`` (table, paired comparison and episode
 rows), ``search_eval.csv`` (the table), ``search_paired.csv`` (the paired comparison),
 ``climb.png`` (climb rate against u, per source and
-case) and ``trajectory_*.png`` (the first episode of each source at a few u; the field
-drawn as its thermal centres over time, coloured by strength).
+case), ``trajectory_*.png`` (the first episode of each source at a few u; the field
+drawn as its thermal centres over time, coloured by strength) and, at those u, the
+viewer pages ``view_uU.html`` with every source's episode (``--no-view``: none).
 """
 
 from __future__ import annotations
@@ -105,16 +106,20 @@ def run_task_episode(env: Any, policy: Any, wind_mps: float, seed: int, record: 
     """One episode; the env's summary plus the task's figures (and the trajectory when
     ``record``)."""
     from thermalsoar.training.episodes import run_episode
+    from thermalsoar.training.view_data import EpisodeRecorder
 
-    row, tr = run_episode(env, policy, seed, {"wind_mps": float(wind_mps)})
+    recorder = EpisodeRecorder() if record else None  # the commands, for the viewer
+    row, tr = run_episode(env, policy, seed, {"wind_mps": float(wind_mps)}, recorder)
     start_height = float(tr["height_m"][0])
     used = thermals_used(tr, env.config.in_thermal_m)
     flying = row["termination"] == "time_limit"
     row.update(thermals_used=used, found=used > 0, flying_at_end=flying,
                height_kept_m=float(tr["height_m"][-1]) - start_height if flying else -start_height)
     if record:
-        keys = ("time_s", "north_m", "east_m", "height_m", "climb_mps", "centre_north_m", "centre_east_m")
+        keys = ("time_s", "north_m", "east_m", "height_m", "climb_mps", "bank_rad", "alpha_rad", "distance_m",
+                "centre_north_m", "centre_east_m")
         row["trajectory"] = {k: [float(x) for x in tr[k]] for k in keys}
+        row["trajectory"].update(recorder.series())
         if "field" in tr:
             row["trajectory"]["field"] = [list(map(float, r)) for r in tr["field"]]
     return row
@@ -261,7 +266,9 @@ def format_table(result: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def write_results(result: dict[str, Any], out: Path, figures: bool = True) -> list[Path]:
+def write_results(result: dict[str, Any], out: Path, figures: bool = True, view: bool = True) -> list[Path]:
+    """The JSON, the CSV tables, the figures and (with ``view`` too) a viewer page per
+    figure wind, ``view_uU.html``: every source's recorded episodes, flown from the same starts."""
     out.mkdir(parents=True, exist_ok=True)
     slim = {**result, "rows": [{k: v for k, v in r.items() if k != "trajectory"} for r in result["rows"]]}
     (out / "search_eval.json").write_text(json.dumps(slim, indent=1))
@@ -280,6 +287,23 @@ def write_results(result: dict[str, Any], out: Path, figures: bool = True) -> li
         paths.append(out / "search_paired.csv")
     if figures:
         paths += _figures(result, out)
+    if figures and view:
+        paths += _view_pages(result, out)
+    return paths
+
+
+def _view_pages(result: dict[str, Any], out: Path) -> list[Path]:
+    from thermalsoar.training.view_page import write_page
+    from thermalsoar.training.view_sources import recorded_source
+
+    names = case_names(result["task"])
+    paths = []
+    for u in sorted({float(r["wind_mps"]) for r in result["rows"] if "trajectory" in r}):
+        rows = [r for r in result["rows"] if "trajectory" in r and float(r["wind_mps"]) == u]
+        sources = [recorded_source(r["trajectory"], f"{r['source']}" + ("" if len(names) == 1 else f" {r['case']}"),
+                                   {**result["env_options"], **case_options(result["task"], names.index(r["case"]))},
+                                   u) for r in rows]
+        paths.append(write_page(sources, out / f"view_u{u:g}.html", f"{result['task']} task, u = {u:g} m/s"))
     return paths
 
 
@@ -372,7 +396,7 @@ def run_task(args: argparse.Namespace) -> int:
     workers = args.workers or min(2, os.cpu_count() or 1)
     result = evaluate_task(args.task, sources, options, winds, args.episodes, args.seed, workers)
     out = Path(args.out) if args.out else Path("runs") / f"eval-{args.task}"
-    write_results(result, out, figures=not getattr(args, "no_figures", False))
+    write_results(result, out, figures=not getattr(args, "no_figures", False), view=not getattr(args, "no_view", False))
     print(format_table(result))
     print(f"written to {out}")
     return 0

@@ -1,12 +1,15 @@
 """``thermalsoar track``: thermalling analysis of recorded flights (IGC), with plots.
 
 For each file: what reading repaired (warnings), the flights found (take-off and landing),
-the thermalling segments (wind from drift, climb, bank from radial acceleration, radius by
-the paper's triangle method) as a CSV table, and a figure with the longest thermal in plan
-view, the distributions of radius and bank, and climb rate against theta (as the paper's
-Fig. 8 compares agent and vultures). Tracks are resampled to 1 Hz; where the fixes are
-further apart than ``--max-gap-s`` bank, radius and airspeed are left out (NaN) and the
-output says so. A missing, binary or malformed file is an error naming file and line.
+the thermalling segments as a CSV table (:func:`~thermalsoar.training.track_export.thermal_table`:
+start in UTC, position, entry and exit height, gain, climb, bank from radial acceleration,
+radius by the paper's triangle method, wind from drift as speed and direction), a figure
+with the longest thermal in plan view, the distributions of radius and bank, and climb
+rate against theta (as the paper's Fig. 8 compares agent and vultures), an overview of
+the whole flight, a GeoJSON file of the track and its thermals, and the viewer page with
+the thermals marked (``--no-view``: none). Tracks are resampled to 1 Hz; where the fixes
+are further apart than ``--max-gap-s`` bank, radius and airspeed are left out (NaN) and
+the output says so. A missing, binary or malformed file is an error naming file and line.
 """
 
 from __future__ import annotations
@@ -68,6 +71,8 @@ def _clock(track: Any, t_s: float) -> str:
 
 def _run(args: argparse.Namespace) -> int:
     from thermalsoar.envs.errors import ConfigError
+    from thermalsoar.training.igc import read_igc_fixes
+    from thermalsoar.training.track_export import overview_figure, thermal_table, write_geojson
     from thermalsoar.training.tracks import MAX_INTERP_GAP_S, FlightDetection, find_thermals, flight_segments, read_igc
 
     max_gap_s = MAX_INTERP_GAP_S if args.max_gap_s is None else args.max_gap_s
@@ -95,14 +100,29 @@ def _run(args: argparse.Namespace) -> int:
             )
         if not flights:
             print("  no flight found (never above the ground-speed and height-change thresholds)")
+        fixes = read_igc_fixes(file)
+        origin = (float(fixes.lat_deg[0]), float(fixes.lon_deg[0]))
+        rows = thermal_table(track, thermals, origin, fixes.date)
+        write_geojson(out / f"{track.name}.geojson", track, rows, origin, fixes.date)
+        overview_figure(track, thermals, out / f"{track.name}_overview.png", f"{track.name}: the whole flight")
+        if not args.no_view:
+            from thermalsoar.training.view_page import write_page
+            from thermalsoar.training.view_sources import track_source
+
+            write_page([track_source(track, thermals)], out / f"{track.name}_view.html", f"{track.name} (IGC)")
         if not thermals:
             continue
         if not all(th.resolved for th in thermals):
             print(
                 f"  bank, radius and airspeed not estimated for {sum(not th.resolved for th in thermals)} thermals: "
-                f"fixes more than {max_gap_s:g} s apart (NaN in the table)"
+                f"fixes more than --max-gap-s {max_gap_s:g} s apart (NaN in the table; a larger --max-gap-s "
+                "estimates them from sparser fixes, less accurately)"
             )
-        rows = [th.summary() for th in thermals]
+        for row in rows:
+            print(f"  thermal {row['thermal']}: {row['start_utc'] or _clock(track, row['start_s'])}, "
+                  f"{row['lat_deg']:.5f} {row['lon_deg']:.5f}, {row['entry_height_m']:.0f} -> "
+                  f"{row['exit_height_m']:.0f} m ({row['gain_m']:+.0f} m, {row['climb_mps']:+.2f} m/s), "
+                  f"wind {row['wind_mps']:.1f} m/s from {row['wind_from_deg']:.0f} deg")
         with open(out / f"{track.name}_thermals.csv", "w", newline="") as fh:
             writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
             writer.writeheader()
@@ -119,7 +139,7 @@ def _run(args: argparse.Namespace) -> int:
             if len(values):
                 print(f"  {key:13s} mean {np.mean(values):7.2f} {unit}, sd {np.std(values):6.2f}")
         _figure(track.name, track, thermals, out / f"{track.name}_thermals.png")
-    print(f"tables and figures written to {out}/")
+    print(f"tables, figures, GeoJSON{'' if args.no_view else ' and viewer pages'} written to {out}/")
     return 0
 
 
@@ -134,4 +154,5 @@ def add_parser(subparsers: Any) -> None:
         help="longest gap between fixes interpolated for bank, radius and airspeed (default: 2 s)",
     )
     p.add_argument("--out", default="out/tracks")
+    p.add_argument("--no-view", action="store_true", help="no viewer page (NAME_view.html) beside the figures")
     p.set_defaults(func=_run)

@@ -1,0 +1,240 @@
+"""Where the viewer's flights come from: env episodes, results folders, logs, IGC files.
+
+Each function returns :class:`~thermalsoar.training.view_data.ViewSource` records for
+:mod:`thermalsoar.training.view_page`. Episodes are flown through the one episode runner
+(:func:`~thermalsoar.training.episodes.run_episode`) with the seeds ``fly`` and
+``evaluate`` use, so a page shows the very episode a table reports; results folders
+record their policy, options and seeds, so their episodes are flown again rather than
+stored; the commands that write figures hand over what they have just flown
+(:func:`recorded_source`, :func:`plant_flight_source`).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from thermalsoar.envs.errors import ConfigError, TrackError
+from thermalsoar.training.view_data import ViewSource
+
+#: winds of an evaluation folder viewed when none are asked for (those of its figures)
+FOLDER_WINDS = (1.0, 3.0, 5.0)
+
+
+def agent_label(spec: str) -> str:
+    """A short name for a policy: a controller's name, a model's folder name."""
+    path = Path(spec)
+    return spec if path.suffix.lower() not in (".zip", ".onnx") else (path.parent.name or path.stem)
+
+
+def fly_source(spec: str, env_options: dict[str, Any], wind_mps: float, seed: int, label: str) -> ViewSource:
+    """One env episode of policy ``spec`` reset with ``seed`` (an episode seed), as a source."""
+    from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+    from thermalsoar.training.episodes import run_episode
+    from thermalsoar.training.policy import load_policy
+    from thermalsoar.training.view_data import EpisodeRecorder, from_trajectory
+
+    env = ThermalSoaringEnv(**env_options)
+    try:
+        policy = load_policy(spec, env.config)
+        recorder = EpisodeRecorder()
+        _, trajectory = run_episode(env, policy, seed, {"wind_mps": float(wind_mps)}, recorder)
+        return from_trajectory(trajectory, label, atmosphere=env.atmosphere, extra=recorder.series())
+    finally:
+        env.close()
+
+
+def agent_sources(agent: str, winds_mps: Sequence[float], seed: int, env_options: dict[str, Any],
+                  plant: str | None = None) -> list[ViewSource]:
+    """``agent`` flown at each wind from the start of episode 0 of ``fly --seed``."""
+    from thermalsoar.envs.config import options_on_plant
+    from thermalsoar.training.episodes import episode_seed
+    from thermalsoar.training.policy import env_options_for
+
+    options = {**env_options_for(agent), **env_options}
+    options.pop("wind_range_mps", None)
+    if plant:
+        options = options_on_plant(options, plant)
+    return [fly_source(agent, options, u, episode_seed(seed, u, 0), f"{agent_label(agent)} u={u:g} m/s")
+            for u in winds_mps]
+
+
+def _policy_path(spec: str, folder: Path) -> str:
+    """A policy recorded in a results file: a controller, or a model path as written (from
+    where the command ran), else found from the folder upwards."""
+    from thermalsoar.training.policy import CONTROLLERS
+
+    if spec in CONTROLLERS or Path(spec).is_file():
+        return spec
+    for base in (folder, *folder.resolve().parents):
+        if (base / spec).is_file():
+            return str(base / spec)
+    raise ConfigError(f"{folder}: the policy it records, {spec!r}, is not found (run view from where it was made)")
+
+
+def _winds_of(folder: Path, flown: Sequence[float], winds_mps: Sequence[float] | None) -> list[float]:
+    if winds_mps:
+        missing = [u for u in winds_mps if float(u) not in flown]
+        if missing:
+            raise ConfigError(f"--wind-mps {missing[0]:g} is not among {folder}'s winds {sorted(flown)}")
+        return [float(u) for u in winds_mps]
+    chosen = [u for u in FOLDER_WINDS if u in flown]
+    return chosen or [sorted(flown)[0]]
+
+
+def folder_sources(folder: Path, winds_mps: Sequence[float] | None, episode: int) -> list[ViewSource]:
+    """Episodes of an evaluation (or task) folder flown again from what it records."""
+    if (folder / "search_eval.json").is_file():
+        return _task_sources(folder, winds_mps, episode)
+    if not (folder / "evaluation.json").is_file():
+        raise TrackError(f"{folder}: no evaluation.json or search_eval.json (not an evaluation folder)")
+    result = json.loads((folder / "evaluation.json").read_text(encoding="utf-8"))
+    source = result["source"]
+    spec = source["name"] if source["kind"] == "controller" else _policy_path(source["path"], folder)
+    rows = [r for r in result["episodes"] if int(r.get("index", -1)) == episode]
+    if not rows:
+        raise ConfigError(f"--episode must be in [0, {result['episodes_per_wind'] - 1}] for {folder}, got {episode}")
+    seeds = {float(r["wind_mps"]): int(r["seed"]) for r in rows}
+    return [fly_source(spec, dict(result["env_options"]), u, seeds[u], f"{agent_label(spec)} u={u:g} m/s #{episode}")
+            for u in _winds_of(folder, list(seeds), winds_mps)]
+
+
+def _task_sources(folder: Path, winds_mps: Sequence[float] | None, episode: int) -> list[ViewSource]:
+    from thermalsoar.training.search_eval import case_names, case_options
+
+    result = json.loads((folder / "search_eval.json").read_text(encoding="utf-8"))
+    task, case = result["task"], case_names(result["task"])[0]
+    rows = [r for r in result["rows"] if r["case"] == case and int(r["index"]) == episode]
+    if not rows:
+        raise ConfigError(f"--episode must be in [0, {result['episodes'] - 1}] for {folder}, got {episode}")
+    winds = _winds_of(folder, sorted({float(r["wind_mps"]) for r in rows}), winds_mps)
+    if not winds_mps:
+        winds = winds[len(winds) // 2:][:1]  # one wind: every source of the folder on one episode
+    options = {**result["env_options"], **case_options(task, 0)}
+    sources = []
+    for src in result["sources"]:
+        spec = _policy_path(src["spec"], folder)
+        for u in winds:
+            row = next(r for r in rows if r["source"] == src["label"] and float(r["wind_mps"]) == u)
+            sources.append(fly_source(spec, options, u, int(row["seed"]), f"{src['label']} {task} u={u:g} m/s"))
+    return sources
+
+
+def igc_source(path: Path) -> ViewSource:
+    """An IGC file as a source, with the thermals ``thermalsoar track`` finds in it."""
+    from thermalsoar.training.tracks import find_thermals, read_igc
+
+    track = read_igc(path)
+    return track_source(track, find_thermals(track))
+
+
+def track_source(track: Any, thermals: Sequence[Any]) -> ViewSource:
+    """A recorded track (:class:`~thermalsoar.training.tracks.Track`) and its thermals as a
+    source: each thermal marked (start, end, climb, gain, radius, bank), the wind the one
+    drifted in them (their duration-weighted mean) and the clock of its first fix."""
+    import numpy as np
+
+    marked = []
+    for th in thermals:
+        i, j = np.searchsorted(track.time_s, [th.start_s, th.end_s])
+        j = min(j, len(track.time_s) - 1)
+        marked.append({"start_s": th.start_s, "end_s": th.end_s, "climb_mps": th.climb_mps,
+                       "gain_m": float(track.height_m[j] - track.height_m[i]), "radius_m": th.radius_m,
+                       "bank_rad": math.radians(th.bank_deg)})
+    wind = None
+    if thermals:
+        weights = np.array([th.duration_s for th in thermals])
+        wind = (float(np.average([th.wind_north_mps for th in thermals], weights=weights)),
+                float(np.average([th.wind_east_mps for th in thermals], weights=weights)))
+    start = track.start_utc_s if math.isfinite(track.start_utc_s) else None
+    return ViewSource(track.name, "igc", track.time_s, track.north_m, track.east_m, track.height_m,
+                      wind_ne_mps=wind, thermals=marked, start_utc_s=start)
+
+
+def _columns(path: Path) -> dict[str, Any]:
+    """A .npz's arrays or a CSV's columns (numbers as float arrays, text as lists)."""
+    import csv
+
+    import numpy as np
+
+    if path.suffix == ".npz":
+        with np.load(path) as data:
+            return {k: data[k] for k in data.files}
+    with open(path, newline="", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    if not rows:
+        raise TrackError(f"{path}: no rows")
+    out: dict[str, Any] = {}
+    for key in rows[0]:
+        values = [r[key] for r in rows]
+        try:
+            out[key] = np.array([float(v) if v not in ("", None) else math.nan for v in values])
+        except ValueError:
+            out[key] = values
+    return out
+
+
+def flight_file_source(path: Path, bridge_velocity: str = "air") -> ViewSource:
+    """A trajectory file, a SITL log or a bridge decision log as a source."""
+    import numpy as np
+
+    from thermalsoar.training.view_data import from_trajectory
+
+    columns = _columns(path)
+    commands = {"bank_cmd_rad": "cmd_bank_rad", "alpha_cmd_rad": "cmd_alpha_rad"}
+    if "kind" in columns and "vehicle_time_s" in columns:  # bridge log: no positions, dead-reckoned
+        from thermalsoar.training.replay import read_flight
+
+        flight = read_flight(path, bridge_velocity)
+        decision = np.array([k == "decision" for k in columns["kind"]])
+        times = np.asarray(columns["vehicle_time_s"], float)[decision]
+        rows = np.clip(np.searchsorted(times, flight.time_s), 0, len(times) - 1)
+        series = {"time_s": flight.time_s, "north_m": flight.north_m, "east_m": flight.east_m,
+                  "height_m": flight.height_m, "bank_rad": flight.roll_rad, "alpha_rad": flight.alpha_rad,
+                  **{k: np.asarray(columns[c], float)[decision][rows] for k, c in commands.items() if c in columns}}
+        for key in ("climb_mps", "wind_north_mps", "wind_east_mps"):
+            series[key] = np.asarray(columns[key], float)[decision][rows]
+        kind = "bridge"
+    else:
+        series = {**columns, **{k: columns[c] for k, c in commands.items() if c in columns}}
+        kind = "sitl" if "mode" in columns else "trajectory"
+    source = from_trajectory(series, path.stem, kind=kind)
+    if "wind_north_mps" in series and "wind_east_mps" in series:
+        wn, we = (float(np.nanmean(series[k])) for k in ("wind_north_mps", "wind_east_mps"))
+        source.wind_ne_mps = (wn, we) if math.isfinite(wn) and math.isfinite(we) else None
+    return source
+
+
+def recorded_source(trajectory: Mapping[str, Sequence[Any]], label: str, env_options: Mapping[str, Any],
+                    wind_mps: float) -> ViewSource:
+    """An episode a command has flown and kept (its trajectory dict), drawn with the
+    thermal profile of the env options it was flown with."""
+    from thermalsoar.envs.config import EnvConfig
+    from thermalsoar.training.view_data import from_trajectory
+
+    config = EnvConfig().replace(**dict(env_options))
+    return from_trajectory(trajectory, label, config=config, wind_mps=wind_mps)
+
+
+def plant_flight_source(label: str, flight: Any, atmosphere: Any) -> ViewSource:
+    """A flight of ``thermalsoar compare`` (plant states and the commands held), with the
+    centre, lean and profile of the atmosphere it flew in."""
+    import numpy as np
+
+    from thermalsoar.training.compare_flights import aero_alpha_rad
+    from thermalsoar.training.view_data import from_trajectory
+
+    states = flight.states
+    t, h = np.array([s.time_s for s in states]), np.array([s.height_m for s in states])
+    n, e = np.array([s.north_m for s in states]), np.array([s.east_m for s in states])
+    centres = np.array([atmosphere.centre_ne_m(z, time) for z, time in zip(h, t)])
+    columns = {"time_s": t, "north_m": n, "east_m": e, "height_m": h,
+               "climb_mps": [s.climb_mps for s in states], "bank_rad": [s.bank_rad for s in states],
+               "alpha_rad": [aero_alpha_rad(s) for s in states],
+               "bank_cmd_rad": [c[0] for c in flight.commanded], "alpha_cmd_rad": [c[1] for c in flight.commanded],
+               "centre_north_m": centres[:, 0], "centre_east_m": centres[:, 1],
+               "distance_m": np.hypot(n - centres[:, 0], e - centres[:, 1])}
+    return from_trajectory(columns, label, atmosphere=atmosphere, kind="compare")

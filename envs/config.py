@@ -47,13 +47,15 @@ class PlantEntry:
 def _pointmass_kwargs(config: EnvConfig) -> dict[str, Any]:
     from thermalsoar.envs.aero import glider_preset
 
-    return {"glider": glider_preset(config.glider), "step_s": config.pointmass_step_s, "dynamics": config.dynamics}
+    return {"glider": glider_preset(config.glider), "step_s": config.pointmass_step_s, "dynamics": config.dynamics,
+            "tolerance": config.pointmass_tolerance}
 
 
 #: The one registry of plants: adding a plant is an entry here (and its tests).
 PLANT_REGISTRY: dict[str, PlantEntry] = {
     "pointmass": PlantEntry("thermalsoar.envs.pointmass", "PointMassPlant",
-                            {"glider": "glider", "step_s": "pointmass_step_s", "dynamics": "dynamics"},
+                            {"glider": "glider", "step_s": "pointmass_step_s", "dynamics": "dynamics",
+                             "tolerance": "pointmass_tolerance"},
                             _pointmass_kwargs),
     "jsbsim": PlantEntry("thermalsoar.envs.jsbsim_plant", "JSBSimPlant", {}, lambda config: {}),
 }
@@ -210,7 +212,12 @@ class EnvConfig:
     #: (the paper's published reset: (-100, 100))
     start_heading_deg: tuple[float, float] = (0.0, 360.0)
     in_thermal_m: float = 80.0
+    #: point-mass integration: fixed RK4 steps of pointmass_step_s (pointmass_tolerance
+    #: None) or adaptive Dormand-Prince 5(4) steps at this error tolerance (the default:
+    #: 1e-5 flies the published simulator's flights to under 0.1 m over 120 s, closer than
+    #: RK4 at 0.1 s, in about half the derivative evaluations; tests/envs/test_paper_formulation.py)
     pointmass_step_s: float = 0.1
+    pointmass_tolerance: float | None = 1e-5
     plant_options: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -282,6 +289,8 @@ class EnvConfig:
         _number("start_alpha_deg", self.start_alpha_deg, -self.alpha_limit_deg, self.alpha_limit_deg)
         _number("in_thermal_m", self.in_thermal_m, 0.0, 1e4, low_open=True)
         _number("pointmass_step_s", self.pointmass_step_s, 1e-4, 1.0)
+        if self.pointmass_tolerance is not None:
+            _number("pointmass_tolerance", self.pointmass_tolerance, 1e-12, 1e-2)
         if not isinstance(self.sensor_noise_std, dict):
             raise ConfigError(f"sensor_noise_std must be a mapping variable -> std, got {self.sensor_noise_std!r}")
         for name, std in self.sensor_noise_std.items():

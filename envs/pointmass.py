@@ -31,22 +31,27 @@ class PointMassPlant(Plant):
     Args:
         glider: mass and geometry (``nominal_glider()`` or ``vulture_glider()``).
         step_s: RK4 step, s. 0.1 s keeps the still-air steady states exact to 1e-6 and
-            the turn dynamics (periods of several seconds) well resolved.
+            the turn dynamics (periods of several seconds) well resolved. With
+            ``tolerance``: the first adaptive step.
         dynamics: "air" (air-relative state and attitude) or "paper" (ground-relative,
             the paper's published simulator); see :mod:`~thermalsoar.envs.pointmass_dynamics`.
             The plant's default is the physical "air"; the env's is "paper", its
             learning problem (``EnvConfig.dynamics``).
             In "paper" the initial condition's speed, flight path and heading are those
             of the ground velocity, as the paper's reset sets them.
+        tolerance: None for fixed RK4 steps, or the error tolerance of adaptive
+            Dormand-Prince steps (:class:`~thermalsoar.envs.pointmass_batch.PointMassBatch`).
     """
 
     name = "pointmass"
 
-    def __init__(self, glider: GliderParams | None = None, step_s: float = 0.1, dynamics: str = "air") -> None:
+    def __init__(self, glider: GliderParams | None = None, step_s: float = 0.1, dynamics: str = "air",
+                 tolerance: float | None = None) -> None:
         if dynamics not in DYNAMICS:
             raise ConfigError(f"dynamics must be one of {list(DYNAMICS)}, got {dynamics!r}")
         self.glider = glider if glider is not None else vulture_glider()
-        self._batch = PointMassBatch(self.glider, 1, dynamics=dynamics, step_s=step_s)
+        self.tolerance = tolerance
+        self._batch = PointMassBatch(self.glider, 1, dynamics=dynamics, step_s=step_s, tolerance=tolerance)
         self.step_s = self._batch.step_s
         self.dynamics = dynamics
         self._state: PlantState | None = None
@@ -60,7 +65,8 @@ class PointMassPlant(Plant):
 
     def reset(self, initial: InitialCondition, atmosphere: Atmosphere) -> PlantState:
         if self._batch.state is not None and atmosphere.config != self._batch._config:
-            self._batch = PointMassBatch(self.glider, 1, dynamics=self.dynamics, step_s=self.step_s)
+            self._batch = PointMassBatch(self.glider, 1, dynamics=self.dynamics, step_s=self.step_s,
+                                         tolerance=self.tolerance)
         self._batch.reset(0, initial, atmosphere)
         self._ready = True
         self._state = self._batch.state.row(0)

@@ -85,17 +85,26 @@ class PointMassBatch:
         glider: mass and geometry, shared by all gliders.
         n: number of gliders.
         dynamics: "paper" or "air" (see :mod:`~thermalsoar.envs.pointmass_dynamics`).
-        step_s: RK4 step, s (0.1 s keeps the still-air steady states exact to 1e-6).
+        step_s: RK4 step, s (0.1 s keeps the still-air steady states exact to 1e-6); with
+            ``tolerance`` the first adaptive step.
+        tolerance: None: fixed RK4 steps of ``step_s``; a number: adaptive Dormand-Prince
+            5(4) steps holding each step's error under ``tolerance * (1 + |x|)`` per state
+            component (relative and absolute at once): fewer derivative evaluations where
+            the flight is smooth, small steps where it is not (a pull-up to near-zero speed).
     """
 
     def __init__(self, glider: GliderParams | None = None, n: int = 1, dynamics: str = "paper",
-                 step_s: float = 0.1) -> None:
+                 step_s: float = 0.1, tolerance: float | None = None) -> None:
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 1 <= n <= 1_000_000:
             raise ConfigError(f"n must be an integer in [1, 1000000], got {n!r}")
         if dynamics not in dyn.DYNAMICS:
             raise ConfigError(f"dynamics must be one of {list(dyn.DYNAMICS)}, got {dynamics!r}")
         if isinstance(step_s, bool) or not isinstance(step_s, (int, float)) or not (1e-4 <= step_s <= 1.0):
             raise ConfigError(f"step_s must be in [1e-4, 1.0] s, got {step_s!r}")
+        if tolerance is not None and (isinstance(tolerance, bool) or not isinstance(tolerance, (int, float))
+                                      or not (1e-12 <= tolerance <= 1e-2)):
+            raise ConfigError(f"tolerance must be None or in [1e-12, 1e-2], got {tolerance!r}")
+        self.tolerance = None if tolerance is None else float(tolerance)
         self.glider = glider if glider is not None else nominal_glider()
         self.n = int(n)
         self.dynamics = dynamics
@@ -109,6 +118,7 @@ class PointMassBatch:
         self._u_ref = np.zeros(n)  # reference-height wind now (piecewise constant)
         self._lean = np.zeros(n)
         self._cmd = np.zeros((n, 3))
+        self._h_next = np.full(n, self.step_s)  # each glider's next adaptive step, s
         self._status = np.zeros(n, dtype=np.int64)
         self._diverged = np.zeros(n, dtype=bool)
         self._active = np.ones(n, dtype=bool)
@@ -172,6 +182,7 @@ class PointMassBatch:
         if atmosphere.field is not None:
             self._load_field(i, self._t[i], 0.0)
         self._cmd[i] = (float(initial.bank_rad), float(initial.alpha_rad), 0.0)
+        self._h_next[i] = self.step_s
         self._diverged[i] = False
 
     def set_commands(self, bank_rad: np.ndarray, alpha_rad: np.ndarray, sideslip_rad: np.ndarray) -> None:
@@ -237,6 +248,7 @@ class PointMassBatch:
             self._x, self._t, self._gamma0, self._u_ref, self._lean, self._cmd, self._active, self._status,
             n_steps, h, self._dyn, self._gp, self._th, DRIFT_CODES[cfg.drift], cfg.drift_speed_mps, self._gusty,
             cfg.gust_period_s, self._seg_u, self._seg_d, self._nseg, self._fld, self._nfld, self._field_size,
+            0.0 if self.tolerance is None else self.tolerance, self._h_next,
         )
         self._diverged = self._status == dyn.DIVERGED
         self._refresh()

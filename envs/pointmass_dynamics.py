@@ -206,6 +206,63 @@ def rk4_step(dyn, x, t, h, cmd, coef, gp, th, lean, u_ref, atm):
     )
 
 
+# Dormand-Prince 5(4) (Dormand & Prince 1980, the pair of MATLAB's ode45 and scipy's RK45):
+# nodes, the stage weights, and the fifth-order solution's weights minus the embedded
+# fourth-order's (the error estimate); the seventh stage is the next step's first (FSAL).
+_C2, _C3, _C4, _C5 = 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0
+_A21 = 1.0 / 5.0
+_A31, _A32 = 3.0 / 40.0, 9.0 / 40.0
+_A41, _A42, _A43 = 44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0
+_A51, _A52, _A53, _A54 = 19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0
+_A61, _A62, _A63, _A64, _A65 = 9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0
+_B1, _B3, _B4, _B5, _B6 = 35.0 / 384.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0
+_E1, _E3, _E4, _E5, _E6, _E7 = (71.0 / 57600.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0, 22.0 / 525.0,
+                                -1.0 / 40.0)
+#: the smallest adaptive step, s: below it the flight model is taken to have diverged
+MIN_ADAPTIVE_STEP_S = 1e-6
+
+
+@jit
+def _comb(x, h, c1, k1, c2, k2, c3, k3, c4, k4, c5, k5, c6, k6):
+    """x + h * sum(c_j k_j), component by component (6-tuples)."""
+    return (
+        x[0] + h * (c1 * k1[0] + c2 * k2[0] + c3 * k3[0] + c4 * k4[0] + c5 * k5[0] + c6 * k6[0]),
+        x[1] + h * (c1 * k1[1] + c2 * k2[1] + c3 * k3[1] + c4 * k4[1] + c5 * k5[1] + c6 * k6[1]),
+        x[2] + h * (c1 * k1[2] + c2 * k2[2] + c3 * k3[2] + c4 * k4[2] + c5 * k5[2] + c6 * k6[2]),
+        x[3] + h * (c1 * k1[3] + c2 * k2[3] + c3 * k3[3] + c4 * k4[3] + c5 * k5[3] + c6 * k6[3]),
+        x[4] + h * (c1 * k1[4] + c2 * k2[4] + c3 * k3[4] + c4 * k4[4] + c5 * k5[4] + c6 * k6[4]),
+        x[5] + h * (c1 * k1[5] + c2 * k2[5] + c3 * k3[5] + c4 * k4[5] + c5 * k5[5] + c6 * k6[5]),
+    )
+
+
+@jit
+def dopri_step(dyn, x, t, h, k1, cmd, coef, gp, th, lean, u_ref, atm, tol):
+    """One Dormand-Prince 5(4) step of the state from (t, x) with x's derivative ``k1``.
+
+    Returns (new state, its derivative, error norm): the error is the RMS over the six
+    components of the embedded estimate scaled by ``tol * (1 + max(|x|, |x_new|))`` (one
+    tolerance as both relative and absolute), so a step is good when it is <= 1.
+    """
+    k2 = derivatives(dyn, _comb(x, h, _A21, k1, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1), t + _C2 * h,
+                     cmd, coef, gp, th, lean, u_ref, atm)
+    k3 = derivatives(dyn, _comb(x, h, _A31, k1, _A32, k2, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1), t + _C3 * h,
+                     cmd, coef, gp, th, lean, u_ref, atm)
+    k4 = derivatives(dyn, _comb(x, h, _A41, k1, _A42, k2, _A43, k3, 0.0, k1, 0.0, k1, 0.0, k1), t + _C4 * h,
+                     cmd, coef, gp, th, lean, u_ref, atm)
+    k5 = derivatives(dyn, _comb(x, h, _A51, k1, _A52, k2, _A53, k3, _A54, k4, 0.0, k1, 0.0, k1), t + _C5 * h,
+                     cmd, coef, gp, th, lean, u_ref, atm)
+    k6 = derivatives(dyn, _comb(x, h, _A61, k1, _A62, k2, _A63, k3, _A64, k4, _A65, k5, 0.0, k1), t + h,
+                     cmd, coef, gp, th, lean, u_ref, atm)
+    xn = _comb(x, h, _B1, k1, 0.0, k2, _B3, k3, _B4, k4, _B5, k5, _B6, k6)
+    k7 = derivatives(dyn, xn, t + h, cmd, coef, gp, th, lean, u_ref, atm)
+    acc = 0.0
+    for j in range(6):
+        e = h * (_E1 * k1[j] + _E3 * k3[j] + _E4 * k4[j] + _E5 * k5[j] + _E6 * k6[j] + _E7 * k7[j])
+        scale = tol * (1.0 + max(abs(x[j]), abs(xn[j])))
+        acc += (e / scale) ** 2
+    return xn, k7, math.sqrt(acc / 6.0)
+
+
 @jit
 def wind_jump(x, delta_u):
     """"air": re-express the air-relative velocity after the horizontal wind jumps by
@@ -231,9 +288,75 @@ def _commands(sigma, alpha, beta):
 
 
 @jit
+def _stop(dyn, xi, gamma0):
+    """FLYING, ENDED (ground; in "air" a completed loop) or DIVERGED for a new state."""
+    for j in range(6):
+        if not math.isfinite(xi[j]):
+            return DIVERGED
+    if dyn == AIR and xi[3] < MIN_SPEED_MPS:
+        return DIVERGED
+    if xi[2] <= 0.0 or (dyn == AIR and abs(xi[4] - gamma0) >= TWO_PI):
+        return ENDED
+    return FLYING
+
+
+@jit
+def _gust(dyn, xi, ti, ui, th, period, seg_u_i, nseg_i):
+    """(state, u) after the gust schedule's segment at ``ti``: in "air" the state is
+    re-expressed in the new air when the wind at the glider's height jumps."""
+    kk = min(max(int((ti + 1e-9) // period), 0), nseg_i - 1)
+    u_now = seg_u_i[kk]
+    if u_now != ui:
+        if dyn == AIR:
+            f, _ = profile_at(int(th[4]), th[5], th[6], th[7], xi[2])
+            xi = wind_jump(xi, (u_now - ui) * f)
+        ui = u_now
+    return xi, ui
+
+
+@jit
+def _adaptive_glider(dyn, xi, t0, duration, h0, gamma0, c, coef, gp, th, lean_i, ui, atm, tol, gusty_i, period,
+                     seg_u_i, nseg_i):
+    """Fly one glider ``duration`` s with adaptive Dormand-Prince steps (first try ``h0``);
+    returns (state, time, u, status, the step to try next)."""
+    t_end = t0 + duration
+    ti = t0
+    h = min(h0, duration)
+    k1 = derivatives(dyn, xi, ti, c, coef, gp, th, lean_i, ui, atm)
+    status = FLYING
+    while ti < t_end - 1e-12:
+        last = h >= t_end - ti - 1e-12
+        step = t_end - ti if last else h
+        xn, k7, err = dopri_step(dyn, xi, ti, step, k1, c, coef, gp, th, lean_i, ui, atm, tol)
+        if not math.isfinite(err):
+            err = 1e10
+        if err > 1.0:  # rejected: shrink (at most tenfold) and try again
+            h = step * max(0.1, 0.9 * err ** -0.2)
+            if h < MIN_ADAPTIVE_STEP_S:
+                return xi, ti, ui, DIVERGED, h0
+            continue
+        xi, k1 = xn, k7
+        ti = t_end if last else ti + step
+        grow = 5.0 if err < 1e-10 else min(5.0, 0.9 * err ** -0.2)
+        if not last or step * grow > h:  # after a short remainder keep the step that worked
+            h = step * grow
+        if gusty_i:
+            u_before = ui
+            xi, ui = _gust(dyn, xi, ti, ui, th, period, seg_u_i, nseg_i)
+            if ui != u_before:
+                k1 = derivatives(dyn, xi, ti, c, coef, gp, th, lean_i, ui, atm)
+        status = _stop(dyn, xi, gamma0)
+        if status != FLYING:
+            break
+    return xi, ti, ui, status, max(h, MIN_ADAPTIVE_STEP_S)
+
+
+@jit
 def advance_gliders(x, t, gamma0, u_ref, lean, cmd, active, status, n_steps, h, dyn, gp, th,
-                    drift_code, drift_speed, gusty, period, seg_u, seg_d, nseg, fld, nfld, size):
-    """Fly every active glider ``n_steps`` RK4 steps of ``h`` seconds, in place.
+                    drift_code, drift_speed, gusty, period, seg_u, seg_d, nseg, fld, nfld, size, tol, h_next):
+    """Fly every active glider ``n_steps`` RK4 steps of ``h`` seconds, in place; with
+    ``tol`` > 0 the same ``n_steps * h`` seconds in adaptive Dormand-Prince 5(4) steps at
+    that tolerance, each glider's first try ``h_next[i]`` (updated: the next try).
 
     Arrays: x (n, 6), t, gamma0, u_ref, lean (n,), cmd (n, 3), active and status (n,),
     seg_u, seg_d (n, K) and nseg (n,): each glider's gust schedule, drawn far enough;
@@ -256,27 +379,19 @@ def advance_gliders(x, t, gamma0, u_ref, lean, cmd, active, status, n_steps, h, 
         t0 = t[i]
         ti = t0
         ui = u_ref[i]
-        for k in range(n_steps):
-            xi = rk4_step(dyn, xi, ti, h, c, coef, gp, th, lean[i], ui, atm)
-            ti = t0 + (k + 1) * h
-            if gusty[i]:
-                kk = min(max(int((ti + 1e-9) // period), 0), nseg[i] - 1)
-                u_now = seg_u[i, kk]
-                if u_now != ui:
-                    if dyn == AIR:  # the wind at the glider's height jumps
-                        f, _ = profile_at(int(th[4]), th[5], th[6], th[7], xi[2])
-                        xi = wind_jump(xi, (u_now - ui) * f)
-                    ui = u_now
-            finite = True
-            for j in range(6):
-                if not math.isfinite(xi[j]):
-                    finite = False
-            if not finite or (dyn == AIR and xi[3] < MIN_SPEED_MPS):
-                status[i] = DIVERGED
-                break
-            if xi[2] <= 0.0 or (dyn == AIR and abs(xi[4] - gamma0[i]) >= TWO_PI):
-                status[i] = ENDED
-                break
+        if tol > 0.0:
+            xi, ti, ui, status[i], h_next[i] = _adaptive_glider(
+                dyn, xi, t0, n_steps * h, h_next[i], gamma0[i], c, coef, gp, th, lean[i], ui, atm, tol, gusty[i],
+                period, seg_u[i], nseg[i])
+        else:
+            for k in range(n_steps):
+                xi = rk4_step(dyn, xi, ti, h, c, coef, gp, th, lean[i], ui, atm)
+                ti = t0 + (k + 1) * h
+                if gusty[i]:  # the wind at the glider's height jumps
+                    xi, ui = _gust(dyn, xi, ti, ui, th, period, seg_u[i], nseg[i])
+                status[i] = _stop(dyn, xi, gamma0[i])
+                if status[i] != FLYING:
+                    break
         if status[i] == DIVERGED:
             continue
         for j in range(6):

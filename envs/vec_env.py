@@ -144,7 +144,7 @@ class PointMassVecEnv(VecEnv):
         per_step = {"bank": lim.bank_step_rad, "alpha": lim.alpha_step_rad, "sideslip": lim.sideslip_step_rad}
         self._steps = np.array([per_step[a] for a in cfg.actions])
         self._cmd_limits = (lim.bank_limit_rad, lim.alpha_limit_rad, lim.sideslip_limit_rad)
-        self.batch = PointMassBatch(self.glider, n, cfg.dynamics, cfg.pointmass_step_s)
+        self.batch = PointMassBatch(self.glider, n, cfg.dynamics, cfg.pointmass_step_s, cfg.pointmass_tolerance)
         thermal = cfg.thermal()
         self._n0, self._e0 = thermal.centre_start_ne_m
         # Without gusts a thermal's drift is linear in time (rate * t, the rate set at reset);

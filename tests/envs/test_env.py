@@ -118,8 +118,10 @@ def test_seeding_makes_episodes_reproducible():
         rng = np.random.default_rng(1)
         out = [obs]
         for _ in range(30):
-            obs, *_ = env.step(rng.uniform(-1, 1, 2))
+            obs, _, terminated, truncated, _ = env.step(rng.uniform(-1, 1, 2))
             out.append(obs)
+            if terminated or truncated:  # random commands may loop: go on with a new episode
+                obs, _ = env.reset()
         return np.array(out), info["wind_mps"]
 
     a, wind_a = run(11)

@@ -40,8 +40,8 @@ REFERENCE = {
 }
 
 
-def fly(u, w_star, north, heading_deg, bank_deg, alpha_deg, height, seconds=120):
-    plant = PointMassPlant(nominal_glider(), dynamics="paper")
+def fly(u, w_star, north, heading_deg, bank_deg, alpha_deg, height, seconds=120, tolerance=None):
+    plant = PointMassPlant(nominal_glider(), dynamics="paper", tolerance=tolerance)
     ic = InitialCondition(north_m=north, east_m=0.0, height_m=height, airspeed_mps=15.0,
                           flight_path_rad=math.radians(-5.0), heading_rad=math.radians(heading_deg),
                           bank_rad=math.radians(bank_deg), alpha_rad=math.radians(alpha_deg))
@@ -54,15 +54,20 @@ def fly(u, w_star, north, heading_deg, bank_deg, alpha_deg, height, seconds=120)
     return track
 
 
+@pytest.mark.parametrize("tolerance", [None, 1e-5], ids=["rk4-0.1s", "adaptive-1e-5"])
 @pytest.mark.parametrize("name", list(REFERENCE))
-def test_constant_command_flights_follow_the_published_code(name):
+def test_constant_command_flights_follow_the_published_code(name, tolerance):
+    """RK4 at 0.1 s (measured: under 0.5 m from the reference over 120 s) and the env's
+    default adaptive Dormand-Prince at 1e-5 (under 0.1 m) both follow the code's flights,
+    closer than the code's own default tolerance does (up to 1.9 m)."""
     *args, ref = REFERENCE[name]
-    track = fly(*args)
+    track = fly(*args, tolerance=tolerance)
+    bound_m = 1.0 if tolerance is None else 0.2
     for t, expected in ref.items():
-        assert np.linalg.norm(track[t] - np.array(expected)) < 1.0, (name, t, track[t], expected)
+        assert np.linalg.norm(track[t] - np.array(expected)) < bound_m, (name, t, track[t], expected)
     climb = (track[120][2] - track[0][2]) / 120.0
     ref_climb = (ref[120][2] - args[-1]) / 120.0
-    assert climb == pytest.approx(ref_climb, abs=0.005)
+    assert climb == pytest.approx(ref_climb, abs=0.005 if tolerance is None else 0.001)
 
 
 def test_dchi_has_no_cos_gamma_as_in_the_published_code():

@@ -31,6 +31,11 @@ class PropertyError(AircraftLoadError):
     """A JSBSim property in the catalogue does not exist in the loaded model."""
 
 
+class TrainingStoppedError(SoaringError):
+    """Training was stopped by a signal before its budget; its model and a resumable
+    checkpoint were saved (rerun or ``--resume`` continues it)."""
+
+
 class LinkTimeoutError(SoaringError):
     """A MAVLink peer did not answer within the allowed time."""
 

@@ -169,6 +169,26 @@ class MonitorCallback(BaseCallback):
             self._env = None
 
 
+#: wall-clock seconds after which a new run writes its first checkpoint at the latest
+FIRST_CHECKPOINT_WALL_S = 60.0
+
+
+class StopRequest(BaseCallback):
+    """Ends learning cleanly (the next step returns False) once :meth:`request` is called,
+    from a signal handler: SB3's learn() then returns and the run's checkpoint, model and
+    summary are written as at the end of its budget."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.reason: str | None = None
+
+    def request(self, reason: str) -> None:
+        self.reason = reason
+
+    def _on_step(self) -> bool:
+        return self.reason is None
+
+
 class CheckpointCallback(BaseCallback):
     """Policy + replay buffer + counters every ``every`` steps, written atomically.
 
@@ -181,21 +201,39 @@ class CheckpointCallback(BaseCallback):
     """
 
     def __init__(self, folder: Path, every: int, extra_state: Callable[[], dict[str, Any]],
-                 best_path: Path | None = None) -> None:
+                 best_path: Path | None = None, first_steps: int | None = None,
+                 first_wall_s: float | None = FIRST_CHECKPOINT_WALL_S) -> None:
         super().__init__()
         self.folder = Path(folder)
         self.every = every
         self.extra_state = extra_state
         self.best_path = None if best_path is None else Path(best_path)
+        # the first checkpoint comes early (after first_steps, or first_wall_s of wall
+        # clock, whichever is first), so a run stopped in its first interval can resume
+        self.first_steps = first_steps
+        self.first_wall_s = first_wall_s
         self._next = 0
+        self._early_due = True
+        self._t0 = time.monotonic()
 
     def _on_training_start(self) -> None:
         self._next = (self.num_timesteps // self.every + 1) * self.every
+        self._early_due = (self.folder / "state.json").is_file() is False
+        self._t0 = time.monotonic()
+        if self.first_steps is not None:
+            self._first = self.num_timesteps + max(1, int(self.first_steps))
 
     def _on_step(self) -> bool:
         if self.num_timesteps >= self._next:
             self.save()
             self._next = (self.num_timesteps // self.every + 1) * self.every
+            self._early_due = False
+        elif self._early_due and (
+            (self.first_steps is not None and self.num_timesteps >= self._first)
+            or (self.first_wall_s is not None and time.monotonic() - self._t0 >= self.first_wall_s)
+        ):
+            self.save()
+            self._early_due = False
         return True
 
     def save(self) -> Path:

@@ -19,7 +19,11 @@ temporary files) is removed first (:mod:`thermalsoar.training.resume`).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
+import math
+import signal
+import threading
 import time
 from collections.abc import Sequence
 from datetime import datetime
@@ -215,6 +219,36 @@ def wall_clock_limit(seconds: float):
     return WallClockLimit()
 
 
+@contextlib.contextmanager
+def stop_on_signals(stop: Any, signals: Sequence[int] = (signal.SIGINT, signal.SIGTERM)):
+    """While the block runs, SIGINT (Ctrl-C) and SIGTERM ask ``stop`` (a StopRequest) to end
+    learning at the next step instead of killing the process, so the run saves its model
+    and a resumable checkpoint first. A second signal of the same kind acts as usual. Only
+    the main thread can install handlers: elsewhere the block runs unchanged."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = {}
+
+    def handler(signum, frame):
+        name = signal.Signals(signum).name
+        if stop.reason is not None:  # asked twice: give up saving
+            signal.signal(signum, previous[signum])
+            signal.raise_signal(signum)
+            return
+        stop.request(name)
+        print(f"\n{name}: stopping after this step, saving the model and a checkpoint "
+              "(send it again to stop at once)", flush=True)
+
+    for sig in signals:
+        previous[sig] = signal.signal(sig, handler)
+    try:
+        yield
+    finally:
+        for sig, old in previous.items():
+            signal.signal(sig, old)
+
+
 def train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool = True,
           threads: int = 1, max_wall_s: float | None = None, extra_callbacks: Sequence[Any] = ()) -> dict[str, Any]:
     """Train (or continue) the run in folder ``run``; returns the summary dict.
@@ -223,6 +257,8 @@ def train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool =
     wall-clock time (then checkpoint, model and summary are written as at the budget's end).
     ``extra_callbacks``: SB3 callbacks run after the run's own (the experiments' learning
     curves record what a study needs without changing what every run writes).
+    SIGINT and SIGTERM end learning the same way (the summary's ``stopped_by`` names the
+    signal), and the first checkpoint comes within a minute or 1 % of the run.
     """
     import torch
 
@@ -231,6 +267,7 @@ def train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool =
         EpisodeStatsCallback,
         MonitorCallback,
         ProgressCallback,
+        StopRequest,
         write_atomic,
     )
     from thermalsoar.training.curriculum import Curriculum, CurriculumCallback
@@ -292,8 +329,10 @@ def train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool =
             if last_row is not None:
                 monitor.last = dict(last_row)
         checkpoint = CheckpointCallback(ckpt_dir, cfg.checkpoint_every, extra_state,
-                                        None if monitor is None else monitor.best_path)
-        callbacks = [CurriculumCallback(curriculum), stats, *([monitor] if monitor else []), checkpoint]
+                                        None if monitor is None else monitor.best_path,
+                                        first_steps=max(1, cfg.budget // 100))
+        stop = StopRequest()
+        callbacks = [CurriculumCallback(curriculum), stats, *([monitor] if monitor else []), checkpoint, stop]
         if progress:
             callbacks.append(ProgressCallback(cfg.budget, lambda: f"{curriculum.index + 1}/{len(cfg.curriculum)}",
                                               stats.recent_climb))
@@ -302,8 +341,9 @@ def train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool =
         callbacks.extend(extra_callbacks)
         remaining = cfg.budget - done
         if remaining > 0:
-            model.learn(total_timesteps=remaining, callback=callbacks, reset_num_timesteps=not resume,
-                        tb_log_name="run", log_interval=1 if cfg.algorithm.name == "ppo" else 10)
+            with stop_on_signals(stop):
+                model.learn(total_timesteps=remaining, callback=callbacks, reset_num_timesteps=not resume,
+                            tb_log_name="run", log_interval=1 if cfg.algorithm.name == "ppo" else 10)
         else:  # a finished run resumed (killed while writing its last files): nothing to learn
             from stable_baselines3.common.logger import Logger
 
@@ -326,7 +366,8 @@ def train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool =
         summary = {"name": cfg.name, "algorithm": cfg.algorithm.name, "plant": cfg.plant,
                    "simulated_s": int(model.num_timesteps) * cfg.env_config().decision_s,
                    "num_timesteps": int(model.num_timesteps), **extra_state(),
-                   "wall_min": round((wall_before + time.monotonic() - t0) / 60.0, 2)}
+                   "wall_min": round((wall_before + time.monotonic() - t0) / 60.0, 2),
+                   "stopped_by": stop.reason}
         (run / "summary.json").write_text(json.dumps(summary, indent=2))
         return summary
     finally:
@@ -347,8 +388,10 @@ def _apply_overrides(cfg: TrainConfig, args: argparse.Namespace) -> TrainConfig:
 
 
 def _handler(args: argparse.Namespace) -> int:
-    if args.threads < 1:
-        raise ConfigError(f"--threads must be >= 1, got {args.threads}")
+    if not 1 <= args.threads <= 64:
+        raise ConfigError(f"--threads must be in [1, 64], got {args.threads}")
+    if args.budget_s is not None and not (args.budget_s > 0 and math.isfinite(args.budget_s)):
+        raise ConfigError(f"--budget-s must be a positive number of seconds, got {args.budget_s}")
     if (args.config is None) == (args.resume is None):
         raise ConfigError("give either a CONFIG file or --resume RUN (not both)")
     if args.resume is not None:
@@ -365,9 +408,40 @@ def _handler(args: argparse.Namespace) -> int:
         save_config(cfg, run / CONFIG_NAME)
         resume = False
     print(f"run folder: {run}")
-    summary = train(cfg, run, resume=resume, progress=not args.no_progress, threads=args.threads)
+    for warning in speed_warnings(cfg):
+        print(f"warning: {warning}")
+    summary = train(cfg, run, resume=resume, progress=not args.no_progress, threads=args.threads,
+                    max_wall_s=args.budget_s)
     print(json.dumps(summary, indent=2))
-    return 0
+    print(f"model: {run / 'model.zip'}")
+    if summary.get("stopped_by") or summary["num_timesteps"] < cfg.budget:
+        why = summary.get("stopped_by") or "the wall-clock budget"
+        print(f"stopped by {why} at {summary['num_timesteps']} of {cfg.budget} steps; continue with: "
+              f"thermalsoar train --resume {run}")
+    print(f"next: thermalsoar evaluate {run / 'model.zip'} --episodes 30")
+    return {"SIGINT": 130, "SIGTERM": 143}.get(summary.get("stopped_by") or "", 0)
+
+
+#: simulated seconds per wall-clock second below which ``train`` warns (an off-policy learner
+#: on one env makes a gradient step per decision: about 100 sim-s/s on this kind of CPU)
+SLOW_RATE_SIM_S = 1_000.0
+
+
+def speed_warnings(cfg: TrainConfig) -> list[str]:
+    """What a user should know before a slow run starts."""
+    from thermalsoar.training.config import OFF_POLICY
+
+    a = cfg.algorithm
+    out = []
+    if a.name in OFF_POLICY and cfg.plant == "pointmass":
+        per_update = cfg.n_envs * a.train_freq / max(a.gradient_steps, 1)
+        if per_update < 10:
+            out.append(
+                f"{a.name} makes a gradient step per {per_update:g} decision(s) here ({cfg.n_envs} env(s), train_freq "
+                f"{a.train_freq}, gradient_steps {a.gradient_steps}): about 100 simulated s per wall-clock s, under "
+                f"{SLOW_RATE_SIM_S:g}; {cfg.budget:.3g} s would take about {cfg.budget / 100 / 3600:.1f} h. Fly many "
+                "envs per step (n_envs 64, vec_env batched: training/configs/ddpg_batched.yaml) to go faster")
+    return out
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
@@ -380,7 +454,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--stage-steps", type=int, help="override every curriculum stage's length")
     p.add_argument("--n-envs", type=int, help="override the number of parallel envs")
     p.add_argument("--seed", type=int, help="override the seed")
-    p.add_argument("--threads", type=int, default=1, help="torch threads in the learner (default 1)")
+    p.add_argument("--threads", type=int, default=1, help="torch threads in the learner (1-64, default 1)")
+    p.add_argument("--budget-s", type=float, help="stop cleanly after this much wall-clock time, s (the model and a "
+                   "resumable checkpoint are saved)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_handler)
     return p

@@ -323,3 +323,77 @@ def test_init_from_widens_the_memory_with_zero_weights(tiny_dict):
         shorter = from_dict({**data, "env": {**data["env"], "memory": 2}})
         with pytest.raises(ConfigError, match="only a longer memory"):
             load_initial_weights(build_model(shorter, build_vec_env(shorter, seed=0), None), shorter)
+
+
+def test_sigint_saves_the_model_and_a_resumable_checkpoint(tmp_path, tiny_dict):
+    """Ctrl-C in the middle of a run (here raised by the process itself at step 40) ends
+    learning at the next step; model, checkpoint and summary are written and the run resumes."""
+    import os
+    import signal
+
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    from thermalsoar.training.train import train
+
+    class Interrupt(BaseCallback):
+        def _on_step(self) -> bool:
+            if self.num_timesteps == 40:
+                os.kill(os.getpid(), signal.SIGINT)
+            return True
+
+    tiny_dict.update(monitor=None, checkpoint_every=100_000)  # no regular checkpoint before the end
+    cfg = from_dict(tiny_dict)
+    summary = train(cfg, tmp_path, progress=False, extra_callbacks=[Interrupt()])
+    assert summary["stopped_by"] == "SIGINT" and 40 <= summary["num_timesteps"] < cfg.budget
+    assert (tmp_path / "model.zip").is_file()
+    state = json.loads((tmp_path / "checkpoints" / "state.json").read_text())
+    assert state["num_timesteps"] == summary["num_timesteps"]
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # put back after training
+    resumed = train(cfg, tmp_path, resume=True, progress=False)
+    assert resumed["num_timesteps"] >= cfg.budget and resumed["stopped_by"] is None
+
+
+def test_the_first_checkpoint_comes_at_one_percent_of_the_run(tmp_path, tiny_dict):
+    from thermalsoar.training.callbacks import CheckpointCallback
+
+    tiny_dict.update(monitor=None, checkpoint_every=100_000, total_steps=1200)
+    seen = []
+    original = CheckpointCallback.save
+
+    def spy(self):
+        seen.append(int(self.num_timesteps))
+        return original(self)
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(CheckpointCallback, "save", spy)
+        from thermalsoar.training.train import train
+
+        train(from_dict(tiny_dict), tmp_path, progress=False)
+    assert seen[0] == 12 and seen[-1] == 1200  # 1 % of 1200 steps, then the end
+
+
+@pytest.mark.slow
+def test_ctrl_c_on_the_train_command_exits_130_with_the_model_saved(tmp_path, tiny_dict):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    import yaml
+
+    tiny_dict.update(monitor=None, total_steps=10_000_000, checkpoint_every=1_000)
+    config = tmp_path / "tiny.yaml"
+    config.write_text(yaml.safe_dump(tiny_dict))
+    proc = subprocess.Popen([sys.executable, "-m", "thermalsoar.training.cli", "train", str(config), "--out",
+                             str(tmp_path / "runs"), "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            text=True)
+    deadline = time.monotonic() + 120
+    runs = tmp_path / "runs"
+    while time.monotonic() < deadline and not list(runs.glob("*/checkpoints/state.json")):
+        time.sleep(0.5)  # learning has started once the first checkpoint is there
+    proc.send_signal(signal.SIGINT)
+    out, _ = proc.communicate(timeout=120)
+    assert proc.returncode == 130, out
+    run = next(runs.iterdir())
+    assert (run / "model.zip").is_file() and "thermalsoar train --resume" in out
+    assert json.loads((run / "summary.json").read_text())["stopped_by"] == "SIGINT"

@@ -86,7 +86,9 @@ def _train(job: dict[str, Any], run: Path) -> dict[str, Any]:
     from thermalsoar.training.train import CONFIG_NAME, train
 
     if (run / "summary.json").is_file() and (run / "model.zip").is_file():
-        return json.loads((run / "summary.json").read_text())
+        done = json.loads((run / "summary.json").read_text())
+        if not done.get("stopped_by"):  # a run stopped by a signal resumes from its checkpoint
+            return done
     state_path = run / "checkpoints" / "state.json"
     budget = None if job.get("budget_s") is None else float(job["budget_s"])  # with sim_s: a cap, or none
     if state_path.is_file() and (run / CONFIG_NAME).is_file():
@@ -112,7 +114,7 @@ def _train(job: dict[str, Any], run: Path) -> dict[str, Any]:
         snapshot_dir=run / SNAPSHOT_DIR if curve.get("snapshots") else None,
         interval_steps=curve.get("interval_steps"),
     )
-    return train(
+    summary = train(
         cfg,
         run,
         resume=resume,
@@ -121,6 +123,13 @@ def _train(job: dict[str, Any], run: Path) -> dict[str, Any]:
         max_wall_s=None if budget is None else max(budget - done_s, 0.0),
         extra_callbacks=[callback],
     )
+    if summary.get("stopped_by"):  # not finished: the job fails, and a rerun resumes it
+        from thermalsoar.envs.errors import TrainingStoppedError
+
+        raise TrainingStoppedError(
+            f"{shown_path(run)}: stopped by {summary['stopped_by']}; rerun the command to resume"
+        )
+    return summary
 
 
 def _source(job: dict[str, Any], run: Path) -> tuple[dict[str, Any], dict[str, Any]]:

@@ -252,12 +252,14 @@ ALGORITHMS = Experiment(
     title="Learning algorithms at equal wall-clock time",
     figure="Methods (Training algorithm)",
     summary=(
-        "DDPG (the paper's, with nominal.yaml's settings), PPO (the project's CPU recipe, ppo.yaml), SAC "
-        "(sac_fast.yaml) and TD3 (td3_fast.yaml) on the nominal problem and curriculum, each for the same "
-        "wall-clock budget; eta at u = 0..6 m/s."
+        "DDPG (the paper's, with nominal.yaml's settings: one env, a gradient step per decision), DDPG on 64 "
+        "batched envs (ddpg_batched.yaml: a gradient step per 32 decisions), PPO (the project's CPU recipe, "
+        "ppo.yaml), SAC (sac_fast.yaml) and TD3 (td3_fast.yaml) on the nominal problem and curriculum, each "
+        "for the same budget (wall clock with --budget-s, simulated seconds with --sim-s); eta at u = 0..6 m/s."
     ),
     variants=(
         Variant("ddpg", "DDPG", learner("nominal")),
+        Variant("ddpg_batched", "DDPG, 64 batched envs", learner("ddpg_batched")),
         Variant("ppo", "PPO", learner("ppo")),
         Variant("sac", "SAC", learner("sac_fast")),
         Variant("td3", "TD3", learner("td3_fast")),
@@ -280,8 +282,9 @@ ALGORITHMS = Experiment(
     ),
     notes=(
         "Each learner keeps its own recipe's settings (envs, network, rates); only the problem is shared.",
-        "The off-policy learners fly about 100 simulated seconds per wall-clock second on one core, PPO "
-        "about 10,000, so the curriculum's stages are sized per learner (registry.REFERENCE_RATE).",
+        "The off-policy learners on one env fly about 100 simulated seconds per wall-clock second on one core, "
+        "DDPG on 64 batched envs about 2,700 (CPU time, scripts/bench_train.py), PPO about 10,000, so with a "
+        "wall-clock budget the curriculum's stages are sized per learner (registry.reference_rate).",
         STAB_NOTE,
         BUDGET_NOTE,
     ),

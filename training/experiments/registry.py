@@ -57,6 +57,9 @@ JSBSIM_REFERENCE_RATE = {"ppo": 400.0}
 #: CPU-tuned batched recipe of ppo.yaml (configs/README.md measured 12,000 with a core
 #: free); the off-policy learners make one 200-200 gradient step per env step (7-11 ms).
 REFERENCE_RATE = {"ppo": 10_000.0, "ddpg": 100.0, "td3": 120.0, "sac": 80.0}
+#: the most an off-policy learner on batched envs flies, simulated s per wall-clock s (DDPG
+#: with 200-200 networks, 64 envs, a gradient step per 32 decisions: 2,700 per CPU second)
+OFF_POLICY_RATE_CAP = 2_700.0
 HEADROOM = 1.5
 CHECKPOINTS_PER_RUN = 10
 _NAME = re.compile(r"^[a-z0-9][a-z0-9_.-]*$")
@@ -272,11 +275,19 @@ def reference_rate(data: Mapping[str, Any], rate_scale: float = 1.0) -> float:
     """Expected simulated seconds per wall-clock second of one job of this config."""
     if not (rate_scale > 0 and math.isfinite(rate_scale)):
         raise ConfigError(f"rate scale must be a positive number, got {rate_scale}")
-    algo = data.get("algorithm", {}).get("name", "ddpg")
+    algorithm = data.get("algorithm", {})
+    algo = algorithm.get("name", "ddpg")
     rates = JSBSIM_REFERENCE_RATE if data.get("plant") == "jsbsim" else REFERENCE_RATE
     if algo not in rates:
         raise ConfigError(f"no reference rate for {algo} on {data.get('plant')}: it has {sorted(rates)}")
-    return rates[algo] * rate_scale
+    rate = rates[algo]
+    if algo != "ppo" and data.get("plant") != "jsbsim":
+        # an off-policy learner's cost is its gradient steps: the rate grows with the decisions
+        # per gradient step (n_envs x train_freq / gradient_steps) until the envs cost more
+        per_update = int(data.get("n_envs", 1)) * int(algorithm.get("train_freq", 1)) / max(
+            int(algorithm.get("gradient_steps", 1)), 1)
+        rate = min(rate * max(per_update, 1.0), OFF_POLICY_RATE_CAP)
+    return rate * rate_scale
 
 
 def sized(data: Mapping[str, Any], budget_s: float | None, rate_scale: float = 1.0,

@@ -166,9 +166,20 @@ class PointMassVecEnv(VecEnv):
         self._k = np.zeros(n, dtype=np.int64)  # index of each env's last trajectory record
         self._traj = np.zeros((3, n, math.ceil(cfg.episode_s / cfg.decision_s) + 3))  # height, distance, time
         self._actions: np.ndarray | None = None
+        #: every env's state as its last step's info reports it (a diverged env's from
+        #: before that step), for callers that read arrays instead of N info dicts
+        self.last_state: BatchState | None = None
         self._started = False
         if seed is not None:
             self.seed(seed)
+
+    def seed_each(self, seeds: Sequence[int]) -> None:
+        """Seed env i with ``seeds[i]`` at the next :meth:`reset` (any seeds, where SB3's
+        ``seed(s)`` gives s + i): env i then flies as the scalar env reset with that seed,
+        so a list of seeded episodes can be flown all at once."""
+        if len(seeds) != self.num_envs:
+            raise ConfigError(f"seeds must have one entry per env ({self.num_envs}), got {len(seeds)}")
+        self._seeds = [int(s) for s in seeds]
 
     # -- SB3 VecEnv API ------------------------------------------------------------------
     def reset(self) -> VecEnvObs:
@@ -227,6 +238,7 @@ class PointMassVecEnv(VecEnv):
             ce = np.where(diverged, self._last_ce, ce)
             distance = np.where(diverged, self._last_distance, distance)
         self._last_cn, self._last_ce, self._last_distance = cn, ce, distance
+        self.last_state = s
         self._record(s, distance, ok)
         terms = reward_term_arrays(cfg, climb, distance, instability | stalled | diverged, crash,
                                    cfg.episode_s - s.time_s)

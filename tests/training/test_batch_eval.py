@@ -1,0 +1,74 @@
+"""Seeded evaluation episodes flown N at a time equal the scalar env's, episode by episode."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+
+from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+from thermalsoar.training.batch_eval import batched_episodes, can_batch, model_batch_policy
+from thermalsoar.training.episodes import episode_plan
+from thermalsoar.training.evaluate import episode_row, policy_actor
+
+KEYS = ("mean_climb_mps", "eta", "duration_s", "time_in_thermal_frac", "mean_distance_m", "flown_climb_mps",
+        "bank_std_deg", "alpha_std_deg", "episode_return")
+
+
+def _model(options, seed=0):
+    from stable_baselines3 import PPO
+
+    env = ThermalSoaringEnv(**options)
+    return PPO("MlpPolicy", env, policy_kwargs={"net_arch": [32, 32]}, seed=seed, device="cpu")
+
+
+@pytest.mark.parametrize("dynamics", ["paper", "air"])
+def test_batched_episodes_equal_the_scalar_envs(dynamics):
+    options = {"dynamics": dynamics, "episode_s": 60.0, "start_distance_m": [0.0, 60.0]}
+    model = _model(options)
+    plan = episode_plan(0, [0.0, 3.0, 6.0], 4)
+    rows = batched_episodes(model_batch_policy(model), options, [(u, seed) for u, _, seed in plan])
+    env = ThermalSoaringEnv(**options)
+    act = policy_actor(model)
+    endings = set()
+    for (u, _, seed), row in zip(plan, rows, strict=True):
+        expected = episode_row(env, act, u, seed)
+        assert row["termination"] == expected["termination"] and row["seed"] == seed
+        assert row["wind_mps"] == expected["wind_mps"] == u
+        for key in KEYS:
+            assert row[key] == pytest.approx(expected[key], rel=1e-5, abs=1e-6), (u, seed, key)
+        endings.add(row["termination"])
+    assert len(endings) >= 1
+
+
+def test_batches_split_and_keep_the_order():
+    options = {"episode_s": 20.0}
+    model = _model(options)
+    jobs = [(u, seed) for u, _, seed in episode_plan(3, [1.0, 2.0], 5)]
+    whole = batched_episodes(model_batch_policy(model), options, jobs)
+    split = batched_episodes(model_batch_policy(model), options, jobs, max_batch=3)
+    assert [r["seed"] for r in split] == [s for _, s in jobs]
+    for a, b in zip(whole, split, strict=True):
+        assert a["mean_climb_mps"] == pytest.approx(b["mean_climb_mps"], rel=1e-6, abs=1e-9)
+    assert can_batch(options) and not can_batch({"plant": "jsbsim"})
+
+
+@pytest.mark.slow
+def test_batched_evaluation_is_much_faster_than_one_env_at_a_time():
+    """Not a speed target (that is scripts/bench_train.py's): a gross regression guard, a
+    batch of 60 episodes against 6 scalar ones, on a loaded machine."""
+    options = {"episode_s": 200.0}
+    model = _model(options)
+    jobs = [(u, seed) for u, _, seed in episode_plan(0, [0.0, 3.0, 6.0], 20)]
+    t0 = time.process_time()
+    batched_episodes(model_batch_policy(model), options, jobs)
+    batched = time.process_time() - t0
+    env, act = ThermalSoaringEnv(**options), policy_actor(model)
+    t0 = time.process_time()
+    for u, seed in jobs[:6]:
+        episode_row(env, act, u, seed)
+    scalar = (time.process_time() - t0) * len(jobs) / 6
+    assert batched < scalar / 3, (batched, scalar)
+    print(f"60 episodes: batched {batched:.2f} s CPU, scalar {scalar:.2f} s CPU ({scalar / batched:.1f}x)")
+    assert np.isfinite(batched)

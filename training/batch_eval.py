@@ -1,0 +1,88 @@
+"""Seeded evaluation episodes flown N at a time on the batched point-mass env.
+
+The evaluation protocol flies every (wind, episode) pair from its own seed
+(:func:`~thermalsoar.training.episodes.episode_seed`). One scalar env at a time pays a
+Python step and a policy call per decision; here all the pairs fly as the envs of one
+:class:`~thermalsoar.envs.vec_env.PointMassVecEnv` (env i seeded with pair i's seed and
+given its wind, so it flies exactly the scalar env's episode), and the policy is asked
+once per step for every glider. Each env's first episode is its result; an env that has
+finished keeps flying (auto-reset) until the last one ends, but is no longer read.
+
+Rows carry what :func:`~thermalsoar.training.episodes.run_episode` returns: the episode
+summary, the seed and the spread of bank and AoA over the decisions. The policy's
+batched forward pass may round differently from its one-row pass (a different matrix
+kernel, float32), so a chaotic flight may drift from the scalar one by the last bits;
+tests/training/test_batch_eval.py checks the rows agree episode by episode.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+
+from thermalsoar.envs.config import EnvConfig
+
+#: a batched deterministic policy: observations (n, d) float32 -> actions (n, m)
+BatchPolicy = Callable[[np.ndarray], np.ndarray]
+#: the most envs flown in one batch (more pairs fly in several batches)
+MAX_BATCH = 2048
+
+
+def model_batch_policy(model: Any) -> BatchPolicy:
+    """An SB3 model's deterministic policy on a batch of observations."""
+
+    def act(obs: np.ndarray) -> np.ndarray:
+        action, _ = model.predict(obs, deterministic=True)
+        return np.asarray(action, dtype=np.float32).reshape(obs.shape[0], -1)
+
+    return act
+
+
+def can_batch(env_options: dict[str, Any]) -> bool:
+    """Whether episodes of these options can fly on the batched env (the point-mass plant
+    without plant options)."""
+    cfg = EnvConfig().replace(**env_options)
+    return cfg.plant == "pointmass" and not cfg.plant_options
+
+
+def batched_episodes(policy: BatchPolicy, env_options: dict[str, Any], jobs: Sequence[tuple[float, int]],
+                     max_batch: int = MAX_BATCH) -> list[dict[str, Any]]:
+    """The summary rows of seeded episodes ``jobs`` = [(wind_mps, seed), ...], in order."""
+    rows: list[dict[str, Any]] = []
+    for start in range(0, len(jobs), max_batch):
+        rows.extend(_one_batch(policy, env_options, jobs[start:start + max_batch]))
+    return rows
+
+
+def _one_batch(policy: BatchPolicy, env_options: dict[str, Any], jobs: Sequence[tuple[float, int]]):
+    from thermalsoar.envs.vec_env import PointMassVecEnv
+
+    n = len(jobs)
+    if n == 0:
+        return []
+    vec = PointMassVecEnv(n, **env_options)
+    try:
+        vec.seed_each([seed for _, seed in jobs])
+        vec.set_options([{"wind_mps": float(u)} for u, _ in jobs])
+        obs = vec.reset()
+        live = np.ones(n, dtype=bool)
+        banks, alphas = [], []
+        out: list[dict[str, Any] | None] = [None] * n
+        while live.any():
+            obs, _, dones, infos = vec.step(policy(obs))
+            s = vec.last_state
+            banks.append(np.where(live, s.bank_rad, np.nan))
+            alphas.append(np.where(live, s.alpha_rad, np.nan))
+            for i in np.flatnonzero(dones & live).tolist():
+                out[i] = dict(infos[i]["episode_summary"])
+                live[i] = False
+        bank, alpha = np.array(banks), np.array(alphas)
+        for i, (_, seed) in enumerate(jobs):
+            b, a = bank[:, i], alpha[:, i]
+            out[i].update(seed=int(seed), bank_std_deg=float(np.degrees(np.std(b[~np.isnan(b)]))),
+                          alpha_std_deg=float(np.degrees(np.std(a[~np.isnan(a)]))))
+        return out
+    finally:
+        vec.close()

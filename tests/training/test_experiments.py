@@ -547,3 +547,47 @@ def test_a_greater_claim_reports_welchs_p_value_across_seeds():
     v = c.greater(m, "a", "b")
     assert v.held and "df 4.0" in v.measured and "p = 0.00" in v.measured
     assert not c.greater(m, "b", "a").held
+
+
+@pytest.mark.slow
+def test_a_pool_worker_ends_when_its_command_is_killed(tmp_path):
+    """A killed `thermalsoar experiment` must not leave its job training on in the folder
+    (beside the next command's worker, both writing one run): workers watch their parent."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    script = tmp_path / "parent.py"
+    script.write_text(
+        "import os, sys, time, multiprocessing as mp\n"
+        "from thermalsoar.training.experiments.engine import exit_with_parent\n"
+        "def child(parent, path):\n"
+        "    exit_with_parent(parent, 0.2)\n"
+        "    open(path, 'w').write(str(os.getpid()))\n"
+        "    time.sleep(120)\n"
+        "if __name__ == '__main__':\n"
+        "    p = mp.get_context('spawn').Process(target=child, args=(os.getpid(), sys.argv[1]))\n"
+        "    p.start()\n"
+        "    time.sleep(120)\n"
+    )
+    pid_file = tmp_path / "child.pid"
+    parent = subprocess.Popen([sys.executable, str(script), str(pid_file)])
+    deadline = time.monotonic() + 60
+    while not (pid_file.is_file() and pid_file.read_text()) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    child = int(pid_file.read_text())
+    parent.send_signal(signal.SIGKILL)
+    parent.wait()
+
+    def alive(pid: int) -> bool:
+        try:
+            state = Path(f"/proc/{pid}/status").read_text()
+        except FileNotFoundError:
+            return False
+        return "State:\tZ" not in state
+
+    deadline = time.monotonic() + 20
+    while alive(child) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert not alive(child)

@@ -26,6 +26,7 @@ import json
 import os
 import shutil
 import tempfile
+import threading
 import time
 import traceback
 from collections.abc import Callable, Iterable
@@ -115,7 +116,8 @@ def fan_out(
         raise ConfigError(
             f"--address {address!r} needs Ray Tune: pip install 'thermalsoar[experiments]' (or use --address local)"
         )
-    with ProcessPoolExecutor(max_workers=min(workers, len(items)), mp_context=_spawn()) as pool:
+    with ProcessPoolExecutor(max_workers=min(workers, len(items)), mp_context=_spawn(),
+                             initializer=exit_with_parent, initargs=(os.getpid(),)) as pool:
         futures = {pool.submit(func, item): item for item in items}
         for future in as_completed(futures):
             try:
@@ -125,6 +127,24 @@ def fan_out(
                 continue
             on_result(futures[future], result)
     return "local"
+
+
+#: how often a pool worker checks that the command that started it is still there, s
+PARENT_CHECK_S = 2.0
+
+
+def exit_with_parent(parent_pid: int, period_s: float = PARENT_CHECK_S) -> None:
+    """A pool worker's initialiser: a daemon thread that ends the worker when the command
+    that started it is gone (killed, or its terminal closed), so a killed command leaves no
+    job training on in its folder beside the next command's."""
+
+    def watch() -> None:
+        while True:
+            time.sleep(period_s)
+            if os.getppid() != parent_pid:
+                os._exit(1)
+
+    threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
 
 
 def _spawn():

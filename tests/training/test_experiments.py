@@ -591,3 +591,16 @@ def test_a_pool_worker_ends_when_its_command_is_killed(tmp_path):
     while alive(child) and time.monotonic() < deadline:
         time.sleep(0.2)
     assert not alive(child)
+
+
+def test_a_scenario_reaches_every_training_and_evaluation_job(tmp_path):
+    exp = EXPERIMENTS["state-u"]
+    p = runner.plan(exp, tmp_path, seeds=1, budget_s=None, sim_s=1000, episodes=1, scenario="windy-plume")
+    env = p.pending[0]["config"]["env"]
+    assert env["thermal_drift"] == "mountain" and env["wind_profile"] == "power" and env["dynamics"] == "air"
+    assert "wind" not in job_config(exp, exp.variant("without_u"), 0, None, sim_s=1000,
+                                    scenario="windy-plume").env_config().observation
+    robustness = runner.plan(EXPERIMENTS["robustness"], tmp_path / "r", episodes=1, scenario="windy-plume")
+    assert all(j["eval_env"]["thermal_drift"] == "mountain" for j in robustness.pending)
+    with pytest.raises(ConfigError, match="unknown scenario"):
+        runner.plan(exp, tmp_path, seeds=1, budget_s=None, sim_s=1000, scenario="nope")

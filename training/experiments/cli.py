@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training.outputs import RUNS
 
 #: the wall-clock budget per job of an experiment with no simulated-seconds default, s
 DEFAULT_BUDGET_S = 300.0
@@ -43,9 +44,13 @@ def _handler(args: argparse.Namespace) -> int:
     if args.workers is not None and args.workers < 1:
         raise ConfigError(f"--workers must be >= 1, got {args.workers}")
     exp = registry.get(args.name)
+    if exp.trains and args.model is not None:
+        raise ConfigError(f"--model is for the experiments that evaluate one agent without training; {exp.name} "
+                          "trains its own variants (give no --model)")
     args.model = registry.agent_for(exp, args.plant, args.model)  # on JSBSim, its JSBSim agent
-    suffix = "-jsbsim" if args.plant == "jsbsim" else ""
-    out = Path(args.out) if args.out else Path("training") / "experiments" / f"{exp.name}{suffix}"
+    suffix = ("-jsbsim" if args.plant == "jsbsim" else "") + (f"-{args.scenario}" if args.scenario else "")
+    # never the committed results in training/experiments/ unless --out names them
+    out = Path(args.out) if args.out else RUNS / "experiments" / f"{exp.name}{suffix}"
     if exp.run is not None:  # its own protocol (tracks): no variants, seeds or training jobs
         options = {"episodes": args.episodes, "model": args.model, "igc": args.igc, "plant": args.plant}
         results = exp.run(exp, out, **options, address=args.address, workers=args.workers, dry_run=args.dry_run)
@@ -64,6 +69,7 @@ def _handler(args: argparse.Namespace) -> int:
         seeds=args.seeds,
         budget_s=budget_s,
         sim_s=sim_s,
+        scenario=args.scenario,
         episodes=args.episodes,
         variants=variants,
         rate_scale=args.rate_scale,
@@ -109,7 +115,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument(
         "--overview",
         action="store_true",
-        help="rewrite OUT/README.md (default training/experiments) from every experiment's results.json and exit",
+        help="rewrite OUT/README.md (default runs/experiments; the committed page: --out training/experiments) from "
+        "every experiment's results.json there and exit",
     )
     p.add_argument(
         "--plant",
@@ -118,6 +125,12 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="jsbsim: train the variants on the JSBSim glider (its PPO recipe, 8 FDMs per job), or, for the "
         "experiments that evaluate one agent (robustness, tracks), fly the shipped JSBSim agent (jsbsim_vulture; "
         "jsbsim_anchored in an anchored thermal); writes to NAME-jsbsim/ by default",
+    )
+    p.add_argument(
+        "--scenario",
+        help="a named physical scenario every job trains and flies in (windy-plume: a ground-rooted thermal "
+        "leaning in a sheared wind; on the point mass in the air-relative formulation); writes to "
+        "NAME[-jsbsim]-SCENARIO/ by default",
     )
     p.add_argument("--seeds", type=int, default=3, help="training seeds per variant (default 3)")
     p.add_argument(
@@ -143,7 +156,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="tracks: IGC logs (files or folders) whose thermalling segments the agent is compared with "
         "(default: the vulture figures the paper states)",
     )
-    p.add_argument("--out", help="output folder (default training/experiments/NAME)")
+    p.add_argument("--out", help="output folder (default runs/experiments/NAME; the committed results are in "
+                   "training/experiments/NAME)")
     p.add_argument("--variants", help="comma-separated subset of the variants (default all)")
     p.add_argument("--model", help="experiments without training: the model to evaluate (default: theirs)")
     from thermalsoar.training.experiments import runner

@@ -19,7 +19,8 @@ from typing import Any
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.training.experiments.registry import Experiment
 
-DEFAULT_OUT = Path("training") / "experiments"
+#: where ``experiment`` writes by default (the committed results are in training/experiments)
+DEFAULT_OUT = Path("runs") / "experiments"
 JSBSIM_SUFFIX = "-jsbsim"
 NOT_RUN = "not run"
 HELD = {True: "held", False: "not held", None: NOT_RUN}
@@ -47,9 +48,24 @@ def load(folder: Path) -> dict[str, Any] | None:
     if not path.is_file():
         return None
     try:
-        return json.loads(path.read_text())
-    except ValueError as exc:
+        results = json.loads(path.read_text(encoding="utf-8"))
+    except (ValueError, UnicodeDecodeError) as exc:
         raise ConfigError(f"{path} is not valid JSON ({exc}); rerun its experiment to rewrite it") from None
+    check_shape(results, path)
+    return results
+
+
+def check_shape(results: Any, path: Path) -> None:
+    """Refuse a results file that is JSON but not an experiment's results: a mapping whose
+    ``claims`` and ``variants`` (where present) are lists of mappings."""
+    if not isinstance(results, dict):
+        raise ConfigError(f"{path}: expected an experiment's results (a JSON object), got {type(results).__name__}; "
+                          "rerun its experiment to rewrite it")
+    for key in ("claims", "variants"):
+        value = results.get(key)
+        if value is not None and not (isinstance(value, list) and all(isinstance(v, dict) for v in value)):
+            raise ConfigError(f"{path}: {key!r} must be a list of objects, got {str(value)[:60]!r}; rerun its "
+                              "experiment to rewrite it")
 
 
 def _claim(results: dict[str, Any] | None, paper: str) -> dict[str, Any] | None:

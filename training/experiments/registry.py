@@ -260,10 +260,29 @@ def on_jsbsim(data: Mapping[str, Any]) -> dict[str, Any]:
     return out
 
 
-def variant_dict(experiment: Experiment, variant: Variant, plant: str = "pointmass") -> dict[str, Any]:
+def scenario_env(scenario: str | None, plant: str = "pointmass") -> dict[str, Any]:
+    """The env options a named scenario (:mod:`thermalsoar.envs.scenarios`) adds to every
+    job: its atmosphere, and on the point mass the air-relative formulation (a physical
+    question is asked of physical equations); {} for None."""
+    if scenario is None:
+        return {}
+    from thermalsoar.envs.scenarios import scenario_options
+
+    env = scenario_options(scenario)
+    if check_plant(plant) == "pointmass":
+        env.update(dynamics="air", observed_velocity=None)
+    return env
+
+
+def variant_dict(experiment: Experiment, variant: Variant, plant: str = "pointmass",
+                 scenario: str | None = None) -> dict[str, Any]:
     """The variant's training config as a mapping, before any budget sizing; on JSBSim
-    through :func:`on_jsbsim` (a ConfigError where the experiment does not offer it)."""
+    through :func:`on_jsbsim` (a ConfigError where the experiment does not offer it); in a
+    named ``scenario`` with its env options over the variant's."""
     data = merge(experiment.base(), variant.overrides)
+    extra = scenario_env(scenario, plant)
+    if extra:
+        data = merge(data, {"env": extra})
     if check_plant(plant) == "pointmass":
         return data
     if experiment.jsbsim_training is not None:
@@ -330,9 +349,10 @@ def job_config(
     rate_scale: float = 1.0,
     plant: str = "pointmass",
     sim_s: float | None = None,
+    scenario: str | None = None,
 ) -> TrainConfig:
     """The validated config of one training job (a ConfigError names a bad override)."""
-    data = sized(variant_dict(experiment, variant, plant), budget_s, rate_scale, sim_s)
+    data = sized(variant_dict(experiment, variant, plant, scenario), budget_s, rate_scale, sim_s)
     data.update(name=f"{experiment.name}-{variant.name}-s{seed}", seed=int(seed))
     try:
         return from_dict(data)

@@ -216,8 +216,8 @@ def _policies(r: dict[str, Any], out: Path | None) -> list[str]:
     return lines
 
 
-def _committed(exp: str, jsbsim: bool) -> str:
-    return f"training/experiments/{exp}{'-jsbsim' if jsbsim else ''}"
+def _committed(exp: str, jsbsim: bool, scenario: str | None = None) -> str:
+    return f"training/experiments/{exp}{'-jsbsim' if jsbsim else ''}{f'-{scenario}' if scenario else ''}"
 
 
 def budget_flags(results: dict[str, Any]) -> str:
@@ -243,17 +243,19 @@ def readme(results: dict[str, Any], figures: list[Path], out: Path | None = None
     r = results
     exp = r["experiment"]
     jsbsim = r.get("plant") == "jsbsim"
-    folder = f"runs/experiments/{exp}{'-jsbsim' if jsbsim else ''}"
+    scenario = r.get("scenario")
+    folder = f"runs/experiments/{exp}{'-jsbsim' if jsbsim else ''}{f'-{scenario}' if scenario else ''}"
     lines = [
         f"# Experiment `{exp}`: {r['title']} (paper: {r['figure']})",
         "",
         r["summary"],
         "",
-        f"Reproduce into a new folder (rerunning it resumes, skipping finished jobs; `--out {_committed(exp, jsbsim)}` "
+        f"Reproduce into a new folder (rerunning it resumes, skipping finished jobs; `--out {_committed(exp, jsbsim, scenario)}` "
         "would add to the committed results):",
         "",
         f"    thermalsoar experiment {exp} --seeds {r['seeds']} {budget_flags(r)} "
-        f"--episodes {r['episodes']}" + (" --plant jsbsim" if jsbsim else "") + f" --out {folder}",
+        f"--episodes {r['episodes']}" + (" --plant jsbsim" if jsbsim else "")
+        + (f" --scenario {scenario}" if scenario else "") + f" --out {folder}",
         "",
     ]
     trains = any(v["training"] for v in r["variants"])

@@ -51,6 +51,8 @@ class Plan:
     sim_s: float | None = None
     #: expected simulated seconds per wall-clock second of one job (for the estimate)
     rate: float = math.inf
+    #: a named scenario (thermalsoar.envs.scenarios) every job trains and flies in, or None
+    scenario: str | None = None
     pending: list[dict[str, Any]] = field(default_factory=list)
     finished: list[dict[str, Any]] = field(default_factory=list)
 
@@ -88,6 +90,7 @@ def plan(
     curve_episodes: int = CURVE_EPISODES,
     plant: str = "pointmass",
     sim_s: float | None = None,
+    scenario: str | None = None,
 ) -> Plan:
     """The jobs of ``experiment`` with these settings; configs are validated here, before
     anything starts, so a bad override fails in the first second.
@@ -128,12 +131,13 @@ def plan(
         raise ConfigError(f"--budget-s must be a positive number of seconds, got {budget_s}")
     if sim_s is not None and not (sim_s > 0 and math.isfinite(sim_s)):
         raise ConfigError(f"--sim-s must be a positive number of simulated seconds, got {sim_s}")
-    p = Plan(experiment, out, seeds if experiment.trains else 1, None if budget_s is None else float(budget_s),
-             episodes, plant, None if sim_s is None else float(sim_s))
-    if experiment.trains and chosen:
-        from thermalsoar.training.experiments.registry import reference_rate, variant_dict
+    from thermalsoar.training.experiments.registry import reference_rate, scenario_env, variant_dict
 
-        p.rate = reference_rate(variant_dict(experiment, chosen[0], plant), rate_scale)
+    p = Plan(experiment, out, seeds if experiment.trains else 1, None if budget_s is None else float(budget_s),
+             episodes, plant, None if sim_s is None else float(sim_s), scenario=scenario)
+    extra_env = scenario_env(scenario, plant)  # also checks the name
+    if experiment.trains and chosen:
+        p.rate = reference_rate(variant_dict(experiment, chosen[0], plant, scenario), rate_scale)
     for variant in chosen:
         for seed in range(p.seeds):
             run = run_folder(out, variant.name, seed) if experiment.trains else out / "runs" / variant.name / "eval"
@@ -147,7 +151,8 @@ def plan(
                 "episodes": episodes,
                 "winds": list(experiment.winds),
                 "eval_seed": eval_seed,
-                "eval_env": dict(variant.eval_env),
+                # a training job's env (scenario included) comes from its config
+                "eval_env": dict(variant.eval_env) if experiment.trains else {**extra_env, **variant.eval_env},
                 "config": None,
                 "model": None,
                 "curve": {
@@ -161,7 +166,7 @@ def plan(
             }
             if experiment.trains:
                 job["config"] = job_config(experiment, variant, seed, p.budget_s, rate_scale, plant,
-                                           p.sim_s).to_dict()
+                                           p.sim_s, scenario).to_dict()
             else:
                 job["model"] = str(Path(model or experiment.model).resolve())
             if (run / RESULT_NAME).is_file():
@@ -279,6 +284,7 @@ def run(
     meta = {
         "budget_s": p.budget_s,
         "sim_s": p.sim_s,
+        "scenario": p.scenario,
         "seeds": p.seeds,
         "episodes": p.episodes,
         "plant": p.plant,

@@ -278,7 +278,9 @@ def _handler(args: argparse.Namespace) -> int:
 
     if args.workers is not None and args.workers < 1:
         raise ConfigError(f"--workers must be >= 1, got {args.workers}")
-    default = Path("training") / "experiments" / "sweeps" / f"{Path(args.config).stem}-{Path(args.space).stem}"
+    if args.seed < 0:
+        raise ConfigError(f"--seed must be an integer >= 0 (the sampling seed), got {args.seed}")
+    default = Path("runs") / "sweeps" / f"{Path(args.config).stem}-{Path(args.space).stem}"
     s = plan(
         args.config,
         args.space,
@@ -332,7 +334,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     p.add_argument("--metric", choices=tuple(METRICS), default="eta", help="what ranks the trials (default eta)")
     p.add_argument("--seed", type=int, default=0, help="the sampling seed (default 0)")
-    p.add_argument("--out", help="output folder (default training/experiments/sweeps/CONFIG-SPACE)")
+    p.add_argument("--out", help="output folder (default runs/sweeps/CONFIG-SPACE; the committed sweeps are in "
+                   "training/experiments/sweeps)")
     from thermalsoar.training.experiments import runner
 
     runner.add_run_arguments(p, "trials", CURVE_POINTS, CURVE_EPISODES)

@@ -213,11 +213,13 @@ class EnvConfig:
     start_heading_deg: tuple[float, float] = (0.0, 360.0)
     in_thermal_m: float = 80.0
     #: point-mass integration: fixed RK4 steps of pointmass_step_s (pointmass_tolerance
-    #: None) or adaptive Dormand-Prince 5(4) steps at this error tolerance (the default:
-    #: 1e-5 flies the published simulator's flights to under 0.1 m over 120 s, closer than
-    #: RK4 at 0.1 s, in about half the derivative evaluations; tests/envs/test_paper_formulation.py)
+    #: None) or adaptive Dormand-Prince 5(4) steps at this error tolerance. "auto" (the
+    #: default): 1e-5 for "paper", which flies the published simulator's flights to under
+    #: 0.1 m over 120 s (RK4 at 0.1 s: 0.5 m) with the batched env's integration 1.9x faster
+    #: (tests/envs/test_paper_formulation.py, scripts/bench_pointmass.py); RK4 for "air",
+    #: whose cheaper equations RK4 integrates faster (adaptive: 25 % slower, measured)
     pointmass_step_s: float = 0.1
-    pointmass_tolerance: float | None = 1e-5
+    pointmass_tolerance: float | str | None = "auto"
     plant_options: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -289,7 +291,12 @@ class EnvConfig:
         _number("start_alpha_deg", self.start_alpha_deg, -self.alpha_limit_deg, self.alpha_limit_deg)
         _number("in_thermal_m", self.in_thermal_m, 0.0, 1e4, low_open=True)
         _number("pointmass_step_s", self.pointmass_step_s, 1e-4, 1.0)
+        if self.pointmass_tolerance == "auto":
+            object.__setattr__(self, "pointmass_tolerance", 1e-5 if self.dynamics == "paper" else None)
         if self.pointmass_tolerance is not None:
+            if isinstance(self.pointmass_tolerance, str):
+                raise ConfigError(f"pointmass_tolerance must be 'auto', None or a number in [1e-12, 1e-2], "
+                                  f"got {self.pointmass_tolerance!r}")
             _number("pointmass_tolerance", self.pointmass_tolerance, 1e-12, 1e-2)
         if not isinstance(self.sensor_noise_std, dict):
             raise ConfigError(f"sensor_noise_std must be a mapping variable -> std, got {self.sensor_noise_std!r}")
@@ -363,6 +370,7 @@ class EnvConfig:
                 changes.setdefault("dynamics", "air")
         if changes.get("dynamics", self.dynamics) != self.dynamics:
             changes.setdefault("observed_velocity", None)
+            changes.setdefault("pointmass_tolerance", "auto")
         return dataclasses.replace(self, **changes)
 
     def differences(self, other: EnvConfig) -> dict[str, tuple[Any, Any]]:

@@ -240,8 +240,10 @@ def dopri_step(dyn, x, t, h, k1, cmd, coef, gp, th, lean, u_ref, atm, tol):
     """One Dormand-Prince 5(4) step of the state from (t, x) with x's derivative ``k1``.
 
     Returns (new state, its derivative, error norm): the error is the RMS over the six
-    components of the embedded estimate scaled by ``tol * (1 + max(|x|, |x_new|))`` (one
-    tolerance as both relative and absolute), so a step is good when it is <= 1.
+    components of the embedded estimate scaled by ``tol * (1 + max(|x|, |x_new|))`` for
+    position and speed (one tolerance as both relative and absolute) and by ``tol`` for
+    the two angles (absolute: gamma and chi are unwrapped, and a circling glider's chi
+    grows by tens of radians), so a step is good when it is <= 1.
     """
     k2 = derivatives(dyn, _comb(x, h, _A21, k1, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1), t + _C2 * h,
                      cmd, coef, gp, th, lean, u_ref, atm)
@@ -258,7 +260,7 @@ def dopri_step(dyn, x, t, h, k1, cmd, coef, gp, th, lean, u_ref, atm, tol):
     acc = 0.0
     for j in range(6):
         e = h * (_E1 * k1[j] + _E3 * k3[j] + _E4 * k4[j] + _E5 * k5[j] + _E6 * k6[j] + _E7 * k7[j])
-        scale = tol * (1.0 + max(abs(x[j]), abs(xn[j])))
+        scale = tol if j >= 4 else tol * (1.0 + max(abs(x[j]), abs(xn[j])))
         acc += (e / scale) ** 2
     return xn, k7, math.sqrt(acc / 6.0)
 

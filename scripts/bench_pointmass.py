@@ -2,7 +2,8 @@
 
     python scripts/bench_pointmass.py [--seconds 10] [--n-envs 1024]
 
-Runs the nominal configuration (54-value observation, RK4 at 0.1 s) with pre-drawn
+Runs the nominal configuration (54-value observation, the env's default integration: adaptive
+Dormand-Prince at 1e-5 for the "paper" formulation) with pre-drawn
 random actions, resetting at episode ends, pinned to one CPU core, and prints the rate
 of the single env (``ThermalSoaringEnv``, random and held actions) and of the batched env
 (``PointMassVecEnv``, N envs stepped as arrays, SB3 auto-resets) measured in the same run,

@@ -244,4 +244,4 @@ def test_restating_the_plant_keeps_the_glider_and_formulation():
     assert nominal.replace(plant="jsbsim").glider == "vulture"  # the only JSBSim glider
     assert cfg.replace(dynamics="paper").observed_velocity == "ground"
     assert cfg.differences(nominal) == {"glider": ("nominal", "vulture"), "dynamics": ("paper", "air"),
-                                        "observed_velocity": ("ground", "air")}
+                                        "observed_velocity": ("ground", "air"), "pointmass_tolerance": (1e-5, None)}

@@ -13,6 +13,7 @@ from thermalsoar.envs.controllers import circling_controller
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.scenarios import scenario_options
 from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+from thermalsoar.training.episodes import run_episode
 
 
 def test_the_windy_plume_leans_downwind_from_a_ground_source():
@@ -40,14 +41,9 @@ def test_a_constant_circle_stays_in_the_plume_at_u0_and_leaves_it_at_u4(plant):
     final = {}
     for wind in (0.0, 4.0):
         lean_n = 500.0 * wind / (MOUNTAIN_UPDRAFT_FACTOR * 5.0)
-        obs, info = env.reset(seed=0, options={"wind_mps": wind, "start": {
-            "north_m": lean_n + 30.0, "east_m": 0.0, "heading_rad": math.pi / 2}})
-        done = False
-        while not done:
-            obs, _, terminated, truncated, info = env.step(controller(obs, info))
-            done = terminated or truncated
-        final[wind] = (info["distance_to_centre_m"], float(env.atmosphere.thermal_radius_m(info["height_m"])),
-                       info["episode_summary"])
+        start = {"north_m": lean_n + 30.0, "east_m": 0.0, "heading_rad": math.pi / 2}
+        summary, tr = run_episode(env, controller, 0, {"wind_mps": wind, "start": start})
+        final[wind] = (tr["distance_m"][-1], float(env.atmosphere.thermal_radius_m(tr["height_m"][-1])), summary)
     d0, r0, s0 = final[0.0]
     d4, r4, s4 = final[4.0]
     assert d0 < r0 and s0["mean_climb_mps"] > 0.2

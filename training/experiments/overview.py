@@ -34,6 +34,11 @@ INTRO = (
     "on the JSBSim glider, or an evaluation-only experiment flown with a shipped JSBSim agent); the README at "
     "the top of the project tells how to run them. This page "
     "is generated from their `results.json` files by `thermalsoar experiment --overview`.",
+    "",
+    "**Version:** the results below were measured with version 0.1.0, before the \"paper\" formulation became "
+    "the published simulator (no 1/cos(gamma) in dchi/dt, flying on through loops, the movement-error ending) "
+    "and before early endings scored as the aircraft lost (CHANGELOG.md, 0.2.0), on wall-clock budgets of "
+    "240 s (2-3e6 simulated s) per job. Rerun an experiment with `--sim-s` to replace its rows.",
 )
 OUTRO = (
     "Rerun with more seeds and budget (`--seeds 5 --sim-s 4e6`, simulated seconds per job, or a Ray cluster via "

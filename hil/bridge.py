@@ -13,8 +13,18 @@ forced (ArduPlane reads a forced yaw as rudder). The bank is the Euler roll for 
 policy trained on JSBSim and the wind-axis bank for a point-mass one, as each was
 trained.
 
+At connect the bridge reads the vehicle's attitude limits (ArduPlane's ROLL_LIMIT_DEG,
+PTCH_LIM_MAX_DEG, PTCH_LIM_MIN_DEG; :mod:`thermalsoar.hil.connect`) and plans every
+target within them as ArduPlane applies them (:func:`thermalsoar.hil.limits.plan_target`):
+a policy asking for more flies the nearest target the vehicle accepts, the decision log
+states the AoA range still commandable at that bank and flight path, the first such
+decision is warned about and all are counted. Nothing beyond the limits is sent.
+
 The telemetry rates are watched (:class:`~thermalsoar.hil.streams.StreamWatch`): when
-another ground station turns them down, the bridge asks again and logs it.
+another ground station turns them down, the bridge asks again and logs it. For the
+operator (:mod:`thermalsoar.hil.status`): a status line every ``status_interval_s``,
+waiting reported only after the start-up grace, a warning for a time scale that is not
+the vehicle's, and one line when a vehicle silent for ``vehicle_gone_s`` ends the session.
 
 Failsafes stop the commands at once; the autopilot then falls back by itself:
 
@@ -34,85 +44,28 @@ from __future__ import annotations
 import logging
 import math
 import time
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from thermalsoar.envs.actions import CommandIntegrator
-from thermalsoar.envs.attitude import attitude_target
 from thermalsoar.envs.config import EnvConfig
-from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.observation import ObservationBuilder, SensorSample
 from thermalsoar.hil.ardupilot import GUIDED, mode_name
+from thermalsoar.hil.bridge_config import BridgeOptions, BridgeSummary
+from thermalsoar.hil.connect import VehicleLimits, connect_vehicle
 from thermalsoar.hil.flightlog import DecisionLog
+from thermalsoar.hil.limits import PlannedTarget, plan_target
 from thermalsoar.hil.link import VehicleLink
 from thermalsoar.hil.policy import Policy, check_measurable
 from thermalsoar.hil.sensor_info import SensorInfo
+from thermalsoar.hil.status import ClockWatch, OperatorStatus
 from thermalsoar.hil.streams import StreamWatch
 from thermalsoar.hil.telemetry import TELEMETRY_MESSAGES, TelemetryCache
 
+__all__ = ["Bridge", "BridgeOptions", "BridgeSummary"]
+
 log = logging.getLogger(__name__)
-
-
-@dataclass
-class BridgeOptions:
-    """How the bridge runs; defaults suit a real aircraft."""
-
-    command_rate_hz: float = 10.0
-    telemetry_rate_hz: float = 10.0
-    allow_mode_switch: bool = False
-    duration_s: float | None = None  # vehicle seconds from the first telemetry; None = forever
-    time_scale: float = 1.0
-    telemetry_timeout_s: float = 2.0
-    heartbeat_timeout_s: float = 3.0
-    connect_timeout_s: float = 30.0
-    target_system: int | None = None
-    climb_source: str = "vfr_hud"
-    stream_window_s: float = 2.0  # vehicle seconds the telemetry rate is measured over
-
-    def __post_init__(self) -> None:
-        if not (math.isfinite(self.command_rate_hz) and self.command_rate_hz >= 5.0):
-            raise ConfigError(
-                f"command rate must be >= 5 Hz (ArduPlane drops axes after 3 s), got {self.command_rate_hz}"
-            )
-        if not (math.isfinite(self.telemetry_rate_hz) and 1.0 <= self.telemetry_rate_hz <= 100.0):
-            raise ConfigError(f"telemetry rate must be in [1, 100] Hz, got {self.telemetry_rate_hz}")
-        if not (math.isfinite(self.time_scale) and 0.01 <= self.time_scale <= 1000.0):
-            raise ConfigError(f"time scale must be in [0.01, 1000], got {self.time_scale}")
-        if self.duration_s is not None and not (self.duration_s > 0 and math.isfinite(self.duration_s)):
-            raise ConfigError(f"duration must be > 0 s, got {self.duration_s}")
-        if not (math.isfinite(self.stream_window_s) and 0.5 <= self.stream_window_s <= 60.0):
-            raise ConfigError(f"stream window must be in [0.5, 60] s, got {self.stream_window_s}")
-
-
-@dataclass
-class BridgeSummary:
-    """What a session did, for the CLI's last line and for the benchmark."""
-
-    decisions: int = 0
-    commands_sent: int = 0
-    commanding_wall_s: float = 0.0
-    commanding_vehicle_s: float = 0.0
-    failsafes: list[tuple[float, str]] = field(default_factory=list)
-    latencies_ms: list[float] = field(default_factory=list)
-    stream_method: str = ""
-    first_height_m: float = math.nan
-    last_height_m: float = math.nan
-    first_vehicle_time_s: float = math.nan
-    last_vehicle_time_s: float = math.nan
-    ignored_messages: int = 0
-    stream_requests: list[tuple[float, str]] = field(default_factory=list)  # re-requests (vehicle time, why)
-
-    @property
-    def command_rate_hz(self) -> float:
-        """SET_ATTITUDE_TARGET per second of vehicle time while commanding."""
-        t = self.commanding_vehicle_s
-        return self.commands_sent / t if t > 0 else math.nan
-
-    @property
-    def mean_latency_ms(self) -> float:
-        return float(np.mean(self.latencies_ms)) if self.latencies_ms else math.nan
 
 
 class Bridge:
@@ -142,10 +95,18 @@ class Bridge:
         self.streams = StreamWatch(self.options.telemetry_rate_hz, TELEMETRY_MESSAGES, self.options.time_scale,
                                    self.options.stream_window_s)
         self.summary = BridgeSummary()
+        self.vehicle_limits = VehicleLimits()
+        self.planned: PlannedTarget | None = None  # the last target sent
+        self.status = OperatorStatus(self.options.status_interval_s)
+        self.clock = ClockWatch(self.options.time_scale)
         self.mode: int | None = None
         self.commanding = False
         self._reasons: list[str] = ["starting"]
         self._last_heartbeat = -math.inf
+        self._last_message = -math.inf  # anything at all from the vehicle
+        self._grace_until = math.inf  # start-up: waiting is not reported before this (wall clock)
+        self._waiting_told = False
+        self._clip_warned = False
         self._step = 0
         self._need_reset = True
         self._next_decision_vt = -math.inf
@@ -192,6 +153,9 @@ class Bridge:
 
     def _set_health(self, reasons: list[str], now: float) -> None:
         if reasons == self._reasons:
+            if reasons and not self._waiting_told and now >= self._grace_until:  # still waiting after the start-up
+                log.info("not commanding: %s", "; ".join(reasons))
+                self._waiting_told = True
             return
         vt = self.telemetry.vehicle_time_s
         mode = mode_name(self.mode) if self.mode is not None else ""
@@ -202,13 +166,18 @@ class Bridge:
                 log.warning("failsafe: commands stopped: %s", text)
                 self.summary.failsafes.append((vt, text))
                 self._stop_commanding(now)
-            else:
+                self._waiting_told = True  # the failsafe line said why; the status line goes on saying it
+            elif not self._waiting_told and now >= self._grace_until:
                 log.info("not commanding: %s", text)
+                self._waiting_told = True
+            else:  # at start-up (normal for a moment) or a change while waiting: the status line has it
+                log.debug("not commanding: %s", text)
             if self.decision_log is not None:
                 self.decision_log.event(kind=kind, mono_s=now, vehicle_time_s=vt, mode=mode,
                                         healthy=False, reason=text)
         else:
             log.info("healthy: commanding")
+            self._waiting_told = False
             if self.decision_log is not None:
                 self.decision_log.event(kind="resume", mono_s=now, vehicle_time_s=vt, mode=mode,
                                         healthy=True, reason="")
@@ -240,9 +209,10 @@ class Bridge:
     # -- messages -------------------------------------------------------------------------
     def _handle(self, msg: Any, now: float) -> None:
         name = msg.get_type()
+        self._last_message = max(self._last_message, now)  # (a message kept while connecting may be older)
         if name == "HEARTBEAT":
             if msg.get_srcComponent() == self.link.target_component and self.link.is_fixed_wing_ardupilot(msg):
-                self._last_heartbeat = now
+                self._last_heartbeat = max(self._last_heartbeat, now)
                 if msg.custom_mode != self.mode and self.mode is not None:
                     log.info("vehicle mode %s -> %s", mode_name(self.mode), mode_name(msg.custom_mode))
                 self.mode = int(msg.custom_mode)
@@ -250,6 +220,9 @@ class Bridge:
             self.telemetry.update(msg, now)
             if math.isnan(self.summary.first_vehicle_time_s):
                 self.summary.first_vehicle_time_s = self.telemetry.vehicle_time_s
+        elif name == "PARAM_VALUE" and self.vehicle_limits.on_param_value(msg):
+            self.summary.limits = self.vehicle_limits.limits
+            self._note("limits", now, f"vehicle limits changed: {self.vehicle_limits.limits.describe()}")
 
     # -- control ---------------------------------------------------------------------------
     def _decide(self, now: float) -> None:
@@ -267,7 +240,7 @@ class Bridge:
             self._set_health(self.health(now), now)
             return
         self._need_reset = False
-        roll, pitch, gamma = self._send(now, restart=True)
+        planned, gamma = self._send(now, restart=True)
         sent = time.monotonic()
         latency_ms = (sent - tel.newest_arrival_s()) * 1000.0
         self.summary.latencies_ms.append(latency_ms)
@@ -276,31 +249,41 @@ class Bridge:
         if math.isnan(self.summary.first_height_m):
             self.summary.first_height_m = height
         self.summary.last_height_m = height
+        if planned.clipped:
+            self.summary.clipped_decisions += 1
+            if not self._clip_warned:
+                self._clip_warned = True
+                log.warning("%s", planned.explain(cmd[0], cmd[1], self.vehicle_limits.limits))
         if self.decision_log is not None:
             self.decision_log.decision(
                 mono_s=now, vehicle_time_s=tel.vehicle_time_s, mode=mode_name(self.mode or 0), step=self._step,
                 obs_reset=reset, sample=sample, height_m=height, gamma_rad=gamma, prev_commands=prev,
-                action=action, commands=cmd, roll_target_rad=roll, pitch_target_rad=pitch, latency_ms=latency_ms,
-                observation=obs,
+                action=action, commands=cmd, planned=planned, latency_ms=latency_ms, observation=obs,
             )
         self._step += 1
 
-    def _send(self, now: float, restart: bool = False) -> tuple[float, float, float]:
-        """One SET_ATTITUDE_TARGET from the held commands on the current air path;
-        returns (roll, pitch, gamma_a)."""
-        gamma = self.telemetry.flight_path_rad()
-        roll, pitch = attitude_target(self.commands.bank_rad, self.commands.alpha_rad, gamma, self.bank_axis,
-                                      roll_now_rad=self.telemetry.roll_rad())
-        self.link.send_attitude_target(roll, pitch)
+    def _send(self, now: float, restart: bool = False) -> tuple[PlannedTarget, float]:
+        """One SET_ATTITUDE_TARGET from the held commands on the current air path, within
+        the vehicle's limits at the attitude measured now; returns (the target, gamma_a)."""
+        tel = self.telemetry
+        gamma = tel.flight_path_rad()
+        planned = plan_target(self.commands.bank_rad, self.commands.alpha_rad, gamma, self.bank_axis,
+                              tel.roll_rad(), tel.pitch_rad(), self.vehicle_limits.limits,
+                              self.options.limit_margin_rad)
+        self.link.send_attitude_target(planned.roll_rad, planned.pitch_rad)
+        self.planned = planned
         self.summary.commands_sent += 1
+        self.summary.clipped_commands += int(planned.clipped)
         period = self._scaled(1.0 / self.options.command_rate_hz)
         # keep a steady phase; after a decision (or a stall) restart it from now
         restart = restart or now - self._next_send > period
         self._next_send = now + period if restart else self._next_send + period
-        return roll, pitch, gamma
+        return planned, gamma
 
     def _watch_streams(self, now: float) -> None:
         """Re-assert the telemetry rates when another station turned them down; log it."""
+        if now - self._last_heartbeat > self._scaled(self.options.heartbeat_timeout_s):
+            return  # the vehicle is silent: a request would go nowhere (the failsafe has it)
         event = self.streams.check(self.telemetry, now)
         if event is None:
             return
@@ -321,23 +304,54 @@ class Bridge:
         """Ask :meth:`run` to return after the current iteration (e.g. from a signal)."""
         self._stop = True
 
-    def run(self) -> BridgeSummary:
-        """Connect, engage and fly until ``duration_s`` of vehicle time (or :meth:`stop`)."""
-        opt = self.options
-        hb = self.link.wait_vehicle(opt.connect_timeout_s, opt.target_system)
-        start = time.monotonic()
-        self._last_heartbeat = start
-        self.mode = int(hb.custom_mode)
-        self.summary.stream_method = self.link.request_streams(opt.telemetry_rate_hz, TELEMETRY_MESSAGES)
-        log.info("telemetry requested at %g Hz via %s", opt.telemetry_rate_hz, self.summary.stream_method)
+    def _note(self, kind: str, now: float, text: str, warning: bool = False) -> None:
+        """A line for the operator and an event row for the log."""
+        (log.warning if warning else log.info)("%s", text)
+        if self.decision_log is not None:
+            self.decision_log.event(kind=kind, mono_s=now, vehicle_time_s=self.telemetry.vehicle_time_s,
+                                    mode=mode_name(self.mode) if self.mode is not None else "",
+                                    healthy=not warning, reason=text)
+
+    def _connect(self) -> float:
+        """Find the vehicle, learn its limits and speed-up, ask for telemetry and GUIDED
+        (:func:`~thermalsoar.hil.connect.connect_vehicle`); returns the wall time connected."""
+        self.mode, start = connect_vehicle(self.link, self.options, self.vehicle_limits, self.summary, self._note)
+        self._last_heartbeat = self._last_message = start
         self.streams.requested(time.monotonic())
-        if self.mode != GUIDED:
-            if opt.allow_mode_switch:
-                accepted = self.link.set_mode(GUIDED)
-                log.info("asked for GUIDED (%s)", "accepted" if accepted else "sent SET_MODE, waiting")
-            else:
-                log.warning("vehicle in %s: waiting for GUIDED (pass --allow-mode-switch to switch it)",
-                            mode_name(self.mode))
+        self._grace_until = time.monotonic() + self.options.startup_grace_s
+        return start
+
+    def _operator(self, now: float) -> None:
+        """The status line when due, and the clock check."""
+        vt = self.telemetry.vehicle_time_s
+        # the clock is measured from the end of the start-up, when the telemetry flows as asked
+        if now >= self._grace_until and (text := self.clock.update(now, vt)) is not None:
+            self.summary.time_scale_warnings.append(text)
+            self._note("time_scale", now, text, warning=True)
+        if not self.status.due(now):
+            return
+        tel, nan = self.telemetry, math.nan
+        try:
+            flown = self._sample()
+            height, climb, flown_rad = tel.height_m(), tel.climb_mps(), (flown.bank_rad, flown.alpha_rad)
+        except (KeyError, ValueError):
+            height, climb, flown_rad = nan, nan, (nan, nan)
+        commanded = (self.commands.bank_rad, self.commands.alpha_rad) if self.commanding else (nan, nan)
+        rates = self.streams.rates(tel, now)
+        log.info("%s", self.status.line(
+            vehicle_time_s=vt, mode=mode_name(self.mode) if self.mode is not None else "-", reasons=self._reasons,
+            height_m=height, climb_mps=climb, commanded_rad=commanded, flown_rad=flown_rad,
+            alpha_max_rad=self.planned.alpha_max_rad if self.planned is not None and self.commanding else nan,
+            telemetry_hz=min(rates.values()) if rates else nan, commands_sent=self.summary.commands_sent,
+            failsafes=len(self.summary.failsafes), clipped_decisions=self.summary.clipped_decisions,
+            decisions=self.summary.decisions,
+        ))
+
+    def run(self) -> BridgeSummary:
+        """Connect, engage and fly until ``duration_s`` of vehicle time, :meth:`stop`, or
+        the vehicle going silent for ``vehicle_gone_s``."""
+        opt = self.options
+        start = self._connect()
         # a bound on the whole session even if the vehicle clock stalls
         wall_limit = None if opt.duration_s is None else start + self._scaled(2.0 * opt.duration_s) + 10.0
         decision_s = self.config.decision_s
@@ -346,7 +360,7 @@ class Bridge:
                 now = time.monotonic()
                 wait = 0.02 if not self.commanding else max(0.0, min(0.02, self._next_send - now))
                 for msg in self.link.poll(wait):
-                    self._handle(msg, time.monotonic())
+                    self._handle(msg, getattr(msg, "arrival_s", time.monotonic()))
                 now = time.monotonic()
                 self.link.heartbeat_tick()
                 self._watch_streams(now)
@@ -366,11 +380,18 @@ class Bridge:
                         self._send(now)
                 if not math.isnan(vt):
                     self.summary.last_vehicle_time_s = vt
+                self._operator(now)
                 first = self.summary.first_vehicle_time_s
                 if opt.duration_s is not None and not math.isnan(first) and vt - first >= opt.duration_s:
+                    self.summary.stop_reason = "duration reached"
+                    break
+                if now - self._last_message > self._scaled(opt.vehicle_gone_s):
+                    self.summary.stop_reason = f"vehicle gone: nothing heard for {opt.vehicle_gone_s:g} s"
+                    self._note("stop", now, f"stopping: {self.summary.stop_reason}", warning=True)
                     break
                 if wall_limit is not None and now > wall_limit:
-                    log.warning("stopping: the vehicle clock did not reach the duration in time")
+                    self.summary.stop_reason = "the vehicle clock did not reach the duration in time"
+                    log.warning("stopping: %s", self.summary.stop_reason)
                     break
         finally:
             self._stop_commanding(time.monotonic())

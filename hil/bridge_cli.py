@@ -50,6 +50,10 @@ def add_bridge_arguments(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--connect-timeout-s", type=float, default=30.0, help="give up without a heartbeat after this")
     g.add_argument("--climb-source", choices=("vfr_hud", "gps"), default="vfr_hud",
                    help="climb rate from VFR_HUD.climb or -GLOBAL_POSITION_INT.vz")
+    g.add_argument("--status-interval-s", type=float, default=5.0,
+                   help="wall seconds between the operator's status lines (0: none)")
+    g.add_argument("--vehicle-gone-s", type=float, default=10.0,
+                   help="stop (exit status 3) after this much vehicle time without a message from the vehicle")
     g.add_argument("--env-config", default=None,
                    help="run config (JSON/YAML) with the env options, if not beside the model")
 
@@ -58,6 +62,7 @@ def run_bridge(args: argparse.Namespace) -> int:
     """Fly ``args.agent`` on ``args.connect`` until the duration or Ctrl-C; 0 on success."""
     from thermalsoar.envs.errors import ConfigError
     from thermalsoar.hil.bridge import Bridge, BridgeOptions
+    from thermalsoar.hil.bridge_config import EXIT_VEHICLE_GONE
     from thermalsoar.hil.flightlog import DecisionLog
     from thermalsoar.hil.link import VehicleLink
     from thermalsoar.hil.policy import load_policy
@@ -73,7 +78,8 @@ def run_bridge(args: argparse.Namespace) -> int:
             command_rate_hz=args.command_rate_hz, telemetry_rate_hz=args.telemetry_rate_hz,
             allow_mode_switch=args.allow_mode_switch, duration_s=args.duration_s, time_scale=args.time_scale,
             connect_timeout_s=args.connect_timeout_s, target_system=args.target_system,
-            climb_source=args.climb_source,
+            climb_source=args.climb_source, status_interval_s=args.status_interval_s,
+            vehicle_gone_s=args.vehicle_gone_s,
         )
         link_args = dict(source_system=args.source_system, source_component=args.source_component)
         stamp = time.strftime("%Y%m%d-%H%M%S")
@@ -96,12 +102,14 @@ def run_bridge(args: argparse.Namespace) -> int:
         decisions.close()
     log.info(
         "%d decisions, %d commands (%.1f Hz vehicle time), mean latency %.2f ms, %d failsafes, "
-        "height %.1f -> %.1f m, %d foreign messages ignored, telemetry rates re-requested %d times",
+        "height %.1f -> %.1f m, %d foreign messages ignored, telemetry rates re-requested %d times, "
+        "%d decisions (%d commands) clipped to the vehicle's limits%s",
         summary.decisions, summary.commands_sent, summary.command_rate_hz, summary.mean_latency_ms,
         len(summary.failsafes), summary.first_height_m, summary.last_height_m, summary.ignored_messages,
-        len(summary.stream_requests),
+        len(summary.stream_requests), summary.clipped_decisions, summary.clipped_commands,
+        f" ({summary.limits.describe()})" if summary.limits is not None else "",
     )
-    return 0
+    return EXIT_VEHICLE_GONE if summary.vehicle_gone else 0
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -3,8 +3,14 @@
 Each decision row holds everything needed to check the bridge offline against the
 env: the sensor sample the observation was built from, whether the observation memory
 was reset at that row, the observation itself, the commands held before the decision
-(the scripted controllers read them), the action and the new commands. Health rows
-(``kind`` = "failsafe", "resume", "waiting" or "streams") carry the reason. Every row is
+(the scripted controllers read them), the action and the new commands, and the Euler
+target sent: ``roll_target_rad``/``pitch_target_rad`` within the vehicle's limits,
+``wanted_*`` what the commands asked for before them, ``clipped`` whether they differ,
+``roll_limit_rad`` the roll limit planned to, ``alpha_min_rad``/``alpha_max_rad`` the
+AoA range the pitch limits leave at that roll and flight path, and ``roll_now_rad``/
+``pitch_now_rad`` the Euler attitude measured then (ATTITUDE). Other rows (``kind`` =
+"failsafe", "resume", "waiting", "streams", "limits", "time_scale", "stop") carry the
+reason. Every row is
 flushed as it is written, so a bridge killed outright (SIGKILL, power loss of the
 companion) leaves every decision it made on disk. The raw MAVLink traffic goes to a
 .tlog beside it (see :class:`thermalsoar.hil.mav.TlogWriter`).
@@ -21,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from thermalsoar.envs.observation import SensorSample
+from thermalsoar.hil.limits import PlannedTarget
 
 SAMPLE_FIELDS = (
     "airspeed_mps", "climb_mps", "bank_rad", "alpha_rad", "heading_rad", "wind_north_mps", "wind_east_mps",
@@ -30,7 +37,11 @@ _HEAD = (
     *SAMPLE_FIELDS, "height_m", "gamma_rad",
     "prev_bank_rad", "prev_alpha_rad", "prev_sideslip_rad",
 )
-_TAIL = ("cmd_bank_rad", "cmd_alpha_rad", "cmd_sideslip_rad", "roll_target_rad", "pitch_target_rad", "latency_ms")
+_TAIL = (
+    "cmd_bank_rad", "cmd_alpha_rad", "cmd_sideslip_rad", "roll_target_rad", "pitch_target_rad", "latency_ms",
+    "wanted_roll_rad", "wanted_pitch_rad", "roll_limit_rad", "alpha_min_rad", "alpha_max_rad", "clipped",
+    "roll_now_rad", "pitch_now_rad",
+)
 
 
 class DecisionLog:
@@ -61,19 +72,29 @@ class DecisionLog:
         prev_commands: tuple[float, float, float],
         action: np.ndarray,
         commands: tuple[float, float, float],
-        roll_target_rad: float,
-        pitch_target_rad: float,
         latency_ms: float,
         observation: np.ndarray,
+        planned: PlannedTarget | None = None,
+        roll_target_rad: float = math.nan,
+        pitch_target_rad: float = math.nan,
     ) -> None:
+        """One decision row; the target is ``planned`` (or, without the limits' view,
+        ``roll_target_rad``/``pitch_target_rad``)."""
+        clipped = planned is not None and planned.clipped
+        if planned is None:
+            planned = PlannedTarget(roll_target_rad, pitch_target_rad, roll_target_rad, pitch_target_rad,
+                                    math.nan, math.nan, math.nan)
         row: dict[str, Any] = {
             "kind": "decision", "wall_time_s": f"{time.time():.6f}", "mono_s": f"{mono_s:.6f}",
             "vehicle_time_s": vehicle_time_s, "mode": mode, "healthy": 1, "reason": "", "step": step,
             "obs_reset": int(obs_reset), "height_m": height_m, "gamma_rad": gamma_rad,
             "prev_bank_rad": prev_commands[0], "prev_alpha_rad": prev_commands[1],
             "prev_sideslip_rad": prev_commands[2], "cmd_bank_rad": commands[0], "cmd_alpha_rad": commands[1],
-            "cmd_sideslip_rad": commands[2], "roll_target_rad": roll_target_rad, "pitch_target_rad": pitch_target_rad,
-            "latency_ms": f"{latency_ms:.3f}",
+            "cmd_sideslip_rad": commands[2], "roll_target_rad": planned.roll_rad, "pitch_target_rad": planned.pitch_rad,
+            "latency_ms": f"{latency_ms:.3f}", "wanted_roll_rad": planned.wanted_roll_rad,
+            "wanted_pitch_rad": planned.wanted_pitch_rad, "roll_limit_rad": planned.roll_limit_rad,
+            "alpha_min_rad": planned.alpha_min_rad, "alpha_max_rad": planned.alpha_max_rad,
+            "clipped": int(clipped), "roll_now_rad": planned.roll_now_rad, "pitch_now_rad": planned.pitch_now_rad,
         }
         for name in SAMPLE_FIELDS:
             row[name] = repr(float(getattr(sample, name)))
@@ -125,8 +146,10 @@ def decision_arrays(rows: list[dict[str, Any]]) -> dict[str, np.ndarray]:
         "obs_reset": np.array([bool(r["obs_reset"]) for r in dec]),
     }
     for name in (*SAMPLE_FIELDS, "vehicle_time_s", "height_m", "latency_ms", "mono_s",
-                 "cmd_bank_rad", "cmd_alpha_rad"):
-        out[name] = np.array([r[name] for r in dec], dtype=float)
+                 "cmd_bank_rad", "cmd_alpha_rad", "roll_target_rad", "pitch_target_rad", "wanted_roll_rad",
+                 "wanted_pitch_rad", "roll_limit_rad", "alpha_min_rad", "alpha_max_rad", "clipped", "roll_now_rad",
+                 "pitch_now_rad"):
+        out[name] = np.array([r.get(name, math.nan) for r in dec], dtype=float)  # older logs lack some
     return out
 
 

@@ -81,8 +81,11 @@ class VehicleLink:
         return self._receive(timeout_s)
 
     def _receive(self, timeout_s: float) -> list[Any]:
+        """Messages now on the socket; each is stamped with its arrival on the monotonic
+        clock (``arrival_s``), which stays true while it waits in the pending queue."""
         out = []
         for msg in drain(self.conn, timeout_s):
+            msg.arrival_s = time.monotonic()
             if self.tlog is not None:
                 self.tlog.write(msg)
             if self.target_system is not None and msg.get_srcSystem() != self.target_system:
@@ -152,17 +155,50 @@ class VehicleLink:
     def command_long(self, command: int, params: list[float], timeout_s: float = _ACK_TIMEOUT_S) -> int | None:
         """Send a COMMAND_LONG and wait for its COMMAND_ACK; returns the result or None.
 
-        Other messages that arrive meanwhile are kept for the next :meth:`poll`.
+        Every other message that arrives meanwhile, also those that come in the same
+        batch after the ack, is kept for the next :meth:`poll` (dropping those left the
+        bridge's first decision on telemetry up to a second old in vehicle time).
         """
         p = [float(x) for x in params] + [0.0] * (7 - len(params))
         self.conn.mav.command_long_send(self._target(), self.target_component, command, 0, *p[:7])
         deadline = time.monotonic() + timeout_s
-        while (now := time.monotonic()) < deadline:
+        result: int | None = None
+        while result is None and (now := time.monotonic()) < deadline:
             for msg in self._receive(min(0.05, deadline - now)):
-                if msg.get_type() == "COMMAND_ACK" and msg.command == command:
-                    return int(msg.result)
-                self._pending.append(msg)
-        return None
+                if result is None and msg.get_type() == "COMMAND_ACK" and msg.command == command:
+                    result = int(msg.result)
+                else:
+                    self._pending.append(msg)
+        return result
+
+    def read_params(self, names: tuple[str, ...], timeout_s: float = 1.0, attempts: int = 2) -> dict[str, float]:
+        """The vehicle's values of ``names`` (PARAM_REQUEST_READ by name), those it has.
+
+        All are asked at once, and those still unanswered after ``timeout_s`` once more
+        (``attempts`` in all: UDP may lose a request). A PARAM_ERROR answers "no such
+        parameter" at once (the project's SITL sends one); ArduPilot stays silent about a
+        name it lacks, which then costs the whole wait. Other messages that arrive
+        meanwhile are kept for the next :meth:`poll`."""
+        values: dict[str, float] = {}
+        unknown: set[str] = set()
+        for _ in range(attempts):
+            wanted = [n for n in names if n not in values and n not in unknown]
+            if not wanted:
+                break
+            for name in wanted:
+                self.conn.mav.param_request_read_send(self._target(), self.target_component, name.encode("ascii"), -1)
+            deadline = time.monotonic() + timeout_s
+            while (now := time.monotonic()) < deadline and any(n not in values and n not in unknown for n in wanted):
+                for msg in self._receive(min(0.05, deadline - now)):
+                    kind = msg.get_type()
+                    param = _param_name(getattr(msg, "param_id", ""))
+                    if kind == "PARAM_VALUE" and param in names:
+                        values[param] = float(msg.param_value)
+                    elif kind == "PARAM_ERROR" and param in names:
+                        unknown.add(param)
+                    else:
+                        self._pending.append(msg)
+        return values
 
     def request_streams(self, rate_hz: float, names: tuple[str, ...]) -> str:
         """Ask for each telemetry message at ``rate_hz``; returns the method that worked.
@@ -233,3 +269,10 @@ class VehicleLink:
         finally:
             if self.tlog is not None:
                 self.tlog.close()
+
+
+def _param_name(param_id: object) -> str:
+    """A PARAM_VALUE / PARAM_ERROR id as text, without its NUL padding."""
+    if isinstance(param_id, (bytes, bytearray)):
+        param_id = param_id.decode("ascii", errors="replace")
+    return str(param_id).split("\x00", 1)[0].strip()

@@ -2,10 +2,11 @@
 
 Ground stations download the whole list on connect and refuse to call a link healthy
 until PARAM_VALUE messages arrive with consistent ``param_count``/``param_index``. The
-vehicle exposes a few read-only facts about the simulation and one tunable: the AoA
-it holds when no attitude target is in force. A PARAM_SET on a read-only or
-out-of-range value is answered, as ArduPilot does, with the unchanged value, and with a
-PARAM_ERROR saying why for clients that read it.
+vehicle exposes a few read-only facts about the simulation and its tunables: the AoA
+it holds when no attitude target is in force and ArduPlane's attitude limits
+(:mod:`thermalsoar.hil.limits`). A PARAM_SET on a read-only or out-of-range value is
+answered, as ArduPilot does, with the unchanged value, and with a PARAM_ERROR saying why
+for clients that read it; :func:`answer` does the PARAM_* exchange for the vehicle.
 """
 
 from __future__ import annotations
@@ -92,6 +93,40 @@ class ParamTable:
     def index_of(self, param_id: str) -> int:
         """Index of a parameter by name, -1 if unknown."""
         return self._index.get(_clean(param_id), -1)
+
+
+PARAM_MESSAGES = ("PARAM_REQUEST_LIST", "PARAM_REQUEST_READ", "PARAM_SET")
+
+
+def answer(table: ParamTable, mav: Any, msg: Any) -> bool:
+    """Answer one PARAM_* request from ``msg``'s sender; True when a value was changed.
+
+    A read of an unknown name or index gets a PARAM_ERROR at once (ArduPilot stays
+    silent; the error spares a client its retries)."""
+    name = msg.get_type()
+    if name == "PARAM_REQUEST_LIST":
+        for m in table.all_messages(mav):
+            mav.send(m)
+    elif name == "PARAM_REQUEST_READ":
+        index = int(msg.param_index)
+        reply = table.read(mav, msg.param_id, index)
+        if reply is not None:
+            mav.send(reply)
+        else:
+            _error(mav, msg, index, mavlink.MAV_PARAM_ERROR_DOES_NOT_EXIST)
+    elif name == "PARAM_SET":
+        reply, error = table.set(mav, msg.param_id, float(msg.param_value))
+        if reply is not None:
+            mav.send(reply)
+        if error != mavlink.MAV_PARAM_ERROR_NO_ERROR:
+            _error(mav, msg, table.index_of(msg.param_id), error)
+        return error == mavlink.MAV_PARAM_ERROR_NO_ERROR
+    return False
+
+
+def _error(mav: Any, msg: Any, index: int, error: int) -> None:
+    name = msg.param_id.encode("ascii") if isinstance(msg.param_id, str) else bytes(msg.param_id)
+    mav.param_error_send(msg.get_srcSystem(), msg.get_srcComponent(), name, index, error)
 
 
 def _clean(param_id: Any) -> str:

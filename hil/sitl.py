@@ -12,9 +12,13 @@ request gets its NAK at once, so a ground station does not wait for a timeout).
 
 SET_ATTITUDE_TARGET is honoured only in GUIDED and read as ArduPlane reads it (see
 :func:`~thermalsoar.hil.ardupilot.attitude_target_axes`); each axis lapses 3 s after
-its last message. The roll and pitch targets are Euler angles, held as ArduPlane holds
-them (:mod:`thermalsoar.hil.autopilot`): the plant gets, each frame, the bank and AoA
-that put its body at that attitude on its current air-relative flight path. A forced
+its last message. The roll and pitch targets are Euler angles, clipped each frame to
+ArduPlane's limits at the attitude flown then (``ROLL_LIMIT_DEG``, ``PTCH_LIM_MAX_DEG``,
+``PTCH_LIM_MIN_DEG``, parameters a ground station can read and set; the centidegree
+names of older firmware with ``legacy_limit_params``; see :mod:`thermalsoar.hil.limits`)
+and held as ArduPlane holds them (:mod:`thermalsoar.hil.autopilot`): the plant gets,
+each frame, the bank and AoA that put its body at that attitude on its current
+air-relative flight path. A forced
 yaw is ArduPlane's rudder command. Without a forced axis (and in FBWA or MANUAL, which
 have no sticks here) the vehicle flies wings level at ``FBWA_AOA_DEG``; CIRCLE banks at
 a fixed angle. ATTITUDE carries the true Euler angles (yaw = heading of the body x
@@ -24,7 +28,6 @@ over the ground.
 
 from __future__ import annotations
 
-import csv
 import dataclasses
 import logging
 import math
@@ -38,24 +41,20 @@ from thermalsoar.envs.errors import ConfigError, PlantDivergedError
 from thermalsoar.envs.plant import InitialCondition, Plant, PlantState
 from thermalsoar.envs.units import DEFAULT_ORIGIN, deg_to_rad, s_to_ms
 from thermalsoar.hil import ardupilot as ap
+from thermalsoar.hil import params as pt
 from thermalsoar.hil import sitl_messages as sm
+from thermalsoar.hil import sitl_params as sp
 from thermalsoar.hil.autopilot import PlantAttitude, rudder_sideslip_rad
 from thermalsoar.hil.mav import drain, mavlink, open_connection
-from thermalsoar.hil.params import Param, ParamTable
+from thermalsoar.hil.sitl_log import StateLog
 
 log = logging.getLogger(__name__)
 
 _SUPPORTED_MODES = (ap.MANUAL, ap.CIRCLE, ap.FBWA, ap.GUIDED)
 _FORCE_DISARM_MAGIC = 21196  # ArduPilot's param2 of a forced disarm
-_LOG_FIELDS = (
-    "time_s", "mode", "north_m", "east_m", "height_m", "airspeed_mps", "climb_mps", "bank_rad", "alpha_rad",
-    "heading_rad", "pitch_rad", "gamma_rad", "wind_north_mps", "wind_east_mps", "updraft_mps", "distance_m",
-    "roll_forced", "pitch_forced", "cmd_bank_rad", "cmd_alpha_rad", "targets_rx", "last_target_rx_s",
-    "roll_rad", "euler_pitch_rad", "yaw_rad", "roll_target_rad", "pitch_target_rad", "beta_rad",
-)
 
 
-@dataclass
+@dataclass(frozen=True)
 class SitlOptions:
     """How the vehicle presents itself and how fast it runs."""
 
@@ -70,7 +69,11 @@ class SitlOptions:
     fallback_alpha_deg: float = 6.0
     circle_bank_deg: float = 25.0
     alpha_limit_deg: float = 30.0
-    bank_limit_deg: float = 60.0
+    bank_limit_deg: float = 60.0  # the plant's own bank limit, beyond the autopilot's
+    roll_limit_deg: float = 45.0  # ArduPlane's ROLL_LIMIT_DEG, PTCH_LIM_MAX_DEG, PTCH_LIM_MIN_DEG defaults
+    pitch_max_deg: float = 20.0
+    pitch_min_deg: float = -25.0
+    legacy_limit_params: bool = False  # name them LIM_ROLL_CD ... in centidegrees, as ArduPlane 4.4 did
     duration_s: float | None = None  # simulated seconds; None = until stopped
     log_path: str | Path | None = None
     log_hz: float = 10.0
@@ -87,6 +90,7 @@ class SitlOptions:
         for name in ("telemetry_hz", "status_hz", "log_hz"):
             if not (0.0 < getattr(self, name) <= 1000.0):
                 raise ConfigError(f"{name} must be in (0, 1000], got {getattr(self, name)}")
+        sp.check_limit_options(self)
 
 
 class SitlVehicle:
@@ -110,27 +114,18 @@ class SitlVehicle:
         self.euler = self.attitude.euler(self.state)
         self.t0 = self.state.time_s
         self.mode = opt.initial_mode
-        self.params = ParamTable([
-            Param("SYSID_THISMAV", float(opt.sysid)),
-            Param("SIM_SPEEDUP", float(opt.speedup)),
-            Param("SIM_WIND_SPD", float(atmosphere.mean_wind_mps)),
-            Param("SIM_WIND_DIR", ap.wind_from_direction_deg(atmosphere.mean_wind_mps, 0.0)),
-            Param("THML_W_STAR", float(atmosphere.config.w_star_mps)),
-            Param("THML_Z_STAR", float(atmosphere.config.z_star_m)),
-            Param("FBWA_AOA_DEG", float(opt.fallback_alpha_deg), writable=True, low=-5.0, high=20.0),
-        ])
-        interval = 1.0 / opt.telemetry_hz
-        self.intervals: dict[str, float | None] = {
-            n: (1.0 / opt.status_hz if n in sm.STATUS_STREAMS else interval) for n in sm.STREAMS
-        }
-        self._defaults = dict(self.intervals)
-        self._next_due: dict[str, float] = dict.fromkeys(sm.STREAMS, self.t0)
+        self.params = sp.vehicle_params(opt, atmosphere)
+        self.limits = sp.limits_of(self.params, opt)
+        self.streams = sm.StreamSchedule(opt.telemetry_hz, opt.status_hz, self.t0)
         self._next_heartbeat = self.t0
         self._next_log = self.t0
         self.forced_roll = (math.nan, -math.inf)  # (target rad, sim time received)
         self.forced_pitch = (math.nan, -math.inf)
         self.forced_yaw = (math.nan, -math.inf)  # ArduPlane's rudder command
         self.targets = (0.0, math.nan)  # Euler (roll, pitch) held this frame; NaN pitch = AoA hold
+        self.asked = (math.nan, math.nan)  # forced (roll, pitch) as received, before the limits
+        self.target_clipped = False  # the limits changed a forced target this frame
+        self.clipped_frames = 0
         self.targets_rx = 0
         self.last_target_rx_s = math.nan
         self.commands = (0.0, deg_to_rad(opt.fallback_alpha_deg))  # plant (bank, AoA)
@@ -141,13 +136,7 @@ class SitlVehicle:
         self.peer_seen = False
         self.prev_state = self.state
         self.prev_euler = self.euler
-        self._log_file = None
-        self._log: Any = None
-        if opt.log_path is not None:
-            Path(opt.log_path).parent.mkdir(parents=True, exist_ok=True)
-            self._log_file = open(opt.log_path, "w", newline="")  # noqa: SIM115 - closed in close()
-            self._log = csv.writer(self._log_file)
-            self._log.writerow(_LOG_FIELDS)
+        self._log = StateLog(opt.log_path) if opt.log_path is not None else None
 
     # -- clock ------------------------------------------------------------------------------
     @property
@@ -215,7 +204,7 @@ class SitlVehicle:
         self._send_due()
         if self._log is not None and self.sim_time_s + 1e-9 >= self._next_log - self.t0:
             self._next_log += 1.0 / opt.log_hz
-            self._write_log()
+            self._log.write(self)
 
     # -- mode logic -------------------------------------------------------------------------
     def _forced(self, axis: tuple[float, float]) -> float | None:
@@ -225,22 +214,29 @@ class SitlVehicle:
     def _control(self) -> tuple[float, float, float]:
         """Plant (bank, AoA, sideslip) for this frame from the mode and the forced axes.
 
-        The targets are Euler roll and pitch (pitch None: hold ``FBWA_AOA_DEG``), turned
-        into plant commands about the plant's current flight path by
-        :meth:`PlantAttitude.commands`; the plant's AoA is then limited to
-        ``alpha_limit_deg`` (the stall protection a pitch limit gives ArduPlane)."""
+        The targets are Euler roll and pitch (pitch None: hold ``FBWA_AOA_DEG``); forced
+        ones are clipped to ArduPlane's limits at the attitude flown now, as
+        ``ModeGuided::update`` does each loop; then they are turned into plant commands
+        about the plant's current flight path by :meth:`PlantAttitude.commands`. The
+        plant's AoA is limited to ``alpha_limit_deg`` and its bank to ``bank_limit_deg``
+        (what the airframe can fly, beyond the autopilot's limits)."""
         opt = self.options
         alpha_default = deg_to_rad(self.params["FBWA_AOA_DEG"])
         roll, pitch, sideslip = 0.0, None, 0.0
+        self.asked, self.target_clipped = (math.nan, math.nan), False
         if self.mode == ap.CIRCLE:
             roll = deg_to_rad(opt.circle_bank_deg)
         elif self.mode == ap.GUIDED:
-            forced_roll, pitch, yaw = (self._forced(a) for a in (self.forced_roll, self.forced_pitch, self.forced_yaw))
-            roll = forced_roll if forced_roll is not None else 0.0
+            asked_roll, asked_pitch, yaw = (self._forced(a) for a in (self.forced_roll, self.forced_pitch,
+                                                                      self.forced_yaw))
             if yaw is not None:
                 sideslip = rudder_sideslip_rad(yaw)
+            self.asked = tuple(math.nan if x is None else x for x in (asked_roll, asked_pitch))
+            held_roll, pitch = self.limits.clip_forced(asked_roll, asked_pitch, self.euler[0], self.euler[1])
+            roll = held_roll if held_roll is not None else 0.0
+            self.target_clipped = (held_roll, pitch) != (asked_roll, asked_pitch)
+            self.clipped_frames += int(self.target_clipped)
         blim, alim = deg_to_rad(opt.bank_limit_deg), deg_to_rad(opt.alpha_limit_deg)
-        roll = max(-blim, min(blim, roll))
         self.targets = (roll, math.nan if pitch is None else pitch)
         bank, alpha, beta = self.attitude.commands(self.state, roll, pitch, alpha_default, sideslip)
         return max(-blim, min(blim, bank)), max(-alim, min(alim, alpha)), beta
@@ -292,29 +288,13 @@ class SitlVehicle:
             self.mav.command_ack_send(mavlink.MAVLINK_MSG_ID_SET_MODE, result, 0, 0, msg.get_srcSystem(),
                                       msg.get_srcComponent())
         elif name == "REQUEST_DATA_STREAM":
-            self._on_data_stream(msg)
-        elif name == "PARAM_REQUEST_LIST":
-            for m in self.params.all_messages(self.mav):
-                self.mav.send(m)
-        elif name == "PARAM_REQUEST_READ":
-            index = int(msg.param_index)
-            reply = self.params.read(self.mav, msg.param_id, index)
-            if reply is not None:
-                self.mav.send(reply)
-            else:  # ArduPilot stays silent; PARAM_ERROR spares a client its retries
-                self._param_error(msg, index, mavlink.MAV_PARAM_ERROR_DOES_NOT_EXIST)
-        elif name == "PARAM_SET":
-            reply, error = self.params.set(self.mav, msg.param_id, float(msg.param_value))
-            if reply is not None:
-                self.mav.send(reply)
-            if error != mavlink.MAV_PARAM_ERROR_NO_ERROR:
-                self._param_error(msg, self.params.index_of(msg.param_id), error)
+            self.streams.data_stream(int(msg.req_stream_id), float(msg.req_message_rate), bool(msg.start_stop),
+                                     self.state.time_s)
+        elif name in pt.PARAM_MESSAGES:
+            if pt.answer(self.params, self.mav, msg):
+                self.limits = sp.limits_of(self.params, self.options)
         elif name == "FILE_TRANSFER_PROTOCOL":
             self._on_ftp(msg)
-
-    def _param_error(self, msg: Any, index: int, error: int) -> None:
-        name = msg.param_id.encode("ascii") if isinstance(msg.param_id, str) else bytes(msg.param_id)
-        self.mav.param_error_send(msg.get_srcSystem(), msg.get_srcComponent(), name, index, error)
 
     def _on_attitude_target(self, msg: Any) -> None:
         if self.mode != ap.GUIDED:
@@ -342,19 +322,8 @@ class SitlVehicle:
         if cmd == mavlink.MAV_CMD_DO_SET_MODE:
             return self._set_mode(int(p2)) if int(p1) & 1 else mavlink.MAV_RESULT_DENIED
         if cmd == mavlink.MAV_CMD_SET_MESSAGE_INTERVAL:
-            if not (math.isfinite(p1) and math.isfinite(p2)):
-                return mavlink.MAV_RESULT_DENIED
-            name = sm.message_name(int(p1))
-            if name not in sm.STREAMS:
-                return mavlink.MAV_RESULT_DENIED
-            if p2 < 0:
-                self.intervals[name] = None
-            elif p2 == 0:
-                self.intervals[name] = self._defaults[name]
-            else:
-                self.intervals[name] = max(p2 * 1e-6, 0.001)
-            self._next_due[name] = self.state.time_s
-            return mavlink.MAV_RESULT_ACCEPTED
+            ok = self.streams.set_interval(p1, p2, self.state.time_s)
+            return mavlink.MAV_RESULT_ACCEPTED if ok else mavlink.MAV_RESULT_DENIED
         if cmd == mavlink.MAV_CMD_COMPONENT_ARM_DISARM:
             return self._arm(p1, p2)
         if cmd == mavlink.MAV_CMD_REQUEST_MESSAGE:
@@ -387,26 +356,14 @@ class SitlVehicle:
         if int(msg.target_network) == 0 and (reply := sm.ftp_reply(bytes(msg.payload))) is not None:
             self.mav.file_transfer_protocol_send(0, msg.get_srcSystem(), msg.get_srcComponent(), reply)
 
-    def _on_data_stream(self, msg: Any) -> None:
-        stream, rate, on = int(msg.req_stream_id), float(msg.req_message_rate), bool(msg.start_stop)
-        groups = sm.DATA_STREAM_GROUPS.values() if stream == mavlink.MAV_DATA_STREAM_ALL else (
-            [sm.DATA_STREAM_GROUPS[stream]] if stream in sm.DATA_STREAM_GROUPS else [])
-        for names in groups:
-            for name in names:
-                self.intervals[name] = (1.0 / rate) if on and rate > 0 else None
-                self._next_due[name] = self.state.time_s
-
     # -- outgoing ---------------------------------------------------------------------------
     def _send_due(self) -> None:
         t = self.state.time_s
         if t + 1e-9 >= self._next_heartbeat:
             self._next_heartbeat += 1.0
             self._send_heartbeat()
-        for name, interval in self.intervals.items():
-            if interval is not None and t + 1e-9 >= self._next_due[name]:
-                # keep the phase, but never queue a burst after a rate change
-                self._next_due[name] = max(self._next_due[name] + interval, t + 0.5 * interval)
-                self.mav.send(sm.encode(self, name))
+        for name in self.streams.due(t):
+            self.mav.send(sm.encode(self, name))
 
     def _send_heartbeat(self) -> None:
         base = mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED
@@ -433,24 +390,9 @@ class SitlVehicle:
             return True
         return False
 
-    # -- log --------------------------------------------------------------------------------
-    def _write_log(self) -> None:
-        s = self.state
-        cn, ce = self.atmosphere.centre_ne_m(s.height_m, s.time_s)
-        t = self.sim_time_s
-        self._log.writerow([
-            f"{t:.3f}", ap.mode_name(self.mode), s.north_m, s.east_m, s.height_m, s.airspeed_mps, s.climb_mps,
-            s.bank_rad, s.alpha_rad, s.heading_rad, s.pitch_rad, s.flight_path_rad, s.wind_north_mps,
-            s.wind_east_mps, s.updraft_mps, math.hypot(s.north_m - cn, s.east_m - ce),
-            int(self.mode == ap.GUIDED and t - self.forced_roll[1] < ap.GUIDED_AXIS_TIMEOUT_S),
-            int(self.mode == ap.GUIDED and t - self.forced_pitch[1] < ap.GUIDED_AXIS_TIMEOUT_S),
-            self.commands[0], self.commands[1], self.targets_rx, self.last_target_rx_s,
-            *self.euler, *self.targets, s.beta_rad,
-        ])
-
     def close(self) -> None:
-        if self._log_file is not None and not self._log_file.closed:
-            self._log_file.close()
+        if self._log is not None:
+            self._log.close()
         try:
             self.conn.close()
         finally:

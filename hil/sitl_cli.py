@@ -52,6 +52,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="initial flight mode")
     p.add_argument("--fallback-alpha-deg", type=float, default=6.0,
                    help="AoA flown wings level when no attitude target is in force (param FBWA_AOA_DEG)")
+    p.add_argument("--roll-limit-deg", type=float, default=45.0,
+                   help="ArduPlane's ROLL_LIMIT_DEG: GUIDED roll targets are clipped to it (scaled by cos pitch)")
+    p.add_argument("--pitch-max-deg", type=float, default=20.0,
+                   help="ArduPlane's PTCH_LIM_MAX_DEG: GUIDED pitch targets are clipped to it")
+    p.add_argument("--pitch-min-deg", type=float, default=-25.0,
+                   help="ArduPlane's PTCH_LIM_MIN_DEG (scaled by |cos roll|)")
+    p.add_argument("--legacy-limit-params", action="store_true",
+                   help="publish the limits as LIM_ROLL_CD, LIM_PITCH_MAX, LIM_PITCH_MIN (centidegrees, "
+                        "ArduPlane 4.4 and older)")
     p.add_argument("--telemetry-hz", type=float, default=10.0,
                    help="default rate of ATTITUDE, GLOBAL_POSITION_INT, VFR_HUD, WIND, AOA_SSA (sim time)")
     p.add_argument("--status-hz", type=float, default=1.0, help="default rate of SYS_STATUS, GPS_RAW_INT")
@@ -106,7 +115,8 @@ def run_sitl(args: argparse.Namespace) -> int:
             status_hz=args.status_hz, origin=origin, initial_mode=ap.MODE_NUMBERS[args.mode],
             fallback_alpha_deg=args.fallback_alpha_deg, duration_s=args.duration_s, log_path=args.log,
             log_hz=args.log_hz, gcs_sysid=args.gcs_sysid,
-            wait_for_gcs=args.wait_for_gcs,
+            wait_for_gcs=args.wait_for_gcs, roll_limit_deg=args.roll_limit_deg, pitch_max_deg=args.pitch_max_deg,
+            pitch_min_deg=args.pitch_min_deg, legacy_limit_params=args.legacy_limit_params,
         )
     except ValueError as exc:
         raise ConfigError(str(exc)) from None
@@ -121,14 +131,14 @@ def run_sitl(args: argparse.Namespace) -> int:
     stopping = []
     signal.signal(signal.SIGTERM, lambda *_: stopping.append(True))
     logging.getLogger(__name__).info(
-        "%s plant (%s glider), listening on %s, speed-up %g, wind %g m/s, mode %s",
-        plant_name, config.glider, args.listen, args.speedup, args.wind_mps, args.mode,
+        "%s plant (%s glider), listening on %s, speed-up %g, wind %g m/s, mode %s, limits %s",
+        plant_name, config.glider, args.listen, args.speedup, args.wind_mps, args.mode, vehicle.limits.describe(),
     )
     with contextlib.suppress(KeyboardInterrupt):
         vehicle.run(stop=lambda: bool(stopping))
     logging.getLogger(__name__).info(
-        "stopped at t = %.1f s, height %.1f m, %d attitude targets received",
-        vehicle.sim_time_s, vehicle.state.height_m, vehicle.targets_rx,
+        "stopped at t = %.1f s, height %.1f m, %d attitude targets received, %d frames with a target clipped "
+        "to the limits", vehicle.sim_time_s, vehicle.state.height_m, vehicle.targets_rx, vehicle.clipped_frames,
     )
     return 0
 

@@ -1,4 +1,4 @@
-"""What the SITL vehicle sends: its telemetry streams, their encoding, and FTP answers.
+"""What the SITL vehicle sends: its telemetry streams, when, their encoding, FTP answers.
 
 The streams and their REQUEST_DATA_STREAM groups follow ArduPlane (AOA_SSA rides with
 ATTITUDE in EXTRA1, WIND in EXTRA3). Angles follow ArduPilot's conventions: ATTITUDE
@@ -74,6 +74,59 @@ FTP_FILE_OPCODES = (
     mavlink.MAV_FTP_OPCODE_TRUNCATEFILE,
     mavlink.MAV_FTP_OPCODE_RENAME,
 )
+
+
+class StreamSchedule:
+    """When each stream is due, in simulated time, and how requests change its rate.
+
+    SET_MESSAGE_INTERVAL sets one message (interval < 0: off, 0: default rate);
+    REQUEST_DATA_STREAM a group (or all) on or off at a rate. A change restarts the
+    message's phase at once; otherwise the phase is kept, without a burst after a change.
+    """
+
+    def __init__(self, telemetry_hz: float, status_hz: float, t0_s: float) -> None:
+        self.intervals: dict[str, float | None] = {
+            n: 1.0 / (status_hz if n in STATUS_STREAMS else telemetry_hz) for n in STREAMS
+        }
+        self._defaults = dict(self.intervals)
+        self._next_due: dict[str, float] = dict.fromkeys(STREAMS, t0_s)
+
+    def set_interval(self, msg_id: float, interval_us: float, now_s: float) -> bool:
+        """MAV_CMD_SET_MESSAGE_INTERVAL; False (DENIED) for a non-finite or unknown one."""
+        if not (math.isfinite(msg_id) and math.isfinite(interval_us)):
+            return False
+        name = message_name(int(msg_id))
+        if name not in STREAMS:
+            return False
+        if interval_us < 0:
+            self.intervals[name] = None
+        elif interval_us == 0:
+            self.intervals[name] = self._defaults[name]
+        else:
+            self.intervals[name] = max(interval_us * 1e-6, 0.001)
+        self._next_due[name] = now_s
+        return True
+
+    def data_stream(self, stream_id: int, rate_hz: float, start: bool, now_s: float) -> None:
+        """REQUEST_DATA_STREAM for one of ArduPlane's groups or MAV_DATA_STREAM_ALL."""
+        if stream_id == mavlink.MAV_DATA_STREAM_ALL:
+            groups = list(DATA_STREAM_GROUPS.values())
+        else:
+            groups = [DATA_STREAM_GROUPS[stream_id]] if stream_id in DATA_STREAM_GROUPS else []
+        for names in groups:
+            for name in names:
+                self.intervals[name] = (1.0 / rate_hz) if start and rate_hz > 0 else None
+                self._next_due[name] = now_s
+
+    def due(self, now_s: float) -> list[str]:
+        """The messages to send now (their next time is set)."""
+        out = []
+        for name, interval in self.intervals.items():
+            if interval is not None and now_s + 1e-9 >= self._next_due[name]:
+                # keep the phase, but never queue a burst after a rate change
+                self._next_due[name] = max(self._next_due[name] + interval, now_s + 0.5 * interval)
+                out.append(name)
+        return out
 
 
 def ftp_reply(request: bytes) -> list[int] | None:

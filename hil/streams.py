@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from thermalsoar.hil.telemetry import TelemetryCache
 
 MAX_RETRY_S = 30.0  # vehicle seconds between re-requests that keep failing
+PAUSE_PERIODS = 5.0  # telemetry periods without any message that count as a pause, not a low rate
 
 
 @dataclass(frozen=True)
@@ -77,8 +78,15 @@ class StreamWatch:
         return {n: cache.arrivals_within(n, now_s, window) / self.window_s for n in self.names}
 
     def check(self, cache: TelemetryCache, now_s: float) -> StreamEvent | None:
-        """The event to act on now, if any (``low``: re-request and call :meth:`requested`)."""
+        """The event to act on now, if any (``low``: re-request and call :meth:`requested`).
+
+        Nothing is judged while no telemetry has arrived for :data:`PAUSE_PERIODS` periods of
+        the asked rate: a vehicle that has gone silent (or a link that is down) is the
+        failsafes' business, and a re-request would go nowhere."""
         if now_s < self._hold_until:
+            return None
+        newest = cache.newest_arrival_s()
+        if not math.isnan(newest) and now_s - newest > self._wall(PAUSE_PERIODS / self.rate_hz):
             return None
         rates = self.rates(cache, now_s)
         slow = {n: r for n, r in rates.items() if r < self.min_fraction * self.rate_hz}

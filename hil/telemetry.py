@@ -150,6 +150,9 @@ class TelemetryCache:
     def roll_rad(self) -> float:
         return float(self._require("ATTITUDE").roll)
 
+    def pitch_rad(self) -> float:
+        return float(self._require("ATTITUDE").pitch)
+
     def height_m(self) -> float:
         """Height above home (GLOBAL_POSITION_INT.relative_alt)."""
         return mm_to_m(self._require("GLOBAL_POSITION_INT").relative_alt)

@@ -2,8 +2,13 @@
 
 Starts the project's SITL vehicle and the bridge (scripted circling controller unless
 --agent is given) as two processes on loopback UDP, flies them for --duration-s of
-simulated time at --speedup, then flies the same controller in the env from the same
-start and prints the figures. Usage::
+simulated time at --speedup, then flies the same controller in the env and prints the
+figures. Both sides fly the same flight (:mod:`thermalsoar.hil.env_match`): the SITL gets
+the agent's env (glider, formulation, thermal, wind profile, start attitude), the bridge
+the same env options (also on another plant than the agent's), and the env starts from
+the vehicle's state at the bridge's first decision, for as long as the bridge commanded. The
+vehicle's attitude limits are out of the way by default (the env has none);
+``--vehicle-limits 45,20,-25`` flies a stock ArduPlane. Usage::
 
     python scripts/bench_mavlink.py [--duration-s 120] [--speedup 10] [--plant pointmass]
 
@@ -127,10 +132,21 @@ def main() -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--duration-s", type=float, default=120.0)
     p.add_argument("--speedup", type=float, default=10.0)
-    p.add_argument("--plant", choices=PLANTS, default="pointmass")
+    p.add_argument("--plant", choices=PLANTS, default=None, help="default: the agent's own plant")
     p.add_argument("--agent", default="circling")
     p.add_argument("--wind-mps", type=float, default=2.0)
+    p.add_argument("--start-north", type=float, default=-30.0, help="the SITL's start, m from the thermal's base")
+    p.add_argument("--start-east", type=float, default=-25.0)
+    p.add_argument("--heading-deg", type=float, default=0.0)
     p.add_argument("--command-rate-hz", type=float, default=10.0)
+    p.add_argument("--vehicle-dynamics", choices=("air", "paper"), default=None,
+                   help="the point-mass SITL's formulation, if not the env's (air: what a real aircraft is, "
+                        "to measure what a paper policy's ground-relative bank and AoA cost there)")
+    p.add_argument("--keep-logs", default=None, metavar="DIR",
+                   help="keep the SITL's state log and the bridge's logs there (default: a temporary folder)")
+    p.add_argument("--vehicle-limits", default="90,90,-90", metavar="ROLL,PITCH_MAX,PITCH_MIN",
+                   help="the SITL's ROLL_LIMIT_DEG, PTCH_LIM_MAX_DEG, PTCH_LIM_MIN_DEG (default: out of the way, "
+                        "as the env has no autopilot limits; 45,20,-25 is a stock ArduPlane)")
     p.add_argument("--policy-cost", action="store_true",
                    help="measure decision latency and memory of --agent, torch vs onnxruntime (no flight)")
     p.add_argument("--decisions", type=int, default=1000, help="decisions timed with --policy-cost")
@@ -139,48 +155,73 @@ def main() -> int:
     if args.policy_cost:
         return report_policy_cost(args.agent, args.decisions, args.gap_ms)
 
+    return compare_flight(args)
+
+
+def compare_flight(args: argparse.Namespace) -> int:
+    """SITL + bridge, then the env from the state the bridge took over in (see
+    :mod:`thermalsoar.hil.env_match`); prints the link's figures and both climbs."""
+    import yaml
+
     from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+    from thermalsoar.hil.env_match import describe_start, env_start, sitl_arguments
     from thermalsoar.hil.flightlog import decision_arrays, read_log
+    from thermalsoar.hil.limits import AttitudeLimits
     from thermalsoar.hil.policy import load_policy
 
-    start = {"north_m": -30.0, "east_m": -25.0, "heading_rad": 0.0}
+    _, agent_config, _ = load_policy(args.agent)  # the agent's own env options
+    plant = args.plant or agent_config.plant
+    config = agent_config if plant == agent_config.plant else agent_config.replace(plant=plant)
+    policy, config, _ = load_policy(args.agent, config)
+    roll_lim, pitch_max, pitch_min = (float(x) for x in args.vehicle_limits.split(","))
+    vehicle = config if args.vehicle_dynamics is None else config.replace(dynamics=args.vehicle_dynamics)
     port = free_port()
     with tempfile.TemporaryDirectory() as tmp:
-        tmp_path = Path(tmp)
+        tmp_path = Path(args.keep_logs) if args.keep_logs else Path(tmp)
+        tmp_path.mkdir(parents=True, exist_ok=True)
         speed = str(args.speedup)
+        env_file = tmp_path / "env_config.yaml"  # the bridge flies the env's options, whatever the plant
+        env_file.write_text(yaml.safe_dump(config.to_dict()))  # YAML: JSON's 1e-05 reads back as text
         sitl = subprocess.Popen([
             sys.executable, "-m", "thermalsoar.hil.sitl_cli", "--listen", f"udpin:127.0.0.1:{port}",
-            "--plant", args.plant, "--speedup", speed, "--duration-s", str(args.duration_s + 10),
-            "--wind-mps", str(args.wind_mps), "--start-north", str(start["north_m"]),
-            "--start-east", str(start["east_m"]), "--heading-deg", "0", "--wait-for-gcs",
-            "--log", str(tmp_path / "sitl.csv"), "--log-hz", "20",
+            *sitl_arguments(vehicle), "--speedup", speed, "--duration-s", str(args.duration_s + 10),
+            "--wind-mps", str(args.wind_mps), "--start-north", str(args.start_north),
+            "--start-east", str(args.start_east), "--heading-deg", str(args.heading_deg), "--wait-for-gcs",
+            "--log", str(tmp_path / "sitl.csv"), "--log-hz", "20", "--roll-limit-deg", str(roll_lim),
+            "--pitch-max-deg", str(pitch_max), "--pitch-min-deg", str(pitch_min),
         ], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         bridge = subprocess.run([
             sys.executable, "-m", "thermalsoar.hil.bridge_cli", "--connect", f"udpout:127.0.0.1:{port}",
-            "--agent", args.agent, "--allow-mode-switch", "--time-scale", speed,
+            "--agent", args.agent, "--env-config", str(env_file), "--allow-mode-switch", "--time-scale", speed,
             "--duration-s", str(args.duration_s), "--log-dir", str(tmp_path / "logs"),
-            "--command-rate-hz", str(args.command_rate_hz),
+            "--command-rate-hz", str(args.command_rate_hz), "--status-interval-s", "0",
         ], capture_output=True, text=True, timeout=60 + 3 * args.duration_s / args.speedup)
-        sitl.wait(timeout=60)
         if bridge.returncode != 0:
+            sitl.kill()  # it may still hold its clock for a bridge that never came
             print(bridge.stderr, file=sys.stderr)
             return 1
+        sitl.wait(timeout=60)
         d = decision_arrays(read_log(sorted((tmp_path / "logs").glob("*.csv"))[-1]))
         with open(tmp_path / "sitl.csv", newline="") as f:
-            rows = [r for r in csv.DictReader(f) if r["mode"] == "GUIDED"]
+            every = list(csv.DictReader(f))
+    # from the vehicle's state the bridge made its first decision on (its command acts a
+    # frame later), while the bridge was commanding
+    first = max(i for i, r in enumerate(every) if float(r["time_s"]) <= d["vehicle_time_s"][0] + 1e-6)
+    rows = every[first:]
     t = np.array([float(r["time_s"]) for r in rows])
     h = np.array([float(r["height_m"]) for r in rows])
     rx = np.array([float(r["targets_rx"]) for r in rows])
     last_rx = np.array([float(r["last_target_rx_s"]) for r in rows])
+    clipped = np.array([float(r["target_clipped"]) for r in rows])
     flown = t <= np.nanmax(last_rx) + 1e-6  # while the bridge was commanding
     t, h, rx = t[flown], h[flown], rx[flown]
     span = t[-1] - t[0]
     mav_climb = (h[-1] - h[0]) / span
     rate = (rx[-1] - rx[0]) / span
 
-    policy, config, _ = load_policy(args.agent)  # the agent's own env options
-    glider = config.glider if config.plant == args.plant else None
-    env = ThermalSoaringEnv(config=config.replace(plant=args.plant, glider=glider, episode_s=round(span)))
+    # the env, from that state, for as long as the bridge flew
+    start = env_start(config, args.wind_mps, rows[0])
+    env = ThermalSoaringEnv(config=config.replace(episode_s=span))
     obs, info = env.reset(seed=0, options={"wind_mps": args.wind_mps, "start": start})
     h0, done = info["height_m"], False
     while not done:
@@ -188,14 +229,25 @@ def main() -> int:
         done = term or trunc
     env_climb = (info["height_m"] - h0) / info["time_s"]
     lat = d["latency_ms"]
-    print(f"plant {args.plant}, agent {args.agent}, wind {args.wind_mps:g} m/s, speed-up {args.speedup:g}, "
-          f"{span:.0f} s simulated in GUIDED, {len(lat)} decisions")
+    print(f"plant {plant} ({config.glider} glider{', ' + config.dynamics if config.dynamics else ''}), agent "
+          f"{args.agent}, wind {args.wind_mps:g} m/s, speed-up {args.speedup:g}, {span:.0f} s simulated in GUIDED, "
+          f"{len(lat)} decisions")
     print(f"command rate at the vehicle: {rate:.2f} Hz (simulated time; requested {args.command_rate_hz:g})")
     print(f"telemetry-to-command latency: median {np.median(lat):.3f} ms, p95 {np.percentile(lat, 95):.3f} ms, "
           f"max {lat.max():.3f} ms (wall clock)")
+    stock = AttitudeLimits()
+    beyond = [stock.clip(r, p, rn, pn) != (r, p) for r, p, rn, pn in
+              zip(d["wanted_roll_rad"], d["wanted_pitch_rad"], d["roll_now_rad"], d["pitch_now_rad"])]
+    roll_deg, pitch_deg = np.degrees(np.abs(d["wanted_roll_rad"])), np.degrees(d["wanted_pitch_rad"])
+    print(f"targets asked for: |roll| p95 {np.percentile(roll_deg, 95):.1f}, max {roll_deg.max():.1f} deg; pitch p95 "
+          f"{np.percentile(pitch_deg, 95):.1f}, max {pitch_deg.max():.1f} deg; {100 * np.mean(beyond):.0f} % of "
+          f"decisions beyond a stock ArduPlane's limits ({stock.describe()}); "
+          f"vehicle limits {roll_lim:g}, {pitch_max:g}, {pitch_min:g}: {int(d['clipped'].sum())} decisions the bridge "
+          f"planned within them, {int(clipped.sum())} frames clipped at the vehicle")
+    print(f"env started at the vehicle's state at the bridge's first decision (t = {float(rows[0]['time_s']):.2f} s): "
+          f"{describe_start(start)}")
     print(f"climb over MAVLink: {mav_climb:+.3f} m/s; same controller in the env: {env_climb:+.3f} m/s")
     return 0
-
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -9,6 +9,11 @@ from pathlib import Path
 
 import pytest
 
+#: the speed-up of the SITL vehicle in the two-process tests, and the bridge's time scale:
+#: one a loaded two-core machine keeps (at 10x a stall of 0.2 s of wall time already reads
+#: as stale telemetry; at 5x it takes 0.4 s)
+SPEEDUP = "5"
+
 
 def free_udp_port() -> int:
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:

@@ -25,6 +25,9 @@ from thermalsoar.hil.telemetry import TELEMETRY_MESSAGES, TelemetryCache
 pytestmark = pytest.mark.slow
 CORE_UPDRAFT_MPS = 1.8  # the core of the default thermal at 500 m (2.3 m/s at the centre)
 AIRSPEED_MPS = 12.0
+#: the attitude hold is measured with ArduPlane's limits out of the way (50 deg of bank and
+#: 20 deg of AoA need more than its stock 45 deg roll limit)
+RAISED_LIMITS = {"roll_limit_deg": 60.0, "pitch_max_deg": 45.0, "pitch_min_deg": -45.0}
 
 
 def old_pitch_target(bank: float, alpha: float, tel: TelemetryCache) -> tuple[float, float]:
@@ -46,7 +49,7 @@ class Rig:
         )
         atmosphere = Atmosphere(ThermalConfig(w_star_mps=5.0 if core else 0.0), wind_mps)
         self.vehicle = SitlVehicle(JSBSimPlant(), atmosphere, initial, f"udpin:127.0.0.1:{port}",
-                                   SitlOptions(initial_mode=ap.GUIDED))
+                                   SitlOptions(initial_mode=ap.GUIDED, **RAISED_LIMITS))
         self.companion = mavlink.MAVLink(None, srcSystem=1, srcComponent=191)
         self.parser = mavlink.MAVLink(None)
         self.telemetry = TelemetryCache()

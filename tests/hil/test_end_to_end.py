@@ -17,10 +17,9 @@ from thermalsoar.hil.flightlog import decision_arrays, read_log, sample_from_row
 from thermalsoar.hil.mav import mavlink, mavutil, open_connection
 from thermalsoar.hil.policy import load_policy, replay_actions
 
-from .conftest import finish, start_bridge, start_sitl
+from .conftest import SPEEDUP, finish, start_bridge, start_sitl
 
 pytestmark = pytest.mark.slow
-SPEEDUP = "10"
 START = ("--start-north", "-30", "--start-east", "-25", "--heading-deg", "0", "--wind-mps", "2")
 
 
@@ -39,6 +38,18 @@ def targets_per_vehicle_second(sitl_log: Path) -> np.ndarray:
     guided = (veh["mode"] == "GUIDED") & (veh["time_s"] <= np.nanmax(veh["last_target_rx_s"]))
     tg, rx = veh["time_s"][guided], veh["targets_rx"][guided]
     return np.diff(np.interp(np.arange(tg[0] + 1.0, tg[-1], 1.0), tg, rx))
+
+
+def assert_commanded_throughout(sitl_log: Path) -> None:
+    """The vehicle got attitude targets at about the 10 Hz sent (vehicle time) and never
+    went near ArduPlane's 3 s lapse of a forced axis: a stall of a loaded machine (a few
+    tenths of a wall second) may thin one second out, it must not starve the axes."""
+    per_s = targets_per_vehicle_second(sitl_log)
+    assert per_s.mean() >= 8.0, per_s
+    veh = read_sitl(sitl_log)
+    guided = (veh["mode"] == "GUIDED") & (veh["time_s"] <= np.nanmax(veh["last_target_rx_s"]))
+    since_target = veh["time_s"][guided] - veh["last_target_rx_s"][guided]
+    assert np.nanmax(since_target) < 0.5 * ap.GUIDED_AXIS_TIMEOUT_S, np.nanmax(since_target)
 
 
 def bridge_csv(log_dir: Path) -> Path:
@@ -62,7 +73,7 @@ def test_bridge_flies_circling_and_climbs_like_the_env(port, tmp_path):
                       "--duration-s", "95", *START)
     bridge = start_bridge(port, tmp_path / "logs", "--agent", "circling", "--allow-mode-switch",
                           "--time-scale", SPEEDUP, "--duration-s", "85")
-    out = finish(bridge, 60)
+    out = finish(bridge, 120)
     finish(sitl, 30)
     assert bridge.returncode == 0, out
     rows = read_log(bridge_csv(tmp_path / "logs"))
@@ -138,7 +149,7 @@ def test_leaving_guided_stops_the_commands(port, tmp_path):
     pilot = open_connection(f"udpout:127.0.0.1:{port}", 250, 190)
     pilot.mav.heartbeat_send(mavlink.MAV_TYPE_GCS, mavlink.MAV_AUTOPILOT_INVALID, 0, 0, 0)
     pilot.mav.set_mode_send(1, mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, ap.FBWA)
-    out = finish(bridge, 40)
+    out = finish(bridge, 60)
     finish(sitl, 30)
     pilot.close()
     rows = read_log(bridge_csv(tmp_path / "logs"))
@@ -169,7 +180,7 @@ def test_shipped_agent_flies_over_mavlink_and_climbs(port, tmp_path):
                       "--duration-s", "95", *START)
     bridge = start_bridge(port, tmp_path / "logs", "--agent", str(agent), "--allow-mode-switch",
                           "--time-scale", SPEEDUP, "--duration-s", "85")
-    out = finish(bridge, 90)
+    out = finish(bridge, 120)
     finish(sitl, 30)
     assert bridge.returncode == 0, out
     d = decision_arrays(read_log(bridge_csv(tmp_path / "logs")))
@@ -178,5 +189,10 @@ def test_shipped_agent_flies_over_mavlink_and_climbs(port, tmp_path):
     guided = veh["mode"] == "GUIDED"
     climb = (veh["height_m"][-1] - veh["height_m"][guided][0]) / (veh["time_s"][-1] - veh["time_s"][guided][0])
     assert climb > 0.1, climb
+    # on a stock ArduPlane's limits: the policy asks for more at times, the bridge plans
+    # within them, so the vehicle has (next to) nothing to clip
+    assert d["clipped"].sum() > 0 and "clipped to the vehicle's limits" in out
+    forced = (veh["roll_forced"] == 1) | (veh["pitch_forced"] == 1)
+    assert np.mean(veh["target_clipped"][forced]) < 0.005, np.sum(veh["target_clipped"][forced])
     policy, _, _ = load_policy(str(agent))
     np.testing.assert_allclose(replay_actions(policy, d["obs"], d["prev_commands"]), d["action"], atol=1e-5)

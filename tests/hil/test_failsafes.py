@@ -29,6 +29,8 @@ class FakeVehicle:
         self.telemetry_on = True
         self.airspeed = 14.0
         self.heartbeat_on = True
+        #: parameters it answers (like ArduPilot, it is silent about any other name)
+        self.params = {"ROLL_LIMIT_DEG": 55.0, "PTCH_LIM_MAX_DEG": 25.0, "PTCH_LIM_MIN_DEG": -20.0}
 
     def now(self) -> float:
         return time.monotonic() - self.t0
@@ -43,6 +45,10 @@ class FakeVehicle:
                     self.targets.append(t)
                 elif msg.get_type() == "COMMAND_LONG":
                     self.conn.mav.command_ack_send(msg.command, mavlink.MAV_RESULT_ACCEPTED)
+                elif msg.get_type() == "PARAM_REQUEST_READ" and msg.param_id in self.params:
+                    names = list(self.params)
+                    self.conn.mav.param_value_send(msg.param_id.encode(), self.params[msg.param_id],
+                                                   mavlink.MAV_PARAM_TYPE_REAL32, len(names), names.index(msg.param_id))
             if t >= next_hb:
                 next_hb += 0.5
                 if self.heartbeat_on:

@@ -5,8 +5,9 @@ MAVSDK sees a fixed-wing ArduPilot autopilot, reads its telemetry and parameters
 (refused sets come back as MAVSDK's own READ_ONLY, unknown names as DOES_NOT_EXIST at
 once), arms it and has a disarm in flight refused, and flies it with offboard
 attitude setpoints: offboard start selects GUIDED and the vehicle holds the Euler
-attitude asked for; when the setpoints stop, ArduPlane's 3 s lapse returns it to wings
-level in GUIDED.
+attitude asked for, within ArduPlane's limits (ROLL_LIMIT_DEG read through MAVSDK: a 50 deg
+roll is held at 45 deg x cos(pitch) until MAVSDK raises the limit to 70); when the
+setpoints stop, ArduPlane's 3 s lapse returns it to wings level in GUIDED.
 """
 
 from __future__ import annotations
@@ -75,7 +76,12 @@ def test_mavsdk_reads_commands_and_flies_the_sitl(port, tmp_path, quiet_mavsdk):
         with pytest.raises(ParamError) as unknown:
             par.get_param_float("NO_SUCH_PARAM")
         assert unknown.value.result == ParamResult.DOES_NOT_EXIST and time.monotonic() - t0 < 1.0
-        assert len(par.get_all_params().float_params) == 7
+        assert len(par.get_all_params().float_params) == 10
+        assert (par.get_param_float("ROLL_LIMIT_DEG"), par.get_param_float("PTCH_LIM_MAX_DEG"),
+                par.get_param_float("PTCH_LIM_MIN_DEG")) == (45.0, 20.0, -25.0)
+        with pytest.raises(ParamError) as out_of_range:
+            par.set_param_float("PTCH_LIM_MAX_DEG", 120.0)  # documented range 0..90
+        assert out_of_range.value.result != ParamResult.SUCCESS
 
         action = Action(system)
         action.arm()
@@ -88,6 +94,15 @@ def test_mavsdk_reads_commands_and_flies_the_sitl(port, tmp_path, quiet_mavsdk):
         offboard.start()  # MAVSDK selects GUIDED on ArduPlane
         wait_for(lambda: abs(tel.attitude_euler().roll_deg - 30.0) < 0.5
                  and abs(tel.attitude_euler().pitch_deg - 5.0) < 0.5, 5.0, "attitude held")
+        # beyond the stock roll limit: held at 45 deg x cos(5 deg), until the limit is raised
+        offboard.set_attitude(Attitude(50.0, 5.0, 0.0, 0.0))
+        clipped_roll = 45.0 * math.cos(math.radians(5.0))
+        wait_for(lambda: abs(tel.attitude_euler().roll_deg - clipped_roll) < 0.5, 5.0, "roll held at the limit")
+        time.sleep(2.0 / SPEEDUP)
+        assert abs(tel.attitude_euler().roll_deg - clipped_roll) < 0.5
+        par.set_param_float("ROLL_LIMIT_DEG", 70.0)
+        assert par.get_param_float("ROLL_LIMIT_DEG") == 70.0
+        wait_for(lambda: abs(tel.attitude_euler().roll_deg - 50.0) < 0.5, 5.0, "50 deg of roll")
         time.sleep(3.0 / SPEEDUP)  # 3 s more of offboard flight
     finally:
         mav.destroy()  # the setpoint stream ends here
@@ -97,7 +112,9 @@ def test_mavsdk_reads_commands_and_flies_the_sitl(port, tmp_path, quiet_mavsdk):
     veh = read_sitl(tmp_path / "sitl.csv")
     t_last = np.nanmax(veh["last_target_rx_s"])
     held = (veh["time_s"] > t_last - 2.0) & (veh["time_s"] <= t_last)
-    assert np.all(np.abs(np.degrees(veh["roll_rad"][held]) - 30.0) < 0.5)
+    assert np.all(np.abs(np.degrees(veh["roll_rad"][held]) - 50.0) < 0.5)
+    at_limit = (veh["mode"] == "GUIDED") & (veh["target_clipped"] == 1)
+    assert at_limit.any() and np.all(np.degrees(veh["roll_target_rad"][at_limit]) < 45.0 + 1e-9)
     assert np.all(veh["roll_forced"][held] == 1) and np.all(veh["pitch_forced"][held] == 1)
     after = veh["time_s"] >= t_last + ap.GUIDED_AXIS_TIMEOUT_S + 0.1
     assert after.sum() >= 10

@@ -66,3 +66,35 @@ def test_every_decision_is_on_disk_as_soon_as_it_is_made(tmp_path):
         rows = read_log(tmp_path / "b.csv")
         assert [r["step"] for r in rows] == list(range(step + 1))
     log.close()
+
+
+def test_messages_that_come_with_an_ack_are_kept_with_their_arrival_time(port):
+    """The bridge's first decision once used telemetry a second old (vehicle time): the
+    messages that came in the same batch as a COMMAND_ACK were dropped. They are kept, in
+    order, stamped with when they arrived, not when the control loop got to them."""
+    vehicle = open_connection(f"udpin:127.0.0.1:{port}", 1, 1)
+    link = VehicleLink(f"udpout:127.0.0.1:{port}")
+    try:
+        deadline = time.monotonic() + 5.0
+        while link.target_system is None and time.monotonic() < deadline:
+            drain(vehicle, 0.05)  # learns where the link is from its heartbeat
+            vehicle.mav.heartbeat_send(mavlink.MAV_TYPE_FIXED_WING, mavlink.MAV_AUTOPILOT_ARDUPILOTMEGA, 1, 15, 4)
+            try:
+                link.wait_vehicle(0.2)
+            except LinkTimeoutError:
+                link._last_own_heartbeat = -1e9  # another heartbeat now
+        drain(vehicle, 0.1)
+        link.poll(0.1)
+        vehicle.mav.command_ack_send(mavlink.MAV_CMD_DO_SET_MODE, mavlink.MAV_RESULT_ACCEPTED)
+        for ms in (100, 200, 300):  # right behind the ack: one batch on the socket
+            vehicle.mav.vfr_hud_send(15.0 + ms / 1000.0, 14.0, 0, 0, 500.0, -1.0)
+        time.sleep(0.05)
+        arrived_by = time.monotonic()
+        assert link.command_long(mavlink.MAV_CMD_DO_SET_MODE, [1, 15]) == mavlink.MAV_RESULT_ACCEPTED
+        time.sleep(0.1)
+        kept = [m for m in link.poll(0.0) if m.get_type() == "VFR_HUD"]
+        assert [round(m.airspeed, 3) for m in kept] == [15.1, 15.2, 15.3]
+        assert all(m.arrival_s <= arrived_by + 0.05 for m in kept)
+    finally:
+        link.close()
+        vehicle.close()

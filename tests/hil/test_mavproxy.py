@@ -1,6 +1,9 @@
 """MAVProxy, an independent MAVLink router and ground station, between the SITL vehicle
 and the bridge: the bridge flies through it, and when a second ground station behind it
-turns the telemetry down the bridge asks for its rates again, without a failsafe."""
+turns the telemetry down the bridge asks for its rates again, without a failsafe. They
+start in the order hil/README.md gives: the router (``--daemon``) and the bridge first,
+the vehicle with ``--wait-for-gcs`` last, so the router's first packet, which releases the
+vehicle's clock, finds the bridge already waiting."""
 
 from __future__ import annotations
 
@@ -17,7 +20,7 @@ from thermalsoar.hil.flightlog import read_log
 from thermalsoar.hil.mav import drain, mavlink, open_connection
 
 from .conftest import finish, free_udp_port, start_bridge, start_sitl
-from .test_end_to_end import START, bridge_csv, targets_per_vehicle_second, wait_for_decisions
+from .test_end_to_end import START, assert_commanded_throughout, bridge_csv, read_sitl, wait_for_decisions
 
 MAVPROXY = shutil.which("mavproxy.py") or str(Path(sys.executable).with_name("mavproxy.py"))
 
@@ -30,14 +33,23 @@ def start_mavproxy(vehicle_port: int, outs: list[int], cwd: Path) -> subprocess.
                             stderr=subprocess.STDOUT, text=True)
 
 
+def wait_for_output(folder: Path, pattern: str, timeout_s: float) -> None:
+    deadline = time.monotonic() + timeout_s
+    while not list(folder.glob(pattern)):
+        if time.monotonic() > deadline:
+            pytest.fail(f"no {pattern} in {folder} within {timeout_s} s")
+        time.sleep(0.05)
+
+
 @pytest.mark.slow
 def test_bridge_flies_through_mavproxy_and_reasserts_over_a_second_gcs(port, tmp_path):
     bridge_port, gcs_port = free_udp_port(), free_udp_port()
-    sitl = start_sitl(port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", "5",
-                      "--duration-s", "50", *START)
     router = start_mavproxy(port, [bridge_port, gcs_port], tmp_path)
     bridge = start_bridge(bridge_port, tmp_path / "logs", "--agent", "circling", "--allow-mode-switch",
                           "--time-scale", "5", "--duration-s", "40")
+    wait_for_output(tmp_path / "logs", "bridge-*.tlog", 30.0)  # the bridge is up and listening
+    sitl = start_sitl(port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", "5",
+                      "--duration-s", "50", *START)
     gcs = open_connection(f"udpout:127.0.0.1:{gcs_port}", 250, 190)
     try:
         wait_for_decisions(tmp_path / "logs", 5, 40)
@@ -72,6 +84,7 @@ def test_bridge_flies_through_mavproxy_and_reasserts_over_a_second_gcs(port, tmp
     t0 = asked_at_ms[0] * 1e-3
     later = t[(t > t0 + 5.0) & (t < t0 + 9.0)]
     assert len(later) >= 0.8 * 10 * 4.0, np.diff(later)
-    # and the vehicle got attitude targets through the router at >= 5 Hz of vehicle time
-    per_s = targets_per_vehicle_second(tmp_path / "sitl.csv")
-    assert per_s.min() >= 5.0, per_s
+    # the vehicle got attitude targets through the router throughout, from its first seconds on
+    assert_commanded_throughout(tmp_path / "sitl.csv")
+    veh = read_sitl(tmp_path / "sitl.csv")
+    assert veh["time_s"][veh["mode"] == "GUIDED"][0] < 3.0

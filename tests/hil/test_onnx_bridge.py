@@ -30,10 +30,10 @@ BRIDGE = (
 def test_bridge_flies_an_onnx_policy_without_torch(port, tmp_path):
     policy_file = tmp_path / "pointmass_air.onnx"
     export_onnx(AGENT, policy_file)
-    vehicle = "--plant pointmass --speedup 10 --duration-s 30 --start-north -30 --start-east -25 --heading-deg 0"
+    vehicle = "--plant pointmass --speedup 5 --duration-s 30 --start-north -30 --start-east -25 --heading-deg 0"
     sitl = start_sitl(port, tmp_path / "sitl.csv", *vehicle.split(), "--wind-mps", "2")
     link = ["--connect", f"udpout:127.0.0.1:{port}", "--log-dir", str(tmp_path / "logs"), "--connect-timeout-s", "20"]
-    flight = ["--agent", str(policy_file), "--allow-mode-switch", "--time-scale", "10", "--duration-s", "15"]
+    flight = ["--agent", str(policy_file), "--allow-mode-switch", "--time-scale", "5", "--duration-s", "15"]
     bridge = subprocess.Popen(
         [sys.executable, "-c", BRIDGE, *link, *flight], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
     )

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import math
 import subprocess
 import sys
@@ -12,6 +13,7 @@ import pytest
 
 from thermalsoar.envs import attitude as att
 from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
+from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.plant import InitialCondition
 from thermalsoar.envs.pointmass import PointMassPlant
 from thermalsoar.envs.units import DEFAULT_ORIGIN, deg_to_rad
@@ -259,3 +261,94 @@ def test_a_bad_listen_url_is_a_clean_error():
                           "bogus://x"], capture_output=True, text=True, timeout=60)
     assert out.returncode == 2 and "Traceback" not in out.stderr
     assert out.stderr.strip().splitlines()[-1].startswith("thermalsoar sitl: error: connection must look like")
+
+
+def step_and_check_clip(vehicle, gcs, roll_target, pitch_target, limits_deg, frames=30):
+    """Step with the target held; each frame the held target must be ArduPlane's
+    constrain of it at the attitude flown at that frame's start. Returns the last euler."""
+    roll_lim, pitch_max, pitch_min = (math.radians(x) for x in limits_deg)
+    clipped = []
+    for frame in range(frames):
+        if frame % 20 == 0:  # 1 s apart: the axes lapse 3 s after the last target
+            send_target(gcs, roll_target, pitch_target)
+            vehicle.service(0.05)
+        roll_now, pitch_now, _ = vehicle.euler
+        vehicle.service(0.0)
+        vehicle.step()
+        lim = roll_lim * math.cos(pitch_now)
+        pmin = pitch_min * abs(math.cos(roll_now))
+        asked_roll, asked_pitch = vehicle.asked  # as received: the quaternion is float32 on the wire
+        assert (asked_roll, asked_pitch) == pytest.approx((roll_target, pitch_target), abs=1e-6)
+        expected = (min(max(asked_roll, -lim), lim), min(max(asked_pitch, pmin), pitch_max))
+        assert vehicle.targets == pytest.approx(expected, abs=1e-12)
+        clipped.append(vehicle.target_clipped)
+    return clipped
+
+
+def test_guided_targets_are_clipped_to_arduplanes_default_limits(rig):
+    vehicle, gcs = rig
+    command(vehicle, gcs, mavlink.MAV_CMD_DO_SET_MODE, 1, ap.GUIDED)
+    clipped = step_and_check_clip(vehicle, gcs, math.radians(60.0), math.radians(8.0), (45.0, 20.0, -25.0),
+                                  frames=80)
+    assert all(clipped)
+    roll, pitch, _ = vehicle.euler  # flown at the roll limit: 45 deg x cos(8 deg)
+    assert roll == pytest.approx(math.radians(45.0) * math.cos(math.radians(8.0)), abs=5e-3)
+    assert all(step_and_check_clip(vehicle, gcs, math.radians(30.0), math.radians(30.0), (45.0, 20.0, -25.0))[1:])
+    # pitch down beyond the minimum, banked: -25 deg x |cos(roll)|
+    clipped = step_and_check_clip(vehicle, gcs, math.radians(40.0), math.radians(-40.0), (45.0, 20.0, -25.0))
+    assert all(clipped[5:])
+    assert vehicle.euler[1] == pytest.approx(math.radians(-25.0) * math.cos(vehicle.euler[0]), abs=1e-2)
+    # inside the limits nothing changes, and the state log says so
+    assert not any(step_and_check_clip(vehicle, gcs, math.radians(20.0), math.radians(5.0), (45.0, 20.0, -25.0)))
+    vehicle.close()
+    with open(vehicle.options.log_path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert {r["target_clipped"] for r in rows[-5:]} == {"0"} and "1" in {r["target_clipped"] for r in rows}
+    assert float(rows[-1]["roll_asked_rad"]) == pytest.approx(math.radians(20.0), abs=1e-6)
+
+
+def test_limit_parameters_are_reported_set_and_applied(rig):
+    vehicle, gcs = rig
+    gcs.mav.param_request_list_send(1, 1)
+    values = {v.param_id: v.param_value for v in of_type(collect(vehicle, gcs, frames=0, wait_s=0.1), "PARAM_VALUE")}
+    assert (values["ROLL_LIMIT_DEG"], values["PTCH_LIM_MAX_DEG"], values["PTCH_LIM_MIN_DEG"]) == (45.0, 20.0, -25.0)
+    assert "LIM_ROLL_CD" not in values
+    for name, value in ((b"ROLL_LIMIT_DEG", 60.0), (b"PTCH_LIM_MAX_DEG", 35.0), (b"PTCH_LIM_MIN_DEG", -10.0),
+                        (b"ROLL_LIMIT_DEG", 95.0), (b"PTCH_LIM_MIN_DEG", 5.0)):  # the last two out of range
+        gcs.mav.param_set_send(1, 1, name, value, mavlink.MAV_PARAM_TYPE_REAL32)
+    msgs = collect(vehicle, gcs, frames=0, wait_s=0.1)
+    assert [v.param_value for v in of_type(msgs, "PARAM_VALUE")] == [60.0, 35.0, -10.0, 60.0, -10.0]
+    assert [e.error for e in of_type(msgs, "PARAM_ERROR")] == [mavlink.MAV_PARAM_ERROR_VALUE_OUT_OF_RANGE] * 2
+    gcs.mav.param_request_read_send(1, 1, b"PTCH_LIM_MAX_DEG", -1)
+    assert [v.param_value for v in of_type(collect(vehicle, gcs, 0, 0.1), "PARAM_VALUE")] == [35.0]
+    command(vehicle, gcs, mavlink.MAV_CMD_DO_SET_MODE, 1, ap.GUIDED)
+    limits = (60.0, 35.0, -10.0)
+    assert not any(step_and_check_clip(vehicle, gcs, math.radians(50.0), math.radians(5.0), limits, frames=80))
+    assert vehicle.euler[0] == pytest.approx(math.radians(50.0), abs=5e-3)  # beyond the stock 45 deg
+    assert all(step_and_check_clip(vehicle, gcs, math.radians(20.0), math.radians(40.0), limits))
+    assert all(step_and_check_clip(vehicle, gcs, math.radians(70.0), math.radians(-20.0), limits)[5:])
+
+
+def test_a_vehicle_of_older_firmware_has_the_centidegree_names(port, tmp_path):
+    vehicle = SitlVehicle(PointMassPlant(), Atmosphere(ThermalConfig(), 0.0), InitialCondition(),
+                          f"udpin:127.0.0.1:{port}", SitlOptions(legacy_limit_params=True, roll_limit_deg=35.0))
+    gcs = open_connection(f"udpout:127.0.0.1:{port}", 255, 190)
+    try:
+        gcs.mav.heartbeat_send(mavlink.MAV_TYPE_GCS, mavlink.MAV_AUTOPILOT_INVALID, 0, 0, 0)
+        vehicle.service(0.2)
+        gcs.mav.param_request_list_send(1, 1)
+        values = {v.param_id: v.param_value for v in of_type(collect(vehicle, gcs, 0, 0.1), "PARAM_VALUE")}
+        assert (values["LIM_ROLL_CD"], values["LIM_PITCH_MAX"], values["LIM_PITCH_MIN"]) == (3500.0, 2000.0, -2500.0)
+        assert "ROLL_LIMIT_DEG" not in values
+        gcs.mav.param_set_send(1, 1, b"LIM_ROLL_CD", 2500.0, mavlink.MAV_PARAM_TYPE_REAL32)
+        collect(vehicle, gcs, 0, 0.1)
+        command(vehicle, gcs, mavlink.MAV_CMD_DO_SET_MODE, 1, ap.GUIDED)
+        assert all(step_and_check_clip(vehicle, gcs, math.radians(40.0), math.radians(3.0), (25.0, 20.0, -25.0)))
+    finally:
+        vehicle.close()
+        gcs.close()
+
+
+def test_limit_options_are_checked_by_name():
+    with pytest.raises(ConfigError, match="pitch_min_deg"):
+        SitlOptions(pitch_min_deg=10.0)

@@ -13,8 +13,8 @@ from thermalsoar.hil.mav import drain, mavlink, open_connection
 from thermalsoar.hil.streams import MAX_RETRY_S, StreamWatch
 from thermalsoar.hil.telemetry import TELEMETRY_MESSAGES, TelemetryCache
 
-from .conftest import finish, start_bridge, start_sitl
-from .test_end_to_end import START, bridge_csv, targets_per_vehicle_second, wait_for_decisions
+from .conftest import SPEEDUP, finish, start_bridge, start_sitl
+from .test_end_to_end import START, assert_commanded_throughout, bridge_csv, wait_for_decisions
 
 
 def feed(cache: TelemetryCache, t0: float, t1: float, rate_hz: float) -> None:
@@ -55,10 +55,10 @@ def test_bridge_reasserts_its_rates_over_a_second_ground_station(port, tmp_path)
     """A ground station asks for every stream at 4 Hz, as MAVProxy does on connect and
     every 15 s after; the bridge's rate comes back to 10 Hz, it keeps commanding and no
     failsafe trips."""
-    sitl = start_sitl(port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", "10",
+    sitl = start_sitl(port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP,
                       "--duration-s", "60", *START)
     bridge = start_bridge(port, tmp_path / "logs", "--agent", "circling", "--allow-mode-switch",
-                          "--time-scale", "10", "--duration-s", "50")
+                          "--time-scale", SPEEDUP, "--duration-s", "50")
     gcs = open_connection(f"udpout:127.0.0.1:{port}", 255, 190)
     try:
         wait_for_decisions(tmp_path / "logs", 5, 30)
@@ -66,16 +66,16 @@ def test_bridge_reasserts_its_rates_over_a_second_ground_station(port, tmp_path)
         boot_ms: list[int] = []
         overrides: list[int] = []
         next_request = time.monotonic()
-        deadline = time.monotonic() + 30.0
+        deadline = time.monotonic() + 60.0
         while bridge.poll() is None and time.monotonic() < deadline:
             if time.monotonic() >= next_request and len(overrides) < 2:  # 15 s of vehicle time apart
-                next_request += 1.5
+                next_request += 15.0 / float(SPEEDUP)
                 gcs.mav.request_data_stream_send(1, 1, mavlink.MAV_DATA_STREAM_ALL, 4, 1)
                 overrides.append(boot_ms[-1] if boot_ms else -1)
             for m in drain(gcs, 0.01):
                 if m.get_type() == "ATTITUDE":
                     boot_ms.append(m.time_boot_ms)
-        out = finish(bridge, 30)
+        out = finish(bridge, 60)
     finally:
         gcs.close()
     finish(sitl, 30)
@@ -90,9 +90,9 @@ def test_bridge_reasserts_its_rates_over_a_second_ground_station(port, tmp_path)
     t = np.array(boot_ms) * 1e-3
     for start_ms in overrides[1:]:
         t0 = start_ms * 1e-3
-        assert low[-1] - t0 < 4.0  # noticed within about a window
+        noticed = [x for x in low if x >= t0]
+        assert noticed and noticed[0] - t0 < 4.0, (t0, low)  # noticed within about a window
         later = t[(t > t0 + 6.0) & (t < t0 + 10.0)]
         assert len(later) >= 0.9 * 10 * 4.0, np.diff(later)
-    # commanding went on at >= 5 Hz of vehicle time throughout
-    per_s = targets_per_vehicle_second(tmp_path / "sitl.csv")
-    assert per_s.min() >= 5.0, per_s
+    # commanding went on throughout
+    assert_commanded_throughout(tmp_path / "sitl.csv")

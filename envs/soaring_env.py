@@ -80,6 +80,9 @@ from thermalsoar.envs.observation import ObservationBuilder, SensorSample
 from thermalsoar.envs.plant import InitialCondition, Plant, PlantState
 from thermalsoar.envs.reward import reward_terms
 
+#: largest |u| a reset accepts, m/s: these gliders fly at 10-20 m/s, so a stronger wind
+#: blows them out of any thermal (training draws from ``wind_range_mps``, at most 20)
+MAX_WIND_MPS = 15.0
 _START_KEYS = ("north_m", "east_m", "height_m", "heading_rad", "airspeed_mps", "flight_path_rad")
 #: info entries an aircraft measures itself (see "Info" above); the rest is simulation truth
 SENSOR_INFO_KEYS = ("time_s", "position_ned_m", "ground_velocity_ned_mps", "height_m", "airspeed_mps", "climb_mps",
@@ -126,6 +129,9 @@ def sample_start(
         wind = float(rng.uniform(*wind_range_mps))
     elif isinstance(wind, bool) or not isinstance(wind, (int, float, np.number)) or not math.isfinite(wind):
         raise ConfigError(f"reset option 'wind_mps' must be a finite number (m/s), got {wind!r}")
+    elif abs(wind) > MAX_WIND_MPS:
+        raise ConfigError(f"reset option 'wind_mps' must be in [-{MAX_WIND_MPS:g}, {MAX_WIND_MPS:g}] m/s (stronger "
+                          f"winds blow these gliders out of any thermal), got {wind!r}")
     start = options.pop("start", None)
     if options:
         raise ConfigError(f"unknown reset option(s) {sorted(options)}; known: ['start', 'wind_mps']")

@@ -14,6 +14,8 @@ if ! command -v chromium >/dev/null 2>&1 && command -v apt-get >/dev/null 2>&1 &
   apt-get update -qq >/dev/null
   apt-get install -y -qq chromium >/dev/null
 fi
+# quiet pip: no root-user or new-version notices, warnings only when something is wrong
+export PIP_ROOT_USER_ACTION=ignore PIP_DISABLE_PIP_VERSION_CHECK=1 PIP_NO_WARN_SCRIPT_LOCATION=1
 stamp=.venv/.thermalsoar-setup
 want=$(cat pyproject.toml scripts/setup.sh | sha256sum | cut -d' ' -f1)
 if [ "$(cat "$stamp" 2>/dev/null || true)" != "$want" ]; then
@@ -25,4 +27,6 @@ if [ "$(cat "$stamp" 2>/dev/null || true)" != "$want" ]; then
   # which a daemon router does not load; pymavlink is already here.
   .venv/bin/python -m pip install --quiet --no-deps "MAVProxy==1.8.75" "pyserial>=3.5"
   echo "$want" > "$stamp"
+  echo "setup: .venv installed ($(.venv/bin/python --version), thermalsoar $(.venv/bin/python -c \
+    'import importlib.metadata as m; print(m.version("thermalsoar"))'))"
 fi

@@ -57,6 +57,49 @@ def _section(title: str, result: dict[str, Any], command: str) -> list[str]:
             f"Reproduce: `{command}`", "", *_table_md(result), ""]
 
 
+def evaluation_options(config_path: Path) -> tuple[dict[str, Any], dict[str, dict[str, Any]], dict[str, Any]]:
+    """The env options of an agent's evaluations: its own, on each other plant and
+    formulation (``evaluation_on_NAME``: its glider, or the JSBSim aircraft's point-mass
+    twin, and its own sensor), and from the env's default start (``evaluation_search``)."""
+    own = load_config(config_path).env_options()
+    own.pop("wind_range_mps", None)
+    own_cfg = EnvConfig().replace(**own)
+    plant = own["plant"]
+    label = plant if plant == "jsbsim" else f"pointmass-{own_cfg.dynamics}"
+    others: dict[str, dict[str, Any]] = {}
+    for name in ("jsbsim", "pointmass-paper", "pointmass-air"):
+        if name == label:
+            continue
+        options = {k: v for k, v in own.items() if k not in ("glider", "dynamics", "observed_velocity")}
+        if name == "jsbsim":
+            options["plant"] = "jsbsim"
+        else:
+            options["plant"], options["dynamics"] = "pointmass", name.split("-")[1]
+            options["glider"] = "vulture" if plant == "jsbsim" else own_cfg.glider  # JSBSim's point-mass twin
+        options["observed_velocity"] = own_cfg.observed_velocity  # the sensor the policy was trained with
+        others[name] = options
+    search = {k: v for k, v in own.items() if k not in ("start_distance_m", "start_shape", "start_heading_deg")}
+    return own, others, search
+
+
+def override_flags(model_path: str, options: dict[str, Any]) -> str:
+    """The ``--plant`` and ``--env`` flags that make ``thermalsoar evaluate MODEL`` fly
+    ``options``: evaluate starts from the agent's own world (its run config, moved to the
+    plant asked for), so every option that world resolves differently gets a flag, and
+    none that it already has (thermalsoar.training.agent_world)."""
+    from thermalsoar.training.agent_world import agent_options, world_options
+
+    wanted = EnvConfig().replace(**options)
+    own_plant = EnvConfig().replace(**agent_options(model_path)).plant
+    flown = EnvConfig().replace(**world_options(model_path, plant=wanted.plant, say=lambda _: None))
+    flags = [] if wanted.plant == own_plant else [f"--plant {wanted.plant}"]
+    for key, (_, value) in wanted.differences(flown).items():
+        if key != "wind_range_mps":  # evaluate gives every episode its u
+            text = json.dumps(list(value) if isinstance(value, tuple) else value).replace(" ", "")
+            flags.append(f"--env {key}={text}")
+    return " ".join(flags)
+
+
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("run", type=Path)
@@ -83,31 +126,12 @@ def main() -> int:
         which = "the run's final policy"
     summary = json.loads((args.dest / "summary.json").read_text())
     dest = args.dest.as_posix()
+    # where the Reproduce lines write: a new folder, never the committed tables in dest
+    again = f"runs/agents/{args.dest.name}"
     model = {"kind": "model", "path": str(args.dest / "model.zip"), "algorithm": summary["algorithm"]}
-    own = load_config(args.dest / "config.yaml").env_options()
-    own.pop("wind_range_mps", None)
+    own, others, search = evaluation_options(args.dest / "config.yaml")
     own_cfg = EnvConfig().replace(**own)
     plant = own["plant"]
-    label = plant if plant == "jsbsim" else f"pointmass-{own_cfg.dynamics}"
-    others: dict[str, dict[str, Any]] = {}
-    for name in ("jsbsim", "pointmass-paper", "pointmass-air"):
-        if name == label:
-            continue
-        options = {k: v for k, v in own.items() if k not in ("glider", "dynamics", "observed_velocity")}
-        if name == "jsbsim":
-            options["plant"] = "jsbsim"
-        else:
-            options["plant"], options["dynamics"] = "pointmass", name.split("-")[1]
-            if plant == "jsbsim":
-                options["glider"] = "vulture"  # the JSBSim aircraft's point-mass twin
-            else:
-                options["glider"] = own_cfg.glider
-        options["observed_velocity"] = own_cfg.observed_velocity  # the sensor the policy was trained with
-        others[name] = options
-    search = {**own}
-    search.pop("start_distance_m", None)
-    search.pop("start_shape", None)
-    search.pop("start_heading_deg", None)
     default_start = EnvConfig().start_distance_m
 
     def run(source: dict[str, Any], options: dict[str, Any], episodes: int, folder: str,
@@ -158,25 +182,24 @@ def main() -> int:
         f"{start_text}, 500 m up, 15 m/s {speed}; 200 s each; deterministic policy; seeds from (base seed, u, "
         "episode), so every table row below flies the same starts as the agent's own row.", "",
         *_section(f"Agent, {args.episodes} seeded episodes per wind speed", agent,
-                  f"thermalsoar evaluate {dest}/model.zip --episodes {args.episodes}"),
+                  f"thermalsoar evaluate {dest}/model.zip --episodes {args.episodes} --out {again}/evaluation"),
         *_section("Baseline: scripted circling (30 deg bank, 12 deg AoA), same episodes", baseline,
                   f"thermalsoar evaluate --controller circling --plant {plant} {env_flags(own)} "
-                  f"--episodes {args.episodes}"),
+                  f"--episodes {args.episodes} --out {again}/baseline_circling"),
     ]
+    zip_path = f"{dest}/model.zip"
     for name, result in crossed.items():
-        flags = env_flags({k: v for k, v in others[name].items() if k not in own or own[k] != v})
         readme += _section(f"The same policy on {name}, {args.extra_episodes} episodes per u", result,
-                           f"thermalsoar evaluate {dest}/model.zip --plant {others[name]['plant']} {flags} "
-                           f"--episodes {args.extra_episodes} --out {dest}/evaluation_on_{name}")
+                           f"thermalsoar evaluate {zip_path} {override_flags(zip_path, others[name])} "
+                           f"--episodes {args.extra_episodes} --out {again}/evaluation_on_{name}")
     readme += [
         *_section(f"Search: from the env's default start ({default_start[0]:g}-{default_start[1]:g} m, outside "
                   f"the updraft), {args.extra_episodes} episodes per u", searching,
-                  f"thermalsoar evaluate {dest}/model.zip --env start_shape=ring --env start_distance_m="
-                  f"[{default_start[0]:g},{default_start[1]:g}] --env start_heading_deg=[0,360] "
-                  f"--episodes {args.extra_episodes} --out {dest}/evaluation_search"),
+                  f"thermalsoar evaluate {zip_path} {override_flags(zip_path, search)} "
+                  f"--episodes {args.extra_episodes} --out {again}/evaluation_search"),
         f"## Wind check: told the wrong u ({check_u:g} m/s) or theta = 0, {args.extra_episodes} episodes per u", "",
-        f"Reproduce: `thermalsoar evaluate {dest}/model.zip --wind-check --episodes {args.extra_episodes} "
-        f"--out {dest}/wind_check`", "", "```", format_check(checked["wind_check"]), "```", "",
+        f"Reproduce: `thermalsoar evaluate {zip_path} --wind-check --episodes {args.extra_episodes} "
+        f"--out {again}/wind_check`", "", "```", format_check(checked["wind_check"]), "```", "",
     ]
     if args.notes is not None:
         readme += [args.notes.read_text().rstrip(), ""]

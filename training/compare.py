@@ -31,7 +31,6 @@ the next) or a callable ``policy(state) -> (bank_rad, alpha_rad)`` evaluated onc
 from __future__ import annotations
 
 import argparse
-import json
 import math
 from collections.abc import Sequence
 from dataclasses import asdict
@@ -60,6 +59,13 @@ from thermalsoar.training.compare_flights import (
 
 __all__ = ["LABELS", "PLANT_KINDS", "Flight", "FlightSummary", "add_parser", "compare_plants", "compare_policy",
            "equivalent_initial", "fly", "make_plants", "run_compare", "write_report"]
+
+
+#: the fixed commands flown without --agent, deg
+DEFAULT_BANK_DEG = 30.0
+DEFAULT_ALPHA_DEG = 12.0
+#: what write_report writes (cleared before it writes again)
+OUTPUT_PATTERNS = ("report.json", "report.md", "trajectories.png", "view.html")
 
 
 def _check_times(duration_s: float, step_s: float) -> None:
@@ -114,7 +120,11 @@ def write_report(out: Path, flights: dict[str, Flight], atmosphere: Atmosphere, 
     ``differences`` holds each plant minus the reference (JSBSim if flown, else the
     first); with exactly two plants ``difference`` is the last minus the first, as before.
     """
+    from thermalsoar.training.json_io import dumps
+    from thermalsoar.training.outputs import clear_outputs
+
     out.mkdir(parents=True, exist_ok=True)
+    clear_outputs(out, OUTPUT_PATTERNS)  # an earlier comparison's page never stays beside this report
     atm = {n: f.atmosphere if f.atmosphere is not None else atmosphere for n, f in flights.items()}
     summaries = {n: summarise(n, f.states, atm[n], f.ended, settle_s, [c[1] for c in f.commanded])
                  for n, f in flights.items()}
@@ -137,7 +147,7 @@ def write_report(out: Path, flights: dict[str, Flight], atmosphere: Atmosphere, 
         "series": {n: series(f, atm[n]) for n, f in flights.items()},
         "trajectories": {n: [asdict(s) for s in f.states] for n, f in flights.items()},
     }
-    (out / "report.json").write_text(json.dumps(report, indent=1))
+    (out / "report.json").write_text(dumps(report, indent=1))
     from thermalsoar.training.plots import compare_figure
 
     compare_figure(report, out / "trajectories.png")
@@ -219,13 +229,16 @@ def compare_policy(
 
     from thermalsoar.envs.config import EnvConfig
     from thermalsoar.envs.soaring_env import ThermalSoaringEnv, sample_start
+    from thermalsoar.training.agent_world import world_options
     from thermalsoar.training.episodes import episode_seed, run_episode
-    from thermalsoar.training.policy import env_options_for, load_policy
+    from thermalsoar.training.policy import load_policy
 
     _check_times(duration_s, 1.0)
     kinds = plant_kinds(plants)
     seed = episode_seed(seed, wind_mps, 0)  # the start of episode 0 of fly and evaluate at this u
-    base = {**env_options_for(agent), **(env_options or {}), "glider": "vulture", "episode_s": duration_s}
+    # the agent's own world, on the one aircraft all three plants fly (a change of glider is reported)
+    base = world_options(agent, overrides={**(env_options or {}), "glider": "vulture"},
+                         protocol={"episode_s": duration_s})
     observed = EnvConfig().replace(**base).observed_velocity
     probe = EnvConfig().replace(**_env_options("air", base, observed))
     atmosphere, initial = sample_start(probe, seeding.np_random(seed)[0], probe.wind_range_mps,
@@ -263,10 +276,13 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         description=__doc__.splitlines()[0],
     )
     p.add_argument("--wind-mps", type=float, default=0.0, help="mean wind u (m/s)")
-    p.add_argument("--bank-deg", type=float, default=30.0, help="constant commanded bank")
-    p.add_argument("--alpha-deg", type=float, default=12.0, help="constant commanded AoA")
+    p.add_argument("--bank-deg", type=float, default=None,
+                   help=f"constant commanded bank (default {DEFAULT_BANK_DEG:g}; not with --agent)")
+    p.add_argument("--alpha-deg", type=float, default=None,
+                   help=f"constant commanded AoA (default {DEFAULT_ALPHA_DEG:g}; not with --agent)")
     p.add_argument("--duration-s", type=float, default=60.0)
-    p.add_argument("--out", type=Path, default=Path("compare_out"), help="report folder")
+    p.add_argument("--out", type=Path, default=None,
+                   help="report folder (default runs/compare/AGENT, or runs/compare/commands)")
     p.add_argument("--seed", type=int, default=0, help="seed of the start heading")
     p.add_argument("--plants", nargs="+", choices=PLANT_KINDS, default=list(PLANT_KINDS),
                    help="which to fly: JSBSim and the point-mass formulations 'air' and 'paper' (default: all)")
@@ -281,11 +297,24 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 def run_compare(args: argparse.Namespace) -> int:
     """Circle from a random heading, 25 m from the thermal's start, at a fixed bank/AoA
     (or, with --agent, fly that policy through the env on each plant)."""
+    from thermalsoar.training.agent_world import agent_name, check_winds
+    from thermalsoar.training.outputs import default_out
+
+    (args.wind_mps,) = check_winds([args.wind_mps], args.agent, "--wind-mps")
     if args.agent:
-        report = compare_policy(args.agent, args.out, args.wind_mps, args.duration_s, args.seed,
+        given = [flag for flag, value in (("--bank-deg", args.bank_deg), ("--alpha-deg", args.alpha_deg))
+                 if value is not None]
+        if given:
+            raise ConfigError(f"{' and '.join(given)} set the fixed commands flown without --agent; with --agent "
+                              f"{args.agent} the policy commands bank and AoA")
+        out = args.out or default_out("compare", agent_name(args.agent))
+        report = compare_policy(args.agent, out, args.wind_mps, args.duration_s, args.seed,
                                 plants=args.plants, view=not args.no_view)
-        print_summaries(report, args.out)
+        print_summaries(report, out)
         return 0
+    args.out = args.out or default_out("compare", "commands")
+    args.bank_deg = DEFAULT_BANK_DEG if args.bank_deg is None else args.bank_deg
+    args.alpha_deg = DEFAULT_ALPHA_DEG if args.alpha_deg is None else args.alpha_deg
     if args.seed < 0:
         raise ConfigError(f"--seed must be >= 0, got {args.seed}")
     if not -50.0 <= args.bank_deg <= 50.0:

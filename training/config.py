@@ -290,6 +290,10 @@ def _stage(i: int, data: Any) -> StageConfig:
     if not isinstance(data, dict):
         raise ConfigError(f"{name} must be a mapping with u_min, u_max, steps, got {data!r}")
     _check_keys(name, data, StageConfig)
+    missing = [k for k in ("u_max", "steps") if k not in data]
+    if missing:  # a default would silently train u in [0, 2] for 100,000 steps
+        raise ConfigError(f"{name} lacks {' and '.join(missing)}; every stage gives u_max and steps "
+                          "(u_min defaults to 0)")
     u_min = float(_num(f"{name}.u_min", data.get("u_min", 0.0), 0.0, 20.0))
     u_max = float(_num(f"{name}.u_max", data.get("u_max", 2.0), 0.0, 20.0))
     if u_min > u_max:
@@ -360,6 +364,9 @@ def from_dict(data: dict[str, Any]) -> TrainConfig:
     if cfg.init_action_std is not None and (cfg.init_from is None or cfg.algorithm.name != "ppo"):
         raise ConfigError("init_action_std resets a PPO policy's noise after init_from: give init_from and "
                           f"algorithm ppo (got init_from {cfg.init_from!r}, algorithm {cfg.algorithm.name!r})")
+    if cfg.algorithm.name == "ppo" and cfg.algorithm.batch_size < 2:  # SB3 asserts on it mid-set-up
+        raise ConfigError(f"algorithm.batch_size must be in [2, {1 << 20}] for ppo (its advantages are normalised "
+                          f"over each minibatch), got {cfg.algorithm.batch_size}")
     if cfg.vec_env == "batched" and cfg.plant != "pointmass":
         raise ConfigError(f"vec_env 'batched' flies the point-mass plant only, got plant {cfg.plant!r}; "
                           "use subproc, dummy or auto")

@@ -8,7 +8,12 @@ starts and can be compared episode by episode. A scripted controller
 (``--controller circling``) goes through the same pipeline, as a baseline and so the
 pipeline can be tested without training.
 
-Outputs in the output folder: ``evaluation.json`` (per-u table, bounds, per-episode
+The agent flies in its own world (:mod:`thermalsoar.training.agent_world`): its run
+config's or ONNX metadata's plant, glider, formulation, sensors, limits and thermal;
+``--plant`` and ``--env`` change it and say so in one line.
+
+Outputs in the output folder (``--out``; default ``runs/evaluate/AGENT``, never beside the
+model, :func:`default_folder`): ``evaluation.json`` (per-u table, bounds, per-episode
 rows), ``evaluation.csv`` (the per-u table), the figures of :mod:`plots` and the viewer page
 ``view.html`` of episode 0 at u = 1, 3, 5 (:mod:`thermalsoar.training.view`; ``--no-view``: none).
 
@@ -22,7 +27,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import json
 import math
 import os
 from collections import Counter
@@ -32,7 +36,7 @@ from typing import Any
 
 import numpy as np
 
-from thermalsoar.envs.config import PLANTS, options_on_plant
+from thermalsoar.envs.config import PLANTS
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.training.config import ALGORITHMS
 from thermalsoar.training.episodes import episode_plan, episode_seed, run_episode
@@ -46,6 +50,9 @@ TRAJECTORY_WINDS = (1.0, 3.0, 5.0)
 #: what a recorded episode keeps of the env's trajectory (the figures' and the viewer's)
 VIEW_KEYS = ("time_s", "north_m", "east_m", "height_m", "climb_mps", "bank_rad", "alpha_rad", "distance_m",
              "centre_north_m", "centre_east_m")
+#: what write_results writes (the figures' names are those of plots.evaluation_figures)
+OUTPUT_PATTERNS = ("evaluation.json", "evaluation.csv", "violins.png", "trajectories_3d.png", "position_hist.png",
+                   "climb_theta_hist.png", "attitude_std.png", "view.html")
 TABLE_FIELDS = ("wind_mps", "episodes", "climb_mean_mps", "climb_std_mps", "climb_median_mps", "eta_mean",
                 "eta_std", "time_in_thermal_mean", "time_in_thermal_std", "bank_std_deg", "alpha_std_deg",
                 "v_base_mps", "v_opt_mps", "terminations")
@@ -153,6 +160,33 @@ def _work(job: tuple[float, int, int, bool, str]) -> dict[str, Any]:
     return row
 
 
+def _fly_batched(source: dict[str, Any], env_options: dict[str, Any],
+                 jobs: list[tuple[float, int, int, bool, str]]) -> tuple[list[tuple], list[dict[str, Any]]]:
+    """Fly the jobs a plain SB3 model can fly on the batched point-mass env all at once
+    (training/batch_eval.py: rows equal to the scalar env's); returns the jobs left for
+    the scalar path (recorded episodes, the wind check's variants, anything else) and the
+    rows flown."""
+    from thermalsoar.training.batch_eval import batched_episodes, can_batch, model_batch_policy
+    from thermalsoar.training.policy import ModelPolicy
+
+    if source.get("kind") != "model" or not can_batch(env_options):
+        return jobs, []
+    env = make_env(env_options)
+    try:
+        policy = source_actor(source, env)
+    finally:
+        env.close()
+    if not isinstance(policy, ModelPolicy):  # ONNX or residual: their own per-env paths
+        return jobs, []
+    flat = [j for j in jobs if not j[3] and j[4] == "normal"]
+    if not flat:
+        return jobs, []
+    rows = batched_episodes(model_batch_policy(policy.model), env_options, [(u, seed) for u, _, seed, _, _ in flat])
+    for (_, index, _, _, _), row in zip(flat, rows, strict=True):
+        row["index"] = index
+    return [j for j in jobs if j[3] or j[4] != "normal"], rows
+
+
 def evaluate(source: dict[str, Any], env_options: dict[str, Any], winds: Sequence[float], episodes: int,
              base_seed: int = 0, workers: int = 1, record_episodes: int = 5,
              wind_check: float | None = None) -> dict[str, Any]:
@@ -174,6 +208,8 @@ def evaluate(source: dict[str, Any], env_options: dict[str, Any], winds: Sequenc
 
         check = (float(wind_check), variants_for(EnvConfig().replace(**env_options).observation))
         jobs += [(u, i, seed, False, v) for v in check[1] for (u, i, seed, _, _) in jobs]
+    jobs, batched = _fly_batched(source, env_options, jobs)  # what can fly N at a time does
+    workers = worker_count(workers, len(jobs))  # never more processes than episodes left to fly
     if workers > 1:
         import multiprocessing as mp
 
@@ -193,7 +229,8 @@ def evaluate(source: dict[str, Any], env_options: dict[str, Any], winds: Sequenc
         finally:
             _WORKER["env"].close()
     checked = [r for r in rows if "variant" in r]
-    rows = [r for r in rows if "variant" not in r]
+    order = {float(u): k for k, u in enumerate(winds)}
+    rows = sorted([r for r in rows if "variant" not in r] + batched, key=lambda r: (order[r["wind_mps"]], r["index"]))
     table = [summarize_wind(u, [r for r in rows if r["wind_mps"] == u], bounds) for u in map(float, winds)]
     result = {"source": {k: str(v) for k, v in source.items()}, "env_options": env_options,
               "base_seed": base_seed, "episodes_per_wind": episodes,
@@ -228,9 +265,13 @@ def write_results(result: dict[str, Any], out: Path, figures: bool = True, view:
     """evaluation.json (without bulky samples), evaluation.csv, the figures and, with
     ``view`` too, the viewer page ``view.html`` of the first recorded episode at the
     figures' winds."""
+    from thermalsoar.training.json_io import dumps
+    from thermalsoar.training.outputs import clear_outputs
+
     out.mkdir(parents=True, exist_ok=True)
+    clear_outputs(out, OUTPUT_PATTERNS)  # an earlier evaluation's figures never stay beside these tables
     slim = {**result, "episodes": [{k: v for k, v in r.items() if k != "samples"} for r in result["episodes"]]}
-    (out / "evaluation.json").write_text(json.dumps(slim, indent=1))
+    (out / "evaluation.json").write_text(dumps(slim, indent=1))
     fields, extra = list(TABLE_FIELDS), {}
     if "wind_check" in result:  # its columns after the table's, row by row
         from thermalsoar.training.wind_check import csv_fields
@@ -275,50 +316,71 @@ def format_table(result: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def model_algorithm(path: Path, asked: str | None) -> str:
+    """The algorithm of a model file: "onnx" for an exported policy, else the one its run
+    config or zip names. ``asked`` (``--algorithm``) is needed only where neither says, and
+    is refused where it contradicts them (it would be recorded, not flown)."""
+    from thermalsoar.training.policy import algorithm_of, is_onnx
+
+    if is_onnx(path):
+        if asked:
+            raise ConfigError(f"--algorithm is for SB3 model zips; {path.name} is an exported ONNX policy")
+        return "onnx"
+    found = algorithm_of(path)
+    if found is None:
+        if asked is None:
+            raise ConfigError("no run config next to the model: give --algorithm (ddpg, td3, sac, ppo)")
+        return asked
+    if asked is not None and asked.upper() != found and {asked.upper(), found} != {"TD3", "DDPG"}:
+        raise ConfigError(f"--algorithm {asked}: model {str(path)!r} was saved by {found} (its run config or zip "
+                          f"says so); give --algorithm {found.lower()} or none")
+    return found.lower()
+
+
 def resolve_source(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, Any]]:
-    """What to fly and the env options (the run's, then --plant/--env overrides)."""
-    env_options: dict[str, Any] = {}
+    """What to fly and the env options: the agent's own world, then --plant and --env
+    (reported in one line when they change it, :func:`~thermalsoar.training.agent_world.world_options`)."""
+    from thermalsoar.training.agent_world import parse_env_overrides, world_options
+
+    if args.controller and args.model:
+        raise ConfigError(f"give a MODEL or --controller {args.controller}, not both (one source per evaluation; "
+                          "--task search|field flies baselines beside a model with --baselines)")
     if args.controller:
         source = {"kind": "controller", "name": args.controller}
+        spec = args.controller
     else:
         if not args.model:
             raise ConfigError("give a MODEL zip or --controller NAME")
         path = Path(args.model)
         if not path.is_file():
             raise ConfigError(f"model {str(path)!r} does not exist")
-        from thermalsoar.training.policy import env_options_for, find_run_config, is_onnx
-
-        algo = args.algorithm
-        cfg_path = None if is_onnx(path) else find_run_config(path)
-        if is_onnx(path):  # an exported policy carries its env options in its metadata
-            env_options, algo = env_options_for(path), "onnx"
-        elif cfg_path is not None:
-            from thermalsoar.training.config import load_config
-
-            cfg = load_config(cfg_path)
-            env_options = cfg.env_options()
-            algo = algo or cfg.algorithm.name
-        if algo is None:
-            raise ConfigError("no run config next to the model: give --algorithm (ddpg, td3, sac, ppo)")
-        source = {"kind": "model", "path": str(path), "algorithm": algo}
-    env_options.pop("wind_range_mps", None)
-    if args.plant:
-        env_options = options_on_plant(env_options, args.plant)
-        env_options.pop("glider", None)
-    for item in args.env or ():
-        import yaml
-
-        key, sep, value = item.partition("=")
-        if not sep:
-            raise ConfigError(f"--env expects KEY=VALUE, got {item!r}")
-        try:
-            env_options[key] = yaml.safe_load(value)
-        except yaml.YAMLError as exc:
-            raise ConfigError(f"--env {key}: {value!r} is not a YAML value ({exc})") from None
-    from thermalsoar.envs.config import EnvConfig
-
-    EnvConfig().replace(**env_options)  # validate, naming the option
+        source = {"kind": "model", "path": str(path), "algorithm": model_algorithm(path, args.algorithm)}
+        spec = str(path)
+    env_options = world_options(spec, plant=args.plant, overrides=parse_env_overrides(args.env))
+    env_options.pop("wind_range_mps", None)  # every episode's u is given
     return source, env_options
+
+
+#: the most worker processes per core: beyond it processes only queue for the cores
+WORKERS_PER_CORE = 4
+
+
+def worker_count(asked: int, jobs: int) -> int:
+    """Worker processes for ``jobs`` episodes: ``asked``, but never more than the episodes
+    (an idle process costs a torch import and an env) nor than 4 per core."""
+    return max(1, min(int(asked), int(jobs), WORKERS_PER_CORE * (os.cpu_count() or 1)))
+
+
+def default_folder(spec: str, env_options: dict[str, Any], *suffixes: str) -> Path:
+    """``runs/evaluate/AGENT[-on-PLANT][-SUFFIX]``: the agent's name, and the plant when it
+    is not the agent's own, so evaluations of one agent in two worlds never share a folder."""
+    from thermalsoar.envs.config import EnvConfig
+    from thermalsoar.training.agent_world import agent_name, agent_options
+    from thermalsoar.training.outputs import default_out
+
+    own = EnvConfig().replace(**agent_options(spec)).plant
+    flown = EnvConfig().replace(**env_options).plant
+    return default_out("evaluate", agent_name(spec), "" if flown == own else f"on-{flown}", *suffixes)
 
 
 def _handler(args: argparse.Namespace) -> int:
@@ -326,23 +388,23 @@ def _handler(args: argparse.Namespace) -> int:
         from thermalsoar.training.search_eval import run_task
 
         return run_task(args)
-    source, env_options = resolve_source(args)
     if args.episodes < 1:
         raise ConfigError(f"--episodes must be >= 1, got {args.episodes}")
     if args.workers < 0:
         raise ConfigError(f"--workers must be >= 0 (0: up to 2), got {args.workers}")
-    winds = [float(u) for u in args.winds]
-    workers = args.workers or min(2, os.cpu_count() or 1)
+    if args.seed < 0:
+        raise ConfigError(f"--seed must be an integer >= 0, got {args.seed}")
+    source, env_options = resolve_source(args)
+    from thermalsoar.training.agent_world import check_winds
+
+    spec = source.get("path") or source.get("name")
+    winds = check_winds(args.winds, spec, "--winds")
+    workers = worker_count(args.workers or min(2, os.cpu_count() or 1), len(winds) * args.episodes)
     from thermalsoar.training.wind_check import reported_wind
 
     check = reported_wind(args.wind_check, args.model if source["kind"] == "model" else None, env_options)
     result = evaluate(source, env_options, winds, args.episodes, args.seed, workers, wind_check=check)
-    if args.out:
-        out = Path(args.out)
-    elif source["kind"] == "model":
-        out = Path(args.model).parent / "evaluation"
-    else:
-        out = Path("runs") / f"eval-{args.controller}"
+    out = Path(args.out) if args.out else default_folder(spec, env_options, "wind-check" if check is not None else "")
     write_results(result, out, figures=not args.no_figures, view=not args.no_view)
     print(format_table(result))
     if "wind_check" in result:
@@ -363,10 +425,13 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, default=100, help="episodes per wind speed (default 100)")
     p.add_argument("--winds", type=float, nargs="+", default=[0, 1, 2, 3, 4, 5, 6], help="wind speeds, m/s")
     p.add_argument("--seed", type=int, default=0, help="base seed of the episode seeds (default 0)")
-    p.add_argument("--plant", choices=PLANTS, help="override the run's plant")
+    p.add_argument("--plant", choices=PLANTS, help="fly on this plant instead of the agent's own (the glider, "
+                   "formulation and sensors are kept where the plant has them; one line says what changed)")
     p.add_argument("--env", action="append", metavar="KEY=VALUE", help="override an env option (repeatable)")
-    p.add_argument("--workers", type=int, default=0, help="processes (default: up to 2)")
-    p.add_argument("--out", help="output folder (default: next to the model, or runs/eval-CONTROLLER)")
+    p.add_argument("--workers", type=int, default=0,
+                   help="processes (default: up to 2; never more than the episodes nor 4 per core)")
+    p.add_argument("--out", help="output folder (default runs/evaluate/AGENT, AGENT the model's folder name or "
+                   "the controller)")
     p.add_argument("--no-figures", action="store_true", help="tables only")
     p.add_argument("--no-view", action="store_true", help="no viewer page (view.html) beside the figures")
     p.add_argument("--wind-check", nargs="?", const="midpoint", default=None, metavar="U",

@@ -221,10 +221,13 @@ def export_onnx(
     vec_normalize: str | Path | None = None,
     check_samples: int = 512,
     seed: int = 0,
+    training_wind_range_mps: tuple[float, float] | None = None,
 ) -> dict[str, Any]:
     """Export ``model_path`` to ``onnx_path``; returns the metadata and the check's result.
 
     ``env_options``: the options the model was trained with (default: its run config).
+    ``training_wind_range_mps``: the winds it was trained in, recorded so that a command
+    flying the file can warn outside them (default: its run config's curriculum).
     Raises ConfigError if the model does not fit them, SoaringError if the exported actions
     differ from the model's by more than :data:`TOLERANCE` on ``check_samples`` random
     observations.
@@ -255,6 +258,11 @@ def export_onnx(
         n_stats = len(normalizer["mean"])
         raise ConfigError(f"--vec-normalize has statistics of {n_stats} values, the model takes {n_obs}")
     squash = bool(model.policy.squash_output)
+    trained = training_wind_range_mps
+    if trained is None and env_options is None:
+        from thermalsoar.training.agent_world import training_wind_range
+
+        trained = training_wind_range(str(source))
     metadata = {
         "format": FORMAT,
         "format_version": FORMAT_VERSION,
@@ -268,6 +276,7 @@ def export_onnx(
         "observation_shape": [n_obs],
         "action_shape": [len(config.actions)],
         **({} if residual is None else {"residual": residual}),
+        **({} if trained is None else {"training_wind_range_mps": [float(trained[0]), float(trained[1])]}),
         "observation_normalization": "none" if normalizer is None else {"kind": "vec_normalize", **normalizer},
         "action_output": {
             "kind": "unscale" if squash else "clip",
@@ -295,15 +304,32 @@ def export_onnx(
     return {**metadata, "check_samples": check_samples, "max_action_difference": difference}
 
 
-def _run(args: argparse.Namespace) -> int:
-    env_options = None
-    if args.env_config:
-        from thermalsoar.training.policy import env_config_from_file
+def env_config_options(path: str | Path) -> tuple[dict[str, Any], tuple[float, float] | None]:
+    """The env options of ``--env-config`` and the winds trained in: a whole run config
+    (its plant, env section and curriculum) when the file is one, else an env mapping."""
+    from thermalsoar.training.config import from_dict
+    from thermalsoar.training.policy import env_config_from_file
 
-        env_options = env_config_from_file(args.env_config).to_dict()
-    info = export_onnx(
-        args.model, args.onnx, env_options=env_options, algorithm=args.algorithm, vec_normalize=args.vec_normalize
-    )
+    config = env_config_from_file(path)  # unreadable files and bad env options fail here, by name
+    import yaml
+
+    data = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+    if isinstance(data, dict) and "env" in data:  # a run config: validated as one
+        try:
+            run = from_dict(data)
+        except ConfigError as exc:
+            raise ConfigError(f"--env-config {Path(path).name}: {exc}") from None
+        span = (min(s.u_min for s in run.curriculum), max(s.u_max for s in run.curriculum))
+        return run.env_options(), span
+    return config.to_dict(), None
+
+
+def _run(args: argparse.Namespace) -> int:
+    env_options, trained = None, None
+    if args.env_config:
+        env_options, trained = env_config_options(args.env_config)
+    info = export_onnx(args.model, args.onnx, env_options=env_options, algorithm=args.algorithm,
+                       vec_normalize=args.vec_normalize, training_wind_range_mps=trained)
     size_kb = Path(args.onnx).stat().st_size / 1024
     residual = info.get("residual")
     on_top = "" if residual is None else f" (a residual agent: then its {residual['base']} controller's features)"

@@ -10,18 +10,27 @@ from __future__ import annotations
 
 import argparse
 import csv
-import json
 import time
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from thermalsoar.envs.config import PLANTS, options_on_plant
+from thermalsoar.envs.config import PLANTS
+from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training.outputs import clear_outputs, default_out, wind_tag
+
+#: the options of the MAVLink bridge group that mean nothing without --connect
+BRIDGE_GROUP = "MAVLink bridge (with --connect)"
+
+
+def output_patterns(plant: str) -> tuple[str, ...]:
+    """The files ``fly`` writes for one plant (cleared before it writes them again)."""
+    return (f"trajectory_{plant}_u*.png", f"view_{plant}.html", f"metrics_{plant}.json", f"metrics_{plant}.csv")
 
 
 def fly_episodes(
-    plant: str,
+    plant: str | None,
     agent: str,
     winds_mps: list[float],
     episodes: int,
@@ -35,19 +44,27 @@ def fly_episodes(
 
     Episode i at wind u starts from :func:`~thermalsoar.training.episodes.episode_seed`
     (seed, u, i), as ``evaluate`` does: the same seed gives the same starts in both.
-    With ``view``, episode 0 of every wind also goes on one viewer page, ``view_PLANT.html``."""
+    With ``view``, episode 0 of every wind also goes on one viewer page, ``view_PLANT.html``.
+    The agent flies in its own world (:func:`~thermalsoar.training.agent_world.world_options`):
+    ``plant`` None is the agent's own plant; another one, and ``env_options`` beyond the
+    episode length, are reported in one line."""
     from thermalsoar.envs.rendering import trajectory_figure
     from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+    from thermalsoar.training.agent_world import world_options
     from thermalsoar.training.episodes import episode_plan, run_episode
-    from thermalsoar.training.policy import env_options_for, load_policy
+    from thermalsoar.training.policy import load_policy
     from thermalsoar.training.view_data import EpisodeRecorder, from_trajectory
 
     plan = episode_plan(seed, winds_mps, episodes)  # bad counts, seeds or winds fail before any work
-    options = options_on_plant({**env_options_for(agent), **(env_options or {})}, plant)
+    protocol = {k: v for k, v in (env_options or {}).items() if k == "episode_s"}
+    overrides = {k: v for k, v in (env_options or {}).items() if k != "episode_s"}
+    options = world_options(agent, plant=plant, overrides=overrides, protocol=protocol)
     env = ThermalSoaringEnv(**options)
+    plant = env.config.plant
     try:
         policy = load_policy(agent, env.config)
         out_dir.mkdir(parents=True, exist_ok=True)
+        clear_outputs(out_dir, output_patterns(plant))
         rows: list[dict[str, Any]] = []
         viewed: list[Any] = []
         for u, episode, episode_seed in plan:
@@ -67,7 +84,7 @@ def fly_episodes(
                 )
             if episode == 0:
                 fig = trajectory_figure(trajectory, title=f"{agent} on {plant}, u = {u:.1f} m/s")
-                fig.savefig(out_dir / f"trajectory_{plant}_u{u:.1f}.png")
+                fig.savefig(out_dir / f"trajectory_{plant}_u{wind_tag(u)}.png")
                 import matplotlib.pyplot as plt
 
                 plt.close(fig)
@@ -84,7 +101,7 @@ def fly_episodes(
         "v_base_mps": env.bounds.v_base_mps,
         "v_opt_mps": env.bounds.v_opt_mps,
         "per_wind": {
-            f"{u:.1f}": {
+            wind_tag(u): {
                 key: float(np.mean([r[key] for r in rows if r["wind_mps"] == u]))
                 for key in ("mean_climb_mps", "eta", "time_in_thermal_frac", "mean_distance_m")
             }
@@ -92,7 +109,9 @@ def fly_episodes(
         },
         "episodes": rows,
     }
-    (out_dir / f"metrics_{plant}.json").write_text(json.dumps(summary, indent=2))
+    from thermalsoar.training.json_io import dumps
+
+    (out_dir / f"metrics_{plant}.json").write_text(dumps(summary, indent=2))
     with open(out_dir / f"metrics_{plant}.csv", "w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
         writer.writeheader()
@@ -100,18 +119,36 @@ def fly_episodes(
     return summary
 
 
+def _bridge_options_given(args: argparse.Namespace) -> list[str]:
+    """The bridge's options (--log-dir, --env-config, ...) set to other than their defaults."""
+    return [flag for flag, (dest, default) in getattr(args, "_bridge_defaults", {}).items()
+            if getattr(args, dest, default) != default]
+
+
 def _run(args: argparse.Namespace) -> int:
     if getattr(args, "connect", None):
+        env_config = getattr(args, "env_config", None)
+        if env_config is not None and not Path(env_config).is_file():
+            raise ConfigError(f"--env-config {env_config!r} does not exist")
         from thermalsoar.hil.bridge_cli import run_bridge
 
         return run_bridge(args)
+    given = _bridge_options_given(args)
+    if given:
+        raise ConfigError(f"{', '.join(given)} only appl{'ies' if len(given) == 1 else 'y'} to a flight over MAVLink "
+                          "(--connect URL); without --connect the env flies the agent in its own world (its run "
+                          "config or ONNX metadata)")
+    from thermalsoar.training.agent_world import agent_name, check_winds
+
+    winds = check_winds(args.wind_mps, args.agent, "--wind-mps")
     plants = list(PLANTS) if args.plant == "both" else [args.plant]
-    out = Path(args.out)
+    out = Path(args.out) if args.out else default_out("fly", agent_name(args.agent))
     for plant in plants:
         start = time.monotonic()
-        print(f"flying {args.agent!r} on the {plant} plant ...", flush=True)
-        s = fly_episodes(plant, args.agent, args.wind_mps, args.episodes, args.seed, out,
+        print(f"flying {args.agent!r} on {'its own plant' if plant is None else f'the {plant} plant'} ...", flush=True)
+        s = fly_episodes(plant, args.agent, winds, args.episodes, args.seed, out,
                          {"episode_s": args.episode_s}, view=not args.no_view)
+        plant = s["plant"]
         print(f"{plant}: glider {s['glider']}, v_base {s['v_base_mps']:+.3f} m/s, v_opt {s['v_opt_mps']:+.3f} m/s "
               f"({time.monotonic() - start:.1f} s)")
         for u, m in s["per_wind"].items():
@@ -127,12 +164,13 @@ def add_parser(subparsers: Any) -> None:
     )
     p.add_argument("--agent", default="circling",
                    help="'circling', 'straight', a model .zip or an exported .onnx (default: circling)")
-    p.add_argument("--plant", default="pointmass", choices=[*PLANTS, "both"])
+    p.add_argument("--plant", default=None, choices=[*PLANTS, "both"],
+                   help="the plant to fly (default: the agent's own; a controller's: pointmass)")
     p.add_argument("--wind-mps", type=float, nargs="+", default=[0.0, 3.0], help="wind speeds to fly (m/s)")
     p.add_argument("--episodes", type=int, default=2, help="episodes per wind speed")
     p.add_argument("--episode-s", type=float, default=200.0, help="episode length (s)")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--out", default="out/fly", help="output folder for plots and metrics")
+    p.add_argument("--out", default=None, help="output folder for plots and metrics (default runs/fly/AGENT)")
     p.add_argument("--no-view", action="store_true", help="no viewer page (view_PLANT.html) beside the plots")
     try:
         from thermalsoar.hil.bridge_cli import add_bridge_arguments
@@ -140,4 +178,10 @@ def add_parser(subparsers: Any) -> None:
         pass
     else:
         add_bridge_arguments(p)
-    p.set_defaults(func=_run)
+    bridge = {}  # flag -> (dest, default) of the bridge-only options, refused without --connect
+    for group in p._action_groups:
+        if group.title == BRIDGE_GROUP:
+            for action in group._group_actions:
+                if action.dest not in ("connect", "agent") and action.option_strings:
+                    bridge[action.option_strings[0]] = (action.dest, action.default)
+    p.set_defaults(func=_run, _bridge_defaults=bridge)

@@ -211,17 +211,34 @@ def _coordinate(value_deg: float, degree_digits: int, hemispheres: str) -> str:
     return f"{degrees:0{degree_digits}d}{minutes:05d}{hemispheres[0] if value_deg >= 0 else hemispheres[1]}"
 
 
-def _altitude(value_m: float) -> str:
-    v = round(min(max(float(value_m), -9999.0), 99999.0))
+def _altitude(value_m: float, what: str) -> str:
+    """A 5-character altitude; one outside what :func:`read_igc_fixes` accepts is refused
+    (clamping it would write a file whose heights lie)."""
+    v = round(float(value_m)) if math.isfinite(value_m) else value_m
+    if not (math.isfinite(value_m) and ALTITUDE_RANGE_M[0] <= v <= ALTITUDE_RANGE_M[1]):
+        raise TrackError(f"IGC {what} must be in [{ALTITUDE_RANGE_M[0]}, {ALTITUDE_RANGE_M[1]}] m, got {value_m}")
     return f"-{-v:04d}" if v < 0 else f"{v:05d}"
 
 
+def wrap_longitude(lon_deg: float) -> float:
+    """A longitude in [-180, 180): a flight east of 180 E is west of it (the antimeridian)."""
+    return (float(lon_deg) + 180.0) % 360.0 - 180.0
+
+
 def b_record(time_of_day_s: float, lat_deg: float, lon_deg: float, pressure_alt_m: float, gnss_alt_m: float) -> str:
-    """One B record with validity A; time of day modulo 24 h, rounded to the second."""
+    """One B record with validity A; time of day modulo 24 h, rounded to the second; the
+    longitude wrapped across the antimeridian; a latitude beyond a pole or an altitude
+    outside the reader's range is a TrackError."""
+    if not (math.isfinite(lat_deg) and -90.0 <= lat_deg <= 90.0) or not math.isfinite(lon_deg):
+        raise TrackError(f"IGC latitude must be in [-90, 90] deg and longitude finite, got {lat_deg}, {lon_deg}")
     t = round(float(time_of_day_s)) % 86400
+    lon = wrap_longitude(lon_deg)
+    if round(abs(lon) * 60000.0) > 180 * 60000:  # rounds to beyond 180 W: it is 180 E
+        lon = 180.0
     return (
         f"B{t // 3600:02d}{t % 3600 // 60:02d}{t % 60:02d}{_coordinate(lat_deg, 2, 'NS')}"
-        f"{_coordinate(lon_deg, 3, 'EW')}A{_altitude(pressure_alt_m)}{_altitude(gnss_alt_m)}"
+        f"{_coordinate(lon, 3, 'EW')}A{_altitude(pressure_alt_m, 'pressure altitude')}"
+        f"{_altitude(gnss_alt_m, 'GNSS altitude')}"
     )
 
 

@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import json
 import math
 from typing import Any
 
 from thermalsoar.envs.aero import GLIDER_PRESETS, glider_preset
 from thermalsoar.envs.atmosphere import ThermalConfig
+from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.metrics import efficiency_bounds
 from thermalsoar.envs.validation import check_number
 
@@ -20,6 +20,9 @@ def _run(args: argparse.Namespace) -> int:
     check_number("--alpha-limit-deg", args.alpha_limit_deg, 0.0, 45.0, low_open=True)
     glider = glider_preset(args.glider)
     thermal = ThermalConfig(w_star_mps=args.w_star_mps, z_star_m=args.z_star_m)
+    if args.height_m > thermal.z_star_m:  # the updraft profile is defined up to the inversion only
+        raise ConfigError(f"--height-m must be in (0, {thermal.z_star_m:g}] m, at most the thermal's top "
+                          f"z* (--z-star-m), got {args.height_m:g}")
     b = efficiency_bounds(glider, thermal, args.height_m, math.radians(args.bank_limit_deg),
                           math.radians(args.alpha_limit_deg))
     result = {
@@ -32,7 +35,9 @@ def _run(args: argparse.Namespace) -> int:
         "best_circle": b.circle.as_dict(),
     }
     if args.json:
-        print(json.dumps(result, indent=2, default=str))
+        from thermalsoar.training.json_io import dumps
+
+        print(dumps(result, indent=2, default=str))
         return 0
     c, g = b.circle, b.glide
     print(f"glider {glider.name}: m {glider.mass_kg} kg, b {glider.span_m:.2f} m, S {glider.wing_area_m2:.3f} m^2, "

@@ -85,8 +85,11 @@ def algorithm_of(model_path: str | Path) -> str | None:
     try:
         with zipfile.ZipFile(model_path) as archive:
             data = json.loads(archive.read("data"))
-        module = str(data.get("policy_class", {}).get("__module__", ""))
-    except (OSError, KeyError, ValueError, zipfile.BadZipFile):
+        policy_class = data.get("policy_class", {}) if isinstance(data, dict) else None
+        module = str(policy_class.get("__module__", "")) if isinstance(policy_class, dict) else ""
+    except (OSError, KeyError, ValueError, zipfile.BadZipFile):  # not an SB3 archive: the loader says so
+        return None
+    if not module:  # foreign "data" (another program's zip): no algorithm to name
         return None
     if "clip_range" in data and "PPO" in ALGORITHMS:  # PPO saves the shared ActorCriticPolicy class
         return "PPO"
@@ -110,13 +113,31 @@ def load_model(model_path: str | Path, algorithm: str | None = None) -> Any:
     name = (algorithm or algorithm_of(path) or "").upper()
     if name and name not in ALGORITHMS:
         raise ConfigError(f"algorithm must be one of {[a.lower() for a in ALGORITHMS]}, got {algorithm!r}")
+    saved_by = algorithm_of(path) if algorithm else None
+    if saved_by is not None and saved_by != name and {saved_by, name} != {"TD3", "DDPG"}:
+        raise ConfigError(f"model {str(path)!r} was saved by {saved_by}, not {name} (--algorithm "
+                          f"{name.lower()}): give --algorithm {saved_by.lower()} or none")
     errors = []
     for candidate in [name] if name else list(ALGORITHMS):
         try:
-            return getattr(stable_baselines3, candidate).load(str(path), device="cpu")
+            model = getattr(stable_baselines3, candidate).load(str(path), device="cpu")
         except Exception as exc:  # SB3 raises many kinds; report them all
-            errors.append(f"{candidate}: {exc}")
+            errors.append(f"{candidate}: {' '.join(str(exc).split())[:300]}")
+            continue
+        check_finite_weights(model, path)
+        return model
     raise ConfigError(f"could not load {str(path)!r} as an SB3 model ({'; '.join(errors)})")
+
+
+def check_finite_weights(model: Any, path: str | Path) -> None:
+    """Refuse a model whose policy holds NaN or infinite weights (a diverged training
+    run): it would fly NaN commands, which the env ends as a diverged flight at once."""
+    import torch
+
+    for key, value in model.policy.state_dict().items():
+        if torch.is_tensor(value) and value.is_floating_point() and not bool(torch.isfinite(value).all()):
+            raise ConfigError(f"model {str(path)!r} has non-finite (NaN or infinite) weights in {key}: "
+                              "its training diverged; it cannot be flown or exported")
 
 
 def controller_policy(name: str, config: EnvConfig | None = None) -> AttitudeController:
@@ -183,22 +204,32 @@ def residual_of(model_path: str | Path) -> dict[str, Any] | None:
 
 
 def env_config_from_file(path: str | Path) -> EnvConfig:
-    """EnvConfig from a YAML or JSON file: its ``env`` section (a run config) or, when
-    there is none, the whole mapping. Unknown options raise ConfigError naming them."""
+    """EnvConfig from a YAML or JSON file: a run config's ``env`` section with its
+    ``plant`` (a field of the run, not of the section), or, when there is no ``env``
+    section, the whole mapping. Unknown options raise ConfigError naming them."""
+    import json
+
     import yaml
 
     file = Path(path)
-    try:
-        data = yaml.safe_load(file.read_text())  # JSON is YAML too
-    except (OSError, yaml.YAMLError) as exc:
+    try:  # JSON by its own parser: YAML 1.1 reads JSON's 1e-05 as a string
+        text = file.read_text()
+        data = json.loads(text) if file.suffix.lower() == ".json" else yaml.safe_load(text)
+    except (OSError, ValueError, yaml.YAMLError) as exc:
         raise ConfigError(f"cannot read env config {str(file)!r}: {exc}") from exc
     if not isinstance(data, dict):
         raise ConfigError(f"{file.name}: expected a mapping at the top level")
     section = data.get("env", data)
     if not isinstance(section, dict):
         raise ConfigError(f"{file.name}: the 'env' section must be a mapping")
+    section = dict(section)
+    if "env" in data and "plant" in data:  # a run config: its plant is a top-level field (TrainConfig.plant)
+        section["plant"] = data["plant"]
     options = {k: tuple(v) if isinstance(v, list) else v for k, v in section.items()}
-    return EnvConfig().replace(**options)
+    try:
+        return EnvConfig().replace(**options)
+    except ConfigError as exc:
+        raise ConfigError(f"{file.name}: {exc}") from None
 
 
 def env_config_for(spec: str) -> EnvConfig:

@@ -30,8 +30,8 @@ from __future__ import annotations
 
 import argparse
 import csv
-import datetime as dt
 import math
+import zipfile
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -41,10 +41,21 @@ import numpy as np
 
 from thermalsoar.envs.config import PLANTS
 from thermalsoar.envs.errors import ConfigError, TrackError
-from thermalsoar.envs.units import DEFAULT_ORIGIN, ne_to_latlon, rad_to_deg
+from thermalsoar.envs.units import DEFAULT_ORIGIN
+from thermalsoar.training.replay_output import (  # the geodetic output, kept importable from here
+    DEFAULT_START,
+    acmi_text,
+    attitude_deg,
+    geodetic,
+    parse_origin,
+    parse_start,
+    write_acmi,
+    write_igc,
+)
 
-DEFAULT_START = "2024-06-21T12:00:00Z"
-ACMI_OBJECT_ID = "101"
+__all__ = ["DEFAULT_START", "Flight", "acmi_text", "add_parser", "attitude_deg", "flight_from_trajectory",
+           "fly_agent", "fly_flight", "geodetic", "parse_origin", "parse_start", "read_flight", "save_trajectory",
+           "write_acmi", "write_igc"]
 _POSITION = ("time_s", "north_m", "east_m", "height_m")
 
 
@@ -80,11 +91,28 @@ class Flight:
             raise TrackError(f"{self.name}: time_s must increase")
 
 
-def _column(data: Mapping[str, Any], *keys: str) -> np.ndarray | None:
+def _floats(data: Mapping[str, Any], key: str, name: str) -> np.ndarray:
+    """Column ``key`` as floats; a cell that is no number is a TrackError naming the
+    column and its row (row 1 is the first below a CSV's header)."""
+    values = data[key]
+    try:
+        return np.asarray(values, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        pass
+    for row, cell in enumerate(values, start=1):
+        try:
+            float(cell)
+        except (TypeError, ValueError):
+            raise TrackError(f"{name}: column {key!r} has a cell that is not a number in row {row}: "
+                             f"{str(cell)[:40]!r}") from None
+    raise TrackError(f"{name}: column {key!r} is not a column of numbers")
+
+
+def _column(data: Mapping[str, Any], *keys: str, name: str = "flight") -> np.ndarray | None:
     """The first of ``keys`` that ``data`` has, as floats."""
     for key in keys:
         if key in data:
-            return np.asarray(data[key], dtype=float)
+            return _floats(data, key, name)
     return None
 
 
@@ -97,12 +125,12 @@ def flight_from_trajectory(
     if missing:
         raise TrackError(f"{name}: no column(s) {missing}; a trajectory needs {list(_POSITION)}")
     return Flight(
-        *(np.asarray(trajectory[k], dtype=float) for k in _POSITION),
-        roll_rad=_column(trajectory, "roll_rad", "bank_rad"),
-        pitch_rad=_column(trajectory, "euler_pitch_rad", "pitch_rad"),
-        yaw_rad=_column(trajectory, "yaw_rad", "heading_rad"),
-        alpha_rad=_column(trajectory, "alpha_rad"),
-        airspeed_mps=_column(trajectory, "airspeed_mps"),
+        *(_floats(trajectory, k, name) for k in _POSITION),
+        roll_rad=_column(trajectory, "roll_rad", "bank_rad", name=name),
+        pitch_rad=_column(trajectory, "euler_pitch_rad", "pitch_rad", name=name),
+        yaw_rad=_column(trajectory, "yaw_rad", "heading_rad", name=name),
+        alpha_rad=_column(trajectory, "alpha_rad", name=name),
+        airspeed_mps=_column(trajectory, "airspeed_mps", name=name),
         name=name,
         source=source,
     )
@@ -160,7 +188,7 @@ def _dead_reckoned(columns: Mapping[str, Any], path: Path, velocity: str) -> Fli
     if missing:
         raise TrackError(f"{path}: bridge log without column(s) {missing}")
     rows = np.array([kind == "decision" for kind in columns["kind"]])
-    data = {k: np.asarray(columns[k], dtype=float)[rows] for k in need}
+    data = {k: _floats(columns, k, str(path))[rows] for k in need}
     rows = np.all([np.isfinite(v) for v in data.values()], axis=0)
     data = {k: v[rows] for k, v in data.items()}
     if velocity == "air":  # airspeed along the yaw, plus the wind
@@ -198,159 +226,64 @@ def read_flight(path: str | Path, bridge_velocity: str = "air") -> Flight:
         raise TrackError(f"{path}: no such file")
     try:
         if path.suffix == ".npz":
-            with np.load(path) as data:
-                return flight_from_trajectory({k: data[k] for k in data.files}, path.stem)
-        columns = _read_csv(path)
-    except (OSError, ValueError, UnicodeDecodeError) as exc:
+            with np.load(path, allow_pickle=False) as data:
+                columns = {k: data[k] for k in data.files}
+        else:
+            columns = _read_csv(path)
+    except (OSError, ValueError, UnicodeDecodeError, EOFError, KeyError, zipfile.BadZipFile) as exc:
         if isinstance(exc, TrackError):
             raise
-        raise TrackError(f"{path}: cannot be read as a trajectory or log ({exc})") from None
+        why = " ".join(str(exc).split())[:120] or type(exc).__name__
+        raise TrackError(f"{path}: cannot be read as a trajectory or log (damaged or not one: {why})") from None
     if "kind" in columns and "vehicle_time_s" in columns:
         return _dead_reckoned(columns, path, bridge_velocity)
-    return flight_from_trajectory(columns, path.stem, source="sitl" if "mode" in columns else "env")
+    try:
+        return flight_from_trajectory(columns, path.stem, source="sitl" if "mode" in columns else "env")
+    except TrackError as exc:  # named after the file, not the flight
+        text = str(exc).removeprefix(f"{path.stem}: ")
+        raise TrackError(f"{path}: {text}") from None
 
 
 def fly_flight(
     agent: str = "circling",
     wind_mps: float = 0.0,
     episode_s: float = 120.0,
-    plant: str = "pointmass",
+    plant: str | None = None,
     seed: int = 0,
     env_options: Mapping[str, Any] | None = None,
 ) -> tuple[Flight, dict[str, list[float]]]:
     """One env episode of ``agent`` (a controller name or a model .zip), as a Flight and
-    the env's trajectory dict."""
-    from thermalsoar.envs.config import options_on_plant
-    from thermalsoar.envs.soaring_env import ThermalSoaringEnv
-    from thermalsoar.training.episodes import run_episode
-    from thermalsoar.training.policy import env_options_for, load_policy
+    the env's trajectory dict (see :func:`fly_agent`)."""
+    flight, trajectory, _, _ = fly_agent(agent, wind_mps, episode_s, plant, seed, env_options)
+    return flight, trajectory
 
-    options = options_on_plant({**env_options_for(agent), "episode_s": episode_s, **(env_options or {})}, plant)
+
+def fly_agent(
+    agent: str,
+    wind_mps: float,
+    episode_s: float,
+    plant: str | None = None,
+    seed: int = 0,
+    env_options: Mapping[str, Any] | None = None,
+) -> tuple[Flight, dict[str, list[float]], dict[str, Any], dict[str, Any]]:
+    """One env episode of ``agent`` in its own world (:func:`~thermalsoar.training.agent_world.world_options`:
+    ``plant`` None is its own plant, ``env_options`` are reported overrides): the Flight,
+    the env's trajectory, the episode's summary (how it ended) and the options flown."""
+    from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+    from thermalsoar.training.agent_world import agent_name, world_options
+    from thermalsoar.training.episodes import episode_seed, run_episode
+    from thermalsoar.training.policy import load_policy
+
+    episode_seed(seed, wind_mps, 0)  # a negative seed or a non-finite wind fails here, by name
+    options = world_options(agent, plant=plant, overrides=env_options, protocol={"episode_s": episode_s})
     env = ThermalSoaringEnv(**options)
-    policy = load_policy(agent, env.config)
     try:
-        _, trajectory = run_episode(env, policy, seed, {"wind_mps": wind_mps})
+        policy = load_policy(agent, env.config)
+        row, trajectory = run_episode(env, policy, seed, {"wind_mps": wind_mps})
     finally:
         env.close()
-    name = f"{Path(agent).stem}_{plant}_u{wind_mps:g}"
-    return flight_from_trajectory(trajectory, name), trajectory
-
-
-# -- geodetic output ------------------------------------------------------------------------
-def geodetic(flight: Flight, origin: tuple[float, float, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Latitude, longitude (deg) and altitude (m AMSL) of every sample."""
-    lat, lon = np.array([ne_to_latlon(n, e, origin[0], origin[1]) for n, e in zip(flight.north_m, flight.east_m)]).T
-    return lat, lon, origin[2] + flight.height_m
-
-
-def attitude_deg(flight: Flight) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Roll (bank, right wing down positive), pitch and yaw (0-360, clockwise from north)."""
-    t = flight.time_s
-    vn, ve, vu = (np.gradient(x, t) for x in (flight.north_m, flight.east_m, flight.height_m))
-    bank = flight.roll_rad if flight.roll_rad is not None else np.zeros_like(t)
-    if flight.pitch_rad is not None:
-        pitch = flight.pitch_rad
-    else:
-        alpha = flight.alpha_rad if flight.alpha_rad is not None else np.zeros_like(t)
-        pitch = np.arctan2(vu, np.hypot(vn, ve)) + alpha * np.cos(bank)
-    heading = flight.yaw_rad if flight.yaw_rad is not None else np.arctan2(ve, vn)
-    return (
-        rad_to_deg(np.nan_to_num(bank)),
-        rad_to_deg(np.nan_to_num(pitch)),
-        rad_to_deg(np.mod(np.nan_to_num(heading), 2.0 * math.pi)),
-    )
-
-
-def parse_start(text: str) -> dt.datetime:
-    """An ISO 8601 UTC time (``2024-06-21T12:00:00Z``) as an aware datetime."""
-    try:
-        start = dt.datetime.fromisoformat(text.replace("Z", "+00:00"))
-    except ValueError:
-        raise ConfigError(f"start time must be ISO 8601 like {DEFAULT_START!r}, got {text!r}") from None
-    return start.replace(tzinfo=dt.timezone.utc) if start.tzinfo is None else start.astimezone(dt.timezone.utc)
-
-
-def parse_origin(text: str) -> tuple[float, float, float]:
-    """``LAT,LON`` or ``LAT,LON,ALT`` (deg, deg, m AMSL), validated."""
-    try:
-        values = [float(v) for v in text.split(",")]
-    except ValueError:
-        values = []
-    if len(values) not in (2, 3) or not all(math.isfinite(v) for v in values):
-        raise ConfigError(f"origin must be LAT,LON or LAT,LON,ALT in degrees and metres, got {text!r}")
-    if not (-85.0 <= values[0] <= 85.0 and -180.0 <= values[1] <= 180.0):
-        raise ConfigError(f"origin latitude must be in [-85, 85] and longitude in [-180, 180], got {text!r}")
-    return values[0], values[1], values[2] if len(values) == 3 else DEFAULT_ORIGIN[2]
-
-
-def write_igc(
-    flight: Flight,
-    path: str | Path,
-    origin: tuple[float, float, float] = DEFAULT_ORIGIN,
-    start: dt.datetime | None = None,
-) -> Path:
-    """The flight as an IGC file readable by ``thermalsoar track`` (see the module docstring)."""
-    from thermalsoar.training.igc import igc_text
-
-    start = start or parse_start(DEFAULT_START)
-    t = flight.time_s
-    if np.median(np.diff(t)) <= 1.0 + 1e-6:  # at least 1 Hz: whole seconds, interpolated
-        grid = np.arange(math.ceil(t[0] - 1e-6), math.floor(t[-1] + 1e-6) + 1, dtype=float)
-    else:  # sparser: the source's own times, to the second
-        grid = np.unique(np.round(t))
-    resampled = Flight(
-        grid, *(np.interp(grid, t, x) for x in (flight.north_m, flight.east_m, flight.height_m)), name=flight.name
-    )
-    lat, lon, alt = geodetic(resampled, origin)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(igc_text(start, grid, lat, lon, alt, glider=flight.source, pilot=flight.name))
-    return path
-
-
-def _acmi_value(text: str) -> str:
-    """A text property for ACMI: commas (the property separator) escaped, one line."""
-    return " ".join(str(text).split()).replace(",", "\\,")
-
-
-def acmi_text(
-    flight: Flight, origin: tuple[float, float, float] = DEFAULT_ORIGIN, start: dt.datetime | None = None
-) -> str:
-    """The flight in Tacview's ACMI 2.1 text format (see the module docstring)."""
-    start = start or parse_start(DEFAULT_START)
-    lat, lon, alt = geodetic(flight, origin)
-    roll, pitch, yaw = attitude_deg(flight)
-    lines = [
-        "FileType=text/acmi/tacview",
-        "FileVersion=2.1",
-        f"0,ReferenceTime={start:%Y-%m-%dT%H:%M:%SZ}",
-        "0,DataRecorder=thermalsoar replay",
-        f"0,DataSource=thermalsoar {_acmi_value(flight.source)}",
-        f"0,Title={_acmi_value(flight.name)}",
-    ]
-    for k, t in enumerate(flight.time_s):
-        lines.append(f"#{t:.2f}")
-        record = f"{ACMI_OBJECT_ID},T={lon[k]:.7f}|{lat[k]:.7f}|{alt[k]:.2f}|{roll[k]:.1f}|{pitch[k]:.1f}|{yaw[k]:.1f}"
-        if flight.airspeed_mps is not None and math.isfinite(flight.airspeed_mps[k]):
-            record += f",TAS={flight.airspeed_mps[k]:.2f}"
-        if flight.alpha_rad is not None and math.isfinite(flight.alpha_rad[k]):
-            record += f",AOA={rad_to_deg(flight.alpha_rad[k]):.1f}"
-        if k == 0:
-            record += f",Type=Air+FixedWing,Name=Glider,Pilot={_acmi_value(flight.name)},Color=Blue"
-        lines.append(record)
-    return "\n".join(lines) + "\n"
-
-
-def write_acmi(
-    flight: Flight,
-    path: str | Path,
-    origin: tuple[float, float, float] = DEFAULT_ORIGIN,
-    start: dt.datetime | None = None,
-) -> Path:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(acmi_text(flight, origin, start), encoding="utf-8")
-    return path
+    name = f"{agent_name(agent)}_{env.config.plant}_u{wind_mps:g}"
+    return flight_from_trajectory(trajectory, name), trajectory, row, options
 
 
 # -- command line ---------------------------------------------------------------------------
@@ -361,8 +294,15 @@ def _run(args: argparse.Namespace) -> int:
         raise ConfigError("give either a SOURCE file or --agent (a controller name or a model .zip), not both")
     origin = parse_origin(args.origin) if args.origin else DEFAULT_ORIGIN
     start = parse_start(args.start)
+    options: dict[str, Any] = {}
     if args.agent is not None:
-        flight, trajectory = fly_flight(args.agent, args.wind_mps, args.episode_s, args.plant, args.seed)
+        from thermalsoar.training.agent_world import check_winds
+
+        (wind,) = check_winds([args.wind_mps], args.agent, "--wind-mps")
+        flight, trajectory, row, options = fly_agent(args.agent, wind, args.episode_s, args.plant, args.seed)
+        if row["termination"] != "time_limit":
+            print(f"the episode ended early, after {row['duration_s']:.0f} s of {args.episode_s:g}: "
+                  f"{row['termination']}")
         if args.save_trajectory:
             print(f"trajectory written to {save_trajectory(trajectory, args.save_trajectory)}")
     else:
@@ -379,21 +319,19 @@ def _run(args: argparse.Namespace) -> int:
     if args.acmi:
         print(f"ACMI written to {write_acmi(flight, args.acmi, origin, start)}")
     if not args.no_view:
-        print(f"viewer page written to {_view_page(args, flight, trajectory if args.agent else None)}")
+        print(f"viewer page written to {_view_page(args, flight, trajectory if args.agent else None, options)}")
     return 0
 
 
-def _view_page(args: argparse.Namespace, flight: Flight, trajectory: Mapping[str, Any] | None) -> Path:
-    """view.html beside the first file written: the episode (with its thermal) or the log."""
+def _view_page(args: argparse.Namespace, flight: Flight, trajectory: Mapping[str, Any] | None,
+               options: Mapping[str, Any]) -> Path:
+    """view.html beside the first file written: the episode (with its thermal, flown with
+    ``options``) or the log."""
     from thermalsoar.training.view_page import write_page
     from thermalsoar.training.view_sources import flight_file_source, recorded_source
 
     if trajectory is not None:
-        from thermalsoar.envs.config import options_on_plant
-        from thermalsoar.training.policy import env_options_for
-
-        options = options_on_plant({**env_options_for(args.agent), "episode_s": args.episode_s}, args.plant)
-        source = recorded_source(trajectory, flight.name, options, args.wind_mps)
+        source = recorded_source(trajectory, flight.name, dict(options), args.wind_mps)
     else:
         source = flight_file_source(Path(args.source), args.bridge_velocity)
     folder = Path(next(p for p in (args.igc, args.acmi, args.save_trajectory) if p)).parent
@@ -411,7 +349,7 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("--agent", default=None, help="fly one env episode instead: 'circling', 'straight' or a model .zip")
     p.add_argument("--wind-mps", type=float, default=0.0, help="with --agent: wind speed (m/s)")
     p.add_argument("--episode-s", type=float, default=120.0, help="with --agent: episode length (s)")
-    p.add_argument("--plant", default="pointmass", choices=list(PLANTS), help="with --agent")
+    p.add_argument("--plant", default=None, choices=list(PLANTS), help="with --agent (default: the agent's own)")
     p.add_argument("--seed", type=int, default=0, help="with --agent")
     p.add_argument("--save-trajectory", default=None, help="with --agent: also save the trajectory (.npz or .csv)")
     p.add_argument(

@@ -4,8 +4,10 @@ A run killed between two checkpoints has flown an interval that the resumed run 
 again. Everything that interval left must go, or the run folder would describe a run
 that never happened:
 
-- ``checkpoints/state.json`` is read strictly: a truncated or incomplete one, or one
-  naming files that are gone, is a :class:`ConfigError` saying so (not a JSON traceback).
+- ``checkpoints/state.json`` is read strictly: a truncated or incomplete one, one naming
+  files that are gone, a negative step count or one that contradicts the checkpoint's own
+  file name (``model_STEP.zip``) is a :class:`ConfigError` saying so (not a JSON
+  traceback, nor a run that wipes its curve and trains past its budget).
 - Temporary files of a write cut short (``.NAME.tmp``, see
   :func:`~thermalsoar.training.callbacks.write_atomic`) and checkpoint files the state does
   not name (a later checkpoint half written) are removed.
@@ -20,6 +22,7 @@ from __future__ import annotations
 
 import csv
 import json
+import re
 import shutil
 from pathlib import Path
 from typing import Any
@@ -47,11 +50,24 @@ def read_state(ckpt_dir: Path) -> dict[str, Any]:
     for key, kind in (("num_timesteps", int), ("model", str), ("curriculum", dict)):
         if not isinstance(state.get(key), kind) or isinstance(state.get(key), bool):
             raise ConfigError(f"resume: {path} lacks a valid {key!r} (got {state.get(key)!r})")
+    step = state["num_timesteps"]
+    if step < 0:
+        raise ConfigError(f"resume: {path} has num_timesteps {step}; it must be >= 0 (the steps trained so far)")
+    named = _step_in_name(state["model"])
+    if named is not None and named != step:
+        raise ConfigError(f"resume: {path} is inconsistent: num_timesteps {step}, but its model {state['model']!r} "
+                          f"was saved at step {named}; restore the state or start a new run")
     for key in ("model", "replay_buffer", "vec_normalize", "best_model"):
         name = state.get(key)
         if name is not None and not (ckpt_dir / str(name)).is_file():
             raise ConfigError(f"resume: {path} names {key} {name!r}, which is missing from {ckpt_dir}")
     return state
+
+
+def _step_in_name(name: str) -> int | None:
+    """The step of a checkpoint file named ``model_STEP.zip`` (None for another name)."""
+    match = re.fullmatch(r"model_(\d+)\.zip", name)
+    return int(match.group(1)) if match else None
 
 
 def tidy_resumed_run(run: Path, ckpt_dir: Path, state: dict[str, Any]) -> list[str]:

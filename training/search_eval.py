@@ -37,7 +37,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import json
 import os
 from collections import Counter
 from collections.abc import Sequence
@@ -46,7 +45,6 @@ from typing import Any
 
 import numpy as np
 
-from thermalsoar.envs.config import options_on_plant
 from thermalsoar.envs.errors import ConfigError
 
 TASKS = ("search", "field")
@@ -62,13 +60,14 @@ PAIRED_REFERENCE = "ardusoar"
 FIGURE_WINDS = (0.0, 3.0, 6.0)
 
 
-def case_options(task: str, case: int) -> dict[str, Any]:
-    """The env options a task's case sets (cases: the search's start bands; the field has one)."""
+def case_options(task: str, case: int, episode_s: float | None = None) -> dict[str, Any]:
+    """The env options a task's case sets (cases: the search's start bands; the field has
+    one); ``episode_s`` (``--env episode_s=...``) replaces the task's episode length."""
     if task == "search":
         return {"thermals": "single", "start_distance_m": SEARCH_BANDS_M[case], "start_shape": "ring",
-                "start_heading_deg": (0.0, 360.0), "episode_s": SEARCH_EPISODE_S}
+                "start_heading_deg": (0.0, 360.0), "episode_s": episode_s or SEARCH_EPISODE_S}
     if task == "field":
-        return {"thermals": "field", "episode_s": FIELD_EPISODE_S}
+        return {"thermals": "field", "episode_s": episode_s or FIELD_EPISODE_S}
     raise ConfigError(f"task must be one of {list(TASKS)}, got {task!r}")
 
 
@@ -129,13 +128,14 @@ def run_task_episode(env: Any, policy: Any, wind_mps: float, seed: int, record: 
 _WORKER: dict[str, Any] = {}
 
 
-def _init_worker(env_options: dict[str, Any], models: bool = True) -> None:
+def _init_worker(env_options: dict[str, Any], models: bool = True, episode_s: float | None = None) -> None:
     if models:  # one torch thread per worker process (controllers alone need no torch)
         import torch
 
         torch.set_num_threads(1)
     _WORKER.clear()
     _WORKER["options"] = env_options
+    _WORKER["episode_s"] = episode_s
 
 
 def _work(job: tuple[str, str, str, int, float, int, int, bool]) -> dict[str, Any]:
@@ -145,7 +145,7 @@ def _work(job: tuple[str, str, str, int, float, int, int, bool]) -> dict[str, An
         from thermalsoar.envs.soaring_env import ThermalSoaringEnv
         from thermalsoar.training.policy import load_policy
 
-        env = ThermalSoaringEnv(**{**_WORKER["options"], **case_options(task, case)})
+        env = ThermalSoaringEnv(**{**_WORKER["options"], **case_options(task, case, _WORKER["episode_s"])})
         _WORKER[key] = (env, load_policy(spec, env.config))
     env, policy = _WORKER[key]
     row = run_task_episode(env, policy, wind, seed, record)
@@ -154,16 +154,20 @@ def _work(job: tuple[str, str, str, int, float, int, int, bool]) -> dict[str, An
 
 
 def evaluate_task(task: str, sources: Sequence[tuple[str, str]], env_options: dict[str, Any],
-                  winds: Sequence[float], episodes: int, base_seed: int = 0, workers: int = 1) -> dict[str, Any]:
-    """Fly every source (label, controller name or model path) on the task's seeded episodes."""
+                  winds: Sequence[float], episodes: int, base_seed: int = 0, workers: int = 1,
+                  episode_s: float | None = None) -> dict[str, Any]:
+    """Fly every source (label, controller name or model path) on the task's seeded
+    episodes; ``episode_s`` replaces the task's episode length (None: the task's own)."""
     if task not in TASKS:
         raise ConfigError(f"task must be one of {list(TASKS)}, got {task!r}")
     if episodes < 1:
         raise ConfigError(f"episodes must be >= 1, got {episodes}")
+    if isinstance(base_seed, bool) or not isinstance(base_seed, int) or base_seed < 0:
+        raise ConfigError(f"seed must be an integer >= 0, got {base_seed!r}")
     from thermalsoar.envs.config import EnvConfig
 
-    for case in range(len(case_names(task))):
-        EnvConfig().replace(**{**env_options, **case_options(task, case)})  # validate, naming the option
+    for case in range(len(case_names(task))):  # validate, naming the option
+        EnvConfig().replace(**{**env_options, **case_options(task, case, episode_s)})
     figure_winds = {min(winds, key=lambda u, f=f: abs(u - f)) for f in FIGURE_WINDS}
     jobs = [(label, spec, task, case, float(u), i, task_seed(base_seed, task, case, u, i), i == 0 and u in figure_winds)
             for label, spec in sources for case in range(len(case_names(task))) for u in winds
@@ -171,13 +175,16 @@ def evaluate_task(task: str, sources: Sequence[tuple[str, str]], env_options: di
     from thermalsoar.training.policy import CONTROLLERS
 
     models = any(spec not in CONTROLLERS for _, spec in sources)
+    from thermalsoar.training.evaluate import worker_count
+
+    workers = worker_count(workers, len(jobs))
     if workers > 1:
         import multiprocessing as mp
 
-        with mp.get_context("fork").Pool(workers, _init_worker, (env_options, models)) as pool:
+        with mp.get_context("fork").Pool(workers, _init_worker, (env_options, models, episode_s)) as pool:
             rows = pool.map(_work, jobs, chunksize=max(1, len(jobs) // (8 * workers)))
     else:
-        _init_worker(env_options, models)
+        _init_worker(env_options, models, episode_s)
         rows = [_work(j) for j in jobs]
     table = []
     for label, _ in sources:
@@ -186,7 +193,8 @@ def evaluate_task(task: str, sources: Sequence[tuple[str, str]], env_options: di
                 sel = [r for r in rows if r["source"] == label and r["case"] == case and r["wind_mps"] == u]
                 table.append(summarize(label, case, u, sel))
     result = {"task": task, "sources": [{"label": a, "spec": b} for a, b in sources], "env_options": env_options,
-              "base_seed": base_seed, "episodes": episodes, "table": table, "rows": rows}
+              "episode_s": case_options(task, 0, episode_s)["episode_s"], "base_seed": base_seed,
+              "episodes": episodes, "table": table, "rows": rows}
     flown = [label for label, _ in sources]
     result["paired"] = paired(result, PAIRED_REFERENCE) if PAIRED_REFERENCE in flown else []
     return result
@@ -238,6 +246,9 @@ def paired(result: dict[str, Any], reference: str) -> list[dict[str, Any]]:
 TABLE_FIELDS = ("source", "case", "wind_mps", "episodes", "climb_mean_mps", "climb_std_mps", "climb_median_mps",
                 "eta_mean", "time_in_thermal_mean", "found_frac", "thermals_used_mean", "height_kept_mean_m",
                 "flying_at_end_frac", "kept_height_frac", "terminations")
+#: what write_results writes (cleared before it writes again)
+OUTPUT_PATTERNS = ("search_eval.json", "search_eval.csv", "search_paired.csv", "climb.png", "trajectory_*.png",
+                   "view_u*.html")
 PAIRED_FIELDS = ("source", "reference", "case", "wind_mps", "episodes", "quantity", "difference_mean",
                  "difference_se", "wins", "losses")
 
@@ -269,9 +280,13 @@ def format_table(result: dict[str, Any]) -> str:
 def write_results(result: dict[str, Any], out: Path, figures: bool = True, view: bool = True) -> list[Path]:
     """The JSON, the CSV tables, the figures and (with ``view`` too) a viewer page per
     figure wind, ``view_uU.html``: every source's recorded episodes, flown from the same starts."""
+    from thermalsoar.training.json_io import dumps
+    from thermalsoar.training.outputs import clear_outputs
+
     out.mkdir(parents=True, exist_ok=True)
+    clear_outputs(out, OUTPUT_PATTERNS)  # an earlier run's figures (other sources or winds) go first
     slim = {**result, "rows": [{k: v for k, v in r.items() if k != "trajectory"} for r in result["rows"]]}
-    (out / "search_eval.json").write_text(json.dumps(slim, indent=1))
+    (out / "search_eval.json").write_text(dumps(slim, indent=1))
     with (out / "search_eval.csv").open("w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=TABLE_FIELDS)
         writer.writeheader()
@@ -301,7 +316,8 @@ def _view_pages(result: dict[str, Any], out: Path) -> list[Path]:
     for u in sorted({float(r["wind_mps"]) for r in result["rows"] if "trajectory" in r}):
         rows = [r for r in result["rows"] if "trajectory" in r and float(r["wind_mps"]) == u]
         sources = [recorded_source(r["trajectory"], f"{r['source']}" + ("" if len(names) == 1 else f" {r['case']}"),
-                                   {**result["env_options"], **case_options(result["task"], names.index(r["case"]))},
+                                   {**result["env_options"],
+                                    **case_options(result["task"], names.index(r["case"]), result.get("episode_s"))},
                                    u) for r in rows]
         paths.append(write_page(sources, out / f"view_u{u:g}.html", f"{result['task']} task, u = {u:g} m/s"))
     return paths
@@ -356,17 +372,22 @@ def add_task_arguments(p: argparse.ArgumentParser) -> None:
                         f"(default: {' '.join(DEFAULT_BASELINES)}; none: --baselines)")
 
 
-def sources_and_options(args: argparse.Namespace) -> tuple[list[tuple[str, str]], dict[str, Any]]:
-    """The sources to fly (the model, the controller, the baselines) and the shared env options."""
-    from thermalsoar.training.policy import CONTROLLERS, env_options_for
+#: env options each task sets itself (the agent's own are replaced; --env episode_s is honoured)
+TASK_OPTIONS = ("wind_range_mps", "start_distance_m", "start_shape", "start_heading_deg", "episode_s")
+
+
+def sources_and_options(args: argparse.Namespace) -> tuple[list[tuple[str, str]], dict[str, Any], float | None]:
+    """The sources to fly (the model, the controller, the baselines), the shared env
+    options (the model's own world, then --plant and --env, reported in one line when they
+    change it) and the episode length asked with ``--env episode_s`` (None: the task's)."""
+    from thermalsoar.training.agent_world import agent_name, parse_env_overrides, world_options
+    from thermalsoar.training.policy import CONTROLLERS
 
     sources: list[tuple[str, str]] = []
-    options: dict[str, Any] = {}
     if getattr(args, "model", None):
         if not Path(args.model).is_file():
             raise ConfigError(f"model {args.model!r} does not exist")
-        options = dict(env_options_for(args.model))
-        sources.append((Path(args.model).parent.name or "model", str(args.model)))
+        sources.append((agent_name(args.model), str(args.model)))
     for name in ([args.controller] if getattr(args, "controller", None) else []) + list(args.baselines or []):
         if name not in CONTROLLERS:
             raise ConfigError(f"controller must be one of {sorted(CONTROLLERS)}, got {name!r}")
@@ -374,28 +395,43 @@ def sources_and_options(args: argparse.Namespace) -> tuple[list[tuple[str, str]]
             sources.append((name, name))
     if not sources:
         raise ConfigError("give a MODEL, --controller NAME or --baselines NAME ...")
-    for key in ("wind_range_mps", "start_distance_m", "start_shape", "start_heading_deg", "episode_s"):
-        options.pop(key, None)
-    if getattr(args, "plant", None):
-        options = options_on_plant(options, args.plant)
-        options.pop("glider", None)
-    for item in getattr(args, "env", None) or ():
-        import yaml
+    overrides = parse_env_overrides(getattr(args, "env", None))
+    episode_s = overrides.pop("episode_s", None)
+    set_by_task = sorted(k for k in overrides if k in case_options(args.task, 0))
+    if set_by_task:
+        raise ConfigError(f"--env {', '.join(set_by_task)}: the {args.task} task sets "
+                          f"{'it' if len(set_by_task) == 1 else 'them'} itself (of its options only episode_s "
+                          "can be changed)")
+    if episode_s is not None:
+        from thermalsoar.envs.validation import check_number
 
-        k, sep, value = item.partition("=")
-        if not sep:
-            raise ConfigError(f"--env expects KEY=VALUE, got {item!r}")
-        options[k] = yaml.safe_load(value)
-    return sources, options
+        episode_s = float(check_number("--env episode_s", episode_s, 0.0, 1e5, low_open=True))
+    options = world_options(sources[0][1], plant=getattr(args, "plant", None), overrides=overrides)
+    for key in TASK_OPTIONS:
+        options.pop(key, None)
+    return sources, options, episode_s
 
 
 def run_task(args: argparse.Namespace) -> int:
     """The ``evaluate --task search|field`` command."""
-    sources, options = sources_and_options(args)
-    winds = [float(u) for u in args.winds]
+    if getattr(args, "wind_check", None) is not None:
+        raise ConfigError(f"--wind-check is for the paper protocol (--task paper), not --task {args.task}")
+    if args.seed < 0:
+        raise ConfigError(f"--seed must be an integer >= 0, got {args.seed}")
+    if args.workers < 0:
+        raise ConfigError(f"--workers must be >= 0 (0: up to 2), got {args.workers}")
+    sources, options, episode_s = sources_and_options(args)
+    from thermalsoar.training.agent_world import check_winds
+
+    winds = check_winds(args.winds, sources[0][1], "--winds")
     workers = args.workers or min(2, os.cpu_count() or 1)
-    result = evaluate_task(args.task, sources, options, winds, args.episodes, args.seed, workers)
-    out = Path(args.out) if args.out else Path("runs") / f"eval-{args.task}"
+    result = evaluate_task(args.task, sources, options, winds, args.episodes, args.seed, workers, episode_s)
+    if args.out:
+        out = Path(args.out)
+    else:
+        from thermalsoar.training.evaluate import default_folder
+
+        out = default_folder(sources[0][1], options, args.task)
     write_results(result, out, figures=not getattr(args, "no_figures", False), view=not getattr(args, "no_view", False))
     print(format_table(result))
     print(f"written to {out}")

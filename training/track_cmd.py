@@ -69,7 +69,40 @@ def _clock(track: Any, t_s: float) -> str:
     return f"{s // 3600:02d}:{s % 3600 // 60:02d}:{s % 60:02d} UTC"
 
 
+#: the shortest thermal --min-duration-s accepts, s: three 1 Hz samples (a rate of turn needs them)
+MIN_DURATION_S = 3.0
+
+
+def output_names(files: list[str]) -> list[str]:
+    """One output name per file, distinct: the file's stem, printable (bytes of a file name
+    that are not UTF-8 become '_'), prefixed with its folder's name where two files share a
+    stem (``a/flight.igc``, ``b/flight.igc``), numbered where even that repeats."""
+    import os
+
+    def printable(text: str) -> str:
+        return os.fsencode(text).decode("utf-8", "replace").replace("\ufffd", "_").replace(os.sep, "_")
+
+    stems = [printable(Path(f).stem) or "track" for f in files]
+    names = [f"{printable(Path(f).resolve().parent.name)}_{stem}" if stems.count(stem) > 1 else stem
+             for f, stem in zip(files, stems)]
+    out: list[str] = []
+    for name in names:
+        candidate, k = name, 2
+        while candidate in out:
+            candidate, k = f"{name}-{k}", k + 1
+        out.append(candidate)
+    return out
+
+
+def output_patterns(name: str) -> tuple[str, ...]:
+    """The files ``track`` writes for one flight (cleared before it writes them again)."""
+    return (f"{name}.geojson", f"{name}_overview.png", f"{name}_view.html", f"{name}_thermals.csv",
+            f"{name}_thermals.png")
+
+
 def _run(args: argparse.Namespace) -> int:
+    import dataclasses
+
     from thermalsoar.envs.errors import ConfigError
     from thermalsoar.training.igc import read_igc_fixes
     from thermalsoar.training.track_export import overview_figure, thermal_table, write_geojson
@@ -78,13 +111,17 @@ def _run(args: argparse.Namespace) -> int:
     max_gap_s = MAX_INTERP_GAP_S if args.max_gap_s is None else args.max_gap_s
     if not 0.0 < max_gap_s <= 60.0:
         raise ConfigError(f"--max-gap-s must be in (0, 60] s, got {max_gap_s}")
-    if not 0.0 <= args.min_duration_s <= 3600.0:
-        raise ConfigError(f"--min-duration-s must be in [0, 3600] s, got {args.min_duration_s}")
-    out = Path(args.out)
+    if not MIN_DURATION_S <= args.min_duration_s <= 3600.0:
+        raise ConfigError(f"--min-duration-s must be in [{MIN_DURATION_S:g}, 3600] s (a thermal needs three 1 Hz "
+                          f"samples), got {args.min_duration_s}")
+    from thermalsoar.training.outputs import clear_outputs, default_out
+
+    out = Path(args.out) if args.out else default_out("track")
     out.mkdir(parents=True, exist_ok=True)
     detection = FlightDetection()
-    for file in args.files:
-        track = read_igc(file, max_gap_s=max_gap_s)
+    for file, name in zip(args.files, output_names(args.files)):
+        track = dataclasses.replace(read_igc(file, max_gap_s=max_gap_s), name=name)
+        clear_outputs(out, output_patterns(name))
         thermals = find_thermals(track, min_duration_s=args.min_duration_s, flight=detection)
         print(
             f"{track.name}: {len(track.time_s)} samples at 1 Hz over {track.time_s[-1] / 60:.0f} min "
@@ -146,13 +183,14 @@ def _run(args: argparse.Namespace) -> int:
 def add_parser(subparsers: Any) -> None:
     p = subparsers.add_parser("track", help="thermalling analysis of recorded flights (IGC files)")
     p.add_argument("files", nargs="+", help="IGC files")
-    p.add_argument("--min-duration-s", type=float, default=100.0, help="shortest thermal kept (paper: 100 s)")
+    p.add_argument("--min-duration-s", type=float, default=100.0,
+                   help=f"shortest thermal kept, in [{MIN_DURATION_S:g}, 3600] s (paper: 100 s)")
     p.add_argument(
         "--max-gap-s",
         type=float,
         default=None,
         help="longest gap between fixes interpolated for bank, radius and airspeed (default: 2 s)",
     )
-    p.add_argument("--out", default="out/tracks")
+    p.add_argument("--out", default=None, help="output folder (default runs/track)")
     p.add_argument("--no-view", action="store_true", help="no viewer page (NAME_view.html) beside the figures")
     p.set_defaults(func=_run)

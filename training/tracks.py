@@ -47,6 +47,8 @@ MAX_INTERP_GAP_S = 2.0
 #: the longest gap bridged by the cubic (beyond it a straight line: no overshoot across a
 #: logger's dropout); up to it sparse fixes still give a smooth course for finding thermals
 MAX_CUBIC_GAP_S = 10.0
+#: the fewest 1 Hz samples a thermalling segment is analysed from (derivatives need three)
+MIN_SEGMENT_SAMPLES = 3
 #: share of a thermal's samples that must be resolved for bank, radius and airspeed
 MIN_RESOLVED_FRACTION = 0.9
 
@@ -360,6 +362,8 @@ def _thermals_in(
     smooth_rate = np.convolve(rate, np.ones(width) / width, mode="same")
     thermals = []
     for i, j, direction in _segments(t, smooth_rate, math.radians(min_turn_rate_deg_s), min_duration_s):
+        if j - i < MIN_SEGMENT_SAMPLES:  # too short for a rate of turn, a climb or a triangle
+            continue
         sl = slice(i, j)
         wn, we = float(np.mean(vn[sl])), float(np.mean(ve[sl]))
         an, ae = vn[sl] - wn, ve[sl] - we

@@ -20,7 +20,6 @@ The page is written to ``--out``; ``--serve`` also serves it on 127.0.0.1 until 
 from __future__ import annotations
 
 import argparse
-import math
 import threading
 from collections.abc import Sequence
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
@@ -28,9 +27,8 @@ from pathlib import Path
 from typing import Any
 
 from thermalsoar.envs.errors import ConfigError, TrackError
+from thermalsoar.training.outputs import RUNS
 from thermalsoar.training.view_data import MAX_POINTS, ViewSource, check_max_points
-
-WIND_RANGE_MPS = (-30.0, 30.0)
 
 
 def path_sources(path: Path, winds_mps: Sequence[float] | None, episode: int,
@@ -80,35 +78,23 @@ def serve(path: Path, port: int = 0) -> ThreadingHTTPServer:
     return server
 
 
-def _env_overrides(items: Sequence[str] | None) -> dict[str, Any]:
-    import yaml
-
-    options: dict[str, Any] = {}
-    for item in items or ():
-        key, sep, value = item.partition("=")
-        if not sep:
-            raise ConfigError(f"--env expects KEY=VALUE, got {item!r}")
-        try:
-            options[key] = yaml.safe_load(value)
-        except yaml.YAMLError as exc:
-            raise ConfigError(f"--env {key}: {value!r} is not a YAML value ({exc})") from None
-    return options
-
-
 def _run(args: argparse.Namespace) -> int:
     from thermalsoar.training.view_page import write_page
 
     if not args.sources and not args.agent:
         raise ConfigError("nothing to view: give a SOURCE (IGC, log, trajectory or evaluation folder) or --agent")
-    for u in args.wind_mps or ():
-        if not (math.isfinite(u) and WIND_RANGE_MPS[0] <= u <= WIND_RANGE_MPS[1]):
-            raise ConfigError(f"--wind-mps must be in [{WIND_RANGE_MPS[0]:g}, {WIND_RANGE_MPS[1]:g}] m/s, got {u}")
+    if args.wind_mps:  # finite, within what the gliders fly, distinct
+        from thermalsoar.training.agent_world import check_winds
+
+        args.wind_mps = check_winds(args.wind_mps, None, "--wind-mps")
     if args.seed < 0 or args.episode < 0:
         raise ConfigError(f"--seed and --episode must be >= 0, got {args.seed} and {args.episode}")
     check_max_points(args.max_points)  # before any flying
     if not 0 <= args.port <= 65535:
         raise ConfigError(f"--port must be in [0, 65535], got {args.port}")
-    env_options = {"episode_s": args.episode_s, **_env_overrides(args.env)}
+    from thermalsoar.training.agent_world import parse_env_overrides
+
+    env_options = {"episode_s": args.episode_s, **parse_env_overrides(args.env)}
     sources: list[ViewSource] = []
     for name in args.sources:
         sources += path_sources(Path(name), args.wind_mps, args.episode, args.bridge_velocity)
@@ -148,7 +134,7 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("--env", action="append", metavar="KEY=VALUE", help="with --agent: an env option (repeatable)")
     p.add_argument("--bridge-velocity", choices=["air", "ground"], default="air",
                    help="bridge logs: the velocity the policy observed (as replay's)")
-    p.add_argument("--out", default="out/view.html", help="page to write (default %(default)s)")
+    p.add_argument("--out", default=str(RUNS / "view" / "view.html"), help="page to write (default %(default)s)")
     p.add_argument("--title", default="thermalsoar flight viewer")
     p.add_argument("--max-points", type=int, default=MAX_POINTS,
                    help="most samples kept per flight (default %(default)s; longer flights are thinned)")

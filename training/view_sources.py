@@ -49,15 +49,16 @@ def fly_source(spec: str, env_options: dict[str, Any], wind_mps: float, seed: in
 
 def agent_sources(agent: str, winds_mps: Sequence[float], seed: int, env_options: dict[str, Any],
                   plant: str | None = None) -> list[ViewSource]:
-    """``agent`` flown at each wind from the start of episode 0 of ``fly --seed``."""
-    from thermalsoar.envs.config import options_on_plant
+    """``agent`` flown at each wind from the start of episode 0 of ``fly --seed``, in its
+    own world (``plant`` None: its own plant; options besides ``episode_s`` are reported
+    overrides, :func:`~thermalsoar.training.agent_world.world_options`)."""
+    from thermalsoar.training.agent_world import world_options
     from thermalsoar.training.episodes import episode_seed
-    from thermalsoar.training.policy import env_options_for
 
-    options = {**env_options_for(agent), **env_options}
+    protocol = {k: v for k, v in env_options.items() if k == "episode_s"}
+    overrides = {k: v for k, v in env_options.items() if k != "episode_s"}
+    options = world_options(agent, plant=plant, overrides=overrides, protocol=protocol)
     options.pop("wind_range_mps", None)
-    if plant:
-        options = options_on_plant(options, plant)
     return [fly_source(agent, options, u, episode_seed(seed, u, 0), f"{agent_label(agent)} u={u:g} m/s")
             for u in winds_mps]
 
@@ -113,7 +114,7 @@ def _task_sources(folder: Path, winds_mps: Sequence[float] | None, episode: int)
     winds = _winds_of(folder, sorted({float(r["wind_mps"]) for r in rows}), winds_mps)
     if not winds_mps:
         winds = winds[len(winds) // 2:][:1]  # one wind: every source of the folder on one episode
-    options = {**result["env_options"], **case_options(task, 0)}
+    options = {**result["env_options"], **case_options(task, 0, result.get("episode_s"))}
     sources = []
     for src in result["sources"]:
         spec = _policy_path(src["spec"], folder)

@@ -245,3 +245,15 @@ def test_restating_the_plant_keeps_the_glider_and_formulation():
     assert cfg.replace(dynamics="paper").observed_velocity == "ground"
     assert cfg.differences(nominal) == {"glider": ("nominal", "vulture"), "dynamics": ("paper", "air"),
                                         "observed_velocity": ("ground", "air"), "pointmass_tolerance": (1e-5, None)}
+
+
+def test_a_reset_wind_beyond_what_the_gliders_fly_is_refused():
+    """issue 23 item 7: ``reset(options={"wind_mps": 30})`` was accepted silently."""
+    from thermalsoar.envs.soaring_env import MAX_WIND_MPS
+
+    env = ThermalSoaringEnv()
+    for wind in (30.0, -15.5):
+        with pytest.raises(ConfigError, match=r"'wind_mps' must be in \[-15, 15\] m/s"):
+            env.reset(seed=0, options={"wind_mps": wind})
+    env.reset(seed=0, options={"wind_mps": MAX_WIND_MPS})  # the edge itself is flown
+    env.close()

@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
-import numpy as np
 import pytest
 
 from thermalsoar.envs.soaring_env import ThermalSoaringEnv
@@ -54,21 +51,22 @@ def test_batches_split_and_keep_the_order():
     assert can_batch(options) and not can_batch({"plant": "jsbsim"})
 
 
-@pytest.mark.slow
-def test_batched_evaluation_is_much_faster_than_one_env_at_a_time():
-    """Not a speed target (that is scripts/bench_train.py's): a gross regression guard, a
-    batch of 60 episodes against 6 scalar ones, on a loaded machine."""
-    options = {"episode_s": 200.0}
-    model = _model(options)
-    jobs = [(u, seed) for u, _, seed in episode_plan(0, [0.0, 3.0, 6.0], 20)]
-    t0 = time.process_time()
-    batched_episodes(model_batch_policy(model), options, jobs)
-    batched = time.process_time() - t0
-    env, act = ThermalSoaringEnv(**options), policy_actor(model)
-    t0 = time.process_time()
-    for u, seed in jobs[:6]:
-        episode_row(env, act, u, seed)
-    scalar = (time.process_time() - t0) * len(jobs) / 6
-    assert batched < scalar / 3, (batched, scalar)
-    print(f"60 episodes: batched {batched:.2f} s CPU, scalar {scalar:.2f} s CPU ({scalar / batched:.1f}x)")
-    assert np.isfinite(batched)
+def test_evaluate_flies_a_model_batched_with_the_scalar_paths_figures(tmp_path):
+    """``evaluate`` flies a plain SB3 model's unrecorded episodes on the batched env: the
+    table equals the one-env-at-a-time path's (here a callable source of the same model)."""
+    from thermalsoar.training.evaluate import evaluate
+
+    options = {"episode_s": 40.0}
+    model = _model(options, seed=4)
+    path = tmp_path / "model.zip"
+    model.save(path)
+    batched = evaluate({"kind": "model", "path": str(path), "algorithm": "ppo"}, options, [1.0, 4.0], 4,
+                       record_episodes=1)
+    scalar = evaluate({"kind": "callable", "name": "same", "make": lambda env: policy_actor(model)}, options,
+                      [1.0, 4.0], 4, record_episodes=1)
+    assert [(r["wind_mps"], r["index"]) for r in batched["episodes"]] == [(u, i) for u in (1.0, 4.0) for i in range(4)]
+    for a, b in zip(batched["episodes"], scalar["episodes"], strict=True):
+        assert a["seed"] == b["seed"] and a["termination"] == b["termination"]
+        assert a["mean_climb_mps"] == pytest.approx(b["mean_climb_mps"], rel=1e-5, abs=1e-6)
+    for a, b in zip(batched["table"], scalar["table"], strict=True):
+        assert a["eta_mean"] == pytest.approx(b["eta_mean"], rel=1e-5, abs=1e-6)

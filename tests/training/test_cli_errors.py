@@ -22,7 +22,8 @@ import pytest
 
 from thermalsoar.training.cli import main
 
-AGENTS = Path(__file__).resolve().parents[2] / "training" / "agents"
+REPO = Path(__file__).resolve().parents[2]
+AGENTS = REPO / "training" / "agents"
 AGENT = AGENTS / "pointmass_air"
 MODEL = str(AGENT / "model.zip")
 IN_PROCESS_LIMIT_S = 10.0
@@ -58,7 +59,7 @@ def files(tmp_path: Path) -> dict[str, str]:
         shutil.copy(AGENT / "model.zip", folder / "model.zip")
         (folder / "config.yaml").write_bytes(content)
         f[f"{kind}_config_model"] = str(folder / "model.zip")
-    for kind in ("truncated", "no_model", "binary_state", "list_state"):
+    for kind in ("truncated", "no_model", "binary_state", "list_state", "negative", "inconsistent"):
         run = tmp_path / f"run_{kind}"
         (run / "checkpoints").mkdir(parents=True)
         shutil.copy(AGENT / "config.yaml", run / "config.yaml")
@@ -66,9 +67,27 @@ def files(tmp_path: Path) -> dict[str, str]:
                  "vec_normalize": None, "curriculum": {"index": 0, "stage_start_step": 0}}
         text = json.dumps(state, indent=2).encode()
         content = {"truncated": text[: len(text) // 2], "no_model": text, "binary_state": b"\xff\xfe\x00\x89",
-                   "list_state": b"[1, 2]"}[kind]
+                   "list_state": b"[1, 2]", "negative": json.dumps({**state, "num_timesteps": -5}).encode(),
+                   "inconsistent": json.dumps({**state, "num_timesteps": 90000}).encode()}[kind]
         (run / "checkpoints" / "state.json").write_bytes(content)
         f[f"run_{kind}"] = str(run)
+    import zipfile
+
+    with zipfile.ZipFile(tmp_path / "foreign.zip", "w") as archive:  # a zip whose "data" is another program's
+        archive.writestr("data", "[1, 2, 3]")
+    f["foreign_zip"] = str(tmp_path / "foreign.zip")
+    (tmp_path / "text_cell.csv").write_text("time_s,north_m,east_m,height_m\n0,0,0,100\n1,1,1,high\n2,2,2,98\n")
+    f["text_cell"] = str(tmp_path / "text_cell.csv")
+    (tmp_path / "corrupt.npz").write_bytes(b"PK\x03\x04" + b"\x00" * 40)
+    f["corrupt_npz"] = str(tmp_path / "corrupt.npz")
+    for name, text in {"ppo_batch1": "algorithm: {name: ppo, batch_size: 1}\n",
+                       "stage_missing": "curriculum:\n  - {u_min: 0}\n"}.items():
+        (tmp_path / f"{name}.yaml").write_text(text)
+        f[name] = str(tmp_path / f"{name}.yaml")
+    overview = tmp_path / "overview" / "rewards"
+    overview.mkdir(parents=True)
+    (overview / "results.json").write_text('{"claims": [1, 2], "variants": "none"}')
+    f["overview"] = str(overview.parent)
     return f
 
 
@@ -106,8 +125,24 @@ CASES = {
     "fly-text-model": ["fly", "--agent", "{text}"],
     "fly-binary-agent": ["fly", "--agent", "{binary}"],
     "fly-binary-run-config": ["fly", "--agent", "{binary_config_model}"],
+    "fly-log-dir-without-connect": ["fly", "--log-dir", "{out}/logs"],
+    "fly-command-rate-without-connect": ["fly", "--command-rate-hz", "20"],
+    "fly-env-config-without-connect": ["fly", "--env-config", "{missing}"],
+    "fly-env-config-missing": ["fly", "--connect", "udpin:127.0.0.1:0", "--env-config", "{missing}"],
+    "fly-wind-twice": ["fly", "--wind-mps", "3", "3"],
+    "fly-wind-30": ["fly", "--wind-mps", "30"],
     # evaluate
     "evaluate-nothing": ["evaluate"],
+    "evaluate-model-and-controller": ["evaluate", MODEL, "--controller", "circling"],
+    "evaluate-wrong-algorithm": ["evaluate", MODEL, "--algorithm", "sac"],
+    "evaluate-foreign-zip": ["evaluate", "{foreign_zip}"],
+    "evaluate-winds-twice": ["evaluate", "--controller", "circling", "--winds", "3", "3", "--episodes", "1"],
+    "evaluate-winds-30": ["evaluate", "--controller", "circling", "--winds", "30", "--episodes", "1"],
+    "evaluate-search-negative-seed": ["evaluate", "--task", "search", "--baselines", "ardusoar", "--seed", "-1"],
+    "evaluate-search-bad-yaml": ["evaluate", "--task", "search", "--baselines", "ardusoar", "--env", "memory=[1"],
+    "evaluate-search-wind-check": ["evaluate", "--task", "search", "--baselines", "ardusoar", "--wind-check"],
+    "evaluate-search-start": ["evaluate", "--task", "search", "--baselines", "ardusoar", "--env",
+                              "start_distance_m=[0,10]"],
     "evaluate-missing-model": ["evaluate", "{missing_zip}"],
     "evaluate-empty-model": ["evaluate", "{empty_model}", "--episodes", "1", "--winds", "3", "--workers", "1"],
     "evaluate-text-model": ["evaluate", "{text}", "--algorithm", "ppo"],
@@ -156,6 +191,10 @@ CASES = {
     "train-resume-missing-model": ["train", "--resume", "{run_no_model}"],
     "train-resume-binary-state": ["train", "--resume", "{run_binary_state}"],
     "train-resume-list-state": ["train", "--resume", "{run_list_state}"],
+    "train-resume-negative-steps": ["train", "--resume", "{run_negative}"],
+    "train-resume-inconsistent-steps": ["train", "--resume", "{run_inconsistent}"],
+    "train-ppo-batch-1": ["train", "{ppo_batch1}"],
+    "train-stage-missing-keys": ["train", "{stage_missing}"],
     # compare
     "compare-zero-duration": ["compare", "--duration-s", "0"],
     "compare-nan-duration": ["compare", "--duration-s", "nan"],
@@ -168,6 +207,7 @@ CASES = {
     "compare-empty-model": ["compare", "--agent", "{empty_model}", "--duration-s", "5"],
     "compare-agent-nan-wind": ["compare", "--agent", "circling", "--wind-mps", "nan", "--duration-s", "5"],
     "compare-agent-negative-seed": ["compare", "--agent", "circling", "--seed", "-2", "--duration-s", "5"],
+    "compare-agent-with-bank": ["compare", "--agent", "circling", "--bank-deg", "20", "--duration-s", "5"],
     # metrics
     "metrics-nan-w-star": ["metrics", "--w-star-mps", "nan"],
     "metrics-negative-w-star": ["metrics", "--w-star-mps", "-1"],
@@ -176,12 +216,14 @@ CASES = {
     "metrics-nan-bank-limit": ["metrics", "--bank-limit-deg", "nan"],
     "metrics-zero-alpha-limit": ["metrics", "--alpha-limit-deg", "0"],
     "metrics-bad-glider": ["metrics", "--glider", "concorde"],
+    "metrics-height-above-z-star": ["metrics", "--height-m", "8000"],
     # track (IGC parsing, training/tracks.py)
     "track-missing-file": ["track", "{missing}"],
     "track-empty-file": ["track", "{empty}"],
     "track-binary-file": ["track", "{binary}"],
     "track-malformed-file": ["track", "{malformed}"],
     "track-nan-min-duration": ["track", "{malformed}", "--min-duration-s", "nan"],
+    "track-zero-min-duration": ["track", "{malformed}", "--min-duration-s", "0"],
     # sitl (hil/)
     "sitl-bogus-listen": ["sitl", "--listen", "bogus://x", "--duration-s", "1"],
     "sitl-zero-speedup": ["sitl", "--speedup", "0", "--duration-s", "1"],
@@ -191,6 +233,14 @@ CASES = {
     "replay-missing-file": ["replay", "{missing}", "--igc", "{out}/x.igc"],
     "replay-binary-file": ["replay", "{binary}", "--igc", "{out}/x.igc"],
     "replay-empty-file": ["replay", "{empty}", "--igc", "{out}/x.igc"],
+    "replay-text-cell": ["replay", "{text_cell}", "--igc", "{out}/x.igc"],
+    "replay-corrupt-npz": ["replay", "{corrupt_npz}", "--igc", "{out}/x.igc"],
+    "replay-negative-seed": ["replay", "--agent", "circling", "--seed", "-1", "--igc", "{out}/x.igc"],
+    "replay-wind-30": ["replay", "--agent", "circling", "--wind-mps", "30", "--igc", "{out}/x.igc"],
+    "experiment-model-for-training": ["experiment", "rewards", "--model", MODEL, "--dry-run"],
+    "experiment-overview-wrong-shape": ["experiment", "--overview", "--out", "{overview}"],
+    "sweep-negative-seed": ["sweep", str(REPO / "training/configs/paper.yaml"), "--space",
+                            str(REPO / "training/configs/sweep_paper.yaml"), "--seed", "-1", "--dry-run"],
     "export-missing-model": ["export", "{missing_zip}", "--onnx", "{out}/x.onnx"],
     "export-empty-model": ["export", "{empty_model}", "--onnx", "{out}/x.onnx"],
     "experiment-unknown": ["experiment", "no-such-experiment"],
@@ -225,6 +275,19 @@ def test_messages_name_what_is_wrong(files, capsys):
         "train-bank-step-90": "bank_step_deg", "train-observation-string": "string 'airspeed'",
         "train-resume-truncated-state": "state.json", "train-resume-missing-model": "'model_150000.zip'",
         "metrics-nan-bank-limit": "--bank-limit-deg",
+        "fly-log-dir-without-connect": "--log-dir only applies to a flight over MAVLink",
+        "fly-env-config-missing": "--env-config", "fly-wind-30": "[-15, 15] m/s",
+        "evaluate-model-and-controller": "not both", "evaluate-wrong-algorithm": "saved by PPO",
+        "evaluate-foreign-zip": "--algorithm", "evaluate-winds-twice": "twice",
+        "evaluate-search-negative-seed": "--seed", "evaluate-search-bad-yaml": "not a YAML value",
+        "evaluate-search-wind-check": "--wind-check", "evaluate-search-start": "start_distance_m",
+        "train-resume-negative-steps": "num_timesteps -5", "train-resume-inconsistent-steps": "inconsistent",
+        "train-ppo-batch-1": "algorithm.batch_size", "train-stage-missing-keys": "curriculum[0] lacks u_max",
+        "compare-agent-with-bank": "--bank-deg", "metrics-height-above-z-star": "(0, 2000] m",
+        "track-zero-min-duration": "--min-duration-s must be in [3, 3600]", "replay-text-cell": "row 2",
+        "replay-corrupt-npz": "corrupt.npz", "replay-negative-seed": "seed", "replay-wind-30": "[-15, 15]",
+        "experiment-model-for-training": "--model", "experiment-overview-wrong-shape": "'claims'",
+        "sweep-negative-seed": "--seed",
     }
     for case, words in expect.items():
         argv = [a.format(**files) for a in CASES[case]]

@@ -80,3 +80,17 @@ def test_missing_and_invalid_files(tmp_path):
     (tmp_path / "bad.yaml").write_text("algorithm: [1, 2\n")
     with pytest.raises(ConfigError, match="not valid YAML"):
         load_config(tmp_path / "bad.yaml")
+
+
+def test_ppo_minibatches_of_one_are_refused_by_name():
+    """issue 23 item 12: SB3 asserted on `batch_size: 1` (a traceback) while building PPO."""
+    with pytest.raises(ConfigError, match=r"algorithm.batch_size must be in \[2, "):
+        from_dict({"algorithm": {"name": "ppo", "batch_size": 1}})
+    assert from_dict({"algorithm": {"name": "ddpg", "batch_size": 1}}).algorithm.batch_size == 1
+
+
+def test_a_stage_without_its_wind_or_length_is_refused():
+    """issue 9: a stage missing keys silently became u 0-2 for 100,000 steps."""
+    with pytest.raises(ConfigError, match=r"curriculum\[1\] lacks u_max and steps"):
+        from_dict({"curriculum": [{"u_max": 2, "steps": 10}, {"u_min": 1}]})
+    assert from_dict({"curriculum": [{"u_max": 2, "steps": 10}]}).curriculum[0].u_min == 0.0

@@ -202,3 +202,21 @@ def test_wind_check_option_and_its_reported_wind(tmp_path, capsys):
     assert cli.main(argv) == 0
     assert "wind check: wrong u = the wind channel reports 2 m/s" in capsys.readouterr().out
     assert "d_eta_theta0_se" in (tmp_path / "evaluation.csv").read_text().splitlines()[0]
+
+
+def test_workers_never_outnumber_the_episodes(monkeypatch):
+    """issue 23 item 11: `evaluate --workers 1000` forked 1000 processes for one episode."""
+    import multiprocessing
+    import os
+
+    from thermalsoar.training.evaluate import WORKERS_PER_CORE, worker_count
+
+    assert worker_count(1000, 1) == 1 and worker_count(3, 100) == 3
+    assert worker_count(10_000, 10_000) == WORKERS_PER_CORE * (os.cpu_count() or 1)
+
+    def no_pool(*args, **kwargs):
+        raise AssertionError("a pool was started for one episode")
+
+    monkeypatch.setattr(multiprocessing.context.ForkContext, "Pool", no_pool)
+    result = evaluate(CIRCLING, {"episode_s": 5.0}, [3.0], 1, workers=1000)
+    assert len(result["episodes"]) == 1

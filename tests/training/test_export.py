@@ -353,3 +353,62 @@ def test_evaluate_flies_an_exported_policy_as_its_zip(shipped, tmp_path):
         rows[name] = json.loads((out / "evaluation.json").read_text())["table"][0]
     assert rows["onnx"]["climb_mean_mps"] == pytest.approx(rows["zip"]["climb_mean_mps"], abs=1e-4)
     assert rows["onnx"]["terminations"] == rows["zip"]["terminations"]
+
+
+def test_env_config_reads_the_whole_run_config_plant_included(tmp_path, capsys):
+    """issue 23 item 9: `export MODEL --env-config RUN/config.yaml` read only the env
+    section and dropped the run's `plant: jsbsim`."""
+    jsbsim = AGENT.parents[1] / "jsbsim_vulture"
+    import shutil
+
+    shutil.copy(jsbsim / "model.zip", tmp_path / "model.zip")  # no run config beside it
+    out = tmp_path / "p.onnx"
+    assert main(["export", str(tmp_path / "model.zip"), "--onnx", str(out),
+                 "--env-config", str(jsbsim / "config.yaml")]) == 0
+    capsys.readouterr()
+    policy = OnnxPolicy(out)
+    assert policy.env_config.plant == "jsbsim" and policy.metadata["plant"] == "jsbsim"
+    assert policy.metadata["training_wind_range_mps"] == [0.0, 6.0]  # the run's curriculum, recorded
+
+
+def test_a_model_with_nan_weights_is_refused_everywhere(tmp_path, capsys):
+    """issue 23 item 12: fly, evaluate and export raised deep inside torch/the env."""
+    import shutil
+
+    import torch
+
+    agent = tmp_path / "broken"
+    agent.mkdir()
+    shutil.copy(AGENT.parent / "config.yaml", agent / "config.yaml")
+    model = load_model(AGENT)
+    with torch.no_grad():
+        next(model.policy.parameters()).fill_(float("nan"))
+    model.save(agent / "model.zip")
+    for argv in (["fly", "--agent", str(agent / "model.zip"), "--episodes", "1", "--wind-mps", "3",
+                  "--out", str(tmp_path / "fly")],
+                 ["evaluate", str(agent / "model.zip"), "--episodes", "1", "--winds", "3", "--workers", "1",
+                  "--out", str(tmp_path / "ev")],
+                 ["export", str(agent / "model.zip"), "--onnx", str(tmp_path / "x.onnx")]):
+        assert main(argv) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and "non-finite (NaN or infinite) weights" in err[0], (argv[0], err)
+    assert not (tmp_path / "x.onnx").exists()
+
+
+def test_an_onnx_whose_output_breaks_its_metadata_is_refused(shipped, tmp_path):
+    """issue 23 item 12: thermalsoar metadata on a graph of the wrong output size, or one
+    giving NaN, failed mid-flight instead of when loaded."""
+    import torch
+
+    from thermalsoar.training.export import actor_to_onnx
+
+    metadata = OnnxPolicy(shipped).metadata
+    (tmp_path / "wide.onnx").write_bytes(actor_to_onnx(torch.nn.Linear(54, 3), 54, metadata))
+    with pytest.raises(ConfigError, match=r"gives actions of shape \(3,\), its metadata says \(2,\)"):
+        OnnxPolicy(tmp_path / "wide.onnx")
+    nan = torch.nn.Linear(54, 2)
+    with torch.no_grad():
+        nan.bias.fill_(float("nan"))
+    (tmp_path / "nan.onnx").write_bytes(actor_to_onnx(nan, 54, metadata))
+    with pytest.raises(ConfigError, match="non-finite"):
+        OnnxPolicy(tmp_path / "nan.onnx")

@@ -83,7 +83,7 @@ def test_plant_jsbsim_evaluates_the_jsbsim_agent_into_its_own_folder(tmp_path, c
     assert registry.jsbsim_model(robustness) == str(registry.JSBSIM_AGENT)
     assert cli.main(["experiment", "robustness", "--plant", "jsbsim", "--dry-run"]) == 0
     printed = capsys.readouterr().out
-    assert "training/experiments/robustness-jsbsim/runs/nominal/eval" in printed
+    assert "runs/experiments/robustness-jsbsim/runs/nominal/eval" in printed
     p = runner.plan(robustness, tmp_path / "r", episodes=1, plant="jsbsim")
     assert {j["model"] for j in p.pending} == {str(registry.JSBSIM_AGENT.resolve())}
     assert p.plant == "jsbsim" and p.estimate_s(1) > runner.plan(robustness, tmp_path / "r", episodes=1).estimate_s(1)

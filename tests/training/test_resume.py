@@ -127,3 +127,23 @@ def test_older_checkpoints_fall_back_to_the_checkpoints_own_policy(tmp_path):
     run, state = _run_folder(run3, {}, 500)  # a best at or before the checkpoint stays
     tidy_resumed_run(run, run / "checkpoints", state)
     assert (run / "best_model.zip").read_bytes() == b"policy at 500"
+
+
+@pytest.mark.parametrize("step, model, words", [
+    (-5, "model_150000.zip", "num_timesteps -5; it must be >= 0"),
+    (90000, "model_150000.zip", "inconsistent: num_timesteps 90000, but its model 'model_150000.zip'"),
+])
+def test_a_negative_or_contradicting_step_count_is_one_error(tmp_path, step, model, words):
+    """issue 23 item 10: a negative num_timesteps wiped the curve and trained past --total-steps."""
+    from thermalsoar.envs.errors import ConfigError
+    from thermalsoar.training.resume import read_state
+
+    ckpt = tmp_path / "checkpoints"
+    ckpt.mkdir()
+    (ckpt / model).write_bytes(b"")
+    state = {"num_timesteps": step, "model": model, "curriculum": {"index": 0, "stage_start_step": 0}}
+    (ckpt / "state.json").write_text(json.dumps(state))
+    with pytest.raises(ConfigError, match=words.replace("(", r"\(")):
+        read_state(ckpt)
+    (ckpt / "state.json").write_text(json.dumps({**state, "num_timesteps": 150000}))
+    assert read_state(ckpt)["num_timesteps"] == 150000

@@ -125,3 +125,16 @@ def test_the_shipped_searching_agent_senses_only_what_an_aircraft_measures() -> 
         sources = {row["source"] for row in table}
         assert {"search_vulture", "ardusoar", "circling"} <= sources
         assert {row["wind_mps"] for row in table} == {float(u) for u in range(7)}
+
+
+def test_the_command_lines_episode_length_is_flown_and_recorded(tmp_path, capsys):
+    """issue 23 item 9: the search task recorded `--env episode_s` but flew 200 s."""
+    from thermalsoar.training.cli import main
+
+    out = tmp_path / "search"
+    assert main(["evaluate", "--task", "search", "--baselines", "ardusoar", "--episodes", "1", "--winds", "3",
+                 "--env", "episode_s=20", "--workers", "1", "--no-figures", "--out", str(out)]) == 0
+    capsys.readouterr()
+    saved = json.loads((out / "search_eval.json").read_text())
+    assert saved["episode_s"] == 20.0 and "episode_s" not in saved["env_options"]
+    assert all(r["duration_s"] <= 20.0 + 1e-9 for r in saved["rows"]) and len(saved["rows"]) == 2

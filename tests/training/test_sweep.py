@@ -175,3 +175,17 @@ def test_dry_run_writes_nothing(tmp_path, capsys):
     with pytest.raises(ConfigError, match="--metric"):
         sweep.plan(PAPER, space, out, metric="speed")
     assert yaml.safe_load(space.read_text())  # untouched
+
+
+def test_a_truncated_trial_result_is_one_error_naming_it(tmp_path, capsys):
+    """issue 23 item 12: a truncated runs/TRIAL/result.json raised a JSON traceback, even with --dry-run."""
+    space = registry.CONFIG_DIR / "sweep_paper.yaml"
+    out = tmp_path / "sweep"
+    (first,) = sweep.plan(PAPER, space, out, trials=1, budget_s=60.0).pending
+    Path(first["run_dir"]).mkdir(parents=True)
+    (Path(first["run_dir"]) / "result.json").write_text('{"trial": 0, "evalua')
+    argv = ["sweep", str(PAPER), "--space", str(space), "--trials", "1", "--budget-s", "60", "--out", str(out),
+            "--dry-run"]
+    assert cli.main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "result.json is not a complete trial result" in err[0]

@@ -317,3 +317,43 @@ def test_tracks_are_resampled_and_sparse_logs_refuse_bank_and_radius(tmp_path, c
 
 def test_errors_are_soaring_errors():
     assert issubclass(TrackError, SoaringError) and issubclass(TrackError, ValueError)
+
+
+def test_any_min_duration_leaves_out_segments_too_short_to_analyse(tmp_path):
+    """issue 23 item 12: `track --min-duration-s 0` raised an IndexError in np.gradient."""
+    track = read_igc(circling_log(tmp_path / "c.igc"))
+    for min_duration in (0.0, 1.0):
+        thermals = find_thermals(track, min_duration_s=min_duration, flight=None)
+        assert thermals and all(th.end_s - th.start_s >= 2.0 for th in thermals)
+
+
+def test_two_logs_of_one_name_get_distinct_outputs(tmp_path, capsys):
+    """issue 23 item 10: `track a/flight.igc b/flight.igc` wrote both to one file name."""
+    from thermalsoar.training.track_cmd import output_names
+
+    for folder in ("a", "b"):
+        (tmp_path / folder).mkdir()
+        circling_log(tmp_path / folder / "flight.igc")
+    files = [str(tmp_path / "a" / "flight.igc"), str(tmp_path / "b" / "flight.igc")]
+    assert output_names(files) == ["a_flight", "b_flight"]
+    assert output_names(["x/f.igc", "x/f.igc", "y/g.igc"]) == ["x_f", "x_f-2", "g"]
+    out = tmp_path / "out"
+    assert main(["track", *files, "--no-view", "--out", str(out)]) == 0
+    capsys.readouterr()
+    assert {p.name for p in out.glob("*.geojson")} == {"a_flight.geojson", "b_flight.geojson"}
+
+
+def test_a_file_name_that_is_not_utf8_is_analysed(tmp_path):
+    """issue 23 item 12: printing a non-UTF-8 IGC file name raised UnicodeEncodeError.
+    A process of its own: its stdout is a real UTF-8 stream, as a user's terminal."""
+    import os
+    import subprocess
+    import sys
+
+    name = os.fsdecode(b"caf\xe9.igc")  # Latin-1 bytes: not UTF-8
+    circling_log(tmp_path / name)
+    done = subprocess.run([sys.executable, "-m", "thermalsoar.training.cli", "track", str(tmp_path / name),
+                           "--no-view", "--out", str(tmp_path / "out")], capture_output=True, timeout=120,
+                          env={**os.environ, "PYTHONIOENCODING": "utf-8", "PYTHONWARNINGS": "ignore"})
+    assert done.returncode == 0, done.stderr.decode(errors="replace")
+    assert b"caf_: " in done.stdout and (tmp_path / "out" / "caf_.geojson").is_file()

@@ -150,10 +150,24 @@ def plan(
             "curve": {"interval_s": s.budget_s / curve_points, "episodes": curve_episodes, "wind_mps": wind},
         }
         if (run / RESULT_NAME).is_file():
-            s.finished.append(json.loads((run / RESULT_NAME).read_text()))
+            s.finished.append(_finished_result(run / RESULT_NAME))
         else:
             s.pending.append(job)
     return s
+
+
+def _finished_result(path: Path) -> dict[str, Any]:
+    """A finished trial's result; a truncated or foreign file is a ConfigError naming it
+    (delete it and the trial runs again)."""
+    try:
+        result = json.loads(path.read_text(encoding="utf-8"))
+    except (ValueError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"{path} is not a complete trial result ({' '.join(str(exc).split())}); delete it to "
+                          "run that trial again") from None
+    if not isinstance(result, dict):
+        raise ConfigError(f"{path} must hold a trial's result (a JSON object), got {type(result).__name__}; "
+                          "delete it to run that trial again")
+    return result
 
 
 # -- scores ----------------------------------------------------------------------------------------

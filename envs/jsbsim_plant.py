@@ -7,27 +7,19 @@ of :mod:`thermalsoar.envs.atmosphere` written as JSBSim functions. The env write
 commands once per decision and :meth:`JSBSimPlant.advance` runs the FDM; everything per
 FDM step happens in C++.
 
-The thermal reaches JSBSim's wind properties (NED, ft/s) in one of two ways:
+The thermal reaches JSBSim's wind properties (NED, ft/s) through
+:class:`~thermalsoar.envs.jsbsim_thermal.JSBSimAir`: computed by ``thermal.xml`` inside
+JSBSim (``thermal_source="xml"``, the default and fast path) or written from the
+Atmosphere before every step (``thermal_source="python"``, the reference).
 
-* ``thermal_source="xml"`` (default, the fast path): ``thermal.xml`` computes the wind
-  from the aircraft's position and JSBSim's clock at every step. Python only sets the
-  thermal's parameters at reset and, with gusts, the new wind speed and drift offset at
-  each gust change. The same file lets the JSBSim program or a SITL fly the same air.
-  The thermal's drift modes reach the XML as numbers it needs no mode logic for: the
-  effective lean (:attr:`Atmosphere.lean`, which is where "mountain" differs), and a
-  base that moves at ``drift-wind-factor * u + drift-speed`` (see :func:`xml_drift`);
-  the wind profile as an id and its parameters (:data:`WIND_PROFILE_IDS`).
-  A field of thermals (``ThermalConfig.field``) runs in ``thermal_field.xml``'s slots,
-  which the plant fills every second of simulated time with the thermals nearest to the
-  aircraft (:mod:`thermalsoar.envs.jsbsim_field`).
-* ``thermal_source="python"``: before every FDM step the plant evaluates
-  :meth:`Atmosphere.wind_rates` at the aircraft's position and writes the wind. It is
-  the reference the XML path is tested against, and it follows any Atmosphere subclass.
+Speed: a decision is 120 ``FGFDMExec.run()`` calls, and JSBSim's own step is nearly all
+of its cost; the Python between them is kept to a bare loop of bound calls with the
+event checks every ``check_every_steps`` (see :meth:`JSBSimPlant.advance`).
 
 Frames: the thermal frame's origin is at (``origin_lat_deg``, ``origin_lon_deg``) on the
 ground; north/east come from JSBSim's geodetic position with the WGS-84 radii of
-curvature at the origin (thermal.xml and envs/units.py, the project's one Earth model, use the same formula). Feet and
-knots appear only here, at the JSBSim edge.
+curvature at the origin (thermal.xml and envs/units.py, the project's one Earth model, use
+the same formula). Feet and knots appear only here, at the JSBSim edge.
 """
 
 from __future__ import annotations
@@ -40,43 +32,20 @@ from typing import Any
 import jsbsim
 
 import thermalsoar.envs.units as un
-from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
+from thermalsoar.envs.atmosphere import Atmosphere
 from thermalsoar.envs.attitude import axes_from_air_path, euler_of_axes
 from thermalsoar.envs.errors import AircraftLoadError, ConfigError, PlantDivergedError
-from thermalsoar.envs.jsbsim_field import (
-    FIELD_REFRESH_S,
-    FIELD_SLOTS,
-    SLOT_PROPERTIES,
-    field_property_names,
-    slot_values,
-)
+from thermalsoar.envs.jsbsim_field import field_property_names
 from thermalsoar.envs.jsbsim_properties import PropertyNodes, resolve_properties
+from thermalsoar.envs.jsbsim_thermal import THERMAL_SOURCES, WIND_PROFILE_IDS, JSBSimAir, xml_drift
 from thermalsoar.envs.plant import InitialCondition, Plant, PlantState
 
-THERMAL_SOURCES = ("xml", "python")
+__all__ = ["THERMAL_SOURCES", "WIND_PROFILE_IDS", "JSBSimPlant", "aircraft_root_dir", "attitude_for",
+           "available_aircraft", "xml_drift"]
+
 _MAX_AIRSPEED_FPS = un.m_to_ft(200.0)
 _MAX_BODY_RATE_RAD_S = 30.0
 _TWO_PI = 2.0 * math.pi
-#: thermal.xml's thermal/wind-profile-id of each ThermalConfig.wind_profile
-WIND_PROFILE_IDS: dict[str, float] = {"uniform": 0.0, "power": 1.0, "log": 2.0}
-
-
-def xml_drift(config: ThermalConfig) -> tuple[float, float]:
-    """thermal.xml's (drift-wind-factor, drift-speed in m/s) for a thermal's drift mode.
-
-    The XML moves the centre line's base at ``factor * u + speed`` along +north, u the
-    (gusty) reference-height wind: "wind" drifts with it, "speed" at its own speed, and
-    "anchored" and "mountain" stay put (the mountain's lean is written separately).
-    """
-    if config.drift == "wind":
-        return 1.0, 0.0
-    if config.drift == "speed":
-        return 0.0, config.drift_speed_mps
-    if config.drift in ("anchored", "mountain"):
-        return 0.0, 0.0
-    raise ConfigError(f"thermal drift {config.drift!r} has no thermal.xml equivalent")
-
-
 def aircraft_root_dir() -> Path:
     """JSBSim's root directory: the folder holding ``aircraft/`` (vulture/, systems/)."""
     import thermalsoar.aircraft as pkg
@@ -164,11 +133,8 @@ class JSBSimPlant(Plant):
         self._t0 = 0.0
         self._state: PlantState | None = None
         self._diverged = False
-        self._gust_segment = -1
-        self._drift_wind_factor = 1.0
-        self._drift_speed_mps = 0.0
         self._fp: PropertyNodes | None = None  # thermal_field.xml's properties
-        self._field_next_s = math.inf  # simulated time of the next slot refresh
+        self._air_driver: JSBSimAir | None = None
         self._load()
 
     # -- loading -----------------------------------------------------------------------
@@ -210,13 +176,6 @@ class JSBSimPlant(Plant):
         if self._p is None:
             raise RuntimeError("reset() the JSBSim plant before using it")
         return self._p
-
-    @property
-    def _air(self) -> Atmosphere:
-        """The atmosphere of the current flight (only after reset)."""
-        if self._atm is None:
-            raise RuntimeError("reset() the JSBSim plant before using it")
-        return self._atm
 
     @property
     def fdm(self) -> Any:
@@ -273,9 +232,8 @@ class JSBSimPlant(Plant):
         p.ic_r_rad_s.set_double_value(_dot(axes[2], omega))
         self._cmd = (initial.bank_rad, initial.alpha_rad, 0.0)
         # thermal.xml's form of the drift and profile (raised here, not as a failed start)
-        if atmosphere.config.wind_profile not in WIND_PROFILE_IDS:
-            raise ConfigError(f"wind profile {atmosphere.config.wind_profile!r} has no thermal.xml equivalent")
-        self._drift_wind_factor, self._drift_speed_mps = xml_drift(atmosphere.config)
+        air = self._air_driver = JSBSimAir(p, self._field_props, atmosphere, self.thermal_source,
+                                           self.fdm_rate_hz, self._t0, self.origin_lat_deg, self.origin_lon_deg)
         try:
             # Resets the clock to 0, the attitude loop's integrators and the systems'
             # interface properties (to their XML defaults), and sets the wind to the IC's
@@ -283,18 +241,13 @@ class JSBSimPlant(Plant):
             # written afterwards and the derived values refreshed with one step of
             # suspended integration.
             self._fdm.reset_to_initial_conditions(0)
-            self._write_thermal(atmosphere)
-            self._field_next_s = math.inf
-            if self._xml_field:  # the slots before the refreshing steps below, from the start position
-                self._write_field_slots((initial.north_m, initial.east_m, initial.height_m))
+            air.start((initial.north_m, initial.east_m, initial.height_m))
             self._write_commands()
-            self._gust_segment = -1
-            self._update_gust(0.0)
-            self._write_wind_python(0.0)
+            air.write_wind_python(0.0)
             self._fdm.suspend_integration()
             self._fdm.run()
             self._fdm.resume_integration()
-            self._write_wind_python(0.0)
+            air.write_wind_python(0.0)
             self._fdm.suspend_integration()
             self._fdm.run()
             self._fdm.resume_integration()
@@ -312,33 +265,44 @@ class JSBSimPlant(Plant):
             self._write_commands()
 
     def advance(self, duration_s: float) -> PlantState:
-        if self._atm is None or self._diverged or self._fdm is None:
+        """Fly ``duration_s`` at the commands last set, in chunks of ``check_every_steps``
+        FDM steps, looking for events after each chunk.
+
+        JSBSim's Python API runs one step per ``run()`` call (nothing runs several), so the
+        chunk is a bare loop over the bound method; the clock, the gust and field
+        handovers and the event checks happen between chunks. All of this is the same
+        arithmetic in the same order as stepping one FDM step at a time: the trajectory
+        is JSBSim's alone.
+        """
+        air = self._air_driver
+        if self._atm is None or self._diverged or self._fdm is None or air is None:
             raise RuntimeError("reset() the plant before advancing it")
         if not math.isfinite(duration_s) or duration_s < 0.0:
             raise ValueError(f"duration_s must be finite and >= 0, got {duration_s}")
         n_total = round(duration_s * self.fdm_rate_hz)
         run = self._fdm.run
-        p = self._props
+        clock = self._props.sim_time_s.get_double_value
         python_wind = self.thermal_source == "python"
-        gusty = self._atm.config.gust_std_mps > 0.0
+        gusty = air.gusty
         k = self.check_every_steps
         done = 0
         while done < n_total:
-            if p.sim_time_s.get_double_value() >= self._field_next_s - 1e-9:
-                self._write_field_slots()
+            if clock() >= air.field_next_s - 1e-9:
+                air.write_field_slots()
             n = min(k, n_total - done)
             if gusty:  # end the chunk at the next gust change, to hand it over in time
-                n = min(n, self._steps_to_gust_change(p.sim_time_s.get_double_value()))
+                n = min(n, air.steps_to_gust_change(clock()))
             if python_wind:
+                wind = air.write_wind_python
                 for _ in range(n):
-                    self._write_wind_python(p.sim_time_s.get_double_value())
+                    wind(clock())
                     run()
             else:
                 for _ in range(n):
                     run()
             done += n
             if gusty:
-                self._update_gust(p.sim_time_s.get_double_value())
+                air.update_gust(clock())
             if self._check_events():
                 break
         self._state = self._make_state()
@@ -346,51 +310,10 @@ class JSBSimPlant(Plant):
 
     # -- internals ---------------------------------------------------------------------
     @property
-    def _xml_field(self) -> bool:
-        """Whether thermal_field.xml flies the atmosphere's field."""
-        return self._atm is not None and self._atm.field is not None and self.thermal_source == "xml"
-
-    def _write_field_slots(self, position: tuple[float, float, float] | None = None) -> None:
-        """Fill thermal_field.xml's slots with the thermals nearest to the aircraft (at
-        ``position``, north, east, height, or where JSBSim has it) over the next seconds
-        (see :mod:`thermalsoar.envs.jsbsim_field`)."""
-        p, fp = self._props, self._field_props
-        sim_t = p.sim_time_s.get_double_value()
-        if position is None:
-            position = (p.north_m.get_double_value(), p.east_m.get_double_value(), p.height_m.get_double_value())
-        values = slot_values(self._air, self._t0 + sim_t, *position, self._t0)
-        nodes = fp.nodes
-        for k in range(FIELD_SLOTS):
-            for j, (column, _, _) in enumerate(SLOT_PROPERTIES):
-                nodes[f"slot{k}_{column}"].set_double_value(float(values[k, j]))
-        self._field_next_s = sim_t + FIELD_REFRESH_S
-
-    @property
     def _field_props(self) -> PropertyNodes:
         if self._fp is None:
             raise RuntimeError("reset() the JSBSim plant before using it")
         return self._fp
-
-    def _write_thermal(self, atmosphere: Atmosphere) -> None:
-        """The thermal's parameters for thermal.xml (its time-varying part, the wind speed
-        and drift offset, is :meth:`_update_gust`'s)."""
-        p = self._props
-        cfg = atmosphere.config
-        p.thermal_enabled.set_double_value(1.0 if self.thermal_source == "xml" else 0.0)
-        p.w_star_mps.set_double_value(cfg.w_star_mps)
-        p.z_star_m.set_double_value(cfg.z_star_m)
-        p.centre_north_m.set_double_value(cfg.centre_start_ne_m[0])
-        p.centre_east_m.set_double_value(cfg.centre_start_ne_m[1])
-        p.lean_m_per_m.set_double_value(atmosphere.lean)
-        p.drift_wind_factor.set_double_value(self._drift_wind_factor)
-        p.drift_speed_mps.set_double_value(self._drift_speed_mps)
-        p.wind_profile_id.set_double_value(WIND_PROFILE_IDS[cfg.wind_profile])
-        p.wind_ref_height_m.set_double_value(cfg.wind_ref_height_m)
-        p.wind_profile_exponent.set_double_value(cfg.wind_profile_exponent)
-        p.roughness_length_m.set_double_value(cfg.roughness_length_m)
-        p.origin_lat_deg.set_double_value(self.origin_lat_deg)
-        p.origin_lon_deg.set_double_value(self.origin_lon_deg)
-        self._field_props.field_enabled.set_double_value(1.0 if self._xml_field else 0.0)
 
     def _write_commands(self) -> None:
         p = self._props
@@ -398,52 +321,6 @@ class JSBSimPlant(Plant):
         p.bank_cmd_deg.set_double_value(math.degrees(bank))
         p.alpha_cmd_deg.set_double_value(math.degrees(alpha))
         p.beta_cmd_deg.set_double_value(math.degrees(beta))
-
-    def _steps_to_gust_change(self, sim_t: float) -> int:
-        period = self._air.config.gust_period_s
-        t = self._t0 + sim_t
-        t_change = (math.floor(t / period + 1e-9) + 1.0) * period
-        return max(1, math.ceil((t_change - t) * self.fdm_rate_hz - 1e-6))
-
-    def _update_gust(self, sim_t: float) -> None:
-        """Hand the current gust segment's wind speed and drift offset to thermal.xml.
-
-        thermal.xml computes X = offset + rate * sim_time with rate = drift-wind-factor *
-        u + drift-speed; choosing offset = X(t) - rate * sim_time at the change keeps the
-        drift continuous with the Atmosphere's X(t) (sim_time = t - t0).
-        """
-        atm = self._air
-        props = self._props
-        t = self._t0 + sim_t
-        cfg = atm.config
-        seg = math.floor(t / cfg.gust_period_s + 1e-9) if cfg.gust_std_mps > 0.0 else 0
-        if seg == self._gust_segment:
-            return
-        self._gust_segment = seg
-        if cfg.gust_std_mps > 0.0:
-            u = atm.horizontal_wind_mps(seg * cfg.gust_period_s)
-            t_change = max(seg * cfg.gust_period_s, self._t0)
-            rate = self._drift_wind_factor * u + self._drift_speed_mps
-            offset = atm.drift_m(t_change) - rate * (t_change - self._t0)
-        else:
-            u = atm.horizontal_wind_mps(t)
-            offset = atm.drift_m(self._t0)
-        props.wind_speed_mps.set_double_value(u)
-        props.drift_offset_m.set_double_value(offset)
-
-    def _write_wind_python(self, sim_t: float) -> None:
-        """Wind at the aircraft from the Atmosphere (Python path; also used at reset)."""
-        p = self._props
-        atm = self._air
-        u, w, _, _ = atm.wind_rates(
-            p.north_m.get_double_value(),
-            p.east_m.get_double_value(),
-            p.height_m.get_double_value(),
-            self._t0 + sim_t,
-        )
-        p.wind_north_fps.set_double_value(u * un.FT_PER_M)
-        p.wind_east_fps.set_double_value(0.0)
-        p.wind_down_fps.set_double_value(-w * un.FT_PER_M)
 
     def _check_events(self) -> bool:
         """Divergence (raises), ground contact and pitch loop (return True to stop)."""

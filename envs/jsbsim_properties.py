@@ -97,11 +97,17 @@ class PropertyNodes:
 
     nodes: dict[str, Any]
 
+    def __post_init__(self) -> None:
+        # Each node also becomes an instance attribute, so ``nodes.vt_fps`` is one dict
+        # lookup: through ``__getattr__`` alone every access first failed the ordinary
+        # lookup (an AttributeError raised and caught inside Python), about 0.7 us, which
+        # was most of the plant's per-decision Python time.
+        for key, node in self.nodes.items():
+            object.__setattr__(self, key, node)
+
     def __getattr__(self, name: str) -> Any:
-        try:
-            return self.nodes[name]
-        except KeyError:
-            raise AttributeError(f"no JSBSim property {name!r} in the catalogue") from None
+        # only reached for names that are not in the catalogue
+        raise AttributeError(f"no JSBSim property {name!r} in the catalogue")
 
 
 def resolve_properties(fdm: Any, names: dict[str, str] | None = None) -> PropertyNodes:

@@ -8,6 +8,9 @@ the config's step budget, whichever ends first, then prints:
 
 - simulated seconds per wall-clock second, end to end (the monitor's evaluations and the
   checkpoints count: they are part of training);
+- the CPU time it took, the learner's process and its env worker processes apart, per
+  simulated second, and the rate two free cores would give at that cost (on a shared
+  machine the wall-clock rate measures the neighbours; the CPU time does not);
 - the wall-clock and simulated seconds to the first learning-curve row (the monitor's
   seeded deterministic episodes, ``learning_curve.csv``) with eta >= 0.8 at u = 3 m/s;
 - the final policy's eta at u = 1, 3 and 6 m/s over --eval-episodes seeded episodes each
@@ -22,7 +25,9 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import os
 import tempfile
+import threading
 import time
 from pathlib import Path
 
@@ -48,6 +53,56 @@ def first_reaching(curve: Path, decision_s: float, stable: bool) -> tuple[float,
     return None
 
 
+class DescendantsCPU:
+    """CPU seconds of this process's descendants (SubprocVecEnv's workers are the
+    forkserver's children, which ``getrusage(RUSAGE_CHILDREN)`` never sees): a thread
+    reads their ``/proc/PID/stat`` every ``every_s`` and keeps each one's last figure (a
+    worker's last fraction of a second before it exits is missed). Linux only; 0 elsewhere."""
+
+    def __init__(self, every_s: float = 0.5) -> None:
+        self.every_s = every_s
+        self.last: dict[int, float] = {}
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._loop, daemon=True)
+        self._tick = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
+
+    def _sample(self) -> None:
+        stats: dict[int, tuple[int, float]] = {}
+        for entry in os.listdir("/proc"):
+            if entry.isdigit():
+                try:
+                    fields = Path(f"/proc/{entry}/stat").read_text().rsplit(")", 1)[1].split()
+                except OSError:
+                    continue
+                stats[int(entry)] = (int(fields[1]), (int(fields[11]) + int(fields[12])) / self._tick)
+        family = {os.getpid()}
+        grew = True
+        while grew:
+            grew = False
+            for pid, (ppid, _) in stats.items():
+                if ppid in family and pid not in family:
+                    family.add(pid)
+                    grew = True
+        for pid in family - {os.getpid()}:
+            self.last[pid] = stats[pid][1]
+
+    def _loop(self) -> None:
+        while not self._stop.wait(self.every_s):
+            self._sample()
+
+    def __enter__(self) -> DescendantsCPU:
+        if Path("/proc/self/stat").is_file():
+            self._thread.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._stop.set()
+
+    @property
+    def seconds(self) -> float:
+        return sum(self.last.values())
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("config", help="training config (YAML)")
@@ -71,12 +126,19 @@ def main() -> None:
           f"run folder {run}")
 
     t0 = time.monotonic()
-    summary = train(cfg, run, progress=False, threads=args.threads, max_wall_s=args.budget_s)
+    cpu0 = time.process_time()
+    with DescendantsCPU() as workers:
+        summary = train(cfg, run, progress=False, threads=args.threads, max_wall_s=args.budget_s)
     wall = time.monotonic() - t0
+    learner_cpu, workers_cpu = time.process_time() - cpu0, workers.seconds
     decision_s = cfg.env_config().decision_s
     simulated = summary["num_timesteps"] * decision_s
     print(f"end to end: {simulated:,.0f} simulated s in {wall:,.0f} s of wall-clock time = "
           f"{simulated / wall:,.0f} simulated s per wall s")
+    cpu_ms = 1e3 * (learner_cpu + workers_cpu) / simulated
+    print(f"CPU time: learner process {learner_cpu:,.0f} s, env worker processes {workers_cpu:,.0f} s = "
+          f"{cpu_ms:.2f} CPU ms per simulated s ({1e3 * learner_cpu / simulated:.2f} + "
+          f"{1e3 * workers_cpu / simulated:.2f}): {2e3 / cpu_ms:,.0f} simulated s per wall s on 2 free cores")
 
     curve = run / "learning_curve.csv"
     reached = {stable: first_reaching(curve, decision_s, stable) for stable in (False, True)}

@@ -144,6 +144,9 @@ def load_initial_weights(model: Any, cfg: TrainConfig) -> None:
     if source.action_space.shape != model.action_space.shape:
         raise ConfigError(f"init_from: {path} has action_space {source.action_space.shape}, the run's env has "
                           f"{model.action_space.shape}")
+    from thermalsoar.training.policy import check_finite_weights
+
+    check_finite_weights(source, path)  # a diverged policy would start the run from NaN
     theirs = dict(source.policy.state_dict())
     n_source, n_mine = source.observation_space.shape[0], model.observation_space.shape[0]
     if n_source != n_mine:
@@ -249,8 +252,25 @@ def stop_on_signals(stop: Any, signals: Sequence[int] = (signal.SIGINT, signal.S
             signal.signal(sig, old)
 
 
-def train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool = True,
-          threads: int = 1, max_wall_s: float | None = None, extra_callbacks: Sequence[Any] = ()) -> dict[str, Any]:
+def train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool = True, threads: int = 1,
+          max_wall_s: float | None = None, extra_callbacks: Sequence[Any] = (), lock: bool = True) -> dict[str, Any]:
+    """Train (or continue) the run in folder ``run``; returns the summary dict. ``lock``:
+    hold the run folder's lock (:mod:`thermalsoar.training.run_lock`) while training, so
+    a second process on the same folder is refused instead of mixing its rows and
+    checkpoints in (False where the caller already holds it). The rest: :func:`_train`."""
+    if not lock:
+        return _train(cfg, run, resume=resume, progress=progress, threads=threads, max_wall_s=max_wall_s,
+                      extra_callbacks=extra_callbacks)
+    from thermalsoar.training.run_lock import RunLock
+
+    Path(run).mkdir(parents=True, exist_ok=True)
+    with RunLock(run):
+        return _train(cfg, run, resume=resume, progress=progress, threads=threads, max_wall_s=max_wall_s,
+                      extra_callbacks=extra_callbacks)
+
+
+def _train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool = True,
+           threads: int = 1, max_wall_s: float | None = None, extra_callbacks: Sequence[Any] = ()) -> dict[str, Any]:
     """Train (or continue) the run in folder ``run``; returns the summary dict.
 
     ``threads``: torch threads of the learner. ``max_wall_s``: stop after this much
@@ -368,7 +388,9 @@ def train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool =
                    "num_timesteps": int(model.num_timesteps), **extra_state(),
                    "wall_min": round((wall_before + time.monotonic() - t0) / 60.0, 2),
                    "stopped_by": stop.reason}
-        (run / "summary.json").write_text(json.dumps(summary, indent=2))
+        from thermalsoar.training.json_io import dumps
+
+        (run / "summary.json").write_text(dumps(summary, indent=2))  # strict JSON: null, never NaN
         return summary
     finally:
         env.close()
@@ -394,24 +416,31 @@ def _handler(args: argparse.Namespace) -> int:
         raise ConfigError(f"--budget-s must be a positive number of seconds, got {args.budget_s}")
     if (args.config is None) == (args.resume is None):
         raise ConfigError("give either a CONFIG file or --resume RUN (not both)")
+    from thermalsoar.training.run_lock import RunLock
+
     if args.resume is not None:
         run = Path(args.resume)
-        cfg = load_config(run / CONFIG_NAME)
+        saved = load_config(run / CONFIG_NAME)
         if args.stage_steps is not None:
             raise ConfigError("--stage-steps cannot change a run being resumed")
-        cfg = _apply_overrides(cfg, args)
-        save_config(cfg, run / CONFIG_NAME)
-        resume = True
+        if args.seed is not None and args.seed != saved.seed:
+            raise ConfigError(f"--seed {args.seed}: the run {run} was trained with seed {saved.seed}, and a resumed "
+                              "run keeps it (start a new run for another seed)")
+        cfg, resume = _apply_overrides(saved, args), True
     else:
         cfg = _apply_overrides(load_config(args.config), args)
         run = new_run_folder(Path(args.out), cfg.name)
-        save_config(cfg, run / CONFIG_NAME)
-        resume = False
-    print(f"run folder: {run}")
-    for warning in speed_warnings(cfg):
-        print(f"warning: {warning}")
-    summary = train(cfg, run, resume=resume, progress=not args.no_progress, threads=args.threads,
-                    max_wall_s=args.budget_s)
+        saved, resume = None, False
+    with RunLock(run) as lock:  # one process trains in a run folder at a time
+        for note in lock.notes:
+            print(f"note: {note}")
+        if cfg != saved:
+            save_config(cfg, run / CONFIG_NAME)
+        print(f"run folder: {run}")
+        for warning in speed_warnings(cfg):
+            print(f"warning: {warning}")
+        summary = train(cfg, run, resume=resume, progress=not args.no_progress, threads=args.threads,
+                        max_wall_s=args.budget_s, lock=False)
     print(json.dumps(summary, indent=2))
     print(f"model: {run / 'model.zip'}")
     if summary.get("stopped_by") or summary["num_timesteps"] < cfg.budget:

@@ -343,12 +343,13 @@ def test_sigint_saves_the_model_and_a_resumable_checkpoint(tmp_path, tiny_dict):
 
     tiny_dict.update(monitor=None, checkpoint_every=100_000)  # no regular checkpoint before the end
     cfg = from_dict(tiny_dict)
+    handler = signal.getsignal(signal.SIGINT)
     summary = train(cfg, tmp_path, progress=False, extra_callbacks=[Interrupt()])
     assert summary["stopped_by"] == "SIGINT" and 40 <= summary["num_timesteps"] < cfg.budget
     assert (tmp_path / "model.zip").is_file()
     state = json.loads((tmp_path / "checkpoints" / "state.json").read_text())
     assert state["num_timesteps"] == summary["num_timesteps"]
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # put back after training
+    assert signal.getsignal(signal.SIGINT) is handler  # put back after training
     resumed = train(cfg, tmp_path, resume=True, progress=False)
     assert resumed["num_timesteps"] >= cfg.budget and resumed["stopped_by"] is None
 
@@ -397,3 +398,24 @@ def test_ctrl_c_on_the_train_command_exits_130_with_the_model_saved(tmp_path, ti
     run = next(runs.iterdir())
     assert (run / "model.zip").is_file() and "thermalsoar train --resume" in out
     assert json.loads((run / "summary.json").read_text())["stopped_by"] == "SIGINT"
+
+
+def test_a_run_folder_in_use_is_refused_and_a_resumed_run_keeps_its_seed(tiny_run, tmp_path, capsys):
+    """Two processes training one run would interleave its learning curve and overwrite
+    each other's checkpoints: a folder locked by a live process is refused; and
+    `--resume --seed` would rewrite the run's config with another seed: refused."""
+    import shutil
+
+    from thermalsoar.training.run_lock import LOCK_NAME
+    from thermalsoar.training.train import train
+
+    run = tmp_path / "run"
+    shutil.copytree(tiny_run, run)
+    before = (run / "config.yaml").read_text()
+    assert cli.main(["train", "--resume", str(run), "--seed", "99"]) == 2
+    assert "keeps it" in capsys.readouterr().err and (run / "config.yaml").read_text() == before
+    (run / LOCK_NAME).write_text(json.dumps({"pid": 1, "host": __import__("socket").gethostname()}))
+    with pytest.raises(ConfigError, match="in use: process 1"):
+        train(load_config(run / "config.yaml"), run, resume=True, progress=False)
+    assert cli.main(["train", "--resume", str(run)]) == 2
+    assert "in use" in capsys.readouterr().err

@@ -604,3 +604,12 @@ def test_a_scenario_reaches_every_training_and_evaluation_job(tmp_path):
     assert all(j["eval_env"]["thermal_drift"] == "mountain" for j in robustness.pending)
     with pytest.raises(ConfigError, match="unknown scenario"):
         runner.plan(exp, tmp_path, seeds=1, budget_s=None, sim_s=1000, scenario="nope")
+
+
+def test_a_truncated_job_result_is_a_one_line_error(tmp_path):
+    exp = EXPERIMENTS["rewards"]
+    run = tmp_path / "runs" / "vz" / "seed_0"
+    run.mkdir(parents=True)
+    (run / "result.json").write_text('{"experiment": "rewards", "evalu')
+    with pytest.raises(ConfigError, match="not a complete job result"):
+        runner.plan(exp, tmp_path, seeds=1, budget_s=None, sim_s=1000, episodes=1, variants=["vz"])

@@ -250,8 +250,8 @@ def readme(results: dict[str, Any], figures: list[Path], out: Path | None = None
         "",
         r["summary"],
         "",
-        f"Reproduce into a new folder (rerunning it resumes, skipping finished jobs; `--out {_committed(exp, jsbsim, scenario)}` "
-        "would add to the committed results):",
+        "Reproduce into a new folder (rerunning it resumes, skipping finished jobs; "
+        f"`--out {_committed(exp, jsbsim, scenario)}` would add to the committed results):",
         "",
         f"    thermalsoar experiment {exp} --seeds {r['seeds']} {budget_flags(r)} "
         f"--episodes {r['episodes']}" + (" --plant jsbsim" if jsbsim else "")

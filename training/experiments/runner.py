@@ -170,7 +170,13 @@ def plan(
             else:
                 job["model"] = str(Path(model or experiment.model).resolve())
             if (run / RESULT_NAME).is_file():
-                old = json.loads((run / RESULT_NAME).read_text())
+                try:
+                    old = json.loads((run / RESULT_NAME).read_text())
+                except ValueError:
+                    old = None
+                if not isinstance(old, dict) or "evaluation" not in old:
+                    raise ConfigError(f"{shown_path(run / RESULT_NAME)} is not a complete job result; remove it "
+                                      "to run that job again")
                 if experiment.trains and (old.get("sim_s"), old.get("budget_s")) != (p.sim_s, p.budget_s):
                     raise ConfigError(
                         f"{shown_path(run)} was trained for sim_s={old.get('sim_s')}, budget_s={old.get('budget_s')}, "

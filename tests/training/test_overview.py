@@ -63,9 +63,11 @@ def test_overview_lists_every_claim_of_every_experiment_and_marks_missing_ones_n
     untouched = [r for r in rows if "rewards" not in r[0] and r[2] != gusts]
     assert untouched and all(r[3:] == ["not run"] * 4 for r in untouched)
     runs = text.split("## Runs")[1]
-    assert "| `rewards` | Fig. 4 | 2 seeds x 3 s (wall clock) of training per variant, 5 episodes per u | not run |" \
+    assert "| `rewards` | Fig. 4 | 2 seeds x 3 s (wall clock) of training per variant, 5 episodes per u, " \
+        "version 0.1.0 | not run |" \
         in runs
-    assert "| `robustness` | Fig. 6 | not run | `jsbsim_vulture`, evaluated only, 20 episodes per u |" in runs
+    assert "| `robustness` | Fig. 6 | not run | `jsbsim_vulture`, evaluated only, 20 episodes per u, version 0.1.0 |" \
+        in runs
 
 
 def test_overview_refuses_a_name_and_reports_broken_results(tmp_path, capsys):

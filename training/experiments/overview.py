@@ -35,10 +35,11 @@ INTRO = (
     "the top of the project tells how to run them. This page "
     "is generated from their `results.json` files by `thermalsoar experiment --overview`.",
     "",
-    "**Version:** the results below were measured with version 0.1.0, before the \"paper\" formulation became "
-    "the published simulator (no 1/cos(gamma) in dchi/dt, flying on through loops, the movement-error ending) "
-    "and before early endings scored as the aircraft lost (CHANGELOG.md, 0.2.0), on wall-clock budgets of "
-    "240 s (2-3e6 simulated s) per job. Rerun an experiment with `--sim-s` to replace its rows.",
+    "**Version:** the Runs table names the version each experiment was measured with. Those of version 0.1.0 "
+    "predate the \"paper\" formulation becoming the published simulator (no 1/cos(gamma) in dchi/dt, flying "
+    "on through loops, the movement-error ending) and early endings scoring as the aircraft lost (CHANGELOG.md, "
+    "0.2.0), on wall-clock budgets of 240 s (2-3e6 simulated s) per job: rerun them with `--sim-s` to replace "
+    "their rows.",
 )
 OUTRO = (
     "Rerun with more seeds and budget (`--seeds 5 --sim-s 4e6`, simulated seconds per job, or a Ray cluster via "
@@ -106,10 +107,15 @@ def runs(results: dict[str, Any] | None) -> str:
 
         seeds = results.get("seeds")
         count = f"{seeds} seed{'' if seeds == 1 else 's'}" if seeds is not None else "n/a seeds"
-        return f"{count} x {budget_text(results)} of training per variant, {per_u}"
+        return f"{count} x {budget_text(results)} of training per variant, {per_u}, {_version(results)}"
     model = results.get("model")
     agent = f"`{Path(model).parent.name or model}`" if model else "one agent"
-    return f"{agent}, evaluated only, {per_u}"
+    return f"{agent}, evaluated only, {per_u}, {_version(results)}"
+
+
+def _version(results: dict[str, Any]) -> str:
+    """The version the results were measured with (0.1.0 wrote none)."""
+    return f"version {results.get('version') or '0.1.0'}"
 
 
 def render(experiments: list[Experiment], out: Path) -> str:

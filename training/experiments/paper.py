@@ -247,9 +247,15 @@ CURRICULUM = Experiment(
 )
 
 # -- algorithms ------------------------------------------------------------------------------------
+def _ddpg(m: c.Measured) -> list[str]:
+    """The DDPG variant a claim tests: the batched one where it ran (the paper's learner at
+    the paper's budget), else the single-env one."""
+    return m.present(["ddpg_batched", "ddpg"])[:1]
+
+
 ALGORITHMS = Experiment(
     name="algorithms",
-    title="Learning algorithms at equal wall-clock time",
+    title="Learning algorithms at equal budget",
     figure="Methods (Training algorithm)",
     summary=(
         "DDPG (the paper's, with nominal.yaml's settings: one env, a gradient step per decision), DDPG on 64 "
@@ -272,12 +278,13 @@ ALGORITHMS = Experiment(
         "would manage about 50 simulated s per wall-clock second there"
     ),
     claims=(
-        Claim("DDPG learns to soar", "eta over u = 0..6 m/s > 0", lambda m: c.each(m, ["ddpg"], "eta", ">", 0.0)),
+        Claim("DDPG learns to soar", "eta over u = 0..6 m/s > 0 (DDPG on batched envs where it ran, else DDPG)",
+              lambda m: c.each(m, _ddpg(m), "eta", ">", 0.0)),
         Claim("PPO also learns to soar", "eta over u = 0..6 m/s > 0", lambda m: c.each(m, ["ppo"], "eta", ">", 0.0)),
         Claim(
             "PPO learns more slowly than DDPG",
-            "at equal wall-clock time, eta of DDPG significantly above PPO's",
-            lambda m: c.greater(m, "ddpg", "ppo"),
+            "at equal budget (wall clock, or simulated seconds with --sim-s), eta of DDPG significantly above PPO's",
+            lambda m: c.greater(m, (_ddpg(m) or ["ddpg"])[0], "ppo"),
         ),
     ),
     notes=(

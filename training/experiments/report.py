@@ -220,6 +220,17 @@ def _committed(exp: str, jsbsim: bool, scenario: str | None = None) -> str:
     return f"training/experiments/{exp}{'-jsbsim' if jsbsim else ''}{f'-{scenario}' if scenario else ''}"
 
 
+def _variants_flag(results: dict[str, Any]) -> str:
+    """``--variants`` naming the variants run, when they are not all of the experiment's."""
+    from thermalsoar.training.experiments.registry import experiments
+
+    ran = [v["name"] for v in results.get("variants") or ()]
+    known = experiments().get(results.get("experiment"))
+    if known is None or ran == [v.name for v in known.variants]:
+        return ""
+    return f" --variants {','.join(ran)}"
+
+
 def budget_flags(results: dict[str, Any]) -> str:
     """The command-line flags of a run's training budget."""
     sim, wall = results.get("sim_s"), results.get("budget_s")
@@ -254,7 +265,7 @@ def readme(results: dict[str, Any], figures: list[Path], out: Path | None = None
         f"`--out {_committed(exp, jsbsim, scenario)}` would add to the committed results):",
         "",
         f"    thermalsoar experiment {exp} --seeds {r['seeds']} {budget_flags(r)} "
-        f"--episodes {r['episodes']}" + (" --plant jsbsim" if jsbsim else "")
+        f"--episodes {r['episodes']}" + _variants_flag(r) + (" --plant jsbsim" if jsbsim else "")
         + (f" --scenario {scenario}" if scenario else "") + f" --out {folder}",
         "",
     ]

@@ -287,7 +287,14 @@ def run(
         storage=tune_storage(p.out),
         name=exp.name,
     )
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        made_with = version("thermalsoar")
+    except PackageNotFoundError:  # run from a source tree that is not installed
+        made_with = None
     meta = {
+        "version": made_with,
         "budget_s": p.budget_s,
         "sim_s": p.sim_s,
         "scenario": p.scenario,

@@ -92,7 +92,9 @@ def test_metadata_names_the_spec_the_source_and_the_version(shipped):
     meta = {k.removeprefix("thermalsoar."): v for k, v in props.items()}
     assert meta["algorithm"] == "PPO" and meta["source_model"] == "model.zip"
     assert meta["source_sha256"] == hashlib.sha256(AGENT.read_bytes()).hexdigest()
-    assert meta["thermalsoar_version"] == "0.1.0"
+    from importlib.metadata import version
+
+    assert meta["thermalsoar_version"] == version("thermalsoar")
     want = env_config_for(str(AGENT))
     for name in ("observation", "actions"):
         assert meta[name] == list(getattr(want, name))

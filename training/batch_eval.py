@@ -47,6 +47,23 @@ def can_batch(env_options: dict[str, Any]) -> bool:
     return cfg.plant == "pointmass" and not cfg.plant_options
 
 
+def model_rows(model: Any, env: Any, env_options: dict[str, Any], wind_mps: float, seeds: Sequence[int],
+               wrap: Callable[[Any], Any] | None = None) -> list[dict[str, Any]]:
+    """Seeded deterministic episodes of an SB3 ``model`` at one wind, the monitors' way:
+    all at once on the batched env where the options allow, else one at a time on ``env``
+    (the scalar env of those options). ``wrap(actor)``: a per-env wrapper of the policy
+    (a residual agent's base controller, which reads each env's info), which forces the
+    scalar path."""
+    if wrap is None and can_batch(env_options):
+        return batched_episodes(model_batch_policy(model), env_options, [(wind_mps, seed) for seed in seeds])
+    from thermalsoar.training.evaluate import episode_row, policy_actor
+
+    act = policy_actor(model)
+    if wrap is not None:
+        act = wrap(act)
+    return [episode_row(env, act, wind_mps, seed) for seed in seeds]
+
+
 def batched_episodes(policy: BatchPolicy, env_options: dict[str, Any], jobs: Sequence[tuple[float, int]],
                      max_batch: int = MAX_BATCH) -> list[dict[str, Any]]:
     """The summary rows of seeded episodes ``jobs`` = [(wind_mps, seed), ...], in order."""

@@ -119,21 +119,22 @@ class MonitorCallback(BaseCallback):
         self._next = (self.num_timesteps // self.every + 1) * self.every if self.num_timesteps else 0
 
     def evaluate_now(self) -> dict[str, float]:
-        from thermalsoar.training.batch_eval import batched_episodes, can_batch, model_batch_policy
-        from thermalsoar.training.evaluate import episode_row, make_env, policy_actor
+        from thermalsoar.training.batch_eval import model_rows
+        from thermalsoar.training.evaluate import make_env
 
         if self._env is None:
             self._env = make_env(self.env_options)
-        if self.residual is None and can_batch(self.env_options):  # all the episodes at once
-            jobs = [(self.wind_mps, self.seed + i) for i in range(self.episodes)]
-            rows = batched_episodes(model_batch_policy(self.model), self.env_options, jobs)
-        else:
-            act = policy_actor(self.model)
-            if self.residual is not None:  # its base controller reads each env's info
-                from thermalsoar.training.residual import ResidualPolicy
+        wrap = None
+        if self.residual is not None:  # its base controller reads each env's info
+            from thermalsoar.training.residual import ResidualPolicy
 
-                act = ResidualPolicy(act, self.residual.base, self.residual.scale, self._env.unwrapped.config)
-            rows = [episode_row(self._env, act, self.wind_mps, self.seed + i) for i in range(self.episodes)]
+            res, config = self.residual, self._env.unwrapped.config
+
+            def wrap(act):
+                return ResidualPolicy(act, res.base, res.scale, config)
+
+        seeds = [self.seed + i for i in range(self.episodes)]
+        rows = model_rows(self.model, self._env, self.env_options, self.wind_mps, seeds, wrap)
         climbs = np.array([r["mean_climb_mps"] for r in rows])
         row = {
             "step": int(self.num_timesteps),

@@ -139,18 +139,14 @@ class LearningCurveCallback(BaseCallback):
 
     def record(self) -> dict[str, Any]:
         """Fly the curve's episodes now and append their row."""
-        from thermalsoar.training.batch_eval import batched_episodes, can_batch, model_batch_policy
-        from thermalsoar.training.evaluate import episode_row, make_env, policy_actor
+        from thermalsoar.training.batch_eval import model_rows
+        from thermalsoar.training.evaluate import make_env
 
         if self._env is None:
             self._env = make_env(self.env_options)
             self.episode_s = self._env.config.episode_s
-        if can_batch(self.env_options):  # all the episodes at once on the batched env
-            jobs = [(self.wind_mps, self.seed + i) for i in range(self.episodes)]
-            rows = batched_episodes(model_batch_policy(self.model), self.env_options, jobs)
-        else:
-            act = policy_actor(self.model)
-            rows = [episode_row(self._env, act, self.wind_mps, self.seed + i) for i in range(self.episodes)]
+        seeds = [self.seed + i for i in range(self.episodes)]
+        rows = model_rows(self.model, self._env, self.env_options, self.wind_mps, seeds)
         train, self._train = self._train, []
 
         def mean(items: list[dict[str, Any]], key: str, scale: float = 1.0) -> float:

@@ -67,6 +67,8 @@ START_SHAPES = ("ring", "square")
 THERMALS = ("single", "field")
 #: largest per-step change of a commanded angle (what ActionLimits accepts), deg
 MAX_STEP_DEG = 89.0
+#: the "paper" formulation's default integration tolerance (see ``pointmass_tolerance``)
+PAPER_TOLERANCE = 1e-3
 
 
 def _names(option: str, value: Any) -> tuple[str, ...]:
@@ -214,10 +216,13 @@ class EnvConfig:
     in_thermal_m: float = 80.0
     #: point-mass integration: fixed RK4 steps of pointmass_step_s (pointmass_tolerance
     #: None) or adaptive Dormand-Prince 5(4) steps at this error tolerance. "auto" (the
-    #: default): 1e-5 for "paper", which flies the published simulator's flights to under
-    #: 0.1 m over 120 s (RK4 at 0.1 s: 0.5 m) with the batched env's integration 1.9x faster
-    #: (tests/envs/test_paper_formulation.py, scripts/bench_pointmass.py); RK4 for "air",
-    #: whose cheaper equations RK4 integrates faster (adaptive: 25 % slower, measured)
+    #: default): 1e-3 for "paper", the published code's own solver tolerance (scipy RK45,
+    #: rtol 1e-3), which flies that code's tight-tolerance flights to within 2.0 m and
+    #: 0.010 m/s of climb over 120 s, as close as the code's own default run (1.9 m, 0.009),
+    #: and 1.3x (steady flight) to 40x (random actions' loops and stalls) faster than 1e-5
+    #: (within 0.1 m, kept for verification; scripts/bench_pointmass.py prints the cost
+    #: of each, tests/envs/test_paper_formulation.py the accuracy); RK4 at 0.1 s for "air", whose cheaper
+    #: equations RK4 integrates faster (adaptive: 25 % slower, measured)
     pointmass_step_s: float = 0.1
     pointmass_tolerance: float | str | None = "auto"
     plant_options: dict[str, Any] = field(default_factory=dict)
@@ -292,7 +297,7 @@ class EnvConfig:
         _number("in_thermal_m", self.in_thermal_m, 0.0, 1e4, low_open=True)
         _number("pointmass_step_s", self.pointmass_step_s, 1e-4, 1.0)
         if self.pointmass_tolerance == "auto":
-            object.__setattr__(self, "pointmass_tolerance", 1e-5 if self.dynamics == "paper" else None)
+            object.__setattr__(self, "pointmass_tolerance", PAPER_TOLERANCE if self.dynamics == "paper" else None)
         if self.pointmass_tolerance is not None:
             if isinstance(self.pointmass_tolerance, str):
                 raise ConfigError(f"pointmass_tolerance must be 'auto', None or a number in [1e-12, 1e-2], "

@@ -36,3 +36,4 @@ def jit(fn: F) -> F:
     if not HAVE_NUMBA:
         return fn
     return numba.njit(cache=True, error_model="numpy")(fn)  # type: ignore[return-value]
+

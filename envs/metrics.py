@@ -161,6 +161,57 @@ class EpisodeSummary:
         return dict(self.__dict__)
 
 
+def summarize_episodes(
+    heights_m: np.ndarray,
+    distances_m: np.ndarray,
+    times_s: np.ndarray,
+    lengths: np.ndarray,
+    bounds: EfficiencyBounds,
+    winds_mps: np.ndarray,
+    terminations: Sequence[str],
+    episode_returns: np.ndarray,
+    in_thermal_m: float = 80.0,
+    episode_s: float | None = None,
+) -> list[dict[str, float | str | bool]]:
+    """The figures of k episodes at once, as :meth:`EpisodeSummary.as_dict` dicts.
+
+    Row j of the (k, L) sample arrays holds episode j's first ``lengths[j]`` samples (the
+    start sample first; the rest is padding). ``episode_s`` is the episode's full length
+    (default: the time flown). A flight that lasts it has the height gained over that time
+    as its mean climb, which agrees with the sum of the per-step climb rewards; one that
+    ends early (``termination`` not in :data:`FULL_EPISODE_ENDINGS`) has ``-start height /
+    episode_s`` (see EpisodeSummary).
+    """
+    h, d, t = (np.atleast_2d(np.asarray(a, float)) for a in (heights_m, distances_m, times_s))
+    n = np.asarray(lengths, dtype=np.int64)
+    k = len(n)
+    rows = np.arange(k)
+    last = n - 1
+    duration = np.where(n > 1, t[rows, last] - t[:, 0], 0.0)
+    gained = h[rows, last] - h[:, 0]
+    flown = np.divide(gained, duration, out=np.zeros(k), where=duration > 0)
+    full_s = duration if episode_s is None else np.full(k, float(episode_s))
+    early = np.array([name not in FULL_EPISODE_ENDINGS for name in terminations], dtype=bool)
+    lost = np.divide(-h[:, 0], full_s, out=np.zeros(k), where=full_s > 0)
+    climb = np.where(early & (full_s > 0), lost, flown)
+    eta = bounds.eta(climb)
+    # the distances after the start (the start alone for an episode of one sample)
+    width = d.shape[1]
+    after = (np.arange(width)[None, :] >= 1) & (np.arange(width)[None, :] < n[:, None])
+    after[n <= 1, 0] = True
+    count = after.sum(axis=1)
+    inside = ((d <= in_thermal_m) & after).sum(axis=1) / count
+    mean_d = np.where(after, d, 0.0).sum(axis=1) / count
+    out = []
+    for j, name in enumerate(terminations):
+        out.append({"wind_mps": float(winds_mps[j]), "duration_s": float(duration[j]),
+                    "mean_climb_mps": float(climb[j]), "eta": float(eta[j]),
+                    "time_in_thermal_frac": float(inside[j]), "mean_distance_m": float(mean_d[j]),
+                    "termination": name, "episode_return": float(episode_returns[j]),
+                    "flown_climb_mps": float(flown[j]), "ended_early": bool(early[j])})
+    return out
+
+
 def summarize_episode(
     heights_m: Sequence[float],
     distances_m: Sequence[float],
@@ -172,31 +223,10 @@ def summarize_episode(
     in_thermal_m: float = 80.0,
     episode_s: float | None = None,
 ) -> EpisodeSummary:
-    """Figures of one episode from its samples (the start sample first).
-
-    ``episode_s`` is the episode's full length (default: the time flown). A flight that
-    lasts it has the height gained over that time as its mean climb, which agrees with the
-    sum of the per-step climb rewards; one that ends early (``termination`` not in
-    :data:`FULL_EPISODE_ENDINGS`) has ``-start height / episode_s`` (see EpisodeSummary).
-    """
-    h = np.asarray(heights_m, float)
-    d = np.asarray(distances_m, float)
-    t = np.asarray(times_s, float)
-    duration = float(t[-1] - t[0]) if len(t) > 1 else 0.0
-    flown = float((h[-1] - h[0]) / duration) if duration > 0 else 0.0
-    full_s = duration if episode_s is None else float(episode_s)
-    early = termination not in FULL_EPISODE_ENDINGS
-    climb = -float(h[0]) / full_s if early and full_s > 0 else flown
-    near = d[1:] if len(d) > 1 else d
-    return EpisodeSummary(
-        wind_mps=float(wind_mps),
-        duration_s=duration,
-        mean_climb_mps=climb,
-        eta=float(bounds.eta(climb)),
-        time_in_thermal_frac=float(np.mean(near <= in_thermal_m)),
-        mean_distance_m=float(np.mean(near)),
-        termination=termination,
-        episode_return=float(episode_return),
-        flown_climb_mps=flown,
-        ended_early=early,
-    )
+    """Figures of one episode from its samples (the start sample first): one row of
+    :func:`summarize_episodes`."""
+    n = len(heights_m)
+    row = summarize_episodes(np.asarray(heights_m, float)[None], np.asarray(distances_m, float)[None],
+                             np.asarray(times_s, float)[None], np.array([n]), bounds, np.array([wind_mps]),
+                             [termination], np.array([episode_return]), in_thermal_m, episode_s)[0]
+    return EpisodeSummary(**row)

@@ -27,6 +27,7 @@ from thermalsoar.envs.aero import GliderParams, nominal_glider
 from thermalsoar.envs.atmosphere import DRIFT_CODES, Atmosphere, ThermalConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.plant import InitialCondition, PlantState
+from thermalsoar.envs.starts import Starts
 from thermalsoar.envs.thermal_field import N_COLS
 
 TWO_PI = 2.0 * math.pi
@@ -133,6 +134,8 @@ class PointMassBatch:
         self._fld_until = np.full(n, -np.inf)
         self._field_size = 0.0
         self._atms: list[Atmosphere | None] = [None] * n
+        self._unreset = n  # gliders not reset yet
+        self._all_rows = np.arange(n, dtype=np.int64)
         self._config: ThermalConfig | None = None
         self._th: tuple[float, ...] = ()
         self.state: BatchState | None = None
@@ -153,11 +156,28 @@ class PointMassBatch:
     def reset_many(self, indices: Sequence[int], initials: Sequence[InitialCondition],
                    atmospheres: Sequence[Atmosphere]) -> None:
         """:meth:`reset` for several gliders at once (one state refresh for all)."""
-        for index, initial, atmosphere in zip(indices, initials, atmospheres, strict=True):
-            self._reset_one(int(index), initial, atmosphere)
-        self._refresh()
+        for index, ic, atmosphere in zip(indices, initials, atmospheres, strict=True):
+            self._reset_one(int(index), (ic.north_m, ic.east_m, ic.height_m, ic.airspeed_mps, ic.flight_path_rad,
+                                         ic.heading_rad), float(ic.time_s), float(ic.bank_rad), float(ic.alpha_rad),
+                            atmosphere)
+        self._refresh_rows(indices)
 
-    def _reset_one(self, i: int, initial: InitialCondition, atmosphere: Atmosphere) -> None:
+    def reset_starts(self, indices: Sequence[int], starts: Starts) -> None:
+        """:meth:`reset_many` from a :class:`~thermalsoar.envs.starts.Starts` (at time 0):
+        the batched env's resets, with no per-glider InitialCondition."""
+        rows = np.stack([starts.north_m, starts.east_m, starts.height_m, starts.airspeed_mps, starts.flight_path_rad,
+                         starts.heading_rad], axis=1).tolist()
+        banks, alphas = starts.bank_rad.tolist(), starts.alpha_rad.tolist()
+        for j, index in enumerate(indices):
+            self._reset_one(int(index), rows[j], 0.0, banks[j], alphas[j], starts.atmospheres[j])
+        self._refresh_rows(indices)
+
+    def _refresh_rows(self, indices: Sequence[int]) -> None:
+        # before every glider has been reset the others' figures are not computed yet
+        self._refresh(None if self._unreset else np.asarray(indices, dtype=np.int64).reshape(-1))
+
+    def _reset_one(self, i: int, x0: Sequence[float], t0: float, bank_rad: float, alpha_rad: float,
+                   atmosphere: Atmosphere) -> None:
         if not 0 <= i < self.n:
             raise IndexError(f"glider index {i} out of range [0, {self.n})")
         cfg = atmosphere.config
@@ -165,23 +185,24 @@ class PointMassBatch:
             self._config = cfg
             self._th = cfg.kernel_params()
             self._field_size = cfg.field.size_m if cfg.field is not None else 0.0
-        elif cfg != self._config:
+        elif cfg is not self._config and cfg != self._config:
             raise ConfigError("every glider of a batch must fly the same thermal configuration (the wind may differ)")
+        if self._atms[i] is None:
+            self._unreset -= 1
         self._atms[i] = atmosphere
-        self._x[i] = (initial.north_m, initial.east_m, initial.height_m, initial.airspeed_mps,
-                      initial.flight_path_rad, initial.heading_rad)
-        self._t[i] = float(initial.time_s)
-        self._gamma0[i] = float(initial.flight_path_rad)
+        self._x[i] = x0
+        self._t[i] = t0
+        self._gamma0[i] = x0[4]
         self._lean[i] = atmosphere.lean
         self._gusty[i] = cfg.gust_std_mps > 0.0
-        self._u_ref[i] = atmosphere.horizontal_wind_mps(self._t[i] + 1e-9)
+        self._u_ref[i] = atmosphere.horizontal_wind_mps(t0 + 1e-9)
         self._nseg[i] = 0
-        self._load_schedule(i, self._t[i])
+        self._load_schedule(i, t0)
         self._nfld[i] = 0
         self._fld_until[i] = -np.inf
         if atmosphere.field is not None:
-            self._load_field(i, self._t[i], 0.0)
-        self._cmd[i] = (float(initial.bank_rad), float(initial.alpha_rad), 0.0)
+            self._load_field(i, t0, 0.0)
+        self._cmd[i] = (bank_rad, alpha_rad, 0.0)
         self._h_next[i] = self.step_s
         self._diverged[i] = False
 
@@ -231,7 +252,7 @@ class PointMassBatch:
     def advance(self, duration_s: float) -> BatchState:
         """Fly every glider for ``duration_s`` seconds (each stops early at ground
         contact or a completed loop in pitch) and return the new states."""
-        if any(a is None for a in self._atms):
+        if self._unreset:
             raise RuntimeError("reset() every glider of the batch before advancing it")
         if self._diverged.any():
             bad = np.flatnonzero(self._diverged).tolist()
@@ -254,12 +275,14 @@ class PointMassBatch:
         self._refresh()
         return self.state
 
-    def _refresh(self) -> None:
+    def _refresh(self, rows: np.ndarray | None = None) -> None:
+        """A new :attr:`state`, its figures computed again for ``rows`` (None: every
+        glider; a reset changes only its own gliders)."""
         cfg = self._config
         dyn.glider_outputs(
             self._x, self._t, self._u_ref, self._lean, self._cmd, self._dyn, self._th, DRIFT_CODES[cfg.drift],
             cfg.drift_speed_mps, self._gusty, cfg.gust_period_s, self._seg_u, self._seg_d, self._nseg, self._fld,
-            self._nfld, self._field_size, self._out,
+            self._nfld, self._field_size, self._out, self._all_rows if rows is None else rows,
         )
         x, o = self._x, self._out
         cols = {name: o[:, j].copy() for j, name in enumerate(dyn.OUTPUTS)}

@@ -354,6 +354,41 @@ def _adaptive_glider(dyn, xi, t0, duration, h0, gamma0, c, coef, gp, th, lean_i,
 
 
 @jit
+def _advance_glider(i, x, t, gamma0, u_ref, lean, cmd, active, status, n_steps, h, dyn, gp, th,
+                    drift_code, drift_speed, gusty, period, seg_u, seg_d, nseg, fld, nfld, size, tol, h_next):
+    """:func:`advance_gliders` for glider i."""
+    status[i] = FLYING
+    if not active[i]:
+        return
+    c = _commands(cmd[i, 0], cmd[i, 1], cmd[i, 2])
+    coef = coefficients(gp, cmd[i, 1], cmd[i, 2])
+    atm = (drift_code, drift_speed, gusty[i], period, seg_u[i], seg_d[i], nseg[i], fld[i], nfld[i], size)
+    xi = (x[i, 0], x[i, 1], x[i, 2], x[i, 3], x[i, 4], x[i, 5])
+    t0 = t[i]
+    ti = t0
+    ui = u_ref[i]
+    if tol > 0.0:
+        xi, ti, ui, status[i], h_next[i] = _adaptive_glider(
+            dyn, xi, t0, n_steps * h, h_next[i], gamma0[i], c, coef, gp, th, lean[i], ui, atm, tol, gusty[i],
+            period, seg_u[i], nseg[i])
+    else:
+        for k in range(n_steps):
+            xi = rk4_step(dyn, xi, ti, h, c, coef, gp, th, lean[i], ui, atm)
+            ti = t0 + (k + 1) * h
+            if gusty[i]:  # the wind at the glider's height jumps
+                xi, ui = _gust(dyn, xi, ti, ui, th, period, seg_u[i], nseg[i])
+            status[i] = _stop(dyn, xi, gamma0[i])
+            if status[i] != FLYING:
+                break
+    if status[i] == DIVERGED:
+        return
+    for j in range(6):
+        x[i, j] = xi[j]
+    t[i] = ti
+    u_ref[i] = ui
+
+
+@jit
 def advance_gliders(x, t, gamma0, u_ref, lean, cmd, active, status, n_steps, h, dyn, gp, th,
                     drift_code, drift_speed, gusty, period, seg_u, seg_d, nseg, fld, nfld, size, tol, h_next):
     """Fly every active glider ``n_steps`` RK4 steps of ``h`` seconds, in place; with
@@ -371,47 +406,21 @@ def advance_gliders(x, t, gamma0, u_ref, lean, cmd, active, status, n_steps, h, 
     simulator does.
     """
     for i in range(x.shape[0]):
-        status[i] = FLYING
-        if not active[i]:
-            continue
-        c = _commands(cmd[i, 0], cmd[i, 1], cmd[i, 2])
-        coef = coefficients(gp, cmd[i, 1], cmd[i, 2])
-        atm = (drift_code, drift_speed, gusty[i], period, seg_u[i], seg_d[i], nseg[i], fld[i], nfld[i], size)
-        xi = (x[i, 0], x[i, 1], x[i, 2], x[i, 3], x[i, 4], x[i, 5])
-        t0 = t[i]
-        ti = t0
-        ui = u_ref[i]
-        if tol > 0.0:
-            xi, ti, ui, status[i], h_next[i] = _adaptive_glider(
-                dyn, xi, t0, n_steps * h, h_next[i], gamma0[i], c, coef, gp, th, lean[i], ui, atm, tol, gusty[i],
-                period, seg_u[i], nseg[i])
-        else:
-            for k in range(n_steps):
-                xi = rk4_step(dyn, xi, ti, h, c, coef, gp, th, lean[i], ui, atm)
-                ti = t0 + (k + 1) * h
-                if gusty[i]:  # the wind at the glider's height jumps
-                    xi, ui = _gust(dyn, xi, ti, ui, th, period, seg_u[i], nseg[i])
-                status[i] = _stop(dyn, xi, gamma0[i])
-                if status[i] != FLYING:
-                    break
-        if status[i] == DIVERGED:
-            continue
-        for j in range(6):
-            x[i, j] = xi[j]
-        t[i] = ti
-        u_ref[i] = ui
+        _advance_glider(i, x, t, gamma0, u_ref, lean, cmd, active, status, n_steps, h, dyn, gp, th,
+                        drift_code, drift_speed, gusty, period, seg_u, seg_d, nseg, fld, nfld, size, tol, h_next)
 
 
 @jit
 def glider_outputs(x, t, u_ref, lean, cmd, dyn, th, drift_code, drift_speed, gusty, period,
-                   seg_u, seg_d, nseg, fld, nfld, size, out):
-    """The plant-state figures of every glider into ``out`` (n, len(OUTPUTS)).
+                   seg_u, seg_d, nseg, fld, nfld, size, out, rows):
+    """The plant-state figures of the gliders ``rows`` (indices) into ``out`` (n, len(OUTPUTS)).
 
     Whatever the formulation, airspeed, heading (course of the air-relative velocity)
     and flight path are air-relative, the velocities ground-relative, and the
     aerodynamic AoA is the one the wing meets.
     """
-    for i in range(x.shape[0]):
+    for r in range(rows.shape[0]):
+        i = rows[r]
         n, e, h, v, gamma, chi = x[i, 0], x[i, 1], x[i, 2], x[i, 3], x[i, 4], x[i, 5]
         drift, rate = _drift(t[i], drift_code, drift_speed, gusty[i], period, seg_u[i], seg_d[i], nseg[i])
         atm = (drift_code, drift_speed, gusty[i], period, seg_u[i], seg_d[i], nseg[i], fld[i], nfld[i], size)

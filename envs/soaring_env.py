@@ -77,13 +77,10 @@ from thermalsoar.envs.config import PLANT_REGISTRY, EnvConfig
 from thermalsoar.envs.errors import ConfigError, PlantDivergedError
 from thermalsoar.envs.metrics import efficiency_bounds, summarize_episode
 from thermalsoar.envs.observation import ObservationBuilder, SensorSample
-from thermalsoar.envs.plant import InitialCondition, Plant, PlantState
+from thermalsoar.envs.plant import Plant, PlantState
 from thermalsoar.envs.reward import reward_terms
+from thermalsoar.envs.starts import sample_start
 
-#: largest |u| a reset accepts, m/s: these gliders fly at 10-20 m/s, so a stronger wind
-#: blows them out of any thermal (training draws from ``wind_range_mps``, at most 20)
-MAX_WIND_MPS = 15.0
-_START_KEYS = ("north_m", "east_m", "height_m", "heading_rad", "airspeed_mps", "flight_path_rad")
 #: info entries an aircraft measures itself (see "Info" above); the rest is simulation truth
 SENSOR_INFO_KEYS = ("time_s", "position_ned_m", "ground_velocity_ned_mps", "height_m", "airspeed_mps", "climb_mps",
                     "bank_rad", "alpha_rad", "heading_rad", "wind_estimate_ne_mps", "commands_rad")
@@ -109,60 +106,6 @@ def movement_error(dynamics: str | None, speed_mps: Any, wind_mps: Any) -> Any:
     ends when the ground speed (the state's V, climb included) falls below the wind speed,
     where that code's equations stop making sense. Works on floats and on arrays."""
     return (dynamics == "paper") & (np.asarray(speed_mps) < np.abs(wind_mps))
-
-
-def sample_start(
-    cfg: EnvConfig,
-    rng: np.random.Generator,
-    wind_range_mps: tuple[float, float],
-    start_distance_m: tuple[float, float],
-    options: dict[str, Any] | None = None,
-) -> tuple[Atmosphere, InitialCondition]:
-    """The episode's atmosphere and initial condition, drawn from ``rng``.
-
-    The one place the start of an episode is decided, shared by the env and the batched
-    env (which must draw the same numbers in the same order to fly the same episodes).
-    """
-    options = dict(options or {})
-    wind = options.pop("wind_mps", None)
-    if wind is None:
-        wind = float(rng.uniform(*wind_range_mps))
-    elif isinstance(wind, bool) or not isinstance(wind, (int, float, np.number)) or not math.isfinite(wind):
-        raise ConfigError(f"reset option 'wind_mps' must be a finite number (m/s), got {wind!r}")
-    elif abs(wind) > MAX_WIND_MPS:
-        raise ConfigError(f"reset option 'wind_mps' must be in [-{MAX_WIND_MPS:g}, {MAX_WIND_MPS:g}] m/s (stronger "
-                          f"winds blow these gliders out of any thermal), got {wind!r}")
-    start = options.pop("start", None)
-    if options:
-        raise ConfigError(f"unknown reset option(s) {sorted(options)}; known: ['start', 'wind_mps']")
-    if start is None:
-        start = {}
-    if not isinstance(start, dict):
-        raise ConfigError(f"reset option 'start' must be a mapping with keys from {list(_START_KEYS)}, got {start!r}")
-    bad = sorted(set(start) - set(_START_KEYS))
-    if bad:
-        raise ConfigError(f"unknown start key(s) {bad}; known: {list(_START_KEYS)}")
-    atmosphere = Atmosphere(cfg.thermal(), float(wind), rng=rng)
-    cn, ce = atmosphere.centre_ne_m(cfg.start_height_m, 0.0)
-    if cfg.start_shape == "ring":
-        dist = rng.uniform(*start_distance_m)
-        bearing = rng.uniform(0.0, 2.0 * math.pi)
-        dn, de = dist * math.cos(bearing), dist * math.sin(bearing)
-    else:
-        half = start_distance_m[1]
-        dn, de = rng.uniform(-half, half), rng.uniform(-half, half)
-    heading = math.radians(rng.uniform(*cfg.start_heading_deg))
-    ic = InitialCondition(
-        north_m=start.get("north_m", cn + dn),
-        east_m=start.get("east_m", ce + de),
-        height_m=start.get("height_m", cfg.start_height_m),
-        airspeed_mps=start.get("airspeed_mps", cfg.start_airspeed_mps),
-        flight_path_rad=start.get("flight_path_rad", math.radians(cfg.start_flight_path_deg)),
-        heading_rad=start.get("heading_rad", heading),
-        bank_rad=0.0,
-        alpha_rad=math.radians(cfg.start_alpha_deg),
-    )
-    return atmosphere, ic
 
 
 def make_plant(config: EnvConfig) -> Plant:

@@ -8,7 +8,7 @@ rewards and terminations for all of them at once. Env i behaves exactly like a
 
 - it owns its own ``np.random.Generator``, made from a seed the way gymnasium makes
   ``np_random``, and draws from it in the scalar env's order: the episode's start via
-  :func:`~thermalsoar.envs.soaring_env.sample_start`, gusts lazily in its own
+  :func:`~thermalsoar.envs.starts.sample_starts`, gusts lazily in its own
   :class:`~thermalsoar.envs.atmosphere.Atmosphere`, sensor noise after each step;
 - seeded with s (``PointMassVecEnv(n, seed=s)`` or SB3's ``seed(s)``), env i flies as
   the scalar env reset with seed s + i, through SB3's auto-resets
@@ -39,11 +39,12 @@ from thermalsoar.envs.aero import glider_preset
 from thermalsoar.envs.atmosphere import Atmosphere
 from thermalsoar.envs.config import REWARD_TERMS, EnvConfig
 from thermalsoar.envs.errors import ConfigError
-from thermalsoar.envs.metrics import efficiency_bounds, summarize_episode
+from thermalsoar.envs.metrics import efficiency_bounds, summarize_episodes
 from thermalsoar.envs.observation import ObservationBuilder
 from thermalsoar.envs.pointmass_batch import BatchState, PointMassBatch
 from thermalsoar.envs.reward import reward_term_arrays, total_reward
-from thermalsoar.envs.soaring_env import movement_error, observed_speed_and_course, sample_start
+from thermalsoar.envs.soaring_env import movement_error, observed_speed_and_course
+from thermalsoar.envs.starts import sample_starts
 from thermalsoar.envs.step_info import Frame, lazy_infos
 from thermalsoar.envs.thermal_field import nearest_rows_batch
 
@@ -293,21 +294,18 @@ class PointMassVecEnv(VecEnv):
     def _reset_envs(self, indices: np.ndarray, options: list[dict[str, Any]] | None) -> None:
         """New episodes for ``indices``, each drawn from its env's generator as the scalar
         env's reset draws them (the start, gusts as they are needed, the first frame's noise)."""
-        cfg = self.config
-        start = np.empty((3, indices.size))
-        initials, atmospheres = [], []
-        for j, i in enumerate(indices.tolist()):
-            sub = self.envs[i]
-            atm, ic = sample_start(cfg, self._rngs[i], sub.wind_range_mps, sub.start_distance_m,
-                                   options[i] if options is not None else None)
+        idx = indices.tolist()
+        subs = [self.envs[i] for i in idx]
+        starts = sample_starts(self.config, [self._rngs[i] for i in idx], [sub.wind_range_mps for sub in subs],
+                               [sub.start_distance_m for sub in subs],
+                               [options[i] for i in idx] if options is not None else None)
+        for i, atm in zip(idx, starts.atmospheres):
             self._atms[i] = atm
-            initials.append(ic)
-            atmospheres.append(atm)
-            start[:, j] = ic.bank_rad, ic.alpha_rad, 0.0
             self._wind_mps[i], self._lean[i], self._drift_rate[i] = atm.mean_wind_mps, atm.lean, atm.drift_rate_mps(0.0)
-        self.batch.reset_many(indices.tolist(), initials, atmospheres)
-        for j in range(3):  # CommandIntegrator.reset: the initial attitude clipped to the limits
-            self._cmd[j][indices] = np.clip(start[j], -self._cmd_limits[j], self._cmd_limits[j])
+        self.batch.reset_starts(idx, starts)
+        # CommandIntegrator.reset: the initial attitude clipped to the limits
+        for j, start in enumerate((starts.bank_rad, starts.alpha_rad, np.zeros(len(idx)))):
+            self._cmd[j][indices] = np.clip(start, -self._cmd_limits[j], self._cmd_limits[j])
         s = self.batch.state
         cn, ce, distance = self._centres(s, indices)
         self._last_cn[indices], self._last_ce[indices], self._last_distance[indices] = cn, ce, distance
@@ -390,11 +388,7 @@ class PointMassVecEnv(VecEnv):
 
     def _episode_summaries(self, ended: np.ndarray, terminations: list[str]) -> list[dict[str, Any]]:
         """The ended envs' ``summarize_episode`` figures, from their recorded samples."""
-        out = []
-        for i, name in zip(ended.tolist(), terminations):
-            k = int(self._k[i]) + 1
-            height, dist, time_s = self._traj[:, i, :k]
-            out.append(summarize_episode(height, dist, time_s, self.bounds, float(self._wind_mps[i]), name,
-                                         float(self._returns[i]), self.config.in_thermal_m,
-                                         self.config.episode_s).as_dict())
-        return out
+        lengths = self._k[ended] + 1
+        height, dist, time_s = self._traj[:, ended, :int(lengths.max())]
+        return summarize_episodes(height, dist, time_s, lengths, self.bounds, self._wind_mps[ended], terminations,
+                                  self._returns[ended], self.config.in_thermal_m, self.config.episode_s)

@@ -93,12 +93,12 @@ def training_wind_range(spec: str) -> tuple[float, float] | None:
 def check_winds(winds_mps: Sequence[float], spec: str | None = None, option: str = "--wind-mps",
                 say: Say | None = None) -> list[float]:
     """Winds to fly, as floats: each finite and within what the gliders can fly
-    (:data:`~thermalsoar.envs.soaring_env.MAX_WIND_MPS`), distinct (a repeated wind
+    (:data:`~thermalsoar.envs.starts.MAX_WIND_MPS`), distinct (a repeated wind
     would fly the same seeded episodes twice and overwrite or inflate its results), with
     one warning for those outside the agent's training range."""
     import math
 
-    from thermalsoar.envs.soaring_env import MAX_WIND_MPS
+    from thermalsoar.envs.starts import MAX_WIND_MPS
 
     winds = []
     for u in winds_mps:

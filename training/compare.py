@@ -228,7 +228,8 @@ def compare_policy(
     from gymnasium.utils import seeding
 
     from thermalsoar.envs.config import EnvConfig
-    from thermalsoar.envs.soaring_env import ThermalSoaringEnv, sample_start
+    from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+    from thermalsoar.envs.starts import sample_start
     from thermalsoar.training.agent_world import world_options
     from thermalsoar.training.episodes import episode_seed, run_episode
     from thermalsoar.training.policy import load_policy

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import gc
 import json
 import math
 import signal
@@ -360,6 +361,10 @@ def _train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool 
             callbacks.append(wall_clock_limit(max_wall_s))
         callbacks.extend(extra_callbacks)
         remaining = cfg.budget - done
+        # Everything built so far (libraries, model, envs) lives to the end: frozen, the
+        # garbage collector stops walking it at every collection, which a batched env's
+        # thousand info dicts a step trigger (measured: 4 of 16 ms a step at N = 1024).
+        gc.freeze()
         if remaining > 0:
             with stop_on_signals(stop):
                 model.learn(total_timesteps=remaining, callback=callbacks, reset_num_timesteps=not resume,

@@ -7,7 +7,7 @@ from gymnasium.utils.env_checker import check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 from thermalsoar.envs import ENV_ID
-from thermalsoar.envs.config import EnvConfig
+from thermalsoar.envs.config import PAPER_TOLERANCE, EnvConfig
 from thermalsoar.envs.controllers import circling_controller
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.soaring_env import ThermalSoaringEnv
@@ -244,12 +244,13 @@ def test_restating_the_plant_keeps_the_glider_and_formulation():
     assert nominal.replace(plant="jsbsim").glider == "vulture"  # the only JSBSim glider
     assert cfg.replace(dynamics="paper").observed_velocity == "ground"
     assert cfg.differences(nominal) == {"glider": ("nominal", "vulture"), "dynamics": ("paper", "air"),
-                                        "observed_velocity": ("ground", "air"), "pointmass_tolerance": (1e-5, None)}
+                                        "observed_velocity": ("ground", "air"),
+                                        "pointmass_tolerance": (PAPER_TOLERANCE, None)}
 
 
 def test_a_reset_wind_beyond_what_the_gliders_fly_is_refused():
     """issue 23 item 7: ``reset(options={"wind_mps": 30})`` was accepted silently."""
-    from thermalsoar.envs.soaring_env import MAX_WIND_MPS
+    from thermalsoar.envs.starts import MAX_WIND_MPS
 
     env = ThermalSoaringEnv()
     for wind in (30.0, -15.5):

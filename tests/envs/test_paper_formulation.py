@@ -54,20 +54,26 @@ def fly(u, w_star, north, heading_deg, bank_deg, alpha_deg, height, seconds=120,
     return track
 
 
-@pytest.mark.parametrize("tolerance", [None, 1e-5], ids=["rk4-0.1s", "adaptive-1e-5"])
+#: (largest distance, m, and climb difference, m/s) over 120 s allowed per integration;
+#: measured: RK4 at 0.1 s 0.46 m; 1e-5 0.09 m; 1e-3 (the env's default) 1.99 m and 0.0103 m/s
+#: on the headwind glide, as close as the code's own default run (1.9 m, 0.009 m/s)
+BOUNDS = {None: (1.0, 0.005), 1e-5: (0.2, 0.001), 1e-3: (2.5, 0.012)}
+
+
+@pytest.mark.parametrize("tolerance", list(BOUNDS), ids=["rk4-0.1s", "adaptive-1e-5", "adaptive-1e-3"])
 @pytest.mark.parametrize("name", list(REFERENCE))
 def test_constant_command_flights_follow_the_published_code(name, tolerance):
-    """RK4 at 0.1 s (measured: under 0.5 m from the reference over 120 s) and the env's
-    default adaptive Dormand-Prince at 1e-5 (under 0.1 m) both follow the code's flights,
-    closer than the code's own default tolerance does (up to 1.9 m)."""
+    """RK4 at 0.1 s (measured: under 0.5 m from the reference over 120 s) and adaptive
+    Dormand-Prince at 1e-5 (under 0.1 m) follow the code's flights closer than the code's
+    own default tolerance does (up to 1.9 m); the env's default, 1e-3, as close as it."""
     *args, ref = REFERENCE[name]
     track = fly(*args, tolerance=tolerance)
-    bound_m = 1.0 if tolerance is None else 0.2
+    bound_m, bound_climb = BOUNDS[tolerance]
     for t, expected in ref.items():
         assert np.linalg.norm(track[t] - np.array(expected)) < bound_m, (name, t, track[t], expected)
     climb = (track[120][2] - track[0][2]) / 120.0
     ref_climb = (ref[120][2] - args[-1]) / 120.0
-    assert climb == pytest.approx(ref_climb, abs=0.005 if tolerance is None else 0.001)
+    assert climb == pytest.approx(ref_climb, abs=bound_climb)
 
 
 def test_dchi_has_no_cos_gamma_as_in_the_published_code():
@@ -123,3 +129,42 @@ def test_a_ground_speed_below_the_wind_speed_is_the_codes_movement_error():
     air.reset(seed=1, options={"wind_mps": 6.0, "start": {**start, "airspeed_mps": 12.0}})
     _, _, terminated, _, info = air.step(np.zeros(2))
     assert not terminated, info["termination"]
+
+
+def test_one_decision_at_the_default_tolerance_stays_near_a_tight_reference():
+    """The env's default integration (adaptive at 1e-3) against a 1e-9 reference, one 1 s
+    decision at a time from the reference's own states, over random-action flights (the
+    loops and near-stalls of an untrained policy, the hardest the integrator meets), each
+    glider's next step carried over as the env does. Measured on 256 gliders x 40
+    decisions: position off by a median 0.009 m and 0.45 m at the 99th percentile per
+    decision, speed by 0.002 and 0.11 m/s (at 1e-5: 0.0001 and 0.002 m); a steady circle
+    in the thermal: 0.0009 and 0.25 m."""
+    from thermalsoar.envs.config import PAPER_TOLERANCE
+    from thermalsoar.envs.pointmass_batch import PointMassBatch
+
+    n, rng = 64, np.random.default_rng(1)
+    atms = [Atmosphere(ThermalConfig(), float(u)) for u in rng.uniform(0.0, 7.0, n)]
+    ics = [InitialCondition(north_m=float(rng.uniform(-100, 100)), east_m=float(rng.uniform(-100, 100)),
+                            height_m=400.0, airspeed_mps=12.0, flight_path_rad=-0.1,
+                            heading_rad=float(rng.uniform(0, 2 * math.pi)), alpha_rad=0.15) for _ in range(n)]
+    ref = PointMassBatch(nominal_glider(), n, "paper", tolerance=1e-9)
+    fast = PointMassBatch(nominal_glider(), n, "paper", tolerance=PAPER_TOLERANCE)
+    ref.reset_many(range(n), ics, atms)
+    fast.reset_many(range(n), ics, atms)
+    bank, alpha, errors = np.zeros(n), np.full(n, 0.15), []
+    for _ in range(40):
+        bank = np.clip(bank + rng.uniform(-1, 1, n) * math.radians(15), -math.radians(50), math.radians(50))
+        alpha = np.clip(alpha + rng.uniform(-1, 1, n) * math.radians(10), -math.radians(30), math.radians(30))
+        fast._x[:], fast._t[:], fast._gamma0[:] = ref._x, ref._t, ref._gamma0  # the same start
+        for batch in (ref, fast):
+            batch.set_commands(bank, alpha, np.zeros(n))
+        a, b = ref.advance(1.0), fast.advance(1.0)
+        ok = ~a.diverged & ~b.diverged & (a.height_m > 0)
+        errors.append(np.hypot(np.hypot(a.north_m - b.north_m, a.east_m - b.east_m), a.height_m - b.height_m)[ok])
+        ended = np.flatnonzero(~ok | (ref._x[:, 3] < 1.0))
+        if ended.size:
+            for batch in (ref, fast):
+                batch.reset_many(ended.tolist(), [ics[i] for i in ended], [atms[i] for i in ended])
+    e = np.concatenate(errors)
+    assert e.size > 1000
+    assert np.median(e) < 0.02 and np.percentile(e, 99) < 1.0, (np.median(e), np.percentile(e, 99), e.max())

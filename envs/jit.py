@@ -36,4 +36,3 @@ def jit(fn: F) -> F:
     if not HAVE_NUMBA:
         return fn
     return numba.njit(cache=True, error_model="numpy")(fn)  # type: ignore[return-value]
-

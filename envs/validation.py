@@ -22,6 +22,13 @@ def check_number(name: str, value: Any, low: float, high: float, *, low_open: bo
     return float(value)
 
 
+def check_int(name: str, value: Any, low: int, high: int) -> int:
+    """``value`` as an int, if it is an integer in [low, high]."""
+    if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+        raise ConfigError(f"{name} must be an integer in [{low}, {high}], got {value!r}")
+    return int(value)
+
+
 def check_pair(name: str, value: Any, low: float, high: float) -> tuple[float, float]:
     """A (low, high) pair within [low, high]; a single number means (value, value)."""
     if isinstance(value, (int, float)) and not isinstance(value, bool):

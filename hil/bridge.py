@@ -312,10 +312,15 @@ class Bridge:
                                     mode=mode_name(self.mode) if self.mode is not None else "",
                                     healthy=not warning, reason=text)
 
-    def _connect(self) -> float:
+    def _connect(self) -> float | None:
         """Find the vehicle, learn its limits and speed-up, ask for telemetry and GUIDED
-        (:func:`~thermalsoar.hil.connect.connect_vehicle`); returns the wall time connected."""
-        self.mode, start = connect_vehicle(self.link, self.options, self.vehicle_limits, self.summary, self._note)
+        (:func:`~thermalsoar.hil.connect.connect_vehicle`); returns the wall time connected,
+        or None when :meth:`stop` came first."""
+        connected = connect_vehicle(self.link, self.options, self.vehicle_limits, self.summary, self._note,
+                                    lambda: self._stop)
+        if connected is None:
+            return None
+        self.mode, start = connected
         self._last_heartbeat = self._last_message = start
         self.streams.requested(time.monotonic())
         self._grace_until = time.monotonic() + self.options.startup_grace_s
@@ -352,6 +357,10 @@ class Bridge:
         the vehicle going silent for ``vehicle_gone_s``."""
         opt = self.options
         start = self._connect()
+        if start is None:
+            self.summary.stop_reason = "stopped before the vehicle answered"
+            log.info("stopping: %s", self.summary.stop_reason)
+            return self.summary
         # a bound on the whole session even if the vehicle clock stalls
         wall_limit = None if opt.duration_s is None else start + self._scaled(2.0 * opt.duration_s) + 10.0
         decision_s = self.config.decision_s

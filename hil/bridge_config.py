@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from thermalsoar.envs.errors import ConfigError
-from thermalsoar.envs.validation import check_number
+from thermalsoar.envs.validation import check_int, check_number
 from thermalsoar.hil.limits import AttitudeLimits
 
 #: exit status of ``thermalsoar fly`` when the vehicle went silent (see ``vehicle_gone_s``)
@@ -58,6 +58,9 @@ class BridgeOptions:
             )
         check_number("telemetry_rate_hz", self.telemetry_rate_hz, 1.0, 100.0)
         check_number("time_scale", self.time_scale, 0.01, 1000.0)
+        check_number("connect_timeout_s", self.connect_timeout_s, 0.0, 86400.0, low_open=True)
+        if self.target_system is not None:
+            check_int("target_system", self.target_system, 1, 255)
         if self.duration_s is not None:
             check_number("duration_s", self.duration_s, 0.0, math.inf, low_open=True)
         check_number("stream_window_s", self.stream_window_s, 0.5, 60.0)

@@ -85,11 +85,15 @@ def connect_vehicle(
     limits: VehicleLimits,
     summary: BridgeSummary,
     note: Callable[..., None],
-) -> tuple[int, float]:
+    stop: Callable[[], bool] | None = None,
+) -> tuple[int, float] | None:
     """Wait for the vehicle's heartbeat, read its limits and SIM_SPEEDUP (``note`` tells
     the operator and the log), request the telemetry and, with ``allow_mode_switch``,
-    GUIDED. Returns (the vehicle's mode, the wall time its heartbeat came)."""
-    hb = link.wait_vehicle(options.connect_timeout_s, options.target_system)
+    GUIDED. Returns (the vehicle's mode, the wall time its heartbeat came), or None when
+    ``stop()`` ended the wait first."""
+    hb = link.wait_vehicle(options.connect_timeout_s, options.target_system, stop)
+    if hb is None:
+        return None
     start = time.monotonic()
     limits.read(link, options.param_timeout_s)
     summary.limits, summary.limits_source, summary.vehicle_speedup = limits.limits, limits.source, limits.speedup

@@ -15,12 +15,14 @@ heartbeat (which a vehicle listening on udpin needs to learn where to send) goes
 from __future__ import annotations
 
 import logging
+import math
 import time
 from collections import deque
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from thermalsoar.envs.errors import LinkTimeoutError
+from thermalsoar.envs.errors import ConfigError, LinkTimeoutError
 from thermalsoar.hil.ardupilot import ROLL_PITCH_TYPE_MASK, euler_to_quaternion, mode_name
 from thermalsoar.hil.mav import TlogWriter, drain, mavlink, open_connection
 
@@ -102,15 +104,21 @@ class VehicleLink:
             and msg.autopilot == mavlink.MAV_AUTOPILOT_ARDUPILOTMEGA
         )
 
-    def wait_vehicle(self, timeout_s: float, target_system: int | None = None) -> Any:
+    def wait_vehicle(self, timeout_s: float, target_system: int | None = None,
+                     stop: Callable[[], bool] | None = None) -> Any:
         """Block until a fixed-wing ArduPilot heartbeat arrives and lock onto its sender.
 
         Our own heartbeat goes out once a second meanwhile, so a vehicle listening on
-        udpin learns where to send. Raises LinkTimeoutError after ``timeout_s``.
+        udpin learns where to send. Raises LinkTimeoutError after ``timeout_s``; returns
+        None as soon as ``stop()`` says so (SIGTERM or Ctrl-C while waiting).
         """
+        if not (math.isfinite(timeout_s) and timeout_s > 0.0):
+            raise ConfigError(f"connect timeout must be a finite number of seconds > 0, got {timeout_s}")
         deadline = time.monotonic() + timeout_s
         others: set[tuple[int, int, int]] = set()
         while True:
+            if stop is not None and stop():
+                return None
             now = time.monotonic()
             if now >= deadline:
                 seen = f"; heard only {sorted(others)} (sysid, type, autopilot)" if others else ""

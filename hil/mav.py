@@ -41,6 +41,10 @@ def open_connection(url: str, source_system: int, source_component: int) -> Any:
         )
     if not (1 <= source_system <= 255 and 0 <= source_component <= 255):
         raise ConfigError(f"source system/component must be 1..255 / 0..255, got {source_system}/{source_component}")
+    if url.startswith(("udpin:", "udpout:", "udp:", "tcp:", "tcpin:")):
+        port = url.rsplit(":", 1)[-1]
+        if url.count(":") < 2 or not port.isdigit() or not 1 <= int(port) <= 65535:
+            raise ConfigError(f"connection {url!r} must end in a port number in [1, 65535] (as in udpin:HOST:PORT)")
     baud = 57600
     target = url
     try:

@@ -40,6 +40,7 @@ from thermalsoar.envs.atmosphere import Atmosphere
 from thermalsoar.envs.errors import ConfigError, PlantDivergedError
 from thermalsoar.envs.plant import InitialCondition, Plant, PlantState
 from thermalsoar.envs.units import DEFAULT_ORIGIN, deg_to_rad, s_to_ms
+from thermalsoar.envs.validation import check_int, check_number
 from thermalsoar.hil import ardupilot as ap
 from thermalsoar.hil import params as pt
 from thermalsoar.hil import sitl_messages as sm
@@ -81,6 +82,16 @@ class SitlOptions:
     wait_for_gcs: bool = False  # hold the sim clock until the first message from a peer
 
     def __post_init__(self) -> None:
+        check_int("sysid", self.sysid, 1, 255)
+        check_int("compid", self.compid, 0, 255)
+        if self.gcs_sysid is not None:
+            check_int("gcs_sysid", self.gcs_sysid, 1, 255)
+        if self.duration_s is not None:
+            check_number("duration_s", self.duration_s, 0.0, 1e7, low_open=True)
+        lat, lon, alt = self.origin
+        check_number("origin latitude", lat, -90.0, 90.0)
+        check_number("origin longitude", lon, -180.0, 180.0)
+        check_number("origin altitude", alt, -500.0, 1e4)
         if not (0.01 <= self.speedup <= 1000.0):
             raise ConfigError(f"speedup must be in [0.01, 1000], got {self.speedup}")
         if not (0.001 <= self.frame_s <= 0.2):

@@ -27,6 +27,7 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
 from thermalsoar.envs.soaring_env import UNSTABLE_ENDINGS
+from thermalsoar.training import json_io
 
 if TYPE_CHECKING:
     from thermalsoar.training.config import ResidualConfig
@@ -115,7 +116,8 @@ class MonitorCallback(BaseCallback):
         self._t0 = time.monotonic()
         info = self.best_path.with_suffix(".json")
         if info.is_file():  # a resumed run keeps its best so far
-            self.best_climb_mps = float(json.loads(info.read_text())["climb_mean_mps"])
+            best = json.loads(info.read_text())["climb_mean_mps"]
+            self.best_climb_mps = -math.inf if best is None else float(best)  # null: no number (strict JSON)
         self._next = (self.num_timesteps // self.every + 1) * self.every if self.num_timesteps else 0
 
     def evaluate_now(self) -> dict[str, float]:
@@ -159,7 +161,7 @@ class MonitorCallback(BaseCallback):
         if row["climb_mean_mps"] > self.best_climb_mps:
             self.best_climb_mps = row["climb_mean_mps"]
             write_atomic(self.best_path, lambda p: _save_to(p, self.model.save))
-            write_atomic(self.best_path.with_suffix(".json"), lambda p: p.write_text(json.dumps(row, indent=2)))
+            write_atomic(self.best_path.with_suffix(".json"), lambda p: p.write_text(json_io.dumps(row, indent=2)))
         self.last = row
         return row
 
@@ -261,7 +263,7 @@ class CheckpointCallback(BaseCallback):
         if self.best_path is not None:
             state["best_model"], state["best"] = self._keep_best()
         write_atomic(self.folder / "state.json",
-                     lambda p: p.write_text(json.dumps(state, indent=2)))
+                     lambda p: p.write_text(json_io.dumps(state, indent=2)))
         keep = {model_name, buffer_name, norm_name, state.get("best_model"), "state.json"}
         for old in self.folder.iterdir():
             if old.name not in keep and not old.name.startswith("."):

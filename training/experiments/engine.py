@@ -35,6 +35,7 @@ from pathlib import Path
 from typing import Any
 
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training import json_io
 
 #: what a trial's checkpoint holds: its result, and its bytes-valued entries as files
 RESULT_FILE = "result.json"
@@ -174,7 +175,7 @@ def write_checkpoint(result: Any, folder: Path) -> None:
     """A job's result into a checkpoint folder: JSON, with a mapping's bytes-valued
     entries as files (a policy); any other JSON value is kept whole."""
     if not isinstance(result, dict):
-        (folder / RESULT_FILE).write_text(json.dumps({VALUE_KEY: result}))
+        (folder / RESULT_FILE).write_text(json_io.dumps({VALUE_KEY: result}))
         return
     plain = {}
     for key, value in result.items():
@@ -183,7 +184,7 @@ def write_checkpoint(result: Any, folder: Path) -> None:
             (folder / BYTES_DIR / key).write_bytes(value)
         else:
             plain[key] = value
-    (folder / RESULT_FILE).write_text(json.dumps(plain))
+    (folder / RESULT_FILE).write_text(json_io.dumps(plain))
 
 
 def read_checkpoint(folder: str | Path) -> Any:

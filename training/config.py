@@ -118,6 +118,10 @@ class AlgorithmConfig:
     n_epochs: int = 10  # PPO
     gae_lambda: float = 0.95  # PPO
     clip_range: float = 0.2  # PPO
+    #: PPO: log of the policy's initial action standard deviation (SB3's default 0: an
+    #: action std of 1, a random bank change of up to 15 deg every second, which loops a
+    #: "paper" glider into a movement error within seconds; -1 starts at 0.37)
+    log_std_init: float = 0.0
     device: str = "cpu"
 
     def __post_init__(self) -> None:
@@ -136,6 +140,7 @@ class AlgorithmConfig:
         set_(self, "tau", float(_num(p + "tau", self.tau, 0.0, 1.0, low_open=True)))
         set_(self, "gae_lambda", float(_num(p + "gae_lambda", self.gae_lambda, 0.0, 1.0)))
         set_(self, "clip_range", float(_num(p + "clip_range", self.clip_range, 0.0, 10.0, low_open=True)))
+        set_(self, "log_std_init", float(_num(p + "log_std_init", self.log_std_init, -5.0, 2.0)))
         _choice(p + "action_noise", self.action_noise, NOISE_TYPES)
         _choice(p + "lr_schedule", self.lr_schedule, LR_SCHEDULES)
         if not isinstance(self.normalize_reward, bool):

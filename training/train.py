@@ -116,7 +116,8 @@ def build_model(cfg: TrainConfig, env, tensorboard_log: str | None):
         return algorithm_class("ppo")(
             "MlpPolicy", env, n_steps=a.n_steps, batch_size=a.batch_size, n_epochs=a.n_epochs,
             gae_lambda=a.gae_lambda, clip_range=a.clip_range, ent_coef=ent_coef,
-            policy_kwargs={"net_arch": {"pi": list(a.actor), "vf": list(a.critic)}}, **common)
+            policy_kwargs={"net_arch": {"pi": list(a.actor), "vf": list(a.critic)}, "log_std_init": a.log_std_init},
+            **common)
     off = dict(batch_size=a.batch_size, buffer_size=a.buffer_size, tau=a.tau, train_freq=(a.train_freq, "step"),
                gradient_steps=a.gradient_steps, learning_starts=a.learning_starts,
                policy_kwargs={"net_arch": {"pi": list(a.actor), "qf": list(a.critic)}}, **common)

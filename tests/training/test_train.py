@@ -419,3 +419,22 @@ def test_a_run_folder_in_use_is_refused_and_a_resumed_run_keeps_its_seed(tiny_ru
         train(load_config(run / "config.yaml"), run, resume=True, progress=False)
     assert cli.main(["train", "--resume", str(run)]) == 2
     assert "in use" in capsys.readouterr().err
+
+
+def test_ppo_starts_with_the_configured_action_spread(tiny_dict):
+    """log_std_init sets PPO's initial action spread (the fast recipe's -2: std 0.14)."""
+    import numpy as np
+
+    from thermalsoar.training.train import build_model, build_vec_env
+
+    algorithm = {**tiny_dict["algorithm"], "name": "ppo", "n_steps": 8, "batch_size": 8}
+    for value in (0.0, -2.0):
+        cfg = from_dict({**tiny_dict, "algorithm": {**algorithm, "log_std_init": value}})
+        env = build_vec_env(cfg, seed=0)
+        try:
+            log_std = build_model(cfg, env, None).policy.log_std.detach().numpy()
+        finally:
+            env.close()
+        assert np.allclose(log_std, value)
+    with pytest.raises(ConfigError, match="log_std_init"):
+        from_dict({**tiny_dict, "algorithm": {**algorithm, "log_std_init": 5.0}})

@@ -186,9 +186,16 @@ def learner(name: str) -> dict[str, Any]:
 
 def paper_base() -> dict[str, Any]:
     """The paper's nominal problem: ``paper.yaml`` (its formulation, reset, reward terms and
-    wind curriculum) with the CPU-tuned PPO learner of ``ppo.yaml`` (128 batched envs,
-    minibatch 4,096, 5 epochs), the learner of the shipped ``pointmass_paper`` fine-tunings."""
-    return merge(load_recipe("paper"), learner("ppo"))
+    wind curriculum) with the fast PPO learner of ``quickstart.yaml`` (128 batched envs,
+    minibatch 4,096, 5 epochs, 64-64 networks starting at an action spread of 0.14).
+
+    Why not ``ppo.yaml``'s 200-200 networks (the paper's size): on one core they cost about
+    2.4x as much per simulated second and, measured from scratch on this task, had not left
+    the ground (every monitored episode sinking, eta -0.3) after 8e5 s, where the fast learner
+    soars (eta >= 0.8 at u = 3, every episode stable) after 0.9-1.5e6 s; the claims are about
+    rewards, state, memory and curriculum, which a converged small network tests and an
+    unconverged large one does not (training/configs/README.md)."""
+    return merge(load_recipe("paper"), learner("quickstart"))
 
 
 def merge(base: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:

@@ -20,16 +20,19 @@ Local north/east/height (height = -down) become latitude, longitude and altitude
 the project's one origin, ``envs.units.DEFAULT_ORIGIN``, which the plants and the SITL use
 too). The IGC file has 1 Hz fixes at whole seconds (fixes at the source's own times when it is sparser), validity A, and
 the pressure altitude equal to the GNSS one (the simulations fly a standard atmosphere).
-The ACMI file (Tacview's text format 2.1) has one object with
+The ACMI file (Tacview's text format 2.1) has the glider with
 ``T=lon|lat|alt|roll|pitch|yaw`` at every source sample: roll is the bank, yaw the
 heading (the course over the ground when the source has none), pitch the source's or
-gamma + alpha cos(bank).
+gamma + alpha cos(bank); its airspeed, AoA and climb rate; and, for an episode flown with
+``--agent``, the wind and the thermals as objects (their core at the glider's height,
+radius and updraft; a field's appear and decay; :mod:`~thermalsoar.training.replay_output`).
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import dataclasses
 import math
 import zipfile
 from collections.abc import Mapping, Sequence
@@ -72,6 +75,12 @@ class Flight:
     yaw_rad: np.ndarray | None = None  # the heading where the source has no Euler yaw
     alpha_rad: np.ndarray | None = None
     airspeed_mps: np.ndarray | None = None
+    climb_mps: np.ndarray | None = None
+    #: the mean horizontal wind u along +north, m/s, where known
+    wind_mps: float | None = None
+    #: the thermals along the flight, rows of replay_output.THERMAL_COLUMNS (time, id,
+    #: core north and east at ``height_m``, that height, the core's updraft there, radius)
+    thermals: np.ndarray | None = None
     name: str = "flight"
     source: str = "env"
 
@@ -79,7 +88,8 @@ class Flight:
         n = len(self.time_s)
         if n < 2:
             raise TrackError(f"{self.name}: {n} samples, a flight needs at least 2")
-        for key in ("north_m", "east_m", "height_m", "roll_rad", "pitch_rad", "yaw_rad", "alpha_rad", "airspeed_mps"):
+        for key in ("north_m", "east_m", "height_m", "roll_rad", "pitch_rad", "yaw_rad", "alpha_rad", "airspeed_mps",
+                    "climb_mps"):
             value = getattr(self, key)
             if value is None:
                 continue
@@ -131,9 +141,26 @@ def flight_from_trajectory(
         yaw_rad=_column(trajectory, "yaw_rad", "heading_rad", name=name),
         alpha_rad=_column(trajectory, "alpha_rad", name=name),
         airspeed_mps=_column(trajectory, "airspeed_mps", name=name),
+        climb_mps=_column(trajectory, "climb_mps", name=name),
         name=name,
         source=source,
     )
+
+
+def thermal_rows(atmosphere: Any, trajectory: Mapping[str, Any]) -> np.ndarray:
+    """The thermals along an env episode (rows of ``THERMAL_COLUMNS``): the single
+    thermal's core at the glider's height at every sample, or a field's living thermals
+    at the times the env recorded them (``trajectory["field"]``, every
+    ``soaring_env.FIELD_RECORD_EVERY_S``)."""
+    t = np.asarray(trajectory["time_s"], float)
+    h = np.asarray(trajectory["height_m"], float)
+    if "field" in trajectory:
+        field = np.asarray(trajectory["field"], float).reshape(-1, 5)  # time, id, north, east, core updraft
+        at = np.interp(field[:, 0], t, h)
+        return np.column_stack([field[:, :4], at, field[:, 4], atmosphere.thermal_radius_m(at)])
+    centre = np.array([atmosphere.centre_ne_m(hi, ti) for hi, ti in zip(h.tolist(), t.tolist())]).reshape(-1, 2)
+    return np.column_stack([t, np.zeros_like(t), centre, h, atmosphere.core_updraft_mps(h),
+                            atmosphere.thermal_radius_m(h)])
 
 
 def save_trajectory(trajectory: Mapping[str, Sequence[float]], path: str | Path) -> Path:
@@ -280,10 +307,12 @@ def fly_agent(
     try:
         policy = load_policy(agent, env.config)
         row, trajectory = run_episode(env, policy, seed, {"wind_mps": wind_mps})
+        thermals = thermal_rows(env.atmosphere, trajectory)
     finally:
         env.close()
     name = f"{agent_name(agent)}_{env.config.plant}_u{wind_mps:g}"
-    return flight_from_trajectory(trajectory, name), trajectory, row, options
+    flight = dataclasses.replace(flight_from_trajectory(trajectory, name), wind_mps=float(wind_mps), thermals=thermals)
+    return flight, trajectory, row, options
 
 
 # -- command line ---------------------------------------------------------------------------

@@ -5,9 +5,17 @@ Local north/east/height (height = -down) become latitude, longitude and altitude
 ``envs.units.DEFAULT_ORIGIN``). The IGC file has 1 Hz fixes at whole seconds (the
 source's own times when it is sparser) and is read back by ``thermalsoar track``; a
 height or position IGC cannot hold is a TrackError naming the file, nothing written.
-The ACMI file (Tacview's text format 2.1) has one object with
-``T=lon|lat|alt|roll|pitch|yaw`` at every source sample. :mod:`thermalsoar.training.replay`
-reads the sources and runs the command.
+The ACMI file (Tacview's text format 2.1) has the glider (object 101) with
+``T=lon|lat|alt|roll|pitch|yaw`` at every source sample, its true airspeed (``TAS``) and
+angle of attack (``AOA``), and its climb rate as a ``Label`` (shown beside it) and as the
+custom number ``ClimbRate`` (m/s); the mean wind, where known, as the custom numbers
+``WindSpeed`` (m/s) and ``WindDirection`` (deg, where it blows from) on the glider and in
+the file's comments. Where the flight carries its thermals (an env episode flown with
+``--agent``), each is an object (ids 200 + its number, hexadecimal as ACMI's ids are):
+its core at the glider's height at that time (``T=lon|lat|alt``), its radius
+(``Radius``, m) and its core updraft there (``Label`` and the custom ``Updraft``, m/s); a
+field's thermals appear with their first record and are removed (``-ID``) when they decay.
+:mod:`thermalsoar.training.replay` reads the sources and runs the command.
 """
 
 from __future__ import annotations
@@ -27,6 +35,10 @@ if TYPE_CHECKING:  # replay imports this module: the class only for the annotati
 
 DEFAULT_START = "2024-06-21T12:00:00Z"
 ACMI_OBJECT_ID = "101"
+#: ACMI object id of thermal k: 0x200 + k
+ACMI_THERMAL_BASE = 0x200
+#: columns of a Flight's ``thermals`` rows
+THERMAL_COLUMNS = ("time_s", "id", "north_m", "east_m", "height_m", "core_updraft_mps", "radius_m")
 
 
 # -- geodetic output ------------------------------------------------------------------------
@@ -125,17 +137,62 @@ def acmi_text(
         f"0,DataSource=thermalsoar {_acmi_value(flight.source)}",
         f"0,Title={_acmi_value(flight.name)}",
     ]
-    for k, t in enumerate(flight.time_s):
+    wind = ""
+    if flight.wind_mps is not None and math.isfinite(flight.wind_mps):
+        # u blows towards +north: it comes from the south (180 deg), or from the north if negative
+        speed, source_deg = abs(flight.wind_mps), 180.0 if flight.wind_mps >= 0 else 0.0
+        wind = f",WindSpeed={speed:.2f},WindDirection={source_deg:.0f}"
+        lines.append(f"0,Comments=mean wind {speed:.1f} m/s from {source_deg:.0f} deg")
+    thermals = _thermal_records(flight, origin)
+    times = sorted(set(flight.time_s.tolist()) | set(thermals))
+    sample = {t: k for k, t in enumerate(flight.time_s.tolist())}
+    for t in times:
         lines.append(f"#{t:.2f}")
-        record = f"{ACMI_OBJECT_ID},T={lon[k]:.7f}|{lat[k]:.7f}|{alt[k]:.2f}|{roll[k]:.1f}|{pitch[k]:.1f}|{yaw[k]:.1f}"
-        if flight.airspeed_mps is not None and math.isfinite(flight.airspeed_mps[k]):
-            record += f",TAS={flight.airspeed_mps[k]:.2f}"
-        if flight.alpha_rad is not None and math.isfinite(flight.alpha_rad[k]):
-            record += f",AOA={rad_to_deg(flight.alpha_rad[k]):.1f}"
-        if k == 0:
-            record += f",Type=Air+FixedWing,Name=Glider,Pilot={_acmi_value(flight.name)},Color=Blue"
-        lines.append(record)
+        k = sample.get(t)
+        if k is not None:
+            place = f"{lon[k]:.7f}|{lat[k]:.7f}|{alt[k]:.2f}|{roll[k]:.1f}|{pitch[k]:.1f}|{yaw[k]:.1f}"
+            record = f"{ACMI_OBJECT_ID},T={place}"
+            if flight.airspeed_mps is not None and math.isfinite(flight.airspeed_mps[k]):
+                record += f",TAS={flight.airspeed_mps[k]:.2f}"
+            if flight.alpha_rad is not None and math.isfinite(flight.alpha_rad[k]):
+                record += f",AOA={rad_to_deg(flight.alpha_rad[k]):.1f}"
+            if flight.climb_mps is not None and math.isfinite(flight.climb_mps[k]):
+                record += f",ClimbRate={flight.climb_mps[k]:.2f},Label=climb {flight.climb_mps[k]:+.1f} m/s"
+            if k == 0:
+                record += f",Type=Air+FixedWing,Name=Glider,Pilot={_acmi_value(flight.name)},Color=Blue{wind}"
+            lines.append(record)
+        lines.extend(thermals.get(t, ()))
     return "\n".join(lines) + "\n"
+
+
+def _thermal_records(flight: Flight, origin: tuple[float, float, float]) -> dict[float, list[str]]:
+    """ACMI lines of the flight's thermals by time: each thermal's record at the times it
+    has rows, and its removal at the first later row time it has none (it decayed)."""
+    rows = flight.thermals
+    if rows is None or len(rows) == 0:
+        return {}
+    rows = np.asarray(rows, float)
+    lat, lon = np.array([ne_to_latlon(n, e, origin[0], origin[1]) for n, e in rows[:, 2:4].tolist()]).T
+    alt = origin[2] + rows[:, 4]
+    out: dict[float, list[str]] = {}
+    seen: set[int] = set()
+    alive: set[int] = set()
+    for t in sorted(set(rows[:, 0].tolist())):
+        now = np.flatnonzero(rows[:, 0] == t)
+        ids = {int(rows[j, 1]) for j in now}
+        lines = [f"-{ACMI_THERMAL_BASE + k:x}" for k in sorted(alive - ids)]
+        for j in now:
+            k = int(rows[j, 1])
+            core = rows[j, 5]
+            record = (f"{ACMI_THERMAL_BASE + k:x},T={lon[j]:.7f}|{lat[j]:.7f}|{alt[j]:.2f},"
+                      f"Radius={rows[j, 6]:.1f},Updraft={core:.2f},Label=updraft {core:.1f} m/s")
+            if k not in seen:
+                record += f",Type=Misc+Beacon,Name=Thermal {k},Color=Red"
+                seen.add(k)
+            lines.append(record)
+        alive = ids
+        out[float(t)] = lines
+    return out
 
 
 def write_acmi(

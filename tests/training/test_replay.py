@@ -7,10 +7,12 @@ import pytest
 
 from thermalsoar.envs.errors import ConfigError, TrackError
 from thermalsoar.envs.observation import SensorSample
+from thermalsoar.envs.units import ne_to_latlon
 from thermalsoar.training.cli import main
 from thermalsoar.training.replay import (
     DEFAULT_ORIGIN,
     acmi_text,
+    fly_agent,
     fly_flight,
     read_flight,
     save_trajectory,
@@ -50,8 +52,10 @@ def test_simulated_circling_exported_to_igc_reads_back_its_radius(circling, tmp_
     assert th.climb_mps == pytest.approx(climb, abs=0.1) and th.wind_mps < 0.5
 
 
-def _parse_acmi(text: str) -> tuple[dict[str, str], list[tuple[float, dict[str, str]]]]:
-    """A small ACMI 2.x text reader: global properties and (time, object properties) frames."""
+def _parse_acmi(text: str, obj_id: int | None = 0x101):
+    """A small ACMI 2.x text reader: global properties and (time, object properties)
+    frames of object ``obj_id`` (None: (time, id, properties) of every object, a removal
+    ``-ID`` as properties {"removed": "1"})."""
     lines = text.lstrip("\ufeff").splitlines()
     assert lines[0] == "FileType=text/acmi/tacview" and lines[1] == "FileVersion=2.1"
     header, frames, now = {}, [], None
@@ -59,14 +63,19 @@ def _parse_acmi(text: str) -> tuple[dict[str, str], list[tuple[float, dict[str, 
         if line.startswith("#"):
             now = float(line[1:])
             continue
+        if line.startswith("-"):
+            frames.append((now, int(line[1:], 16), {"removed": "1"}))
+            continue
         obj, _, rest = line.partition(",")
         props = dict(item.split("=", 1) for item in rest.split(","))
         if obj == "0":
             header.update(props)
         else:
             assert now is not None and int(obj, 16) > 0  # object ids are hexadecimal
-            frames.append((now, props))
-    return header, frames
+            frames.append((now, int(obj, 16), props))
+    if obj_id is None:
+        return header, frames
+    return header, [(t, props) for t, k, props in frames if k == obj_id]
 
 
 def test_acmi_parses_with_times_and_coordinates_in_range(circling, tmp_path):
@@ -85,6 +94,53 @@ def test_acmi_parses_with_times_and_coordinates_in_range(circling, tmp_path):
     assert np.all((yaw >= 0) & (yaw < 360)) and np.all(np.abs(pitch) < 90)
     assert roll[0] == 0.0 and np.allclose(roll[20:], 30.0)
     assert frames[0][1]["Type"] == "Air+FixedWing" and "Type" not in frames[1][1]
+
+
+def test_acmi_of_a_thermal_flight_holds_the_thermal_and_the_glider_s_climb(tmp_path):
+    """An agent's episode in wind: the thermal is an object at its core at the glider's
+    height, with its radius and updraft; the glider carries climb rate, AoA and the wind."""
+    from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
+
+    flight, trajectory, _, _ = fly_agent("circling", 3.0, 60.0, "pointmass", seed=0)
+    header, frames = _parse_acmi(acmi_text(flight, ORIGIN), obj_id=None)
+    assert "mean wind 3.0 m/s from 180 deg" in header["Comments"]
+    glider = [(t, p) for t, k, p in frames if k == 0x101]
+    thermal = [(t, p) for t, k, p in frames if k == 0x200]
+    assert len(glider) == len(thermal) == len(flight.time_s)
+    first = glider[0][1]
+    assert first["WindSpeed"] == "3.00" and first["WindDirection"] == "180"
+    climbs = np.array([float(p["ClimbRate"]) for _, p in glider])
+    assert np.allclose(climbs, trajectory["climb_mps"], atol=0.006)
+    assert all("AOA" in p and p["Label"].startswith("climb ") for _, p in glider)
+    assert thermal[0][1]["Type"] == "Misc+Beacon" and "Type" not in thermal[1][1]
+    # the core's place and strength at the glider's height, as the atmosphere has them
+    atm = Atmosphere(ThermalConfig(), 3.0)
+    k = len(thermal) // 2
+    t, props = thermal[k]
+    lon, lat, alt = (float(v) for v in props["T"].split("|"))
+    height = alt - ORIGIN[2]
+    assert height == pytest.approx(trajectory["height_m"][k], abs=0.01)
+    cn, ce = atm.centre_ne_m(height, t)
+    assert (lat, lon) == pytest.approx(ne_to_latlon(cn, ce, ORIGIN[0], ORIGIN[1]), abs=1e-6)
+    assert float(props["Updraft"]) == pytest.approx(float(atm.core_updraft_mps(height)), abs=0.006)
+    assert float(props["Radius"]) == pytest.approx(float(atm.thermal_radius_m(height)), abs=0.06)
+
+
+def test_acmi_field_thermals_appear_and_are_removed_when_they_decay():
+    """A field's thermals from the env's records: each first record names it, and one
+    that is gone from a later record is removed there."""
+    from thermalsoar.training.replay import Flight
+
+    t = np.arange(0.0, 31.0)
+    rows = np.array([[0, 1, 10, 0, 500, 2.0, 60], [0, 2, 300, 0, 500, 1.5, 60],
+                     [10, 1, 12, 0, 505, 2.1, 60], [10, 2, 302, 0, 505, 0.4, 60],
+                     [20, 1, 14, 0, 510, 2.2, 60], [20, 3, -200, 50, 510, 0.2, 60]], float)
+    flight = Flight(t, np.zeros_like(t), t, np.full_like(t, 500.0), thermals=rows, name="field")
+    _, frames = _parse_acmi(acmi_text(flight, ORIGIN), obj_id=None)
+    events = [(time, k, "removed" in p, "Name" in p) for time, k, p in frames if k != 0x101]
+    assert events == [(0, 0x201, False, True), (0, 0x202, False, True), (10, 0x201, False, False),
+                      (10, 0x202, False, False), (20, 0x202, True, False), (20, 0x201, False, False),
+                      (20, 0x203, False, True)]
 
 
 def test_trajectory_files_round_trip(circling, tmp_path):

@@ -82,7 +82,8 @@ def _run(args: argparse.Namespace) -> int:
     from thermalsoar.training.view_page import write_page
 
     if not args.sources and not args.agent:
-        raise ConfigError("nothing to view: give a SOURCE (IGC, log, trajectory or evaluation folder) or --agent")
+        raise ConfigError("nothing to view: give a SOURCE (IGC, log, trajectory, evaluation or experiment folder) "
+                          "or --agent")
     if args.wind_mps:  # finite, within what the gliders fly, distinct
         from thermalsoar.training.agent_world import check_winds
 
@@ -122,11 +123,13 @@ def add_parser(subparsers: Any) -> None:
     p = subparsers.add_parser("view", help="see flights in the browser: 3-D path, thermal, wind and time plots",
                               description=__doc__.splitlines()[0])
     p.add_argument("sources", nargs="*", metavar="SOURCE",
-                   help="IGC file, trajectory .npz/.csv, SITL or bridge log, evaluation folder")
+                   help="IGC file, trajectory .npz/.csv, SITL or bridge log, evaluation or task folder, or a training "
+                        "experiment's folder (each variant's first policy on one episode)")
     p.add_argument("--agent", action="append", metavar="MODEL",
                    help="fly an env episode: 'circling', 'ardusoar', ..., a model .zip or .onnx (repeatable)")
     p.add_argument("--wind-mps", type=float, nargs="+", default=None,
-                   help="wind speeds of --agent's episodes (default 3) or of a folder's (default: its 1, 3, 5)")
+                   help="wind speeds of --agent's episodes (default 3) or of a folder's (default: its 1, 3, 5; an "
+                        "experiment's: 3)")
     p.add_argument("--seed", type=int, default=0, help="with --agent: base seed, as fly's and evaluate's")
     p.add_argument("--episode", type=int, default=0, help="with a folder: which of its episodes per wind")
     p.add_argument("--plant", choices=PLANTS, default=None, help="with --agent: fly on this plant")

@@ -87,9 +87,11 @@ def _winds_of(folder: Path, flown: Sequence[float], winds_mps: Sequence[float] |
 
 
 def folder_sources(folder: Path, winds_mps: Sequence[float] | None, episode: int) -> list[ViewSource]:
-    """Episodes of an evaluation (or task) folder flown again from what it records."""
+    """Episodes of an evaluation, task or experiment folder flown again from what it records."""
     if (folder / "search_eval.json").is_file():
         return _task_sources(folder, winds_mps, episode)
+    if (folder / "results.json").is_file() and not (folder / "evaluation.json").is_file():
+        return _experiment_sources(folder, winds_mps, episode)
     if not (folder / "evaluation.json").is_file():
         raise TrackError(f"{folder}: no evaluation.json or search_eval.json (not an evaluation folder)")
     result = json.loads((folder / "evaluation.json").read_text(encoding="utf-8"))
@@ -101,6 +103,38 @@ def folder_sources(folder: Path, winds_mps: Sequence[float] | None, episode: int
     seeds = {float(r["wind_mps"]): int(r["seed"]) for r in rows}
     return [fly_source(spec, dict(result["env_options"]), u, seeds[u], f"{agent_label(spec)} u={u:g} m/s #{episode}")
             for u in _winds_of(folder, list(seeds), winds_mps)]
+
+
+def _experiment_sources(folder: Path, winds_mps: Sequence[float] | None, episode: int) -> list[ViewSource]:
+    """A training experiment's final policies, one per variant (its first seed's), each in
+    its own world (the ONNX metadata), on the same episode: the variants side by side."""
+    from thermalsoar.training.episodes import episode_seed
+
+    result = json.loads((folder / "results.json").read_text(encoding="utf-8"))
+    policies = result.get("policies") if isinstance(result, dict) else None
+    if not policies:
+        raise TrackError(f"{folder}: its results.json has no trained policies (an evaluation-only experiment: "
+                         "view the agent it evaluated instead)")
+    if episode < 0:
+        raise ConfigError(f"--episode must be >= 0, got {episode}")
+    winds = [float(u) for u in winds_mps] if winds_mps else [3.0]
+    first: dict[str, dict[str, Any]] = {}
+    for p in sorted(policies, key=lambda p: int(p["seed"])):
+        first.setdefault(p["variant"], p)
+    from thermalsoar.training.agent_world import world_options
+
+    experiment = result.get("experiment", folder.name)
+    sources = []
+    for name, p in first.items():
+        path = folder / p["path"]
+        if not path.is_file():
+            raise TrackError(f"{folder}: policy {p['path']} of variant {name!r} is missing")
+        options = world_options(str(path))
+        options.pop("wind_range_mps", None)
+        for u in winds:
+            sources.append(fly_source(str(path), options, u, episode_seed(0, u, episode),
+                                      f"{experiment} {name} s{p['seed']} u={u:g} m/s #{episode}"))
+    return sources
 
 
 def _task_sources(folder: Path, winds_mps: Sequence[float] | None, episode: int) -> list[ViewSource]:

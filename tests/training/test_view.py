@@ -191,6 +191,28 @@ def test_an_evaluation_folder_is_flown_again_as_evaluate_flew_it(tmp_path):
     assert not (tmp_path / "quiet" / "view.html").exists()
 
 
+def test_an_experiment_folder_shows_each_variant_on_the_same_episode(tmp_path, capsys):
+    """The committed state-u experiment: one source per variant (its first seed's policy, in
+    its own world), flying the episode `evaluate` flies for that policy."""
+    from thermalsoar.training.agent_world import world_options
+    from thermalsoar.training.evaluate import evaluate
+
+    folder = Path(__file__).resolve().parents[2] / "training" / "experiments" / "state-u"
+    out = tmp_path / "exp.html"
+    assert main(["view", str(folder), "--out", str(out)]) == 0
+    sources = page_data(out)["sources"]
+    assert [s["label"].split()[1] for s in sources] == ["with_u", "without_u"]
+    policy = str(folder / "policies" / "without_u-s0.onnx")
+    options = world_options(policy)
+    options.pop("wind_range_mps", None)
+    flown = evaluate({"kind": "model", "path": policy, "algorithm": "ppo"}, options, [3.0], 1,
+                     record_episodes=1)["episodes"][0]["samples"]["trajectory"]
+    for key in ("north_m", "height_m"):
+        np.testing.assert_allclose(sources[1][key], flown[key], atol=5e-3)
+    assert main(["view", str(folder.parent / "robustness"), "--out", str(tmp_path / "r.html")]) == 2
+    assert "no trained policies" in capsys.readouterr().err
+
+
 def test_fly_compare_and_replay_write_a_page_unless_told_not_to(tmp_path):
     from thermalsoar.training.compare import compare_plants
     from thermalsoar.training.fly import fly_episodes

@@ -171,6 +171,13 @@ class ArduSoarController:
             takes the env's).
     """
 
+    # the flight's state, set by _start() and the state machine (annotations only: no class attributes)
+    _air: tuple[float, float]
+    _alpha_base: float
+    _t_enter: float
+    _h_enter: float
+    _turn: float
+
     def __init__(self, params: ArduSoarParams | None = None, n_actions: int = 2,
                  limits: ActionLimits | None = None, glider: GliderParams | None = None) -> None:
         self.params = params if params is not None else ArduSoarParams()
@@ -250,6 +257,8 @@ class ArduSoarController:
         if prev is None or t <= prev["t"] or t - prev["t"] > 10.0:
             self._start(t, north, east)
             prev = self._prev
+            if prev is None:  # _start() has just set it
+                raise RuntimeError("the ardusoar controller's flight did not start")
         dt = t - prev["t"]
         netto = math.nan
         moved = (0.0, 0.0)

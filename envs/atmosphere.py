@@ -375,8 +375,8 @@ class Atmosphere:
             out = np.zeros((*n.shape, 3))
             flat = out.reshape(-1, 3)
             for k, (a, b, c) in enumerate(zip(n.ravel(), e.ravel(), h.ravel())):
-                u, w, _, _ = self.wind_rates(a, b, c, t_s)
-                flat[k] = (u, 0.0, -w)
+                u_k, w_k, _, _ = self.wind_rates(a, b, c, t_s)
+                flat[k] = (u_k, 0.0, -w_k)
             return out
         r = self.distance_to_centre_m(north_m, east_m, height_m, t_s)
         w = self.updraft_mps(r, height_m)

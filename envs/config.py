@@ -40,7 +40,7 @@ class PlantEntry:
     env_set_args: dict[str, str]
     env_kwargs: typing.Callable[[EnvConfig], dict[str, Any]]
 
-    def plant_class(self) -> type:
+    def plant_class(self) -> type[Any]:
         return getattr(importlib.import_module(self.module), self.class_name)
 
 

@@ -139,14 +139,14 @@ def _best_fixed(glider: GliderParams, thermal: ThermalConfig, wind_mps: float, h
     r_lo, r_hi, v_lo, v_hi = 5.0, 250.0, u + 0.2, 45.0
     best = None
     for _ in range(5):  # a grid, then four refinements around its best
-        radius = np.linspace(r_lo, r_hi, 41)[:, None]
-        speed = np.linspace(v_lo, v_hi, 41)[None, :]
-        climb, _, _, _ = circle_climb(glider, atm.updraft_mps(radius, height_m), u, radius, speed, bank_limit_rad,
-                                      alpha_limit_rad)
-        if not np.isfinite(climb).any():
+        radii = np.linspace(r_lo, r_hi, 41)[:, None]
+        speeds = np.linspace(v_lo, v_hi, 41)[None, :]
+        climbs, _, _, _ = circle_climb(glider, atm.updraft_mps(radii, height_m), u, radii, speeds, bank_limit_rad,
+                                       alpha_limit_rad)
+        if not np.isfinite(climbs).any():
             break
-        i, j = np.unravel_index(np.nanargmax(climb), climb.shape)
-        best = float(radius[i, 0]), float(speed[0, j])
+        i, j = np.unravel_index(np.nanargmax(climbs), climbs.shape)
+        best = float(radii[i, 0]), float(speeds[0, j])
         dr, dv = (r_hi - r_lo) / 10.0, (v_hi - v_lo) / 10.0
         r_lo, r_hi = max(best[0] - dr, 5.0), min(best[0] + dr, 250.0)
         v_lo, v_hi = max(best[1] - dv, u + 0.2), min(best[1] + dv, 45.0)

@@ -23,7 +23,7 @@ try:  # pragma: no cover - depends on the environment
 
     HAVE_NUMBA = True
 except ImportError:  # pragma: no cover
-    numba = None
+    numba = None  # type: ignore[assignment]  # the optional module, absent
     HAVE_NUMBA = False
 
 

@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
+from typing import Any, overload
 
 import numpy as np
 
@@ -58,7 +59,7 @@ def steady_turn(glider: GliderParams, bank_rad: np.ndarray | float, alpha_rad: n
     return v, gamma, vz, radius
 
 
-def _grid_best(values: np.ndarray) -> tuple[int, ...]:
+def _grid_best(values: np.ndarray) -> tuple[np.intp, ...]:
     return np.unravel_index(np.nanargmax(values), values.shape)
 
 
@@ -73,6 +74,8 @@ def best_glide(glider: GliderParams, alpha_limit_rad: float = math.radians(30.0)
         best = alphas[i]
         span = (hi - lo) / 40
         lo, hi = max(best - span, math.radians(-2.4)), min(best + span, alpha_limit_rad)
+    if best is None:  # the loop above always sets it
+        raise RuntimeError("best_glide searched no angle of attack")
     v, gamma, vz, _ = steady_turn(glider, 0.0, best)
     return SteadyState(0.0, float(best), float(v), float(gamma), float(vz), math.inf, float(vz))
 
@@ -111,6 +114,12 @@ class EfficiencyBounds:
     v_opt_mps: float
     glide: SteadyState
     circle: SteadyState
+
+    @overload
+    def eta(self, climb_mps: float) -> float: ...
+
+    @overload
+    def eta(self, climb_mps: np.ndarray) -> np.ndarray: ...
 
     def eta(self, climb_mps: float | np.ndarray) -> float | np.ndarray:
         return (climb_mps - self.v_base_mps) / (self.v_opt_mps - self.v_base_mps)
@@ -202,7 +211,7 @@ def summarize_episodes(
     count = after.sum(axis=1)
     inside = ((d <= in_thermal_m) & after).sum(axis=1) / count
     mean_d = np.where(after, d, 0.0).sum(axis=1) / count
-    out = []
+    out: list[dict[str, float | str | bool]] = []
     for j, name in enumerate(terminations):
         out.append({"wind_mps": float(winds_mps[j]), "duration_s": float(duration[j]),
                     "mean_climb_mps": float(climb[j]), "eta": float(eta[j]),
@@ -226,7 +235,8 @@ def summarize_episode(
     """Figures of one episode from its samples (the start sample first): one row of
     :func:`summarize_episodes`."""
     n = len(heights_m)
-    row = summarize_episodes(np.asarray(heights_m, float)[None], np.asarray(distances_m, float)[None],
-                             np.asarray(times_s, float)[None], np.array([n]), bounds, np.array([wind_mps]),
-                             [termination], np.array([episode_return]), in_thermal_m, episode_s)[0]
+    row: dict[str, Any] = summarize_episodes(
+        np.asarray(heights_m, float)[None], np.asarray(distances_m, float)[None], np.asarray(times_s, float)[None],
+        np.array([n]), bounds, np.array([wind_mps]), [termination], np.array([episode_return]), in_thermal_m,
+        episode_s)[0]
     return EpisodeSummary(**row)

@@ -173,7 +173,7 @@ class ObservationBuilder:
 
         The privileged inputs are only read when observed (None otherwise is fine).
         """
-        columns = []
+        columns: list[np.ndarray | None] = []
         for v in self.variables:
             if v == "airspeed":
                 columns.append(airspeed_mps)

@@ -80,6 +80,8 @@ class PointMassPlant(Plant):
         if not self._ready:
             raise RuntimeError("reset() the plant before advancing it")
         before = self._state
+        if before is None:  # _ready is only set by reset(), which sets _state too
+            raise RuntimeError("reset() the plant before advancing it")
         state = self._batch.advance(duration_s)
         if state.diverged[0]:
             self._ready = False

@@ -223,7 +223,10 @@ class PointMassBatch:
     def _load_schedule(self, i: int, until_s: float) -> None:
         """Copy glider i's gust schedule through ``until_s`` into the kernel's arrays
         (drawing what is still undrawn, in the order a single plant would)."""
-        winds, drifts = self._atms[i].gust_schedule(until_s)
+        atmosphere = self._atms[i]
+        if atmosphere is None:
+            raise RuntimeError(f"glider {i} has no atmosphere: reset() it first")
+        winds, drifts = atmosphere.gust_schedule(until_s)
         k = len(winds)
         if k == self._nseg[i]:
             return
@@ -241,7 +244,10 @@ class PointMassBatch:
     def _load_field(self, i: int, t_s: float, duration_s: float) -> None:
         """Glider i's field rows of the thermals alive over [t, t + max(duration, window)]."""
         until = t_s + max(duration_s, self.FIELD_WINDOW_S)
-        rows, _ = self._atms[i].field_rows(t_s, until)
+        atmosphere = self._atms[i]
+        if atmosphere is None:
+            raise RuntimeError(f"glider {i} has no atmosphere: reset() it first")
+        rows, _ = atmosphere.field_rows(t_s, until)
         m = rows.shape[0]
         if m > self._fld.shape[1]:
             self._fld = np.pad(self._fld, ((0, 0), (0, max(m, 2 * self._fld.shape[1]) - self._fld.shape[1]), (0, 0)))
@@ -265,6 +271,8 @@ class PointMassBatch:
             for i in np.flatnonzero(self._t + duration_s > self._fld_until):
                 self._load_field(int(i), float(self._t[i]), duration_s + 1e-9)
         cfg = self._config
+        if cfg is None:  # set by the first reset (and every glider has been reset)
+            raise RuntimeError("reset() every glider of the batch before advancing it")
         dyn.advance_gliders(
             self._x, self._t, self._gamma0, self._u_ref, self._lean, self._cmd, self._active, self._status,
             n_steps, h, self._dyn, self._gp, self._th, DRIFT_CODES[cfg.drift], cfg.drift_speed_mps, self._gusty,
@@ -273,12 +281,16 @@ class PointMassBatch:
         )
         self._diverged = self._status == dyn.DIVERGED
         self._refresh()
+        if self.state is None:  # _refresh() has just set it
+            raise RuntimeError("the batch's state was not computed")
         return self.state
 
     def _refresh(self, rows: np.ndarray | None = None) -> None:
         """A new :attr:`state`, its figures computed again for ``rows`` (None: every
         glider; a reset changes only its own gliders)."""
         cfg = self._config
+        if cfg is None:  # set by the first reset
+            raise RuntimeError("reset() a glider of the batch before computing its state")
         dyn.glider_outputs(
             self._x, self._t, self._u_ref, self._lean, self._cmd, self._dyn, self._th, DRIFT_CODES[cfg.drift],
             cfg.drift_speed_mps, self._gusty, cfg.gust_period_s, self._seg_u, self._seg_d, self._nseg, self._fld,

@@ -6,6 +6,7 @@ Kept apart from the env and plant modules so that flying never imports matplotli
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Any, cast
 
 import matplotlib
 
@@ -13,6 +14,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
+
+if TYPE_CHECKING:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
 
 
 def draw_field(ax, rows: Sequence[Sequence[float]]) -> None:
@@ -63,7 +67,7 @@ def trajectory_figure(trajectory: Mapping[str, Sequence[float]], title: str = ""
     return fig
 
 
-def _field_figure(trajectory: Mapping[str, Sequence[float]], title: str) -> Figure:
+def _field_figure(trajectory: Mapping[str, Any], title: str) -> Figure:
     fig, (ax_plan, ax_h) = plt.subplots(1, 2, figsize=(11.0, 6.0), dpi=80, gridspec_kw={"width_ratios": (1.3, 1.0)})
     draw_field(ax_plan, trajectory["field"])
     t = np.asarray(trajectory["time_s"])
@@ -87,7 +91,8 @@ def _field_figure(trajectory: Mapping[str, Sequence[float]], title: str) -> Figu
 
 def figure_to_rgb(fig: Figure) -> np.ndarray:
     fig.canvas.draw()
-    image = np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
+    canvas = cast("FigureCanvasAgg", fig.canvas)  # this module's figures draw with Agg (matplotlib.use above)
+    image = np.asarray(canvas.buffer_rgba())[..., :3].copy()
     plt.close(fig)
     return image
 

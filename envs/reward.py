@@ -15,6 +15,8 @@ of each array is what :func:`reward_terms` gives for env i.
 
 from __future__ import annotations
 
+from typing import cast
+
 import numpy as np
 
 from thermalsoar.envs.config import REWARD_TERMS, EnvConfig
@@ -69,7 +71,7 @@ def reward_term_arrays(
 def total_reward(terms: dict[str, np.ndarray]) -> np.ndarray:
     """The reward: the terms summed in :data:`REWARD_TERMS` order, as the scalar env's
     ``sum(terms.values())`` adds them (floating-point sums depend on the order)."""
-    total = 0.0
+    total: float | np.ndarray = 0.0
     for name in REWARD_TERMS:
         total = total + terms[name]
-    return total
+    return cast(np.ndarray, total)  # REWARD_TERMS is not empty: an array was added

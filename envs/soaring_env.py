@@ -232,10 +232,13 @@ class ThermalSoaringEnv(gym.Env):
         return self.atmosphere.mean_wind_mps if self.atmosphere is not None else math.nan
 
     def _record(self, s: PlantState) -> float:
-        cn, ce, distance, thermal_id = self.atmosphere.nearest_centre(s.north_m, s.east_m, s.height_m, s.time_s)
+        atmosphere = self.atmosphere
+        if atmosphere is None:  # set by reset()
+            raise RuntimeError("call reset() before step()")
+        cn, ce, distance, thermal_id = atmosphere.nearest_centre(s.north_m, s.east_m, s.height_m, s.time_s)
         tr = self.trajectory
         if "field" in tr and (not tr["time_s"] or s.time_s >= self._field_recorded_s + FIELD_RECORD_EVERY_S - 1e-6):
-            snap = self.atmosphere.field_snapshot(s.time_s, s.height_m, (s.north_m, s.east_m))
+            snap = atmosphere.field_snapshot(s.time_s, s.height_m, (s.north_m, s.east_m))
             tr["field"].extend([float(s.time_s), *map(float, row)] for row in snap)
             self._field_recorded_s = s.time_s
         tr["time_s"].append(s.time_s)
@@ -256,7 +259,10 @@ class ThermalSoaringEnv(gym.Env):
         if "wing_updraft_diff" in self.config.observation:
             half = 0.5 * self.glider.span_m * math.cos(s.bank_rad)
             rn, re = -math.sin(s.heading_rad) * half, math.cos(s.heading_rad) * half  # right wing
-            w = self.atmosphere.wind_ned_mps(
+            atmosphere = self.atmosphere
+            if atmosphere is None:  # set by reset()
+                raise RuntimeError("call reset() before step()")
+            w = atmosphere.wind_ned_mps(
                 np.array([s.north_m + rn, s.north_m - rn]), np.array([s.east_m + re, s.east_m - re]),
                 s.height_m, s.time_s,
             )

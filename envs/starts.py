@@ -74,7 +74,7 @@ def _checked_options(options: Mapping[str, Any] | None) -> tuple[float | None, d
     if wind is not None:
         if isinstance(wind, bool) or not isinstance(wind, (int, float, np.number)) or not math.isfinite(wind):
             raise ConfigError(f"reset option 'wind_mps' must be a finite number (m/s), got {wind!r}")
-        if abs(wind) > MAX_WIND_MPS:
+        if abs(wind) > MAX_WIND_MPS:  # type: ignore[operator]  # abs() of int | float | np.number joins to object
             raise ConfigError(f"reset option 'wind_mps' must be in [-{MAX_WIND_MPS:g}, {MAX_WIND_MPS:g}] m/s "
                               f"(stronger winds blow these gliders out of any thermal), got {wind!r}")
         wind = float(wind)
@@ -128,8 +128,9 @@ def sample_starts(
             row[START_KEYS.index(key)] = check_number(f"reset option start[{key!r}]", value, *bounds[:2],
                                                       low_open=bounds[2])
         rows[j] = row
-    return Starts(*rows.T, bank_rad=np.zeros(k), alpha_rad=np.full(k, math.radians(cfg.start_alpha_deg)),
-                  atmospheres=atmospheres)
+    north, east, height, airspeed, flight_path, heading = rows.T  # the six columns of START_KEYS
+    return Starts(north, east, height, airspeed, flight_path, heading, bank_rad=np.zeros(k),
+                  alpha_rad=np.full(k, math.radians(cfg.start_alpha_deg)), atmospheres=atmospheres)
 
 
 def sample_start(

@@ -63,6 +63,8 @@ class StepInfo(dict):
     """
 
     __slots__ = ("_frame", "_j")  # two slots, not a tuple: one GC-tracked object per env, not two
+    _frame: Frame | None  # annotations only (no class attributes): the slots' types
+    _j: int
 
     def _fill(self) -> None:
         frame = self._frame
@@ -93,7 +95,7 @@ class StepInfo(dict):
         equal = self.__eq__(other)
         return equal if equal is NotImplemented else not equal
 
-    __hash__ = None  # type: ignore[assignment]
+    __hash__ = None
 
     def __reduce_ex__(self, protocol: Any) -> Any:  # pickles (and deep-copies) as a plain dict
         self._fill()

@@ -28,7 +28,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from gymnasium.utils import seeding
@@ -261,7 +261,8 @@ class PointMassVecEnv(VecEnv):
         if ended.size:
             code = np.select([crash, instability, stalled, diverged, truncated],
                              [_CRASH, _INSTABILITY, _MOVEMENT, _DIVERGED, _TIME_LIMIT])
-            names = [TERMINATIONS[c] for c in code[ended].tolist()]
+            # every ended env met one of the conditions (code > 0): its name is never TERMINATIONS[0], None
+            names = cast("list[str]", [TERMINATIONS[c] for c in code[ended].tolist()])
             for i, name, summary in zip(ended.tolist(), names, self._episode_summaries(ended, names)):
                 info = infos[i]
                 dict.update(info, termination=name, episode_summary=summary, terminal_observation=obs[i].copy())
@@ -323,7 +324,9 @@ class PointMassVecEnv(VecEnv):
         sel = slice(None) if indices is None else indices
         height_m, time_s, north_m, east_m = s.height_m[sel], s.time_s[sel], s.north_m[sel], s.east_m[sel]
         if self._gusty_drift:
-            atms = self._atms if indices is None else [self._atms[i] for i in indices.tolist()]
+            # every env asked about has been reset (step_wait requires reset(); _reset_envs sets them first)
+            atms = cast("list[Atmosphere]",
+                        self._atms if indices is None else [self._atms[i] for i in indices.tolist()])
             drift = np.array([atm.drift_m(t) for atm, t in zip(atms, time_s.tolist())])
         else:
             drift = self._drift_rate[sel] * time_s

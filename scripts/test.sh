@@ -4,4 +4,5 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 .venv/bin/ruff check .
+.venv/bin/mypy  # the type checker on envs/ ([tool.mypy] in pyproject.toml)
 exec .venv/bin/python -m pytest -q "$@"

@@ -613,3 +613,24 @@ def test_a_truncated_job_result_is_a_one_line_error(tmp_path):
     (run / "result.json").write_text('{"experiment": "rewards", "evalu')
     with pytest.raises(ConfigError, match="not a complete job result"):
         runner.plan(exp, tmp_path, seeds=1, budget_s=None, sim_s=1000, episodes=1, variants=["vz"])
+
+
+def test_convergence_tells_a_flat_learning_curve_from_a_rising_one():
+    """The last fifth of each seed's curve, a line fitted to it: flat noise is converged,
+    a curve still climbing by 0.3 in eta over that span is not."""
+    import numpy as np
+
+    from thermalsoar.training.experiments.report import convergence
+
+    rng = np.random.default_rng(0)
+    steps = np.linspace(0, 1e6, 21)
+
+    def runs(rise):
+        return [{"curve": [{"step": s, "eta_mean": 0.8 + rise * s / 1e6 + rng.normal(0, 0.01)} for s in steps]}
+                for _ in range(5)]
+
+    flat = convergence(runs(0.0))
+    assert flat["flat"] and abs(flat["eta_change"]) < 0.03 and flat["seeds"] == 5 and flat["from_step"] == 8e5
+    rising = convergence(runs(1.5))  # +0.3 over the last fifth
+    assert not rising["flat"] and rising["eta_change"] == pytest.approx(0.3, abs=0.03)
+    assert convergence([{"curve": []}]) is None

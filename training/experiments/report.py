@@ -13,6 +13,8 @@ from collections import Counter
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from thermalsoar.training.experiments import policies
 from thermalsoar.training.experiments.claims import Measured
 from thermalsoar.training.experiments.curve import CURVE_FIELDS
@@ -68,6 +70,35 @@ def _row(m: Measured, name: str, u: float | None) -> dict[str, Any]:
     return row
 
 
+def convergence(runs: list[dict[str, Any]], fraction: float = 0.2) -> dict[str, Any] | None:
+    """Whether a variant's learning curves are flat over their last ``fraction`` of the
+    training: per seed, the change in eta over that span from a straight-line fit (a
+    single noisy point cannot decide it), then the mean and standard error over seeds.
+    Flat: the mean change is within two standard errors of 0, or under 0.05 in eta.
+    None without curves of at least three points in that span."""
+    changes, start = [], None
+    for j in runs:
+        rows = [r for r in j.get("curve") or () if r.get("eta_mean") is not None]
+        if not rows:
+            continue
+        last = max(float(r["step"]) for r in rows)
+        span = [(float(r["step"]), float(r["eta_mean"])) for r in rows if float(r["step"]) >= (1 - fraction) * last]
+        if len(span) < 3:
+            continue
+        x, y = np.array(span).T
+        if np.ptp(x) <= 0:
+            continue
+        slope = np.polyfit(x, y, 1)[0]
+        changes.append(float(slope * np.ptp(x)))
+        start = (1 - fraction) * last if start is None else min(start, (1 - fraction) * last)
+    if not changes:
+        return None
+    mean = float(np.mean(changes))
+    se = float(np.std(changes, ddof=1) / np.sqrt(len(changes))) if len(changes) > 1 else None
+    flat = abs(mean) < 0.05 or (se is not None and abs(mean) <= 2 * se)
+    return {"from_step": start, "eta_change": mean, "eta_change_se": se, "seeds": len(changes), "flat": bool(flat)}
+
+
 def aggregate(experiment: Experiment, jobs: list[dict[str, Any]], meta: dict[str, Any]) -> dict[str, Any]:
     """The experiment's results: per variant and wind the seed-averaged figures with their
     standard errors (:mod:`.claims`), training figures per seed, and the claims' verdicts."""
@@ -110,6 +141,7 @@ def aggregate(experiment: Experiment, jobs: list[dict[str, Any]], meta: dict[str
                 "overall": _row(m, name, None),
                 "table": table,
                 "training": training,
+                "convergence": convergence(runs),
                 # an experiment's own analysis (clusters): its summary rows, one per seed and row
                 "analysis": [
                     {"seed": j["seed"], **row} for j in runs for row in (j.get("analysis") or {}).get("table", ())
@@ -305,6 +337,16 @@ def readme(results: dict[str, Any], figures: list[Path], out: Path | None = None
                 f"{_pm(row['length_frac'], row['length_se'])} | {terms} |"
             )
     if trains:
+        lines += ["", "## Converged?", "",
+                  "The change in eta over the last fifth of training (a straight line fitted to each seed's "
+                  "learning curve at the curve's wind, mean ± s.e. over seeds; flat: within two standard errors "
+                  "of 0 or under 0.05):", "",
+                  "| variant | from step | change in eta | flat |", "|---|---|---|---|"]
+        for v in r["variants"]:
+            c = v.get("convergence")
+            if c:
+                lines.append(f"| {v['label']} | {c['from_step']:.3g} | {_pm(c['eta_change'], c['eta_change_se'])} | "
+                             f"{'yes' if c['flat'] else 'no: still changing'} |")
         lines += [
             "",
             "## Training",

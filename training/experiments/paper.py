@@ -14,13 +14,15 @@ from thermalsoar.training.experiments.registry import Claim, Experiment, Variant
 
 ALL_WINDS = (0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0)
 PPO_NOTE = (
-    "Learner: PPO with the paper's 200-200 networks, the project's CPU recipe (the paper used DDPG; "
-    "the `algorithms` experiment compares the two at equal wall-clock time)."
+    "Learner: PPO, the fast recipe of quickstart.yaml (64-64 networks starting at an action spread of 0.14, "
+    "128 batched gliders, minibatch 4,096, 5 epochs; registry.paper_base says why not the paper's 200-200, "
+    "which did not soar within 8e5 s where this one soars within 1e6 s); the paper used DDPG (the "
+    "`algorithms` experiment compares learners)."
 )
 STAB_NOTE = "P_stab is 10 per second left (the paper: 1), as in every shipped config (configs/README.md)."
 BUDGET_NOTE = (
-    "Budgets are wall-clock seconds per variant and seed; the paper flew about 1e7 simulated seconds "
-    "per agent, so short budgets test the start of learning, not its end."
+    "Budgets are simulated seconds per variant and seed (--sim-s; the paper flew about 1e7 per agent); "
+    "the 'Converged?' table says whether each variant's learning curve was still changing at the end."
 )
 
 
@@ -112,6 +114,9 @@ STATE_U = Experiment(
     ),
     winds=ALL_WINDS,
     base=paper_base,
+    # measured (version 0.2.1, 5 seeds): the nominal variant's eta at u = 3 changes by -0.005 +- 0.011
+    # over the last fifth (3.2e6-4e6 s): converged
+    sim_s=4e6,
     figures=("eta_vs_wind", "learning_curves"),
     claims=(
         Claim(

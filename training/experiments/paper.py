@@ -229,6 +229,9 @@ CURRICULUM = Experiment(
     ),
     winds=ALL_WINDS,
     base=paper_base,
+    # measured (version 0.2.1, 5 seeds): the nominal variant's eta at u = 3 changes by -0.005 +- 0.011
+    # over the last fifth (3.2e6-4e6 s): converged (it is state-u's nominal variant, flown identically)
+    sim_s=4e6,
     figures=("eta_vs_wind", "learning_curves"),
     claims=(
         Claim(

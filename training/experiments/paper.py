@@ -156,6 +156,9 @@ MEMORY = Experiment(
     ),
     winds=(2.0,),
     base=_single_stage(1.0, 3.0),
+    # measured (version 0.2.1, 3 seeds): the nominal variant (memory 8) changes by +0.005 +- 0.005 in eta
+    # over the last fifth (1.6e6-2e6 s), every memory within 0.013: converged
+    sim_s=2e6,
     curve_wind_mps=2.0,
     figures=("memory", "learning_curves"),
     claims=(

@@ -36,7 +36,7 @@ from typing import Any
 
 import numpy as np
 
-from thermalsoar.envs.aero import G_MPS2, RHO_KGPM3, GliderParams
+from thermalsoar.envs.aero import G_MPS2, RHO_KGPM3, GliderParams, glider_preset
 from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
 from thermalsoar.envs.errors import ConfigError
 
@@ -163,8 +163,6 @@ def scenario_bounds(config: Any, winds_mps: Sequence[float], height_m: float | N
     """The held-circle bound of an env config's glider and thermal at each u (the wind at
     the reference height; the profile gives it at ``height_m``, default the start height),
     with the lean the thermal has in that wind."""
-    from thermalsoar.envs.aero import glider_preset
-
     glider = glider_preset(config.glider)
     thermal = config.thermal()
     limits = config.action_limits()

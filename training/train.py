@@ -362,14 +362,19 @@ def _train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool 
             callbacks.append(wall_clock_limit(max_wall_s))
         callbacks.extend(extra_callbacks)
         remaining = cfg.budget - done
-        # Everything built so far (libraries, model, envs) lives to the end: frozen, the
-        # garbage collector stops walking it at every collection, which a batched env's
-        # thousand info dicts a step trigger (measured: 4 of 16 ms a step at N = 1024).
-        gc.freeze()
         if remaining > 0:
-            with stop_on_signals(stop):
-                model.learn(total_timesteps=remaining, callback=callbacks, reset_num_timesteps=not resume,
-                            tb_log_name="run", log_interval=1 if cfg.algorithm.name == "ppo" else 10)
+            # Everything built so far (libraries, model, envs) lives through learning: frozen,
+            # the garbage collector stops walking it at every collection, which a batched env's
+            # thousand info dicts a step trigger (measured: 4 of 16 ms a step at N = 1024).
+            # Unfrozen after, so a process that trains job after job (an experiment's pool
+            # worker) can still free each finished job's model and envs.
+            gc.freeze()
+            try:
+                with stop_on_signals(stop):
+                    model.learn(total_timesteps=remaining, callback=callbacks, reset_num_timesteps=not resume,
+                                tb_log_name="run", log_interval=1 if cfg.algorithm.name == "ppo" else 10)
+            finally:
+                gc.unfreeze()
         else:  # a finished run resumed (killed while writing its last files): nothing to learn
             from stable_baselines3.common.logger import Logger
 

@@ -438,3 +438,11 @@ def test_ppo_starts_with_the_configured_action_spread(tiny_dict):
         assert np.allclose(log_std, value)
     with pytest.raises(ConfigError, match="log_std_init"):
         from_dict({**tiny_dict, "algorithm": {**algorithm, "log_std_init": 5.0}})
+
+
+def test_training_leaves_nothing_frozen_from_the_garbage_collector(tiny_run):
+    """train() freezes the heap while it learns (speed) and unfreezes it after, so a process
+    that trains job after job can free each finished job."""
+    import gc
+
+    assert tiny_run.is_dir() and gc.get_freeze_count() == 0

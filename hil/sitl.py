@@ -89,7 +89,7 @@ class SitlOptions:
         if self.duration_s is not None:
             check_number("duration_s", self.duration_s, 0.0, 1e7, low_open=True)
         lat, lon, alt = self.origin
-        check_number("origin latitude", lat, -90.0, 90.0)
+        check_number("origin latitude", lat, -85.0, 85.0)  # as replay's --origin: the flat-earth frame
         check_number("origin longitude", lon, -180.0, 180.0)
         check_number("origin altitude", alt, -500.0, 1e4)
         if not (0.01 <= self.speedup <= 1000.0):

@@ -31,6 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from thermalsoar.envs.config import EnvConfig
+from thermalsoar.training.agent_tables import bounds_text, markdown_table
 from thermalsoar.training.config import load_config
 from thermalsoar.training.evaluate import evaluate, format_table, write_results
 from thermalsoar.training.plots import learning_curve_figure
@@ -41,20 +42,8 @@ FILES = ("config.yaml", "summary.json", "learning_curve.csv")
 WINDS = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
 
 
-def _table_md(result: dict[str, Any]) -> list[str]:
-    lines = ["| u (m/s) | climb mean (m/s) | climb std | eta mean | time in thermal | bank std (deg) | terminations |",
-             "|---|---|---|---|---|---|---|"]
-    for r in result["table"]:
-        term = ", ".join(f"{k} {v}" for k, v in sorted(r["terminations"].items()))
-        lines.append(f"| {r['wind_mps']:g} | {r['climb_mean_mps']:+.3f} | {r['climb_std_mps']:.3f} | "
-                     f"{r['eta_mean']:+.3f} | {r['time_in_thermal_mean']:.2f} | {r['bank_std_deg']:.1f} | {term} |")
-    return lines
-
-
 def _section(title: str, result: dict[str, Any], command: str) -> list[str]:
-    b = result["bounds"]
-    return [f"## {title}", "", f"v_base = {b['v_base_mps']:+.3f} m/s, v_opt = {b['v_opt_mps']:+.3f} m/s. "
-            f"Reproduce: `{command}`", "", *_table_md(result), ""]
+    return [f"## {title}", "", f"{bounds_text(result)}Reproduce: `{command}`", "", *markdown_table(result), ""]
 
 
 def evaluation_options(config_path: Path) -> tuple[dict[str, Any], dict[str, dict[str, Any]], dict[str, Any]]:

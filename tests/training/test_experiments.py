@@ -341,6 +341,41 @@ def test_each_trained_job_leaves_its_final_policy_as_onnx_flying_as_the_model(ti
 
 
 @pytest.mark.slow
+def test_fly_on_flies_each_trained_policy_on_the_other_plant_without_training(tiny_experiment, tmp_path, capsys):
+    out, _ = tiny_experiment
+    exp = EXPERIMENTS["rewards"]
+    flown = tmp_path / "rewards-on-jsbsim"
+    p = runner.plan(exp, flown, seeds=1, budget_s=None, episodes=1, variants=["vz", "vz_stab_center"],
+                    fly_on="jsbsim", policies_from=out)
+    assert p.train_estimate_s() == 0.0
+    for job in p.pending:
+        assert job["config"] is None and job["env_options"]["plant"] == "jsbsim"
+        assert job["model"] == str((out / "policies" / f"{job['variant']}-s0.onnx").resolve())
+    results = runner.run(p, address="local", workers=1, log=lambda _: None)
+    assert results["fly_on"] == "jsbsim" and results["policies_from"].endswith("rewards")
+    job = json.loads((flown / "runs" / "vz" / "seed_0" / "result.json").read_text())
+    assert job["training"] is None and job["env_options"]["plant"] == "jsbsim"
+    assert job["env_options"]["reward_terms"] == ["climb"]  # the policy's own task, flown on JSBSim
+    assert not (flown / "policies").exists()  # nothing trained, nothing placed
+    text = (flown / "README.md").read_text()
+    assert "--fly-on jsbsim --policies-from" in text and "nothing was trained here" in text
+    assert "flown on the jsbsim plant without retraining" in text
+    with pytest.raises(ConfigError, match=r"vz-s1\.onnx does not exist"):
+        runner.plan(exp, tmp_path / "x", seeds=2, budget_s=None, episodes=1, variants=["vz"], fly_on="jsbsim",
+                    policies_from=out)
+    with pytest.raises(ConfigError, match="trained on pointmass already"):
+        runner.plan(exp, tmp_path / "x", seeds=1, budget_s=None, variants=["vz"], fly_on="pointmass",
+                    policies_from=out)
+    with pytest.raises(ConfigError, match="has no policies/ folder"):
+        runner.plan(exp, tmp_path / "x", seeds=1, budget_s=None, variants=["vz"], fly_on="jsbsim",
+                    policies_from=tmp_path)
+    with pytest.raises(ConfigError, match="evaluates one agent"):
+        runner.plan(EXPERIMENTS["robustness"], tmp_path / "x", fly_on="jsbsim", policies_from=out)
+    assert cli.main(["experiment", "rewards", "--policies-from", str(out)]) == 2
+    assert "give --fly-on too" in capsys.readouterr().err
+
+
+@pytest.mark.slow
 def test_the_report_exports_the_policy_of_a_job_finished_without_one(tiny_experiment, tmp_path):
     import shutil
 
@@ -598,6 +633,7 @@ def test_a_scenario_reaches_every_training_and_evaluation_job(tmp_path):
     p = runner.plan(exp, tmp_path, seeds=1, budget_s=None, sim_s=1000, episodes=1, scenario="windy-plume")
     env = p.pending[0]["config"]["env"]
     assert env["thermal_drift"] == "mountain" and env["wind_profile"] == "power" and env["dynamics"] == "air"
+    assert env["glider"] == "vulture"  # the JSBSim aircraft's twin, so its policies fly on JSBSim as themselves
     assert "wind" not in job_config(exp, exp.variant("without_u"), 0, None, sim_s=1000,
                                     scenario="windy-plume").env_config().observation
     robustness = runner.plan(EXPERIMENTS["robustness"], tmp_path / "r", episodes=1, scenario="windy-plume")

@@ -40,6 +40,12 @@ def test_overview_lists_every_claim_of_every_experiment_and_marks_missing_ones_n
         episodes=5,
         training=[{"seed": 0}],
     )
+    third = rewards.claims[2].paper
+    _results(tmp_path / "rewards-windy-plume", [{"paper": third, "held": True, "measured": "eta 0.5"}],
+             seeds=3, sim_s=4e6, episodes=10, scenario="windy-plume", training=[{"seed": 0}])
+    _results(tmp_path / "rewards-windy-plume-on-jsbsim", [{"paper": third, "held": False, "measured": "eta -0.2"}],
+             seeds=3, episodes=10, scenario="windy-plume", fly_on="jsbsim",
+             policies_from="training/experiments/rewards-windy-plume")
     gusts = robustness.claims[-1].paper
     _results(
         tmp_path / "robustness-jsbsim",
@@ -57,17 +63,26 @@ def test_overview_lists_every_claim_of_every_experiment_and_marks_missing_ones_n
         for claim in exp.claims:
             assert any(r[2] == claim.paper for r in rows if exp.name in r[0]), claim.paper
     by_claim = {(r[0], r[2]): r[3:] for r in rows}
-    assert by_claim[("[`rewards`](rewards/README.md)", first)] == ["length 0.04", "held", "not run", "not run"]
+    # one verdict per setting: paper formulation, physical point mass, physical JSBSim, trained on JSBSim
+    assert by_claim[("[`rewards`](rewards/README.md)", first)] == ["held", "not run", "not run", "not run"]
     assert by_claim[("[`rewards`](rewards/README.md)", second)] == ["not run"] * 4  # its variant was not run
-    assert by_claim[("`robustness`", gusts)] == ["not run", "not run", "climb \\| 0.1", "not held"]
+    assert by_claim[("`robustness`", gusts)] == ["not run", "not run", "not run", "not held"]
+    assert by_claim[("[`rewards`](rewards/README.md)", third)] == ["not run", "held", "not held", "not run"]
     untouched = [r for r in rows if "rewards" not in r[0] and r[2] != gusts]
     assert untouched and all(r[3:] == ["not run"] * 4 for r in untouched)
+    measured = text.split("## Measured")[1].split("## Runs")[0]
+    paper, point, flown, jsbsim = measured.split("\n### ")[1:]
+    assert "| `rewards` | " + first + " | length 0.04 | held |" in paper
+    assert "| `rewards-windy-plume` | " + third + " | eta 0.5 | held |" in point
+    assert "| `rewards-windy-plume-on-jsbsim` | " + third + " | eta -0.2 | not held |" in flown
+    assert "| `robustness-jsbsim` | " + gusts + " | climb \\| 0.1 | not held |" in jsbsim
     runs = text.split("## Runs")[1]
     assert "| `rewards` | Fig. 4 | 2 seeds x 3 s (wall clock) of training per variant, 5 episodes per u, " \
-        "version 0.1.0 | not run |" \
-        in runs
-    assert "| `robustness` | Fig. 6 | not run | `jsbsim_vulture`, evaluated only, 20 episodes per u, version 0.1.0 |" \
-        in runs
+        "version 0.1.0 | 3 seeds x 4e+06 simulated s of training per variant" in runs
+    assert "| `robustness` | Fig. 6 | not run | not run | not run | `jsbsim_vulture`, evaluated only, 20 episodes " \
+        "per u, version 0.1.0 |" in runs
+    assert "the policies of 3 seeds per variant from `training/experiments/rewards-windy-plume`, flown untrained, " \
+        "10 episodes per u" in runs
 
 
 def test_overview_refuses_a_name_and_reports_broken_results(tmp_path, capsys):

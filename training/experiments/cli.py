@@ -48,9 +48,11 @@ def _handler(args: argparse.Namespace) -> int:
         raise ConfigError(f"--model is for the experiments that evaluate one agent without training; {exp.name} "
                           "trains its own variants (give no --model)")
     args.model = registry.agent_for(exp, args.plant, args.model)  # on JSBSim, its JSBSim agent
-    suffix = ("-jsbsim" if args.plant == "jsbsim" else "") + (f"-{args.scenario}" if args.scenario else "")
+    if args.policies_from is not None and args.fly_on is None:
+        raise ConfigError("--policies-from names the policies --fly-on flies: give --fly-on too")
     # never the committed results in training/experiments/ unless --out names them
-    out = Path(args.out) if args.out else RUNS / "experiments" / f"{exp.name}{suffix}"
+    out = Path(args.out) if args.out else RUNS / "experiments" / registry.folder_name(
+        exp.name, args.plant, args.scenario, args.fly_on)
     if exp.run is not None:  # its own protocol (tracks): no variants, seeds or training jobs
         options = {"episodes": args.episodes, "model": args.model, "igc": args.igc, "plant": args.plant}
         results = exp.run(exp, out, **options, address=args.address, workers=args.workers, dry_run=args.dry_run)
@@ -77,6 +79,8 @@ def _handler(args: argparse.Namespace) -> int:
         curve_points=args.curve_points,
         curve_episodes=args.curve_episodes,
         plant=args.plant,
+        fly_on=args.fly_on,
+        policies_from=None if args.policies_from is None else Path(args.policies_from),
     )
     if args.dry_run:
         workers = args.workers or runner.available_cores()
@@ -131,6 +135,18 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="a named physical scenario every job trains and flies in (windy-plume: a ground-rooted thermal "
         "leaning in a sheared wind; on the point mass in the air-relative formulation); writes to "
         "NAME[-jsbsim]-SCENARIO/ by default",
+    )
+    p.add_argument(
+        "--fly-on",
+        choices=("pointmass", "jsbsim"),
+        help="train nothing: fly the final policies of an earlier run of this experiment (same settings and "
+        "scenario) on this plant, and test the claims on those flights (a point-mass run's policies on JSBSim: "
+        "--scenario windy-plume --fly-on jsbsim); writes to NAME[-SCENARIO]-on-PLANT/ by default",
+    )
+    p.add_argument(
+        "--policies-from",
+        help="--fly-on: the folder whose policies/ are flown (default: that run's default output folder, "
+        "runs/experiments/NAME[-SCENARIO]; the committed ones: training/experiments/NAME[-SCENARIO])",
     )
     p.add_argument("--seeds", type=int, default=3, help="training seeds per variant (default 3)")
     p.add_argument(

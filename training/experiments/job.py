@@ -148,7 +148,9 @@ def _source(job: dict[str, Any], run: Path) -> tuple[dict[str, Any], dict[str, A
     if not model.is_file():
         raise ConfigError(f"model {str(model)!r} does not exist")
     algorithm = (algorithm_of(model) or "").lower() or None
-    return {"kind": "model", "path": str(model), "algorithm": algorithm}, env_options_for(model)
+    # a job's own env options (a policy flown on another plant, runner.plan's fly_on) or the model's
+    options = job.get("env_options") or env_options_for(model)
+    return {"kind": "model", "path": str(model), "algorithm": algorithm}, dict(options)
 
 
 def _analyse(job: dict[str, Any], run: Path, options: dict[str, Any]) -> dict[str, Any] | None:

@@ -1,10 +1,11 @@
 """``thermalsoar experiment --overview``: the table of every claim of every experiment.
 
 ``training/experiments/README.md`` is generated here from each registered experiment's
-``results.json``: one row per claim, with what was measured on the paper's formulation
-(the folder ``NAME/``) and on the JSBSim plant (``NAME-jsbsim/``, written by
-``thermalsoar experiment NAME --plant jsbsim``) and whether the claim held on each, then
-the seeds, budgets and episodes behind each experiment's numbers. An experiment, or a
+``results.json``: one row per claim, whether it held in each setting of :data:`SETTINGS`
+(the paper's formulation in ``NAME/``; the physical scenario on the point mass in
+``NAME-windy-plume/`` and, its policies flown on JSBSim, in ``NAME-windy-plume-on-jsbsim/``;
+trained on JSBSim in ``NAME-jsbsim/``), then what was measured in each, and the seeds,
+budgets and episodes behind each experiment's numbers. An experiment, or a
 claim, without results reads "not run", so the page always lists everything registered.
 Rerun the command after any experiment to bring the page up to date; edit this module,
 not the page.
@@ -21,7 +22,8 @@ from thermalsoar.training.experiments.registry import Experiment
 
 #: where ``experiment`` writes by default (the committed results are in training/experiments)
 DEFAULT_OUT = Path("runs") / "experiments"
-JSBSIM_SUFFIX = "-jsbsim"
+#: the named scenario of the overview's physical columns (thermalsoar.envs.scenarios)
+PHYSICAL_SCENARIO = "windy-plume"
 NOT_RUN = "not run"
 HELD = {True: "held", False: "not held", None: NOT_RUN}
 INTRO = (
@@ -31,7 +33,9 @@ INTRO = (
     "whether each held, plus `results.json`/`.csv`, `curves.csv`, figures and, for the experiments that train, "
     "the final policies (`policies/*.onnx`, flown by `thermalsoar evaluate`). `thermalsoar experiment NAME` "
     "writes them (with `--plant jsbsim`, into `NAME-jsbsim/`: a training experiment's variants trained and flown "
-    "on the JSBSim glider, or an evaluation-only experiment flown with a shipped JSBSim agent); the README at "
+    "on the JSBSim glider, or an evaluation-only experiment flown with a shipped JSBSim agent; with `--scenario "
+    "windy-plume`, into `NAME-windy-plume/`, trained and flown in the physical scenario; adding `--fly-on jsbsim`, "
+    "into `NAME-windy-plume-on-jsbsim/`, those policies flown on JSBSim without retraining); the README at "
     "the top of the project tells how to run them. This page "
     "is generated from their `results.json` files by `thermalsoar experiment --overview`.",
     "",
@@ -102,6 +106,10 @@ def runs(results: dict[str, Any] | None) -> str:
     episodes = results.get("episodes")
     per_u = f"{episodes} episodes per u" if episodes is not None else "episodes n/a"
     trained = any(v.get("training") for v in results.get("variants") or ())
+    if results.get("fly_on"):
+        seeds = results.get("seeds")
+        return (f"the policies of {seeds} seed{'' if seeds == 1 else 's'} per variant from "
+                f"`{results.get('policies_from')}`, flown untrained, {per_u}, {_version(results)}")
     if trained:
         from thermalsoar.training.experiments.report import budget_text
 
@@ -118,40 +126,71 @@ def _version(results: dict[str, Any]) -> str:
     return f"version {results.get('version') or '0.1.0'}"
 
 
+#: the settings an experiment is measured in: a column heading, a section title and the
+#: folder name of each (registry.folder_name's arguments after the experiment's name)
+SETTINGS: tuple[tuple[str, str, dict[str, Any]], ...] = (
+    ("paper formulation", "The paper's formulation (point mass, its moving thermal)", {}),
+    ("physical: point mass", f"Physical: point mass \"air\", vulture, {PHYSICAL_SCENARIO}",
+     {"scenario": PHYSICAL_SCENARIO}),
+    ("physical: JSBSim", f"Physical: JSBSim, {PHYSICAL_SCENARIO} (the point-mass policies flown untrained)",
+     {"scenario": PHYSICAL_SCENARIO, "fly_on": "jsbsim"}),
+    ("trained on JSBSim", "Trained on JSBSim (the paper's moving thermal)", {"plant": "jsbsim"}),
+)
+
+
 def render(experiments: list[Experiment], out: Path) -> str:
+    from thermalsoar.training.experiments.registry import folder_name
+
     out = Path(out)
+    heads = [h for h, _, _ in SETTINGS]
     lines = [
         *INTRO,
         "",
         "## Claims",
         "",
-        "| experiment | paper | claim | measured (paper formulation) | held | measured (JSBSim) | held |",
-        "|---|---|---|---|---|---|---|",
+        "| experiment | paper | claim | " + " | ".join(heads) + " |",
+        "|---|---|---|" + "---|" * len(heads),
     ]
-    found = {}
+    found: dict[str, list[dict[str, Any] | None]] = {}
     for exp in experiments:
-        point, jsbsim = load(out / exp.name), load(out / f"{exp.name}{JSBSIM_SUFFIX}")
-        found[exp.name] = (point, jsbsim)
+        found[exp.name] = [load(out / folder_name(exp.name, **where)) for _, _, where in SETTINGS]
+        point = found[exp.name][0]
         name = f"[`{exp.name}`]({exp.name}/README.md)" if point is not None else f"`{exp.name}`"
         for claim in exp.claims or ():
-            pm, pm_held = _measured(_claim(point, claim.paper))
-            js, js_held = _measured(_claim(jsbsim, claim.paper))
-            lines.append(f"| {name} | {exp.figure} | {_cell(claim.paper)} | {pm} | {pm_held} | {js} | {js_held} |")
+            held = [_measured(_claim(res, claim.paper))[1] for res in found[exp.name]]
+            lines.append(f"| {name} | {exp.figure} | {_cell(claim.paper)} | " + " | ".join(held) + " |")
         if not exp.claims:
-            lines.append(f"| {name} | {exp.figure} | (no claims: {_cell(exp.title)}) | | | | |")
+            lines.append(f"| {name} | {exp.figure} | (no claims: {_cell(exp.title)}) |" + " |" * len(heads))
     lines += [
         "",
         "'held' and 'not held' are the claims' tests on the measured numbers (each experiment's README gives the "
-        "test and its thresholds); 'not run': no results for that experiment, plant or claim's variants yet.",
+        "test and its thresholds; the numbers are below); 'not run': no results for that experiment, setting or "
+        "claim's variants yet. The physical settings are the question of which of the paper's principles hold "
+        f"for an air-relative glider where wind truly matters: the {PHYSICAL_SCENARIO} scenario "
+        "(thermalsoar.envs.scenarios), flown on the point mass's \"air\" formulation and, with the same "
+        "policies, on JSBSim.",
+        "",
+        "## Measured",
+    ]
+    for k, (_, title, where) in enumerate(SETTINGS):
+        rows = []
+        for exp in experiments:
+            res = found[exp.name][k]
+            for claim in exp.claims or ():
+                measured, held = _measured(_claim(res, claim.paper))
+                if held != NOT_RUN:
+                    rows.append(f"| `{folder_name(exp.name, **where)}` | {_cell(claim.paper)} | {measured} | {held} |")
+        lines += ["", f"### {title}", ""]
+        lines += (["| folder | claim | measured | held |", "|---|---|---|---|", *rows] if rows else ["Not run yet."])
+    lines += [
         "",
         "## Runs",
         "",
-        "| experiment | paper | paper formulation | JSBSim |",
-        "|---|---|---|---|",
+        "| experiment | paper | " + " | ".join(heads) + " |",
+        "|---|---|" + "---|" * len(heads),
     ]
     for exp in experiments:
-        point, jsbsim = found[exp.name]
-        lines.append(f"| `{exp.name}` | {exp.figure} | {runs(point)} | {runs(jsbsim)} |")
+        lines.append(f"| `{exp.name}` | {exp.figure} | " + " | ".join(runs(res) for res in found[exp.name]) + " |")
     lines += ["", OUTRO, ""]
     return "\n".join(lines)
 

@@ -270,15 +270,28 @@ def on_jsbsim(data: Mapping[str, Any]) -> dict[str, Any]:
 def scenario_env(scenario: str | None, plant: str = "pointmass") -> dict[str, Any]:
     """The env options a named scenario (:mod:`thermalsoar.envs.scenarios`) adds to every
     job: its atmosphere, and on the point mass the air-relative formulation (a physical
-    question is asked of physical equations); {} for None."""
+    question is asked of physical equations) with the vulture glider, the point-mass twin
+    of the JSBSim aircraft, so that the policies it trains are flown on JSBSim as the same
+    aircraft (``--fly-on jsbsim``); {} for None."""
     if scenario is None:
         return {}
     from thermalsoar.envs.scenarios import scenario_options
 
     env = scenario_options(scenario)
     if check_plant(plant) == "pointmass":
-        env.update(dynamics="air", observed_velocity=None)
+        env.update(dynamics="air", observed_velocity=None, glider="vulture")
     return env
+
+
+def folder_name(experiment: str, plant: str = "pointmass", scenario: str | None = None,
+                fly_on: str | None = None) -> str:
+    """An experiment's output folder name, for one setting: ``NAME``, ``NAME-jsbsim``
+    (trained on JSBSim), ``NAME[-jsbsim]-SCENARIO`` (in a named scenario), and
+    ``...-on-PLANT`` (policies trained in the folder without it, flown on PLANT by
+    ``--fly-on``). The command line, the reports' Reproduce lines and the overview all
+    name folders by it."""
+    return (experiment + ("-jsbsim" if plant == "jsbsim" else "") + (f"-{scenario}" if scenario else "")
+            + (f"-on-{fly_on}" if fly_on else ""))
 
 
 def variant_dict(experiment: Experiment, variant: Variant, plant: str = "pointmass",

@@ -248,8 +248,11 @@ def _policies(r: dict[str, Any], out: Path | None) -> list[str]:
     return lines
 
 
-def _committed(exp: str, jsbsim: bool, scenario: str | None = None) -> str:
-    return f"training/experiments/{exp}{'-jsbsim' if jsbsim else ''}{f'-{scenario}' if scenario else ''}"
+def _folder(r: dict[str, Any]) -> str:
+    """The folder name of a run's results (registry.folder_name of its settings)."""
+    from thermalsoar.training.experiments.registry import folder_name
+
+    return folder_name(r["experiment"], r.get("plant") or "pointmass", r.get("scenario"), r.get("fly_on"))
 
 
 def _variants_flag(results: dict[str, Any]) -> str:
@@ -286,24 +289,30 @@ def readme(results: dict[str, Any], figures: list[Path], out: Path | None = None
     r = results
     exp = r["experiment"]
     jsbsim = r.get("plant") == "jsbsim"
-    scenario = r.get("scenario")
-    folder = f"runs/experiments/{exp}{'-jsbsim' if jsbsim else ''}{f'-{scenario}' if scenario else ''}"
+    scenario, fly_on = r.get("scenario"), r.get("fly_on")
+    flags = (f"--fly-on {fly_on} --policies-from {r.get('policies_from')}" if fly_on
+             else budget_flags(r))
     lines = [
         f"# Experiment `{exp}`: {r['title']} (paper: {r['figure']})",
         "",
         r["summary"],
         "",
         "Reproduce into a new folder (rerunning it resumes, skipping finished jobs; "
-        f"`--out {_committed(exp, jsbsim, scenario)}` would add to the committed results):",
+        f"`--out training/experiments/{_folder(r)}` would add to the committed results):",
         "",
-        f"    thermalsoar experiment {exp} --seeds {r['seeds']} {budget_flags(r)} "
+        f"    thermalsoar experiment {exp} --seeds {r['seeds']} {flags} "
         f"--episodes {r['episodes']}" + _variants_flag(r) + (" --plant jsbsim" if jsbsim else "")
-        + (f" --scenario {scenario}" if scenario else "") + f" --out {folder}",
+        + (f" --scenario {scenario}" if scenario else "") + f" --out runs/experiments/{_folder(r)}",
         "",
     ]
     trains = any(v["training"] for v in r["variants"])
     if trains:
         lines.append(f"Each variant: {r['seeds']} seed(s), {budget_text(r)} of training each; ")
+    elif fly_on:
+        lines.append(f"Each variant: the final policies of its {r['seeds']} seed(s) from `{r.get('policies_from')}` "
+                     f"(trained on the {r.get('plant') or 'pointmass'} plant"
+                     + (f" in the {scenario} scenario" if scenario else "")
+                     + f"), flown on the {fly_on} plant without retraining; ")
     else:
         lines.append(f"One trained agent, evaluated only: `{r.get('model')}`; ")
     lines[-1] += (
@@ -376,6 +385,14 @@ def readme(results: dict[str, Any], figures: list[Path], out: Path | None = None
             0,
             f"Run with --plant jsbsim: the agent is `{r.get('model')}` on the JSBSim plant, whatever agent "
             "the notes below name for the default run.",
+        )
+    if r.get("fly_on"):
+        notes.insert(
+            0,
+            f"Run with --fly-on {r['fly_on']}: nothing was trained here; every number is a flight of a policy "
+            f"trained in `{r.get('policies_from')}` on the {r['fly_on']} plant"
+            + (f" in the same {r['scenario']} scenario" if r.get("scenario") else "")
+            + ", its sensors and actions as trained; the notes below describe the training run.",
         )
     lines += ["", "## Notes", ""] + [f"- {n}" for n in notes]
     lines += [

@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training.experiments import policies
 from thermalsoar.training.experiments.engine import available_cores, fan_out, tune_storage
 from thermalsoar.training.experiments.job import RESULT_NAME
 from thermalsoar.training.experiments.policies import run_folder
@@ -53,12 +54,16 @@ class Plan:
     rate: float = math.inf
     #: a named scenario (thermalsoar.envs.scenarios) every job trains and flies in, or None
     scenario: str | None = None
+    #: the plant the policies of an earlier run of this experiment are flown on, untrained
+    #: again (``--fly-on``), and the folder whose ``policies/`` they come from; None: train
+    fly_on: str | None = None
+    policies_from: Path | None = None
     pending: list[dict[str, Any]] = field(default_factory=list)
     finished: list[dict[str, Any]] = field(default_factory=list)
 
     def train_estimate_s(self) -> float:
         """Expected wall-clock training time of one job."""
-        if not self.experiment.trains:
+        if not self.experiment.trains or self.fly_on is not None:
             return 0.0
         if self.sim_s is None:
             return float(self.budget_s)
@@ -70,7 +75,8 @@ class Plan:
             return 0.0
         episode_s = 200.0
         train = self.train_estimate_s()
-        step_s = EVAL_S_PER_STEP + (JSBSIM_S_PER_STEP if self.plant == "jsbsim" else 0.0)
+        flown = self.fly_on or self.plant
+        step_s = EVAL_S_PER_STEP + (JSBSIM_S_PER_STEP if flown == "jsbsim" else 0.0)
         evaluation = self.episodes * len(self.experiment.winds) * episode_s * step_s
         return math.ceil(len(self.pending) / max(1, workers)) * (train + evaluation + JOB_START_S)
 
@@ -91,6 +97,8 @@ def plan(
     plant: str = "pointmass",
     sim_s: float | None = None,
     scenario: str | None = None,
+    fly_on: str | None = None,
+    policies_from: Path | None = None,
 ) -> Plan:
     """The jobs of ``experiment`` with these settings; configs are validated here, before
     anything starts, so a bad override fails in the first second.
@@ -103,7 +111,13 @@ def plan(
     ``plant="jsbsim"``: an experiment without training evaluates the JSBSim agent of
     :func:`~.registry.jsbsim_model` (or ``model``, which must be a JSBSim one); a training
     experiment trains its variants on JSBSim (:func:`~.registry.on_jsbsim`), or a
-    ConfigError says why it does not."""
+    ConfigError says why it does not.
+
+    ``fly_on``: train nothing; fly each variant's and seed's final policy from
+    ``policies_from/policies/`` (an earlier run of the same experiment, settings and
+    scenario: the folder it wrote, or its committed copy) on that plant, in the same
+    scenario, each job one evaluation; the report then tests the claims on those flights.
+    A missing policy is a ConfigError naming the file and the command that makes it."""
     import json
 
     if seeds < 1:
@@ -125,7 +139,7 @@ def plan(
             )
     chosen = [experiment.variant(v) for v in variants] if variants else list(experiment.variants)
     out = Path(out).resolve()
-    if sim_s is None and budget_s is None:
+    if fly_on is None and sim_s is None and budget_s is None:
         raise ConfigError("give a training budget: --sim-s (simulated seconds) or --budget-s (wall clock)")
     if budget_s is not None and not (budget_s > 0 and math.isfinite(budget_s)):
         raise ConfigError(f"--budget-s must be a positive number of seconds, got {budget_s}")
@@ -136,6 +150,9 @@ def plan(
     p = Plan(experiment, out, seeds if experiment.trains else 1, None if budget_s is None else float(budget_s),
              episodes, plant, None if sim_s is None else float(sim_s), scenario=scenario)
     extra_env = scenario_env(scenario, plant)  # also checks the name
+    fly_env: dict[str, Any] = {}
+    if fly_on is not None:
+        p.fly_on, p.policies_from, fly_env = _flown_policies(experiment, fly_on, policies_from, plant, scenario)
     if experiment.trains and chosen:
         p.rate = reference_rate(variant_dict(experiment, chosen[0], plant, scenario), rate_scale)
     for variant in chosen:
@@ -164,7 +181,22 @@ def plan(
                 },
                 "analysis": experiment.analysis,
             }
-            if experiment.trains:
+            if p.fly_on is not None:
+                policy = p.policies_from / policies.FOLDER / policies.file_name(variant.name, seed)
+                if not policy.is_file():
+                    raise ConfigError(
+                        f"{shown_path(policy)} does not exist: --fly-on flies the policies of a finished run of "
+                        f"'thermalsoar experiment {experiment.name}' with the same settings and --seeds >= {seed + 1} "
+                        f"(--policies-from names its folder)"
+                    )
+                from thermalsoar.training.agent_world import world_options
+
+                # the policy's own world moved to the plant (its glider, sensors and actions kept),
+                # in the scenario's atmosphere there; the variant's evaluation changes on top
+                job.update(model=str(policy.resolve()), budget_s=None, sim_s=None, eval_env=dict(variant.eval_env),
+                           env_options=world_options(str(policy), plant=p.fly_on, overrides=fly_env,
+                                                     say=lambda _: None))
+            elif experiment.trains:
                 job["config"] = job_config(experiment, variant, seed, p.budget_s, rate_scale, plant,
                                            p.sim_s, scenario).to_dict()
             else:
@@ -177,7 +209,8 @@ def plan(
                 if not isinstance(old, dict) or "evaluation" not in old:
                     raise ConfigError(f"{shown_path(run / RESULT_NAME)} is not a complete job result; remove it "
                                       "to run that job again")
-                if experiment.trains and (old.get("sim_s"), old.get("budget_s")) != (p.sim_s, p.budget_s):
+                if (experiment.trains and p.fly_on is None
+                        and (old.get("sim_s"), old.get("budget_s")) != (p.sim_s, p.budget_s)):
                     raise ConfigError(
                         f"{shown_path(run)} was trained for sim_s={old.get('sim_s')}, budget_s={old.get('budget_s')}, "
                         f"not sim_s={p.sim_s}, budget_s={p.budget_s}: give another --out (or the same budget)"
@@ -186,6 +219,29 @@ def plan(
             else:
                 p.pending.append(job)
     return p
+
+
+def _flown_policies(experiment: Experiment, fly_on: str, policies_from: Path | None, plant: str,
+                    scenario: str | None) -> tuple[str, Path, dict[str, Any]]:
+    """``--fly-on``'s plant, the folder its policies come from, and the scenario's env
+    options on that plant; ConfigErrors name the option."""
+    from thermalsoar.training.experiments.overview import DEFAULT_OUT
+    from thermalsoar.training.experiments.registry import EXPERIMENT_PLANTS, folder_name, scenario_env
+
+    if fly_on not in EXPERIMENT_PLANTS:
+        raise ConfigError(f"--fly-on must be one of {list(EXPERIMENT_PLANTS)}, got {fly_on!r}")
+    if not experiment.trains:
+        raise ConfigError(f"--fly-on flies the policies a training experiment made; {experiment.name} evaluates one "
+                          "agent (use --plant or --model)")
+    if fly_on == plant:
+        raise ConfigError(f"--fly-on {fly_on}: the policies were trained on {plant} already; name another plant")
+    source = Path(policies_from) if policies_from is not None else DEFAULT_OUT / folder_name(
+        experiment.name, plant, scenario)
+    if not (source / policies.FOLDER).is_dir():
+        raise ConfigError(f"--policies-from {shown_path(source)} has no {policies.FOLDER}/ folder: run "
+                          f"'thermalsoar experiment {experiment.name}' with the same settings first, or name its "
+                          "committed folder")
+    return fly_on, source.resolve(), scenario_env(scenario, fly_on)
 
 
 # -- the command lines' shared options -------------------------------------------------------------
@@ -298,6 +354,8 @@ def run(
         "budget_s": p.budget_s,
         "sim_s": p.sim_s,
         "scenario": p.scenario,
+        "fly_on": p.fly_on,
+        "policies_from": None if p.policies_from is None else shown_path(p.policies_from),
         "seeds": p.seeds,
         "episodes": p.episodes,
         "plant": p.plant,

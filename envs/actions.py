@@ -3,7 +3,8 @@
 Each decision step the policy outputs values in [-1, 1]; they are scaled to per-step
 changes (nominal +-15 deg of bank, +-10 deg of AoA) and added to the held commands,
 which are clipped to their limits (nominal +-50 deg, +-30 deg). The same integrator is
-used by the env and by the MAVLink bridge so both command the same attitudes.
+used by the scalar env, the batched env (N gliders at once) and the MAVLink bridge, so
+all command the same attitudes.
 
 Out-of-range action values are clipped to [-1, 1]; non-finite values are rejected with
 ValueError, so a broken policy never turns into a NaN state.
@@ -40,45 +41,86 @@ class ActionLimits:
 
 
 class CommandIntegrator:
-    """Holds the commanded attitude and applies scaled action changes to it."""
+    """Holds the commanded attitude of ``n_envs`` gliders and applies scaled action changes.
 
-    def __init__(self, actions: tuple[str, ...] = ("bank", "alpha"), limits: ActionLimits | None = None) -> None:
+    Written once on arrays (``rad``: bank, AoA and sideslip rows, one column per glider)
+    for the batched env; the scalar env and the MAVLink bridge use ``n_envs=1`` through
+    :meth:`apply` and the ``bank_rad`` / ``alpha_rad`` / ``sideslip_rad`` floats.
+    """
+
+    def __init__(self, actions: tuple[str, ...] = ("bank", "alpha"), limits: ActionLimits | None = None,
+                 n_envs: int = 1) -> None:
         actions = tuple(actions)
         if actions not in ACTION_SETS:
             raise ConfigError(f"actions must be one of {[list(a) for a in ACTION_SETS]}, got {list(actions)}")
+        if isinstance(n_envs, bool) or not isinstance(n_envs, (int, np.integer)) or n_envs < 1:
+            raise ConfigError(f"n_envs must be an integer >= 1, got {n_envs!r}")
         self.actions = actions
         self.limits = limits if limits is not None else ActionLimits()
         lim = self.limits
         steps = {"bank": lim.bank_step_rad, "alpha": lim.alpha_step_rad, "sideslip": lim.sideslip_step_rad}
         self._steps = np.array([steps[a] for a in actions])
+        self._limits = np.array([lim.bank_limit_rad, lim.alpha_limit_rad, lim.sideslip_limit_rad])
         self.action_space = spaces.Box(-1.0, 1.0, shape=(len(actions),), dtype=np.float32)
-        self.bank_rad = 0.0
-        self.alpha_rad = 0.0
-        self.sideslip_rad = 0.0
+        self.n_envs = int(n_envs)
+        #: the held commands, rad: rows bank, AoA, sideslip; one column per glider
+        self.rad = np.zeros((3, self.n_envs))
 
-    def reset(self, bank_rad: float, alpha_rad: float, sideslip_rad: float = 0.0) -> None:
-        lim = self.limits
-        self.bank_rad = float(np.clip(bank_rad, -lim.bank_limit_rad, lim.bank_limit_rad))
-        self.alpha_rad = float(np.clip(alpha_rad, -lim.alpha_limit_rad, lim.alpha_limit_rad))
-        self.sideslip_rad = float(np.clip(sideslip_rad, -lim.sideslip_limit_rad, lim.sideslip_limit_rad))
+    def reset(self, bank_rad: float | np.ndarray, alpha_rad: float | np.ndarray,
+              sideslip_rad: float | np.ndarray = 0.0, rows: np.ndarray | None = None) -> None:
+        """Start the commands of gliders ``rows`` (default all) at an attitude, clipped to the limits."""
+        sel = slice(None) if rows is None else rows
+        for j, value in enumerate((bank_rad, alpha_rad, sideslip_rad)):
+            self.rad[j, sel] = np.clip(value, -self._limits[j], self._limits[j])
+
+    def apply_batch(self, actions: np.ndarray) -> np.ndarray:
+        """Add one action per glider (shape (n_envs, len(actions)); (n_envs,) for one action)
+        to the commands; returns ``rad``. Malformed or non-finite actions raise ValueError
+        naming the gliders, and change nothing."""
+        a = self.check_batch(actions)
+        delta = np.clip(a, -1.0, 1.0) * self._steps
+        for j in range(delta.shape[1]):
+            self.rad[j] = np.clip(self.rad[j] + delta[:, j], -self._limits[j], self._limits[j])
+        return self.rad
+
+    def check_batch(self, actions: np.ndarray) -> np.ndarray:
+        """``actions`` as an (n_envs, len(actions)) float array, or ValueError."""
+        a = np.asarray(actions, dtype=float)
+        n, m = self.n_envs, len(self.actions)
+        if m == 1 and a.shape == (n,):
+            a = a.reshape(n, 1)
+        if a.shape != (n, m):
+            raise ValueError(f"actions must have shape ({n}, {m}) for {list(self.actions)}, got {a.shape}")
+        finite = np.isfinite(a).all(axis=1)
+        if not finite.all():
+            raise ValueError(f"actions must be finite; env(s) {np.flatnonzero(~finite)[:10].tolist()} are not")
+        return a
 
     def apply(self, action: np.ndarray | list[float]) -> tuple[float, float, float]:
-        """Add one action to the commands; returns (bank, alpha, sideslip) in rad."""
+        """One glider's action (``n_envs=1``) added to its commands; returns (bank, alpha, sideslip) in rad."""
         a = np.asarray(action, dtype=float).reshape(-1)
         if a.shape != (len(self.actions),):
             raise ValueError(f"action must have shape ({len(self.actions)},) for {list(self.actions)}, got {a.shape}")
         if not np.all(np.isfinite(a)):
             raise ValueError(f"action must be finite, got {a.tolist()}")
-        delta = np.clip(a, -1.0, 1.0) * self._steps
-        lim = self.limits
-        b = self.bank_rad + delta[0]
-        self.bank_rad = -lim.bank_limit_rad if b < -lim.bank_limit_rad else min(b, lim.bank_limit_rad)
-        if len(delta) > 1:
-            al = self.alpha_rad + delta[1]
-            self.alpha_rad = -lim.alpha_limit_rad if al < -lim.alpha_limit_rad else min(al, lim.alpha_limit_rad)
-        if len(delta) > 2:
-            be = self.sideslip_rad + delta[2]
-            self.sideslip_rad = (
-                -lim.sideslip_limit_rad if be < -lim.sideslip_limit_rad else min(be, lim.sideslip_limit_rad)
-            )
+        if self.n_envs != 1:
+            raise ValueError(f"apply() takes one glider's action; {self.n_envs} gliders: use apply_batch()")
+        self.apply_batch(a.reshape(1, -1))
         return self.bank_rad, self.alpha_rad, self.sideslip_rad
+
+    def _one(self, j: int) -> float:
+        if self.n_envs != 1:
+            raise ValueError(f"the commands of {self.n_envs} gliders are arrays: read rad[{j}]")
+        return float(self.rad[j, 0])
+
+    @property
+    def bank_rad(self) -> float:
+        return self._one(0)
+
+    @property
+    def alpha_rad(self) -> float:
+        return self._one(1)
+
+    @property
+    def sideslip_rad(self) -> float:
+        return self._one(2)

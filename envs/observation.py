@@ -12,10 +12,10 @@ The scaling ranges are fixed (not taken from the run's limits) so that a policy 
 meaning the same thing when a curriculum widens the wind range or an evaluation uses
 other limits.
 
-The batched env (:mod:`thermalsoar.envs.vec_env`) builds the frames of N gliders at
-once with the array twins here (:func:`theta_rad_array`,
-:meth:`ObservationBuilder.physical_array`, :meth:`ObservationBuilder.scale`), which
-compute element by element what the scalar calls compute, so both envs see the same
+Written once on arrays (:func:`theta_rad_array`, :meth:`ObservationBuilder.physical_array`,
+:meth:`ObservationBuilder.scale`): the batched env (:mod:`thermalsoar.envs.vec_env`) builds
+the frames of N gliders at once with them, and the one-sample calls (:func:`theta_rad`,
+:meth:`ObservationBuilder.physical`) are those with N = 1, so every env sees the same
 numbers.
 """
 
@@ -71,14 +71,11 @@ def theta_rad(heading_rad: float, wind_north_mps: float, wind_east_mps: float, b
 
     0 means flying into the wind, +-pi downwind. For a left turn (negative bank) the
     sign is flipped so that theta increases from headwind to tailwind either way. In
-    calm air the wind direction is undefined and north is used.
+    calm air the wind direction is undefined and north is used. (One sample of
+    :func:`theta_rad_array`, which the envs use.)
     """
-    if wind_north_mps == 0.0 and wind_east_mps == 0.0:
-        wind_course = 0.0
-    else:
-        wind_course = math.atan2(wind_east_mps, wind_north_mps)
-    theta = (heading_rad - wind_course) % (2.0 * math.pi) - math.pi  # headwind -> 0
-    return -theta if bank_rad < 0.0 else theta
+    one = [np.array([float(v)]) for v in (heading_rad, wind_north_mps, wind_east_mps, bank_rad)]
+    return float(theta_rad_array(*one)[0])
 
 
 def theta_rad_array(
@@ -136,26 +133,12 @@ class ObservationBuilder:
         )
 
     def physical(self, s: SensorSample) -> np.ndarray:
-        """The observed variables in SI units, before noise and scaling."""
-        values = []
-        for v in self.variables:
-            if v == "airspeed":
-                values.append(s.airspeed_mps)
-            elif v == "climb":
-                values.append(s.climb_mps)
-            elif v == "bank":
-                values.append(s.bank_rad)
-            elif v == "alpha":
-                values.append(s.alpha_rad)
-            elif v == "theta":
-                values.append(theta_rad(s.heading_rad, s.wind_north_mps, s.wind_east_mps, s.bank_rad))
-            elif v == "wind":
-                values.append(math.hypot(s.wind_north_mps, s.wind_east_mps))
-            elif v == "distance":
-                values.append(s.distance_m)
-            else:
-                values.append(s.wing_updraft_diff_mps)
-        return np.array(values)
+        """The observed variables in SI units, before noise and scaling (one sample of
+        :meth:`physical_array`, so the scalar env, the batched env and the bridge agree)."""
+        one = [np.array([float(v)]) for v in (s.airspeed_mps, s.climb_mps, s.bank_rad, s.alpha_rad, s.heading_rad,
+                                              s.wind_north_mps, s.wind_east_mps, s.distance_m,
+                                              s.wing_updraft_diff_mps)]
+        return self.physical_array(*one)[0]
 
     def physical_array(
         self,

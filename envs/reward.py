@@ -8,9 +8,9 @@
     crash      -crash_penalty, once, when the glider reaches the ground
 
 The terms are returned separately so they can be logged; the reward is their sum.
-Disabled terms are reported as 0.0 so every step's dict has the same keys.
-:func:`reward_term_arrays` is the same for N envs at once (the batched env); element i
-of each array is what :func:`reward_terms` gives for env i.
+Disabled terms are reported as 0.0 so every step's dict has the same keys. Written once
+for N envs (:func:`reward_term_arrays`): the batched env's arrays, and the scalar env's
+terms as N = 1.
 """
 
 from __future__ import annotations
@@ -22,28 +22,6 @@ import numpy as np
 from thermalsoar.envs.config import REWARD_TERMS, EnvConfig
 
 
-def reward_terms(
-    config: EnvConfig,
-    climb_mps: float,
-    distance_m: float,
-    unstable: bool,
-    crashed: bool,
-    seconds_left: float,
-) -> dict[str, float]:
-    """The enabled reward terms of one step, keyed by name."""
-    enabled = config.reward_terms
-    terms = dict.fromkeys(REWARD_TERMS, 0.0)
-    if "climb" in enabled:
-        terms["climb"] = climb_mps
-    if "center" in enabled:
-        terms["center"] = -distance_m / config.center_scale_m
-    if unstable and "stability" in enabled:
-        terms["stability"] = -config.stability_penalty_per_s * max(seconds_left, 0.0)
-    if crashed and "crash" in enabled:
-        terms["crash"] = -config.crash_penalty
-    return terms
-
-
 def reward_term_arrays(
     config: EnvConfig,
     climb_mps: np.ndarray,
@@ -52,7 +30,8 @@ def reward_term_arrays(
     crashed: np.ndarray,
     seconds_left: np.ndarray,
 ) -> dict[str, np.ndarray]:
-    """:func:`reward_terms` of n envs: arrays of shape (n,) in, one array per term out."""
+    """The enabled reward terms of n envs' step, keyed by name: arrays of shape (n,) in,
+    one array per term out (the disabled ones zeros)."""
     enabled = config.reward_terms
     zero = np.zeros(np.shape(climb_mps))
     terms = dict.fromkeys(REWARD_TERMS, zero)
@@ -69,8 +48,8 @@ def reward_term_arrays(
 
 
 def total_reward(terms: dict[str, np.ndarray]) -> np.ndarray:
-    """The reward: the terms summed in :data:`REWARD_TERMS` order, as the scalar env's
-    ``sum(terms.values())`` adds them (floating-point sums depend on the order)."""
+    """The reward: the terms summed in :data:`REWARD_TERMS` order (floating-point sums
+    depend on the order, so every env adds them so)."""
     total: float | np.ndarray = 0.0
     for name in REWARD_TERMS:
         total = total + terms[name]

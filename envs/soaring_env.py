@@ -78,34 +78,21 @@ from thermalsoar.envs.errors import ConfigError, PlantDivergedError
 from thermalsoar.envs.metrics import efficiency_bounds, summarize_episode
 from thermalsoar.envs.observation import ObservationBuilder, SensorSample
 from thermalsoar.envs.plant import Plant, PlantState
-from thermalsoar.envs.reward import reward_terms
+from thermalsoar.envs.reward import reward_term_arrays, total_reward
 from thermalsoar.envs.starts import sample_start
+from thermalsoar.envs.task import (
+    CRASH,
+    TERMINATIONS,
+    UNSTABLE_CODES,
+    ending_codes,
+    observed_speed_and_course,
+)
 
 #: info entries an aircraft measures itself (see "Info" above); the rest is simulation truth
 SENSOR_INFO_KEYS = ("time_s", "position_ned_m", "ground_velocity_ned_mps", "height_m", "airspeed_mps", "climb_mps",
                     "bank_rad", "alpha_rad", "heading_rad", "wind_estimate_ne_mps", "commands_rad")
-#: the endings the stability penalty applies to (the paper's P_stab: the flight went out of control)
-UNSTABLE_ENDINGS = ("instability", "movement_error", "diverged")
 #: how often a field's thermals are recorded in the trajectory (for the plots), s
 FIELD_RECORD_EVERY_S = 10.0
-
-
-def observed_speed_and_course(state: Any, observed_velocity: str) -> tuple[Any, Any]:
-    """The speed and course the observation uses, for a PlantState or a BatchState.
-
-    "ground": the paper's V, the ground speed with the climb included, and the course over
-    the ground; "air": the airspeed and the air-relative course (a pitot and a compass).
-    """
-    if observed_velocity == "ground":
-        return np.hypot(state.ground_speed_mps, state.climb_mps), state.ground_course_rad
-    return state.airspeed_mps, state.heading_rad
-
-
-def movement_error(dynamics: str | None, speed_mps: Any, wind_mps: Any) -> Any:
-    """The published simulator's "movement error": in the "paper" formulation an episode
-    ends when the ground speed (the state's V, climb included) falls below the wind speed,
-    where that code's equations stop making sense. Works on floats and on arrays."""
-    return (dynamics == "paper") & (np.asarray(speed_mps) < np.abs(wind_mps))
 
 
 def make_plant(config: EnvConfig) -> Plant:
@@ -184,26 +171,25 @@ class ThermalSoaringEnv(gym.Env):
         bank, alpha, beta = self.commands.apply(action)
         self.plant.set_commands(bank, alpha, beta)
         before = self._state
-        termination = None
+        diverged = False
         try:
             state = self.plant.advance(cfg.decision_s)
         except PlantDivergedError:
-            state, termination = before, "diverged"
+            state, diverged = before, True
         dt = state.time_s - before.time_s
         climb = (state.height_m - before.height_m) / dt if dt > 0 else 0.0
-        if termination is None:
-            if state.ground_contact or state.height_m <= 0.0:
-                termination = "crash"
-            elif state.pitch_loop:
-                termination = "instability"
-            elif movement_error(cfg.dynamics, math.hypot(state.ground_speed_mps, state.climb_mps), self.wind_mps):
-                termination = "movement_error"
-        distance = self._record(state) if termination != "diverged" else self.trajectory["distance_m"][-1]
+        # the task's rules on arrays, as the batched env applies them (envs/task.py, reward.py)
+        code = int(ending_codes(cfg.dynamics, np.array([diverged]), np.array([state.ground_contact]),
+                                np.array([state.height_m]), np.array([state.pitch_loop]),
+                                np.array([state.ground_speed_mps]), np.array([state.climb_mps]),
+                                np.array([self.wind_mps]))[0])
+        termination = TERMINATIONS[code]
+        distance = self._record(state) if not diverged else self.trajectory["distance_m"][-1]
         seconds_left = cfg.episode_s - state.time_s
-        terms = reward_terms(
-            cfg, climb, distance, termination in UNSTABLE_ENDINGS, termination == "crash", seconds_left
-        )
-        reward = sum(terms.values())
+        arrays = reward_term_arrays(cfg, np.array([climb]), np.array([distance]), np.array([code in UNSTABLE_CODES]),
+                                    np.array([code == CRASH]), np.array([seconds_left]))
+        terms = {k: float(v[0]) for k, v in arrays.items()}
+        reward = float(total_reward(arrays)[0])
         self._return += reward
         terminated = termination is not None
         truncated = not terminated and state.time_s >= cfg.episode_s - 1e-6

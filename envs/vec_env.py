@@ -43,14 +43,19 @@ from thermalsoar.envs.metrics import efficiency_bounds, summarize_episodes
 from thermalsoar.envs.observation import ObservationBuilder
 from thermalsoar.envs.pointmass_batch import BatchState, PointMassBatch
 from thermalsoar.envs.reward import reward_term_arrays, total_reward
-from thermalsoar.envs.soaring_env import movement_error, observed_speed_and_course
 from thermalsoar.envs.starts import sample_starts
 from thermalsoar.envs.step_info import Frame, lazy_infos
+from thermalsoar.envs.task import (
+    CRASH,
+    TERMINATIONS,
+    TIME_LIMIT,
+    UNSTABLE_CODES,
+    ending_codes,
+    observed_speed_and_course,
+)
 from thermalsoar.envs.thermal_field import nearest_rows_batch
 
-#: info["termination"] by code (0: the episode goes on)
-TERMINATIONS = (None, "crash", "instability", "diverged", "time_limit", "movement_error")
-_CRASH, _INSTABILITY, _DIVERGED, _TIME_LIMIT, _MOVEMENT = 1, 2, 3, 4, 5
+
 class SubEnv:
     """Env i of a :class:`PointMassVecEnv` as ``get_attr`` / ``set_attr`` / ``env_method``
     see it: the scalar env's curriculum hooks and read-only views of its state."""
@@ -141,10 +146,8 @@ class PointMassVecEnv(VecEnv):
         self.bounds = efficiency_bounds(self.glider, cfg.thermal(), cfg.start_height_m, lim.bank_limit_rad,
                                         lim.alpha_limit_rad)
         self.observer = ObservationBuilder(cfg.observation, cfg.memory, cfg.sensor_noise_std)
-        action_space = CommandIntegrator(cfg.actions, lim).action_space  # validates the action set
-        per_step = {"bank": lim.bank_step_rad, "alpha": lim.alpha_step_rad, "sideslip": lim.sideslip_step_rad}
-        self._steps = np.array([per_step[a] for a in cfg.actions])
-        self._cmd_limits = (lim.bank_limit_rad, lim.alpha_limit_rad, lim.sideslip_limit_rad)
+        self.commands = CommandIntegrator(cfg.actions, lim, n)
+        action_space = self.commands.action_space
         self.batch = PointMassBatch(self.glider, n, cfg.dynamics, cfg.pointmass_step_s, cfg.pointmass_tolerance)
         thermal = cfg.thermal()
         self._n0, self._e0 = thermal.centre_start_ne_m
@@ -159,7 +162,6 @@ class PointMassVecEnv(VecEnv):
         self._atms: list[Atmosphere | None] = [None] * n
         super().__init__(n, self.observer.observation_space, action_space)
         z = np.zeros(n)
-        self._cmd = [z.copy(), z.copy(), z.copy()]
         self._hist = np.zeros((n, cfg.memory + 1, len(cfg.observation)))
         self._returns = z.copy()
         self._wind_mps, self._lean, self._drift_rate = z.copy(), z.copy(), z.copy()
@@ -195,16 +197,7 @@ class PointMassVecEnv(VecEnv):
 
     def step_async(self, actions: np.ndarray) -> None:
         """Check the actions (ValueError if malformed or not finite; nothing changes then)."""
-        a = np.asarray(actions, dtype=float)
-        n, m = self.num_envs, len(self.config.actions)
-        if m == 1 and a.shape == (n,):
-            a = a.reshape(n, 1)
-        if a.shape != (n, m):
-            raise ValueError(f"actions must have shape ({n}, {m}) for {list(self.config.actions)}, got {a.shape}")
-        finite = np.isfinite(a).all(axis=1)
-        if not finite.all():
-            raise ValueError(f"actions must be finite; env(s) {np.flatnonzero(~finite)[:10].tolist()} are not")
-        self._actions = a
+        self._actions = self.commands.check_batch(actions)
 
     def step_wait(self) -> VecEnvStepReturn:
         if not self._started:
@@ -213,12 +206,7 @@ class PointMassVecEnv(VecEnv):
             raise RuntimeError("call step_async() before step_wait()")
         a, self._actions = self._actions, None
         cfg, n = self.config, self.num_envs
-        delta = np.clip(a, -1.0, 1.0) * self._steps
-        cmd = list(self._cmd)
-        for j in range(delta.shape[1]):
-            cmd[j] = np.clip(cmd[j] + delta[:, j], -self._cmd_limits[j], self._cmd_limits[j])
-        self._cmd = cmd
-        self.batch.set_commands(*cmd)
+        self.batch.set_commands(*self.commands.apply_batch(a))
         before = self.batch.state  # advance() returns a new BatchState; this one stays as it is
         s = self.batch.advance(cfg.decision_s)
         diverged = s.diverged
@@ -229,10 +217,8 @@ class PointMassVecEnv(VecEnv):
                               for f in dataclasses.fields(BatchState)})
         dt = s.time_s - before.time_s
         climb = np.divide(s.height_m - before.height_m, dt, out=np.zeros(n), where=dt > 0.0)
-        crash = ~diverged & (s.ground_contact | (s.height_m <= 0.0))
-        instability = ~diverged & ~crash & s.pitch_loop
-        stalled = ~diverged & ~crash & ~instability & movement_error(
-            cfg.dynamics, np.hypot(s.ground_speed_mps, s.climb_mps), self._wind_mps)
+        code = ending_codes(cfg.dynamics, diverged, s.ground_contact, s.height_m, s.pitch_loop, s.ground_speed_mps,
+                            s.climb_mps, self._wind_mps)
         cn, ce, distance = self._centres(s, None)
         if ok is not None:  # a diverged env keeps its last centre and distance, records nothing
             cn = np.where(diverged, self._last_cn, cn)
@@ -241,11 +227,11 @@ class PointMassVecEnv(VecEnv):
         self._last_cn, self._last_ce, self._last_distance = cn, ce, distance
         self.last_state = s
         self._record(s, distance, ok)
-        terms = reward_term_arrays(cfg, climb, distance, instability | stalled | diverged, crash,
+        terms = reward_term_arrays(cfg, climb, distance, np.isin(code, UNSTABLE_CODES), code == CRASH,
                                    cfg.episode_s - s.time_s)
         reward = total_reward(terms)
         self._returns = self._returns + reward
-        terminated = diverged | crash | instability | stalled
+        terminated = code > 0
         truncated = ~terminated & (s.time_s >= cfg.episode_s - 1e-6)
         frames = self._frames(s, ok, distance if ok is None else distance[ok])
         if ok is None:
@@ -259,8 +245,7 @@ class PointMassVecEnv(VecEnv):
         infos: list[dict[str, Any]] = lazy_infos(Frame(self._info_values(s, cn, ce, distance, terms), True), n)
         ended = np.flatnonzero(dones)
         if ended.size:
-            code = np.select([crash, instability, stalled, diverged, truncated],
-                             [_CRASH, _INSTABILITY, _MOVEMENT, _DIVERGED, _TIME_LIMIT])
+            code = np.where(truncated, TIME_LIMIT, code)
             # every ended env met one of the conditions (code > 0): its name is never TERMINATIONS[0], None
             names = cast("list[str]", [TERMINATIONS[c] for c in code[ended].tolist()])
             for i, name, summary in zip(ended.tolist(), names, self._episode_summaries(ended, names)):
@@ -304,9 +289,7 @@ class PointMassVecEnv(VecEnv):
             self._atms[i] = atm
             self._wind_mps[i], self._lean[i], self._drift_rate[i] = atm.mean_wind_mps, atm.lean, atm.drift_rate_mps(0.0)
         self.batch.reset_starts(idx, starts)
-        # CommandIntegrator.reset: the initial attitude clipped to the limits
-        for j, start in enumerate((starts.bank_rad, starts.alpha_rad, np.zeros(len(idx)))):
-            self._cmd[j][indices] = np.clip(start, -self._cmd_limits[j], self._cmd_limits[j])
+        self.commands.reset(starts.bank_rad, starts.alpha_rad, 0.0, indices)
         s = self.batch.state
         cn, ce, distance = self._centres(s, indices)
         self._last_cn[indices], self._last_ce[indices], self._last_distance[indices] = cn, ce, distance
@@ -383,7 +366,7 @@ class PointMassVecEnv(VecEnv):
                      terms: dict[str, np.ndarray] | None) -> np.ndarray:
         """The numbers of every env's info (:meth:`Frame.info`), one column per env."""
         rows = [s.time_s, s.north_m, s.east_m, s.height_m, cn, ce, distance, s.climb_mps, s.airspeed_mps, s.bank_rad,
-                s.alpha_rad, *self._cmd, s.wind_north_mps, s.wind_east_mps, s.wind_down_mps, self._wind_mps,
+                s.alpha_rad, *self.commands.rad, s.wind_north_mps, s.wind_east_mps, s.wind_down_mps, self._wind_mps,
                 s.vel_north_mps, s.vel_east_mps, s.heading_rad]
         if terms is not None:
             rows += [terms[k] for k in REWARD_TERMS]

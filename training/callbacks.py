@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
-from thermalsoar.envs.soaring_env import UNSTABLE_ENDINGS
+from thermalsoar.envs.task import UNSTABLE_ENDINGS
 from thermalsoar.training import json_io
 
 if TYPE_CHECKING:

@@ -369,8 +369,14 @@ def test_fly_on_flies_each_trained_policy_on_the_other_plant_without_training(ti
     with pytest.raises(ConfigError, match="has no policies/ folder"):
         runner.plan(exp, tmp_path / "x", seeds=1, budget_s=None, variants=["vz"], fly_on="jsbsim",
                     policies_from=tmp_path)
-    with pytest.raises(ConfigError, match="evaluates one agent"):
+    with pytest.raises(ConfigError, match="flies one agent: give it with --model"):
         runner.plan(EXPERIMENTS["robustness"], tmp_path / "x", fly_on="jsbsim", policies_from=out)
+    # an experiment that flies one agent flies it on the other plant, in its own world there
+    onnx = out / "policies" / "vz-s0.onnx"
+    robust = runner.plan(EXPERIMENTS["robustness"], tmp_path / "r", episodes=1, model=str(onnx), fly_on="jsbsim",
+                         scenario="windy-plume")
+    assert robust.pending and all(j["env_options"]["plant"] == "jsbsim" and j["model"] == str(onnx.resolve())
+                                  and j["env_options"]["thermal_drift"] == "mountain" for j in robust.pending)
     assert cli.main(["experiment", "rewards", "--policies-from", str(out)]) == 2
     assert "give --fly-on too" in capsys.readouterr().err
 

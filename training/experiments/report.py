@@ -290,8 +290,10 @@ def readme(results: dict[str, Any], figures: list[Path], out: Path | None = None
     exp = r["experiment"]
     jsbsim = r.get("plant") == "jsbsim"
     scenario, fly_on = r.get("scenario"), r.get("fly_on")
-    flags = (f"--fly-on {fly_on} --policies-from {r.get('policies_from')}" if fly_on
-             else budget_flags(r))
+    flags = budget_flags(r)
+    if fly_on:
+        flags = f"--fly-on {fly_on}" + (f" --policies-from {r['policies_from']}" if r.get("policies_from")
+                                        else f" --model {r.get('model')}")
     lines = [
         f"# Experiment `{exp}`: {r['title']} (paper: {r['figure']})",
         "",
@@ -308,7 +310,7 @@ def readme(results: dict[str, Any], figures: list[Path], out: Path | None = None
     trains = any(v["training"] for v in r["variants"])
     if trains:
         lines.append(f"Each variant: {r['seeds']} seed(s), {budget_text(r)} of training each; ")
-    elif fly_on:
+    elif fly_on and r.get("policies_from"):
         lines.append(f"Each variant: the final policies of its {r['seeds']} seed(s) from `{r.get('policies_from')}` "
                      f"(trained on the {r.get('plant') or 'pointmass'} plant"
                      + (f" in the {scenario} scenario" if scenario else "")
@@ -390,7 +392,7 @@ def readme(results: dict[str, Any], figures: list[Path], out: Path | None = None
         notes.insert(
             0,
             f"Run with --fly-on {r['fly_on']}: nothing was trained here; every number is a flight of a policy "
-            f"trained in `{r.get('policies_from')}` on the {r['fly_on']} plant"
+            f"trained in `{r.get('policies_from') or r.get('model')}` on the {r['fly_on']} plant"
             + (f" in the same {r['scenario']} scenario" if r.get("scenario") else "")
             + ", its sensors and actions as trained; the notes below describe the training run.",
         )

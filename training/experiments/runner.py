@@ -181,7 +181,7 @@ def plan(
                 },
                 "analysis": experiment.analysis,
             }
-            if p.fly_on is not None:
+            if p.fly_on is not None and p.policies_from is not None:
                 policy = p.policies_from / policies.FOLDER / policies.file_name(variant.name, seed)
                 if not policy.is_file():
                     raise ConfigError(
@@ -201,6 +201,12 @@ def plan(
                                            p.sim_s, scenario).to_dict()
             else:
                 job["model"] = str(Path(model or experiment.model).resolve())
+                if p.fly_on is not None:  # the one agent flown on the other plant, in its own world there
+                    from thermalsoar.training.agent_world import world_options
+
+                    job.update(eval_env=dict(variant.eval_env),
+                               env_options=world_options(job["model"], plant=p.fly_on, overrides=fly_env,
+                                                         say=lambda _: None))
             if (run / RESULT_NAME).is_file():
                 try:
                     old = json.loads((run / RESULT_NAME).read_text())
@@ -222,19 +228,22 @@ def plan(
 
 
 def _flown_policies(experiment: Experiment, fly_on: str, policies_from: Path | None, plant: str,
-                    scenario: str | None) -> tuple[str, Path, dict[str, Any]]:
-    """``--fly-on``'s plant, the folder its policies come from, and the scenario's env
-    options on that plant; ConfigErrors name the option."""
+                    scenario: str | None) -> tuple[str, Path | None, dict[str, Any]]:
+    """``--fly-on``'s plant, the folder its policies come from (None for an experiment
+    that flies one agent, its ``--model``), and the scenario's env options on that plant;
+    ConfigErrors name the option."""
     from thermalsoar.training.experiments.overview import DEFAULT_OUT
     from thermalsoar.training.experiments.registry import EXPERIMENT_PLANTS, folder_name, scenario_env
 
     if fly_on not in EXPERIMENT_PLANTS:
         raise ConfigError(f"--fly-on must be one of {list(EXPERIMENT_PLANTS)}, got {fly_on!r}")
-    if not experiment.trains:
-        raise ConfigError(f"--fly-on flies the policies a training experiment made; {experiment.name} evaluates one "
-                          "agent (use --plant or --model)")
     if fly_on == plant:
         raise ConfigError(f"--fly-on {fly_on}: the policies were trained on {plant} already; name another plant")
+    if not experiment.trains:  # its one agent (--model) flown on the plant
+        if policies_from is not None:
+            raise ConfigError(f"--policies-from names a training experiment's policies; {experiment.name} flies one "
+                              "agent: give it with --model")
+        return fly_on, None, scenario_env(scenario, fly_on)
     source = Path(policies_from) if policies_from is not None else DEFAULT_OUT / folder_name(
         experiment.name, plant, scenario)
     if not (source / policies.FOLDER).is_dir():

@@ -86,3 +86,36 @@ def test_wind_profiles_scale_the_reference_wind(profile: str, profile_id: float)
     assert fdm["thermal/wind-profile-norm"] == pytest.approx(u_mps / WIND_MPS, rel=1e-9)
     assert fdm["atmosphere/wind-north-fps"] == pytest.approx(u_mps * FT_PER_M, rel=1e-9)
     assert math.isfinite(fdm["thermal/updraft-mps"])
+
+
+@pytest.mark.parametrize("wind_mps", [0.0, 4.0])
+def test_the_windy_plume_leans_and_shears_alike_in_python_and_the_xml(wind_mps: float) -> None:
+    """The windy-plume scenario (envs/scenarios.py) as the JSBSim plant writes it to
+    thermal.xml: the core's position at the glider's height, the sheared wind and the
+    updraft there are the Python atmosphere's."""
+    from thermalsoar.envs.config import EnvConfig
+    from thermalsoar.envs.jsbsim_thermal import WIND_PROFILE_IDS, xml_drift
+    from thermalsoar.envs.scenarios import scenario_options
+
+    cfg = EnvConfig(**scenario_options("windy-plume")).thermal()
+    atm = Atmosphere(cfg, wind_mps)
+    factor, speed = xml_drift(cfg)
+    fdm = fly_reset00(10.0, {
+        "thermal/wind-speed-mps": wind_mps, "thermal/lean-m_per_m": atm.lean,
+        "thermal/drift-wind-factor-norm": factor, "thermal/drift-speed-mps": speed,
+        "thermal/wind-profile-id": float(WIND_PROFILE_IDS[cfg.wind_profile]),
+        "thermal/wind-ref-height-m": cfg.wind_ref_height_m,
+        "thermal/wind-profile-exponent-norm": cfg.wind_profile_exponent,
+        "thermal/w-star-mps": cfg.w_star_mps, "thermal/z-star-m": cfg.z_star_m,
+    })
+    t, h = fdm["simulation/sim-time-sec"], fdm["thermal/height-m"]
+    north, east = fdm["thermal/north-m"], fdm["thermal/east-m"]
+    centre_n, centre_e = atm.centre_ne_m(h, t)
+    assert fdm["thermal/centre-north-now-m"] == pytest.approx(centre_n, abs=1e-6)
+    assert centre_e == 0.0 and centre_n == pytest.approx(wind_mps / (0.4576 * cfg.w_star_mps) * h, rel=1e-3)
+    wind = atm.wind_ned_mps(north, east, h, t)
+    assert fdm["atmosphere/wind-north-fps"] == pytest.approx(wind[0] * FT_PER_M, rel=1e-9, abs=1e-12)
+    assert wind[0] == pytest.approx(wind_mps * (h / 500.0) ** (1.0 / 7.0), rel=1e-9)  # the power-law shear
+    if wind_mps == 0.0:  # reset00's glider is in the sinking ring; at u = 4 the core leaned 870 m away
+        assert abs(wind[2]) > 0.05
+    assert fdm["thermal/updraft-mps"] == pytest.approx(-wind[2], abs=0.02)

@@ -28,7 +28,7 @@ from thermalsoar.envs.atmosphere import DRIFT_CODES, Atmosphere, ThermalConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.plant import InitialCondition, PlantState
 from thermalsoar.envs.starts import Starts
-from thermalsoar.envs.thermal_field import N_COLS
+from thermalsoar.envs.thermal_field import N_COLS, nearest_rows_batch
 
 TWO_PI = 2.0 * math.pi
 _PLANT_FIELDS = tuple(f.name for f in dataclasses.fields(PlantState))
@@ -254,6 +254,16 @@ class PointMassBatch:
         self._fld[i, :m] = rows
         self._nfld[i] = m
         self._fld_until[i] = until
+
+    def nearest_field_thermals(self, rows: np.ndarray | slice, drift_m: np.ndarray, time_s: np.ndarray,
+                               north_m: np.ndarray, east_m: np.ndarray, height_m: np.ndarray) -> np.ndarray:
+        """(north, east, distance) of the nearest living thermal of each glider of ``rows``
+        in a field, from the thermal rows the batch holds for its kernels; positions
+        relative to the field's origin (thermal_field.nearest_rows_batch). Shape (len, 3)."""
+        out = np.empty((len(north_m), 3))
+        nearest_rows_batch(self._fld[rows], self._nfld[rows], self._field_size, drift_m, time_s, north_m, east_m,
+                           height_m, out)
+        return out
 
     def advance(self, duration_s: float) -> BatchState:
         """Fly every glider for ``duration_s`` seconds (each stops early at ground

@@ -53,7 +53,6 @@ from thermalsoar.envs.task import (
     ending_codes,
     observed_speed_and_course,
 )
-from thermalsoar.envs.thermal_field import nearest_rows_batch
 
 
 class SubEnv:
@@ -314,10 +313,8 @@ class PointMassVecEnv(VecEnv):
         else:
             drift = self._drift_rate[sel] * time_s
         if self._field:
-            b = self.batch
-            out = np.empty((len(north_m), 3))
-            nearest_rows_batch(b._fld[sel], b._nfld[sel], b._field_size, drift, time_s, north_m - self._n0,
-                               east_m - self._e0, height_m, out)
+            out = self.batch.nearest_field_thermals(sel, drift, time_s, north_m - self._n0, east_m - self._e0,
+                                                    height_m)
             return out[:, 0] + self._n0, out[:, 1] + self._e0, out[:, 2]
         cn = self._n0 + drift + self._lean[sel] * height_m
         return cn, np.full(cn.shape, self._e0), np.hypot(north_m - cn, east_m - self._e0)

@@ -391,10 +391,11 @@ def readme(results: dict[str, Any], figures: list[Path], out: Path | None = None
     if r.get("fly_on"):
         notes.insert(
             0,
-            f"Run with --fly-on {r['fly_on']}: nothing was trained here; every number is a flight of a policy "
-            f"trained in `{r.get('policies_from') or r.get('model')}` on the {r['fly_on']} plant"
-            + (f" in the same {r['scenario']} scenario" if r.get("scenario") else "")
-            + ", its sensors and actions as trained; the notes below describe the training run.",
+            f"Run with --fly-on {r['fly_on']}: nothing was trained here; every number is a flight on the "
+            f"{r['fly_on']} plant" + (f", in the same {r['scenario']} scenario," if r.get("scenario") else "")
+            + f" of a policy trained on the {r.get('plant') or 'pointmass'} plant "
+            f"(`{r.get('policies_from') or r.get('model')}`), with its sensors and actions as trained; the notes "
+            "below describe the training run.",
         )
     lines += ["", "## Notes", ""] + [f"- {n}" for n in notes]
     lines += [

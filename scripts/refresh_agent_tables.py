@@ -35,14 +35,11 @@ def _stamp(text: str, when: str) -> str:
     """``text`` with its measuring version line (after the title) written or replaced."""
     line = (f"{STAMP}{version('thermalsoar')} ({when}) by `scripts/refresh_agent_tables.py`: an episode that "
             "ends early scores as the aircraft lost (its start height lost over the episode)._")
-    lines = text.split("\n")
-    lines = [x for x in lines if not x.startswith(STAMP)]
-    at = 1 if lines and lines[0].startswith("# ") else 0
-    lines[at:at] = ["", line] if at else [line]
-    # one blank line after the stamp, whatever was there
-    while len(lines) > at + 2 and not lines[at + 2].strip() and len(lines) > at + 3 and not lines[at + 3].strip():
-        del lines[at + 2]
-    return "\n".join(lines)
+    body = [x for x in text.split("\n") if not x.startswith(STAMP)]
+    head, rest = (body[:1], body[1:]) if body and body[0].startswith("# ") else ([], body)
+    while rest and not rest[0].strip():
+        rest.pop(0)
+    return "\n".join([*head, *([""] if head else []), line, "", *rest])
 
 
 def refresh(agent: Path, skip_plants: set[str], workers: int, dry_run: bool) -> list[str]:

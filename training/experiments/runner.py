@@ -152,6 +152,7 @@ def plan(
     extra_env = scenario_env(scenario, plant)  # also checks the name
     fly_env: dict[str, Any] = {}
     if fly_on is not None:
+        from thermalsoar.training.agent_world import world_options
         p.fly_on, p.policies_from, fly_env = _flown_policies(experiment, fly_on, policies_from, plant, scenario)
     if experiment.trains and chosen:
         p.rate = reference_rate(variant_dict(experiment, chosen[0], plant, scenario), rate_scale)
@@ -189,8 +190,6 @@ def plan(
                         f"'thermalsoar experiment {experiment.name}' with the same settings and --seeds >= {seed + 1} "
                         f"(--policies-from names its folder)"
                     )
-                from thermalsoar.training.agent_world import world_options
-
                 # the policy's own world moved to the plant (its glider, sensors and actions kept),
                 # in the scenario's atmosphere there; the variant's evaluation changes on top
                 job.update(model=str(policy.resolve()), budget_s=None, sim_s=None, eval_env=dict(variant.eval_env),
@@ -202,8 +201,6 @@ def plan(
             else:
                 job["model"] = str(Path(model or experiment.model).resolve())
                 if p.fly_on is not None:  # the one agent flown on the other plant, in its own world there
-                    from thermalsoar.training.agent_world import world_options
-
                     job.update(eval_env=dict(variant.eval_env),
                                env_options=world_options(job["model"], plant=p.fly_on, overrides=fly_env,
                                                          say=lambda _: None))

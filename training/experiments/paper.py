@@ -201,6 +201,9 @@ ACTIONS = Experiment(
     ),
     winds=ALL_WINDS,
     base=paper_base,
+    # the nominal variant (bank + AoA) is state-u's nominal agent, measured converged at 4e6 s
+    # (version 0.2.1, 5 seeds: -0.005 +- 0.011 in eta at u = 3 over the last fifth)
+    sim_s=4e6,
     figures=("eta_vs_wind", "learning_curves"),
     claims=(
         Claim(

@@ -121,6 +121,8 @@ def main() -> int:
     own, others, search = evaluation_options(args.dest / "config.yaml")
     own_cfg = EnvConfig().replace(**own)
     plant = own["plant"]
+    monitor = load_config(args.dest / "config.yaml").monitor
+    monitor_u = monitor.wind_mps if monitor is not None else 3.0
     default_start = EnvConfig().start_distance_m
 
     def run(source: dict[str, Any], options: dict[str, Any], episodes: int, folder: str,
@@ -166,7 +168,7 @@ def main() -> int:
         f"# Shipped agent: {summary['name']} ({summary['algorithm'].upper()}, {plant} plant{formulation})", "",
         f"Trained for {summary['simulated_s']:.3g} simulated seconds in {summary['wall_min']:.0f} minutes of "
         "wall-clock time on a 2-core CPU machine (config: `config.yaml`; learning curve: "
-        "`learning_curve.csv`/`.png`, seeded deterministic evaluation at u = 3 m/s during training, "
+        f"`learning_curve.csv`/`.png`, seeded deterministic evaluation at u = {monitor_u:g} m/s during training, "
         f"against simulated seconds and wall-clock time). Shipped policy: {which}.", "",
         f"{start_text}, 500 m up, 15 m/s {speed}; 200 s each; deterministic policy; seeds from (base seed, u, "
         "episode), so every table row below flies the same starts as the agent's own row.", "",

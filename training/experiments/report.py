@@ -255,6 +255,16 @@ def _folder(r: dict[str, Any]) -> str:
     return folder_name(r["experiment"], r.get("plant") or "pointmass", r.get("scenario"), r.get("fly_on"))
 
 
+def _other_agent(results: dict[str, Any]) -> bool:
+    """Whether an evaluation-only run flew another agent than its experiment's default."""
+    from thermalsoar.training.experiments.registry import experiments
+
+    known = experiments().get(results.get("experiment"))
+    default = getattr(known, "model", None)
+    model = results.get("model")
+    return bool(model and default) and Path(str(model)).resolve() != Path(str(default)).resolve()
+
+
 def _variants_flag(results: dict[str, Any]) -> str:
     """``--variants`` naming the variants run, when they are not all of the experiment's."""
     from thermalsoar.training.experiments.registry import experiments
@@ -374,6 +384,9 @@ def readme(results: dict[str, Any], figures: list[Path], out: Path | None = None
     if figures:
         lines += ["", "## Figures", ""] + [f"![{p.stem}]({p.name})" for p in figures]
     notes = list(r["notes"])
+    if not trains and r.get("plant") != "jsbsim" and _other_agent(r):
+        notes.insert(0, f"The agent evaluated here is `{r.get('model')}` (`--model`), not the experiment's default; "
+                        "where the notes below name an agent, they describe the default run.")
     if r.get("plant") == "jsbsim" and trains:
         notes.insert(
             0,

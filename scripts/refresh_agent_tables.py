@@ -47,6 +47,7 @@ def refresh(agent: Path, skip_plants: set[str], workers: int, dry_run: bool) -> 
     readme = agent / "README.md"
     exe = shutil.which("thermalsoar") or sys.exit("thermalsoar is not on PATH: run scripts/setup.sh first")
     planned: list[str] = []
+    ran: list[str] = []
 
     def run(section: Section) -> dict[str, Any]:
         args = retarget(section.command, agent.as_posix())
@@ -63,6 +64,7 @@ def refresh(agent: Path, skip_plants: set[str], workers: int, dry_run: bool) -> 
         start = time.monotonic()
         print(f"[{agent.name}] {section.title}: thermalsoar {' '.join(args)}", flush=True)
         subprocess.run([exe, *args], check=True, stdout=subprocess.DEVNULL)
+        ran.append(section.title)
         print(f"[{agent.name}]   done in {time.monotonic() - start:.0f} s", flush=True)
         return json.loads((out / "evaluation.json").read_text())
 
@@ -72,7 +74,7 @@ def refresh(agent: Path, skip_plants: set[str], workers: int, dry_run: bool) -> 
     text, changes = refresh_readme(readme.read_text(), run, block)
     if dry_run:
         return planned
-    if any(not p.startswith("skip: ") for p in planned) or not planned:
+    if ran:  # something was measured now
         text = _stamp(text, time.strftime("%Y-%m-%d"))
     readme.write_text(text)
     return planned + changes

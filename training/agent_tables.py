@@ -132,8 +132,9 @@ def refresh_readme(text: str, run: Callable[[Section], dict[str, Any]],
         else:
             new = ["```", *block(result).rstrip("\n").split("\n"), "```"] if block is not None else lines[start:end]
         if new != lines[start:end]:
-            changes.append(f"{s.title}: {sum(a != b for a, b in zip(new, lines[start:end], strict=False))} "
-                           f"of {len(new)} line(s) changed")
+            old = lines[start:end]
+            differ = sum(a != b for a, b in zip(new, old, strict=False)) + abs(len(new) - len(old))
+            changes.append(f"{s.title}: {differ} of {len(new)} line(s) changed")
         lines[start:end] = new
         reproduce = lines[s.reproduce_line]
         if _BOUNDS.match(reproduce) and "bounds" in result:

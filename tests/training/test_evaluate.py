@@ -79,7 +79,8 @@ def _shipped(name: str) -> tuple[dict, dict]:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["pointmass_paper", "pointmass_air", "jsbsim_vulture", "plume_vulture"])
+@pytest.mark.parametrize("name", ["pointmass_paper", "pointmass_air", "jsbsim_vulture", "plume_vulture",
+                                  "plume_jsbsim"])
 def test_shipped_agent_climbs_at_3_mps_on_its_own_plant(name):
     """The issue's acceptance test: 10 seeded episodes at u = 3 m/s on the agent's own plant
     and start distance, deterministic policy: every episode flies its 200 s, the mean climb
@@ -92,10 +93,11 @@ def test_shipped_agent_climbs_at_3_mps_on_its_own_plant(name):
     assert row["climb_mean_mps"] > circler["climb_mean_mps"] + 0.2
 
 
-@pytest.mark.parametrize("name", ["pointmass_paper", "pointmass_air", "plume_vulture"])
+@pytest.mark.parametrize("name", ["pointmass_paper", "pointmass_air", "plume_vulture",
+                                  pytest.param("plume_jsbsim", marks=pytest.mark.slow)])
 def test_untrained_policy_does_not_climb_on_the_shipped_protocol(tmp_path, name):
     """The climbing test above discriminates: the same episodes flown by a freshly
-    initialised policy of the point-mass agent's kind sink on average."""
+    initialised policy of the agent's kind (on JSBSim for plume_jsbsim) sink on average."""
     from stable_baselines3 import PPO
 
     from thermalsoar.training.train import make_soaring_env

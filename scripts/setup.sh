@@ -21,7 +21,9 @@ want=$(cat pyproject.toml scripts/setup.sh | sha256sum | cut -d' ' -f1)
 if [ "$(cat "$stamp" 2>/dev/null || true)" != "$want" ]; then
   .venv/bin/python -m pip install --quiet --upgrade pip
   .venv/bin/python -m pip install --quiet "torch==2.13.0"
-  .venv/bin/python -m pip install --quiet -e ".[dev,experiments]"
+  # setuptools warns on every editable install that a folder named like the package may shadow it
+  # (this layout maps the package onto the repository root on purpose): not a fault, so not shown
+  PYTHONWARNINGS="ignore:Editable installation" .venv/bin/python -m pip install --quiet -e ".[dev,experiments]"
   # MAVProxy, the router of the interop test (tests/hil/test_mavproxy.py), without its
   # declared dependencies: they are its GUI modules' (vtk, opencv, wx: about 250 MB),
   # which a daemon router does not load; pymavlink is already here.

@@ -61,6 +61,7 @@ class CommandIntegrator:
         steps = {"bank": lim.bank_step_rad, "alpha": lim.alpha_step_rad, "sideslip": lim.sideslip_step_rad}
         self._steps = np.array([steps[a] for a in actions])
         self._limits = np.array([lim.bank_limit_rad, lim.alpha_limit_rad, lim.sideslip_limit_rad])
+        self._acted_limits = self._limits[: len(actions), None]  # the rows actions change, as a column
         self.action_space = spaces.Box(-1.0, 1.0, shape=(len(actions),), dtype=np.float32)
         self.n_envs = int(n_envs)
         #: the held commands, rad: rows bank, AoA, sideslip; one column per glider
@@ -77,10 +78,13 @@ class CommandIntegrator:
         """Add one action per glider (shape (n_envs, len(actions)); (n_envs,) for one action)
         to the commands; returns ``rad``. Malformed or non-finite actions raise ValueError
         naming the gliders, and change nothing."""
-        a = self.check_batch(actions)
-        delta = np.clip(a, -1.0, 1.0) * self._steps
-        for j in range(delta.shape[1]):
-            self.rad[j] = np.clip(self.rad[j] + delta[:, j], -self._limits[j], self._limits[j])
+        return self._add(self.check_batch(actions))
+
+    def _add(self, a: np.ndarray) -> np.ndarray:
+        """Checked actions (n_envs, len(actions)) scaled and added, each row clipped to its limit."""
+        m, lim = a.shape[1], self._acted_limits
+        delta = np.minimum(np.maximum(a, -1.0), 1.0) * self._steps
+        self.rad[:m] = np.minimum(np.maximum(self.rad[:m] + delta.T, -lim), lim)
         return self.rad
 
     def check_batch(self, actions: np.ndarray) -> np.ndarray:
@@ -105,8 +109,8 @@ class CommandIntegrator:
             raise ValueError(f"action must be finite, got {a.tolist()}")
         if self.n_envs != 1:
             raise ValueError(f"apply() takes one glider's action; {self.n_envs} gliders: use apply_batch()")
-        self.apply_batch(a.reshape(1, -1))
-        return self.bank_rad, self.alpha_rad, self.sideslip_rad
+        bank, alpha, sideslip = self._add(a.reshape(1, -1))[:, 0].tolist()
+        return bank, alpha, sideslip
 
     def _one(self, j: int) -> float:
         if self.n_envs != 1:

@@ -12,11 +12,11 @@ The scaling ranges are fixed (not taken from the run's limits) so that a policy 
 meaning the same thing when a curriculum widens the wind range or an evaluation uses
 other limits.
 
-Written once on arrays (:func:`theta_rad_array`, :meth:`ObservationBuilder.physical_array`,
-:meth:`ObservationBuilder.scale`): the batched env (:mod:`thermalsoar.envs.vec_env`) builds
-the frames of N gliders at once with them, and the one-sample calls (:func:`theta_rad`,
-:meth:`ObservationBuilder.physical`) are those with N = 1, so every env sees the same
-numbers.
+Written once, on floats and arrays alike (:func:`theta_rad`,
+:meth:`ObservationBuilder.physical_array`, :meth:`ObservationBuilder.scale`): the batched env
+(:mod:`thermalsoar.envs.vec_env`) builds the frames of N gliders at once with them, and the
+scalar env and the bridge call the same code with one sample's floats, so every env sees
+the same numbers.
 """
 
 from __future__ import annotations
@@ -28,6 +28,7 @@ import numpy as np
 from gymnasium import spaces
 
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.envs.task import Numeric
 
 #: variable -> (centre, half range) of the linear map to [-1, 1], SI units.
 SCALES: dict[str, tuple[float, float]] = {
@@ -66,26 +67,21 @@ class SensorSample:
     wing_updraft_diff_mps: float = math.nan
 
 
-def theta_rad(heading_rad: float, wind_north_mps: float, wind_east_mps: float, bank_rad: float) -> float:
+def theta_rad(heading_rad: Numeric, wind_north_mps: Numeric, wind_east_mps: Numeric, bank_rad: Numeric) -> Numeric:
     """Angle between the horizontal velocity and the wind, mirrored by turn direction.
 
     0 means flying into the wind, +-pi downwind. For a left turn (negative bank) the
     sign is flipped so that theta increases from headwind to tailwind either way. In
-    calm air the wind direction is undefined and north is used. (One sample of
-    :func:`theta_rad_array`, which the envs use.)
+    calm air the wind direction is undefined and north is used.
+
+    Floats (one glider: the scalar env, the bridge) or arrays that broadcast together
+    (the batched env): the masks are written as arithmetic (a bool times a number) so
+    one expression serves both without numpy's per-call overhead on scalars.
     """
-    one = [np.array([float(v)]) for v in (heading_rad, wind_north_mps, wind_east_mps, bank_rad)]
-    return float(theta_rad_array(*one)[0])
-
-
-def theta_rad_array(
-    heading_rad: np.ndarray, wind_north_mps: np.ndarray, wind_east_mps: np.ndarray, bank_rad: np.ndarray
-) -> np.ndarray:
-    """:func:`theta_rad` of many samples at once (arrays that broadcast together)."""
     calm = (wind_north_mps == 0.0) & (wind_east_mps == 0.0)
-    wind_course = np.where(calm, 0.0, np.arctan2(wind_east_mps, wind_north_mps))
+    wind_course = np.arctan2(wind_east_mps, wind_north_mps) * (1 - calm)  # calm: 0 (arctan2 of +-0 may be pi)
     theta = np.mod(heading_rad - wind_course, 2.0 * math.pi) - math.pi
-    return np.where(bank_rad < 0.0, -theta, theta)
+    return theta * (1 - 2 * (bank_rad < 0.0))
 
 
 class ObservationBuilder:
@@ -133,30 +129,30 @@ class ObservationBuilder:
         )
 
     def physical(self, s: SensorSample) -> np.ndarray:
-        """The observed variables in SI units, before noise and scaling (one sample of
-        :meth:`physical_array`, so the scalar env, the batched env and the bridge agree)."""
-        one = [np.array([float(v)]) for v in (s.airspeed_mps, s.climb_mps, s.bank_rad, s.alpha_rad, s.heading_rad,
-                                              s.wind_north_mps, s.wind_east_mps, s.distance_m,
-                                              s.wing_updraft_diff_mps)]
-        return self.physical_array(*one)[0]
+        """The observed variables of one sample in SI units, before noise and scaling:
+        :meth:`physical_array` on its floats, so the scalar env, the batched env and the
+        bridge agree. Shape (variables,)."""
+        return self.physical_array(s.airspeed_mps, s.climb_mps, s.bank_rad, s.alpha_rad, s.heading_rad,
+                                   s.wind_north_mps, s.wind_east_mps, s.distance_m, s.wing_updraft_diff_mps)
 
     def physical_array(
         self,
-        airspeed_mps: np.ndarray,
-        climb_mps: np.ndarray,
-        bank_rad: np.ndarray,
-        alpha_rad: np.ndarray,
-        heading_rad: np.ndarray,
-        wind_north_mps: np.ndarray,
-        wind_east_mps: np.ndarray,
-        distance_m: np.ndarray | None = None,
-        wing_updraft_diff_mps: np.ndarray | None = None,
+        airspeed_mps: Numeric,
+        climb_mps: Numeric,
+        bank_rad: Numeric,
+        alpha_rad: Numeric,
+        heading_rad: Numeric,
+        wind_north_mps: Numeric,
+        wind_east_mps: Numeric,
+        distance_m: Numeric | None = None,
+        wing_updraft_diff_mps: Numeric | None = None,
     ) -> np.ndarray:
-        """:meth:`physical` of n samples given as arrays of shape (n,): shape (n, variables).
+        """The observed variables of n samples given as arrays of shape (n,): shape
+        (n, variables); of one sample given as floats: shape (variables,).
 
         The privileged inputs are only read when observed (None otherwise is fine).
         """
-        columns: list[np.ndarray | None] = []
+        columns: list[Numeric | None] = []
         for v in self.variables:
             if v == "airspeed":
                 columns.append(airspeed_mps)
@@ -167,14 +163,14 @@ class ObservationBuilder:
             elif v == "alpha":
                 columns.append(alpha_rad)
             elif v == "theta":
-                columns.append(theta_rad_array(heading_rad, wind_north_mps, wind_east_mps, bank_rad))
+                columns.append(theta_rad(heading_rad, wind_north_mps, wind_east_mps, bank_rad))
             elif v == "wind":
                 columns.append(np.hypot(wind_north_mps, wind_east_mps))
             elif v == "distance":
                 columns.append(distance_m)
             else:
                 columns.append(wing_updraft_diff_mps)
-        return np.stack([np.asarray(c, dtype=float) for c in columns], axis=-1)
+        return np.array(columns, dtype=float).T  # (variables,) -> itself; (variables, n) -> (n, variables)
 
     @property
     def has_noise(self) -> bool:

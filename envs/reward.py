@@ -9,48 +9,48 @@
 
 The terms are returned separately so they can be logged; the reward is their sum.
 Disabled terms are reported as 0.0 so every step's dict has the same keys. Written once
-for N envs (:func:`reward_term_arrays`): the batched env's arrays, and the scalar env's
-terms as N = 1.
+(:func:`reward_terms`), on the batched env's arrays and the scalar env's floats alike.
 """
 
 from __future__ import annotations
 
-from typing import cast
-
 import numpy as np
 
 from thermalsoar.envs.config import REWARD_TERMS, EnvConfig
+from thermalsoar.envs.task import Numeric
 
 
-def reward_term_arrays(
+def reward_terms(
     config: EnvConfig,
-    climb_mps: np.ndarray,
-    distance_m: np.ndarray,
-    unstable: np.ndarray,
-    crashed: np.ndarray,
-    seconds_left: np.ndarray,
-) -> dict[str, np.ndarray]:
-    """The enabled reward terms of n envs' step, keyed by name: arrays of shape (n,) in,
-    one array per term out (the disabled ones zeros)."""
+    climb_mps: Numeric,
+    distance_m: Numeric,
+    unstable: Numeric,
+    crashed: Numeric,
+    seconds_left: Numeric,
+) -> dict[str, Numeric]:
+    """The enabled reward terms of a step, keyed by name (the disabled ones zero): for n
+    envs, arrays of shape (n,) in and one array per term out; for one env, floats (and
+    bools) in and floats out. The one-off penalties are written as a bool times a number
+    so that the same expression serves both."""
     enabled = config.reward_terms
-    zero = np.zeros(np.shape(climb_mps))
-    terms = dict.fromkeys(REWARD_TERMS, zero)
+    zero = climb_mps * 0.0 if isinstance(climb_mps, np.ndarray) else 0.0
+    terms: dict[str, Numeric] = dict.fromkeys(REWARD_TERMS, zero)
     if "climb" in enabled:
-        terms["climb"] = np.asarray(climb_mps, dtype=float)
+        terms["climb"] = climb_mps
     if "center" in enabled:
-        terms["center"] = -np.asarray(distance_m, dtype=float) / config.center_scale_m
+        terms["center"] = -distance_m / config.center_scale_m
     if "stability" in enabled:
-        left = np.maximum(seconds_left, 0.0)
-        terms["stability"] = np.where(unstable, -config.stability_penalty_per_s * left, 0.0)
+        left = seconds_left * (seconds_left > 0.0)
+        terms["stability"] = -config.stability_penalty_per_s * left * unstable + 0.0  # + 0.0: no "-0.0" in logs
     if "crash" in enabled:
-        terms["crash"] = np.where(crashed, -config.crash_penalty, 0.0)
+        terms["crash"] = -config.crash_penalty * crashed + 0.0
     return terms
 
 
-def total_reward(terms: dict[str, np.ndarray]) -> np.ndarray:
+def total_reward(terms: dict[str, Numeric]) -> Numeric:
     """The reward: the terms summed in :data:`REWARD_TERMS` order (floating-point sums
     depend on the order, so every env adds them so)."""
-    total: float | np.ndarray = 0.0
+    total: Numeric = 0.0
     for name in REWARD_TERMS:
         total = total + terms[name]
-    return cast(np.ndarray, total)  # REWARD_TERMS is not empty: an array was added
+    return total

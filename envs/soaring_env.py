@@ -78,7 +78,7 @@ from thermalsoar.envs.errors import ConfigError, PlantDivergedError
 from thermalsoar.envs.metrics import efficiency_bounds, summarize_episode
 from thermalsoar.envs.observation import ObservationBuilder, SensorSample
 from thermalsoar.envs.plant import Plant, PlantState
-from thermalsoar.envs.reward import reward_term_arrays, total_reward
+from thermalsoar.envs.reward import reward_terms, total_reward
 from thermalsoar.envs.starts import sample_start
 from thermalsoar.envs.task import (
     CRASH,
@@ -178,18 +178,14 @@ class ThermalSoaringEnv(gym.Env):
             state, diverged = before, True
         dt = state.time_s - before.time_s
         climb = (state.height_m - before.height_m) / dt if dt > 0 else 0.0
-        # the task's rules on arrays, as the batched env applies them (envs/task.py, reward.py)
-        code = int(ending_codes(cfg.dynamics, np.array([diverged]), np.array([state.ground_contact]),
-                                np.array([state.height_m]), np.array([state.pitch_loop]),
-                                np.array([state.ground_speed_mps]), np.array([state.climb_mps]),
-                                np.array([self.wind_mps]))[0])
+        # the task's rules, as the batched env applies them to arrays (envs/task.py, reward.py)
+        code = ending_codes(cfg.dynamics, diverged, state.ground_contact, state.height_m, state.pitch_loop,
+                            state.ground_speed_mps, state.climb_mps, self.wind_mps)
         termination = TERMINATIONS[code]
         distance = self._record(state) if not diverged else self.trajectory["distance_m"][-1]
-        seconds_left = cfg.episode_s - state.time_s
-        arrays = reward_term_arrays(cfg, np.array([climb]), np.array([distance]), np.array([code in UNSTABLE_CODES]),
-                                    np.array([code == CRASH]), np.array([seconds_left]))
-        terms = {k: float(v[0]) for k, v in arrays.items()}
-        reward = float(total_reward(arrays)[0])
+        terms = reward_terms(cfg, climb, distance, code in UNSTABLE_CODES, code == CRASH, cfg.episode_s - state.time_s)
+        terms = {k: float(v) for k, v in terms.items()}
+        reward = float(total_reward(terms))
         self._return += reward
         terminated = termination is not None
         truncated = not terminated and state.time_s >= cfg.episode_s - 1e-6

@@ -3,9 +3,11 @@ and how an episode ends.
 
 The scalar env (:class:`~thermalsoar.envs.soaring_env.ThermalSoaringEnv`) and the batched
 env (:class:`~thermalsoar.envs.vec_env.PointMassVecEnv`) fly the same task; so that they
-cannot drift apart, each rule here takes arrays of shape (n,) and the scalar env calls it
-with n = 1 (as it does :class:`~thermalsoar.envs.actions.CommandIntegrator` for the
-commands and :func:`~thermalsoar.envs.reward.reward_term_arrays` for the reward).
+cannot drift apart, each rule here is one expression that takes either arrays of shape
+(n,) (the batched env) or one glider's floats (the scalar env, which would otherwise pay
+numpy's per-call overhead many times a step), as do
+:class:`~thermalsoar.envs.actions.CommandIntegrator` for the commands and
+:func:`~thermalsoar.envs.reward.reward_terms` for the reward.
 
 Endings, by priority (one per env and step; ``time_limit`` is the env's, after these):
 
@@ -22,6 +24,9 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+
+#: one glider's float, or an array of shape (n,) for n gliders: what the rules here take
+Numeric = float | np.ndarray
 
 #: info["termination"] by code (0: the episode goes on)
 TERMINATIONS = (None, "crash", "instability", "diverged", "time_limit", "movement_error")
@@ -47,25 +52,33 @@ def movement_error(dynamics: str | None, speed_mps: Any, wind_mps: Any) -> Any:
     """The published simulator's "movement error": in the "paper" formulation an episode
     ends when the ground speed (the state's V, climb included) falls below the wind speed,
     where that code's equations stop making sense. Works on floats and on arrays."""
-    return (dynamics == "paper") & (np.asarray(speed_mps) < np.abs(wind_mps))
+    return (dynamics == "paper") & (speed_mps < abs(wind_mps))
+
+
+#: the endings of :func:`ending_codes`, highest priority first
+_PRIORITY = (DIVERGED, CRASH, INSTABILITY, MOVEMENT_ERROR)
 
 
 def ending_codes(
     dynamics: str | None,
-    diverged: np.ndarray,
-    ground_contact: np.ndarray,
-    height_m: np.ndarray,
-    pitch_loop: np.ndarray,
-    ground_speed_mps: np.ndarray,
-    climb_mps: np.ndarray,
-    wind_mps: np.ndarray,
-) -> np.ndarray:
+    diverged: Any,
+    ground_contact: Any,
+    height_m: Any,
+    pitch_loop: Any,
+    ground_speed_mps: Any,
+    climb_mps: Any,
+    wind_mps: Any,
+) -> Any:
     """Each env's ending this step (a code of :data:`TERMINATIONS`, 0: none), by the
-    priority of the module's table. A diverged env's other inputs are not looked at (its
-    state is the one from before the step)."""
-    diverged = np.asarray(diverged, dtype=bool)
-    crash = ~diverged & (np.asarray(ground_contact, dtype=bool) | (np.asarray(height_m) <= 0.0))
-    instability = ~diverged & ~crash & np.asarray(pitch_loop, dtype=bool)
-    stalled = ~diverged & ~crash & ~instability & movement_error(
-        dynamics, np.hypot(ground_speed_mps, climb_mps), wind_mps)
-    return np.select([diverged, crash, instability, stalled], [DIVERGED, CRASH, INSTABILITY, MOVEMENT_ERROR], 0)
+    priority of the module's table: arrays of shape (n,) in, an int array out, or one
+    glider's floats and bools in, an int out. A diverged env's other inputs do not
+    matter (its state is the one from before the step)."""
+    hits = (
+        diverged,
+        ground_contact | (height_m <= 0.0),
+        pitch_loop,
+        movement_error(dynamics, np.hypot(ground_speed_mps, climb_mps), wind_mps),
+    )
+    if isinstance(diverged, np.ndarray):
+        return np.select([np.asarray(h, dtype=bool) for h in hits], _PRIORITY, 0)
+    return next((code for code, hit in zip(_PRIORITY, hits) if hit), 0)

@@ -42,7 +42,7 @@ from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.metrics import efficiency_bounds, summarize_episodes
 from thermalsoar.envs.observation import ObservationBuilder
 from thermalsoar.envs.pointmass_batch import BatchState, PointMassBatch
-from thermalsoar.envs.reward import reward_term_arrays, total_reward
+from thermalsoar.envs.reward import reward_terms, total_reward
 from thermalsoar.envs.starts import sample_starts
 from thermalsoar.envs.step_info import Frame, lazy_infos
 from thermalsoar.envs.task import (
@@ -226,8 +226,8 @@ class PointMassVecEnv(VecEnv):
         self._last_cn, self._last_ce, self._last_distance = cn, ce, distance
         self.last_state = s
         self._record(s, distance, ok)
-        terms = reward_term_arrays(cfg, climb, distance, np.isin(code, UNSTABLE_CODES), code == CRASH,
-                                   cfg.episode_s - s.time_s)
+        terms = reward_terms(cfg, climb, distance, np.isin(code, UNSTABLE_CODES), code == CRASH,
+                             cfg.episode_s - s.time_s)
         reward = total_reward(terms)
         self._returns = self._returns + reward
         terminated = code > 0

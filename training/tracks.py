@@ -35,7 +35,7 @@ import numpy as np
 
 from thermalsoar.envs.aero import G_MPS2
 from thermalsoar.envs.errors import ConfigError
-from thermalsoar.envs.observation import theta_rad_array
+from thermalsoar.envs.observation import theta_rad
 from thermalsoar.envs.units import latlon_to_ne
 
 STEP_S = 1.0
@@ -370,13 +370,13 @@ def _thermals_in(
         air_course = _unwrap_course(an, ae)
         airspeed = np.hypot(an, ae)
         air_rate = np.gradient(air_course, t[sl])
-        theta = theta_rad_array(air_course, wn, we, float(direction))
+        theta = theta_rad(air_course, wn, we, float(direction))
         ok = bool(np.mean(resolved[sl]) >= MIN_RESOLVED_FRACTION)
         airspeed_mps = bank_deg = radius_m = math.nan
         if ok:
             good = resolved[sl]
             bank = np.degrees(np.arctan(np.abs(airspeed * air_rate) / G_MPS2))
-            wind_course = 0.0 if wn == 0.0 and we == 0.0 else math.atan2(we, wn)  # as theta_rad_array
+            wind_course = 0.0 if wn == 0.0 and we == 0.0 else math.atan2(we, wn)  # as theta_rad
             radii = triangle_radii_m(n[sl], e[sl], theta, wind_course)
             airspeed_mps, bank_deg = float(np.mean(airspeed[good])), float(np.mean(bank[good]))
             radius_m = float(np.median(radii)) if len(radii) else float(np.mean(airspeed / np.abs(air_rate)))

@@ -12,7 +12,7 @@ from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
 from thermalsoar.envs import PointMassVecEnv
 from thermalsoar.envs.errors import ConfigError
-from thermalsoar.envs.observation import theta_rad, theta_rad_array
+from thermalsoar.envs.observation import theta_rad
 from thermalsoar.envs.soaring_env import ThermalSoaringEnv
 from thermalsoar.envs.step_info import StepInfo
 
@@ -229,7 +229,7 @@ def test_theta_array_matches_the_scalar_theta():
     heading, bank = rng.uniform(-7, 7, 200), rng.uniform(-1, 1, 200)
     wind_n = np.where(rng.random(200) < 0.2, 0.0, rng.uniform(-5, 5, 200))
     expected = [theta_rad(h, w, 0.0, b) for h, w, b in zip(heading, wind_n, bank)]
-    np.testing.assert_allclose(theta_rad_array(heading, wind_n, np.zeros(200), bank), expected, atol=1e-12)
+    np.testing.assert_allclose(theta_rad(heading, wind_n, np.zeros(200), bank), expected, atol=1e-12)
 
 
 def test_bad_options_name_the_option():

@@ -97,7 +97,7 @@ def segments_of(
     episode is); ``bank_rad``: the bank flown per sample (simulated tracks), beside the
     estimate. Unresolved segments (fixes too sparse for radius and bank) and those in wind
     above ``max_wind_mps`` are counted only."""
-    from thermalsoar.envs.observation import theta_rad_array
+    from thermalsoar.envs.observation import theta_rad
     from thermalsoar.training.tracks import find_thermals, resample_track
 
     track = resample_track(track)
@@ -110,7 +110,7 @@ def segments_of(
             continue
         at = (track.time_s >= th.start_s - 1e-6) & (track.time_s <= th.end_s + 1e-6)
         course = np.arctan2(ve[at], vn[at])
-        ground += theta_counts(theta_rad_array(course, th.wind_north_mps, th.wind_east_mps, float(th.turn_direction)))
+        ground += theta_counts(theta_rad(course, th.wind_north_mps, th.wind_east_mps, float(th.turn_direction)))
         air += theta_counts(th.theta_rad)
         flown = math.nan if bank_rad is None else float(np.degrees(np.mean(np.abs(np.asarray(bank_rad)[at]))))
         row = {

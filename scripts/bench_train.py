@@ -1,6 +1,7 @@
 """End-to-end training benchmark of one config: throughput, time to eta >= 0.8, final eta.
 
     python scripts/bench_train.py CONFIG [--budget-s 300] [--threads 1] [--eval-episodes 10]
+    python scripts/bench_train.py --all        # every "Soar in a minute" figure, about 12 minutes
 
 Trains CONFIG exactly as ``thermalsoar train`` does (fresh run folder under --out, monitor,
 checkpoints and curriculum included) for at most --budget-s seconds of wall-clock time or
@@ -30,8 +31,11 @@ import tempfile
 import threading
 import time
 from pathlib import Path
+from typing import Any
 
-from thermalsoar.training.config import load_config, save_config
+from bench_all import run_all  # the sibling script (python scripts/bench_train.py puts scripts/ on the path)
+
+from thermalsoar.training.config import TrainConfig, load_config, save_config
 from thermalsoar.training.evaluate import evaluate
 from thermalsoar.training.train import new_run_folder, train, vec_env_kind
 
@@ -103,47 +107,35 @@ class DescendantsCPU:
         return sum(self.last.values())
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("config", help="training config (YAML)")
-    parser.add_argument("--budget-s", type=float, default=300.0, help="wall-clock budget of the training, s")
-    parser.add_argument("--threads", type=int, default=1, help="torch threads of the learner (default 1)")
-    parser.add_argument("--n-envs", type=int, help="override the config's n_envs")
-    parser.add_argument("--eval-episodes", type=int, default=10, help="episodes per wind speed (default 10)")
-    parser.add_argument("--workers", type=int, default=2, help="evaluation processes (default 2)")
-    parser.add_argument("--out", help="parent folder of the run folder (default: a temporary folder)")
-    args = parser.parse_args()
-
-    cfg = load_config(args.config)
-    if args.n_envs is not None:
-        cfg = cfg.replace(n_envs=args.n_envs)
-    out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="bench_train-"))
+def bench_config(cfg: TrainConfig, label: str, budget_s: float, threads: int, eval_episodes: int, workers: int,
+                 out: Path) -> dict[str, Any]:
+    """Train ``cfg`` for at most ``budget_s`` of wall clock as ``thermalsoar train`` does, print
+    and return its figures (the module docstring's list)."""
     run = new_run_folder(out, cfg.name)
     save_config(cfg, run / "config.yaml")
     a = cfg.algorithm
-    print(f"{args.config}: {a.name}, plant {cfg.plant}, {cfg.n_envs} envs ({vec_env_kind(cfg)}), "
-          f"n_steps {a.n_steps}, batch {a.batch_size}, epochs {a.n_epochs}, torch threads {args.threads}; "
-          f"run folder {run}")
-
+    print(f"{label}: {a.name} {list(a.actor)}, plant {cfg.plant}, {cfg.n_envs} envs ({vec_env_kind(cfg)}), "
+          f"torch threads {threads}; run folder {run}", flush=True)
     t0 = time.monotonic()
     cpu0 = time.process_time()
-    with DescendantsCPU() as workers:
-        summary = train(cfg, run, progress=False, threads=args.threads, max_wall_s=args.budget_s)
+    with DescendantsCPU() as workers_cpu:
+        summary = train(cfg, run, progress=False, threads=threads, max_wall_s=budget_s)
     wall = time.monotonic() - t0
-    learner_cpu, workers_cpu = time.process_time() - cpu0, workers.seconds
+    learner_cpu, env_cpu = time.process_time() - cpu0, workers_cpu.seconds
     decision_s = cfg.env_config().decision_s
     simulated = summary["num_timesteps"] * decision_s
-    print(f"end to end: {simulated:,.0f} simulated s in {wall:,.0f} s of wall-clock time = "
+    print(f"  end to end: {simulated:,.0f} simulated s in {wall:,.0f} s of wall-clock time = "
           f"{simulated / wall:,.0f} simulated s per wall s")
-    cpu_ms = 1e3 * (learner_cpu + workers_cpu) / simulated
-    print(f"CPU time: learner process {learner_cpu:,.0f} s, env worker processes {workers_cpu:,.0f} s = "
+    cpu_ms = 1e3 * (learner_cpu + env_cpu) / simulated
+    free_rate = 2e3 / cpu_ms
+    print(f"  CPU time: learner process {learner_cpu:,.0f} s, env worker processes {env_cpu:,.0f} s = "
           f"{cpu_ms:.2f} CPU ms per simulated s ({1e3 * learner_cpu / simulated:.2f} + "
-          f"{1e3 * workers_cpu / simulated:.2f}): {2e3 / cpu_ms:,.0f} simulated s per wall s on 2 free cores")
+          f"{1e3 * env_cpu / simulated:.2f}): {free_rate:,.0f} simulated s per wall s on 2 free cores")
 
     curve = run / "learning_curve.csv"
     reached = {stable: first_reaching(curve, decision_s, stable) for stable in (False, True)}
-    for stable, label in ((False, ""), (True, ", every episode stable")):
-        what = f"eta >= {ETA_TARGET} at u = 3 (monitor seeds{label})"
+    for stable, what in ((False, ""), (True, ", every episode stable")):
+        what = f"  eta >= {ETA_TARGET} at u = 3 (monitor seeds{what})"
         if cfg.monitor is None or cfg.monitor.wind_mps != TARGET_WIND_MPS:
             print(f"{what}: n/a (the config's monitor does not fly u = 3 m/s)")
         elif reached[stable] is None:
@@ -152,18 +144,55 @@ def main() -> None:
             wall_s, sim_s = reached[stable]
             print(f"{what}: after {wall_s:,.0f} s of wall-clock time, {sim_s:,.0f} simulated s")
 
-    env_options = {k: v for k, v in cfg.env_options().items() if k != "wind_range_mps"}
-    source = {"kind": "model", "path": str(run / "model.zip"), "algorithm": a.name}
-    result = evaluate(source, env_options, EVAL_WINDS, args.eval_episodes, base_seed=0, workers=args.workers,
-                      record_episodes=0)
-    etas = {row["wind_mps"]: row["eta_mean"] for row in result["table"]}
-    print(f"final eta ({args.eval_episodes} seeded episodes per u): "
-          + ", ".join(f"u = {u:g}: {etas[u]:+.2f}" for u in EVAL_WINDS))
-    (run / "bench.json").write_text(json.dumps({
-        "config": args.config, "wall_s": wall, "simulated_s": simulated, "sim_s_per_wall_s": simulated / wall,
+    etas: dict[float, float] = {}
+    if eval_episodes > 0:
+        env_options = {k: v for k, v in cfg.env_options().items() if k != "wind_range_mps"}
+        source = {"kind": "model", "path": str(run / "model.zip"), "algorithm": a.name}
+        result = evaluate(source, env_options, EVAL_WINDS, eval_episodes, base_seed=0, workers=workers,
+                          record_episodes=0)
+        etas = {row["wind_mps"]: row["eta_mean"] for row in result["table"]}
+        print(f"  final eta ({eval_episodes} seeded episodes per u): "
+              + ", ".join(f"u = {u:g}: {etas[u]:+.2f}" for u in EVAL_WINDS))
+    figures = {
+        "label": label, "name": cfg.name, "wall_s": wall, "simulated_s": simulated,
+        "sim_s_per_wall_s": simulated / wall, "sim_s_per_wall_s_2_free_cores": free_rate,
         "eta_0_8_at_u3": reached[False], "eta_0_8_at_u3_stable": reached[True],
-        "final_eta": etas, "threads": args.threads, "n_envs": cfg.n_envs,
-    }, indent=2))
+        "final_eta": etas, "threads": threads, "n_envs": cfg.n_envs,
+    }
+    (run / "bench.json").write_text(json.dumps(figures, indent=2))
+    return figures
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("config", nargs="?", help="training config (YAML); or --all")
+    parser.add_argument("--all", action="store_true",
+                        help="every figure of the 'Soar in a minute' targets in one run (bench_all.py's list)")
+    parser.add_argument("--budget-s", type=float, default=300.0, help="wall-clock budget of the training, s")
+    parser.add_argument("--threads", type=int, default=1, help="torch threads of the learner (default 1)")
+    parser.add_argument("--n-envs", type=int, help="override the config's n_envs")
+    parser.add_argument("--eval-episodes", type=int, default=10, help="episodes per wind speed (default 10)")
+    parser.add_argument("--workers", type=int, default=2, help="evaluation processes (default 2)")
+    parser.add_argument("--out", help="parent folder of the run folder (default: a temporary folder)")
+    args = parser.parse_args()
+    if not 1 <= args.threads <= 64:
+        parser.error(f"--threads must be in [1, 64], got {args.threads}")
+    if not 0 <= args.eval_episodes <= 1000:
+        parser.error(f"--eval-episodes must be in [0, 1000], got {args.eval_episodes}")
+    if not 10.0 <= args.budget_s <= 86400.0:
+        parser.error(f"--budget-s must be in [10, 86400] s, got {args.budget_s}")
+    out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="bench_train-"))
+    if args.all:
+        if args.config is not None:
+            parser.error("give a CONFIG or --all, not both")
+        run_all(out, args.threads, args.workers, bench_config)
+        return
+    if args.config is None:
+        parser.error("give a training CONFIG (YAML), or --all")
+    cfg = load_config(args.config)
+    if args.n_envs is not None:
+        cfg = cfg.replace(n_envs=args.n_envs)
+    bench_config(cfg, args.config, args.budget_s, args.threads, args.eval_episodes, args.workers, out)
 
 
 if __name__ == "__main__":

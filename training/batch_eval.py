@@ -17,7 +17,9 @@ tests/training/test_batch_eval.py checks the rows agree episode by episode.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+import sys
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from typing import Any
 
 import numpy as np
@@ -68,9 +70,29 @@ def batched_episodes(policy: BatchPolicy, env_options: dict[str, Any], jobs: Seq
                      max_batch: int = MAX_BATCH) -> list[dict[str, Any]]:
     """The summary rows of seeded episodes ``jobs`` = [(wind_mps, seed), ...], in order."""
     rows: list[dict[str, Any]] = []
-    for start in range(0, len(jobs), max_batch):
-        rows.extend(_one_batch(policy, env_options, jobs[start:start + max_batch]))
+    with one_torch_thread():
+        for start in range(0, len(jobs), max_batch):
+            rows.extend(_one_batch(policy, env_options, jobs[start:start + max_batch]))
     return rows
+
+
+@contextmanager
+def one_torch_thread() -> Iterator[None]:
+    """Run torch on one thread inside the block, as it was after. An evaluation batch (at
+    most a few thousand rows through 64- or 200-wide layers) gains nothing from torch's
+    intra-op threads, and beside other busy processes their barriers cost more than the
+    work: measured 6 ms per 90 x 64 layer with 2 threads on a loaded 2-core machine,
+    against 0.07 ms with one (a batched evaluation 12x slower than its own env)."""
+    torch = sys.modules.get("torch")  # an ONNX policy never imports it
+    if torch is None:
+        yield
+        return
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(threads)
 
 
 def _one_batch(policy: BatchPolicy, env_options: dict[str, Any], jobs: Sequence[tuple[float, int]]):

@@ -70,3 +70,22 @@ def test_evaluate_flies_a_model_batched_with_the_scalar_paths_figures(tmp_path):
         assert a["mean_climb_mps"] == pytest.approx(b["mean_climb_mps"], rel=1e-5, abs=1e-6)
     for a, b in zip(batched["table"], scalar["table"], strict=True):
         assert a["eta_mean"] == pytest.approx(b["eta_mean"], rel=1e-5, abs=1e-6)
+
+
+def test_a_batched_evaluation_runs_torch_on_one_thread_and_restores_it():
+    import torch
+
+    before = torch.get_num_threads()
+    seen: list[int] = []
+
+    def policy(obs):
+        seen.append(torch.get_num_threads())
+        return torch.zeros(obs.shape[0], 2).numpy()
+
+    torch.set_num_threads(2)
+    try:
+        batched_episodes(policy, {"episode_s": 3.0}, [(3.0, 1), (0.0, 2)])
+        assert seen and set(seen) == {1}  # small batches: torch's thread barriers cost more than the work
+        assert torch.get_num_threads() == 2
+    finally:
+        torch.set_num_threads(before)

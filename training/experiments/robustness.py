@@ -1,6 +1,6 @@
 """Robustness of one trained agent (the paper's Fig. 6): no training, evaluations only.
 
-The shipped ``pointmass_paper`` agent (or ``--model``) is flown at u = 3 m/s, 20 seeded
+The shipped ``paper_scratch`` agent (or ``--model``) is flown at u = 3 m/s, 20 seeded
 episodes per condition as in the paper, with one change to its env at a time:
 
 - the thermal's strength w* and height z* (Fig. 6a: 15 combinations; eta is measured
@@ -20,7 +20,7 @@ from pathlib import Path
 from thermalsoar.training.experiments import claims as c
 from thermalsoar.training.experiments.registry import Claim, Experiment, Variant
 
-AGENT = Path(__file__).resolve().parent.parent / "agents" / "pointmass_paper" / "model.zip"
+AGENT = Path(__file__).resolve().parent.parent / "agents" / "paper_scratch" / "model.zip"
 W_STARS = (3.0, 5.0, 7.0)
 Z_STARS = (1000.0, 1500.0, 2000.0, 2500.0, 3000.0)
 #: the paper's spread of each sensor's readout (Fig. 6b caption), SI units
@@ -152,8 +152,9 @@ ROBUSTNESS = Experiment(
         ),
     ),
     notes=(
-        "The agent is the shipped training/agents/pointmass_paper (PPO, the paper's formulation), not the "
-        "paper's DDPG agent; --model evaluates another.",
+        "The agent is the shipped training/agents/paper_scratch (PPO, trained from scratch on the paper's "
+        "formulation as 0.2 corrects it, any heading, u up to 8 m/s), not the paper's DDPG agent; --model "
+        "evaluates another.",
         "Noise levels are multiples of the paper's spreads (Fig. 6b caption), not of this agent's own.",
         f"'The baseline' is read as eta <= {NEAR_BASELINE_ETA} (eta = 0 is gliding straight).",
     ),

@@ -6,7 +6,7 @@ circling radius (Fig. 8a, b: both average about 30 m, the agent's narrower) and 
 (Fig. 8c, d: both peak around 180 deg, flying with the wind), and the mean and spread of
 V, radius, v_z and bank sigma (Fig. 9: comparable). Here:
 
-- the agent (the shipped ``pointmass_paper``, or ``--model``) flies seeded episodes at the
+- the agent (the shipped ``paper_scratch``, or ``--model``) flies seeded episodes at the
   winds of the reference segments (their quantiles, so the winds are spread as the
   reference's; u = 1..5 m/s without a reference), in jobs of :data:`CHUNK` episodes fanned
   out as the other experiments' jobs are (finished jobs are reused when they flew the same
@@ -39,7 +39,7 @@ from thermalsoar.training.experiments.claims import Verdict
 from thermalsoar.training.experiments.job import RESULT_NAME
 from thermalsoar.training.experiments.registry import Claim, Experiment, Variant, shown_path
 
-AGENT = Path(__file__).resolve().parent.parent / "agents" / "pointmass_paper" / "model.zip"
+AGENT = Path(__file__).resolve().parent.parent / "agents" / "paper_scratch" / "model.zip"
 CHUNK = 20
 RADIUS_TOLERANCE = 0.25
 THETA_PEAK_TOLERANCE_DEG = 45.0
@@ -276,7 +276,8 @@ TRACKS = Experiment(
         ),
     ),
     notes=(
-        "The agent is the shipped training/agents/pointmass_paper (PPO, the paper's formulation, the point-mass "
+        "The agent is the shipped training/agents/paper_scratch (PPO, the paper's formulation as 0.2 corrects "
+        "it, the point-mass "
         "plant's nominal glider: 5 kg, 0.39 m^2), not the paper's agent of vulture-like mass trained in thermals "
         "matched to the vultures; --model training/agents/jsbsim_vulture/model.zip flies the vulture-like JSBSim "
         "glider (7.75 kg, 0.87 m^2).",

@@ -24,6 +24,7 @@ from thermalsoar.envs.actions import ACTION_SETS, ActionLimits
 from thermalsoar.envs.atmosphere import ThermalConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.observation import MAX_MEMORY, NOMINAL_VARIABLES, OBSERVATION_VARIABLES
+from thermalsoar.envs.pointmass_dynamics import DYNAMICS  # the kernels' codes are its indices
 from thermalsoar.envs.thermal_field import FieldConfig
 from thermalsoar.envs.validation import check_number as _number
 from thermalsoar.envs.validation import check_pair as _pair
@@ -61,7 +62,6 @@ PLANT_REGISTRY: dict[str, PlantEntry] = {
 }
 PLANTS = tuple(PLANT_REGISTRY)
 REWARD_TERMS = ("climb", "center", "stability", "crash")
-DYNAMICS = ("paper", "air")
 OBSERVED_VELOCITIES = ("ground", "air")
 START_SHAPES = ("ring", "square")
 THERMALS = ("single", "field")

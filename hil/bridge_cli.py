@@ -65,14 +65,14 @@ def run_bridge(args: argparse.Namespace) -> int:
     from thermalsoar.hil.bridge_config import EXIT_VEHICLE_GONE
     from thermalsoar.hil.flightlog import DecisionLog
     from thermalsoar.hil.link import VehicleLink
-    from thermalsoar.hil.policy import load_policy
+    from thermalsoar.hil.policy import load_agent
     from thermalsoar.training.policy import env_config_from_file
 
     logging.basicConfig(level=logging.INFO, format="bridge: %(message)s", stream=sys.stderr)
     env_config = None
     if args.env_config:
         env_config = env_config_from_file(args.env_config)
-    policy, config, description = load_policy(args.agent, env_config)
+    policy, config, description = load_agent(args.agent, env_config)
     try:
         options = BridgeOptions(
             command_rate_hz=args.command_rate_hz, telemetry_rate_hz=args.telemetry_rate_hz,

@@ -35,10 +35,10 @@ from thermalsoar.envs.units import rad_to_deg
 
 #: EnvConfig options the SITL vehicle's command line has, and its flag for each
 _SITL_FLAGS = {
-    "w_star_mps": "--w-star", "z_star_m": "--z-star", "lean_m_per_m": "--lean", "gust_std_mps": "--gust-std",
-    "thermal_drift": "--thermal-drift", "wind_profile": "--wind-profile", "start_height_m": "--start-height",
-    "start_airspeed_mps": "--airspeed", "start_flight_path_deg": "--flight-path-deg",
-    "start_alpha_deg": "--fallback-alpha-deg",
+    "w_star_mps": "--w-star-mps", "z_star_m": "--z-star-m", "lean_m_per_m": "--lean-m-per-m",
+    "gust_std_mps": "--gust-std-mps", "thermal_drift": "--thermal-drift", "wind_profile": "--wind-profile",
+    "start_height_m": "--start-height-m", "start_airspeed_mps": "--airspeed-mps",
+    "start_flight_path_deg": "--flight-path-deg", "start_alpha_deg": "--fallback-alpha-deg",
 }
 #: options that change the air or the aircraft and that the SITL cannot take: refused
 #: unless at their defaults

@@ -19,7 +19,7 @@ from thermalsoar.envs.observation import NOMINAL_VARIABLES
 from thermalsoar.training.policy import CONTROLLERS, Policy, env_config_for, find_run_config, is_onnx
 from thermalsoar.training.policy import load_policy as load_env_policy
 
-__all__ = ["MEASURABLE", "Policy", "check_measurable", "load_policy", "replay_actions"]
+__all__ = ["MEASURABLE", "Policy", "check_measurable", "load_agent", "replay_actions"]
 
 #: observation variables a real aircraft can measure (the others are simulation-only)
 MEASURABLE = frozenset(NOMINAL_VARIABLES)
@@ -32,7 +32,7 @@ def check_measurable(config: EnvConfig) -> None:
         raise ConfigError(f"the agent observes {bad}, which an aircraft cannot measure over MAVLink")
 
 
-def load_policy(agent: str, env_config: EnvConfig | None = None) -> tuple[Policy, EnvConfig, str]:
+def load_agent(agent: str, env_config: EnvConfig | None = None) -> tuple[Policy, EnvConfig, str]:
     """Policy, env configuration and a one-line description for ``--agent``.
 
     ``agent`` is a controller name ("circling", "straight"), the path of an SB3 model

@@ -37,16 +37,22 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--speedup", type=float, default=1.0, help="simulated seconds per wall second")
     p.add_argument("--duration-s", type=float, default=None, help="stop after this much simulated time")
     p.add_argument("--wind-mps", type=float, default=0.0, help="horizontal wind towards +north, m/s")
-    p.add_argument("--w-star", type=float, default=5.0, help="thermal strength w*, m/s")
-    p.add_argument("--z-star", type=float, default=2000.0, help="thermal height z*, m")
-    p.add_argument("--lean", type=float, default=0.0, help="chimney lean, m downwind per m of height")
-    p.add_argument("--gust-std", type=float, default=0.0, help="gust standard deviation, m/s")
+    p.add_argument("--w-star-mps", "--w-star", dest="w_star", type=float, default=5.0, help="thermal strength w*, m/s")
+    p.add_argument("--z-star-m", "--z-star", dest="z_star", type=float, default=2000.0, help="thermal height z*, m")
+    p.add_argument("--lean-m-per-m", "--lean", dest="lean", type=float, default=0.0,
+                   help="chimney lean, m downwind per m of height")
+    p.add_argument("--gust-std-mps", "--gust-std", dest="gust_std", type=float, default=0.0,
+                   help="gust standard deviation, m/s")
     p.add_argument("--seed", type=int, default=0, help="gust random seed")
-    p.add_argument("--start-north", type=float, default=-100.0, help="start north of the thermal base, m")
-    p.add_argument("--start-east", type=float, default=0.0, help="start east of the thermal base, m")
-    p.add_argument("--start-height", type=float, default=500.0, help="start height, m")
+    p.add_argument("--start-north-m", "--start-north", dest="start_north", type=float, default=-100.0,
+                   help="start north of the thermal base, m")
+    p.add_argument("--start-east-m", "--start-east", dest="start_east", type=float, default=0.0,
+                   help="start east of the thermal base, m")
+    p.add_argument("--start-height-m", "--start-height", dest="start_height", type=float, default=500.0,
+                   help="start height, m")
     p.add_argument("--heading-deg", type=float, default=0.0, help="start heading (air-relative course), deg")
-    p.add_argument("--airspeed", type=float, default=15.0, help="start airspeed, m/s")
+    p.add_argument("--airspeed-mps", "--airspeed", dest="airspeed", type=float, default=15.0,
+                   help="start airspeed, m/s")
     p.add_argument("--flight-path-deg", type=float, default=-5.0, help="start flight-path angle, deg")
     p.add_argument("--mode", choices=("MANUAL", "CIRCLE", "FBWA", "GUIDED"), default="FBWA",
                    help="initial flight mode")

@@ -50,10 +50,10 @@ def status_kb(key):
 agent, decisions, gap_s = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]) / 1000.0
 from thermalsoar.envs.observation import ObservationBuilder, SensorSample
 from thermalsoar.hil.bridge import Bridge  # what the bridge process imports before its policy
-from thermalsoar.hil.policy import load_policy
+from thermalsoar.hil.policy import load_agent
 before_kb = status_kb("VmRSS")
 t0 = time.perf_counter()
-policy, config, description = load_policy(agent)
+policy, config, description = load_agent(agent)
 load_s = time.perf_counter() - t0
 loaded_kb = status_kb("VmRSS")
 builder = ObservationBuilder(config.observation, config.memory)
@@ -135,8 +135,9 @@ def main() -> int:
     p.add_argument("--plant", choices=PLANTS, default=None, help="default: the agent's own plant")
     p.add_argument("--agent", default="circling")
     p.add_argument("--wind-mps", type=float, default=2.0)
-    p.add_argument("--start-north", type=float, default=-30.0, help="the SITL's start, m from the thermal's base")
-    p.add_argument("--start-east", type=float, default=-25.0)
+    p.add_argument("--start-north-m", "--start-north", dest="start_north", type=float, default=-30.0,
+                   help="the SITL's start, m from the thermal's base")
+    p.add_argument("--start-east-m", "--start-east", dest="start_east", type=float, default=-25.0)
     p.add_argument("--heading-deg", type=float, default=0.0)
     p.add_argument("--command-rate-hz", type=float, default=10.0)
     p.add_argument("--vehicle-dynamics", choices=("air", "paper"), default=None,
@@ -167,12 +168,12 @@ def compare_flight(args: argparse.Namespace) -> int:
     from thermalsoar.hil.env_match import describe_start, env_start, sitl_arguments
     from thermalsoar.hil.flightlog import decision_arrays, read_log
     from thermalsoar.hil.limits import AttitudeLimits
-    from thermalsoar.hil.policy import load_policy
+    from thermalsoar.hil.policy import load_agent
 
-    _, agent_config, _ = load_policy(args.agent)  # the agent's own env options
+    _, agent_config, _ = load_agent(args.agent)  # the agent's own env options
     plant = args.plant or agent_config.plant
     config = agent_config if plant == agent_config.plant else agent_config.replace(plant=plant)
-    policy, config, _ = load_policy(args.agent, config)
+    policy, config, _ = load_agent(args.agent, config)
     roll_lim, pitch_max, pitch_min = (float(x) for x in args.vehicle_limits.split(","))
     vehicle = config if args.vehicle_dynamics is None else config.replace(dynamics=args.vehicle_dynamics)
     port = free_port()
@@ -185,8 +186,8 @@ def compare_flight(args: argparse.Namespace) -> int:
         sitl = subprocess.Popen([
             sys.executable, "-m", "thermalsoar.hil.sitl_cli", "--listen", f"udpin:127.0.0.1:{port}",
             *sitl_arguments(vehicle), "--speedup", speed, "--duration-s", str(args.duration_s + 10),
-            "--wind-mps", str(args.wind_mps), "--start-north", str(args.start_north),
-            "--start-east", str(args.start_east), "--heading-deg", str(args.heading_deg), "--wait-for-gcs",
+            "--wind-mps", str(args.wind_mps), "--start-north-m", str(args.start_north),
+            "--start-east-m", str(args.start_east), "--heading-deg", str(args.heading_deg), "--wait-for-gcs",
             "--log", str(tmp_path / "sitl.csv"), "--log-hz", "20", "--roll-limit-deg", str(roll_lim),
             "--pitch-max-deg", str(pitch_max), "--pitch-min-deg", str(pitch_min),
         ], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)

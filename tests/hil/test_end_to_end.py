@@ -15,12 +15,12 @@ from thermalsoar.envs.observation import ObservationBuilder
 from thermalsoar.hil import ardupilot as ap
 from thermalsoar.hil.flightlog import decision_arrays, read_log, sample_from_row
 from thermalsoar.hil.mav import mavlink, mavutil, open_connection
-from thermalsoar.hil.policy import load_policy, replay_actions
+from thermalsoar.hil.policy import load_agent, replay_actions
 
 from .conftest import SPEEDUP, finish, start_bridge, start_sitl
 
 pytestmark = pytest.mark.slow
-START = ("--start-north", "-30", "--start-east", "-25", "--heading-deg", "0", "--wind-mps", "2")
+START = ("--start-north-m", "-30", "--start-east-m", "-25", "--heading-deg", "0", "--wind-mps", "2")
 
 
 def read_sitl(path: Path) -> dict[str, np.ndarray]:
@@ -90,7 +90,7 @@ def test_bridge_flies_circling_and_climbs_like_the_env(port, tmp_path):
     span = veh["time_s"][guided][-1] - t_guided
     assert veh["targets_rx"][-1] / span >= 5.0
     # the decisions are the policy's on the logged observations
-    policy, config, _ = load_policy("circling")
+    policy, config, _ = load_agent("circling")
     np.testing.assert_allclose(replay_actions(policy, d["obs"], d["prev_commands"]), d["action"], atol=1e-6)
     # and the observations are the env's builder applied to the logged samples
     builder = ObservationBuilder(config.observation, config.memory)
@@ -194,5 +194,5 @@ def test_shipped_agent_flies_over_mavlink_and_climbs(port, tmp_path):
     assert d["clipped"].sum() > 0 and "clipped to the vehicle's limits" in out
     forced = (veh["roll_forced"] == 1) | (veh["pitch_forced"] == 1)
     assert np.mean(veh["target_clipped"][forced]) < 0.005, np.sum(veh["target_clipped"][forced])
-    policy, _, _ = load_policy(str(agent))
+    policy, _, _ = load_agent(str(agent))
     np.testing.assert_allclose(replay_actions(policy, d["obs"], d["prev_commands"]), d["action"], atol=1e-5)

@@ -34,7 +34,7 @@ def test_the_sitl_flies_the_agents_env():
     paper = EnvConfig(plant="pointmass", dynamics="paper", start_flight_path_deg=5.0, w_star_mps=4.0,
                       thermal_drift="anchored")
     args = sitl_arguments(paper)
-    assert (option(args, "--dynamics"), option(args, "--flight-path-deg"), option(args, "--w-star"),
+    assert (option(args, "--dynamics"), option(args, "--flight-path-deg"), option(args, "--w-star-mps"),
             option(args, "--thermal-drift"), option(args, "--glider")) == ("paper", "5.0", "4.0", "anchored", "nominal")
     vulture = sitl_arguments(EnvConfig(plant="pointmass", glider="vulture", dynamics="air"))
     assert (option(vulture, "--glider"), option(vulture, "--dynamics")) == ("vulture", "air")

@@ -15,7 +15,7 @@ from thermalsoar.hil.bridge import Bridge, BridgeOptions
 from thermalsoar.hil.flightlog import DecisionLog, read_log
 from thermalsoar.hil.link import VehicleLink
 from thermalsoar.hil.mav import drain, mavlink, open_connection
-from thermalsoar.hil.policy import load_policy
+from thermalsoar.hil.policy import load_agent
 
 
 class FakeVehicle:
@@ -77,7 +77,7 @@ class FakeVehicle:
 @pytest.mark.slow
 def test_stale_non_finite_and_heartbeat_loss_stop_commands(port, tmp_path):
     vehicle = FakeVehicle(port)
-    policy, config, _ = load_policy("circling")
+    policy, config, _ = load_agent("circling")
     link = VehicleLink(f"udpout:127.0.0.1:{port}", tlog_path=tmp_path / "b.tlog")
     log = DecisionLog(tmp_path / "b.csv", (config.memory + 1) * len(config.observation), len(config.actions))
     bridge = Bridge(link, policy, config, BridgeOptions(connect_timeout_s=10.0), log)

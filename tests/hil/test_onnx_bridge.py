@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from thermalsoar.hil.flightlog import decision_arrays, read_log
-from thermalsoar.hil.policy import load_policy, replay_actions
+from thermalsoar.hil.policy import load_agent, replay_actions
 from thermalsoar.training.export import export_onnx
 
 from .conftest import finish, start_sitl
@@ -30,7 +30,7 @@ BRIDGE = (
 def test_bridge_flies_an_onnx_policy_without_torch(port, tmp_path):
     policy_file = tmp_path / "pointmass_air.onnx"
     export_onnx(AGENT, policy_file)
-    vehicle = "--plant pointmass --speedup 5 --duration-s 30 --start-north -30 --start-east -25 --heading-deg 0"
+    vehicle = "--plant pointmass --speedup 5 --duration-s 30 --start-north-m -30 --start-east-m -25 --heading-deg 0"
     sitl = start_sitl(port, tmp_path / "sitl.csv", *vehicle.split(), "--wind-mps", "2")
     link = ["--connect", f"udpout:127.0.0.1:{port}", "--log-dir", str(tmp_path / "logs"), "--connect-timeout-s", "20"]
     flight = ["--agent", str(policy_file), "--allow-mode-switch", "--time-scale", "5", "--duration-s", "15"]
@@ -45,6 +45,6 @@ def test_bridge_flies_an_onnx_policy_without_torch(port, tmp_path):
     d = decision_arrays(read_log(sorted((tmp_path / "logs").glob("bridge-*.csv"))[-1]))
     assert len(d["obs"]) >= 10, out
     # every action it sent is the torch model's on the logged observation
-    torch_policy, _, _ = load_policy(str(AGENT))
+    torch_policy, _, _ = load_agent(str(AGENT))
     np.testing.assert_allclose(replay_actions(torch_policy, d["obs"], d["prev_commands"]), d["action"], atol=1e-5)
     assert np.abs(d["action"]).max() > 0.1  # it flew, not held still

@@ -11,7 +11,7 @@ import pytest
 
 from thermalsoar.envs.soaring_env import SENSOR_INFO_KEYS
 from thermalsoar.hil.flightlog import decision_arrays, read_log
-from thermalsoar.hil.policy import load_policy
+from thermalsoar.hil.policy import load_agent
 from thermalsoar.hil.sensor_info import SensorInfo
 from thermalsoar.hil.telemetry import TelemetryCache
 
@@ -45,7 +45,7 @@ def test_the_entries_are_the_envs_sensor_entries() -> None:
     assert (first["time_s"], first["airspeed_mps"], first["climb_mps"]) == pytest.approx((1.0, 14.2, 0.5))
     later = sensors(cache_at(329_000_000 + 9_000, 357_000_000, 2000), (0.1, 0.2, 0.0))
     assert later["position_ned_m"][0] == pytest.approx(0.0009 * math.pi / 180.0 * 6.35e6, rel=0.01)  # ~100 m north
-    policy, config, _ = load_policy("ardusoar")
+    policy, config, _ = load_agent("ardusoar")
     assert np.all(np.isfinite(policy(np.zeros(1), later)))
 
 

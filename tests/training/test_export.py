@@ -314,7 +314,7 @@ def test_onnx_policy_flies_and_loads_without_importing_torch(shipped, observatio
     script = textwrap.dedent(f"""
         import json, sys
         import numpy as np
-        from thermalsoar.hil.policy import load_policy as bridge_policy
+        from thermalsoar.hil.policy import load_agent as bridge_policy
         from thermalsoar.training.cli import main
         from thermalsoar.training.policy import env_config_for, load_policy
         obs = np.load({str(tmp_path / "obs.npy")!r})

@@ -180,7 +180,7 @@ def test_a_trained_residual_agent_is_loaded_flown_and_exported(tmp_path):
     assert OnnxPolicy(onnx).residual == meta["residual"]
     exported = load_policy(str(onnx), env.config)
     assert isinstance(exported, ResidualPolicy)
-    from thermalsoar.hil.policy import load_policy as bridge_policy
+    from thermalsoar.hil.policy import load_agent as bridge_policy
 
     flown, _, description = bridge_policy(str(onnx))  # what the MAVLink bridge flies
     assert isinstance(flown, ResidualPolicy) and "residual agent on the ardusoar controller" in description

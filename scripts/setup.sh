@@ -28,6 +28,22 @@ if [ "$(cat "$stamp" 2>/dev/null || true)" != "$want" ]; then
   # declared dependencies: they are its GUI modules' (vtk, opencv, wx: about 250 MB),
   # which a daemon router does not load; pymavlink is already here.
   .venv/bin/python -m pip install --quiet --no-deps "MAVProxy==1.8.75" "pyserial>=3.5"
+  # plotly.js's gl3d partial bundle (scatter and scatter3d, all the viewer draws) from the npm
+  # registry, for the viewer's pages: 0.74 MB of page instead of 1.96 MB with plotly's full
+  # bundle, and less than half the script to start (training/view_page.py); without npm the
+  # pages carry the full bundle from the plotly package
+  if command -v npm >/dev/null 2>&1; then
+    tmp=$(mktemp -d)
+    if (cd "$tmp" && npm pack --silent "plotly.js-gl3d-dist-min@4.1.1" >/dev/null 2>&1 \
+        && tar -xzf plotly.js-gl3d-dist-min-4.1.1.tgz package/plotly-gl3d.min.js package/LICENSE); then
+      mkdir -p .venv/share/thermalsoar
+      cp "$tmp/package/plotly-gl3d.min.js" .venv/share/thermalsoar/plotly-gl3d.min.js
+      cp "$tmp/package/LICENSE" .venv/share/thermalsoar/plotly-gl3d.LICENSE
+    else
+      echo "setup: plotly.js-gl3d-dist-min not fetched from npm: viewer pages carry plotly's full bundle"
+    fi
+    rm -rf "$tmp"
+  fi
   echo "$want" > "$stamp"
   echo "setup: .venv installed ($(.venv/bin/python --version), thermalsoar $(.venv/bin/python -c \
     'import importlib.metadata as m; print(m.version("thermalsoar"))'))"

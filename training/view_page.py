@@ -1,12 +1,11 @@
 """The flight viewer's page: one self-contained HTML file, no network when it is opened.
 
 A page holds three things: the flights as JSON (:func:`thermalsoar.training.view_data.source_json`,
-in ``<script id="view-data">``), plotly's offline JavaScript bundle from the ``plotly``
-package, gzipped and base64-encoded (``<script id="plotly-gz">``: 2 MB instead of
-4.8 MB; the browser unpacks it with its own DecompressionStream), and the viewer's
-script (``view_page.js`` beside this module), which draws the 3-D scene, the time plots
-and the slider from the JSON. Nothing is fetched: the page works from a laptop in the
-field as from a mail attachment.
+in ``<script id="view-data">``), plotly's offline JavaScript bundle, gzipped and
+base64-encoded (``<script id="plotly-gz">``; the browser unpacks it with its own
+DecompressionStream), and the viewer's script (``view_page.js`` beside this module), which
+draws the 3-D scene, the time plots and the slider from the JSON. Nothing is fetched: the
+page works from a laptop in the field as from a mail attachment.
 """
 
 from __future__ import annotations
@@ -16,13 +15,15 @@ import functools
 import gzip
 import html
 import json
+import re
+import sys
 from collections.abc import Sequence
 from pathlib import Path
 
 from thermalsoar.training.view_data import MAX_POINTS, ViewSource, decimate, source_json
 
 PAGE_SCRIPT = Path(__file__).with_name("view_page.js")
-#: a page as a whole may not be bigger than this (the bundle is about 2 MB of it)
+#: a page as a whole may not be bigger than this (the bundle is 0.74 or 1.96 MB of it)
 MAX_PAGE_BYTES = 8_000_000
 
 _STYLE = """
@@ -41,13 +42,29 @@ footer { padding: 0.3em 1em 1em; font-size: 0.75em; color: #777; }
 """
 
 
-@functools.lru_cache(maxsize=1)
-def plotly_bundle() -> tuple[str, str]:
-    """(plotly.js version, its minified bundle gzipped and base64-encoded), made once per process."""
-    from plotly.offline import get_plotlyjs, get_plotlyjs_version
+#: plotly.js's gl3d partial bundle (npm's ``plotly.js-gl3d-dist-min``: scatter and scatter3d,
+#: all the viewer draws), put into the environment by scripts/setup.sh
+PARTIAL_BUNDLE = Path(sys.prefix) / "share" / "thermalsoar" / "plotly-gl3d.min.js"
 
-    packed = gzip.compress(get_plotlyjs().encode("utf-8"), compresslevel=9, mtime=0)
-    return get_plotlyjs_version(), base64.b64encode(packed).decode("ascii")
+
+@functools.lru_cache(maxsize=4)
+def plotly_bundle(partial: Path | None = PARTIAL_BUNDLE) -> tuple[str, str]:
+    """(plotly.js version, its minified bundle gzipped and base64-encoded), made once per process.
+
+    The gl3d partial bundle where ``partial`` exists (1.75 MB of script: 0.74 MB in a page,
+    and a 200 s episode's page drawn with 0.9 s of the browser's main thread), else the
+    ``plotly`` package's full one (4.8 MB: 1.96 MB in a page, 2.1 s; scripts/bench_view.py).
+    """
+    if partial is not None and partial.is_file():
+        text = partial.read_text(encoding="utf-8")
+        found = re.search(r"plotly\.js \(gl3d[^)]*\) v(\d+\.\d+\.\d+)", text[:400])
+        version = f"{found[1] if found else 'unknown'} (gl3d)"
+    else:
+        from plotly.offline import get_plotlyjs, get_plotlyjs_version
+
+        text, version = get_plotlyjs(), get_plotlyjs_version()
+    packed = gzip.compress(text.encode("utf-8"), compresslevel=9, mtime=0)
+    return version, base64.b64encode(packed).decode("ascii")
 
 
 def _json_for_script(data: object) -> str:

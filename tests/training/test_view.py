@@ -7,6 +7,8 @@ recorded: a page must draw without the network.
 
 from __future__ import annotations
 
+import base64
+import gzip
 import io
 import json
 import math
@@ -353,3 +355,15 @@ def test_a_30_minute_field_flight_stays_small(browser, tmp_path):
         assert page.evaluate("window.thermalsoarView.sources[0].time_s.length") == 1801
     finally:
         page.close()
+
+
+def test_the_page_carries_the_partial_bundle_where_setup_put_it(tmp_path):
+    from thermalsoar.training.view_page import plotly_bundle
+
+    partial = tmp_path / "plotly-gl3d.min.js"
+    partial.write_text("/**\n* plotly.js (gl3d - minified) v9.8.7\n*/\nwindow.Plotly = {};\n", encoding="utf-8")
+    version, packed = plotly_bundle(partial)
+    assert version == "9.8.7 (gl3d)"
+    assert gzip.decompress(base64.b64decode(packed)).decode() == partial.read_text(encoding="utf-8")
+    full_version, full = plotly_bundle(tmp_path / "absent.js")  # no partial bundle: the plotly package's own
+    assert "gl3d" not in full_version and len(full) > 10 * len(packed)

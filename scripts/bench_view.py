@@ -30,9 +30,11 @@ ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-net
 AIR = {"dynamics": "air"}
 
 
-def load_times(browser, path: Path, repeats: int) -> tuple[list[float], list[float]]:
-    """Wall seconds from navigation to ``ready``, and the main thread's busy seconds, per load."""
-    walls, busy = [], []
+def load_times(browser, path: Path, repeats: int) -> tuple[list[float], list[float], list[dict[str, float]]]:
+    """Wall seconds from navigation to ``ready``, the main thread's busy seconds, and the
+    page's own marks (seconds from navigation: its script starts, plotly unpacked and
+    started, the scene drawn, the time plots drawn), per load."""
+    walls, busy, marks = [], [], []
     for _ in range(repeats):
         page = browser.new_page(viewport={"width": 1400, "height": 900})
         cdp = page.context.new_cdp_session(page)
@@ -41,11 +43,12 @@ def load_times(browser, path: Path, repeats: int) -> tuple[list[float], list[flo
         page.goto(path.resolve().as_uri())
         page.wait_for_function("() => window.thermalsoarView && window.thermalsoarView.ready", timeout=60_000)
         walls.append(time.monotonic() - t0)
+        marks.append(page.evaluate("({...window.thermalsoarView.marks, ready: window.thermalsoarView.readyMs})"))
         metrics = {m["name"]: m["value"] for m in cdp.send("Performance.getMetrics")["metrics"]}
         busy.append(metrics.get("ScriptDuration", 0.0) + metrics.get("LayoutDuration", 0.0)
                     + metrics.get("RecalcStyleDuration", 0.0))
         page.close()
-    return walls, busy
+    return walls, busy, [{k: v / 1e3 for k, v in m.items()} for m in marks]
 
 
 def main() -> None:
@@ -68,12 +71,16 @@ def main() -> None:
     }
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
-        load_times(browser, pages["200 s episode (circling, u = 3)"], 1)  # warm-up: the browser's own start
+        load_times(browser, next(iter(pages.values())), 1)  # warm-up: the browser's own start
         for label, path in pages.items():
-            walls, busy = load_times(browser, path, args.repeats)
+            walls, busy, marks = load_times(browser, path, args.repeats)
             print(f"{label}: {path.stat().st_size / 1e6:.2f} MB; ready after {statistics.median(walls):.2f} s "
                   f"(best {min(walls):.2f}, worst {max(walls):.2f}; {args.repeats} loads); main thread busy "
                   f"{statistics.median(busy):.2f} s")
+            mid = {k: statistics.median(m[k] for m in marks) for k in marks[0]}
+            print(f"  the page's own clock (median, s from navigation): script starts {mid['start']:.2f}, plotly "
+                  f"ready {mid['plotly']:.2f}, scene drawn {mid['scene']:.2f}, plots drawn {mid['plots']:.2f}, "
+                  f"ready {mid['ready']:.2f}")
         browser.close()
 
 

@@ -46,8 +46,8 @@ from thermalsoar.training.compare_flights import (
     LABELS,
     PLANT_KINDS,
     Commands,
-    Flight,
     FlightSummary,
+    PlantFlight,
     equivalent_initial,
     fly,
     fly_plant,
@@ -57,7 +57,7 @@ from thermalsoar.training.compare_flights import (
     summarise,
 )
 
-__all__ = ["LABELS", "PLANT_KINDS", "Flight", "FlightSummary", "add_parser", "compare_plants", "compare_policy",
+__all__ = ["LABELS", "PLANT_KINDS", "FlightSummary", "PlantFlight", "add_parser", "compare_plants", "compare_policy",
            "equivalent_initial", "fly", "make_plants", "run_compare", "write_report"]
 
 
@@ -100,7 +100,7 @@ def compare_plants(
     atmosphere = atmosphere if atmosphere is not None else Atmosphere()
     own = not isinstance(plants, dict)
     chosen = make_plants(plants) if own else plants
-    flights: dict[str, Flight] = {}
+    flights: dict[str, PlantFlight] = {}
     try:
         for name, plant in chosen.items():
             start = equivalent_initial(initial, atmosphere, getattr(plant, "dynamics", None))
@@ -112,7 +112,7 @@ def compare_plants(
     return write_report(Path(out_dir), flights, atmosphere, initial, duration_s, settle_s, view)
 
 
-def write_report(out: Path, flights: dict[str, Flight], atmosphere: Atmosphere, initial: InitialCondition,
+def write_report(out: Path, flights: dict[str, PlantFlight], atmosphere: Atmosphere, initial: InitialCondition,
                  duration_s: float, settle_s: float = 10.0, view: bool = True) -> dict[str, Any]:
     """Summarise flights already flown; write report.json, report.md, trajectories.png
     and (with ``view``) view.html.
@@ -244,7 +244,7 @@ def compare_policy(
     probe = EnvConfig().replace(**_env_options("air", base, observed))
     atmosphere, initial = sample_start(probe, seeding.np_random(seed)[0], probe.wind_range_mps,
                                        probe.start_distance_m, {"wind_mps": wind_mps})
-    flights: dict[str, Flight] = {}
+    flights: dict[str, PlantFlight] = {}
     for kind in kinds:
         env = ThermalSoaringEnv(**_env_options(kind, base, observed))
         try:
@@ -252,9 +252,9 @@ def compare_policy(
             ic = equivalent_initial(initial, atmosphere, env.config.dynamics)
             start = {k: getattr(ic, k) for k in ("north_m", "east_m", "height_m", "heading_rad", "airspeed_mps",
                                                  "flight_path_rad")}
-            flight = Flight([], [], "time_limit", None)
+            flight = PlantFlight([], [], "time_limit", None)
 
-            def keep(obs: np.ndarray, info: dict[str, Any], env: Any = env, flight: Flight = flight) -> None:
+            def keep(obs: np.ndarray, info: dict[str, Any], env: Any = env, flight: PlantFlight = flight) -> None:
                 if info["termination"] != "diverged":  # a diverged step leaves no state
                     flight.states.append(env.plant.state)
                     flight.commanded.append(tuple(info["commands_rad"][:2]))

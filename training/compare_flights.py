@@ -49,7 +49,7 @@ class FlightSummary:
 
 
 @dataclass
-class Flight:
+class PlantFlight:
     """One plant's flight: the states, the (bank, AoA) commanded while reaching each state
     (the first: the initial commands) and why it ended."""
 
@@ -119,10 +119,10 @@ def _command_at(commands: Commands, t: float, state: PlantState) -> tuple[float,
 
 
 def fly_plant(plant: Plant, initial: InitialCondition, atmosphere: Atmosphere, commands: Commands,
-              duration_s: float, step_s: float = 1.0) -> Flight:
+              duration_s: float, step_s: float = 1.0) -> PlantFlight:
     """Fly one plant from ``initial`` as given (see :func:`equivalent_initial`)."""
     state = plant.reset(initial, atmosphere)
-    flight = Flight([state], [(initial.bank_rad, initial.alpha_rad)], "time_limit")
+    flight = PlantFlight([state], [(initial.bank_rad, initial.alpha_rad)], "time_limit")
     for _ in range(round(duration_s / step_s)):
         cmd = _command_at(commands, state.time_s - initial.time_s, state)
         plant.set_commands(*cmd)
@@ -188,7 +188,7 @@ def summarise(name: str, states: Sequence[PlantState], atmosphere: Atmosphere, e
     )
 
 
-def series(flight: Flight, atmosphere: Atmosphere) -> dict[str, list[float]]:
+def series(flight: PlantFlight, atmosphere: Atmosphere) -> dict[str, list[float]]:
     """The plotted time series of one flight (angles in deg, track relative to the centre)."""
     rel_n, rel_e = [], []
     for s in flight.states:

@@ -192,7 +192,7 @@ def search_cluster(labels: Sequence[np.ndarray], times_s: Sequence[np.ndarray], 
 
 # -- flying the snapshots --------------------------------------------------------------------------
 @dataclass
-class Flight:
+class ClusterFlight:
     """One episode's decisions: the observation each was made on, theta, time, position."""
 
     wind_mps: float
@@ -203,7 +203,8 @@ class Flight:
     north_m: np.ndarray
 
 
-def fly(model: Any, options: dict[str, Any], winds: Sequence[float], episodes: int, base_seed: int) -> list[Flight]:
+def fly(model: Any, options: dict[str, Any], winds: Sequence[float], episodes: int,
+        base_seed: int) -> list[ClusterFlight]:
     """The seeded episodes of the evaluation protocol (:mod:`thermalsoar.training.episodes`),
     recording every decision. theta is the air-relative heading against the wind, mirrored
     by the turn direction as in the observation, from the env's info (no sensor noise)."""
@@ -225,7 +226,7 @@ def fly(model: Any, options: dict[str, Any], winds: Sequence[float], episodes: i
             run_episode(env, act, seed, {"wind_mps": u}, observe)
             rows = rows[:-1]  # the last observation ends the episode: no decision follows it
             obs, theta, t, north, east = (np.array(c) for c in zip(*rows))
-            out.append(Flight(u, obs, theta, t, east, north))
+            out.append(ClusterFlight(u, obs, theta, t, east, north))
     finally:
         env.close()
     return out
@@ -250,7 +251,8 @@ def _eta(row: Mapping[str, Any]) -> float:
     return float(eta) if eta is not None and math.isfinite(float(eta)) else 0.0
 
 
-def _first_per_wind(flights: Sequence[Flight], labels: Sequence[np.ndarray]) -> list[tuple[Flight, np.ndarray]]:
+def _first_per_wind(flights: Sequence[ClusterFlight],
+                    labels: Sequence[np.ndarray]) -> list[tuple[ClusterFlight, np.ndarray]]:
     """The first :data:`TRACKS` winds' first episodes, with their labels (the figure's tracks)."""
     first = [i for i, f in enumerate(flights) if i == 0 or flights[i - 1].wind_mps != f.wind_mps]
     return [(flights[i], labels[i]) for i in first[:TRACKS]]

@@ -80,6 +80,7 @@ from thermalsoar.envs.observation import ObservationBuilder, SensorSample
 from thermalsoar.envs.plant import Plant, PlantState
 from thermalsoar.envs.reward import reward_terms, total_reward
 from thermalsoar.envs.starts import sample_start
+from thermalsoar.envs.step_info import step_info
 from thermalsoar.envs.task import (
     CRASH,
     TERMINATIONS,
@@ -257,29 +258,14 @@ class ThermalSoaringEnv(gym.Env):
         )
 
     def _info(self, s: PlantState, distance: float, terms: dict[str, float] | None, termination: str | None):
-        cn, ce = self.trajectory["centre_north_m"][-1], self.trajectory["centre_east_m"][-1]
-        info: dict[str, Any] = {
-            "time_s": s.time_s,
-            "position_ned_m": (s.north_m, s.east_m, -s.height_m),
-            "ground_velocity_ned_mps": (s.vel_north_mps, s.vel_east_mps, -s.climb_mps),
-            "heading_rad": s.heading_rad,
-            "wind_estimate_ne_mps": (s.wind_north_mps, s.wind_east_mps),
-            "relative_position_ne_m": (s.north_m - cn, s.east_m - ce),
-            "distance_to_centre_m": distance,
-            "height_m": s.height_m,
-            "climb_mps": s.climb_mps,
-            "airspeed_mps": s.airspeed_mps,
-            "bank_rad": s.bank_rad,
-            "alpha_rad": s.alpha_rad,
-            "commands_rad": (self.commands.bank_rad, self.commands.alpha_rad, self.commands.sideslip_rad),
-            "wind_ned_mps": (s.wind_north_mps, s.wind_east_mps, s.wind_down_mps),
-            "wind_mps": self.wind_mps,
-            "termination": termination,
-        }
-        if terms is not None:
-            info["reward_terms"] = terms
+        tr = self.trajectory
+        centre = (tr["centre_north_m"][-1], tr["centre_east_m"][-1])
+        info = step_info(s.time_s, (s.north_m, s.east_m, s.height_m), centre, distance, s.climb_mps, s.airspeed_mps,
+                         s.bank_rad, s.alpha_rad,
+                         (self.commands.bank_rad, self.commands.alpha_rad, self.commands.sideslip_rad),
+                         (s.wind_north_mps, s.wind_east_mps, s.wind_down_mps), self.wind_mps,
+                         (s.vel_north_mps, s.vel_east_mps), s.heading_rad, terms, termination)
         if termination is not None:
-            tr = self.trajectory
             info["episode_summary"] = summarize_episode(
                 tr["height_m"], tr["distance_m"], tr["time_s"], self.bounds, self.wind_mps, termination,
                 self._return, self.config.in_thermal_m, self.config.episode_s,

@@ -41,17 +41,34 @@ class Frame:
         """The scalar env's info of column j."""
         (t, n, e, h, cn, ce, d, climb, v, bank, alpha, cb, ca, cs, wn, we, wd, wind, vn, ve, heading,
          *terms) = self.values[:, j].tolist()
-        info: dict[str, Any] = {
-            "time_s": t, "position_ned_m": (n, e, -h), "ground_velocity_ned_mps": (vn, ve, -climb),
-            "heading_rad": heading, "wind_estimate_ne_mps": (wn, we), "relative_position_ne_m": (n - cn, e - ce),
-            "distance_to_centre_m": d, "height_m": h, "climb_mps": climb, "airspeed_mps": v, "bank_rad": bank,
-            "alpha_rad": alpha, "commands_rad": (cb, ca, cs), "wind_ned_mps": (wn, we, wd), "wind_mps": wind,
-            "termination": None,
-        }
+        info = step_info(t, (n, e, h), (cn, ce), d, climb, v, bank, alpha, (cb, ca, cs), (wn, we, wd), wind, (vn, ve),
+                         heading, dict(zip(REWARD_TERMS, terms)) if self.step else None, None)
         if self.step:
-            info["reward_terms"] = dict(zip(REWARD_TERMS, terms))
             info["TimeLimit.truncated"] = False
         return info
+
+
+def step_info(time_s: float, position_neh_m: tuple[float, float, float], centre_ne_m: tuple[float, float],
+              distance_m: float, climb_mps: float, airspeed_mps: float, bank_rad: float, alpha_rad: float,
+              commands_rad: tuple[float, float, float], wind_ned_mps: tuple[float, float, float], wind_mps: float,
+              ground_velocity_ne_mps: tuple[float, float], heading_rad: float,
+              reward_terms: dict[str, float] | None, termination: str | None) -> dict[str, Any]:
+    """A step's (or a reset's, without ``reward_terms``) info dict, written once for both envs:
+    the scalar env builds it from its state, the batched env from a column of its frame."""
+    n, e, h = position_neh_m
+    cn, ce = centre_ne_m
+    wn, we, wd = wind_ned_mps
+    vn, ve = ground_velocity_ne_mps
+    info: dict[str, Any] = {
+        "time_s": time_s, "position_ned_m": (n, e, -h), "ground_velocity_ned_mps": (vn, ve, -climb_mps),
+        "heading_rad": heading_rad, "wind_estimate_ne_mps": (wn, we), "relative_position_ne_m": (n - cn, e - ce),
+        "distance_to_centre_m": distance_m, "height_m": h, "climb_mps": climb_mps, "airspeed_mps": airspeed_mps,
+        "bank_rad": bank_rad, "alpha_rad": alpha_rad, "commands_rad": commands_rad, "wind_ned_mps": wind_ned_mps,
+        "wind_mps": wind_mps, "termination": termination,
+    }
+    if reward_terms is not None:
+        info["reward_terms"] = reward_terms
+    return info
 
 
 class StepInfo(dict):

@@ -1,4 +1,5 @@
-# The windy-plume scenario's JSBSim agent: the point-mass agent of plume_vulture.yaml
+# The first stage of the windy-plume scenario's JSBSim agent (training/agents/plume_jsbsim;
+# its second stage is plume_jsbsim_calm.yaml): the point-mass agent of plume_vulture.yaml
 # (training/agents/plume_vulture, the vulture's point-mass twin in the same scenario)
 # fine-tuned on the JSBSim glider, where the inner attitude loop's lag and the wing's
 # stall change what the best circle is:

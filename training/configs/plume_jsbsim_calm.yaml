@@ -6,7 +6,7 @@
 # policy at 9e5 s, stage1_best_model.zip: eta 0.82 at u = 6 over 100 episodes) but lost
 # calm air, where the scenario's plume stands upright (+0.496 m/s at u = 0, against
 # ardusoar's +0.534 on the same episodes). Those winds were an eighth of its u in [0, 8];
-# here the same learner flies only u in [0, 2] for 3e5 s at a quarter of its learning
+# here the same learner flies only u in [0, 2] for 2.25e5 s at a quarter of its learning
 # rate, held constant (a fine-tune, not a new start), with the monitor in calm air.
 name: plume_jsbsim_calm
 seed: 0
@@ -45,5 +45,5 @@ env:
   start_heading_deg: [0, 360]
   start_flight_path_deg: 5.0
 curriculum:
-  - {u_min: 0, u_max: 2, steps: 300000}
+  - {u_min: 0, u_max: 2, steps: 225000}
 monitor: {every: 50000, episodes: 10, wind_mps: 0.0}

@@ -1,14 +1,14 @@
-name: plume_jsbsim
+name: plume_jsbsim_calm
 seed: 0
 plant: jsbsim
 n_envs: 8
 vec_env: subproc
 total_steps: null
-checkpoint_every: 100000
+checkpoint_every: 50000
 algorithm:
   name: ppo
-  learning_rate: 0.0002
-  lr_schedule: linear
+  learning_rate: 5.0e-05
+  lr_schedule: constant
   normalize_reward: true
   actor:
   - 64
@@ -58,15 +58,15 @@ env:
   start_flight_path_deg: 5.0
 curriculum:
 - u_min: 0.0
-  u_max: 8.0
-  steps: 1000000
+  u_max: 2.0
+  steps: 225000
   gate: null
   start_distance_m: null
 monitor:
-  every: 100000
+  every: 50000
   episodes: 10
-  wind_mps: 6.0
+  wind_mps: 0.0
   seed: 12345
-init_from: training/agents/plume_vulture/model.zip
+init_from: training/agents/plume_jsbsim/stage1_best_model.zip
 init_action_std: null
 residual: null

@@ -317,6 +317,8 @@ def fly_agent(
 
 # -- command line ---------------------------------------------------------------------------
 def _run(args: argparse.Namespace) -> int:
+    if isinstance(args.seed, bool) or not isinstance(args.seed, int) or args.seed < 0:  # before any other check
+        raise ConfigError(f"--seed must be an integer >= 0, got {args.seed!r}")
     if not (args.igc or args.acmi or args.save_trajectory):
         raise ConfigError("nothing to write: give --igc, --acmi and/or --save-trajectory")
     if (args.source is None) == (args.agent is None):

@@ -236,6 +236,7 @@ CASES = {
     "replay-text-cell": ["replay", "{text_cell}", "--igc", "{out}/x.igc"],
     "replay-corrupt-npz": ["replay", "{corrupt_npz}", "--igc", "{out}/x.igc"],
     "replay-negative-seed": ["replay", "--agent", "circling", "--seed", "-1", "--igc", "{out}/x.igc"],
+    "replay-negative-seed-no-output": ["replay", "--agent", "circling", "--seed", "-1"],
     "replay-wind-30": ["replay", "--agent", "circling", "--wind-mps", "30", "--igc", "{out}/x.igc"],
     "experiment-model-for-training": ["experiment", "rewards", "--model", MODEL, "--dry-run"],
     "experiment-overview-wrong-shape": ["experiment", "--overview", "--out", "{overview}"],
@@ -285,7 +286,8 @@ def test_messages_name_what_is_wrong(files, capsys):
         "train-ppo-batch-1": "algorithm.batch_size", "train-stage-missing-keys": "curriculum[0] lacks u_max",
         "compare-agent-with-bank": "--bank-deg", "metrics-height-above-z-star": "(0, 2000] m",
         "track-zero-min-duration": "--min-duration-s must be in [3, 3600]", "replay-text-cell": "row 2",
-        "replay-corrupt-npz": "corrupt.npz", "replay-negative-seed": "seed", "replay-wind-30": "[-15, 15]",
+        "replay-corrupt-npz": "corrupt.npz", "replay-negative-seed": "seed",
+        "replay-negative-seed-no-output": "--seed must be an integer >= 0", "replay-wind-30": "[-15, 15]",
         "experiment-model-for-training": "--model", "experiment-overview-wrong-shape": "'claims'",
         "sweep-negative-seed": "--seed",
     }

@@ -33,7 +33,7 @@ def reward_terms(
     bools) in and floats out. The one-off penalties are written as a bool times a number
     so that the same expression serves both."""
     enabled = config.reward_terms
-    zero = climb_mps * 0.0 if isinstance(climb_mps, np.ndarray) else 0.0
+    zero = np.zeros(climb_mps.shape) if isinstance(climb_mps, np.ndarray) else 0.0  # not climb * 0: NaN * 0 is NaN
     terms: dict[str, Numeric] = dict.fromkeys(REWARD_TERMS, zero)
     if "climb" in enabled:
         terms["climb"] = climb_mps

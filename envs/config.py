@@ -22,6 +22,7 @@ from typing import Any
 
 from thermalsoar.envs.actions import ACTION_SETS, ActionLimits
 from thermalsoar.envs.atmosphere import ThermalConfig
+from thermalsoar.envs.autopilot_limits import AttitudeLimits
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.observation import MAX_MEMORY, NOMINAL_VARIABLES, OBSERVATION_VARIABLES
 from thermalsoar.envs.pointmass_dynamics import DYNAMICS  # the kernels' codes are its indices
@@ -169,6 +170,13 @@ class EnvConfig:
     bank_limit_deg: float = 50.0
     alpha_limit_deg: float = 30.0
     sideslip_limit_deg: float = 10.0
+    #: an autopilot's attitude limits the commands are flown within, as ArduPlane's
+    #: (ROLL_LIMIT_DEG, PTCH_LIM_MAX_DEG, PTCH_LIM_MIN_DEG), deg: each decision the held
+    #: bank and AoA become the Euler target the MAVLink bridge sends, clipped as ArduPlane
+    #: clips it (envs/autopilot_limits.py), so an agent trained with them flies a stock
+    #: autopilot as it trained. None (default): no autopilot between policy and plant.
+    #: [45, 20, -25] is a stock ArduPlane.
+    autopilot_limits_deg: tuple[float, float, float] | None = None
     reward_terms: tuple[str, ...] = REWARD_TERMS
     center_scale_m: float = 50.0
     crash_penalty: float = 1000.0
@@ -270,6 +278,15 @@ class EnvConfig:
         _number("bank_limit_deg", self.bank_limit_deg, 0.0, 80.0, low_open=True)
         _number("alpha_limit_deg", self.alpha_limit_deg, 0.0, 45.0, low_open=True)
         _number("sideslip_limit_deg", self.sideslip_limit_deg, 0.0, 30.0, low_open=True)
+        if self.autopilot_limits_deg is not None:
+            lim = self.autopilot_limits_deg
+            if isinstance(lim, (str, bytes)) or not hasattr(lim, "__len__") or len(lim) != 3:
+                raise ConfigError(f"autopilot_limits_deg must be [roll limit, pitch max, pitch min] in deg "
+                                  f"(or null), got {lim!r}")
+            _number("autopilot_limits_deg[0] (roll limit)", lim[0], 0.0, 90.0, low_open=True)
+            _number("autopilot_limits_deg[1] (pitch max)", lim[1], 0.0, 90.0)
+            _number("autopilot_limits_deg[2] (pitch min)", lim[2], -90.0, 0.0)
+            object.__setattr__(self, "autopilot_limits_deg", tuple(float(x) for x in lim))
         terms = _names("reward_terms", self.reward_terms)
         if len(set(terms)) != len(terms) or any(t not in REWARD_TERMS for t in terms):
             raise ConfigError(f"reward_terms must be distinct names from {list(REWARD_TERMS)}, got {list(terms)}")
@@ -356,6 +373,18 @@ class EnvConfig:
             alpha_limit_rad=r(self.alpha_limit_deg),
             sideslip_limit_rad=r(self.sideslip_limit_deg),
         )
+
+    @property
+    def bank_axis(self) -> str:
+        """What the commanded bank is: "wind" (the point mass's wind-axis bank mu) or
+        "body" (Euler roll, which JSBSim's attitude loop holds)."""
+        return "wind" if self.plant == "pointmass" else "body"
+
+    def autopilot_limits(self) -> AttitudeLimits | None:
+        """The autopilot's limits the commands are flown within (None: none)."""
+        if self.autopilot_limits_deg is None:
+            return None
+        return AttitudeLimits.from_degrees(*self.autopilot_limits_deg)
 
     def replace(self, **changes: Any) -> EnvConfig:
         """A copy with some options changed; unknown names raise ConfigError."""

@@ -73,6 +73,7 @@ import numpy as np
 from thermalsoar.envs.actions import CommandIntegrator
 from thermalsoar.envs.aero import glider_preset
 from thermalsoar.envs.atmosphere import Atmosphere
+from thermalsoar.envs.autopilot_limits import fly_state_within
 from thermalsoar.envs.config import PLANT_REGISTRY, EnvConfig
 from thermalsoar.envs.errors import ConfigError, PlantDivergedError
 from thermalsoar.envs.metrics import efficiency_bounds, summarize_episode
@@ -102,6 +103,11 @@ def make_plant(config: EnvConfig) -> Plant:
     return entry.plant_class()(**entry.env_kwargs(config), **config.plant_options)
 
 
+#: how often, in simulated seconds, an env with autopilot limits re-plans the target it
+#: flies (the bridge's default command rate, 10 Hz)
+AUTOPILOT_PLAN_S = 0.1
+
+
 class ThermalSoaringEnv(gym.Env):
     """The soaring task; options are the fields of :class:`EnvConfig` (or ``config=``)."""
 
@@ -120,6 +126,9 @@ class ThermalSoaringEnv(gym.Env):
         )
         self.observer = ObservationBuilder(cfg.observation, cfg.memory, cfg.sensor_noise_std)
         self.commands = CommandIntegrator(cfg.actions, limits)
+        self._autopilot = cfg.autopilot_limits()
+        #: decisions of this episode whose commands the autopilot's limits changed
+        self.clipped_decisions = 0
         self.observation_space = self.observer.observation_space
         self.action_space = self.commands.action_space
         self.plant = make_plant(cfg)
@@ -154,6 +163,7 @@ class ThermalSoaringEnv(gym.Env):
         self.atmosphere, ic = sample_start(self.config, self.np_random, self._wind_range, self._start_distance, options)
         self.commands.reset(ic.bank_rad, ic.alpha_rad, 0.0)
         self._state = self.plant.reset(ic, self.atmosphere)
+        self.clipped_decisions = 0
         self._return = 0.0
         self._done = False
         self.trajectory = {k: [] for k in ("time_s", "north_m", "east_m", "height_m", "distance_m",
@@ -170,11 +180,14 @@ class ThermalSoaringEnv(gym.Env):
             raise RuntimeError("call reset() before step() (the episode has ended)")
         cfg = self.config
         bank, alpha, beta = self.commands.apply(action)
-        self.plant.set_commands(bank, alpha, beta)
         before = self._state
         diverged = False
         try:
-            state = self.plant.advance(cfg.decision_s)
+            if self._autopilot is None:
+                self.plant.set_commands(bank, alpha, beta)
+                state = self.plant.advance(cfg.decision_s)
+            else:
+                state = self._advance_within_autopilot(before, bank, alpha, beta)
         except PlantDivergedError:
             state, diverged = before, True
         dt = state.time_s - before.time_s
@@ -236,6 +249,25 @@ class ThermalSoaringEnv(gym.Env):
         tr["centre_east_m"].append(ce)
         tr["thermal_id"].append(thermal_id)
         return distance
+
+    def _advance_within_autopilot(self, state: PlantState, bank: float, alpha: float, beta: float) -> PlantState:
+        """One decision flown as an autopilot with the config's limits flies the held
+        commands: re-planned every AUTOPILOT_PLAN_S at the attitude reached, as the MAVLink
+        bridge re-sends its target (10 Hz), so a pitch limit holds through a pull-up
+        instead of being set once for the state the decision started from."""
+        lim, axis, alpha_limit = self._autopilot, self.config.bank_axis, self.commands.limits.alpha_limit_rad
+        n = max(1, round(self.config.decision_s / AUTOPILOT_PLAN_S))
+        clipped_any = False
+        for _ in range(n):
+            b, a, clipped = fly_state_within(lim, axis, bank, alpha, state.bank_rad, state.alpha_rad,
+                                             state.flight_path_rad, state.pitch_rad, alpha_limit)
+            clipped_any |= clipped
+            self.plant.set_commands(b, a, beta)
+            state = self.plant.advance(self.config.decision_s / n)
+            if state.ground_contact or state.pitch_loop or state.height_m <= 0.0:
+                break  # the decision's ending is the step's to judge
+        self.clipped_decisions += clipped_any
+        return state
 
     def _sample(self, s: PlantState, distance: float) -> SensorSample:
         diff = math.nan

@@ -135,6 +135,9 @@ class PointMassVecEnv(VecEnv):
         if cfg.plant != "pointmass":
             raise ConfigError(f"plant must be 'pointmass' for PointMassVecEnv, got {cfg.plant!r} "
                               "(JSBSim envs run in a SubprocVecEnv)")
+        if cfg.autopilot_limits_deg is not None:
+            raise ConfigError("autopilot_limits_deg must be None for PointMassVecEnv: an autopilot re-plans "
+                              "its target within the decision, which the scalar env flies (vec_env: subproc)")
         if cfg.plant_options:
             raise ConfigError(f"plant_options must be empty for PointMassVecEnv, got {cfg.plant_options!r}")
         n = int(n_envs)

@@ -90,7 +90,7 @@ class Bridge:
         self.telemetry = TelemetryCache(self.options.climb_source)
         #: what the commanded bank is about: the body (JSBSim's loop holds Euler roll)
         #: or the wind axes (the point-mass model's bank)
-        self.bank_axis = "wind" if config.plant == "pointmass" else "body"
+        self.bank_axis = config.bank_axis
         self.sensor_info = SensorInfo()
         self.streams = StreamWatch(self.options.telemetry_rate_hz, TELEMETRY_MESSAGES, self.options.time_scale,
                                    self.options.stream_window_s)

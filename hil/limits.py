@@ -37,9 +37,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 from thermalsoar.envs.attitude import alpha_for_pitch, attitude_target
-from thermalsoar.envs.errors import ConfigError
-from thermalsoar.envs.units import cdeg_to_rad, deg_to_rad, rad_to_deg
-from thermalsoar.envs.validation import check_number
+from thermalsoar.envs.autopilot_limits import AttitudeLimits as EnvAttitudeLimits
+from thermalsoar.envs.units import cdeg_to_rad, rad_to_deg
 
 #: ArduPlane's limit parameters (degrees) and their centidegree names on older firmware
 ROLL_LIMIT = "ROLL_LIMIT_DEG"
@@ -56,25 +55,10 @@ _HALF_PI = 0.5 * math.pi
 
 
 @dataclass(frozen=True)
-class AttitudeLimits:
-    """The three limits, radians (defaults: ArduPlane's 45, 20 and -25 deg)."""
-
-    roll_limit_rad: float = deg_to_rad(45.0)
-    pitch_max_rad: float = deg_to_rad(20.0)
-    pitch_min_rad: float = deg_to_rad(-25.0)
-
-    def __post_init__(self) -> None:
-        check_number("roll_limit_rad", self.roll_limit_rad, 0.0, _HALF_PI)
-        check_number("pitch_max_rad", self.pitch_max_rad, 0.0, _HALF_PI)
-        check_number("pitch_min_rad", self.pitch_min_rad, -_HALF_PI, 0.0)
-
-    @classmethod
-    def from_degrees(cls, roll_limit_deg: float, pitch_max_deg: float, pitch_min_deg: float) -> AttitudeLimits:
-        try:
-            return cls(deg_to_rad(roll_limit_deg), deg_to_rad(pitch_max_deg), deg_to_rad(pitch_min_deg))
-        except ConfigError as exc:  # name the parameter, not the field
-            given = f"{roll_limit_deg}, {pitch_max_deg}, {pitch_min_deg}"
-            raise ConfigError(f"attitude limits (roll, pitch max, pitch min) {given} deg: {exc}") from None
+class AttitudeLimits(EnvAttitudeLimits):
+    """The three limits, radians (defaults: ArduPlane's 45, 20 and -25 deg), with the
+    vehicle's parameter names: the env's limits (:mod:`thermalsoar.envs.autopilot_limits`,
+    where the clipping rule lives) read from and shown as ArduPlane's parameters."""
 
     @classmethod
     def from_params(cls, values: Mapping[str, float]) -> AttitudeLimits | None:
@@ -87,25 +71,9 @@ class AttitudeLimits:
             return cls(roll, pmax, pmin)
         return None
 
-    def degrees(self) -> tuple[float, float, float]:
-        return rad_to_deg(self.roll_limit_rad), rad_to_deg(self.pitch_max_rad), rad_to_deg(self.pitch_min_rad)
-
     def describe(self) -> str:
         roll, pmax, pmin = self.degrees()
         return f"{ROLL_LIMIT} {roll:g}, {PITCH_MAX} {pmax:g}, {PITCH_MIN} {pmin:g}"
-
-    def in_force(self, roll_now_rad: float, pitch_now_rad: float) -> tuple[float, float, float]:
-        """(roll limit, pitch minimum, pitch maximum) ArduPlane applies at this attitude."""
-        return (
-            self.roll_limit_rad * math.cos(pitch_now_rad),
-            self.pitch_min_rad * abs(math.cos(roll_now_rad)),
-            self.pitch_max_rad,
-        )
-
-    def clip(self, roll_rad: float, pitch_rad: float, roll_now_rad: float, pitch_now_rad: float) -> tuple[float, float]:
-        """The target ArduPlane holds for a forced (roll, pitch) at the attitude flown now."""
-        roll_lim, pmin, pmax = self.in_force(roll_now_rad, pitch_now_rad)
-        return min(max(roll_rad, -roll_lim), roll_lim), min(max(pitch_rad, pmin), pmax)
 
     def clip_forced(
         self, roll_rad: float | None, pitch_rad: float | None, roll_now_rad: float, pitch_now_rad: float

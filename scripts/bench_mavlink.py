@@ -159,15 +159,15 @@ def main() -> int:
     return compare_flight(args)
 
 
-def compare_flight(args: argparse.Namespace) -> int:
-    """SITL + bridge, then the env from the state the bridge took over in (see
-    :mod:`thermalsoar.hil.env_match`); prints the link's figures and both climbs."""
+def fly_sitl(args: argparse.Namespace) -> dict:
+    """One flight of ``args.agent`` on the project's SITL through the bridge, on loopback
+    UDP: the vehicle's rows while the bridge commanded, the bridge's decisions, and the
+    figures of the flight (climb, command rate, decisions planned within the vehicle's
+    limits, frames the vehicle clipped). Raises RuntimeError when the bridge fails."""
     import yaml
 
-    from thermalsoar.envs.soaring_env import ThermalSoaringEnv
-    from thermalsoar.hil.env_match import describe_start, env_start, sitl_arguments
+    from thermalsoar.hil.env_match import sitl_arguments
     from thermalsoar.hil.flightlog import decision_arrays, read_log
-    from thermalsoar.hil.limits import AttitudeLimits
     from thermalsoar.hil.policy import load_agent
 
     _, agent_config, _ = load_agent(args.agent)  # the agent's own env options
@@ -199,8 +199,7 @@ def compare_flight(args: argparse.Namespace) -> int:
         ], capture_output=True, text=True, timeout=60 + 3 * args.duration_s / args.speedup)
         if bridge.returncode != 0:
             sitl.kill()  # it may still hold its clock for a bridge that never came
-            print(bridge.stderr, file=sys.stderr)
-            return 1
+            raise RuntimeError(f"the bridge failed (exit {bridge.returncode}):\n{bridge.stderr}")
         sitl.wait(timeout=60)
         d = decision_arrays(read_log(sorted((tmp_path / "logs").glob("*.csv"))[-1]))
         with open(tmp_path / "sitl.csv", newline="") as f:
@@ -215,10 +214,32 @@ def compare_flight(args: argparse.Namespace) -> int:
     last_rx = np.array([float(r["last_target_rx_s"]) for r in rows])
     clipped = np.array([float(r["target_clipped"]) for r in rows])
     flown = t <= np.nanmax(last_rx) + 1e-6  # while the bridge was commanding
-    t, h, rx = t[flown], h[flown], rx[flown]
+    t, h, rx, clipped = t[flown], h[flown], rx[flown], clipped[flown]
     span = t[-1] - t[0]
     mav_climb = (h[-1] - h[0]) / span
     rate = (rx[-1] - rx[0]) / span
+
+    return {"plant": plant, "config": config, "policy": policy, "decisions": d, "rows": rows, "span_s": span,
+            "climb_mps": mav_climb, "rate_hz": rate, "limits": (roll_lim, pitch_max, pitch_min),
+            "decisions_clipped": int(d["clipped"].sum()), "frames_clipped": int(clipped.sum()),
+            "frames": len(t)}
+
+
+def compare_flight(args: argparse.Namespace) -> int:
+    """SITL + bridge, then the env from the state the bridge took over in (see
+    :mod:`thermalsoar.hil.env_match`); prints the link's figures and both climbs."""
+    from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+    from thermalsoar.hil.env_match import describe_start, env_start
+    from thermalsoar.hil.limits import AttitudeLimits
+
+    try:
+        flight = fly_sitl(args)
+    except RuntimeError as exc:
+        print(exc, file=sys.stderr)
+        return 1
+    plant, config, policy, d, rows = (flight[k] for k in ("plant", "config", "policy", "decisions", "rows"))
+    span, mav_climb, rate = flight["span_s"], flight["climb_mps"], flight["rate_hz"]
+    roll_lim, pitch_max, pitch_min = flight["limits"]
 
     # the env, from that state, for as long as the bridge flew
     start = env_start(config, args.wind_mps, rows[0])
@@ -243,8 +264,8 @@ def compare_flight(args: argparse.Namespace) -> int:
     print(f"targets asked for: |roll| p95 {np.percentile(roll_deg, 95):.1f}, max {roll_deg.max():.1f} deg; pitch p95 "
           f"{np.percentile(pitch_deg, 95):.1f}, max {pitch_deg.max():.1f} deg; {100 * np.mean(beyond):.0f} % of "
           f"decisions beyond a stock ArduPlane's limits ({stock.describe()}); "
-          f"vehicle limits {roll_lim:g}, {pitch_max:g}, {pitch_min:g}: {int(d['clipped'].sum())} decisions the bridge "
-          f"planned within them, {int(clipped.sum())} frames clipped at the vehicle")
+          f"vehicle limits {roll_lim:g}, {pitch_max:g}, {pitch_min:g}: {flight['decisions_clipped']} decisions the "
+          f"bridge planned within them, {flight['frames_clipped']} frames clipped at the vehicle")
     print(f"env started at the vehicle's state at the bridge's first decision (t = {float(rows[0]['time_s']):.2f} s): "
           f"{describe_start(start)}")
     print(f"climb over MAVLink: {mav_climb:+.3f} m/s; same controller in the env: {env_climb:+.3f} m/s")

@@ -26,6 +26,7 @@ import numpy as np
 
 from thermalsoar.envs.aero import G_MPS2, RHO_KGPM3, GliderParams
 from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
+from thermalsoar.envs.jit import jit
 
 
 @dataclass(frozen=True)
@@ -163,11 +164,53 @@ class EpisodeSummary:
     episode_return: float
     flown_climb_mps: float
     ended_early: bool
+    #: the height at the start and at the last sample, m
+    start_height_m: float = math.nan
+    final_height_m: float = math.nan
+    #: thermals (instances) the glider used: gained USED_GAIN_M in one stay within
+    #: in_thermal_m of them (:func:`thermals_used`; the single thermal is 0 or 1)
+    thermals_used: int = 0
 
     def as_dict(self) -> dict[str, float | str | bool]:
         # a shallow copy (the fields are plain numbers and a string): dataclasses.asdict's
         # deep copy cost 90 us per episode, which a thousand-env batch pays every step
         return dict(self.__dict__)
+
+
+#: height gained in one stay near a thermal for it to count as used, m
+USED_GAIN_M = 30.0
+
+
+def thermals_used(thermal_ids: Sequence[float], distances_m: Sequence[float], heights_m: Sequence[float],
+                  in_thermal_m: float, gain_m: float = USED_GAIN_M) -> int:
+    """Distinct thermals (instances) in which the glider gained ``gain_m`` in one stay
+    within ``in_thermal_m`` of them: the field task's "thermals used"."""
+    return int(_thermals_used(np.asarray(thermal_ids, float), np.asarray(distances_m, float),
+                              np.asarray(heights_m, float), float(in_thermal_m), float(gain_m)))
+
+
+@jit
+def _thermals_used(ids, d, h, in_thermal_m, gain_m):  # compiled: every ended episode of a batch pays it
+    used = np.empty(ids.shape[0])
+    n_used = 0
+    inside = False
+    current, low = 0.0, 0.0
+    for k in range(ids.shape[0]):
+        if d[k] > in_thermal_m:
+            inside = False
+            continue
+        if not inside or ids[k] != current:
+            inside, current, low = True, ids[k], h[k]
+        low = min(low, h[k])
+        if h[k] - low >= gain_m:
+            seen = False
+            for j in range(n_used):
+                if used[j] == current:
+                    seen = True
+            if not seen:
+                used[n_used] = current
+                n_used += 1
+    return n_used
 
 
 def summarize_episodes(
@@ -181,12 +224,14 @@ def summarize_episodes(
     episode_returns: np.ndarray,
     in_thermal_m: float = 80.0,
     episode_s: float | None = None,
+    thermal_ids: np.ndarray | None = None,
 ) -> list[dict[str, float | str | bool]]:
     """The figures of k episodes at once, as :meth:`EpisodeSummary.as_dict` dicts.
 
     Row j of the (k, L) sample arrays holds episode j's first ``lengths[j]`` samples (the
     start sample first; the rest is padding). ``episode_s`` is the episode's full length
-    (default: the time flown). A flight that lasts it has the height gained over that time
+    (default: the time flown); ``thermal_ids`` (k, L), the nearest thermal's instance id
+    at each sample (None: the single thermal, id 0). A flight that lasts it has the height gained over that time
     as its mean climb, which agrees with the sum of the per-step climb rewards; one that
     ends early (``termination`` not in :data:`FULL_EPISODE_ENDINGS`) has ``-start height /
     episode_s`` (see EpisodeSummary).
@@ -211,13 +256,16 @@ def summarize_episodes(
     count = after.sum(axis=1)
     inside = ((d <= in_thermal_m) & after).sum(axis=1) / count
     mean_d = np.where(after, d, 0.0).sum(axis=1) / count
+    ids = np.zeros(h.shape) if thermal_ids is None else np.atleast_2d(np.asarray(thermal_ids, float))
     out: list[dict[str, float | str | bool]] = []
     for j, name in enumerate(terminations):
+        used = thermals_used(ids[j, :n[j]], d[j, :n[j]], h[j, :n[j]], in_thermal_m)
         out.append({"wind_mps": float(winds_mps[j]), "duration_s": float(duration[j]),
                     "mean_climb_mps": float(climb[j]), "eta": float(eta[j]),
                     "time_in_thermal_frac": float(inside[j]), "mean_distance_m": float(mean_d[j]),
                     "termination": name, "episode_return": float(episode_returns[j]),
-                    "flown_climb_mps": float(flown[j]), "ended_early": bool(early[j])})
+                    "flown_climb_mps": float(flown[j]), "ended_early": bool(early[j]),
+                    "start_height_m": float(h[j, 0]), "final_height_m": float(h[j, last[j]]), "thermals_used": used})
     return out
 
 
@@ -231,6 +279,7 @@ def summarize_episode(
     episode_return: float,
     in_thermal_m: float = 80.0,
     episode_s: float | None = None,
+    thermal_ids: Sequence[float] | None = None,
 ) -> EpisodeSummary:
     """Figures of one episode from its samples (the start sample first): one row of
     :func:`summarize_episodes`."""
@@ -238,5 +287,5 @@ def summarize_episode(
     row: dict[str, Any] = summarize_episodes(
         np.asarray(heights_m, float)[None], np.asarray(distances_m, float)[None], np.asarray(times_s, float)[None],
         np.array([n]), bounds, np.array([wind_mps]), [termination], np.array([episode_return]), in_thermal_m,
-        episode_s)[0]
+        episode_s, None if thermal_ids is None else np.asarray(thermal_ids, float)[None])[0]
     return EpisodeSummary(**row)

@@ -130,6 +130,7 @@ class PointMassBatch:
         self._out = np.zeros((n, len(dyn.OUTPUTS)))
         # field rows per glider (nfld 0: the single thermal), valid through fld_until
         self._fld = np.zeros((n, 1, N_COLS))
+        self._fld_ids = np.zeros((n, 1), dtype=np.int64)  # the instance id of each row
         self._nfld = np.zeros(n, dtype=np.int64)
         self._fld_until = np.full(n, -np.inf)
         self._field_size = 0.0
@@ -247,23 +248,29 @@ class PointMassBatch:
         atmosphere = self._atms[i]
         if atmosphere is None:
             raise RuntimeError(f"glider {i} has no atmosphere: reset() it first")
-        rows, _ = atmosphere.field_rows(t_s, until)
+        rows, ids = atmosphere.field_rows(t_s, until)
         m = rows.shape[0]
         if m > self._fld.shape[1]:
-            self._fld = np.pad(self._fld, ((0, 0), (0, max(m, 2 * self._fld.shape[1]) - self._fld.shape[1]), (0, 0)))
+            grow = max(m, 2 * self._fld.shape[1]) - self._fld.shape[1]
+            self._fld = np.pad(self._fld, ((0, 0), (0, grow), (0, 0)))
+            self._fld_ids = np.pad(self._fld_ids, ((0, 0), (0, grow)))
         self._fld[i, :m] = rows
+        self._fld_ids[i, :m] = ids
         self._nfld[i] = m
         self._fld_until[i] = until
 
     def nearest_field_thermals(self, rows: np.ndarray | slice, drift_m: np.ndarray, time_s: np.ndarray,
-                               north_m: np.ndarray, east_m: np.ndarray, height_m: np.ndarray) -> np.ndarray:
+                               north_m: np.ndarray, east_m: np.ndarray, height_m: np.ndarray
+                               ) -> tuple[np.ndarray, np.ndarray]:
         """(north, east, distance) of the nearest living thermal of each glider of ``rows``
         in a field, from the thermal rows the batch holds for its kernels; positions
-        relative to the field's origin (thermal_field.nearest_rows_batch). Shape (len, 3)."""
-        out = np.empty((len(north_m), 3))
+        relative to the field's origin (thermal_field.nearest_rows_batch), shape (len, 3);
+        and that thermal's instance id (Atmosphere.nearest_centre's), shape (len,)."""
+        out = np.empty((len(north_m), 4))
         nearest_rows_batch(self._fld[rows], self._nfld[rows], self._field_size, drift_m, time_s, north_m, east_m,
                            height_m, out)
-        return out
+        ids = self._fld_ids[rows][np.arange(len(north_m)), out[:, 3].astype(np.int64)]
+        return out[:, :3], ids
 
     def advance(self, duration_s: float) -> BatchState:
         """Fly every glider for ``duration_s`` seconds (each stops early at ground

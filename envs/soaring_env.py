@@ -300,7 +300,7 @@ class ThermalSoaringEnv(gym.Env):
         if termination is not None:
             info["episode_summary"] = summarize_episode(
                 tr["height_m"], tr["distance_m"], tr["time_s"], self.bounds, self.wind_mps, termination,
-                self._return, self.config.in_thermal_m, self.config.episode_s,
+                self._return, self.config.in_thermal_m, self.config.episode_s, tr["thermal_id"],
             ).as_dict()
         return info
 

@@ -213,12 +213,13 @@ def nearest_row(rows, m, size, drift_m, t, north_m, east_m, height_m):
 @jit
 def nearest_rows_batch(fld, nfld, size, drift_m, t, north_m, east_m, height_m, out):
     """:func:`nearest_row` for every glider of a batch: out[i] = (centre north, centre
-    east, distance) of glider i's nearest living thermal (the copy nearest to it)."""
+    east, distance, row index) of glider i's nearest living thermal (the copy nearest to it)."""
     for i in range(fld.shape[0]):
-        _, dn, de = nearest_row(fld[i], nfld[i], size, drift_m[i], t[i], north_m[i], east_m[i], height_m[i])
+        j, dn, de = nearest_row(fld[i], nfld[i], size, drift_m[i], t[i], north_m[i], east_m[i], height_m[i])
         out[i, 0] = north_m[i] - dn
         out[i, 1] = east_m[i] - de
         out[i, 2] = math.sqrt(dn * dn + de * de)
+        out[i, 3] = j
 
 
 # -- the schedule -----------------------------------------------------------------------------

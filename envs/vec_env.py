@@ -168,8 +168,10 @@ class PointMassVecEnv(VecEnv):
         self._returns = z.copy()
         self._wind_mps, self._lean, self._drift_rate = z.copy(), z.copy(), z.copy()
         self._last_cn, self._last_ce, self._last_distance = z.copy(), z.copy(), z.copy()
+        self._last_id = z.copy()  # the nearest thermal's instance id (a float: it rides in the trajectory)
         self._k = np.zeros(n, dtype=np.int64)  # index of each env's last trajectory record
-        self._traj = np.zeros((3, n, math.ceil(cfg.episode_s / cfg.decision_s) + 3))  # height, distance, time
+        # height, distance, time and the nearest thermal's id of every sample
+        self._traj = np.zeros((4, n, math.ceil(cfg.episode_s / cfg.decision_s) + 3))
         self._actions: np.ndarray | None = None
         #: every env's state as its last step's info reports it (a diverged env's from
         #: before that step), for callers that read arrays instead of N info dicts
@@ -221,14 +223,15 @@ class PointMassVecEnv(VecEnv):
         climb = np.divide(s.height_m - before.height_m, dt, out=np.zeros(n), where=dt > 0.0)
         code = ending_codes(cfg.dynamics, diverged, s.ground_contact, s.height_m, s.pitch_loop, s.ground_speed_mps,
                             s.climb_mps, self._wind_mps)
-        cn, ce, distance = self._centres(s, None)
+        cn, ce, distance, ids = self._centres(s, None)
         if ok is not None:  # a diverged env keeps its last centre and distance, records nothing
             cn = np.where(diverged, self._last_cn, cn)
             ce = np.where(diverged, self._last_ce, ce)
             distance = np.where(diverged, self._last_distance, distance)
-        self._last_cn, self._last_ce, self._last_distance = cn, ce, distance
+            ids = np.where(diverged, self._last_id, ids)
+        self._last_cn, self._last_ce, self._last_distance, self._last_id = cn, ce, distance, ids
         self.last_state = s
-        self._record(s, distance, ok)
+        self._record(s, distance, ids, ok)
         terms = reward_terms(cfg, climb, distance, np.isin(code, UNSTABLE_CODES), code == CRASH,
                              cfg.episode_s - s.time_s)
         reward = total_reward(terms)
@@ -293,19 +296,22 @@ class PointMassVecEnv(VecEnv):
         self.batch.reset_starts(idx, starts)
         self.commands.reset(starts.bank_rad, starts.alpha_rad, 0.0, indices)
         s = self.batch.state
-        cn, ce, distance = self._centres(s, indices)
+        cn, ce, distance, ids = self._centres(s, indices)
         self._last_cn[indices], self._last_ce[indices], self._last_distance[indices] = cn, ce, distance
+        self._last_id[indices] = ids
         self._returns[indices] = 0.0
         self._k[indices] = 0
-        self._traj[:, indices, 0] = (s.height_m[indices], distance, s.time_s[indices])
+        self._traj[:, indices, 0] = (s.height_m[indices], distance, s.time_s[indices], ids)
         self._hist[indices] = self._frames(s, indices, distance)[:, None, :]
         frame = Frame(self._info_values(s, self._last_cn, self._last_ce, self._last_distance, None)[:, indices], False)
         for info, i in zip(lazy_infos(frame, indices.size), indices.tolist()):
             self.reset_infos[i] = info
 
-    def _centres(self, s: BatchState, indices: np.ndarray | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(north, east) of each env's thermal centre line at its height and time and the
-        distance to it (Atmosphere.nearest_centre: in a field, the nearest living thermal)."""
+    def _centres(self, s: BatchState, indices: np.ndarray | None
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(north, east) of each env's thermal centre line at its height and time, the
+        distance to it and its instance id (Atmosphere.nearest_centre: in a field, the
+        nearest living thermal; the single thermal is id 0)."""
         sel = slice(None) if indices is None else indices
         height_m, time_s, north_m, east_m = s.height_m[sel], s.time_s[sel], s.north_m[sel], s.east_m[sel]
         if self._gusty_drift:
@@ -316,11 +322,11 @@ class PointMassVecEnv(VecEnv):
         else:
             drift = self._drift_rate[sel] * time_s
         if self._field:
-            out = self.batch.nearest_field_thermals(sel, drift, time_s, north_m - self._n0, east_m - self._e0,
-                                                    height_m)
-            return out[:, 0] + self._n0, out[:, 1] + self._e0, out[:, 2]
+            out, ids = self.batch.nearest_field_thermals(sel, drift, time_s, north_m - self._n0,
+                                                         east_m - self._e0, height_m)
+            return out[:, 0] + self._n0, out[:, 1] + self._e0, out[:, 2], ids.astype(float)
         cn = self._n0 + drift + self._lean[sel] * height_m
-        return cn, np.full(cn.shape, self._e0), np.hypot(north_m - cn, east_m - self._e0)
+        return cn, np.full(cn.shape, self._e0), np.hypot(north_m - cn, east_m - self._e0), np.zeros(cn.shape)
 
     def _frames(self, s: BatchState, indices: np.ndarray | None, distance: np.ndarray) -> np.ndarray:
         """Scaled observation frames of ``indices`` (None: every env), noise drawn per env."""
@@ -350,7 +356,7 @@ class PointMassVecEnv(VecEnv):
             out[j] = float(w[1, 2] - w[0, 2])
         return out
 
-    def _record(self, s: BatchState, distance: np.ndarray, ok: np.ndarray | None) -> None:
+    def _record(self, s: BatchState, distance: np.ndarray, ids: np.ndarray, ok: np.ndarray | None) -> None:
         """Append the step to each (not diverged) env's trajectory, for its episode summary."""
         rows = np.arange(self.num_envs) if ok is None else ok
         if rows.size == 0:  # every env diverged this step: nothing to record
@@ -359,7 +365,7 @@ class PointMassVecEnv(VecEnv):
         if k.max() >= self._traj.shape[2]:
             self._traj = np.concatenate([self._traj, np.zeros_like(self._traj)], axis=2)
         self._k[rows] = k
-        for j, values in enumerate((s.height_m, distance, s.time_s)):
+        for j, values in enumerate((s.height_m, distance, s.time_s, ids)):
             self._traj[j, rows, k] = values[rows]
 
     def _info_values(self, s: BatchState, cn: np.ndarray, ce: np.ndarray, distance: np.ndarray,
@@ -375,6 +381,6 @@ class PointMassVecEnv(VecEnv):
     def _episode_summaries(self, ended: np.ndarray, terminations: list[str]) -> list[dict[str, Any]]:
         """The ended envs' ``summarize_episode`` figures, from their recorded samples."""
         lengths = self._k[ended] + 1
-        height, dist, time_s = self._traj[:, ended, :int(lengths.max())]
+        height, dist, time_s, ids = self._traj[:, ended, :int(lengths.max())]
         return summarize_episodes(height, dist, time_s, lengths, self.bounds, self._wind_mps[ended], terminations,
-                                  self._returns[ended], self.config.in_thermal_m, self.config.episode_s)
+                                  self._returns[ended], self.config.in_thermal_m, self.config.episode_s, ids)

@@ -191,12 +191,16 @@ def fly_sitl(args: argparse.Namespace) -> dict:
             "--log", str(tmp_path / "sitl.csv"), "--log-hz", "20", "--roll-limit-deg", str(roll_lim),
             "--pitch-max-deg", str(pitch_max), "--pitch-min-deg", str(pitch_min),
         ], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        bridge = subprocess.run([
-            sys.executable, "-m", "thermalsoar.hil.bridge_cli", "--connect", f"udpout:127.0.0.1:{port}",
-            "--agent", args.agent, "--env-config", str(env_file), "--allow-mode-switch", "--time-scale", speed,
-            "--duration-s", str(args.duration_s), "--log-dir", str(tmp_path / "logs"),
-            "--command-rate-hz", str(args.command_rate_hz), "--status-interval-s", "0",
-        ], capture_output=True, text=True, timeout=60 + 3 * args.duration_s / args.speedup)
+        try:
+            bridge = subprocess.run([
+                sys.executable, "-m", "thermalsoar.hil.bridge_cli", "--connect", f"udpout:127.0.0.1:{port}",
+                "--agent", args.agent, "--env-config", str(env_file), "--allow-mode-switch", "--time-scale", speed,
+                "--duration-s", str(args.duration_s), "--log-dir", str(tmp_path / "logs"),
+                "--command-rate-hz", str(args.command_rate_hz), "--status-interval-s", "0",
+            ], capture_output=True, text=True, timeout=60 + 10 * args.duration_s / args.speedup)
+        except subprocess.TimeoutExpired as exc:
+            sitl.kill()
+            raise RuntimeError(f"the bridge did not finish within {exc.timeout:g} s of wall clock") from None
         if bridge.returncode != 0:
             sitl.kill()  # it may still hold its clock for a bridge that never came
             raise RuntimeError(f"the bridge failed (exit {bridge.returncode}):\n{bridge.stderr}")

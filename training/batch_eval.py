@@ -10,9 +10,10 @@ finished keeps flying (auto-reset) until the last one ends, but is no longer rea
 
 Rows carry what :func:`~thermalsoar.training.episodes.run_episode` returns: the episode
 summary, the seed and the spread of bank and AoA over the decisions. The policy's
-batched forward pass may round differently from its one-row pass (a different matrix
-kernel, float32), so a chaotic flight may drift from the scalar one by the last bits;
-tests/training/test_batch_eval.py checks the rows agree episode by episode.
+forward pass runs on at least :data:`~thermalsoar.training.policy.MIN_ROWS` rows on both
+paths (torch rounds a 1-3 row batch differently from a larger one), so a row's action has
+the same bits on either; tests/training/test_batch_eval.py checks the rows agree episode
+by episode.
 """
 
 from __future__ import annotations
@@ -35,9 +36,10 @@ MAX_BATCH = 2048
 def model_batch_policy(model: Any) -> BatchPolicy:
     """An SB3 model's deterministic policy on a batch of observations."""
 
+    from thermalsoar.training.policy import predict_rows
+
     def act(obs: np.ndarray) -> np.ndarray:
-        action, _ = model.predict(obs, deterministic=True)
-        return np.asarray(action, dtype=np.float32).reshape(obs.shape[0], -1)
+        return predict_rows(model, obs)  # padded as the scalar env's one row is: the same bits
 
     return act
 

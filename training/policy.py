@@ -34,6 +34,26 @@ ALGORITHMS = tuple(SB3_CLASSES.values())  # SB3 class names, from the one regist
 RUN_CONFIG_NAME = "config.yaml"
 
 
+#: the fewest rows a policy's forward pass runs on. torch's CPU matrix kernels give a
+#: row the same bits in any batch of 4 rows or more, but other bits in a batch of 1-3
+#: (measured 6e-8 apart, one thread), and a circling flight grows that into metres over
+#: a 30-minute field flight; so one observation and a small batch are padded to this many
+#: rows, and the batched evaluation flies exactly the scalar env's episodes.
+MIN_ROWS = 8
+
+
+def predict_rows(model: Any, observations: np.ndarray) -> np.ndarray:
+    """An SB3 model's deterministic actions for observations (n, d), shape (n, m); run on
+    at least :data:`MIN_ROWS` rows (the last repeated), so that a row's action does not
+    depend on how many others were asked with it."""
+    obs = np.asarray(observations, dtype=np.float32)
+    n = obs.shape[0]
+    if n < MIN_ROWS:
+        obs = np.concatenate([obs, np.repeat(obs[-1:], MIN_ROWS - n, axis=0)])
+    action, _ = model.predict(obs, deterministic=True)
+    return np.asarray(action, dtype=np.float32).reshape(obs.shape[0], -1)[:n]
+
+
 class ModelPolicy:
     """A trained SB3 model as a deterministic policy."""
 
@@ -41,8 +61,7 @@ class ModelPolicy:
         self.model = model
 
     def __call__(self, observation: np.ndarray, info: dict[str, Any]) -> np.ndarray:
-        action, _ = self.model.predict(observation, deterministic=True)
-        return np.asarray(action, dtype=np.float32).reshape(-1)
+        return predict_rows(self.model, np.asarray(observation, dtype=np.float32).reshape(1, -1))[0]
 
 
 def is_onnx(spec: str | Path) -> bool:

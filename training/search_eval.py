@@ -16,7 +16,7 @@ length and the command line's overrides), so the physics and the starts are the 
   start height), the mean climb rate, the share of episodes still flying at the end, and
   the number of thermals used.
 
-A thermal counts as *used* when the glider gained at least :data:`USED_GAIN_M` during
+A thermal counts as *used* when the glider gained at least :data:`~thermalsoar.envs.metrics.USED_GAIN_M` (30 m) during
 one stay within ``in_thermal_m`` of it (nearest living thermal, by instance: a thermal
 replaced by a new one elsewhere is another thermal).
 
@@ -51,8 +51,6 @@ TASKS = ("search", "field")
 SEARCH_BANDS_M = ((80.0, 150.0), (150.0, 300.0))
 SEARCH_EPISODE_S = 200.0
 FIELD_EPISODE_S = 1800.0
-#: height gained in one stay near a thermal for it to count as used, m
-USED_GAIN_M = 30.0
 DEFAULT_BASELINES = ("ardusoar", "circling")
 #: the source every other is compared with episode by episode, when it is flown
 PAIRED_REFERENCE = "ardusoar"
@@ -83,24 +81,6 @@ def task_seed(base_seed: int, task: str, case: int, wind_mps: float, index: int)
     return int(np.random.SeedSequence(key).generate_state(1)[0])
 
 
-def thermals_used(trajectory: dict[str, Sequence[float]], in_thermal_m: float, gain_m: float = USED_GAIN_M) -> int:
-    """Distinct thermals (instances) in which the glider gained ``gain_m`` in one stay
-    within ``in_thermal_m`` of them."""
-    ids, dist, height = trajectory["thermal_id"], trajectory["distance_m"], trajectory["height_m"]
-    used: set[int] = set()
-    current, low = None, 0.0
-    for i, d, h in zip(ids, dist, height):
-        if d > in_thermal_m:
-            current = None
-            continue
-        if i != current:
-            current, low = i, h
-        low = min(low, h)
-        if h - low >= gain_m:
-            used.add(int(i))
-    return len(used)
-
-
 def run_task_episode(env: Any, policy: Any, wind_mps: float, seed: int, record: bool = False) -> dict[str, Any]:
     """One episode; the env's summary plus the task's figures (and the trajectory when
     ``record``)."""
@@ -109,11 +89,7 @@ def run_task_episode(env: Any, policy: Any, wind_mps: float, seed: int, record: 
 
     recorder = EpisodeRecorder() if record else None  # the commands, for the viewer
     row, tr = run_episode(env, policy, seed, {"wind_mps": float(wind_mps)}, recorder)
-    start_height = float(tr["height_m"][0])
-    used = thermals_used(tr, env.config.in_thermal_m)
-    flying = row["termination"] == "time_limit"
-    row.update(thermals_used=used, found=used > 0, flying_at_end=flying,
-               height_kept_m=float(tr["height_m"][-1]) - start_height if flying else -start_height)
+    task_figures(row)
     if record:
         keys = ("time_s", "north_m", "east_m", "height_m", "climb_mps", "bank_rad", "alpha_rad", "distance_m",
                 "centre_north_m", "centre_east_m")
@@ -122,6 +98,47 @@ def run_task_episode(env: Any, policy: Any, wind_mps: float, seed: int, record: 
         if "field" in tr:
             row["trajectory"]["field"] = [list(map(float, r)) for r in tr["field"]]
     return row
+
+
+def task_figures(row: dict[str, Any]) -> dict[str, Any]:
+    """Add the task's figures to an episode's summary row (the env's, from either env):
+    found (a thermal used), flying at the end, and the height kept (final minus start
+    height; an episode that ends early keeps minus the start height)."""
+    flying = row["termination"] == "time_limit"
+    start = float(row["start_height_m"])
+    row.update(found=row["thermals_used"] > 0, flying_at_end=flying,
+               height_kept_m=float(row["final_height_m"]) - start if flying else -start)
+    return row
+
+
+def _fly_batched(task: str, sources: Sequence[tuple[str, str]], env_options: dict[str, Any],
+                 episode_s: float | None, jobs: list[tuple]) -> tuple[list[tuple], list[dict[str, Any]]]:
+    """Fly the jobs an SB3 model can fly N at a time on the batched point-mass env
+    (training/batch_eval.py: rows equal to the scalar env's, episode for episode); returns
+    the jobs left for the scalar path (recorded episodes, controllers, ONNX and residual
+    agents, JSBSim) and the rows flown."""
+    from thermalsoar.envs.config import EnvConfig
+    from thermalsoar.training.batch_eval import batched_episodes, can_batch, model_batch_policy
+    from thermalsoar.training.policy import CONTROLLERS, ModelPolicy, load_policy
+
+    left, rows = list(jobs), []
+    for label, spec in sources:
+        if spec in CONTROLLERS:
+            continue
+        for case in range(len(case_names(task))):
+            options = {**env_options, **case_options(task, case, episode_s)}
+            flat = [j for j in left if j[0] == label and j[3] == case and not j[7]]
+            if not flat or not can_batch(options):
+                continue
+            policy = load_policy(spec, EnvConfig().replace(**options))
+            if not isinstance(policy, ModelPolicy):
+                break  # ONNX or residual: their own per-env paths
+            flown = batched_episodes(model_batch_policy(policy.model), options, [(j[4], j[6]) for j in flat])
+            for j, row in zip(flat, flown, strict=True):
+                rows.append(task_figures(row) | {"source": label, "case": case_names(task)[case], "index": j[5]})
+            taken = set(map(id, flat))
+            left = [j for j in left if id(j) not in taken]
+    return left, rows
 
 
 # -- workers ------------------------------------------------------------------------------------
@@ -177,15 +194,19 @@ def evaluate_task(task: str, sources: Sequence[tuple[str, str]], env_options: di
     models = any(spec not in CONTROLLERS for _, spec in sources)
     from thermalsoar.training.evaluate import worker_count
 
-    workers = worker_count(workers, len(jobs))
-    if workers > 1:
+    order = {(j[0], j[3], j[4], j[5]): k for k, j in enumerate(jobs)}
+    jobs, rows = _fly_batched(task, sources, env_options, episode_s, jobs)  # what can fly N at a time does
+    workers = worker_count(workers, max(1, len(jobs)))
+    if workers > 1 and jobs:
         import multiprocessing as mp
 
         with mp.get_context("fork").Pool(workers, _init_worker, (env_options, models, episode_s)) as pool:
-            rows = pool.map(_work, jobs, chunksize=max(1, len(jobs) // (8 * workers)))
-    else:
+            rows += pool.map(_work, jobs, chunksize=max(1, len(jobs) // (8 * workers)))
+    elif jobs:
         _init_worker(env_options, models, episode_s)
-        rows = [_work(j) for j in jobs]
+        rows += [_work(j) for j in jobs]
+    names = case_names(task)  # the rows in the plan's order, whichever path flew them
+    rows.sort(key=lambda r: order[(r["source"], names.index(r["case"]), float(r["wind_mps"]), r["index"])])
     table = []
     for label, _ in sources:
         for case in case_names(task):

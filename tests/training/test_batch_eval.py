@@ -34,7 +34,10 @@ def test_batched_episodes_equal_the_scalar_envs(dynamics):
         assert row["termination"] == expected["termination"] and row["seed"] == seed
         assert row["wind_mps"] == expected["wind_mps"] == u
         for key in KEYS:
-            assert row[key] == pytest.approx(expected[key], rel=1e-5, abs=1e-6), (u, seed, key)
+            if key == "episode_return":  # summed in another order: the last bit
+                assert row[key] == pytest.approx(expected[key], rel=1e-12), (u, seed, key)
+            else:  # the same flight, bit for bit (the policy's rows: training/policy.py, MIN_ROWS)
+                assert row[key] == expected[key], (u, seed, key)
         endings.add(row["termination"])
     assert len(endings) >= 1
 

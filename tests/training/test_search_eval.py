@@ -9,13 +9,13 @@ import numpy as np
 import pytest
 
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.envs.metrics import thermals_used
 from thermalsoar.training.search_eval import (
     SEARCH_BANDS_M,
     case_options,
     evaluate_task,
     paired,
     task_seed,
-    thermals_used,
     write_results,
 )
 
@@ -25,9 +25,12 @@ def test_a_thermal_is_used_when_one_stay_near_it_gains_the_height() -> None:
           "distance_m": [50, 50, 50, 90, 50, 40, 40, 40, 40, 40, 40],
           "height_m": [500, 520, 525, 540, 540, 500, 520, 540, 560, 600, 601]}
     # thermal 0: 25 m in its first stay (broken by 90 m), 1 m in its last; thermal 3: 60 m
-    assert thermals_used(tr, 80.0, gain_m=30.0) == 1
-    assert thermals_used(tr, 80.0, gain_m=20.0) == 2
-    assert thermals_used(tr, 100.0, gain_m=30.0) == 2  # within 100 m thermal 0's stay is unbroken
+    def used(in_thermal_m: float, gain_m: float) -> int:
+        return thermals_used(tr["thermal_id"], tr["distance_m"], tr["height_m"], in_thermal_m, gain_m)
+
+    assert used(80.0, gain_m=30.0) == 1
+    assert used(80.0, gain_m=20.0) == 2
+    assert used(100.0, gain_m=30.0) == 2  # within 100 m thermal 0's stay is unbroken
 
 
 def test_the_cases_and_their_seeds() -> None:
@@ -138,3 +141,40 @@ def test_the_command_lines_episode_length_is_flown_and_recorded(tmp_path, capsys
     saved = json.loads((out / "search_eval.json").read_text())
     assert saved["episode_s"] == 20.0 and "episode_s" not in saved["env_options"]
     assert all(r["duration_s"] <= 20.0 + 1e-9 for r in saved["rows"]) and len(saved["rows"]) == 2
+
+
+@pytest.mark.parametrize("task", ["search", "field"])
+def test_a_model_flies_the_task_n_at_a_time_as_the_scalar_env_flies_it(task, monkeypatch) -> None:
+    """The batched path's rows (thermals used, height kept, climb, ending) are the scalar
+    env's, episode for episode; the recorded first episodes fly on the scalar env in both."""
+    from thermalsoar.training import search_eval
+
+    sources = [("agent", "training/agents/search_vulture/model.zip"), ("ardusoar", "ardusoar")]
+    args = (task, sources, {}, [0.0, 3.0])
+    kwargs = {"episodes": 4, "base_seed": 2, "episode_s": 300.0 if task == "field" else 120.0}
+    flown: list[int] = []
+    real = search_eval._fly_batched
+
+    def counted(*a):
+        left, rows = real(*a)
+        flown.append(len(rows))
+        return left, rows
+
+    monkeypatch.setattr(search_eval, "_fly_batched", counted)
+    batched = evaluate_task(*args, **kwargs)
+    assert flown == [2 * 3 * (2 if task == "search" else 1)]  # the agent's unrecorded episodes
+    monkeypatch.setattr(search_eval, "_fly_batched", lambda t, s, o, e, jobs: (jobs, []))
+    scalar = evaluate_task(*args, **kwargs)
+    assert len(batched["rows"]) == len(scalar["rows"]) == 2 * 2 * 4 * (2 if task == "search" else 1)
+    used = 0
+    for b, s in zip(batched["rows"], scalar["rows"], strict=True):
+        assert (b["source"], b["case"], b["wind_mps"], b["index"]) == (s["source"], s["case"], s["wind_mps"], s["index"])
+        assert b["termination"] == s["termination"] and b["thermals_used"] == s["thermals_used"]
+        assert b["found"] == s["found"] and b["flying_at_end"] == s["flying_at_end"]
+        # the same bits: a trained agent's circling flight would grow any rounding difference
+        # of the policy's forward pass (training/policy.py: MIN_ROWS) into metres
+        assert b["height_kept_m"] == s["height_kept_m"] and b["mean_climb_mps"] == s["mean_climb_mps"]
+        used += b["thermals_used"]
+    assert used > 0  # the comparison saw thermals being used
+    for a, b in zip(batched["table"], scalar["table"], strict=True):
+        assert a["thermals_used_mean"] == b["thermals_used_mean"] and a["found_frac"] == b["found_frac"]

@@ -115,6 +115,20 @@ class SubEnv:
         return self._vec.action_space
 
 
+def batch_refusal(cfg: EnvConfig) -> str | None:
+    """Why :class:`PointMassVecEnv` cannot fly envs of ``cfg`` (None: it can); the one
+    rule the trainer's and the evaluations' choice of env follows."""
+    if cfg.plant != "pointmass":
+        return (f"plant must be 'pointmass' for PointMassVecEnv, got {cfg.plant!r} "
+                "(JSBSim envs run in a SubprocVecEnv)")
+    if cfg.autopilot_limits_deg is not None:
+        return ("autopilot_limits_deg must be None for PointMassVecEnv: an autopilot re-plans its target "
+                "within the decision, which the scalar env flies (vec_env: subproc)")
+    if cfg.plant_options:
+        return f"plant_options must be empty for PointMassVecEnv, got {cfg.plant_options!r}"
+    return None
+
+
 class PointMassVecEnv(VecEnv):
     """N ThermalSoaring-v0 envs on the point-mass plant, stepped as arrays (SB3 ``VecEnv``).
 
@@ -132,14 +146,9 @@ class PointMassVecEnv(VecEnv):
             raise ConfigError(f"n_envs must be an integer in [1, 1000000], got {n_envs!r}")
         base = config if config is not None else EnvConfig()
         cfg = base.replace(**env_options) if env_options else base
-        if cfg.plant != "pointmass":
-            raise ConfigError(f"plant must be 'pointmass' for PointMassVecEnv, got {cfg.plant!r} "
-                              "(JSBSim envs run in a SubprocVecEnv)")
-        if cfg.autopilot_limits_deg is not None:
-            raise ConfigError("autopilot_limits_deg must be None for PointMassVecEnv: an autopilot re-plans "
-                              "its target within the decision, which the scalar env flies (vec_env: subproc)")
-        if cfg.plant_options:
-            raise ConfigError(f"plant_options must be empty for PointMassVecEnv, got {cfg.plant_options!r}")
+        refusal = batch_refusal(cfg)
+        if refusal is not None:
+            raise ConfigError(refusal)
         n = int(n_envs)
         self.config = cfg
         self.glider = glider_preset(cfg.glider)

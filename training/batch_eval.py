@@ -45,10 +45,11 @@ def model_batch_policy(model: Any) -> BatchPolicy:
 
 
 def can_batch(env_options: dict[str, Any]) -> bool:
-    """Whether episodes of these options can fly on the batched env (the point-mass plant
-    without plant options)."""
-    cfg = EnvConfig().replace(**env_options)
-    return cfg.plant == "pointmass" and not cfg.plant_options
+    """Whether episodes of these options can fly on the batched env
+    (:func:`~thermalsoar.envs.vec_env.batch_refusal`)."""
+    from thermalsoar.envs.vec_env import batch_refusal
+
+    return batch_refusal(EnvConfig().replace(**env_options)) is None
 
 
 def model_rows(model: Any, env: Any, env_options: dict[str, Any], wind_mps: float, seeds: Sequence[int],

@@ -372,10 +372,13 @@ def from_dict(data: dict[str, Any]) -> TrainConfig:
     if cfg.algorithm.name == "ppo" and cfg.algorithm.batch_size < 2:  # SB3 asserts on it mid-set-up
         raise ConfigError(f"algorithm.batch_size must be in [2, {1 << 20}] for ppo (its advantages are normalised "
                           f"over each minibatch), got {cfg.algorithm.batch_size}")
-    if cfg.vec_env == "batched" and cfg.plant != "pointmass":
-        raise ConfigError(f"vec_env 'batched' flies the point-mass plant only, got plant {cfg.plant!r}; "
-                          "use subproc, dummy or auto")
     env_cfg = cfg.env_config()  # unknown or out-of-range env options raise here, by name
+    if cfg.vec_env == "batched":
+        from thermalsoar.envs.vec_env import batch_refusal
+
+        refusal = batch_refusal(env_cfg)
+        if refusal is not None:
+            raise ConfigError(f"vec_env 'batched' cannot fly this config ({refusal}); use subproc, dummy or auto")
     for i, s in enumerate(cfg.curriculum):
         try:
             env_cfg.replace(wind_range_mps=(s.u_min, s.u_max))

@@ -46,11 +46,14 @@ def make_soaring_env(**options: Any):
 
 
 def vec_env_kind(cfg: TrainConfig) -> str:
-    """How the config's envs run: "auto" is "batched" for the point-mass plant (N gliders as
-    arrays, no per-env Python) and "subproc" for JSBSim (the FDM is the cost: use every core)."""
+    """How the config's envs run: "auto" is "batched" where the batched env flies them (the
+    point-mass plant: N gliders as arrays, no per-env Python; envs/vec_env.batch_refusal)
+    and "subproc" otherwise (JSBSim: the FDM is the cost, use every core)."""
     if cfg.vec_env != "auto":
         return cfg.vec_env
-    return "subproc" if cfg.plant == "jsbsim" else "batched"
+    from thermalsoar.envs.vec_env import batch_refusal
+
+    return "batched" if batch_refusal(cfg.env_config()) is None else "subproc"
 
 
 def build_vec_env(cfg: TrainConfig, seed: int, normalizer: Path | None = None):

@@ -149,6 +149,13 @@ def test_vec_env_choice(tiny_dict):
         from_dict({**tiny_dict, "vec_env": "threads"})
     with pytest.raises(ConfigError, match="batched"):
         from_dict({**tiny_dict, "vec_env": "batched", "plant": "jsbsim"})
+    # an autopilot between policy and plant re-plans within the decision: the scalar envs fly it
+    limited = {**tiny_dict, "env": {**tiny_dict.get("env", {}), "autopilot_limits_deg": [45, 20, -25]}}
+    from thermalsoar.training.train import vec_env_kind
+
+    assert vec_env_kind(from_dict(limited)) == "subproc"
+    with pytest.raises(ConfigError, match="autopilot_limits_deg"):
+        from_dict({**limited, "vec_env": "batched"})
 
 
 def test_batched_env_is_seeded_like_make_vec_env(tiny_dict):

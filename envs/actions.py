@@ -48,8 +48,9 @@ class CommandIntegrator:
     :meth:`apply` and the ``bank_rad`` / ``alpha_rad`` / ``sideslip_rad`` floats.
     """
 
-    def __init__(self, actions: tuple[str, ...] = ("bank", "alpha"), limits: ActionLimits | None = None,
-                 n_envs: int = 1) -> None:
+    def __init__(
+        self, actions: tuple[str, ...] = ("bank", "alpha"), limits: ActionLimits | None = None, n_envs: int = 1
+    ) -> None:
         actions = tuple(actions)
         if actions not in ACTION_SETS:
             raise ConfigError(f"actions must be one of {[list(a) for a in ACTION_SETS]}, got {list(actions)}")
@@ -67,8 +68,13 @@ class CommandIntegrator:
         #: the held commands, rad: rows bank, AoA, sideslip; one column per glider
         self.rad = np.zeros((3, self.n_envs))
 
-    def reset(self, bank_rad: float | np.ndarray, alpha_rad: float | np.ndarray,
-              sideslip_rad: float | np.ndarray = 0.0, rows: np.ndarray | None = None) -> None:
+    def reset(
+        self,
+        bank_rad: float | np.ndarray,
+        alpha_rad: float | np.ndarray,
+        sideslip_rad: float | np.ndarray = 0.0,
+        rows: np.ndarray | None = None,
+    ) -> None:
         """Start the commands of gliders ``rows`` (default all) at an attitude, clipped to the limits."""
         sel = slice(None) if rows is None else rows
         for j, value in enumerate((bank_rad, alpha_rad, sideslip_rad)):

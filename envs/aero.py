@@ -97,8 +97,12 @@ class GliderParams:
         """The glider as the flat float tuple the compiled point-mass kernels take:
         (q S / m per unit q-coefficient and V^2, C_La, C_Cb, C_D0, pi e AR, S / S_V)."""
         return (
-            0.5 * RHO_KGPM3 * self.wing_area_m2 / self.mass_kg, self.cl_alpha_per_rad, self.cc_beta_per_rad,
-            self.cd0, math.pi * _OSWALD_E * self.aspect_ratio, self.wing_area_m2 / self.fin_area_m2,
+            0.5 * RHO_KGPM3 * self.wing_area_m2 / self.mass_kg,
+            self.cl_alpha_per_rad,
+            self.cc_beta_per_rad,
+            self.cd0,
+            math.pi * _OSWALD_E * self.aspect_ratio,
+            self.wing_area_m2 / self.fin_area_m2,
         )
 
 
@@ -134,6 +138,4 @@ def glider_preset(name: str) -> GliderParams:
     try:
         return GLIDER_PRESETS[name]()
     except KeyError:
-        raise ConfigError(
-            f"glider must be one of {sorted(GLIDER_PRESETS)}, got {name!r}"
-        ) from None
+        raise ConfigError(f"glider must be one of {sorted(GLIDER_PRESETS)}, got {name!r}") from None

@@ -52,8 +52,15 @@ from thermalsoar.envs.validation import check_number
 SEARCH, THERMAL, LEAVE = "search", "thermal", "leave"
 #: the info entries it reads (a subset of the env's SENSOR_INFO_KEYS; the wind estimate and
 #: heading are used when present)
-REQUIRED_INFO = ("time_s", "position_ned_m", "ground_velocity_ned_mps", "airspeed_mps", "climb_mps", "bank_rad",
-                 "commands_rad")
+REQUIRED_INFO = (
+    "time_s",
+    "position_ned_m",
+    "ground_velocity_ned_mps",
+    "airspeed_mps",
+    "climb_mps",
+    "bank_rad",
+    "commands_rad",
+)
 
 
 def still_air_sink_mps(glider: GliderParams, airspeed_mps: float, bank_rad: float) -> float:
@@ -73,8 +80,9 @@ def still_air_sink_mps(glider: GliderParams, airspeed_mps: float, bank_rad: floa
     return v * math.sin(gamma)
 
 
-def netto_mps(glider: GliderParams, dt_s: float, dh_m: float, v0_mps: float, v1_mps: float,
-              bank0_rad: float, bank1_rad: float) -> float:
+def netto_mps(
+    glider: GliderParams, dt_s: float, dh_m: float, v0_mps: float, v1_mps: float, bank0_rad: float, bank1_rad: float
+) -> float:
     """Netto over one step: the total-energy climb (dh + (V1^2 - V0^2) / 2g) / dt plus
     the still-air sink at the step's mean airspeed and bank."""
     te = (dh_m + (v1_mps * v1_mps - v0_mps * v0_mps) / (2.0 * G_MPS2)) / dt_s
@@ -134,8 +142,11 @@ class ArduSoarParams:
 
     def __post_init__(self) -> None:
         check_number("thermal_vspeed_mps", self.thermal_vspeed_mps, -5.0, 10.0)
-        if isinstance(self.trigger_samples, bool) or not isinstance(self.trigger_samples, int) \
-                or not 1 <= self.trigger_samples <= 20:
+        if (
+            isinstance(self.trigger_samples, bool)
+            or not isinstance(self.trigger_samples, int)
+            or not 1 <= self.trigger_samples <= 20
+        ):
             raise ConfigError(f"trigger_samples must be an integer in [1, 20], got {self.trigger_samples!r}")
         check_number("exit_climb_mps", self.exit_climb_mps, -5.0, 10.0)
         check_number("min_thermal_s", self.min_thermal_s, 0.0, 3600.0)
@@ -178,8 +189,13 @@ class ArduSoarController:
     _h_enter: float
     _turn: float
 
-    def __init__(self, params: ArduSoarParams | None = None, n_actions: int = 2,
-                 limits: ActionLimits | None = None, glider: GliderParams | None = None) -> None:
+    def __init__(
+        self,
+        params: ArduSoarParams | None = None,
+        n_actions: int = 2,
+        limits: ActionLimits | None = None,
+        glider: GliderParams | None = None,
+    ) -> None:
         self.params = params if params is not None else ArduSoarParams()
         self.n_actions = n_actions
         self.limits = limits if limits is not None else ActionLimits()
@@ -206,10 +222,14 @@ class ArduSoarController:
         p, lim = self.params, self.limits
         self.glider = glider
         alpha_limit = lim.alpha_limit_rad
-        self.cruise_alpha_rad = (math.radians(p.cruise_alpha_deg) if p.cruise_alpha_deg > 0
-                                 else best_glide(glider, alpha_limit).alpha_rad)
-        self.thermal_alpha_rad = (math.radians(p.thermal_alpha_deg) if p.thermal_alpha_deg > 0
-                                  else min(math.radians(12.0), alpha_limit - math.radians(2.0)))
+        self.cruise_alpha_rad = (
+            math.radians(p.cruise_alpha_deg) if p.cruise_alpha_deg > 0 else best_glide(glider, alpha_limit).alpha_rad
+        )
+        self.thermal_alpha_rad = (
+            math.radians(p.thermal_alpha_deg)
+            if p.thermal_alpha_deg > 0
+            else min(math.radians(12.0), alpha_limit - math.radians(2.0))
+        )
         bank = math.radians(p.circle_bank_deg)
         v, _, _, radius = steady_turn(glider, bank, self.thermal_alpha_rad)
         self.circle_radius_m = p.circle_radius_m if p.circle_radius_m > 0 else float(radius)
@@ -236,16 +256,21 @@ class ArduSoarController:
         step_b = math.radians(p.bank_rate_deg)
         bank_cmd = min(max(bank_cmd, bank - step_b), bank + step_b)
         lim = self.limits
-        action = [(bank_cmd - bank) / lim.bank_step_rad, (alpha_cmd - alpha) / lim.alpha_step_rad,
-                  -beta / lim.sideslip_step_rad][: self.n_actions]
+        action = [
+            (bank_cmd - bank) / lim.bank_step_rad,
+            (alpha_cmd - alpha) / lim.alpha_step_rad,
+            -beta / lim.sideslip_step_rad,
+        ][: self.n_actions]
         return np.clip(np.array(action, dtype=np.float32), -1.0, 1.0)
 
     def decide(self, info: dict[str, Any]) -> tuple[float, float]:
         """Commanded (bank, AoA) from the sensor entries of one step's info."""
         missing = [k for k in REQUIRED_INFO if k not in info]
         if missing:
-            raise ConfigError(f"the ardusoar controller needs the sensor entries {missing} in info "
-                              f"(GPS position and velocity, airspeed, climb, bank, the held commands)")
+            raise ConfigError(
+                f"the ardusoar controller needs the sensor entries {missing} in info "
+                f"(GPS position and velocity, airspeed, climb, bank, the held commands)"
+            )
         t = float(info["time_s"])
         north, east, down = (float(c) for c in info["position_ned_m"])
         vn, ve = (float(c) for c in info["ground_velocity_ned_mps"][:2])
@@ -283,8 +308,12 @@ class ArduSoarController:
         base = self._alpha_base if math.isfinite(self._alpha_base) else alpha_target
         self._alpha_base = base = min(max(alpha_target, base - step), base + step)
         gamma = math.atan2(float(info["climb_mps"]), max(math.hypot(vn, ve), 1.0))
-        alpha_cmd = base + self.params.speed_gain * (v - self._steady_speed(base, bank_cmd)) \
-            + self.params.phugoid_damping * dv_dt - self.params.path_gain * gamma
+        alpha_cmd = (
+            base
+            + self.params.speed_gain * (v - self._steady_speed(base, bank_cmd))
+            + self.params.phugoid_damping * dv_dt
+            - self.params.path_gain * gamma
+        )
         cmd = (bank_cmd, min(max(alpha_cmd, -self.limits.alpha_limit_rad), self.limits.alpha_limit_rad))
         centre = (math.nan, math.nan)
         if self.mode == THERMAL:
@@ -311,8 +340,9 @@ class ArduSoarController:
         self._bearing = math.nan
         self._above = 0
 
-    def _step(self, t: float, dt: float, netto: float, moved: tuple[float, float], v: float, bank: float,
-              course: float) -> tuple[float, float]:
+    def _step(
+        self, t: float, dt: float, netto: float, moved: tuple[float, float], v: float, bank: float, course: float
+    ) -> tuple[float, float]:
         p = self.params
         if self.mode == THERMAL:
             half = (0.5 * moved[0], 0.5 * moved[1])

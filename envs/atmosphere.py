@@ -141,16 +141,18 @@ class ThermalConfig:
                 f"roughness_length_m ({self.roughness_length_m}) must be below wind_ref_height_m "
                 f"({self.wind_ref_height_m})"
             )
-        object.__setattr__(
-            self, "centre_start_ne_m", tuple(float(c) for c in self.centre_start_ne_m)
-        )
+        object.__setattr__(self, "centre_start_ne_m", tuple(float(c) for c in self.centre_start_ne_m))
 
     def kernel_params(self) -> tuple[float, ...]:
         """The thermal as the flat float tuple :func:`wind_at` takes."""
         return (
-            float(self.w_star_mps), float(self.z_star_m), *self.centre_start_ne_m,
-            float(WIND_PROFILES.index(self.wind_profile)), float(self.wind_ref_height_m),
-            float(self.wind_profile_exponent), float(self.roughness_length_m),
+            float(self.w_star_mps),
+            float(self.z_star_m),
+            *self.centre_start_ne_m,
+            float(WIND_PROFILES.index(self.wind_profile)),
+            float(self.wind_ref_height_m),
+            float(self.wind_profile_exponent),
+            float(self.roughness_length_m),
         )
 
 
@@ -280,8 +282,9 @@ class Atmosphere:
             self._rows_cache = (rows, ids, t_s, t_s + self.ROWS_WINDOW_S)
         return rows, ids
 
-    def nearest_centre(self, north_m: float, east_m: float, height_m: float,
-                       t_s: float) -> tuple[float, float, float, int]:
+    def nearest_centre(
+        self, north_m: float, east_m: float, height_m: float, t_s: float
+    ) -> tuple[float, float, float, int]:
         """(north, east) of the nearest living thermal's centre line at the point's height
         (its copy nearest to the point), the horizontal distance to it and its instance id.
 
@@ -293,8 +296,16 @@ class Atmosphere:
             return cn, ce, math.hypot(north_m - cn, east_m - ce), 0
         rows, ids = self._rows_at(t_s)
         n0, e0 = self.config.centre_start_ne_m
-        j, dn, de = nearest_row(rows, len(rows), self.field_size_m, self.drift_m(t_s), t_s, float(north_m) - n0,
-                                float(east_m) - e0, float(height_m))
+        j, dn, de = nearest_row(
+            rows,
+            len(rows),
+            self.field_size_m,
+            self.drift_m(t_s),
+            t_s,
+            float(north_m) - n0,
+            float(east_m) - e0,
+            float(height_m),
+        )
         return float(north_m) - dn, float(east_m) - de, math.hypot(dn, de), int(ids[j])
 
     def field_snapshot(self, t_s: float, height_m: float, near_ne_m: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
@@ -362,9 +373,7 @@ class Atmosphere:
         de = np.asarray(east_m, float) - e0
         return np.hypot(dn, de)
 
-    def wind_ned_mps(
-        self, north_m: ArrayLike, east_m: ArrayLike, height_m: ArrayLike, t_s: float
-    ) -> np.ndarray:
+    def wind_ned_mps(self, north_m: ArrayLike, east_m: ArrayLike, height_m: ArrayLike, t_s: float) -> np.ndarray:
         """Wind velocity (north, east, down) in m/s at points and one time.
 
         Inputs broadcast against each other; the result has their shape plus a last axis
@@ -402,14 +411,33 @@ class Atmosphere:
         if self.field is not None:
             rows, _ = self._rows_at(t_s)
             return field_wind_at(
-                self._kernel_params, rows, len(rows), self.field_size_m, self.horizontal_wind_mps(t_s),
-                self.drift_m(t_s), self.drift_rate_mps(t_s), float(t_s), float(north_m), float(east_m),
-                float(height_m), float(air_north_mps), float(air_east_mps), float(air_up_mps),
+                self._kernel_params,
+                rows,
+                len(rows),
+                self.field_size_m,
+                self.horizontal_wind_mps(t_s),
+                self.drift_m(t_s),
+                self.drift_rate_mps(t_s),
+                float(t_s),
+                float(north_m),
+                float(east_m),
+                float(height_m),
+                float(air_north_mps),
+                float(air_east_mps),
+                float(air_up_mps),
             )
         return wind_at(
-            self._kernel_params, self.lean, self.horizontal_wind_mps(t_s), self.drift_m(t_s),
-            self.drift_rate_mps(t_s), float(north_m), float(east_m), float(height_m),
-            float(air_north_mps), float(air_east_mps), float(air_up_mps),
+            self._kernel_params,
+            self.lean,
+            self.horizontal_wind_mps(t_s),
+            self.drift_m(t_s),
+            self.drift_rate_mps(t_s),
+            float(north_m),
+            float(east_m),
+            float(height_m),
+            float(air_north_mps),
+            float(air_east_mps),
+            float(air_up_mps),
         )
 
     def gust_schedule(self, until_s: float) -> tuple[list[float], list[float]]:

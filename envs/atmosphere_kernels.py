@@ -52,8 +52,9 @@ def profile_at(code: int, z_ref: float, p: float, z0: float, height_m: float) ->
 
 
 @jit
-def wind_at(th, lean, u_ref, drift_m, drift_rate_mps, north_m, east_m, height_m,
-            air_north_mps, air_east_mps, air_up_mps):
+def wind_at(
+    th, lean, u_ref, drift_m, drift_rate_mps, north_m, east_m, height_m, air_north_mps, air_east_mps, air_up_mps
+):
     """The wind at one point and its rate of change along the point's path.
 
     Args:
@@ -91,8 +92,22 @@ def wind_at(th, lean, u_ref, drift_m, drift_rate_mps, north_m, east_m, height_m,
 
 
 @jit
-def field_wind_at(th, rows, m, size, u_ref, drift_m, drift_rate_mps, t, north_m, east_m, height_m,
-                  air_north_mps, air_east_mps, air_up_mps):
+def field_wind_at(
+    th,
+    rows,
+    m,
+    size,
+    u_ref,
+    drift_m,
+    drift_rate_mps,
+    t,
+    north_m,
+    east_m,
+    height_m,
+    air_north_mps,
+    air_east_mps,
+    air_up_mps,
+):
     """:func:`wind_at` of a field: the wind at one point from the first ``m`` thermal rows
     (:data:`thermal_field.ROW`, leans filled in, positions relative to the field's origin
     th[2:4]) on a square of side ``size`` tiled in north and east; the rates include each
@@ -101,6 +116,20 @@ def field_wind_at(th, rows, m, size, u_ref, drift_m, drift_rate_mps, t, north_m,
         return 0.0, 0.0, 0.0, 0.0
     f, df_dz = profile_at(int(th[4]), th[5], th[6], th[7], height_m)
     u = u_ref * f
-    w, dw_dt = field_updraft(rows, m, size, th[1], drift_m, drift_rate_mps, t, north_m - th[2], east_m - th[3],
-                             height_m, air_north_mps, air_east_mps, air_up_mps, u)
+    w, dw_dt = field_updraft(
+        rows,
+        m,
+        size,
+        th[1],
+        drift_m,
+        drift_rate_mps,
+        t,
+        north_m - th[2],
+        east_m - th[3],
+        height_m,
+        air_north_mps,
+        air_east_mps,
+        air_up_mps,
+        u,
+    )
     return u, w, u_ref * df_dz * (air_up_mps + w), dw_dt

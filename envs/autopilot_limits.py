@@ -115,12 +115,19 @@ def fly_within(
 
 
 def fly_state_within(
-    limits: AttitudeLimits, bank_axis: str, bank_rad: float, alpha_rad: float,
-    state_bank_rad: float, state_alpha_rad: float, state_gamma_rad: float, state_pitch_rad: float,
+    limits: AttitudeLimits,
+    bank_axis: str,
+    bank_rad: float,
+    alpha_rad: float,
+    state_bank_rad: float,
+    state_alpha_rad: float,
+    state_gamma_rad: float,
+    state_pitch_rad: float,
     alpha_limit_rad: float = _HALF_PI,
 ) -> tuple[float, float, bool]:
     """:func:`fly_within` at a plant's state (its bank, AoA, flight path and Euler pitch,
     as PlantState or a row of BatchState holds them): what both envs fly each decision."""
     roll_now = euler_roll(state_bank_rad, state_alpha_rad, state_gamma_rad, bank_axis)
-    return fly_within(limits, bank_rad, alpha_rad, state_gamma_rad, bank_axis, roll_now, state_pitch_rad,
-                      alpha_limit_rad)
+    return fly_within(
+        limits, bank_rad, alpha_rad, state_gamma_rad, bank_axis, roll_now, state_pitch_rad, alpha_limit_rad
+    )

@@ -49,16 +49,22 @@ class PlantEntry:
 def _pointmass_kwargs(config: EnvConfig) -> dict[str, Any]:
     from thermalsoar.envs.aero import glider_preset
 
-    return {"glider": glider_preset(config.glider), "step_s": config.pointmass_step_s, "dynamics": config.dynamics,
-            "tolerance": config.pointmass_tolerance}
+    return {
+        "glider": glider_preset(config.glider),
+        "step_s": config.pointmass_step_s,
+        "dynamics": config.dynamics,
+        "tolerance": config.pointmass_tolerance,
+    }
 
 
 #: The one registry of plants: adding a plant is an entry here (and its tests).
 PLANT_REGISTRY: dict[str, PlantEntry] = {
-    "pointmass": PlantEntry("thermalsoar.envs.pointmass", "PointMassPlant",
-                            {"glider": "glider", "step_s": "pointmass_step_s", "dynamics": "dynamics",
-                             "tolerance": "pointmass_tolerance"},
-                            _pointmass_kwargs),
+    "pointmass": PlantEntry(
+        "thermalsoar.envs.pointmass",
+        "PointMassPlant",
+        {"glider": "glider", "step_s": "pointmass_step_s", "dynamics": "dynamics", "tolerance": "pointmass_tolerance"},
+        _pointmass_kwargs,
+    ),
     "jsbsim": PlantEntry("thermalsoar.envs.jsbsim_plant", "JSBSimPlant", {}, lambda config: {}),
 }
 PLANTS = tuple(PLANT_REGISTRY)
@@ -85,8 +91,11 @@ def _names(option: str, value: Any) -> tuple[str, ...]:
 def _plant_arguments(plant: str) -> tuple[list[str], dict[str, Any]]:
     """Keyword arguments of a plant's constructor and their type hints (read once)."""
     cls = PLANT_REGISTRY[plant].plant_class()
-    params = [p.name for p in inspect.signature(cls.__init__).parameters.values()
-              if p.name != "self" and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)]
+    params = [
+        p.name
+        for p in inspect.signature(cls.__init__).parameters.values()
+        if p.name != "self" and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)
+    ]
     return params, typing.get_type_hints(cls.__init__)
 
 
@@ -122,13 +131,17 @@ def check_plant_options(plant: str, options: Any) -> None:
         if key in owned:
             raise ConfigError(f"plant_options[{key!r}] is set by the env option {owned[key]!r}; set that instead")
         if key not in allowed:
-            raise ConfigError(f"unknown plant_options key {key!r} for plant {plant!r}; "
-                              f"known: {allowed if allowed else 'none (give no plant_options)'}")
+            raise ConfigError(
+                f"unknown plant_options key {key!r} for plant {plant!r}; "
+                f"known: {allowed if allowed else 'none (give no plant_options)'}"
+            )
     for key, value in options.items():
         hint = hints.get(key, Any)
         if not _is_a(value, hint):
-            raise ConfigError(f"plant_options[{key!r}] must be of type {getattr(hint, '__name__', hint)}, "
-                              f"got {type(value).__name__} {value!r}")
+            raise ConfigError(
+                f"plant_options[{key!r}] must be of type {getattr(hint, '__name__', hint)}, "
+                f"got {type(value).__name__} {value!r}"
+            )
 
 
 def options_on_plant(options: dict[str, Any], plant: str) -> dict[str, Any]:
@@ -263,9 +276,7 @@ class EnvConfig:
         object.__setattr__(self, "observed_velocity", velocity)
         obs = _names("observation", self.observation)
         if not obs or len(set(obs)) != len(obs) or any(v not in OBSERVATION_VARIABLES for v in obs):
-            raise ConfigError(
-                f"observation must be distinct names from {list(OBSERVATION_VARIABLES)}, got {list(obs)}"
-            )
+            raise ConfigError(f"observation must be distinct names from {list(OBSERVATION_VARIABLES)}, got {list(obs)}")
         object.__setattr__(self, "observation", obs)
         if isinstance(self.memory, bool) or not isinstance(self.memory, int) or not 0 <= self.memory <= MAX_MEMORY:
             raise ConfigError(f"memory must be an integer in [0, {MAX_MEMORY}], got {self.memory!r}")
@@ -281,8 +292,9 @@ class EnvConfig:
         if self.autopilot_limits_deg is not None:
             lim = self.autopilot_limits_deg
             if isinstance(lim, (str, bytes)) or not hasattr(lim, "__len__") or len(lim) != 3:
-                raise ConfigError(f"autopilot_limits_deg must be [roll limit, pitch max, pitch min] in deg "
-                                  f"(or null), got {lim!r}")
+                raise ConfigError(
+                    f"autopilot_limits_deg must be [roll limit, pitch max, pitch min] in deg (or null), got {lim!r}"
+                )
             _number("autopilot_limits_deg[0] (roll limit)", lim[0], 0.0, 90.0, low_open=True)
             _number("autopilot_limits_deg[1] (pitch max)", lim[1], 0.0, 90.0)
             _number("autopilot_limits_deg[2] (pitch min)", lim[2], -90.0, 0.0)
@@ -295,14 +307,10 @@ class EnvConfig:
         _number("crash_penalty", self.crash_penalty, 0.0, 1e6)
         _number("stability_penalty_per_s", self.stability_penalty_per_s, 0.0, 1e4)
         object.__setattr__(self, "wind_range_mps", _pair("wind_range_mps", self.wind_range_mps, 0.0, 20.0))
-        object.__setattr__(
-            self, "start_distance_m", _pair("start_distance_m", self.start_distance_m, 0.0, 5000.0)
-        )
+        object.__setattr__(self, "start_distance_m", _pair("start_distance_m", self.start_distance_m, 0.0, 5000.0))
         if self.start_shape not in START_SHAPES:
             raise ConfigError(f"start_shape must be one of {list(START_SHAPES)}, got {self.start_shape!r}")
-        object.__setattr__(
-            self, "start_heading_deg", _pair("start_heading_deg", self.start_heading_deg, -360.0, 720.0)
-        )
+        object.__setattr__(self, "start_heading_deg", _pair("start_heading_deg", self.start_heading_deg, -360.0, 720.0))
         _number("episode_s", self.episode_s, 0.0, 1e5, low_open=True)
         _number("decision_s", self.decision_s, 0.01, 10.0)
         if self.decision_s > self.episode_s:
@@ -317,8 +325,10 @@ class EnvConfig:
             object.__setattr__(self, "pointmass_tolerance", PAPER_TOLERANCE if self.dynamics == "paper" else None)
         if self.pointmass_tolerance is not None:
             if isinstance(self.pointmass_tolerance, str):
-                raise ConfigError(f"pointmass_tolerance must be 'auto', None or a number in [1e-12, 1e-2], "
-                                  f"got {self.pointmass_tolerance!r}")
+                raise ConfigError(
+                    f"pointmass_tolerance must be 'auto', None or a number in [1e-12, 1e-2], "
+                    f"got {self.pointmass_tolerance!r}"
+                )
             _number("pointmass_tolerance", self.pointmass_tolerance, 1e-12, 1e-2)
         if not isinstance(self.sensor_noise_std, dict):
             raise ConfigError(f"sensor_noise_std must be a mapping variable -> std, got {self.sensor_noise_std!r}")
@@ -342,9 +352,13 @@ class EnvConfig:
         if self.thermals not in THERMALS:
             raise ConfigError(f"thermals must be one of {list(THERMALS)}, got {self.thermals!r}")
         field_config = FieldConfig(  # validates the field_* options whether a field is flown or not
-            density_per_km2=self.field_density_per_km2, size_m=self.field_size_m,
-            min_spacing_m=self.field_min_spacing_m, w_star_mps=self.field_w_star_mps,
-            growth_s=self.field_growth_s, mature_s=self.field_mature_s, decay_s=self.field_decay_s,
+            density_per_km2=self.field_density_per_km2,
+            size_m=self.field_size_m,
+            min_spacing_m=self.field_min_spacing_m,
+            w_star_mps=self.field_w_star_mps,
+            growth_s=self.field_growth_s,
+            mature_s=self.field_mature_s,
+            decay_s=self.field_decay_s,
         )
         cached = ThermalConfig(
             field=field_config if self.thermals == "field" else None,
@@ -409,8 +423,11 @@ class EnvConfig:
 
     def differences(self, other: EnvConfig) -> dict[str, tuple[Any, Any]]:
         """The options whose values differ from ``other``'s: name -> (other's, this one's)."""
-        return {f.name: (getattr(other, f.name), getattr(self, f.name)) for f in dataclasses.fields(self)
-                if getattr(other, f.name) != getattr(self, f.name)}
+        return {
+            f.name: (getattr(other, f.name), getattr(self, f.name))
+            for f in dataclasses.fields(self)
+            if getattr(other, f.name) != getattr(self, f.name)
+        }
 
     def to_dict(self) -> dict[str, Any]:
         d = dataclasses.asdict(self)

@@ -57,9 +57,15 @@ class HeldCircle:
     max_alpha_rad: float
 
 
-def circle_climb(glider: GliderParams, updraft_mps: np.ndarray, wind_mps: float, radius_m: np.ndarray,
-                 airspeed_mps: np.ndarray, bank_limit_rad: float, alpha_limit_rad: float
-                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def circle_climb(
+    glider: GliderParams,
+    updraft_mps: np.ndarray,
+    wind_mps: float,
+    radius_m: np.ndarray,
+    airspeed_mps: np.ndarray,
+    bank_limit_rad: float,
+    alpha_limit_rad: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """(mean climb, largest and smallest bank, largest AoA) of ground circles of the given
     radii and airspeeds (broadcast arrays) in updrafts ``updraft_mps`` (of each radius);
     NaN where the circle cannot be flown (airspeed not above the wind, a bank or AoA
@@ -91,11 +97,20 @@ def circle_climb(glider: GliderParams, updraft_mps: np.ndarray, wind_mps: float,
     climb = np.asarray(updraft_mps, float) - mean_sink
     # a glide, not a dive: the fixed point found and the path under 30 deg everywhere
     steady = (change.max(axis=-1) < 1e-6) & (sin_g.max(axis=-1) < 0.5)
-    ok = (v[..., 0] > u + 0.1) & (bank.max(axis=-1) <= bank_limit_rad) & (alpha.max(axis=-1) <= alpha_limit_rad) \
-        & np.isfinite(climb) & steady
+    ok = (
+        (v[..., 0] > u + 0.1)
+        & (bank.max(axis=-1) <= bank_limit_rad)
+        & (alpha.max(axis=-1) <= alpha_limit_rad)
+        & np.isfinite(climb)
+        & steady
+    )
     nan = np.full(climb.shape, np.nan)
-    return (np.where(ok, climb, nan), np.where(ok, bank.max(axis=-1), nan), np.where(ok, bank.min(axis=-1), nan),
-            np.where(ok, alpha.max(axis=-1), nan))
+    return (
+        np.where(ok, climb, nan),
+        np.where(ok, bank.max(axis=-1), nan),
+        np.where(ok, bank.min(axis=-1), nan),
+        np.where(ok, alpha.max(axis=-1), nan),
+    )
 
 
 def best_held_circle(
@@ -127,12 +142,26 @@ def best_held_circle(
         if abs(new - drift) < 1e-4:
             break
         drift = new  # converges at once: the climb changes by millimetres per second with the wind
-    return HeldCircle(u, held.climb_mps, drift, held.radius_m, held.airspeed_mps, held.max_bank_rad,
-                      held.min_bank_rad, held.max_alpha_rad)
+    return HeldCircle(
+        u,
+        held.climb_mps,
+        drift,
+        held.radius_m,
+        held.airspeed_mps,
+        held.max_bank_rad,
+        held.min_bank_rad,
+        held.max_alpha_rad,
+    )
 
 
-def _best_fixed(glider: GliderParams, thermal: ThermalConfig, wind_mps: float, height_m: float,
-                bank_limit_rad: float, alpha_limit_rad: float) -> HeldCircle:
+def _best_fixed(
+    glider: GliderParams,
+    thermal: ThermalConfig,
+    wind_mps: float,
+    height_m: float,
+    bank_limit_rad: float,
+    alpha_limit_rad: float,
+) -> HeldCircle:
     """The best circle fixed in a frame in which the wind is ``wind_mps`` (either sign)."""
     atm = Atmosphere(thermal, 0.0)
     u = abs(float(wind_mps))
@@ -141,8 +170,9 @@ def _best_fixed(glider: GliderParams, thermal: ThermalConfig, wind_mps: float, h
     for _ in range(5):  # a grid, then four refinements around its best
         radii = np.linspace(r_lo, r_hi, 41)[:, None]
         speeds = np.linspace(v_lo, v_hi, 41)[None, :]
-        climbs, _, _, _ = circle_climb(glider, atm.updraft_mps(radii, height_m), u, radii, speeds, bank_limit_rad,
-                                       alpha_limit_rad)
+        climbs, _, _, _ = circle_climb(
+            glider, atm.updraft_mps(radii, height_m), u, radii, speeds, bank_limit_rad, alpha_limit_rad
+        )
         if not np.isfinite(climbs).any():
             break
         i, j = np.unravel_index(np.nanargmax(climbs), climbs.shape)
@@ -153,9 +183,18 @@ def _best_fixed(glider: GliderParams, thermal: ThermalConfig, wind_mps: float, h
     if best is None:
         raise ConfigError(f"no ground-held circle can be flown in {u:g} m/s of wind within the bank and AoA limits")
     radius, speed = best
-    climb, hi, lo, alpha = (float(x) for x in circle_climb(
-        glider, atm.updraft_mps(radius, height_m), u, np.array(radius), np.array(speed), bank_limit_rad,
-        alpha_limit_rad))
+    climb, hi, lo, alpha = (
+        float(x)
+        for x in circle_climb(
+            glider,
+            atm.updraft_mps(radius, height_m),
+            u,
+            np.array(radius),
+            np.array(speed),
+            bank_limit_rad,
+            alpha_limit_rad,
+        )
+    )
     return HeldCircle(u, climb, 0.0, radius, speed, hi, lo, alpha)
 
 
@@ -171,6 +210,7 @@ def scenario_bounds(config: Any, winds_mps: Sequence[float], height_m: float | N
     for u in winds_mps:
         atm = Atmosphere(thermal, float(u))
         u_here = float(atm.wind_at_height_mps(height, 0.0))
-        out.append(best_held_circle(glider, thermal, u_here, height, limits.bank_limit_rad, limits.alpha_limit_rad,
-                                    atm.lean))
+        out.append(
+            best_held_circle(glider, thermal, u_here, height, limits.bank_limit_rad, limits.alpha_limit_rad, atm.lean)
+        )
     return out

@@ -39,8 +39,16 @@ FIELD_SLOTS = 8
 FIELD_REFRESH_S = 1.0
 FIELD_WINDOW_S = 2.5
 #: (ROW column, property suffix, XML default) of a slot's properties, in ROW's order
-_SUFFIXES = {"north_m": "north-m", "east_m": "east-m", "w_star_mps": "w-star-mps", "lean_m_per_m": "lean-m_per_m",
-             "birth_s": "birth-s", "growth_s": "growth-s", "mature_s": "mature-s", "decay_s": "decay-s"}
+_SUFFIXES = {
+    "north_m": "north-m",
+    "east_m": "east-m",
+    "w_star_mps": "w-star-mps",
+    "lean_m_per_m": "lean-m_per_m",
+    "birth_s": "birth-s",
+    "growth_s": "growth-s",
+    "mature_s": "mature-s",
+    "decay_s": "decay-s",
+}
 SLOT_PROPERTIES = tuple((c, _SUFFIXES[c], 1.0 if c in ("growth_s", "decay_s") else 0.0) for c in ROW)
 ENABLED_PROPERTY = "thermal/field/enabled"
 
@@ -58,8 +66,15 @@ def field_property_names() -> dict[str, str]:
     return names
 
 
-def slot_values(atmosphere: Any, t_s: float, north_m: float, east_m: float, height_m: float,
-                clock_offset_s: float, window_s: float = FIELD_WINDOW_S) -> np.ndarray:
+def slot_values(
+    atmosphere: Any,
+    t_s: float,
+    north_m: float,
+    east_m: float,
+    height_m: float,
+    clock_offset_s: float,
+    window_s: float = FIELD_WINDOW_S,
+) -> np.ndarray:
     """The :data:`FIELD_SLOTS` rows to write: the field's thermals alive over
     [t, t + window] nearest to the aircraft, each at its copy nearest to it, birth times
     on JSBSim's clock (``t - clock_offset_s``); empty slots have w* = 0."""

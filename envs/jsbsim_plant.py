@@ -40,12 +40,21 @@ from thermalsoar.envs.jsbsim_properties import PropertyNodes, resolve_properties
 from thermalsoar.envs.jsbsim_thermal import THERMAL_SOURCES, WIND_PROFILE_IDS, JSBSimAir, xml_drift
 from thermalsoar.envs.plant import InitialCondition, Plant, PlantState
 
-__all__ = ["THERMAL_SOURCES", "WIND_PROFILE_IDS", "JSBSimPlant", "aircraft_root_dir", "attitude_for",
-           "available_aircraft", "xml_drift"]
+__all__ = [
+    "THERMAL_SOURCES",
+    "WIND_PROFILE_IDS",
+    "JSBSimPlant",
+    "aircraft_root_dir",
+    "attitude_for",
+    "available_aircraft",
+    "xml_drift",
+]
 
 _MAX_AIRSPEED_FPS = un.m_to_ft(200.0)
 _MAX_BODY_RATE_RAD_S = 30.0
 _TWO_PI = 2.0 * math.pi
+
+
 def aircraft_root_dir() -> Path:
     """JSBSim's root directory: the folder holding ``aircraft/`` (vulture/, systems/)."""
     import thermalsoar.aircraft as pkg
@@ -109,9 +118,7 @@ class JSBSimPlant(Plant):
         if not isinstance(fdm_rate_hz, (int, float)) or not 20.0 <= fdm_rate_hz <= 2000.0:
             raise ConfigError(f"fdm_rate_hz must be in [20, 2000] Hz, got {fdm_rate_hz!r}")
         if thermal_source not in THERMAL_SOURCES:
-            raise ConfigError(
-                f"thermal_source must be one of {THERMAL_SOURCES}, got {thermal_source!r}"
-            )
+            raise ConfigError(f"thermal_source must be one of {THERMAL_SOURCES}, got {thermal_source!r}")
         if not isinstance(origin_lat_deg, (int, float)) or not -80.0 <= origin_lat_deg <= 80.0:
             raise ConfigError(f"origin_lat_deg must be in [-80, 80], got {origin_lat_deg!r}")
         if not isinstance(origin_lon_deg, (int, float)) or not -180.0 <= origin_lon_deg <= 180.0:
@@ -146,8 +153,7 @@ class JSBSimPlant(Plant):
         root = aircraft_root_dir()
         if not (root / "aircraft" / self.aircraft / f"{self.aircraft}.xml").is_file():
             raise AircraftLoadError(
-                f"no aircraft {self.aircraft!r} in {root / 'aircraft'}; "
-                f"available: {available_aircraft()}"
+                f"no aircraft {self.aircraft!r} in {root / 'aircraft'}; available: {available_aircraft()}"
             )
         try:
             fdm = jsbsim.FGFDMExec(str(root))
@@ -202,9 +208,7 @@ class JSBSimPlant(Plant):
         )
         wn, _we, wd = (
             float(c)
-            for c in atmosphere.wind_ned_mps(
-                initial.north_m, initial.east_m, initial.height_m, self._t0
-            ).reshape(3)
+            for c in atmosphere.wind_ned_mps(initial.north_m, initial.east_m, initial.height_m, self._t0).reshape(3)
         )
         v = initial.airspeed_mps
         cg = math.cos(initial.flight_path_rad)
@@ -232,8 +236,16 @@ class JSBSimPlant(Plant):
         p.ic_r_rad_s.set_double_value(_dot(axes[2], omega))
         self._cmd = (initial.bank_rad, initial.alpha_rad, 0.0)
         # thermal.xml's form of the drift and profile (raised here, not as a failed start)
-        air = self._air_driver = JSBSimAir(p, self._field_props, atmosphere, self.thermal_source,
-                                           self.fdm_rate_hz, self._t0, self.origin_lat_deg, self.origin_lon_deg)
+        air = self._air_driver = JSBSimAir(
+            p,
+            self._field_props,
+            atmosphere,
+            self.thermal_source,
+            self.fdm_rate_hz,
+            self._t0,
+            self.origin_lat_deg,
+            self.origin_lon_deg,
+        )
         try:
             # Resets the clock to 0, the attitude loop's integrators and the systems'
             # interface properties (to their XML defaults), and sets the wind to the IC's
@@ -347,11 +359,7 @@ class JSBSimPlant(Plant):
                 f"body rates = ({pr:.4g}, {qr:.4g}, {rr:.4g}) rad/s, height = {height:.4g} m"
             )
         self._track_pitch(theta, phi)
-        return (
-            height <= 0.0
-            or self._touching()
-            or abs(self._pitch_ext - self._pitch_ext0) >= _TWO_PI
-        )
+        return height <= 0.0 or self._touching() or abs(self._pitch_ext - self._pitch_ext0) >= _TWO_PI
 
     def _touching(self) -> bool:
         """Any contact point on the ground: the structure contacts of a glider do not

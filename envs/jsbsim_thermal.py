@@ -65,9 +65,17 @@ class JSBSimAir:
         origin_lat_deg, origin_lon_deg: the thermal frame's origin, for thermal.xml.
     """
 
-    def __init__(self, props: PropertyNodes, field_props: PropertyNodes, atmosphere: Atmosphere,
-                 thermal_source: str, fdm_rate_hz: float, t0: float,
-                 origin_lat_deg: float, origin_lon_deg: float) -> None:
+    def __init__(
+        self,
+        props: PropertyNodes,
+        field_props: PropertyNodes,
+        atmosphere: Atmosphere,
+        thermal_source: str,
+        fdm_rate_hz: float,
+        t0: float,
+        origin_lat_deg: float,
+        origin_lon_deg: float,
+    ) -> None:
         if atmosphere.config.wind_profile not in WIND_PROFILE_IDS:
             raise ConfigError(f"wind profile {atmosphere.config.wind_profile!r} has no thermal.xml equivalent")
         self.props = props

@@ -181,12 +181,24 @@ class EpisodeSummary:
 USED_GAIN_M = 30.0
 
 
-def thermals_used(thermal_ids: Sequence[float], distances_m: Sequence[float], heights_m: Sequence[float],
-                  in_thermal_m: float, gain_m: float = USED_GAIN_M) -> int:
+def thermals_used(
+    thermal_ids: Sequence[float],
+    distances_m: Sequence[float],
+    heights_m: Sequence[float],
+    in_thermal_m: float,
+    gain_m: float = USED_GAIN_M,
+) -> int:
     """Distinct thermals (instances) in which the glider gained ``gain_m`` in one stay
     within ``in_thermal_m`` of them: the field task's "thermals used"."""
-    return int(_thermals_used(np.asarray(thermal_ids, float), np.asarray(distances_m, float),
-                              np.asarray(heights_m, float), float(in_thermal_m), float(gain_m)))
+    return int(
+        _thermals_used(
+            np.asarray(thermal_ids, float),
+            np.asarray(distances_m, float),
+            np.asarray(heights_m, float),
+            float(in_thermal_m),
+            float(gain_m),
+        )
+    )
 
 
 @jit
@@ -259,13 +271,24 @@ def summarize_episodes(
     ids = np.zeros(h.shape) if thermal_ids is None else np.atleast_2d(np.asarray(thermal_ids, float))
     out: list[dict[str, float | str | bool]] = []
     for j, name in enumerate(terminations):
-        used = thermals_used(ids[j, :n[j]], d[j, :n[j]], h[j, :n[j]], in_thermal_m)
-        out.append({"wind_mps": float(winds_mps[j]), "duration_s": float(duration[j]),
-                    "mean_climb_mps": float(climb[j]), "eta": float(eta[j]),
-                    "time_in_thermal_frac": float(inside[j]), "mean_distance_m": float(mean_d[j]),
-                    "termination": name, "episode_return": float(episode_returns[j]),
-                    "flown_climb_mps": float(flown[j]), "ended_early": bool(early[j]),
-                    "start_height_m": float(h[j, 0]), "final_height_m": float(h[j, last[j]]), "thermals_used": used})
+        used = thermals_used(ids[j, : n[j]], d[j, : n[j]], h[j, : n[j]], in_thermal_m)
+        out.append(
+            {
+                "wind_mps": float(winds_mps[j]),
+                "duration_s": float(duration[j]),
+                "mean_climb_mps": float(climb[j]),
+                "eta": float(eta[j]),
+                "time_in_thermal_frac": float(inside[j]),
+                "mean_distance_m": float(mean_d[j]),
+                "termination": name,
+                "episode_return": float(episode_returns[j]),
+                "flown_climb_mps": float(flown[j]),
+                "ended_early": bool(early[j]),
+                "start_height_m": float(h[j, 0]),
+                "final_height_m": float(h[j, last[j]]),
+                "thermals_used": used,
+            }
+        )
     return out
 
 
@@ -285,7 +308,16 @@ def summarize_episode(
     :func:`summarize_episodes`."""
     n = len(heights_m)
     row: dict[str, Any] = summarize_episodes(
-        np.asarray(heights_m, float)[None], np.asarray(distances_m, float)[None], np.asarray(times_s, float)[None],
-        np.array([n]), bounds, np.array([wind_mps]), [termination], np.array([episode_return]), in_thermal_m,
-        episode_s, None if thermal_ids is None else np.asarray(thermal_ids, float)[None])[0]
+        np.asarray(heights_m, float)[None],
+        np.asarray(distances_m, float)[None],
+        np.asarray(times_s, float)[None],
+        np.array([n]),
+        bounds,
+        np.array([wind_mps]),
+        [termination],
+        np.array([episode_return]),
+        in_thermal_m,
+        episode_s,
+        None if thermal_ids is None else np.asarray(thermal_ids, float)[None],
+    )[0]
     return EpisodeSummary(**row)

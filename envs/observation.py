@@ -112,9 +112,7 @@ class ObservationBuilder:
         noise = dict(noise_std or {})
         for name, std in noise.items():
             if name not in variables:
-                raise ConfigError(
-                    f"sensor_noise_std has {name!r}, which is not an observed variable {list(variables)}"
-                )
+                raise ConfigError(f"sensor_noise_std has {name!r}, which is not an observed variable {list(variables)}")
             if not isinstance(std, (int, float)) or not math.isfinite(std) or std < 0:
                 raise ConfigError(f"sensor_noise_std[{name!r}] must be a finite number >= 0, got {std!r}")
         self.variables = variables
@@ -124,16 +122,23 @@ class ObservationBuilder:
         self._noise = np.array([float(noise.get(v, 0.0)) for v in variables])
         self._has_noise = bool(np.any(self._noise > 0.0))
         self._history = np.zeros((memory + 1, len(variables)))
-        self.observation_space = spaces.Box(
-            -1.0, 1.0, shape=((memory + 1) * len(variables),), dtype=np.float32
-        )
+        self.observation_space = spaces.Box(-1.0, 1.0, shape=((memory + 1) * len(variables),), dtype=np.float32)
 
     def physical(self, s: SensorSample) -> np.ndarray:
         """The observed variables of one sample in SI units, before noise and scaling:
         :meth:`physical_array` on its floats, so the scalar env, the batched env and the
         bridge agree. Shape (variables,)."""
-        return self.physical_array(s.airspeed_mps, s.climb_mps, s.bank_rad, s.alpha_rad, s.heading_rad,
-                                   s.wind_north_mps, s.wind_east_mps, s.distance_m, s.wing_updraft_diff_mps)
+        return self.physical_array(
+            s.airspeed_mps,
+            s.climb_mps,
+            s.bank_rad,
+            s.alpha_rad,
+            s.heading_rad,
+            s.wind_north_mps,
+            s.wind_east_mps,
+            s.distance_m,
+            s.wing_updraft_diff_mps,
+        )
 
     def physical_array(
         self,

@@ -45,8 +45,13 @@ class PointMassPlant(Plant):
 
     name = "pointmass"
 
-    def __init__(self, glider: GliderParams | None = None, step_s: float = 0.1, dynamics: str = "air",
-                 tolerance: float | None = None) -> None:
+    def __init__(
+        self,
+        glider: GliderParams | None = None,
+        step_s: float = 0.1,
+        dynamics: str = "air",
+        tolerance: float | None = None,
+    ) -> None:
         if dynamics not in DYNAMICS:
             raise ConfigError(f"dynamics must be one of {list(DYNAMICS)}, got {dynamics!r}")
         self.glider = glider if glider is not None else vulture_glider()
@@ -65,8 +70,9 @@ class PointMassPlant(Plant):
 
     def reset(self, initial: InitialCondition, atmosphere: Atmosphere) -> PlantState:
         if self._batch.state is not None and atmosphere.config != self._batch._config:
-            self._batch = PointMassBatch(self.glider, 1, dynamics=self.dynamics, step_s=self.step_s,
-                                         tolerance=self.tolerance)
+            self._batch = PointMassBatch(
+                self.glider, 1, dynamics=self.dynamics, step_s=self.step_s, tolerance=self.tolerance
+            )
         self._batch.reset(0, initial, atmosphere)
         self._ready = True
         self._state = self._batch.state.row(0)

@@ -94,16 +94,23 @@ class PointMassBatch:
             the flight is smooth, small steps where it is not (a pull-up to near-zero speed).
     """
 
-    def __init__(self, glider: GliderParams | None = None, n: int = 1, dynamics: str = "paper",
-                 step_s: float = 0.1, tolerance: float | None = None) -> None:
+    def __init__(
+        self,
+        glider: GliderParams | None = None,
+        n: int = 1,
+        dynamics: str = "paper",
+        step_s: float = 0.1,
+        tolerance: float | None = None,
+    ) -> None:
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 1 <= n <= 1_000_000:
             raise ConfigError(f"n must be an integer in [1, 1000000], got {n!r}")
         if dynamics not in dyn.DYNAMICS:
             raise ConfigError(f"dynamics must be one of {list(dyn.DYNAMICS)}, got {dynamics!r}")
         if isinstance(step_s, bool) or not isinstance(step_s, (int, float)) or not (1e-4 <= step_s <= 1.0):
             raise ConfigError(f"step_s must be in [1e-4, 1.0] s, got {step_s!r}")
-        if tolerance is not None and (isinstance(tolerance, bool) or not isinstance(tolerance, (int, float))
-                                      or not (1e-12 <= tolerance <= 1e-2)):
+        if tolerance is not None and (
+            isinstance(tolerance, bool) or not isinstance(tolerance, (int, float)) or not (1e-12 <= tolerance <= 1e-2)
+        ):
             raise ConfigError(f"tolerance must be None or in [1e-12, 1e-2], got {tolerance!r}")
         self.tolerance = None if tolerance is None else float(tolerance)
         self.glider = glider if glider is not None else nominal_glider()
@@ -154,20 +161,35 @@ class PointMassBatch:
         """
         self.reset_many([index], [initial], [atmosphere])
 
-    def reset_many(self, indices: Sequence[int], initials: Sequence[InitialCondition],
-                   atmospheres: Sequence[Atmosphere]) -> None:
+    def reset_many(
+        self, indices: Sequence[int], initials: Sequence[InitialCondition], atmospheres: Sequence[Atmosphere]
+    ) -> None:
         """:meth:`reset` for several gliders at once (one state refresh for all)."""
         for index, ic, atmosphere in zip(indices, initials, atmospheres, strict=True):
-            self._reset_one(int(index), (ic.north_m, ic.east_m, ic.height_m, ic.airspeed_mps, ic.flight_path_rad,
-                                         ic.heading_rad), float(ic.time_s), float(ic.bank_rad), float(ic.alpha_rad),
-                            atmosphere)
+            self._reset_one(
+                int(index),
+                (ic.north_m, ic.east_m, ic.height_m, ic.airspeed_mps, ic.flight_path_rad, ic.heading_rad),
+                float(ic.time_s),
+                float(ic.bank_rad),
+                float(ic.alpha_rad),
+                atmosphere,
+            )
         self._refresh_rows(indices)
 
     def reset_starts(self, indices: Sequence[int], starts: Starts) -> None:
         """:meth:`reset_many` from a :class:`~thermalsoar.envs.starts.Starts` (at time 0):
         the batched env's resets, with no per-glider InitialCondition."""
-        rows = np.stack([starts.north_m, starts.east_m, starts.height_m, starts.airspeed_mps, starts.flight_path_rad,
-                         starts.heading_rad], axis=1).tolist()
+        rows = np.stack(
+            [
+                starts.north_m,
+                starts.east_m,
+                starts.height_m,
+                starts.airspeed_mps,
+                starts.flight_path_rad,
+                starts.heading_rad,
+            ],
+            axis=1,
+        ).tolist()
         banks, alphas = starts.bank_rad.tolist(), starts.alpha_rad.tolist()
         for j, index in enumerate(indices):
             self._reset_one(int(index), rows[j], 0.0, banks[j], alphas[j], starts.atmospheres[j])
@@ -177,8 +199,9 @@ class PointMassBatch:
         # before every glider has been reset the others' figures are not computed yet
         self._refresh(None if self._unreset else np.asarray(indices, dtype=np.int64).reshape(-1))
 
-    def _reset_one(self, i: int, x0: Sequence[float], t0: float, bank_rad: float, alpha_rad: float,
-                   atmosphere: Atmosphere) -> None:
+    def _reset_one(
+        self, i: int, x0: Sequence[float], t0: float, bank_rad: float, alpha_rad: float, atmosphere: Atmosphere
+    ) -> None:
         if not 0 <= i < self.n:
             raise IndexError(f"glider index {i} out of range [0, {self.n})")
         cfg = atmosphere.config
@@ -259,16 +282,23 @@ class PointMassBatch:
         self._nfld[i] = m
         self._fld_until[i] = until
 
-    def nearest_field_thermals(self, rows: np.ndarray | slice, drift_m: np.ndarray, time_s: np.ndarray,
-                               north_m: np.ndarray, east_m: np.ndarray, height_m: np.ndarray
-                               ) -> tuple[np.ndarray, np.ndarray]:
+    def nearest_field_thermals(
+        self,
+        rows: np.ndarray | slice,
+        drift_m: np.ndarray,
+        time_s: np.ndarray,
+        north_m: np.ndarray,
+        east_m: np.ndarray,
+        height_m: np.ndarray,
+    ) -> tuple[np.ndarray, np.ndarray]:
         """(north, east, distance) of the nearest living thermal of each glider of ``rows``
         in a field, from the thermal rows the batch holds for its kernels; positions
         relative to the field's origin (thermal_field.nearest_rows_batch), shape (len, 3);
         and that thermal's instance id (Atmosphere.nearest_centre's), shape (len,)."""
         out = np.empty((len(north_m), 4))
-        nearest_rows_batch(self._fld[rows], self._nfld[rows], self._field_size, drift_m, time_s, north_m, east_m,
-                           height_m, out)
+        nearest_rows_batch(
+            self._fld[rows], self._nfld[rows], self._field_size, drift_m, time_s, north_m, east_m, height_m, out
+        )
         ids = self._fld_ids[rows][np.arange(len(north_m)), out[:, 3].astype(np.int64)]
         return out[:, :3], ids
 
@@ -291,10 +321,31 @@ class PointMassBatch:
         if cfg is None:  # set by the first reset (and every glider has been reset)
             raise RuntimeError("reset() every glider of the batch before advancing it")
         dyn.advance_gliders(
-            self._x, self._t, self._gamma0, self._u_ref, self._lean, self._cmd, self._active, self._status,
-            n_steps, h, self._dyn, self._gp, self._th, DRIFT_CODES[cfg.drift], cfg.drift_speed_mps, self._gusty,
-            cfg.gust_period_s, self._seg_u, self._seg_d, self._nseg, self._fld, self._nfld, self._field_size,
-            0.0 if self.tolerance is None else self.tolerance, self._h_next,
+            self._x,
+            self._t,
+            self._gamma0,
+            self._u_ref,
+            self._lean,
+            self._cmd,
+            self._active,
+            self._status,
+            n_steps,
+            h,
+            self._dyn,
+            self._gp,
+            self._th,
+            DRIFT_CODES[cfg.drift],
+            cfg.drift_speed_mps,
+            self._gusty,
+            cfg.gust_period_s,
+            self._seg_u,
+            self._seg_d,
+            self._nseg,
+            self._fld,
+            self._nfld,
+            self._field_size,
+            0.0 if self.tolerance is None else self.tolerance,
+            self._h_next,
         )
         self._diverged = self._status == dyn.DIVERGED
         self._refresh()
@@ -309,17 +360,41 @@ class PointMassBatch:
         if cfg is None:  # set by the first reset
             raise RuntimeError("reset() a glider of the batch before computing its state")
         dyn.glider_outputs(
-            self._x, self._t, self._u_ref, self._lean, self._cmd, self._dyn, self._th, DRIFT_CODES[cfg.drift],
-            cfg.drift_speed_mps, self._gusty, cfg.gust_period_s, self._seg_u, self._seg_d, self._nseg, self._fld,
-            self._nfld, self._field_size, self._out, self._all_rows if rows is None else rows,
+            self._x,
+            self._t,
+            self._u_ref,
+            self._lean,
+            self._cmd,
+            self._dyn,
+            self._th,
+            DRIFT_CODES[cfg.drift],
+            cfg.drift_speed_mps,
+            self._gusty,
+            cfg.gust_period_s,
+            self._seg_u,
+            self._seg_d,
+            self._nseg,
+            self._fld,
+            self._nfld,
+            self._field_size,
+            self._out,
+            self._all_rows if rows is None else rows,
         )
         x, o = self._x, self._out
         cols = {name: o[:, j].copy() for j, name in enumerate(dyn.OUTPUTS)}
         updraft = cols.pop("updraft_mps")
         self.state = BatchState(
-            time_s=self._t.copy(), bank_rad=self._cmd[:, 0].copy(), alpha_rad=self._cmd[:, 1].copy(),
-            beta_rad=self._cmd[:, 2].copy(), north_m=x[:, 0].copy(), east_m=x[:, 1].copy(), height_m=x[:, 2].copy(),
-            wind_east_mps=np.zeros(self.n), wind_down_mps=-updraft,
-            ground_contact=x[:, 2] <= 0.0, pitch_loop=np.abs(x[:, 4] - self._gamma0) >= TWO_PI,
-            diverged=self._diverged.copy(), **cols,
+            time_s=self._t.copy(),
+            bank_rad=self._cmd[:, 0].copy(),
+            alpha_rad=self._cmd[:, 1].copy(),
+            beta_rad=self._cmd[:, 2].copy(),
+            north_m=x[:, 0].copy(),
+            east_m=x[:, 1].copy(),
+            height_m=x[:, 2].copy(),
+            wind_east_mps=np.zeros(self.n),
+            wind_down_mps=-updraft,
+            ground_contact=x[:, 2] <= 0.0,
+            pitch_loop=np.abs(x[:, 4] - self._gamma0) >= TWO_PI,
+            diverged=self._diverged.copy(),
+            **cols,
         )

@@ -72,8 +72,18 @@ TWO_PI = 2.0 * math.pi
 #: status codes of :func:`advance_gliders`
 FLYING, ENDED, DIVERGED = 0, 1, 2
 #: columns of :func:`glider_outputs`
-OUTPUTS = ("airspeed_mps", "climb_mps", "heading_rad", "flight_path_rad", "pitch_rad", "vel_north_mps",
-           "vel_east_mps", "aero_alpha_rad", "wind_north_mps", "updraft_mps")
+OUTPUTS = (
+    "airspeed_mps",
+    "climb_mps",
+    "heading_rad",
+    "flight_path_rad",
+    "pitch_rad",
+    "vel_north_mps",
+    "vel_east_mps",
+    "aero_alpha_rad",
+    "wind_north_mps",
+    "updraft_mps",
+)
 
 
 @jit
@@ -85,7 +95,7 @@ def _safe_cos(c):
 
 @jit
 def air_velocity_body(v, gamma, chi, u, w, cmd):
-    """"paper": the air-relative velocity (u_b, v_b, w_b) in body axes, m/s.
+    """ "paper": the air-relative velocity (u_b, v_b, w_b) in body axes, m/s.
     ``cmd`` = (sigma, alpha, beta, cos/sin of each)."""
     cs, ss, ca, sa, cb, sb = cmd[3], cmd[4], cmd[5], cmd[6], cmd[7], cmd[8]
     cg, sg = math.cos(gamma), math.sin(gamma)
@@ -216,8 +226,14 @@ _A41, _A42, _A43 = 44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0
 _A51, _A52, _A53, _A54 = 19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0
 _A61, _A62, _A63, _A64, _A65 = 9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0
 _B1, _B3, _B4, _B5, _B6 = 35.0 / 384.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0
-_E1, _E3, _E4, _E5, _E6, _E7 = (71.0 / 57600.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0, 22.0 / 525.0,
-                                -1.0 / 40.0)
+_E1, _E3, _E4, _E5, _E6, _E7 = (
+    71.0 / 57600.0,
+    -71.0 / 16695.0,
+    71.0 / 1920.0,
+    -17253.0 / 339200.0,
+    22.0 / 525.0,
+    -1.0 / 40.0,
+)
 #: the smallest adaptive step, s: below it the flight model is taken to have diverged
 MIN_ADAPTIVE_STEP_S = 1e-6
 
@@ -245,16 +261,66 @@ def dopri_step(dyn, x, t, h, k1, cmd, coef, gp, th, lean, u_ref, atm, tol):
     the two angles (absolute: gamma and chi are unwrapped, and a circling glider's chi
     grows by tens of radians), so a step is good when it is <= 1.
     """
-    k2 = derivatives(dyn, _comb(x, h, _A21, k1, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1), t + _C2 * h,
-                     cmd, coef, gp, th, lean, u_ref, atm)
-    k3 = derivatives(dyn, _comb(x, h, _A31, k1, _A32, k2, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1), t + _C3 * h,
-                     cmd, coef, gp, th, lean, u_ref, atm)
-    k4 = derivatives(dyn, _comb(x, h, _A41, k1, _A42, k2, _A43, k3, 0.0, k1, 0.0, k1, 0.0, k1), t + _C4 * h,
-                     cmd, coef, gp, th, lean, u_ref, atm)
-    k5 = derivatives(dyn, _comb(x, h, _A51, k1, _A52, k2, _A53, k3, _A54, k4, 0.0, k1, 0.0, k1), t + _C5 * h,
-                     cmd, coef, gp, th, lean, u_ref, atm)
-    k6 = derivatives(dyn, _comb(x, h, _A61, k1, _A62, k2, _A63, k3, _A64, k4, _A65, k5, 0.0, k1), t + h,
-                     cmd, coef, gp, th, lean, u_ref, atm)
+    k2 = derivatives(
+        dyn,
+        _comb(x, h, _A21, k1, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1),
+        t + _C2 * h,
+        cmd,
+        coef,
+        gp,
+        th,
+        lean,
+        u_ref,
+        atm,
+    )
+    k3 = derivatives(
+        dyn,
+        _comb(x, h, _A31, k1, _A32, k2, 0.0, k1, 0.0, k1, 0.0, k1, 0.0, k1),
+        t + _C3 * h,
+        cmd,
+        coef,
+        gp,
+        th,
+        lean,
+        u_ref,
+        atm,
+    )
+    k4 = derivatives(
+        dyn,
+        _comb(x, h, _A41, k1, _A42, k2, _A43, k3, 0.0, k1, 0.0, k1, 0.0, k1),
+        t + _C4 * h,
+        cmd,
+        coef,
+        gp,
+        th,
+        lean,
+        u_ref,
+        atm,
+    )
+    k5 = derivatives(
+        dyn,
+        _comb(x, h, _A51, k1, _A52, k2, _A53, k3, _A54, k4, 0.0, k1, 0.0, k1),
+        t + _C5 * h,
+        cmd,
+        coef,
+        gp,
+        th,
+        lean,
+        u_ref,
+        atm,
+    )
+    k6 = derivatives(
+        dyn,
+        _comb(x, h, _A61, k1, _A62, k2, _A63, k3, _A64, k4, _A65, k5, 0.0, k1),
+        t + h,
+        cmd,
+        coef,
+        gp,
+        th,
+        lean,
+        u_ref,
+        atm,
+    )
     xn = _comb(x, h, _B1, k1, 0.0, k2, _B3, k3, _B4, k4, _B5, k5, _B6, k6)
     k7 = derivatives(dyn, xn, t + h, cmd, coef, gp, th, lean, u_ref, atm)
     acc = 0.0
@@ -267,7 +333,7 @@ def dopri_step(dyn, x, t, h, k1, cmd, coef, gp, th, lean, u_ref, atm, tol):
 
 @jit
 def wind_jump(x, delta_u):
-    """"air": re-express the air-relative velocity after the horizontal wind jumps by
+    """ "air": re-express the air-relative velocity after the horizontal wind jumps by
     ``delta_u`` (the ground velocity is continuous)."""
     n, e, h, v, gamma, chi = x
     wrapped = math.atan2(math.sin(gamma), math.cos(gamma))
@@ -285,8 +351,17 @@ def wind_jump(x, delta_u):
 
 @jit
 def _commands(sigma, alpha, beta):
-    return (sigma, alpha, beta, math.cos(sigma), math.sin(sigma), math.cos(alpha), math.sin(alpha),
-            math.cos(beta), math.sin(beta))
+    return (
+        sigma,
+        alpha,
+        beta,
+        math.cos(sigma),
+        math.sin(sigma),
+        math.cos(alpha),
+        math.sin(alpha),
+        math.cos(beta),
+        math.sin(beta),
+    )
 
 
 @jit
@@ -317,8 +392,9 @@ def _gust(dyn, xi, ti, ui, th, period, seg_u_i, nseg_i):
 
 
 @jit
-def _adaptive_glider(dyn, xi, t0, duration, h0, gamma0, c, coef, gp, th, lean_i, ui, atm, tol, gusty_i, period,
-                     seg_u_i, nseg_i):
+def _adaptive_glider(
+    dyn, xi, t0, duration, h0, gamma0, c, coef, gp, th, lean_i, ui, atm, tol, gusty_i, period, seg_u_i, nseg_i
+):
     """Fly one glider ``duration`` s with adaptive Dormand-Prince steps (first try ``h0``);
     returns (state, time, u, status, the step to try next)."""
     t_end = t0 + duration
@@ -333,13 +409,13 @@ def _adaptive_glider(dyn, xi, t0, duration, h0, gamma0, c, coef, gp, th, lean_i,
         if not math.isfinite(err):
             err = 1e10
         if err > 1.0:  # rejected: shrink (at most tenfold) and try again
-            h = step * max(0.1, 0.9 * err ** -0.2)
+            h = step * max(0.1, 0.9 * err**-0.2)
             if h < MIN_ADAPTIVE_STEP_S:
                 return xi, ti, ui, DIVERGED, h0
             continue
         xi, k1 = xn, k7
         ti = t_end if last else ti + step
-        grow = 5.0 if err < 1e-10 else min(5.0, 0.9 * err ** -0.2)
+        grow = 5.0 if err < 1e-10 else min(5.0, 0.9 * err**-0.2)
         if not last or step * grow > h:  # after a short remainder keep the step that worked
             h = step * grow
         if gusty_i:
@@ -354,8 +430,34 @@ def _adaptive_glider(dyn, xi, t0, duration, h0, gamma0, c, coef, gp, th, lean_i,
 
 
 @jit
-def _advance_glider(i, x, t, gamma0, u_ref, lean, cmd, active, status, n_steps, h, dyn, gp, th,
-                    drift_code, drift_speed, gusty, period, seg_u, seg_d, nseg, fld, nfld, size, tol, h_next):
+def _advance_glider(
+    i,
+    x,
+    t,
+    gamma0,
+    u_ref,
+    lean,
+    cmd,
+    active,
+    status,
+    n_steps,
+    h,
+    dyn,
+    gp,
+    th,
+    drift_code,
+    drift_speed,
+    gusty,
+    period,
+    seg_u,
+    seg_d,
+    nseg,
+    fld,
+    nfld,
+    size,
+    tol,
+    h_next,
+):
     """:func:`advance_gliders` for glider i."""
     status[i] = FLYING
     if not active[i]:
@@ -369,8 +471,25 @@ def _advance_glider(i, x, t, gamma0, u_ref, lean, cmd, active, status, n_steps, 
     ui = u_ref[i]
     if tol > 0.0:
         xi, ti, ui, status[i], h_next[i] = _adaptive_glider(
-            dyn, xi, t0, n_steps * h, h_next[i], gamma0[i], c, coef, gp, th, lean[i], ui, atm, tol, gusty[i],
-            period, seg_u[i], nseg[i])
+            dyn,
+            xi,
+            t0,
+            n_steps * h,
+            h_next[i],
+            gamma0[i],
+            c,
+            coef,
+            gp,
+            th,
+            lean[i],
+            ui,
+            atm,
+            tol,
+            gusty[i],
+            period,
+            seg_u[i],
+            nseg[i],
+        )
     else:
         for k in range(n_steps):
             xi = rk4_step(dyn, xi, ti, h, c, coef, gp, th, lean[i], ui, atm)
@@ -389,8 +508,33 @@ def _advance_glider(i, x, t, gamma0, u_ref, lean, cmd, active, status, n_steps, 
 
 
 @jit
-def advance_gliders(x, t, gamma0, u_ref, lean, cmd, active, status, n_steps, h, dyn, gp, th,
-                    drift_code, drift_speed, gusty, period, seg_u, seg_d, nseg, fld, nfld, size, tol, h_next):
+def advance_gliders(
+    x,
+    t,
+    gamma0,
+    u_ref,
+    lean,
+    cmd,
+    active,
+    status,
+    n_steps,
+    h,
+    dyn,
+    gp,
+    th,
+    drift_code,
+    drift_speed,
+    gusty,
+    period,
+    seg_u,
+    seg_d,
+    nseg,
+    fld,
+    nfld,
+    size,
+    tol,
+    h_next,
+):
     """Fly every active glider ``n_steps`` RK4 steps of ``h`` seconds, in place; with
     ``tol`` > 0 the same ``n_steps * h`` seconds in adaptive Dormand-Prince 5(4) steps at
     that tolerance, each glider's first try ``h_next[i]`` (updated: the next try).
@@ -406,13 +550,58 @@ def advance_gliders(x, t, gamma0, u_ref, lean, cmd, active, status, n_steps, h, 
     simulator does.
     """
     for i in range(x.shape[0]):
-        _advance_glider(i, x, t, gamma0, u_ref, lean, cmd, active, status, n_steps, h, dyn, gp, th,
-                        drift_code, drift_speed, gusty, period, seg_u, seg_d, nseg, fld, nfld, size, tol, h_next)
+        _advance_glider(
+            i,
+            x,
+            t,
+            gamma0,
+            u_ref,
+            lean,
+            cmd,
+            active,
+            status,
+            n_steps,
+            h,
+            dyn,
+            gp,
+            th,
+            drift_code,
+            drift_speed,
+            gusty,
+            period,
+            seg_u,
+            seg_d,
+            nseg,
+            fld,
+            nfld,
+            size,
+            tol,
+            h_next,
+        )
 
 
 @jit
-def glider_outputs(x, t, u_ref, lean, cmd, dyn, th, drift_code, drift_speed, gusty, period,
-                   seg_u, seg_d, nseg, fld, nfld, size, out, rows):
+def glider_outputs(
+    x,
+    t,
+    u_ref,
+    lean,
+    cmd,
+    dyn,
+    th,
+    drift_code,
+    drift_speed,
+    gusty,
+    period,
+    seg_u,
+    seg_d,
+    nseg,
+    fld,
+    nfld,
+    size,
+    out,
+    rows,
+):
     """The plant-state figures of the gliders ``rows`` (indices) into ``out`` (n, len(OUTPUTS)).
 
     Whatever the formulation, airspeed, heading (course of the air-relative velocity)

@@ -31,8 +31,17 @@ def draw_field(ax, rows: Sequence[Sequence[float]]) -> None:
         jumps = np.flatnonzero(np.hypot(np.diff(own[:, 2]), np.diff(own[:, 3])) > 200.0) + 1
         for part in np.split(own, jumps):
             ax.plot(part[:, 3], part[:, 2], lw=0.6, color="0.8", zorder=1)
-    sc = ax.scatter(field[:, 3], field[:, 2], c=field[:, 4], cmap="YlOrRd", s=8, vmin=0.0,
-                    vmax=max(float(field[:, 4].max()), 1e-3), marker="s", zorder=2)
+    sc = ax.scatter(
+        field[:, 3],
+        field[:, 2],
+        c=field[:, 4],
+        cmap="YlOrRd",
+        s=8,
+        vmin=0.0,
+        vmax=max(float(field[:, 4].max()), 1e-3),
+        marker="s",
+        zorder=2,
+    )
     ax.figure.colorbar(sc, ax=ax, label="thermal core updraft (m/s)", location="bottom", shrink=0.8, pad=0.12)
 
 
@@ -73,8 +82,9 @@ def _field_figure(trajectory: Mapping[str, Any], title: str) -> Figure:
     t = np.asarray(trajectory["time_s"])
     if len(t):
         north, east = np.asarray(trajectory["north_m"]), np.asarray(trajectory["east_m"])
-        sc = ax_plan.scatter(east, north, c=trajectory["climb_mps"], cmap="coolwarm", s=4, vmin=-2.0, vmax=2.0,
-                             zorder=3)
+        sc = ax_plan.scatter(
+            east, north, c=trajectory["climb_mps"], cmap="coolwarm", s=4, vmin=-2.0, vmax=2.0, zorder=3
+        )
         ax_plan.plot(east, north, lw=0.5, color="0.4", zorder=2)
         ax_plan.plot(east[:1], north[:1], "ko", ms=4, zorder=4)
         fig.colorbar(sc, ax=ax_plan, label="climb rate (m/s)")

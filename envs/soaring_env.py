@@ -91,8 +91,19 @@ from thermalsoar.envs.task import (
 )
 
 #: info entries an aircraft measures itself (see "Info" above); the rest is simulation truth
-SENSOR_INFO_KEYS = ("time_s", "position_ned_m", "ground_velocity_ned_mps", "height_m", "airspeed_mps", "climb_mps",
-                    "bank_rad", "alpha_rad", "heading_rad", "wind_estimate_ne_mps", "commands_rad")
+SENSOR_INFO_KEYS = (
+    "time_s",
+    "position_ned_m",
+    "ground_velocity_ned_mps",
+    "height_m",
+    "airspeed_mps",
+    "climb_mps",
+    "bank_rad",
+    "alpha_rad",
+    "heading_rad",
+    "wind_estimate_ne_mps",
+    "commands_rad",
+)
 #: how often a field's thermals are recorded in the trajectory (for the plots), s
 FIELD_RECORD_EVERY_S = 10.0
 
@@ -166,9 +177,22 @@ class ThermalSoaringEnv(gym.Env):
         self.clipped_decisions = 0
         self._return = 0.0
         self._done = False
-        self.trajectory = {k: [] for k in ("time_s", "north_m", "east_m", "height_m", "distance_m",
-                                           "climb_mps", "bank_rad", "alpha_rad", "centre_north_m",
-                                           "centre_east_m", "thermal_id")}
+        self.trajectory = {
+            k: []
+            for k in (
+                "time_s",
+                "north_m",
+                "east_m",
+                "height_m",
+                "distance_m",
+                "climb_mps",
+                "bank_rad",
+                "alpha_rad",
+                "centre_north_m",
+                "centre_east_m",
+                "thermal_id",
+            )
+        }
         if self.atmosphere.field is not None:
             self.trajectory["field"] = []  # rows (time, id, north, east, core updraft) every FIELD_RECORD_EVERY_S
         distance = self._record(self._state)
@@ -193,8 +217,16 @@ class ThermalSoaringEnv(gym.Env):
         dt = state.time_s - before.time_s
         climb = (state.height_m - before.height_m) / dt if dt > 0 else 0.0
         # the task's rules, as the batched env applies them to arrays (envs/task.py, reward.py)
-        code = ending_codes(cfg.dynamics, diverged, state.ground_contact, state.height_m, state.pitch_loop,
-                            state.ground_speed_mps, state.climb_mps, self.wind_mps)
+        code = ending_codes(
+            cfg.dynamics,
+            diverged,
+            state.ground_contact,
+            state.height_m,
+            state.pitch_loop,
+            state.ground_speed_mps,
+            state.climb_mps,
+            self.wind_mps,
+        )
         termination = TERMINATIONS[code]
         distance = self._record(state) if not diverged else self.trajectory["distance_m"][-1]
         terms = reward_terms(cfg, climb, distance, code in UNSTABLE_CODES, code == CRASH, cfg.episode_s - state.time_s)
@@ -259,8 +291,17 @@ class ThermalSoaringEnv(gym.Env):
         n = max(1, round(self.config.decision_s / AUTOPILOT_PLAN_S))
         clipped_any = False
         for _ in range(n):
-            b, a, clipped = fly_state_within(lim, axis, bank, alpha, state.bank_rad, state.alpha_rad,
-                                             state.flight_path_rad, state.pitch_rad, alpha_limit)
+            b, a, clipped = fly_state_within(
+                lim,
+                axis,
+                bank,
+                alpha,
+                state.bank_rad,
+                state.alpha_rad,
+                state.flight_path_rad,
+                state.pitch_rad,
+                alpha_limit,
+            )
             clipped_any |= clipped
             self.plant.set_commands(b, a, beta)
             state = self.plant.advance(self.config.decision_s / n)
@@ -278,29 +319,57 @@ class ThermalSoaringEnv(gym.Env):
             if atmosphere is None:  # set by reset()
                 raise RuntimeError("call reset() before step()")
             w = atmosphere.wind_ned_mps(
-                np.array([s.north_m + rn, s.north_m - rn]), np.array([s.east_m + re, s.east_m - re]),
-                s.height_m, s.time_s,
+                np.array([s.north_m + rn, s.north_m - rn]),
+                np.array([s.east_m + re, s.east_m - re]),
+                s.height_m,
+                s.time_s,
             )
             diff = float(w[1, 2] - w[0, 2])  # down-wind components: right updraft - left updraft
         speed, course = observed_speed_and_course(s, self.config.observed_velocity)
         return SensorSample(
-            airspeed_mps=speed, climb_mps=s.climb_mps, bank_rad=s.bank_rad, alpha_rad=s.alpha_rad,
-            heading_rad=course, wind_north_mps=s.wind_north_mps, wind_east_mps=s.wind_east_mps,
-            distance_m=distance, wing_updraft_diff_mps=diff,
+            airspeed_mps=speed,
+            climb_mps=s.climb_mps,
+            bank_rad=s.bank_rad,
+            alpha_rad=s.alpha_rad,
+            heading_rad=course,
+            wind_north_mps=s.wind_north_mps,
+            wind_east_mps=s.wind_east_mps,
+            distance_m=distance,
+            wing_updraft_diff_mps=diff,
         )
 
     def _info(self, s: PlantState, distance: float, terms: dict[str, float] | None, termination: str | None):
         tr = self.trajectory
         centre = (tr["centre_north_m"][-1], tr["centre_east_m"][-1])
-        info = step_info(s.time_s, (s.north_m, s.east_m, s.height_m), centre, distance, s.climb_mps, s.airspeed_mps,
-                         s.bank_rad, s.alpha_rad,
-                         (self.commands.bank_rad, self.commands.alpha_rad, self.commands.sideslip_rad),
-                         (s.wind_north_mps, s.wind_east_mps, s.wind_down_mps), self.wind_mps,
-                         (s.vel_north_mps, s.vel_east_mps), s.heading_rad, terms, termination)
+        info = step_info(
+            s.time_s,
+            (s.north_m, s.east_m, s.height_m),
+            centre,
+            distance,
+            s.climb_mps,
+            s.airspeed_mps,
+            s.bank_rad,
+            s.alpha_rad,
+            (self.commands.bank_rad, self.commands.alpha_rad, self.commands.sideslip_rad),
+            (s.wind_north_mps, s.wind_east_mps, s.wind_down_mps),
+            self.wind_mps,
+            (s.vel_north_mps, s.vel_east_mps),
+            s.heading_rad,
+            terms,
+            termination,
+        )
         if termination is not None:
             info["episode_summary"] = summarize_episode(
-                tr["height_m"], tr["distance_m"], tr["time_s"], self.bounds, self.wind_mps, termination,
-                self._return, self.config.in_thermal_m, self.config.episode_s, tr["thermal_id"],
+                tr["height_m"],
+                tr["distance_m"],
+                tr["time_s"],
+                self.bounds,
+                self.wind_mps,
+                termination,
+                self._return,
+                self.config.in_thermal_m,
+                self.config.episode_s,
+                tr["thermal_id"],
             ).as_dict()
         return info
 

@@ -32,9 +32,14 @@ MAX_WIND_MPS = 15.0
 #: the keys of the ``start`` reset option (relative to the thermal frame's origin)
 START_KEYS = ("north_m", "east_m", "height_m", "airspeed_mps", "flight_path_rad", "heading_rad")
 #: (low, high, low end open) of each start key, as InitialCondition holds them
-_START_BOUNDS = {"north_m": (-1e7, 1e7, False), "east_m": (-1e7, 1e7, False), "height_m": (0.0, 1e5, True),
-                 "airspeed_mps": (1.0, 60.0, False), "flight_path_rad": (-1e7, 1e7, False),
-                 "heading_rad": (-1e7, 1e7, False)}
+_START_BOUNDS = {
+    "north_m": (-1e7, 1e7, False),
+    "east_m": (-1e7, 1e7, False),
+    "height_m": (0.0, 1e5, True),
+    "airspeed_mps": (1.0, 60.0, False),
+    "flight_path_rad": (-1e7, 1e7, False),
+    "heading_rad": (-1e7, 1e7, False),
+}
 
 
 @dataclass(frozen=True)
@@ -59,9 +64,13 @@ class Starts:
     def initial(self, j: int) -> InitialCondition:
         """Episode j's start as the plant interface takes it."""
         return InitialCondition(
-            north_m=float(self.north_m[j]), east_m=float(self.east_m[j]), height_m=float(self.height_m[j]),
-            airspeed_mps=float(self.airspeed_mps[j]), flight_path_rad=float(self.flight_path_rad[j]),
-            heading_rad=float(self.heading_rad[j]), bank_rad=float(self.bank_rad[j]),
+            north_m=float(self.north_m[j]),
+            east_m=float(self.east_m[j]),
+            height_m=float(self.height_m[j]),
+            airspeed_mps=float(self.airspeed_mps[j]),
+            flight_path_rad=float(self.flight_path_rad[j]),
+            heading_rad=float(self.heading_rad[j]),
+            bank_rad=float(self.bank_rad[j]),
             alpha_rad=float(self.alpha_rad[j]),
         )
 
@@ -75,8 +84,10 @@ def _checked_options(options: Mapping[str, Any] | None) -> tuple[float | None, d
         if isinstance(wind, bool) or not isinstance(wind, (int, float, np.number)) or not math.isfinite(wind):
             raise ConfigError(f"reset option 'wind_mps' must be a finite number (m/s), got {wind!r}")
         if abs(wind) > MAX_WIND_MPS:  # type: ignore[operator]  # abs() of int | float | np.number joins to object
-            raise ConfigError(f"reset option 'wind_mps' must be in [-{MAX_WIND_MPS:g}, {MAX_WIND_MPS:g}] m/s "
-                              f"(stronger winds blow these gliders out of any thermal), got {wind!r}")
+            raise ConfigError(
+                f"reset option 'wind_mps' must be in [-{MAX_WIND_MPS:g}, {MAX_WIND_MPS:g}] m/s "
+                f"(stronger winds blow these gliders out of any thermal), got {wind!r}"
+            )
         wind = float(wind)
     start = options.pop("start", None)
     if options:
@@ -121,16 +132,32 @@ def sample_starts(
             dn, de = dist * math.cos(bearing), dist * math.sin(bearing)
         else:
             dn, de = -far + 2.0 * far * u0, -far + 2.0 * far * u1
-        row = [cn + dn, ce + de, cfg.start_height_m, cfg.start_airspeed_mps,
-               math.radians(cfg.start_flight_path_deg), math.radians(low_deg + (high_deg - low_deg) * u2)]
+        row = [
+            cn + dn,
+            ce + de,
+            cfg.start_height_m,
+            cfg.start_airspeed_mps,
+            math.radians(cfg.start_flight_path_deg),
+            math.radians(low_deg + (high_deg - low_deg) * u2),
+        ]
         for key, value in start.items():
             bounds = _START_BOUNDS[key]
-            row[START_KEYS.index(key)] = check_number(f"reset option start[{key!r}]", value, *bounds[:2],
-                                                      low_open=bounds[2])
+            row[START_KEYS.index(key)] = check_number(
+                f"reset option start[{key!r}]", value, *bounds[:2], low_open=bounds[2]
+            )
         rows[j] = row
     north, east, height, airspeed, flight_path, heading = rows.T  # the six columns of START_KEYS
-    return Starts(north, east, height, airspeed, flight_path, heading, bank_rad=np.zeros(k),
-                  alpha_rad=np.full(k, math.radians(cfg.start_alpha_deg)), atmospheres=atmospheres)
+    return Starts(
+        north,
+        east,
+        height,
+        airspeed,
+        flight_path,
+        heading,
+        bank_rad=np.zeros(k),
+        alpha_rad=np.full(k, math.radians(cfg.start_alpha_deg)),
+        atmospheres=atmospheres,
+    )
 
 
 def sample_start(

@@ -20,11 +20,28 @@ from thermalsoar.envs.config import REWARD_TERMS
 #: the keys an info is filled with on first use (the scalar env's, plus SB3's
 #: TimeLimit.truncated); a finished episode's info also has episode_summary and
 #: terminal_observation from the start
-LAZY_INFO_KEYS = frozenset((
-    "time_s", "position_ned_m", "relative_position_ne_m", "distance_to_centre_m", "height_m", "climb_mps",
-    "airspeed_mps", "bank_rad", "alpha_rad", "commands_rad", "wind_ned_mps", "wind_mps", "termination",
-    "reward_terms", "TimeLimit.truncated", "ground_velocity_ned_mps", "heading_rad", "wind_estimate_ne_mps",
-))
+LAZY_INFO_KEYS = frozenset(
+    (
+        "time_s",
+        "position_ned_m",
+        "relative_position_ne_m",
+        "distance_to_centre_m",
+        "height_m",
+        "climb_mps",
+        "airspeed_mps",
+        "bank_rad",
+        "alpha_rad",
+        "commands_rad",
+        "wind_ned_mps",
+        "wind_mps",
+        "termination",
+        "reward_terms",
+        "TimeLimit.truncated",
+        "ground_velocity_ned_mps",
+        "heading_rad",
+        "wind_estimate_ne_mps",
+    )
+)
 
 
 class Frame:
@@ -39,20 +56,48 @@ class Frame:
 
     def info(self, j: int) -> dict[str, Any]:
         """The scalar env's info of column j."""
-        (t, n, e, h, cn, ce, d, climb, v, bank, alpha, cb, ca, cs, wn, we, wd, wind, vn, ve, heading,
-         *terms) = self.values[:, j].tolist()
-        info = step_info(t, (n, e, h), (cn, ce), d, climb, v, bank, alpha, (cb, ca, cs), (wn, we, wd), wind, (vn, ve),
-                         heading, dict(zip(REWARD_TERMS, terms)) if self.step else None, None)
+        (t, n, e, h, cn, ce, d, climb, v, bank, alpha, cb, ca, cs, wn, we, wd, wind, vn, ve, heading, *terms) = (
+            self.values[:, j].tolist()
+        )
+        info = step_info(
+            t,
+            (n, e, h),
+            (cn, ce),
+            d,
+            climb,
+            v,
+            bank,
+            alpha,
+            (cb, ca, cs),
+            (wn, we, wd),
+            wind,
+            (vn, ve),
+            heading,
+            dict(zip(REWARD_TERMS, terms)) if self.step else None,
+            None,
+        )
         if self.step:
             info["TimeLimit.truncated"] = False
         return info
 
 
-def step_info(time_s: float, position_neh_m: tuple[float, float, float], centre_ne_m: tuple[float, float],
-              distance_m: float, climb_mps: float, airspeed_mps: float, bank_rad: float, alpha_rad: float,
-              commands_rad: tuple[float, float, float], wind_ned_mps: tuple[float, float, float], wind_mps: float,
-              ground_velocity_ne_mps: tuple[float, float], heading_rad: float,
-              reward_terms: dict[str, float] | None, termination: str | None) -> dict[str, Any]:
+def step_info(
+    time_s: float,
+    position_neh_m: tuple[float, float, float],
+    centre_ne_m: tuple[float, float],
+    distance_m: float,
+    climb_mps: float,
+    airspeed_mps: float,
+    bank_rad: float,
+    alpha_rad: float,
+    commands_rad: tuple[float, float, float],
+    wind_ned_mps: tuple[float, float, float],
+    wind_mps: float,
+    ground_velocity_ne_mps: tuple[float, float],
+    heading_rad: float,
+    reward_terms: dict[str, float] | None,
+    termination: str | None,
+) -> dict[str, Any]:
     """A step's (or a reset's, without ``reward_terms``) info dict, written once for both envs:
     the scalar env builds it from its state, the batched env from a column of its frame."""
     n, e, h = position_neh_m
@@ -60,11 +105,22 @@ def step_info(time_s: float, position_neh_m: tuple[float, float, float], centre_
     wn, we, wd = wind_ned_mps
     vn, ve = ground_velocity_ne_mps
     info: dict[str, Any] = {
-        "time_s": time_s, "position_ned_m": (n, e, -h), "ground_velocity_ned_mps": (vn, ve, -climb_mps),
-        "heading_rad": heading_rad, "wind_estimate_ne_mps": (wn, we), "relative_position_ne_m": (n - cn, e - ce),
-        "distance_to_centre_m": distance_m, "height_m": h, "climb_mps": climb_mps, "airspeed_mps": airspeed_mps,
-        "bank_rad": bank_rad, "alpha_rad": alpha_rad, "commands_rad": commands_rad, "wind_ned_mps": wind_ned_mps,
-        "wind_mps": wind_mps, "termination": termination,
+        "time_s": time_s,
+        "position_ned_m": (n, e, -h),
+        "ground_velocity_ned_mps": (vn, ve, -climb_mps),
+        "heading_rad": heading_rad,
+        "wind_estimate_ne_mps": (wn, we),
+        "relative_position_ne_m": (n - cn, e - ce),
+        "distance_to_centre_m": distance_m,
+        "height_m": h,
+        "climb_mps": climb_mps,
+        "airspeed_mps": airspeed_mps,
+        "bank_rad": bank_rad,
+        "alpha_rad": alpha_rad,
+        "commands_rad": commands_rad,
+        "wind_ned_mps": wind_ned_mps,
+        "wind_mps": wind_mps,
+        "termination": termination,
     }
     if reward_terms is not None:
         info["reward_terms"] = reward_terms
@@ -139,9 +195,27 @@ def _filling(name: str) -> Any:
     return method
 
 
-for _name in ("__getitem__", "__setitem__", "__delitem__", "__iter__", "__reversed__", "__len__", "__repr__",
-              "__or__", "__ror__", "__ior__", "keys", "values", "items", "copy", "pop", "popitem", "setdefault",
-              "update", "clear"):
+for _name in (
+    "__getitem__",
+    "__setitem__",
+    "__delitem__",
+    "__iter__",
+    "__reversed__",
+    "__len__",
+    "__repr__",
+    "__or__",
+    "__ror__",
+    "__ior__",
+    "keys",
+    "values",
+    "items",
+    "copy",
+    "pop",
+    "popitem",
+    "setdefault",
+    "update",
+    "clear",
+):
     setattr(StepInfo, _name, _filling(_name))
 
 

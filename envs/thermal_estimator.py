@@ -70,8 +70,9 @@ class EKFParams:
             object.__setattr__(self, name, tuple(float(v) for v in values))
         check_number("measurement_std_mps", self.measurement_std_mps, 1e-3, 10.0)
         object.__setattr__(self, "radius_bounds_m", check_pair("radius_bounds_m", self.radius_bounds_m, 1.0, 5000.0))
-        object.__setattr__(self, "strength_bounds_mps",
-                           check_pair("strength_bounds_mps", self.strength_bounds_mps, -20.0, 50.0))
+        object.__setattr__(
+            self, "strength_bounds_mps", check_pair("strength_bounds_mps", self.strength_bounds_mps, -20.0, 50.0)
+        )
 
 
 class ThermalEKF:
@@ -141,4 +142,4 @@ class ThermalEKF:
 
     def netto_at_mps(self, distance_m: float) -> float:
         """The model's netto at a distance from the estimated centre."""
-        return self.strength_mps * math.exp(-(distance_m / self.radius_m) ** 2)
+        return self.strength_mps * math.exp(-((distance_m / self.radius_m) ** 2))

@@ -149,8 +149,22 @@ def core_profile(zeta, z_star):
 
 
 @jit
-def field_updraft(rows, m, size, z_star, drift_m, drift_rate_mps, t, north_m, east_m, height_m,
-                  air_north_mps, air_east_mps, air_up_mps, u_mps):
+def field_updraft(
+    rows,
+    m,
+    size,
+    z_star,
+    drift_m,
+    drift_rate_mps,
+    t,
+    north_m,
+    east_m,
+    height_m,
+    air_north_mps,
+    air_east_mps,
+    air_up_mps,
+    u_mps,
+):
     """Updraft of the field's rows at one point and its rate along the point's path.
 
     ``rows`` (at least m rows of :data:`ROW`); ``u_mps`` is the horizontal wind at the

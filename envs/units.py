@@ -77,18 +77,14 @@ def local_radii_m(origin_lat_deg: float) -> tuple[float, float]:
     return WGS84_A_M * (1.0 - WGS84_E2) / k**1.5, WGS84_A_M * math.cos(lat) / math.sqrt(k)
 
 
-def ne_to_latlon(
-    north_m: float, east_m: float, origin_lat_deg: float, origin_lon_deg: float
-) -> tuple[float, float]:
+def ne_to_latlon(north_m: float, east_m: float, origin_lat_deg: float, origin_lon_deg: float) -> tuple[float, float]:
     """Local north/east offsets to geodetic latitude/longitude (flat earth, WGS-84 radii at
     the origin): good to well under a metre over the few kilometres an episode covers."""
     per_rad_lat, per_rad_lon = local_radii_m(origin_lat_deg)
     return origin_lat_deg + rad_to_deg(north_m / per_rad_lat), origin_lon_deg + rad_to_deg(east_m / per_rad_lon)
 
 
-def latlon_to_ne(
-    lat_deg: float, lon_deg: float, origin_lat_deg: float, origin_lon_deg: float
-) -> tuple[float, float]:
+def latlon_to_ne(lat_deg: float, lon_deg: float, origin_lat_deg: float, origin_lon_deg: float) -> tuple[float, float]:
     """Inverse of :func:`ne_to_latlon`."""
     per_rad_lat, per_rad_lon = local_radii_m(origin_lat_deg)
     return deg_to_rad(lat_deg - origin_lat_deg) * per_rad_lat, deg_to_rad(lon_deg - origin_lon_deg) * per_rad_lon

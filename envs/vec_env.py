@@ -119,11 +119,12 @@ def batch_refusal(cfg: EnvConfig) -> str | None:
     """Why :class:`PointMassVecEnv` cannot fly envs of ``cfg`` (None: it can); the one
     rule the trainer's and the evaluations' choice of env follows."""
     if cfg.plant != "pointmass":
-        return (f"plant must be 'pointmass' for PointMassVecEnv, got {cfg.plant!r} "
-                "(JSBSim envs run in a SubprocVecEnv)")
+        return f"plant must be 'pointmass' for PointMassVecEnv, got {cfg.plant!r} (JSBSim envs run in a SubprocVecEnv)"
     if cfg.autopilot_limits_deg is not None:
-        return ("autopilot_limits_deg must be None for PointMassVecEnv: an autopilot re-plans its target "
-                "within the decision, which the scalar env flies (vec_env: subproc)")
+        return (
+            "autopilot_limits_deg must be None for PointMassVecEnv: an autopilot re-plans its target "
+            "within the decision, which the scalar env flies (vec_env: subproc)"
+        )
     if cfg.plant_options:
         return f"plant_options must be empty for PointMassVecEnv, got {cfg.plant_options!r}"
     return None
@@ -140,8 +141,9 @@ class PointMassVecEnv(VecEnv):
         **env_options: fields of :class:`EnvConfig`; the plant must be "pointmass".
     """
 
-    def __init__(self, n_envs: int = 1, seed: int | None = None, config: EnvConfig | None = None,
-                 **env_options: Any) -> None:
+    def __init__(
+        self, n_envs: int = 1, seed: int | None = None, config: EnvConfig | None = None, **env_options: Any
+    ) -> None:
         if isinstance(n_envs, bool) or not isinstance(n_envs, (int, np.integer)) or not 1 <= n_envs <= 1_000_000:
             raise ConfigError(f"n_envs must be an integer in [1, 1000000], got {n_envs!r}")
         base = config if config is not None else EnvConfig()
@@ -154,8 +156,9 @@ class PointMassVecEnv(VecEnv):
         self.glider = glider_preset(cfg.glider)
         self.limits = cfg.action_limits()
         lim = self.limits
-        self.bounds = efficiency_bounds(self.glider, cfg.thermal(), cfg.start_height_m, lim.bank_limit_rad,
-                                        lim.alpha_limit_rad)
+        self.bounds = efficiency_bounds(
+            self.glider, cfg.thermal(), cfg.start_height_m, lim.bank_limit_rad, lim.alpha_limit_rad
+        )
         self.observer = ObservationBuilder(cfg.observation, cfg.memory, cfg.sensor_noise_std)
         self.commands = CommandIntegrator(cfg.actions, lim, n)
         action_space = self.commands.action_space
@@ -225,13 +228,26 @@ class PointMassVecEnv(VecEnv):
         diverged = s.diverged
         ok = None if not diverged.any() else np.flatnonzero(~diverged)
         if ok is not None:  # as the scalar env, a diverged env reports its state from before the step
-            s = BatchState(**{f.name: getattr(s, f.name) if f.name == "diverged" else
-                              np.where(diverged, getattr(before, f.name), getattr(s, f.name))
-                              for f in dataclasses.fields(BatchState)})
+            s = BatchState(
+                **{
+                    f.name: getattr(s, f.name)
+                    if f.name == "diverged"
+                    else np.where(diverged, getattr(before, f.name), getattr(s, f.name))
+                    for f in dataclasses.fields(BatchState)
+                }
+            )
         dt = s.time_s - before.time_s
         climb = np.divide(s.height_m - before.height_m, dt, out=np.zeros(n), where=dt > 0.0)
-        code = ending_codes(cfg.dynamics, diverged, s.ground_contact, s.height_m, s.pitch_loop, s.ground_speed_mps,
-                            s.climb_mps, self._wind_mps)
+        code = ending_codes(
+            cfg.dynamics,
+            diverged,
+            s.ground_contact,
+            s.height_m,
+            s.pitch_loop,
+            s.ground_speed_mps,
+            s.climb_mps,
+            self._wind_mps,
+        )
         cn, ce, distance, ids = self._centres(s, None)
         if ok is not None:  # a diverged env keeps its last centre and distance, records nothing
             cn = np.where(diverged, self._last_cn, cn)
@@ -241,8 +257,9 @@ class PointMassVecEnv(VecEnv):
         self._last_cn, self._last_ce, self._last_distance, self._last_id = cn, ce, distance, ids
         self.last_state = s
         self._record(s, distance, ids, ok)
-        terms = reward_terms(cfg, climb, distance, np.isin(code, UNSTABLE_CODES), code == CRASH,
-                             cfg.episode_s - s.time_s)
+        terms = reward_terms(
+            cfg, climb, distance, np.isin(code, UNSTABLE_CODES), code == CRASH, cfg.episode_s - s.time_s
+        )
         reward = total_reward(terms)
         self._returns = self._returns + reward
         terminated = code > 0
@@ -283,8 +300,9 @@ class PointMassVecEnv(VecEnv):
         for i in self._get_indices(indices):
             setattr(self.envs[i], attr_name, value)
 
-    def env_method(self, method_name: str, *method_args: Any, indices: VecEnvIndices = None,
-                   **method_kwargs: Any) -> list[Any]:
+    def env_method(
+        self, method_name: str, *method_args: Any, indices: VecEnvIndices = None, **method_kwargs: Any
+    ) -> list[Any]:
         return [getattr(self.envs[i], method_name)(*method_args, **method_kwargs) for i in self._get_indices(indices)]
 
     def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
@@ -296,9 +314,13 @@ class PointMassVecEnv(VecEnv):
         env's reset draws them (the start, gusts as they are needed, the first frame's noise)."""
         idx = indices.tolist()
         subs = [self.envs[i] for i in idx]
-        starts = sample_starts(self.config, [self._rngs[i] for i in idx], [sub.wind_range_mps for sub in subs],
-                               [sub.start_distance_m for sub in subs],
-                               [options[i] for i in idx] if options is not None else None)
+        starts = sample_starts(
+            self.config,
+            [self._rngs[i] for i in idx],
+            [sub.wind_range_mps for sub in subs],
+            [sub.start_distance_m for sub in subs],
+            [options[i] for i in idx] if options is not None else None,
+        )
         for i, atm in zip(idx, starts.atmospheres):
             self._atms[i] = atm
             self._wind_mps[i], self._lean[i], self._drift_rate[i] = atm.mean_wind_mps, atm.lean, atm.drift_rate_mps(0.0)
@@ -316,8 +338,9 @@ class PointMassVecEnv(VecEnv):
         for info, i in zip(lazy_infos(frame, indices.size), indices.tolist()):
             self.reset_infos[i] = info
 
-    def _centres(self, s: BatchState, indices: np.ndarray | None
-                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def _centres(
+        self, s: BatchState, indices: np.ndarray | None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(north, east) of each env's thermal centre line at its height and time, the
         distance to it and its instance id (Atmosphere.nearest_centre: in a field, the
         nearest living thermal; the single thermal is id 0)."""
@@ -325,14 +348,16 @@ class PointMassVecEnv(VecEnv):
         height_m, time_s, north_m, east_m = s.height_m[sel], s.time_s[sel], s.north_m[sel], s.east_m[sel]
         if self._gusty_drift:
             # every env asked about has been reset (step_wait requires reset(); _reset_envs sets them first)
-            atms = cast("list[Atmosphere]",
-                        self._atms if indices is None else [self._atms[i] for i in indices.tolist()])
+            atms = cast(
+                "list[Atmosphere]", self._atms if indices is None else [self._atms[i] for i in indices.tolist()]
+            )
             drift = np.array([atm.drift_m(t) for atm, t in zip(atms, time_s.tolist())])
         else:
             drift = self._drift_rate[sel] * time_s
         if self._field:
-            out, ids = self.batch.nearest_field_thermals(sel, drift, time_s, north_m - self._n0,
-                                                         east_m - self._e0, height_m)
+            out, ids = self.batch.nearest_field_thermals(
+                sel, drift, time_s, north_m - self._n0, east_m - self._e0, height_m
+            )
             return out[:, 0] + self._n0, out[:, 1] + self._e0, out[:, 2], ids.astype(float)
         cn = self._n0 + drift + self._lean[sel] * height_m
         return cn, np.full(cn.shape, self._e0), np.hypot(north_m - cn, east_m - self._e0), np.zeros(cn.shape)
@@ -344,8 +369,17 @@ class PointMassVecEnv(VecEnv):
         speed, course = speed[sel], course[sel]
         idx = np.arange(self.num_envs) if indices is None else indices
         diff = self._wing_updraft_diff(s, idx) if self._wing_diff else None
-        x = self.observer.physical_array(speed, s.climb_mps[sel], s.bank_rad[sel], s.alpha_rad[sel], course,
-                                         s.wind_north_mps[sel], s.wind_east_mps[sel], distance, diff)
+        x = self.observer.physical_array(
+            speed,
+            s.climb_mps[sel],
+            s.bank_rad[sel],
+            s.alpha_rad[sel],
+            course,
+            s.wind_north_mps[sel],
+            s.wind_east_mps[sel],
+            distance,
+            diff,
+        )
         self.observer.check_finite(x)
         if self.observer.has_noise:
             for j, i in enumerate(idx.tolist()):
@@ -360,8 +394,9 @@ class PointMassVecEnv(VecEnv):
             n, e = float(s.north_m[i]), float(s.east_m[i])
             half = 0.5 * self.glider.span_m * math.cos(bank)
             rn, re = -math.sin(heading) * half, math.cos(heading) * half
-            w = self._atms[i].wind_ned_mps(np.array([n + rn, n - rn]), np.array([e + re, e - re]),
-                                           float(s.height_m[i]), float(s.time_s[i]))
+            w = self._atms[i].wind_ned_mps(
+                np.array([n + rn, n - rn]), np.array([e + re, e - re]), float(s.height_m[i]), float(s.time_s[i])
+            )
             out[j] = float(w[1, 2] - w[0, 2])
         return out
 
@@ -377,12 +412,31 @@ class PointMassVecEnv(VecEnv):
         for j, values in enumerate((s.height_m, distance, s.time_s, ids)):
             self._traj[j, rows, k] = values[rows]
 
-    def _info_values(self, s: BatchState, cn: np.ndarray, ce: np.ndarray, distance: np.ndarray,
-                     terms: dict[str, np.ndarray] | None) -> np.ndarray:
+    def _info_values(
+        self, s: BatchState, cn: np.ndarray, ce: np.ndarray, distance: np.ndarray, terms: dict[str, np.ndarray] | None
+    ) -> np.ndarray:
         """The numbers of every env's info (:meth:`Frame.info`), one column per env."""
-        rows = [s.time_s, s.north_m, s.east_m, s.height_m, cn, ce, distance, s.climb_mps, s.airspeed_mps, s.bank_rad,
-                s.alpha_rad, *self.commands.rad, s.wind_north_mps, s.wind_east_mps, s.wind_down_mps, self._wind_mps,
-                s.vel_north_mps, s.vel_east_mps, s.heading_rad]
+        rows = [
+            s.time_s,
+            s.north_m,
+            s.east_m,
+            s.height_m,
+            cn,
+            ce,
+            distance,
+            s.climb_mps,
+            s.airspeed_mps,
+            s.bank_rad,
+            s.alpha_rad,
+            *self.commands.rad,
+            s.wind_north_mps,
+            s.wind_east_mps,
+            s.wind_down_mps,
+            self._wind_mps,
+            s.vel_north_mps,
+            s.vel_east_mps,
+            s.heading_rad,
+        ]
         if terms is not None:
             rows += [terms[k] for k in REWARD_TERMS]
         return np.stack(rows)
@@ -390,6 +444,17 @@ class PointMassVecEnv(VecEnv):
     def _episode_summaries(self, ended: np.ndarray, terminations: list[str]) -> list[dict[str, Any]]:
         """The ended envs' ``summarize_episode`` figures, from their recorded samples."""
         lengths = self._k[ended] + 1
-        height, dist, time_s, ids = self._traj[:, ended, :int(lengths.max())]
-        return summarize_episodes(height, dist, time_s, lengths, self.bounds, self._wind_mps[ended], terminations,
-                                  self._returns[ended], self.config.in_thermal_m, self.config.episode_s, ids)
+        height, dist, time_s, ids = self._traj[:, ended, : int(lengths.max())]
+        return summarize_episodes(
+            height,
+            dist,
+            time_s,
+            lengths,
+            self.bounds,
+            self._wind_mps[ended],
+            terminations,
+            self._returns[ended],
+            self.config.in_thermal_m,
+            self.config.episode_s,
+            ids,
+        )

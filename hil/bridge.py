@@ -92,8 +92,9 @@ class Bridge:
         #: or the wind axes (the point-mass model's bank)
         self.bank_axis = config.bank_axis
         self.sensor_info = SensorInfo()
-        self.streams = StreamWatch(self.options.telemetry_rate_hz, TELEMETRY_MESSAGES, self.options.time_scale,
-                                   self.options.stream_window_s)
+        self.streams = StreamWatch(
+            self.options.telemetry_rate_hz, TELEMETRY_MESSAGES, self.options.time_scale, self.options.stream_window_s
+        )
         self.summary = BridgeSummary()
         self.vehicle_limits = VehicleLimits()
         self.planned: PlannedTarget | None = None  # the last target sent
@@ -173,14 +174,14 @@ class Bridge:
             else:  # at start-up (normal for a moment) or a change while waiting: the status line has it
                 log.debug("not commanding: %s", text)
             if self.decision_log is not None:
-                self.decision_log.event(kind=kind, mono_s=now, vehicle_time_s=vt, mode=mode,
-                                        healthy=False, reason=text)
+                self.decision_log.event(kind=kind, mono_s=now, vehicle_time_s=vt, mode=mode, healthy=False, reason=text)
         else:
             log.info("healthy: commanding")
             self._waiting_told = False
             if self.decision_log is not None:
-                self.decision_log.event(kind="resume", mono_s=now, vehicle_time_s=vt, mode=mode,
-                                        healthy=True, reason="")
+                self.decision_log.event(
+                    kind="resume", mono_s=now, vehicle_time_s=vt, mode=mode, healthy=True, reason=""
+                )
         self._reasons = reasons
 
     def _stop_commanding(self, now: float) -> None:
@@ -256,9 +257,20 @@ class Bridge:
                 log.warning("%s", planned.explain(cmd[0], cmd[1], self.vehicle_limits.limits))
         if self.decision_log is not None:
             self.decision_log.decision(
-                mono_s=now, vehicle_time_s=tel.vehicle_time_s, mode=mode_name(self.mode or 0), step=self._step,
-                obs_reset=reset, sample=sample, height_m=height, gamma_rad=gamma, prev_commands=prev,
-                action=action, commands=cmd, planned=planned, latency_ms=latency_ms, observation=obs,
+                mono_s=now,
+                vehicle_time_s=tel.vehicle_time_s,
+                mode=mode_name(self.mode or 0),
+                step=self._step,
+                obs_reset=reset,
+                sample=sample,
+                height_m=height,
+                gamma_rad=gamma,
+                prev_commands=prev,
+                action=action,
+                commands=cmd,
+                planned=planned,
+                latency_ms=latency_ms,
+                observation=obs,
             )
         self._step += 1
 
@@ -267,9 +279,16 @@ class Bridge:
         the vehicle's limits at the attitude measured now; returns (the target, gamma_a)."""
         tel = self.telemetry
         gamma = tel.flight_path_rad()
-        planned = plan_target(self.commands.bank_rad, self.commands.alpha_rad, gamma, self.bank_axis,
-                              tel.roll_rad(), tel.pitch_rad(), self.vehicle_limits.limits,
-                              self.options.limit_margin_rad)
+        planned = plan_target(
+            self.commands.bank_rad,
+            self.commands.alpha_rad,
+            gamma,
+            self.bank_axis,
+            tel.roll_rad(),
+            tel.pitch_rad(),
+            self.vehicle_limits.limits,
+            self.options.limit_margin_rad,
+        )
         self.link.send_attitude_target(planned.roll_rad, planned.pitch_rad)
         self.planned = planned
         self.summary.commands_sent += 1
@@ -296,9 +315,14 @@ class Bridge:
         else:
             log.info("%s", event.text)
         if self.decision_log is not None:
-            self.decision_log.event(kind="streams", mono_s=now, vehicle_time_s=vt,
-                                    mode=mode_name(self.mode) if self.mode is not None else "",
-                                    healthy=event.kind == "restored", reason=event.text)
+            self.decision_log.event(
+                kind="streams",
+                mono_s=now,
+                vehicle_time_s=vt,
+                mode=mode_name(self.mode) if self.mode is not None else "",
+                healthy=event.kind == "restored",
+                reason=event.text,
+            )
 
     def stop(self) -> None:
         """Ask :meth:`run` to return after the current iteration (e.g. from a signal)."""
@@ -308,16 +332,22 @@ class Bridge:
         """A line for the operator and an event row for the log."""
         (log.warning if warning else log.info)("%s", text)
         if self.decision_log is not None:
-            self.decision_log.event(kind=kind, mono_s=now, vehicle_time_s=self.telemetry.vehicle_time_s,
-                                    mode=mode_name(self.mode) if self.mode is not None else "",
-                                    healthy=not warning, reason=text)
+            self.decision_log.event(
+                kind=kind,
+                mono_s=now,
+                vehicle_time_s=self.telemetry.vehicle_time_s,
+                mode=mode_name(self.mode) if self.mode is not None else "",
+                healthy=not warning,
+                reason=text,
+            )
 
     def _connect(self) -> float | None:
         """Find the vehicle, learn its limits and speed-up, ask for telemetry and GUIDED
         (:func:`~thermalsoar.hil.connect.connect_vehicle`); returns the wall time connected,
         or None when :meth:`stop` came first."""
-        connected = connect_vehicle(self.link, self.options, self.vehicle_limits, self.summary, self._note,
-                                    lambda: self._stop)
+        connected = connect_vehicle(
+            self.link, self.options, self.vehicle_limits, self.summary, self._note, lambda: self._stop
+        )
         if connected is None:
             return None
         self.mode, start = connected
@@ -343,14 +373,24 @@ class Bridge:
             height, climb, flown_rad = nan, nan, (nan, nan)
         commanded = (self.commands.bank_rad, self.commands.alpha_rad) if self.commanding else (nan, nan)
         rates = self.streams.rates(tel, now)
-        log.info("%s", self.status.line(
-            vehicle_time_s=vt, mode=mode_name(self.mode) if self.mode is not None else "-", reasons=self._reasons,
-            height_m=height, climb_mps=climb, commanded_rad=commanded, flown_rad=flown_rad,
-            alpha_max_rad=self.planned.alpha_max_rad if self.planned is not None and self.commanding else nan,
-            telemetry_hz=min(rates.values()) if rates else nan, commands_sent=self.summary.commands_sent,
-            failsafes=len(self.summary.failsafes), clipped_decisions=self.summary.clipped_decisions,
-            decisions=self.summary.decisions,
-        ))
+        log.info(
+            "%s",
+            self.status.line(
+                vehicle_time_s=vt,
+                mode=mode_name(self.mode) if self.mode is not None else "-",
+                reasons=self._reasons,
+                height_m=height,
+                climb_mps=climb,
+                commanded_rad=commanded,
+                flown_rad=flown_rad,
+                alpha_max_rad=self.planned.alpha_max_rad if self.planned is not None and self.commanding else nan,
+                telemetry_hz=min(rates.values()) if rates else nan,
+                commands_sent=self.summary.commands_sent,
+                failsafes=len(self.summary.failsafes),
+                clipped_decisions=self.summary.clipped_decisions,
+                decisions=self.summary.decisions,
+            ),
+        )
 
     def run(self) -> BridgeSummary:
         """Connect, engage and fly until ``duration_s`` of vehicle time, :meth:`stop`, or
@@ -381,7 +421,8 @@ class Bridge:
                 if self.commanding:
                     if vt >= self._next_decision_vt:
                         self._next_decision_vt = (
-                            vt + decision_s if vt - self._next_decision_vt > decision_s
+                            vt + decision_s
+                            if vt - self._next_decision_vt > decision_s
                             else self._next_decision_vt + decision_s
                         )
                         self._decide(now)

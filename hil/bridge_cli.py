@@ -29,33 +29,68 @@ def add_bridge_arguments(parser: argparse.ArgumentParser) -> None:
                 group.add_argument(flag, **kwargs)
 
     g = _Group()
-    g.add_argument("--connect", default=None, metavar="URL",
-                   help="fly a vehicle over MAVLink: udpin:0.0.0.0:14550, udpout:HOST:PORT, tcp:HOST:PORT, "
-                        "serial:/dev/ttyUSB0:57600")
-    g.add_argument("--agent", default="circling",
-                   help="SB3 model zip, exported .onnx, or 'circling' for the scripted circling controller")
-    g.add_argument("--allow-mode-switch", action="store_true",
-                   help="switch the vehicle to GUIDED once at start (otherwise wait for the pilot to)")
+    g.add_argument(
+        "--connect",
+        default=None,
+        metavar="URL",
+        help="fly a vehicle over MAVLink: udpin:0.0.0.0:14550, udpout:HOST:PORT, tcp:HOST:PORT, "
+        "serial:/dev/ttyUSB0:57600",
+    )
+    g.add_argument(
+        "--agent",
+        default="circling",
+        help="SB3 model zip, exported .onnx, or 'circling' for the scripted circling controller",
+    )
+    g.add_argument(
+        "--allow-mode-switch",
+        action="store_true",
+        help="switch the vehicle to GUIDED once at start (otherwise wait for the pilot to)",
+    )
     g.add_argument("--log-dir", default="hil_logs", help="where the decision CSV and the .tlog go")
-    g.add_argument("--command-rate-hz", type=float, default=10.0,
-                   help="SET_ATTITUDE_TARGET rate (>= 5; ArduPlane drops an axis after 3 s)")
+    g.add_argument(
+        "--command-rate-hz",
+        type=float,
+        default=10.0,
+        help="SET_ATTITUDE_TARGET rate (>= 5; ArduPlane drops an axis after 3 s)",
+    )
     g.add_argument("--telemetry-rate-hz", type=float, default=10.0, help="rate to request each message at")
     g.add_argument("--duration-s", type=float, default=None, help="stop after this much vehicle time")
-    g.add_argument("--source-system", type=int, default=None,
-                   help="our MAVLink system id (default: the vehicle's, as a companion computer's)")
+    g.add_argument(
+        "--source-system",
+        type=int,
+        default=None,
+        help="our MAVLink system id (default: the vehicle's, as a companion computer's)",
+    )
     g.add_argument("--source-component", type=int, default=191, help="our MAVLink component id (onboard computer)")
     g.add_argument("--target-system", type=int, default=None, help="vehicle system id (default: first fixed wing)")
-    g.add_argument("--time-scale", type=float, default=1.0,
-                   help="vehicle seconds per wall second (a SITL's speed-up) for the failsafe timeouts")
+    g.add_argument(
+        "--time-scale",
+        type=float,
+        default=1.0,
+        help="vehicle seconds per wall second (a SITL's speed-up) for the failsafe timeouts",
+    )
     g.add_argument("--connect-timeout-s", type=float, default=30.0, help="give up without a heartbeat after this")
-    g.add_argument("--climb-source", choices=("vfr_hud", "gps"), default="vfr_hud",
-                   help="climb rate from VFR_HUD.climb or -GLOBAL_POSITION_INT.vz")
-    g.add_argument("--status-interval-s", type=float, default=5.0,
-                   help="wall seconds between the operator's status lines (0: none)")
-    g.add_argument("--vehicle-gone-s", type=float, default=10.0,
-                   help="stop (exit status 3) after this much vehicle time without a message from the vehicle")
-    g.add_argument("--env-config", default=None,
-                   help="run config (JSON/YAML) with the env options, if not beside the model")
+    g.add_argument(
+        "--climb-source",
+        choices=("vfr_hud", "gps"),
+        default="vfr_hud",
+        help="climb rate from VFR_HUD.climb or -GLOBAL_POSITION_INT.vz",
+    )
+    g.add_argument(
+        "--status-interval-s",
+        type=float,
+        default=5.0,
+        help="wall seconds between the operator's status lines (0: none)",
+    )
+    g.add_argument(
+        "--vehicle-gone-s",
+        type=float,
+        default=10.0,
+        help="stop (exit status 3) after this much vehicle time without a message from the vehicle",
+    )
+    g.add_argument(
+        "--env-config", default=None, help="run config (JSON/YAML) with the env options, if not beside the model"
+    )
 
 
 def run_bridge(args: argparse.Namespace) -> int:
@@ -75,10 +110,15 @@ def run_bridge(args: argparse.Namespace) -> int:
     policy, config, description = load_agent(args.agent, env_config)
     try:
         options = BridgeOptions(
-            command_rate_hz=args.command_rate_hz, telemetry_rate_hz=args.telemetry_rate_hz,
-            allow_mode_switch=args.allow_mode_switch, duration_s=args.duration_s, time_scale=args.time_scale,
-            connect_timeout_s=args.connect_timeout_s, target_system=args.target_system,
-            climb_source=args.climb_source, status_interval_s=args.status_interval_s,
+            command_rate_hz=args.command_rate_hz,
+            telemetry_rate_hz=args.telemetry_rate_hz,
+            allow_mode_switch=args.allow_mode_switch,
+            duration_s=args.duration_s,
+            time_scale=args.time_scale,
+            connect_timeout_s=args.connect_timeout_s,
+            target_system=args.target_system,
+            climb_source=args.climb_source,
+            status_interval_s=args.status_interval_s,
             vehicle_gone_s=args.vehicle_gone_s,
         )
         link_args = dict(source_system=args.source_system, source_component=args.source_component)
@@ -104,9 +144,17 @@ def run_bridge(args: argparse.Namespace) -> int:
         "%d decisions, %d commands (%.1f Hz vehicle time), mean latency %.2f ms, %d failsafes, "
         "height %.1f -> %.1f m, %d foreign messages ignored, telemetry rates re-requested %d times, "
         "%d decisions (%d commands) clipped to the vehicle's limits%s",
-        summary.decisions, summary.commands_sent, summary.command_rate_hz, summary.mean_latency_ms,
-        len(summary.failsafes), summary.first_height_m, summary.last_height_m, summary.ignored_messages,
-        len(summary.stream_requests), summary.clipped_decisions, summary.clipped_commands,
+        summary.decisions,
+        summary.commands_sent,
+        summary.command_rate_hz,
+        summary.mean_latency_ms,
+        len(summary.failsafes),
+        summary.first_height_m,
+        summary.last_height_m,
+        summary.ignored_messages,
+        len(summary.stream_requests),
+        summary.clipped_decisions,
+        summary.clipped_commands,
         f" ({summary.limits.describe()})" if summary.limits is not None else "",
     )
     return EXIT_VEHICLE_GONE if summary.vehicle_gone else 0

@@ -66,8 +66,10 @@ class BridgeOptions:
         check_number("stream_window_s", self.stream_window_s, 0.5, 60.0)
         check_number("vehicle_gone_s", self.vehicle_gone_s, 0.0, 3600.0, low_open=True)
         if self.vehicle_gone_s <= self.heartbeat_timeout_s:
-            raise ConfigError(f"vehicle_gone_s must exceed heartbeat_timeout_s ({self.heartbeat_timeout_s} s), "
-                              f"got {self.vehicle_gone_s}")
+            raise ConfigError(
+                f"vehicle_gone_s must exceed heartbeat_timeout_s ({self.heartbeat_timeout_s} s), "
+                f"got {self.vehicle_gone_s}"
+            )
         check_number("status_interval_s", self.status_interval_s, 0.0, 3600.0)
         check_number("startup_grace_s", self.startup_grace_s, 0.0, 60.0)
         check_number("param_timeout_s", self.param_timeout_s, 0.05, 10.0)

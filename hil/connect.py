@@ -97,8 +97,12 @@ def connect_vehicle(
     start = time.monotonic()
     limits.read(link, options.param_timeout_s)
     summary.limits, summary.limits_source, summary.vehicle_speedup = limits.limits, limits.source, limits.speedup
-    note("limits", start, f"vehicle limits {limits.limits.describe()} ({limits.source}); targets are planned "
-                          f"within them", warning=limits.source == DEFAULTS_SOURCE)
+    note(
+        "limits",
+        start,
+        f"vehicle limits {limits.limits.describe()} ({limits.source}); targets are planned within them",
+        warning=limits.source == DEFAULTS_SOURCE,
+    )
     if (text := time_scale_warning(limits.speedup, options.time_scale)) is not None:
         summary.time_scale_warnings.append(text)
         note("time_scale", start, text, warning=True)

@@ -35,15 +35,27 @@ from thermalsoar.envs.units import rad_to_deg
 
 #: EnvConfig options the SITL vehicle's command line has, and its flag for each
 _SITL_FLAGS = {
-    "w_star_mps": "--w-star-mps", "z_star_m": "--z-star-m", "lean_m_per_m": "--lean-m-per-m",
-    "gust_std_mps": "--gust-std-mps", "thermal_drift": "--thermal-drift", "wind_profile": "--wind-profile",
-    "start_height_m": "--start-height-m", "start_airspeed_mps": "--airspeed-mps",
-    "start_flight_path_deg": "--flight-path-deg", "start_alpha_deg": "--fallback-alpha-deg",
+    "w_star_mps": "--w-star-mps",
+    "z_star_m": "--z-star-m",
+    "lean_m_per_m": "--lean-m-per-m",
+    "gust_std_mps": "--gust-std-mps",
+    "thermal_drift": "--thermal-drift",
+    "wind_profile": "--wind-profile",
+    "start_height_m": "--start-height-m",
+    "start_airspeed_mps": "--airspeed-mps",
+    "start_flight_path_deg": "--flight-path-deg",
+    "start_alpha_deg": "--fallback-alpha-deg",
 }
 #: options that change the air or the aircraft and that the SITL cannot take: refused
 #: unless at their defaults
-_UNMATCHED = ("thermals", "drift_speed_mps", "wind_ref_height_m", "wind_profile_exponent", "roughness_length_m",
-              "plant_options")
+_UNMATCHED = (
+    "thermals",
+    "drift_speed_mps",
+    "wind_ref_height_m",
+    "wind_profile_exponent",
+    "roughness_length_m",
+    "plant_options",
+)
 
 
 def sitl_arguments(config: EnvConfig) -> list[str]:
@@ -80,6 +92,8 @@ def env_start(config: EnvConfig, wind_mps: float, row: Mapping[str, Any]) -> dic
 
 
 def describe_start(start: Mapping[str, float]) -> str:
-    return (f"north {start['north_m']:.1f} m, east {start['east_m']:.1f} m, height {start['height_m']:.1f} m, "
-            f"course {rad_to_deg(start['heading_rad']):.0f} deg, airspeed {start['airspeed_mps']:.1f} m/s, "
-            f"flight path {rad_to_deg(start['flight_path_rad']):+.1f} deg")
+    return (
+        f"north {start['north_m']:.1f} m, east {start['east_m']:.1f} m, height {start['height_m']:.1f} m, "
+        f"course {rad_to_deg(start['heading_rad']):.0f} deg, airspeed {start['airspeed_mps']:.1f} m/s, "
+        f"flight path {rad_to_deg(start['flight_path_rad']):+.1f} deg"
+    )

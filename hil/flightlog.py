@@ -30,17 +30,46 @@ from thermalsoar.envs.observation import SensorSample
 from thermalsoar.hil.limits import PlannedTarget
 
 SAMPLE_FIELDS = (
-    "airspeed_mps", "climb_mps", "bank_rad", "alpha_rad", "heading_rad", "wind_north_mps", "wind_east_mps",
+    "airspeed_mps",
+    "climb_mps",
+    "bank_rad",
+    "alpha_rad",
+    "heading_rad",
+    "wind_north_mps",
+    "wind_east_mps",
 )
 _HEAD = (
-    "kind", "wall_time_s", "mono_s", "vehicle_time_s", "mode", "healthy", "reason", "step", "obs_reset",
-    *SAMPLE_FIELDS, "height_m", "gamma_rad",
-    "prev_bank_rad", "prev_alpha_rad", "prev_sideslip_rad",
+    "kind",
+    "wall_time_s",
+    "mono_s",
+    "vehicle_time_s",
+    "mode",
+    "healthy",
+    "reason",
+    "step",
+    "obs_reset",
+    *SAMPLE_FIELDS,
+    "height_m",
+    "gamma_rad",
+    "prev_bank_rad",
+    "prev_alpha_rad",
+    "prev_sideslip_rad",
 )
 _TAIL = (
-    "cmd_bank_rad", "cmd_alpha_rad", "cmd_sideslip_rad", "roll_target_rad", "pitch_target_rad", "latency_ms",
-    "wanted_roll_rad", "wanted_pitch_rad", "roll_limit_rad", "alpha_min_rad", "alpha_max_rad", "clipped",
-    "roll_now_rad", "pitch_now_rad",
+    "cmd_bank_rad",
+    "cmd_alpha_rad",
+    "cmd_sideslip_rad",
+    "roll_target_rad",
+    "pitch_target_rad",
+    "latency_ms",
+    "wanted_roll_rad",
+    "wanted_pitch_rad",
+    "roll_limit_rad",
+    "alpha_min_rad",
+    "alpha_max_rad",
+    "clipped",
+    "roll_now_rad",
+    "pitch_now_rad",
 )
 
 
@@ -51,9 +80,7 @@ class DecisionLog:
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self.n_obs, self.n_actions = n_obs, n_actions
-        self.columns = (
-            *_HEAD, *(f"action_{i}" for i in range(n_actions)), *_TAIL, *(f"obs_{i}" for i in range(n_obs))
-        )
+        self.columns = (*_HEAD, *(f"action_{i}" for i in range(n_actions)), *_TAIL, *(f"obs_{i}" for i in range(n_obs)))
         self._file = open(self.path, "w", newline="")  # noqa: SIM115 - closed in close()
         self._writer = csv.DictWriter(self._file, fieldnames=self.columns, restval="")
         self._writer.writeheader()
@@ -82,19 +109,38 @@ class DecisionLog:
         ``roll_target_rad``/``pitch_target_rad``)."""
         clipped = planned is not None and planned.clipped
         if planned is None:
-            planned = PlannedTarget(roll_target_rad, pitch_target_rad, roll_target_rad, pitch_target_rad,
-                                    math.nan, math.nan, math.nan)
+            planned = PlannedTarget(
+                roll_target_rad, pitch_target_rad, roll_target_rad, pitch_target_rad, math.nan, math.nan, math.nan
+            )
         row: dict[str, Any] = {
-            "kind": "decision", "wall_time_s": f"{time.time():.6f}", "mono_s": f"{mono_s:.6f}",
-            "vehicle_time_s": vehicle_time_s, "mode": mode, "healthy": 1, "reason": "", "step": step,
-            "obs_reset": int(obs_reset), "height_m": height_m, "gamma_rad": gamma_rad,
-            "prev_bank_rad": prev_commands[0], "prev_alpha_rad": prev_commands[1],
-            "prev_sideslip_rad": prev_commands[2], "cmd_bank_rad": commands[0], "cmd_alpha_rad": commands[1],
-            "cmd_sideslip_rad": commands[2], "roll_target_rad": planned.roll_rad, "pitch_target_rad": planned.pitch_rad,
-            "latency_ms": f"{latency_ms:.3f}", "wanted_roll_rad": planned.wanted_roll_rad,
-            "wanted_pitch_rad": planned.wanted_pitch_rad, "roll_limit_rad": planned.roll_limit_rad,
-            "alpha_min_rad": planned.alpha_min_rad, "alpha_max_rad": planned.alpha_max_rad,
-            "clipped": int(clipped), "roll_now_rad": planned.roll_now_rad, "pitch_now_rad": planned.pitch_now_rad,
+            "kind": "decision",
+            "wall_time_s": f"{time.time():.6f}",
+            "mono_s": f"{mono_s:.6f}",
+            "vehicle_time_s": vehicle_time_s,
+            "mode": mode,
+            "healthy": 1,
+            "reason": "",
+            "step": step,
+            "obs_reset": int(obs_reset),
+            "height_m": height_m,
+            "gamma_rad": gamma_rad,
+            "prev_bank_rad": prev_commands[0],
+            "prev_alpha_rad": prev_commands[1],
+            "prev_sideslip_rad": prev_commands[2],
+            "cmd_bank_rad": commands[0],
+            "cmd_alpha_rad": commands[1],
+            "cmd_sideslip_rad": commands[2],
+            "roll_target_rad": planned.roll_rad,
+            "pitch_target_rad": planned.pitch_rad,
+            "latency_ms": f"{latency_ms:.3f}",
+            "wanted_roll_rad": planned.wanted_roll_rad,
+            "wanted_pitch_rad": planned.wanted_pitch_rad,
+            "roll_limit_rad": planned.roll_limit_rad,
+            "alpha_min_rad": planned.alpha_min_rad,
+            "alpha_max_rad": planned.alpha_max_rad,
+            "clipped": int(clipped),
+            "roll_now_rad": planned.roll_now_rad,
+            "pitch_now_rad": planned.pitch_now_rad,
         }
         for name in SAMPLE_FIELDS:
             row[name] = repr(float(getattr(sample, name)))
@@ -106,10 +152,17 @@ class DecisionLog:
         self._file.flush()  # a killed bridge loses no decision
 
     def event(self, *, kind: str, mono_s: float, vehicle_time_s: float, mode: str, healthy: bool, reason: str) -> None:
-        self._writer.writerow({
-            "kind": kind, "wall_time_s": f"{time.time():.6f}", "mono_s": f"{mono_s:.6f}",
-            "vehicle_time_s": vehicle_time_s, "mode": mode, "healthy": int(healthy), "reason": reason,
-        })
+        self._writer.writerow(
+            {
+                "kind": kind,
+                "wall_time_s": f"{time.time():.6f}",
+                "mono_s": f"{mono_s:.6f}",
+                "vehicle_time_s": vehicle_time_s,
+                "mode": mode,
+                "healthy": int(healthy),
+                "reason": reason,
+            }
+        )
         self._file.flush()
 
     def close(self) -> None:
@@ -145,10 +198,25 @@ def decision_arrays(rows: list[dict[str, Any]]) -> dict[str, np.ndarray]:
         ),
         "obs_reset": np.array([bool(r["obs_reset"]) for r in dec]),
     }
-    for name in (*SAMPLE_FIELDS, "vehicle_time_s", "height_m", "latency_ms", "mono_s",
-                 "cmd_bank_rad", "cmd_alpha_rad", "roll_target_rad", "pitch_target_rad", "wanted_roll_rad",
-                 "wanted_pitch_rad", "roll_limit_rad", "alpha_min_rad", "alpha_max_rad", "clipped", "roll_now_rad",
-                 "pitch_now_rad"):
+    for name in (
+        *SAMPLE_FIELDS,
+        "vehicle_time_s",
+        "height_m",
+        "latency_ms",
+        "mono_s",
+        "cmd_bank_rad",
+        "cmd_alpha_rad",
+        "roll_target_rad",
+        "pitch_target_rad",
+        "wanted_roll_rad",
+        "wanted_pitch_rad",
+        "roll_limit_rad",
+        "alpha_min_rad",
+        "alpha_max_rad",
+        "clipped",
+        "roll_now_rad",
+        "pitch_now_rad",
+    ):
         out[name] = np.array([r.get(name, math.nan) for r in dec], dtype=float)  # older logs lack some
     return out
 

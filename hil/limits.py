@@ -48,8 +48,12 @@ LIMIT_PARAMS = (ROLL_LIMIT, PITCH_MAX, PITCH_MIN)
 LEGACY_LIMIT_PARAMS = ("LIM_ROLL_CD", "LIM_PITCH_MAX", "LIM_PITCH_MIN")
 #: documented ranges, in each name's own unit
 PARAM_RANGES = {
-    ROLL_LIMIT: (0.0, 90.0), PITCH_MAX: (0.0, 90.0), PITCH_MIN: (-90.0, 0.0),
-    "LIM_ROLL_CD": (0.0, 9000.0), "LIM_PITCH_MAX": (0.0, 9000.0), "LIM_PITCH_MIN": (-9000.0, 0.0),
+    ROLL_LIMIT: (0.0, 90.0),
+    PITCH_MAX: (0.0, 90.0),
+    PITCH_MIN: (-90.0, 0.0),
+    "LIM_ROLL_CD": (0.0, 9000.0),
+    "LIM_PITCH_MAX": (0.0, 9000.0),
+    "LIM_PITCH_MIN": (-9000.0, 0.0),
 }
 _HALF_PI = 0.5 * math.pi
 
@@ -79,8 +83,9 @@ class AttitudeLimits(EnvAttitudeLimits):
         self, roll_rad: float | None, pitch_rad: float | None, roll_now_rad: float, pitch_now_rad: float
     ) -> tuple[float | None, float | None]:
         """:meth:`clip` for the axes that are forced (None: not forced, left None)."""
-        roll, pitch = self.clip(0.0 if roll_rad is None else roll_rad, 0.0 if pitch_rad is None else pitch_rad,
-                                roll_now_rad, pitch_now_rad)
+        roll, pitch = self.clip(
+            0.0 if roll_rad is None else roll_rad, 0.0 if pitch_rad is None else pitch_rad, roll_now_rad, pitch_now_rad
+        )
         return (None if roll_rad is None else roll), (None if pitch_rad is None else pitch)
 
 
@@ -148,9 +153,13 @@ def plan_target(
     roll = min(max(wanted_roll, -roll_lim), roll_lim)
     pitch = min(max(wanted_pitch, pmin), pmax)
     return PlannedTarget(
-        roll_rad=roll, pitch_rad=pitch, wanted_roll_rad=wanted_roll, wanted_pitch_rad=wanted_pitch,
+        roll_rad=roll,
+        pitch_rad=pitch,
+        wanted_roll_rad=wanted_roll,
+        wanted_pitch_rad=wanted_pitch,
         roll_limit_rad=roll_lim,
         alpha_min_rad=alpha_for_pitch(roll_now_rad, pmin, gamma_rad),
         alpha_max_rad=alpha_for_pitch(roll_now_rad, pmax, gamma_rad),
-        roll_now_rad=roll_now_rad, pitch_now_rad=pitch_now_rad,
+        roll_now_rad=roll_now_rad,
+        pitch_now_rad=pitch_now_rad,
     )

@@ -61,8 +61,9 @@ class VehicleLink:
     ) -> None:
         self.url = url
         self.fixed_source_system = source_system
-        self.conn = open_connection(url, source_system if source_system is not None else _UNLOCKED_SYSID,
-                                    source_component)
+        self.conn = open_connection(
+            url, source_system if source_system is not None else _UNLOCKED_SYSID, source_component
+        )
         self.tlog = TlogWriter(tlog_path) if tlog_path is not None else None
         if self.tlog is not None:
             self.tlog.attach(self.conn)
@@ -104,8 +105,9 @@ class VehicleLink:
             and msg.autopilot == mavlink.MAV_AUTOPILOT_ARDUPILOTMEGA
         )
 
-    def wait_vehicle(self, timeout_s: float, target_system: int | None = None,
-                     stop: Callable[[], bool] | None = None) -> Any:
+    def wait_vehicle(
+        self, timeout_s: float, target_system: int | None = None, stop: Callable[[], bool] | None = None
+    ) -> Any:
         """Block until a fixed-wing ArduPilot heartbeat arrives and lock onto its sender.
 
         Our own heartbeat goes out once a second meanwhile, so a vehicle listening on
@@ -135,8 +137,7 @@ class VehicleLink:
                     self.target_component = msg.get_srcComponent()
                     if self.fixed_source_system is None:
                         self._set_source_system(sysid)
-                    log.info("vehicle %d/%d found, mode %s", sysid, self.target_component,
-                             mode_name(msg.custom_mode))
+                    log.info("vehicle %d/%d found, mode %s", sysid, self.target_component, mode_name(msg.custom_mode))
                     return msg
                 others.add((sysid, msg.type, msg.autopilot))
 
@@ -231,8 +232,9 @@ class VehicleLink:
         if method == "message_interval":
             for name in names:
                 p = self._interval_params(name, rate_hz) + [0.0] * 5
-                self.conn.mav.command_long_send(self._target(), self.target_component,
-                                                mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, 0, *p)
+                self.conn.mav.command_long_send(
+                    self._target(), self.target_component, mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, 0, *p
+                )
         else:
             self._request_data_streams(rate_hz, names)
 

@@ -49,12 +49,15 @@ def open_connection(url: str, source_system: int, source_component: int) -> Any:
     target = url
     try:
         if url.startswith("serial:"):
-            parts = url[len("serial:"):].split(":")
+            parts = url[len("serial:") :].split(":")
             target = parts[0]
             if len(parts) > 1:
                 baud = int(parts[1])
         conn = mavutil.mavlink_connection(
-            target, baud=baud, source_system=source_system, source_component=source_component,
+            target,
+            baud=baud,
+            source_system=source_system,
+            source_component=source_component,
             dialect="ardupilotmega",
         )
     except (OSError, ValueError, IndexError) as exc:

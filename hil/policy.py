@@ -78,7 +78,9 @@ def load_agent(agent: str, env_config: EnvConfig | None = None) -> tuple[Policy,
 
 def replay_actions(policy: Policy, observations: np.ndarray, prev_commands: np.ndarray) -> np.ndarray:
     """The policy's actions on logged observations, offline (for checking a flight log)."""
-    return np.array([
-        np.asarray(policy(obs, {"commands_rad": tuple(prev)}), dtype=float).reshape(-1)
-        for obs, prev in zip(observations, prev_commands)
-    ])
+    return np.array(
+        [
+            np.asarray(policy(obs, {"commands_rad": tuple(prev)}), dtype=float).reshape(-1)
+            for obs, prev in zip(observations, prev_commands)
+        ]
+    )

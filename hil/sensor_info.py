@@ -37,8 +37,9 @@ class SensorInfo:
     def __init__(self) -> None:
         self.origin_deg: tuple[float, float] | None = None
 
-    def __call__(self, telemetry: TelemetryCache, commands_rad: tuple[float, float, float],
-                 bank_axis: str = "body") -> dict[str, Any]:
+    def __call__(
+        self, telemetry: TelemetryCache, commands_rad: tuple[float, float, float], bank_axis: str = "body"
+    ) -> dict[str, Any]:
         """The entries of the newest telemetry (KeyError while any message is missing)."""
         lat, lon = telemetry.latlon_deg()
         if self.origin_deg is None:

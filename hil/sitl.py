@@ -238,8 +238,9 @@ class SitlVehicle:
         if self.mode == ap.CIRCLE:
             roll = deg_to_rad(opt.circle_bank_deg)
         elif self.mode == ap.GUIDED:
-            asked_roll, asked_pitch, yaw = (self._forced(a) for a in (self.forced_roll, self.forced_pitch,
-                                                                      self.forced_yaw))
+            asked_roll, asked_pitch, yaw = (
+                self._forced(a) for a in (self.forced_roll, self.forced_pitch, self.forced_yaw)
+            )
             if yaw is not None:
                 sideslip = rudder_sideslip_rad(yaw)
             self.asked = tuple(math.nan if x is None else x for x in (asked_roll, asked_pitch))
@@ -256,8 +257,7 @@ class SitlVehicle:
         if custom_mode not in _SUPPORTED_MODES:
             return mavlink.MAV_RESULT_DENIED
         if custom_mode != self.mode:
-            log.info("mode %s -> %s at t = %.1f s", ap.mode_name(self.mode), ap.mode_name(custom_mode),
-                     self.sim_time_s)
+            log.info("mode %s -> %s at t = %.1f s", ap.mode_name(self.mode), ap.mode_name(custom_mode), self.sim_time_s)
             self.forced_roll = (math.nan, -math.inf)  # ArduPlane clears forced axes on entering GUIDED
             self.forced_pitch = (math.nan, -math.inf)
             self.forced_yaw = (math.nan, -math.inf)
@@ -296,11 +296,13 @@ class SitlVehicle:
             self.mav.command_ack_send(int(msg.command), result, 0, 0, msg.get_srcSystem(), msg.get_srcComponent())
         elif name == "SET_MODE":
             result = self._set_mode(int(msg.custom_mode)) if msg.base_mode & 1 else mavlink.MAV_RESULT_DENIED
-            self.mav.command_ack_send(mavlink.MAVLINK_MSG_ID_SET_MODE, result, 0, 0, msg.get_srcSystem(),
-                                      msg.get_srcComponent())
+            self.mav.command_ack_send(
+                mavlink.MAVLINK_MSG_ID_SET_MODE, result, 0, 0, msg.get_srcSystem(), msg.get_srcComponent()
+            )
         elif name == "REQUEST_DATA_STREAM":
-            self.streams.data_stream(int(msg.req_stream_id), float(msg.req_message_rate), bool(msg.start_stop),
-                                     self.state.time_s)
+            self.streams.data_stream(
+                int(msg.req_stream_id), float(msg.req_message_rate), bool(msg.start_stop), self.state.time_s
+            )
         elif name in pt.PARAM_MESSAGES:
             if pt.answer(self.params, self.mav, msg):
                 self.limits = sp.limits_of(self.params, self.options)
@@ -387,7 +389,10 @@ class SitlVehicle:
         if self.mode in (ap.GUIDED, ap.CIRCLE):
             base |= mavlink.MAV_MODE_FLAG_GUIDED_ENABLED
         self.mav.heartbeat_send(
-            mavlink.MAV_TYPE_FIXED_WING, mavlink.MAV_AUTOPILOT_ARDUPILOTMEGA, base, self.mode,
+            mavlink.MAV_TYPE_FIXED_WING,
+            mavlink.MAV_AUTOPILOT_ARDUPILOTMEGA,
+            base,
+            self.mode,
             mavlink.MAV_STATE_ACTIVE,
         )
 

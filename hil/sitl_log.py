@@ -21,11 +21,37 @@ if TYPE_CHECKING:
     from thermalsoar.hil.sitl import SitlVehicle
 
 FIELDS = (
-    "time_s", "mode", "north_m", "east_m", "height_m", "airspeed_mps", "climb_mps", "bank_rad", "alpha_rad",
-    "heading_rad", "pitch_rad", "gamma_rad", "wind_north_mps", "wind_east_mps", "updraft_mps", "distance_m",
-    "roll_forced", "pitch_forced", "cmd_bank_rad", "cmd_alpha_rad", "targets_rx", "last_target_rx_s",
-    "roll_rad", "euler_pitch_rad", "yaw_rad", "roll_target_rad", "pitch_target_rad", "beta_rad",
-    "roll_asked_rad", "pitch_asked_rad", "target_clipped",
+    "time_s",
+    "mode",
+    "north_m",
+    "east_m",
+    "height_m",
+    "airspeed_mps",
+    "climb_mps",
+    "bank_rad",
+    "alpha_rad",
+    "heading_rad",
+    "pitch_rad",
+    "gamma_rad",
+    "wind_north_mps",
+    "wind_east_mps",
+    "updraft_mps",
+    "distance_m",
+    "roll_forced",
+    "pitch_forced",
+    "cmd_bank_rad",
+    "cmd_alpha_rad",
+    "targets_rx",
+    "last_target_rx_s",
+    "roll_rad",
+    "euler_pitch_rad",
+    "yaw_rad",
+    "roll_target_rad",
+    "pitch_target_rad",
+    "beta_rad",
+    "roll_asked_rad",
+    "pitch_asked_rad",
+    "target_clipped",
 )
 
 
@@ -44,15 +70,37 @@ class StateLog:
         cn, ce = v.atmosphere.centre_ne_m(s.height_m, s.time_s)
         t = v.sim_time_s
         guided = v.mode == ap.GUIDED
-        self._writer.writerow([
-            f"{t:.3f}", ap.mode_name(v.mode), s.north_m, s.east_m, s.height_m, s.airspeed_mps, s.climb_mps,
-            s.bank_rad, s.alpha_rad, s.heading_rad, s.pitch_rad, s.flight_path_rad, s.wind_north_mps,
-            s.wind_east_mps, s.updraft_mps, math.hypot(s.north_m - cn, s.east_m - ce),
-            int(guided and t - v.forced_roll[1] < ap.GUIDED_AXIS_TIMEOUT_S),
-            int(guided and t - v.forced_pitch[1] < ap.GUIDED_AXIS_TIMEOUT_S),
-            v.commands[0], v.commands[1], v.targets_rx, v.last_target_rx_s,
-            *v.euler, *v.targets, s.beta_rad, *v.asked, int(v.target_clipped),
-        ])
+        self._writer.writerow(
+            [
+                f"{t:.3f}",
+                ap.mode_name(v.mode),
+                s.north_m,
+                s.east_m,
+                s.height_m,
+                s.airspeed_mps,
+                s.climb_mps,
+                s.bank_rad,
+                s.alpha_rad,
+                s.heading_rad,
+                s.pitch_rad,
+                s.flight_path_rad,
+                s.wind_north_mps,
+                s.wind_east_mps,
+                s.updraft_mps,
+                math.hypot(s.north_m - cn, s.east_m - ce),
+                int(guided and t - v.forced_roll[1] < ap.GUIDED_AXIS_TIMEOUT_S),
+                int(guided and t - v.forced_pitch[1] < ap.GUIDED_AXIS_TIMEOUT_S),
+                v.commands[0],
+                v.commands[1],
+                v.targets_rx,
+                v.last_target_rx_s,
+                *v.euler,
+                *v.targets,
+                s.beta_rad,
+                *v.asked,
+                int(v.target_clipped),
+            ]
+        )
 
     def close(self) -> None:
         if not self._file.closed:

@@ -44,18 +44,22 @@ def vehicle_params(options: SitlOptions, atmosphere: Atmosphere) -> ParamTable:
     """The vehicle's parameter table, in ArduPilot's units."""
     degrees = [float(getattr(options, n)) for n in LIMIT_OPTIONS]
     values = [float(rad_to_cdeg(deg_to_rad(d))) for d in degrees] if options.legacy_limit_params else degrees
-    limits = [Param(n, v, writable=True, low=PARAM_RANGES[n][0], high=PARAM_RANGES[n][1])
-              for n, v in zip(limit_names(options), values)]
-    return ParamTable([
-        Param("SYSID_THISMAV", float(options.sysid)),
-        Param("SIM_SPEEDUP", float(options.speedup)),
-        Param("SIM_WIND_SPD", float(atmosphere.mean_wind_mps)),
-        Param("SIM_WIND_DIR", ap.wind_from_direction_deg(atmosphere.mean_wind_mps, 0.0)),
-        Param("THML_W_STAR", float(atmosphere.config.w_star_mps)),
-        Param("THML_Z_STAR", float(atmosphere.config.z_star_m)),
-        Param("FBWA_AOA_DEG", float(options.fallback_alpha_deg), writable=True, low=-5.0, high=20.0),
-        *limits,
-    ])
+    limits = [
+        Param(n, v, writable=True, low=PARAM_RANGES[n][0], high=PARAM_RANGES[n][1])
+        for n, v in zip(limit_names(options), values)
+    ]
+    return ParamTable(
+        [
+            Param("SYSID_THISMAV", float(options.sysid)),
+            Param("SIM_SPEEDUP", float(options.speedup)),
+            Param("SIM_WIND_SPD", float(atmosphere.mean_wind_mps)),
+            Param("SIM_WIND_DIR", ap.wind_from_direction_deg(atmosphere.mean_wind_mps, 0.0)),
+            Param("THML_W_STAR", float(atmosphere.config.w_star_mps)),
+            Param("THML_Z_STAR", float(atmosphere.config.z_star_m)),
+            Param("FBWA_AOA_DEG", float(options.fallback_alpha_deg), writable=True, low=-5.0, high=20.0),
+            *limits,
+        ]
+    )
 
 
 def limits_of(table: ParamTable, options: SitlOptions) -> AttitudeLimits:

@@ -37,9 +37,11 @@ def time_scale_warning(vehicle_speedup: float, time_scale: float) -> str | None:
         return None
     if abs(vehicle_speedup - time_scale) <= _SPEEDUP_TOLERANCE * max(vehicle_speedup, time_scale):
         return None
-    return (f"the vehicle's SIM_SPEEDUP is {vehicle_speedup:g} but the bridge's time scale is {time_scale:g}: "
-            f"its failsafe timeouts and command rate are {vehicle_speedup / time_scale:.3g}x off in vehicle time; "
-            f"pass --time-scale {vehicle_speedup:g}")
+    return (
+        f"the vehicle's SIM_SPEEDUP is {vehicle_speedup:g} but the bridge's time scale is {time_scale:g}: "
+        f"its failsafe timeouts and command rate are {vehicle_speedup / time_scale:.3g}x off in vehicle time; "
+        f"pass --time-scale {vehicle_speedup:g}"
+    )
 
 
 class ClockWatch:
@@ -69,8 +71,10 @@ class ClockWatch:
         self.rate = (vehicle_time_s - veh0) / (now_s - wall0)
         if abs(self.rate / self.time_scale - 1.0) <= CLOCK_TOLERANCE:
             return None
-        return (f"the vehicle's clock runs at {self.rate:.3g}x wall time but the bridge's time scale is "
-                f"{self.time_scale:g}: failsafe timeouts and the command rate are off in vehicle time")
+        return (
+            f"the vehicle's clock runs at {self.rate:.3g}x wall time but the bridge's time scale is "
+            f"{self.time_scale:g}: failsafe timeouts and the command rate are off in vehicle time"
+        )
 
 
 class OperatorStatus:

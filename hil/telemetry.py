@@ -111,10 +111,7 @@ class TelemetryCache:
 
     def stale(self, now_s: float, max_age_s: float) -> list[str]:
         """Names of messages never received or older than ``max_age_s``."""
-        return [
-            n for n in TELEMETRY_MESSAGES
-            if n not in self._latest or now_s - self._latest[n].arrival_s > max_age_s
-        ]
+        return [n for n in TELEMETRY_MESSAGES if n not in self._latest or now_s - self._latest[n].arrival_s > max_age_s]
 
     def newest_arrival_s(self) -> float:
         return max((e.arrival_s for e in self._latest.values()), default=math.nan)
@@ -137,8 +134,9 @@ class TelemetryCache:
         ATTITUDE and AOA_SSA (see :func:`thermalsoar.envs.attitude.air_path`)."""
         att = self._require("ATTITUDE")
         aoa = self._require("AOA_SSA")
-        return air_path(float(att.roll), float(att.pitch), float(att.yaw), deg_to_rad(float(aoa.AOA)),
-                        deg_to_rad(float(aoa.SSA)))
+        return air_path(
+            float(att.roll), float(att.pitch), float(att.yaw), deg_to_rad(float(aoa.AOA)), deg_to_rad(float(aoa.SSA))
+        )
 
     def flight_path_rad(self) -> float:
         """Air-relative flight-path angle gamma_a, the path the pitch target is set on."""

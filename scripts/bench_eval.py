@@ -41,8 +41,13 @@ def measure(model_path: str, winds: list[float], episodes: int) -> dict[str, flo
     scalar_rows = [episode_row(env, act, u, seed) for u, _, seed in plan]
     scalar = time.process_time() - t0
     worst = max(abs(a["mean_climb_mps"] - b["mean_climb_mps"]) for a, b in zip(rows, scalar_rows, strict=True))
-    return {"episodes": len(plan), "scalar_cpu_s": scalar, "batched_cpu_s": batched, "speed_up": scalar / batched,
-            "largest_climb_difference_mps": worst}
+    return {
+        "episodes": len(plan),
+        "scalar_cpu_s": scalar,
+        "batched_cpu_s": batched,
+        "speed_up": scalar / batched,
+        "largest_climb_difference_mps": worst,
+    }
 
 
 def measure_task(model_path: str, task: str, winds: list[float], episodes: int) -> dict[str, float]:
@@ -65,8 +70,14 @@ def measure_task(model_path: str, task: str, winds: list[float], episodes: int) 
         search_eval._fly_batched = real
     key = "height_kept_m" if task == "field" else "mean_climb_mps"
     worst = max(abs(a[key] - b[key]) for a, b in zip(batched["rows"], scalar["rows"], strict=True))
-    return {"episodes": len(batched["rows"]), "scalar_cpu_s": scalar_s, "batched_cpu_s": batched_s,
-            "speed_up": scalar_s / batched_s, "largest_difference": worst, "key": key}
+    return {
+        "episodes": len(batched["rows"]),
+        "scalar_cpu_s": scalar_s,
+        "batched_cpu_s": batched_s,
+        "speed_up": scalar_s / batched_s,
+        "largest_difference": worst,
+        "key": key,
+    }
 
 
 def main() -> None:
@@ -74,8 +85,12 @@ def main() -> None:
     parser.add_argument("model", nargs="?", default="training/agents/pointmass_paper/model.zip")
     parser.add_argument("--episodes", type=int, default=30)
     parser.add_argument("--winds", type=float, nargs="+", default=[0.0, 3.0, 6.0])
-    parser.add_argument("--task", choices=("search", "field"), default=None,
-                        help="time thermalsoar evaluate --task instead of the paper's protocol")
+    parser.add_argument(
+        "--task",
+        choices=("search", "field"),
+        default=None,
+        help="time thermalsoar evaluate --task instead of the paper's protocol",
+    )
     args = parser.parse_args()
     if args.task is not None:
         m = measure_task(args.model, args.task, args.winds, args.episodes)

@@ -30,8 +30,9 @@ from thermalsoar.envs.soaring_env import ThermalSoaringEnv
 
 def bench_plant(source: str, seconds: int) -> float:
     plant = JSBSimPlant(thermal_source=source)
-    ic = InitialCondition(north_m=-40.0, height_m=1500.0, airspeed_mps=13.0,
-                          bank_rad=math.radians(30.0), alpha_rad=math.radians(10.0))
+    ic = InitialCondition(
+        north_m=-40.0, height_m=1500.0, airspeed_mps=13.0, bank_rad=math.radians(30.0), alpha_rad=math.radians(10.0)
+    )
     plant.reset(ic, Atmosphere(ThermalConfig(), wind_mps=3.0))
     plant.set_commands(math.radians(30.0), math.radians(10.0))
     start = time.process_time()
@@ -80,24 +81,28 @@ def profile() -> dict[str, float]:
     (chunks, clock, event checks, the state), and the env's own work (commands,
     observation, reward, bookkeeping) on top of ``advance``."""
     plant = JSBSimPlant()
-    ic = InitialCondition(north_m=-40.0, height_m=1500.0, airspeed_mps=13.0,
-                          bank_rad=math.radians(30.0), alpha_rad=math.radians(10.0))
+    ic = InitialCondition(
+        north_m=-40.0, height_m=1500.0, airspeed_mps=13.0, bank_rad=math.radians(30.0), alpha_rad=math.radians(10.0)
+    )
     plant.reset(ic, Atmosphere(ThermalConfig(), wind_mps=3.0))
     steps = round(plant.fdm_rate_hz)
     out = {"JSBSim run() (one FDM step, incl. the Python call)": per_call_us(plant.fdm.run, 1200, 10)}
     out["advance(1.0): one decision"] = per_call_us(lambda: plant.advance(1.0), 10, 10)
     out["  of which outside run() (loop, clock, events, state)"] = (
-        out["advance(1.0): one decision"] - steps * out["JSBSim run() (one FDM step, incl. the Python call)"])
+        out["advance(1.0): one decision"] - steps * out["JSBSim run() (one FDM step, incl. the Python call)"]
+    )
     out["  one event check (every 12 steps)"] = per_call_us(plant._check_events, 2000)
     out["  the state (once per decision)"] = per_call_us(plant._make_state, 2000)
     env = ThermalSoaringEnv(plant="jsbsim")
     controller = circling_controller()
     obs, info = env.reset(seed=0, options={"wind_mps": 3.0})
+
     def step() -> None:
         nonlocal obs, info
         obs, _, terminated, truncated, info = env.step(controller(obs, info))
         if terminated or truncated:
             obs, info = env.reset()
+
     out["env step (circling controller)"] = per_call_us(step, 10, 10)
     out["  of which the env's own work"] = out["env step (circling controller)"] - out["advance(1.0): one decision"]
     return out
@@ -118,8 +123,10 @@ def main() -> int:
     }
     for name, fn in cases.items():
         rates = [fn() for _ in range(args.repeats)]
-        print(f"{name:48s} best {max(rates):7.0f}  median {statistics.median(rates):7.0f}"
-              " decisions (simulated s) per CPU s")
+        print(
+            f"{name:48s} best {max(rates):7.0f}  median {statistics.median(rates):7.0f}"
+            " decisions (simulated s) per CPU s"
+        )
     print("where one decision's CPU time goes (least of repeats; differences of noisy figures):")
     for name, us in profile().items():
         print(f"  {name:58s} {us:8.1f} us")

@@ -87,8 +87,12 @@ print(json.dumps({"description": description, "load_s": load_s, "rss_before_mb":
 
 def policy_cost(agent: str, decisions: int, gap_ms: float) -> dict:
     """Decision latency and memory of ``agent`` as loaded by the bridge, in a fresh process."""
-    run = subprocess.run([sys.executable, "-c", POLICY_COST, agent, str(decisions), str(gap_ms)],
-                         capture_output=True, text=True, timeout=120 + decisions * (gap_ms / 1000.0 + 0.05))
+    run = subprocess.run(
+        [sys.executable, "-c", POLICY_COST, agent, str(decisions), str(gap_ms)],
+        capture_output=True,
+        text=True,
+        timeout=120 + decisions * (gap_ms / 1000.0 + 0.05),
+    )
     if run.returncode != 0:
         raise RuntimeError(f"measuring {agent} failed:\n{run.stderr}")
     return json.loads(run.stdout.strip().splitlines()[-1])
@@ -103,19 +107,27 @@ def report_policy_cost(agent: str, decisions: int, gap_ms: float) -> int:
 
             exported = Path(tmp) / (Path(agent).parent.name + ".onnx")
             info = export_onnx(agent, exported)
-            print(f"exported {agent} -> ONNX; max |onnx - torch| action difference {info['max_action_difference']:.2e}"
-                  f" over {info['check_samples']} random observations")
+            print(
+                f"exported {agent} -> ONNX; max |onnx - torch| action difference {info['max_action_difference']:.2e}"
+                f" over {info['check_samples']} random observations"
+            )
             agents.append(str(exported))
         results = [policy_cost(a, decisions, gap_ms) for a in agents]
-    print(f"per decision (observation build + policy), {decisions} decisions {gap_ms:g} ms apart, one thread; "
-          f"memory of a fresh process that imported the bridge and loaded the policy")
-    print(f"{'runtime':12s} {'median ms':>9s} {'p99 ms':>7s} {'max ms':>7s} {'(policy alone: median':>22s} "
-          f"{'p99)':>5s} {'load s':>6s} {'RSS MB':>7s} {'(before load)':>13s} {'peak MB':>7s}  torch imported")
+    print(
+        f"per decision (observation build + policy), {decisions} decisions {gap_ms:g} ms apart, one thread; "
+        f"memory of a fresh process that imported the bridge and loaded the policy"
+    )
+    print(
+        f"{'runtime':12s} {'median ms':>9s} {'p99 ms':>7s} {'max ms':>7s} {'(policy alone: median':>22s} "
+        f"{'p99)':>5s} {'load s':>6s} {'RSS MB':>7s} {'(before load)':>13s} {'peak MB':>7s}  torch imported"
+    )
     for a, r in zip(agents, results):
         runtime = "onnxruntime" if a.lower().endswith(".onnx") else "torch"
-        print(f"{runtime:12s} {r['median_ms']:9.3f} {r['p99_ms']:7.3f} {r['max_ms']:7.3f} "
-              f"{r['policy_median_ms']:22.3f} {r['policy_p99_ms']:5.3f} {r['load_s']:6.2f} "
-              f"{r['rss_mb']:7.1f} {r['rss_before_mb']:13.1f} {r['peak_rss_mb']:7.1f}  {r['torch']}")
+        print(
+            f"{runtime:12s} {r['median_ms']:9.3f} {r['p99_ms']:7.3f} {r['max_ms']:7.3f} "
+            f"{r['policy_median_ms']:22.3f} {r['policy_p99_ms']:5.3f} {r['load_s']:6.2f} "
+            f"{r['rss_mb']:7.1f} {r['rss_before_mb']:13.1f} {r['peak_rss_mb']:7.1f}  {r['torch']}"
+        )
     if len(results) == 2:
         diff = np.abs(np.subtract(results[0]["action"], results[1]["action"])).max()
         print(f"last action, torch vs onnxruntime: max difference {diff:.2e}")
@@ -135,21 +147,42 @@ def main() -> int:
     p.add_argument("--plant", choices=PLANTS, default=None, help="default: the agent's own plant")
     p.add_argument("--agent", default="circling")
     p.add_argument("--wind-mps", type=float, default=2.0)
-    p.add_argument("--start-north-m", "--start-north", dest="start_north", type=float, default=-30.0,
-                   help="the SITL's start, m from the thermal's base")
+    p.add_argument(
+        "--start-north-m",
+        "--start-north",
+        dest="start_north",
+        type=float,
+        default=-30.0,
+        help="the SITL's start, m from the thermal's base",
+    )
     p.add_argument("--start-east-m", "--start-east", dest="start_east", type=float, default=-25.0)
     p.add_argument("--heading-deg", type=float, default=0.0)
     p.add_argument("--command-rate-hz", type=float, default=10.0)
-    p.add_argument("--vehicle-dynamics", choices=("air", "paper"), default=None,
-                   help="the point-mass SITL's formulation, if not the env's (air: what a real aircraft is, "
-                        "to measure what a paper policy's ground-relative bank and AoA cost there)")
-    p.add_argument("--keep-logs", default=None, metavar="DIR",
-                   help="keep the SITL's state log and the bridge's logs there (default: a temporary folder)")
-    p.add_argument("--vehicle-limits", default="90,90,-90", metavar="ROLL,PITCH_MAX,PITCH_MIN",
-                   help="the SITL's ROLL_LIMIT_DEG, PTCH_LIM_MAX_DEG, PTCH_LIM_MIN_DEG (default: out of the way, "
-                        "as the env has no autopilot limits; 45,20,-25 is a stock ArduPlane)")
-    p.add_argument("--policy-cost", action="store_true",
-                   help="measure decision latency and memory of --agent, torch vs onnxruntime (no flight)")
+    p.add_argument(
+        "--vehicle-dynamics",
+        choices=("air", "paper"),
+        default=None,
+        help="the point-mass SITL's formulation, if not the env's (air: what a real aircraft is, "
+        "to measure what a paper policy's ground-relative bank and AoA cost there)",
+    )
+    p.add_argument(
+        "--keep-logs",
+        default=None,
+        metavar="DIR",
+        help="keep the SITL's state log and the bridge's logs there (default: a temporary folder)",
+    )
+    p.add_argument(
+        "--vehicle-limits",
+        default="90,90,-90",
+        metavar="ROLL,PITCH_MAX,PITCH_MIN",
+        help="the SITL's ROLL_LIMIT_DEG, PTCH_LIM_MAX_DEG, PTCH_LIM_MIN_DEG (default: out of the way, "
+        "as the env has no autopilot limits; 45,20,-25 is a stock ArduPlane)",
+    )
+    p.add_argument(
+        "--policy-cost",
+        action="store_true",
+        help="measure decision latency and memory of --agent, torch vs onnxruntime (no flight)",
+    )
     p.add_argument("--decisions", type=int, default=1000, help="decisions timed with --policy-cost")
     p.add_argument("--gap-ms", type=float, default=10.0, help="idle time between timed decisions")
     args = p.parse_args()
@@ -183,21 +216,69 @@ def fly_sitl(args: argparse.Namespace) -> dict:
         speed = str(args.speedup)
         env_file = tmp_path / "env_config.yaml"  # the bridge flies the env's options, whatever the plant
         env_file.write_text(yaml.safe_dump(config.to_dict()))  # YAML: JSON's 1e-05 reads back as text
-        sitl = subprocess.Popen([
-            sys.executable, "-m", "thermalsoar.hil.sitl_cli", "--listen", f"udpin:127.0.0.1:{port}",
-            *sitl_arguments(vehicle), "--speedup", speed, "--duration-s", str(args.duration_s + 10),
-            "--wind-mps", str(args.wind_mps), "--start-north-m", str(args.start_north),
-            "--start-east-m", str(args.start_east), "--heading-deg", str(args.heading_deg), "--wait-for-gcs",
-            "--log", str(tmp_path / "sitl.csv"), "--log-hz", "20", "--roll-limit-deg", str(roll_lim),
-            "--pitch-max-deg", str(pitch_max), "--pitch-min-deg", str(pitch_min),
-        ], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        sitl = subprocess.Popen(
+            [
+                sys.executable,
+                "-m",
+                "thermalsoar.hil.sitl_cli",
+                "--listen",
+                f"udpin:127.0.0.1:{port}",
+                *sitl_arguments(vehicle),
+                "--speedup",
+                speed,
+                "--duration-s",
+                str(args.duration_s + 10),
+                "--wind-mps",
+                str(args.wind_mps),
+                "--start-north-m",
+                str(args.start_north),
+                "--start-east-m",
+                str(args.start_east),
+                "--heading-deg",
+                str(args.heading_deg),
+                "--wait-for-gcs",
+                "--log",
+                str(tmp_path / "sitl.csv"),
+                "--log-hz",
+                "20",
+                "--roll-limit-deg",
+                str(roll_lim),
+                "--pitch-max-deg",
+                str(pitch_max),
+                "--pitch-min-deg",
+                str(pitch_min),
+            ],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
         try:
-            bridge = subprocess.run([
-                sys.executable, "-m", "thermalsoar.hil.bridge_cli", "--connect", f"udpout:127.0.0.1:{port}",
-                "--agent", args.agent, "--env-config", str(env_file), "--allow-mode-switch", "--time-scale", speed,
-                "--duration-s", str(args.duration_s), "--log-dir", str(tmp_path / "logs"),
-                "--command-rate-hz", str(args.command_rate_hz), "--status-interval-s", "0",
-            ], capture_output=True, text=True, timeout=60 + 10 * args.duration_s / args.speedup)
+            bridge = subprocess.run(
+                [
+                    sys.executable,
+                    "-m",
+                    "thermalsoar.hil.bridge_cli",
+                    "--connect",
+                    f"udpout:127.0.0.1:{port}",
+                    "--agent",
+                    args.agent,
+                    "--env-config",
+                    str(env_file),
+                    "--allow-mode-switch",
+                    "--time-scale",
+                    speed,
+                    "--duration-s",
+                    str(args.duration_s),
+                    "--log-dir",
+                    str(tmp_path / "logs"),
+                    "--command-rate-hz",
+                    str(args.command_rate_hz),
+                    "--status-interval-s",
+                    "0",
+                ],
+                capture_output=True,
+                text=True,
+                timeout=60 + 10 * args.duration_s / args.speedup,
+            )
         except subprocess.TimeoutExpired as exc:
             sitl.kill()
             raise RuntimeError(f"the bridge did not finish within {exc.timeout:g} s of wall clock") from None
@@ -223,10 +304,20 @@ def fly_sitl(args: argparse.Namespace) -> dict:
     mav_climb = (h[-1] - h[0]) / span
     rate = (rx[-1] - rx[0]) / span
 
-    return {"plant": plant, "config": config, "policy": policy, "decisions": d, "rows": rows, "span_s": span,
-            "climb_mps": mav_climb, "rate_hz": rate, "limits": (roll_lim, pitch_max, pitch_min),
-            "decisions_clipped": int(d["clipped"].sum()), "frames_clipped": int(clipped.sum()),
-            "frames": len(t)}
+    return {
+        "plant": plant,
+        "config": config,
+        "policy": policy,
+        "decisions": d,
+        "rows": rows,
+        "span_s": span,
+        "climb_mps": mav_climb,
+        "rate_hz": rate,
+        "limits": (roll_lim, pitch_max, pitch_min),
+        "decisions_clipped": int(d["clipped"].sum()),
+        "frames_clipped": int(clipped.sum()),
+        "frames": len(t),
+    }
 
 
 def compare_flight(args: argparse.Namespace) -> int:
@@ -255,25 +346,36 @@ def compare_flight(args: argparse.Namespace) -> int:
         done = term or trunc
     env_climb = (info["height_m"] - h0) / info["time_s"]
     lat = d["latency_ms"]
-    print(f"plant {plant} ({config.glider} glider{', ' + config.dynamics if config.dynamics else ''}), agent "
-          f"{args.agent}, wind {args.wind_mps:g} m/s, speed-up {args.speedup:g}, {span:.0f} s simulated in GUIDED, "
-          f"{len(lat)} decisions")
+    print(
+        f"plant {plant} ({config.glider} glider{', ' + config.dynamics if config.dynamics else ''}), agent "
+        f"{args.agent}, wind {args.wind_mps:g} m/s, speed-up {args.speedup:g}, {span:.0f} s simulated in GUIDED, "
+        f"{len(lat)} decisions"
+    )
     print(f"command rate at the vehicle: {rate:.2f} Hz (simulated time; requested {args.command_rate_hz:g})")
-    print(f"telemetry-to-command latency: median {np.median(lat):.3f} ms, p95 {np.percentile(lat, 95):.3f} ms, "
-          f"max {lat.max():.3f} ms (wall clock)")
+    print(
+        f"telemetry-to-command latency: median {np.median(lat):.3f} ms, p95 {np.percentile(lat, 95):.3f} ms, "
+        f"max {lat.max():.3f} ms (wall clock)"
+    )
     stock = AttitudeLimits()
-    beyond = [stock.clip(r, p, rn, pn) != (r, p) for r, p, rn, pn in
-              zip(d["wanted_roll_rad"], d["wanted_pitch_rad"], d["roll_now_rad"], d["pitch_now_rad"])]
+    beyond = [
+        stock.clip(r, p, rn, pn) != (r, p)
+        for r, p, rn, pn in zip(d["wanted_roll_rad"], d["wanted_pitch_rad"], d["roll_now_rad"], d["pitch_now_rad"])
+    ]
     roll_deg, pitch_deg = np.degrees(np.abs(d["wanted_roll_rad"])), np.degrees(d["wanted_pitch_rad"])
-    print(f"targets asked for: |roll| p95 {np.percentile(roll_deg, 95):.1f}, max {roll_deg.max():.1f} deg; pitch p95 "
-          f"{np.percentile(pitch_deg, 95):.1f}, max {pitch_deg.max():.1f} deg; {100 * np.mean(beyond):.0f} % of "
-          f"decisions beyond a stock ArduPlane's limits ({stock.describe()}); "
-          f"vehicle limits {roll_lim:g}, {pitch_max:g}, {pitch_min:g}: {flight['decisions_clipped']} decisions the "
-          f"bridge planned within them, {flight['frames_clipped']} frames clipped at the vehicle")
-    print(f"env started at the vehicle's state at the bridge's first decision (t = {float(rows[0]['time_s']):.2f} s): "
-          f"{describe_start(start)}")
+    print(
+        f"targets asked for: |roll| p95 {np.percentile(roll_deg, 95):.1f}, max {roll_deg.max():.1f} deg; pitch p95 "
+        f"{np.percentile(pitch_deg, 95):.1f}, max {pitch_deg.max():.1f} deg; {100 * np.mean(beyond):.0f} % of "
+        f"decisions beyond a stock ArduPlane's limits ({stock.describe()}); "
+        f"vehicle limits {roll_lim:g}, {pitch_max:g}, {pitch_min:g}: {flight['decisions_clipped']} decisions the "
+        f"bridge planned within them, {flight['frames_clipped']} frames clipped at the vehicle"
+    )
+    print(
+        f"env started at the vehicle's state at the bridge's first decision (t = {float(rows[0]['time_s']):.2f} s): "
+        f"{describe_start(start)}"
+    )
     print(f"climb over MAVLink: {mav_climb:+.3f} m/s; same controller in the env: {env_climb:+.3f} m/s")
     return 0
+
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -125,18 +125,25 @@ def main() -> None:
     rates = {}
     for policy in ("random", "hold"):
         rates[policy] = bench(args.seconds, policy)
-        print(f"point-mass env, nominal config, {policy} actions: {rates[policy]:,.0f} steps/s "
-              "(1 step = 1 s of flight)")
+        print(
+            f"point-mass env, nominal config, {policy} actions: {rates[policy]:,.0f} steps/s (1 step = 1 s of flight)"
+        )
     batched = bench_batched(args.seconds, args.n_envs)
-    print(f"batched point-mass env (PointMassVecEnv), N = {args.n_envs}, nominal config, random actions: "
-          f"{batched:,.0f} steps/s = {batched / rates['random']:.1f} x the single env")
-    for label, options in (("adaptive at 1e-5 (verification)", {"pointmass_tolerance": 1e-5}),
-                           ("RK4 at 0.1 s", {"pointmass_tolerance": None})):
+    print(
+        f"batched point-mass env (PointMassVecEnv), N = {args.n_envs}, nominal config, random actions: "
+        f"{batched:,.0f} steps/s = {batched / rates['random']:.1f} x the single env"
+    )
+    for label, options in (
+        ("adaptive at 1e-5 (verification)", {"pointmass_tolerance": 1e-5}),
+        ("RK4 at 0.1 s", {"pointmass_tolerance": None}),
+    ):
         for policy in ("random", "hold"):
             rate = bench_batched(min(args.seconds, 5.0), args.n_envs, policy, **options)
             print(f"  batched, {label}, {policy} actions: {rate:,.0f} steps/s")
-    print(f"where a batched step's CPU time goes (N = {args.n_envs}, random actions, ms per step; the resets "
-          "include their own plant outputs, frames and infos):")
+    print(
+        f"where a batched step's CPU time goes (N = {args.n_envs}, random actions, ms per step; the resets "
+        "include their own plant outputs, frames and infos):"
+    )
     for label, ms in profile_batched(min(args.seconds, 5.0), args.n_envs).items():
         print(f"  {label:40s} {ms:6.2f}")
 

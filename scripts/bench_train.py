@@ -51,8 +51,11 @@ def first_reaching(curve: Path, decision_s: float, stable: bool) -> tuple[float,
     if not curve.is_file():
         return None
     for row in csv.DictReader(curve.open()):
-        if float(row["wind_mps"]) == TARGET_WIND_MPS and float(row["eta_mean"]) >= ETA_TARGET \
-                and (not stable or float(row["stable_frac"]) == 1.0):
+        if (
+            float(row["wind_mps"]) == TARGET_WIND_MPS
+            and float(row["eta_mean"]) >= ETA_TARGET
+            and (not stable or float(row["stable_frac"]) == 1.0)
+        ):
             return float(row["wall_s"]), int(row["step"]) * decision_s
     return None
 
@@ -107,15 +110,19 @@ class DescendantsCPU:
         return sum(self.last.values())
 
 
-def bench_config(cfg: TrainConfig, label: str, budget_s: float, threads: int, eval_episodes: int, workers: int,
-                 out: Path) -> dict[str, Any]:
+def bench_config(
+    cfg: TrainConfig, label: str, budget_s: float, threads: int, eval_episodes: int, workers: int, out: Path
+) -> dict[str, Any]:
     """Train ``cfg`` for at most ``budget_s`` of wall clock as ``thermalsoar train`` does, print
     and return its figures (the module docstring's list)."""
     run = new_run_folder(out, cfg.name)
     save_config(cfg, run / "config.yaml")
     a = cfg.algorithm
-    print(f"{label}: {a.name} {list(a.actor)}, plant {cfg.plant}, {cfg.n_envs} envs ({vec_env_kind(cfg)}), "
-          f"torch threads {threads}; run folder {run}", flush=True)
+    print(
+        f"{label}: {a.name} {list(a.actor)}, plant {cfg.plant}, {cfg.n_envs} envs ({vec_env_kind(cfg)}), "
+        f"torch threads {threads}; run folder {run}",
+        flush=True,
+    )
     t0 = time.monotonic()
     cpu0 = time.process_time()
     with DescendantsCPU() as workers_cpu:
@@ -124,13 +131,17 @@ def bench_config(cfg: TrainConfig, label: str, budget_s: float, threads: int, ev
     learner_cpu, env_cpu = time.process_time() - cpu0, workers_cpu.seconds
     decision_s = cfg.env_config().decision_s
     simulated = summary["num_timesteps"] * decision_s
-    print(f"  end to end: {simulated:,.0f} simulated s in {wall:,.0f} s of wall-clock time = "
-          f"{simulated / wall:,.0f} simulated s per wall s")
+    print(
+        f"  end to end: {simulated:,.0f} simulated s in {wall:,.0f} s of wall-clock time = "
+        f"{simulated / wall:,.0f} simulated s per wall s"
+    )
     cpu_ms = 1e3 * (learner_cpu + env_cpu) / simulated
     free_rate = 2e3 / cpu_ms
-    print(f"  CPU time: learner process {learner_cpu:,.0f} s, env worker processes {env_cpu:,.0f} s = "
-          f"{cpu_ms:.2f} CPU ms per simulated s ({1e3 * learner_cpu / simulated:.2f} + "
-          f"{1e3 * env_cpu / simulated:.2f}): {free_rate:,.0f} simulated s per wall s on 2 free cores")
+    print(
+        f"  CPU time: learner process {learner_cpu:,.0f} s, env worker processes {env_cpu:,.0f} s = "
+        f"{cpu_ms:.2f} CPU ms per simulated s ({1e3 * learner_cpu / simulated:.2f} + "
+        f"{1e3 * env_cpu / simulated:.2f}): {free_rate:,.0f} simulated s per wall s on 2 free cores"
+    )
 
     curve = run / "learning_curve.csv"
     reached = {stable: first_reaching(curve, decision_s, stable) for stable in (False, True)}
@@ -148,16 +159,26 @@ def bench_config(cfg: TrainConfig, label: str, budget_s: float, threads: int, ev
     if eval_episodes > 0:
         env_options = {k: v for k, v in cfg.env_options().items() if k != "wind_range_mps"}
         source = {"kind": "model", "path": str(run / "model.zip"), "algorithm": a.name}
-        result = evaluate(source, env_options, EVAL_WINDS, eval_episodes, base_seed=0, workers=workers,
-                          record_episodes=0)
+        result = evaluate(
+            source, env_options, EVAL_WINDS, eval_episodes, base_seed=0, workers=workers, record_episodes=0
+        )
         etas = {row["wind_mps"]: row["eta_mean"] for row in result["table"]}
-        print(f"  final eta ({eval_episodes} seeded episodes per u): "
-              + ", ".join(f"u = {u:g}: {etas[u]:+.2f}" for u in EVAL_WINDS))
+        print(
+            f"  final eta ({eval_episodes} seeded episodes per u): "
+            + ", ".join(f"u = {u:g}: {etas[u]:+.2f}" for u in EVAL_WINDS)
+        )
     figures = {
-        "label": label, "name": cfg.name, "wall_s": wall, "simulated_s": simulated,
-        "sim_s_per_wall_s": simulated / wall, "sim_s_per_wall_s_2_free_cores": free_rate,
-        "eta_0_8_at_u3": reached[False], "eta_0_8_at_u3_stable": reached[True],
-        "final_eta": etas, "threads": threads, "n_envs": cfg.n_envs,
+        "label": label,
+        "name": cfg.name,
+        "wall_s": wall,
+        "simulated_s": simulated,
+        "sim_s_per_wall_s": simulated / wall,
+        "sim_s_per_wall_s_2_free_cores": free_rate,
+        "eta_0_8_at_u3": reached[False],
+        "eta_0_8_at_u3_stable": reached[True],
+        "final_eta": etas,
+        "threads": threads,
+        "n_envs": cfg.n_envs,
     }
     (run / "bench.json").write_text(json.dumps(figures, indent=2))
     return figures
@@ -166,8 +187,11 @@ def bench_config(cfg: TrainConfig, label: str, budget_s: float, threads: int, ev
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("config", nargs="?", help="training config (YAML); or --all")
-    parser.add_argument("--all", action="store_true",
-                        help="every figure of the 'Soar in a minute' targets in one run (bench_all.py's list)")
+    parser.add_argument(
+        "--all",
+        action="store_true",
+        help="every figure of the 'Soar in a minute' targets in one run (bench_all.py's list)",
+    )
     parser.add_argument("--budget-s", type=float, default=300.0, help="wall-clock budget of the training, s")
     parser.add_argument("--threads", type=int, default=1, help="torch threads of the learner (default 1)")
     parser.add_argument("--n-envs", type=int, help="override the config's n_envs")

@@ -25,8 +25,15 @@ from thermalsoar.training.view_sources import agent_sources
 
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 #: as the viewer's tests launch it (tests/training/test_view.py)
-ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
-        "--disable-sync", "--no-first-run"]
+ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+]
 AIR = {"dynamics": "air"}
 
 
@@ -45,8 +52,11 @@ def load_times(browser, path: Path, repeats: int) -> tuple[list[float], list[flo
         walls.append(time.monotonic() - t0)
         marks.append(page.evaluate("({...window.thermalsoarView.marks, ready: window.thermalsoarView.readyMs})"))
         metrics = {m["name"]: m["value"] for m in cdp.send("Performance.getMetrics")["metrics"]}
-        busy.append(metrics.get("ScriptDuration", 0.0) + metrics.get("LayoutDuration", 0.0)
-                    + metrics.get("RecalcStyleDuration", 0.0))
+        busy.append(
+            metrics.get("ScriptDuration", 0.0)
+            + metrics.get("LayoutDuration", 0.0)
+            + metrics.get("RecalcStyleDuration", 0.0)
+        )
         page.close()
     return walls, busy, [{k: v / 1e3 for k, v in m.items()} for m in marks]
 
@@ -67,20 +77,25 @@ def main() -> None:
     pages = {
         "200 s episode (circling, u = 3)": write_page(agent_sources("circling", [3.0], 0, AIR), out / "episode.html"),
         "30-minute field flight (ardusoar, u = 3)": write_page(
-            agent_sources("ardusoar", [3.0], 0, {"episode_s": 1800.0, "thermals": "field", **AIR}), out / "field.html"),
+            agent_sources("ardusoar", [3.0], 0, {"episode_s": 1800.0, "thermals": "field", **AIR}), out / "field.html"
+        ),
     }
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
         load_times(browser, next(iter(pages.values())), 1)  # warm-up: the browser's own start
         for label, path in pages.items():
             walls, busy, marks = load_times(browser, path, args.repeats)
-            print(f"{label}: {path.stat().st_size / 1e6:.2f} MB; ready after {statistics.median(walls):.2f} s "
-                  f"(best {min(walls):.2f}, worst {max(walls):.2f}; {args.repeats} loads); main thread busy "
-                  f"{statistics.median(busy):.2f} s")
+            print(
+                f"{label}: {path.stat().st_size / 1e6:.2f} MB; ready after {statistics.median(walls):.2f} s "
+                f"(best {min(walls):.2f}, worst {max(walls):.2f}; {args.repeats} loads); main thread busy "
+                f"{statistics.median(busy):.2f} s"
+            )
             mid = {k: statistics.median(m[k] for m in marks) for k in marks[0]}
-            print(f"  the page's own clock (median, s from navigation): script starts {mid['start']:.2f}, plotly "
-                  f"ready {mid['plotly']:.2f}, scene drawn {mid['scene']:.2f}, plots drawn {mid['plots']:.2f}, "
-                  f"ready {mid['ready']:.2f}")
+            print(
+                f"  the page's own clock (median, s from navigation): script starts {mid['start']:.2f}, plotly "
+                f"ready {mid['plotly']:.2f}, scene drawn {mid['scene']:.2f}, plots drawn {mid['plots']:.2f}, "
+                f"ready {mid['ready']:.2f}"
+            )
         browser.close()
 
 

@@ -33,7 +33,7 @@ def main() -> None:
         atm = Atmosphere(cfg.thermal(), float(u))
         north = np.array([atm.centre_ne_m(h, 0.0)[0] for h in heights])
         radius = np.array([float(atm.thermal_radius_m(h)) for h in heights])
-        line, = ax.plot(north, heights, label=f"u = {u} m/s")
+        (line,) = ax.plot(north, heights, label=f"u = {u} m/s")
         ax.fill_betweenx(heights, north - radius, north + radius, color=line.get_color(), alpha=0.08)
         if u in (3, 6):
             wind = atm.wind_ned_mps(np.zeros_like(heights), np.zeros_like(heights), heights, 0.0)[:, 0]

@@ -33,8 +33,10 @@ STAMP = "_Tables measured with thermalsoar "
 
 def _stamp(text: str, when: str) -> str:
     """``text`` with its measuring version line (after the title) written or replaced."""
-    line = (f"{STAMP}{version('thermalsoar')} ({when}) by `scripts/refresh_agent_tables.py`: an episode that "
-            "ends early scores as the aircraft lost (its start height lost over the episode)._")
+    line = (
+        f"{STAMP}{version('thermalsoar')} ({when}) by `scripts/refresh_agent_tables.py`: an episode that "
+        "ends early scores as the aircraft lost (its start height lost over the episode)._"
+    )
     body = [x for x in text.split("\n") if not x.startswith(STAMP)]
     head, rest = (body[:1], body[1:]) if body and body[0].startswith("# ") else ([], body)
     while rest and not rest[0].strip():
@@ -91,8 +93,13 @@ def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("agents", nargs="*", type=Path, help="agent folders (training/agents/NAME)")
     p.add_argument("--all", action="store_true", help="every folder under training/agents")
-    p.add_argument("--skip-plant", action="append", default=[], choices=("jsbsim", "pointmass"),
-                   help="keep the tables flown on this plant as they are (repeatable)")
+    p.add_argument(
+        "--skip-plant",
+        action="append",
+        default=[],
+        choices=("jsbsim", "pointmass"),
+        help="keep the tables flown on this plant as they are (repeatable)",
+    )
     p.add_argument("--workers", type=int, default=1, help="evaluation processes per command (default 1)")
     p.add_argument("--dry-run", action="store_true", help="print the commands and change nothing")
     args = p.parse_args()

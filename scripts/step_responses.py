@@ -44,8 +44,7 @@ def record(plant: JSBSimPlant, duration_s: float, attr: str) -> list[tuple[float
     return out
 
 
-def analyse(name: str, trace: list[tuple[float, float]], start: float, target: float,
-            band: float) -> StepResponse:
+def analyse(name: str, trace: list[tuple[float, float]], start: float, target: float, band: float) -> StepResponse:
     step = target - start
     peak = max(v * math.copysign(1.0, step) for _, v in trace) * math.copysign(1.0, step)
     overshoot = max(0.0, (peak - target) / step * 100.0)
@@ -58,8 +57,13 @@ def analyse(name: str, trace: list[tuple[float, float]], start: float, target: f
 
 def fresh_plant(alpha_deg: float = 8.0, bank_deg: float = 0.0) -> JSBSimPlant:
     plant = JSBSimPlant()
-    ic = InitialCondition(height_m=800.0, airspeed_mps=13.5, flight_path_rad=math.radians(-3.5),
-                          alpha_rad=math.radians(alpha_deg), bank_rad=math.radians(bank_deg))
+    ic = InitialCondition(
+        height_m=800.0,
+        airspeed_mps=13.5,
+        flight_path_rad=math.radians(-3.5),
+        alpha_rad=math.radians(alpha_deg),
+        bank_rad=math.radians(bank_deg),
+    )
     plant.reset(ic, Atmosphere(STILL_AIR))
     plant.advance(5.0)  # let the phugoid of the start settle a little
     return plant
@@ -90,8 +94,10 @@ def turn_sideslip(bank_deg: float = 40.0, duration_s: float = 20.0) -> float:
 
 def main() -> int:
     for r in [bank_step(), *alpha_steps()]:
-        print(f"{r.name:18s} final {r.final:6.2f} deg  overshoot {r.overshoot_pct:5.1f} %  "
-              f"settles within {r.band:g} deg after {r.settling_s:4.2f} s")
+        print(
+            f"{r.name:18s} final {r.final:6.2f} deg  overshoot {r.overshoot_pct:5.1f} %  "
+            f"settles within {r.band:g} deg after {r.settling_s:4.2f} s"
+        )
     print(f"max |sideslip| rolling into and holding 40 deg of bank: {turn_sideslip():.2f} deg")
     return 0
 

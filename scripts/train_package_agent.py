@@ -98,8 +98,12 @@ def main() -> int:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--notes", type=Path, help="markdown appended to the README (the verdict)")
-    p.add_argument("--policy", choices=("final", "best"), default="final",
-                   help="ship the run's final model.zip or its best monitored best_model.zip")
+    p.add_argument(
+        "--policy",
+        choices=("final", "best"),
+        default="final",
+        help="ship the run's final model.zip or its best monitored best_model.zip",
+    )
     args = p.parse_args()
     args.dest.mkdir(parents=True, exist_ok=True)
     for name in FILES:
@@ -108,8 +112,10 @@ def main() -> int:
         shutil.copyfile(args.run / "best_model.zip", args.dest / "model.zip")
         shutil.copyfile(args.run / "best_model.json", args.dest / "best_model.json")
         best = json.loads((args.run / "best_model.json").read_text())
-        which = (f"the run's best monitored policy, at {best['step']:.3g} s and {best['wall_s'] / 60:.0f} min "
-                 f"(learning-curve climb {best['climb_mean_mps']:+.3f} m/s; `best_model.json`)")
+        which = (
+            f"the run's best monitored policy, at {best['step']:.3g} s and {best['wall_s'] / 60:.0f} min "
+            f"(learning-curve climb {best['climb_mean_mps']:+.3f} m/s; `best_model.json`)"
+        )
     else:
         shutil.copyfile(args.run / "model.zip", args.dest / "model.zip")
         which = "the run's final policy"
@@ -125,8 +131,9 @@ def main() -> int:
     monitor_u = monitor.wind_mps if monitor is not None else 3.0
     default_start = EnvConfig().start_distance_m
 
-    def run(source: dict[str, Any], options: dict[str, Any], episodes: int, folder: str,
-            check: float | None = None) -> dict[str, Any]:
+    def run(
+        source: dict[str, Any], options: dict[str, Any], episodes: int, folder: str, check: float | None = None
+    ) -> dict[str, Any]:
         result = evaluate(source, options, WINDS, episodes, args.seed, args.workers, wind_check=check)
         write_results(result, args.dest / folder, view=False)  # a 2 MB page per table: regenerable, not shipped
         print(f"{folder}:\n{format_table(result)}", flush=True)
@@ -146,8 +153,9 @@ def main() -> int:
 
     agent = run(model, own, args.episodes, "evaluation")
     baseline = run({"kind": "controller", "name": "circling"}, own, args.episodes, "baseline_circling")
-    crossed = {name: run(model, options, args.extra_episodes, f"evaluation_on_{name}")
-               for name, options in others.items()}
+    crossed = {
+        name: run(model, options, args.extra_episodes, f"evaluation_on_{name}") for name, options in others.items()
+    }
     searching = run(model, search, args.extra_episodes, "evaluation_search")
     check_u = training_midpoint_mps(str(args.dest / "model.zip"), own)
     checked = run(model, own, args.extra_episodes, "wind_check", check=check_u)
@@ -155,42 +163,66 @@ def main() -> int:
     learning_curve_figure(args.dest / "learning_curve.csv", args.dest / "learning_curve.png", agent["bounds"])
     if own_cfg.start_shape == "square":
         half = own_cfg.start_distance_m[1]
-        start_text = (f"Episodes start uniformly within +-{half:g} m of the thermal's centre in north and east, "
-                      f"heading {own_cfg.start_heading_deg[0]:g} to {own_cfg.start_heading_deg[1]:g} deg from "
-                      f"downwind, flight path {own_cfg.start_flight_path_deg:+g} deg")
+        start_text = (
+            f"Episodes start uniformly within +-{half:g} m of the thermal's centre in north and east, "
+            f"heading {own_cfg.start_heading_deg[0]:g} to {own_cfg.start_heading_deg[1]:g} deg from "
+            f"downwind, flight path {own_cfg.start_flight_path_deg:+g} deg"
+        )
     else:
         start = own_cfg.start_distance_m
-        start_text = (f"Episodes start {start[0]:g}-{start[1]:g} m from the thermal's centre at a random bearing "
-                      "and heading")
+        start_text = (
+            f"Episodes start {start[0]:g}-{start[1]:g} m from the thermal's centre at a random bearing and heading"
+        )
     speed = "ground speed" if own_cfg.observed_velocity == "ground" and plant == "pointmass" else "airspeed"
     formulation = f", {own_cfg.dynamics} formulation" if plant == "pointmass" else ""
     readme = [
-        f"# Shipped agent: {summary['name']} ({summary['algorithm'].upper()}, {plant} plant{formulation})", "",
+        f"# Shipped agent: {summary['name']} ({summary['algorithm'].upper()}, {plant} plant{formulation})",
+        "",
         f"Trained for {summary['simulated_s']:.3g} simulated seconds in {summary['wall_min']:.0f} minutes of "
         "wall-clock time on a 2-core CPU machine (config: `config.yaml`; learning curve: "
         f"`learning_curve.csv`/`.png`, seeded deterministic evaluation at u = {monitor_u:g} m/s during training, "
-        f"against simulated seconds and wall-clock time). Shipped policy: {which}.", "",
+        f"against simulated seconds and wall-clock time). Shipped policy: {which}.",
+        "",
         f"{start_text}, 500 m up, 15 m/s {speed}; 200 s each; deterministic policy; seeds from (base seed, u, "
-        "episode), so every table row below flies the same starts as the agent's own row.", "",
-        *_section(f"Agent, {args.episodes} seeded episodes per wind speed", agent,
-                  f"thermalsoar evaluate {dest}/model.zip --episodes {args.episodes} --out {again}/evaluation"),
-        *_section("Baseline: scripted circling (30 deg bank, 12 deg AoA), same episodes", baseline,
-                  f"thermalsoar evaluate --controller circling --plant {plant} {env_flags(own)} "
-                  f"--episodes {args.episodes} --out {again}/baseline_circling"),
+        "episode), so every table row below flies the same starts as the agent's own row.",
+        "",
+        *_section(
+            f"Agent, {args.episodes} seeded episodes per wind speed",
+            agent,
+            f"thermalsoar evaluate {dest}/model.zip --episodes {args.episodes} --out {again}/evaluation",
+        ),
+        *_section(
+            "Baseline: scripted circling (30 deg bank, 12 deg AoA), same episodes",
+            baseline,
+            f"thermalsoar evaluate --controller circling --plant {plant} {env_flags(own)} "
+            f"--episodes {args.episodes} --out {again}/baseline_circling",
+        ),
     ]
     zip_path = f"{dest}/model.zip"
     for name, result in crossed.items():
-        readme += _section(f"The same policy on {name}, {args.extra_episodes} episodes per u", result,
-                           f"thermalsoar evaluate {zip_path} {override_flags(zip_path, others[name])} "
-                           f"--episodes {args.extra_episodes} --out {again}/evaluation_on_{name}")
+        readme += _section(
+            f"The same policy on {name}, {args.extra_episodes} episodes per u",
+            result,
+            f"thermalsoar evaluate {zip_path} {override_flags(zip_path, others[name])} "
+            f"--episodes {args.extra_episodes} --out {again}/evaluation_on_{name}",
+        )
     readme += [
-        *_section(f"Search: from the env's default start ({default_start[0]:g}-{default_start[1]:g} m, outside "
-                  f"the updraft), {args.extra_episodes} episodes per u", searching,
-                  f"thermalsoar evaluate {zip_path} {override_flags(zip_path, search)} "
-                  f"--episodes {args.extra_episodes} --out {again}/evaluation_search"),
-        f"## Wind check: told the wrong u ({check_u:g} m/s) or theta = 0, {args.extra_episodes} episodes per u", "",
+        *_section(
+            f"Search: from the env's default start ({default_start[0]:g}-{default_start[1]:g} m, outside "
+            f"the updraft), {args.extra_episodes} episodes per u",
+            searching,
+            f"thermalsoar evaluate {zip_path} {override_flags(zip_path, search)} "
+            f"--episodes {args.extra_episodes} --out {again}/evaluation_search",
+        ),
+        f"## Wind check: told the wrong u ({check_u:g} m/s) or theta = 0, {args.extra_episodes} episodes per u",
+        "",
         f"Reproduce: `thermalsoar evaluate {zip_path} --wind-check --episodes {args.extra_episodes} "
-        f"--out {again}/wind_check`", "", "```", format_check(checked["wind_check"]), "```", "",
+        f"--out {again}/wind_check`",
+        "",
+        "```",
+        format_check(checked["wind_check"]),
+        "```",
+        "",
     ]
     if args.notes is not None:
         readme += [args.notes.read_text().rstrip(), ""]

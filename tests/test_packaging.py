@@ -16,8 +16,11 @@ except ModuleNotFoundError:  # Python 3.10: pytest's own dependency
     import tomli as tomllib
 
 ROOT = Path(__file__).resolve().parents[1]
-DATA_FOLDERS = {"thermalsoar.aircraft.systems": "aircraft/systems", "thermalsoar.aircraft.vulture": "aircraft/vulture",
-                "thermalsoar.training.configs": "training/configs"}
+DATA_FOLDERS = {
+    "thermalsoar.aircraft.systems": "aircraft/systems",
+    "thermalsoar.aircraft.vulture": "aircraft/vulture",
+    "thermalsoar.training.configs": "training/configs",
+}
 
 
 def _setuptools() -> dict:
@@ -27,7 +30,7 @@ def _setuptools() -> dict:
 def _folder(package: str, package_dir: dict[str, str]) -> Path:
     for prefix in sorted(package_dir, key=len, reverse=True):
         if package == prefix or package.startswith(prefix + "."):
-            return ROOT / package_dir[prefix] / Path(*package[len(prefix):].strip(".").split(".") or [""])
+            return ROOT / package_dir[prefix] / Path(*package[len(prefix) :].strip(".").split(".") or [""])
     raise AssertionError(f"{package} has no package-dir")
 
 

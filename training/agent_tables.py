@@ -34,8 +34,15 @@ COLUMNS: dict[str, Callable[[dict[str, Any]], str]] = {
 }
 
 #: the columns of a new agent's tables
-DEFAULT_COLUMNS = ("u (m/s)", "climb mean (m/s)", "climb std", "eta mean", "time in thermal",
-                   "bank std (deg)", "terminations")
+DEFAULT_COLUMNS = (
+    "u (m/s)",
+    "climb mean (m/s)",
+    "climb std",
+    "eta mean",
+    "time in thermal",
+    "bank std (deg)",
+    "terminations",
+)
 
 _REPRODUCE = re.compile(r"Reproduce: `(thermalsoar evaluate [^`]+)`")
 _BOUNDS = re.compile(r"^v_base = [+-]?[0-9.]+ m/s, v_opt = [+-]?[0-9.]+ m/s\. ")
@@ -112,8 +119,9 @@ def retarget(command: str, folder: str) -> list[str]:
     return args
 
 
-def refresh_readme(text: str, run: Callable[[Section], dict[str, Any]],
-                   block: Callable[[dict[str, Any]], str] | None = None) -> tuple[str, list[str]]:
+def refresh_readme(
+    text: str, run: Callable[[Section], dict[str, Any]], block: Callable[[dict[str, Any]], str] | None = None
+) -> tuple[str, list[str]]:
     """``text`` with every section's bounds line and table (or block) rewritten from
     ``run(section)`` (the evaluation result its command gives), and a line per section
     saying what changed. ``block`` formats a ``` block's result (the wind check's table);

@@ -90,8 +90,9 @@ def training_wind_range(spec: str) -> tuple[float, float] | None:
     return (min(s.u_min for s in cfg.curriculum), max(s.u_max for s in cfg.curriculum))
 
 
-def check_winds(winds_mps: Sequence[float], spec: str | None = None, option: str = "--wind-mps",
-                say: Say | None = None) -> list[float]:
+def check_winds(
+    winds_mps: Sequence[float], spec: str | None = None, option: str = "--wind-mps", say: Say | None = None
+) -> list[float]:
     """Winds to fly, as floats: each finite and within what the gliders can fly
     (:data:`~thermalsoar.envs.starts.MAX_WIND_MPS`), distinct (a repeated wind
     would fly the same seeded episodes twice and overwrite or inflate its results), with
@@ -103,22 +104,28 @@ def check_winds(winds_mps: Sequence[float], spec: str | None = None, option: str
     winds = []
     for u in winds_mps:
         if isinstance(u, bool) or not isinstance(u, (int, float)) or not math.isfinite(u) or abs(u) > MAX_WIND_MPS:
-            raise ConfigError(f"{option} must be wind speeds in [-{MAX_WIND_MPS:g}, {MAX_WIND_MPS:g}] m/s "
-                              f"(stronger winds blow these gliders out of any thermal), got {u!r}")
+            raise ConfigError(
+                f"{option} must be wind speeds in [-{MAX_WIND_MPS:g}, {MAX_WIND_MPS:g}] m/s "
+                f"(stronger winds blow these gliders out of any thermal), got {u!r}"
+            )
         winds.append(float(u))
     if not winds:
         raise ConfigError(f"{option}: give at least one wind speed")
     keys = [round(u * 1000) for u in winds]  # the resolution of the episode seeds and file names
     repeated = sorted({u for u, k in zip(winds, keys) if keys.count(k) > 1})
     if repeated:
-        raise ConfigError(f"{option} names a wind speed twice ({', '.join(f'{u:g}' for u in repeated)} m/s; "
-                          "winds are told apart to 0.001 m/s)")
+        raise ConfigError(
+            f"{option} names a wind speed twice ({', '.join(f'{u:g}' for u in repeated)} m/s; "
+            "winds are told apart to 0.001 m/s)"
+        )
     trained = training_wind_range(spec) if spec is not None else None
     if trained is not None:
         outside = [u for u in winds if not trained[0] - 1e-9 <= u <= trained[1] + 1e-9]
         if outside:
-            (say or _say)(f"warning: {agent_name(str(spec))} was trained in winds of {trained[0]:g}-{trained[1]:g} "
-                             f"m/s; u = {', '.join(f'{u:g}' for u in outside)} m/s lies outside that range")
+            (say or _say)(
+                f"warning: {agent_name(str(spec))} was trained in winds of {trained[0]:g}-{trained[1]:g} "
+                f"m/s; u = {', '.join(f'{u:g}' for u in outside)} m/s lies outside that range"
+            )
     return winds
 
 
@@ -126,8 +133,14 @@ def _value(value: Any) -> str:
     return repr(list(value) if isinstance(value, tuple) else value)
 
 
-def world_options(spec: str, *, plant: str | None = None, overrides: Mapping[str, Any] | None = None,
-                  protocol: Mapping[str, Any] | None = None, say: Say | None = None) -> dict[str, Any]:
+def world_options(
+    spec: str,
+    *,
+    plant: str | None = None,
+    overrides: Mapping[str, Any] | None = None,
+    protocol: Mapping[str, Any] | None = None,
+    say: Say | None = None,
+) -> dict[str, Any]:
     """The env options to fly ``spec`` with: the agent's own, the command's ``protocol``
     (silently), then a plant switch and the command line's ``overrides``, reported in one
     line through ``say`` (default: stdout) when they change anything.
@@ -149,8 +162,11 @@ def world_options(spec: str, *, plant: str | None = None, overrides: Mapping[str
     flown, lost = base, {}
     if plant is not None and plant != base.plant:
         flown = base.replace(plant=plant, observed_velocity=base.observed_velocity, plant_options={})
-        lost = {k: getattr(base, k) for k in PLANT_BOUND
-                if getattr(base, k) not in (None, {}) and getattr(flown, k) != getattr(base, k) and k not in overrides}
+        lost = {
+            k: getattr(base, k)
+            for k in PLANT_BOUND
+            if getattr(base, k) not in (None, {}) and getattr(flown, k) != getattr(base, k) and k not in overrides
+        }
     if overrides:
         flown = flown.replace(**overrides)
     changed = flown.differences(base)

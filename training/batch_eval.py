@@ -52,8 +52,14 @@ def can_batch(env_options: dict[str, Any]) -> bool:
     return batch_refusal(EnvConfig().replace(**env_options)) is None
 
 
-def model_rows(model: Any, env: Any, env_options: dict[str, Any], wind_mps: float, seeds: Sequence[int],
-               wrap: Callable[[Any], Any] | None = None) -> list[dict[str, Any]]:
+def model_rows(
+    model: Any,
+    env: Any,
+    env_options: dict[str, Any],
+    wind_mps: float,
+    seeds: Sequence[int],
+    wrap: Callable[[Any], Any] | None = None,
+) -> list[dict[str, Any]]:
     """Seeded deterministic episodes of an SB3 ``model`` at one wind, the monitors' way:
     all at once on the batched env where the options allow, else one at a time on ``env``
     (the scalar env of those options). ``wrap(actor)``: a per-env wrapper of the policy
@@ -69,13 +75,14 @@ def model_rows(model: Any, env: Any, env_options: dict[str, Any], wind_mps: floa
     return [episode_row(env, act, wind_mps, seed) for seed in seeds]
 
 
-def batched_episodes(policy: BatchPolicy, env_options: dict[str, Any], jobs: Sequence[tuple[float, int]],
-                     max_batch: int = MAX_BATCH) -> list[dict[str, Any]]:
+def batched_episodes(
+    policy: BatchPolicy, env_options: dict[str, Any], jobs: Sequence[tuple[float, int]], max_batch: int = MAX_BATCH
+) -> list[dict[str, Any]]:
     """The summary rows of seeded episodes ``jobs`` = [(wind_mps, seed), ...], in order."""
     rows: list[dict[str, Any]] = []
     with one_torch_thread():
         for start in range(0, len(jobs), max_batch):
-            rows.extend(_one_batch(policy, env_options, jobs[start:start + max_batch]))
+            rows.extend(_one_batch(policy, env_options, jobs[start : start + max_batch]))
     return rows
 
 
@@ -123,8 +130,11 @@ def _one_batch(policy: BatchPolicy, env_options: dict[str, Any], jobs: Sequence[
         bank, alpha = np.array(banks), np.array(alphas)
         for i, (_, seed) in enumerate(jobs):
             b, a = bank[:, i], alpha[:, i]
-            out[i].update(seed=int(seed), bank_std_deg=float(np.degrees(np.std(b[~np.isnan(b)]))),
-                          alpha_std_deg=float(np.degrees(np.std(a[~np.isnan(a)]))))
+            out[i].update(
+                seed=int(seed),
+                bank_std_deg=float(np.degrees(np.std(b[~np.isnan(b)]))),
+                alpha_std_deg=float(np.degrees(np.std(a[~np.isnan(a)]))),
+            )
         return out
     finally:
         vec.close()

@@ -33,8 +33,18 @@ if TYPE_CHECKING:
     from thermalsoar.training.config import ResidualConfig
 
 UNSTABLE = UNSTABLE_ENDINGS
-LEARNING_CURVE_FIELDS = ("step", "wall_s", "stage", "wind_mps", "episodes", "climb_mean_mps",
-                         "climb_std_mps", "eta_mean", "time_in_thermal_frac", "stable_frac")
+LEARNING_CURVE_FIELDS = (
+    "step",
+    "wall_s",
+    "stage",
+    "wind_mps",
+    "episodes",
+    "climb_mean_mps",
+    "climb_std_mps",
+    "eta_mean",
+    "time_in_thermal_frac",
+    "stable_frac",
+)
 
 
 def write_atomic(path: Path, writer: Callable[[Path], None]) -> None:
@@ -92,9 +102,18 @@ class MonitorCallback(BaseCallback):
     evaluating is a fair validation/test split.
     """
 
-    def __init__(self, env_options: dict[str, Any], path: Path, every: int, episodes: int,
-                 wind_mps: float, seed: int, stage_of: Callable[[], int], wall_offset_s: float = 0.0,
-                 residual: ResidualConfig | None = None) -> None:
+    def __init__(
+        self,
+        env_options: dict[str, Any],
+        path: Path,
+        every: int,
+        episodes: int,
+        wind_mps: float,
+        seed: int,
+        stage_of: Callable[[], int],
+        wall_offset_s: float = 0.0,
+        residual: ResidualConfig | None = None,
+    ) -> None:
         super().__init__()
         self.residual = residual  # the model is a residual agent's network
         self.env_options = env_options
@@ -208,9 +227,15 @@ class CheckpointCallback(BaseCallback):
     (:mod:`thermalsoar.training.resume`).
     """
 
-    def __init__(self, folder: Path, every: int, extra_state: Callable[[], dict[str, Any]],
-                 best_path: Path | None = None, first_steps: int | None = None,
-                 first_wall_s: float | None = FIRST_CHECKPOINT_WALL_S) -> None:
+    def __init__(
+        self,
+        folder: Path,
+        every: int,
+        extra_state: Callable[[], dict[str, Any]],
+        best_path: Path | None = None,
+        first_steps: int | None = None,
+        first_wall_s: float | None = FIRST_CHECKPOINT_WALL_S,
+    ) -> None:
         super().__init__()
         self.folder = Path(folder)
         self.every = every
@@ -258,12 +283,16 @@ class CheckpointCallback(BaseCallback):
         if normalizer is not None:  # reward statistics, so a resumed run scales rewards as before
             norm_name = f"vec_normalize_{step}.pkl"
             write_atomic(self.folder / norm_name, lambda p: normalizer.save(str(p)))
-        state = {"num_timesteps": step, "model": model_name, "replay_buffer": buffer_name,
-                 "vec_normalize": norm_name, **self.extra_state()}
+        state = {
+            "num_timesteps": step,
+            "model": model_name,
+            "replay_buffer": buffer_name,
+            "vec_normalize": norm_name,
+            **self.extra_state(),
+        }
         if self.best_path is not None:
             state["best_model"], state["best"] = self._keep_best()
-        write_atomic(self.folder / "state.json",
-                     lambda p: p.write_text(json_io.dumps(state, indent=2)))
+        write_atomic(self.folder / "state.json", lambda p: p.write_text(json_io.dumps(state, indent=2)))
         keep = {model_name, buffer_name, norm_name, state.get("best_model"), "state.json"}
         for old in self.folder.iterdir():
             if old.name not in keep and not old.name.startswith("."):
@@ -296,8 +325,7 @@ class ProgressCallback(BaseCallback):
     def _on_training_start(self) -> None:
         from tqdm.auto import tqdm
 
-        self.bar = tqdm(total=self.total, initial=self.num_timesteps, unit="sim-s", dynamic_ncols=True,
-                        mininterval=2.0)
+        self.bar = tqdm(total=self.total, initial=self.num_timesteps, unit="sim-s", dynamic_ncols=True, mininterval=2.0)
 
     def _on_step(self) -> bool:
         self.bar.update(self.num_timesteps - self.bar.n)

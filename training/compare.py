@@ -57,8 +57,20 @@ from thermalsoar.training.compare_flights import (
     summarise,
 )
 
-__all__ = ["LABELS", "PLANT_KINDS", "FlightSummary", "PlantFlight", "add_parser", "compare_plants", "compare_policy",
-           "equivalent_initial", "fly", "make_plants", "run_compare", "write_report"]
+__all__ = [
+    "LABELS",
+    "PLANT_KINDS",
+    "FlightSummary",
+    "PlantFlight",
+    "add_parser",
+    "compare_plants",
+    "compare_policy",
+    "equivalent_initial",
+    "fly",
+    "make_plants",
+    "run_compare",
+    "write_report",
+]
 
 
 #: the fixed commands flown without --agent, deg
@@ -112,8 +124,15 @@ def compare_plants(
     return write_report(Path(out_dir), flights, atmosphere, initial, duration_s, settle_s, view)
 
 
-def write_report(out: Path, flights: dict[str, PlantFlight], atmosphere: Atmosphere, initial: InitialCondition,
-                 duration_s: float, settle_s: float = 10.0, view: bool = True) -> dict[str, Any]:
+def write_report(
+    out: Path,
+    flights: dict[str, PlantFlight],
+    atmosphere: Atmosphere,
+    initial: InitialCondition,
+    duration_s: float,
+    settle_s: float = 10.0,
+    view: bool = True,
+) -> dict[str, Any]:
     """Summarise flights already flown; write report.json, report.md, trajectories.png
     and (with ``view``) view.html.
 
@@ -126,13 +145,17 @@ def write_report(out: Path, flights: dict[str, PlantFlight], atmosphere: Atmosph
     out.mkdir(parents=True, exist_ok=True)
     clear_outputs(out, OUTPUT_PATTERNS)  # an earlier comparison's page never stays beside this report
     atm = {n: f.atmosphere if f.atmosphere is not None else atmosphere for n, f in flights.items()}
-    summaries = {n: summarise(n, f.states, atm[n], f.ended, settle_s, [c[1] for c in f.commanded])
-                 for n, f in flights.items()}
+    summaries = {
+        n: summarise(n, f.states, atm[n], f.ended, settle_s, [c[1] for c in f.commanded]) for n, f in flights.items()
+    }
     names = list(summaries)
     ref = "jsbsim" if "jsbsim" in summaries else names[0]
     differences = {f"{n} - {ref}": _diff(summaries[ref], summaries[n]) for n in names if n != ref}
-    difference = {"of": f"{names[-1]} - {names[0]}", **_diff(summaries[names[0]], summaries[names[-1]])} \
-        if len(names) == 2 else {}
+    difference = (
+        {"of": f"{names[-1]} - {names[0]}", **_diff(summaries[names[0]], summaries[names[-1]])}
+        if len(names) == 2
+        else {}
+    )
     report = {
         "initial": asdict(initial),
         "starts": {n: asdict(f.states[0]) for n, f in flights.items()},
@@ -156,8 +179,11 @@ def write_report(out: Path, flights: dict[str, PlantFlight], atmosphere: Atmosph
         from thermalsoar.training.view_page import write_page
         from thermalsoar.training.view_sources import plant_flight_source
 
-        write_page([plant_flight_source(n, f, atm[n]) for n, f in flights.items()], out / "view.html",
-                   f"compare: u = {atmosphere.mean_wind_mps:g} m/s")
+        write_page(
+            [plant_flight_source(n, f, atm[n]) for n, f in flights.items()],
+            out / "view.html",
+            f"compare: u = {atmosphere.mean_wind_mps:g} m/s",
+        )
     return report
 
 
@@ -169,8 +195,12 @@ def _diff(a: FlightSummary, b: FlightSummary) -> dict[str, float]:
 def _markdown(report: dict[str, Any]) -> str:
     summaries = report["summaries"]
     fields = [k for k in next(iter(summaries.values())) if k != "plant"]
-    lines = [f"# Plant comparison at u = {report['wind_mps']:g} m/s", "",
-             "| figure | " + " | ".join(summaries) + " |", "|---|" + "---|" * len(summaries)]
+    lines = [
+        f"# Plant comparison at u = {report['wind_mps']:g} m/s",
+        "",
+        "| figure | " + " | ".join(summaries) + " |",
+        "|---|" + "---|" * len(summaries),
+    ]
     for f in fields:
         cells = [f"{s[f]:.3f}" if isinstance(s[f], float) else str(s[f]) for s in summaries.values()]
         lines.append(f"| {f} | " + " | ".join(cells) + " |")
@@ -184,12 +214,16 @@ def _markdown(report: dict[str, Any]) -> str:
 def print_summaries(report: dict[str, Any], out: Path | None = None) -> None:
     """The per-plant table: climb, AoA the wing meets vs commanded, time in thermal, end."""
     print(f"u = {report['wind_mps']:g} m/s, figures after the first {report.get('settle_s', 0):g} s")
-    print(f"{'plant':16s} {'climb':>8s} {'aero AoA':>9s} {'cmd AoA':>8s} {'in thermal':>10s} "
-          f"{'radius':>7s} {'airspeed':>8s}  ended")
+    print(
+        f"{'plant':16s} {'climb':>8s} {'aero AoA':>9s} {'cmd AoA':>8s} {'in thermal':>10s} "
+        f"{'radius':>7s} {'airspeed':>8s}  ended"
+    )
     for name, s in report["summaries"].items():
-        print(f"{name:16s} {s['mean_climb_mps']:+8.2f} {s['mean_aero_alpha_deg']:9.2f} "
-              f"{s['mean_commanded_alpha_deg']:8.2f} {100 * s['time_in_thermal_frac']:9.0f}% "
-              f"{s['mean_circling_radius_m']:7.1f} {s['mean_airspeed_mps']:8.1f}  {s['ended_by']}")
+        print(
+            f"{name:16s} {s['mean_climb_mps']:+8.2f} {s['mean_aero_alpha_deg']:9.2f} "
+            f"{s['mean_commanded_alpha_deg']:8.2f} {100 * s['time_in_thermal_frac']:9.0f}% "
+            f"{s['mean_circling_radius_m']:7.1f} {s['mean_airspeed_mps']:8.1f}  {s['ended_by']}"
+        )
     if out is not None:
         print(f"report written to {out}")
 
@@ -198,8 +232,12 @@ def _env_options(kind: str, base: dict[str, Any], observed_velocity: str) -> dic
     """Env options of one plant for a policy trained with ``base``: the plant and
     formulation change, the sensor (observed velocity) stays the one it was trained on."""
     plant = "jsbsim" if kind == "jsbsim" else "pointmass"
-    opts = {**base, "plant": plant, "dynamics": None if kind == "jsbsim" else kind,
-            "observed_velocity": observed_velocity}
+    opts = {
+        **base,
+        "plant": plant,
+        "dynamics": None if kind == "jsbsim" else kind,
+        "observed_velocity": observed_velocity,
+    }
     if base.get("plant", "pointmass") != plant:
         opts.pop("plant_options", None)  # options of the other plant's constructor
     return opts
@@ -238,20 +276,24 @@ def compare_policy(
     kinds = plant_kinds(plants)
     seed = episode_seed(seed, wind_mps, 0)  # the start of episode 0 of fly and evaluate at this u
     # the agent's own world, on the one aircraft all three plants fly (a change of glider is reported)
-    base = world_options(agent, overrides={**(env_options or {}), "glider": "vulture"},
-                         protocol={"episode_s": duration_s})
+    base = world_options(
+        agent, overrides={**(env_options or {}), "glider": "vulture"}, protocol={"episode_s": duration_s}
+    )
     observed = EnvConfig().replace(**base).observed_velocity
     probe = EnvConfig().replace(**_env_options("air", base, observed))
-    atmosphere, initial = sample_start(probe, seeding.np_random(seed)[0], probe.wind_range_mps,
-                                       probe.start_distance_m, {"wind_mps": wind_mps})
+    atmosphere, initial = sample_start(
+        probe, seeding.np_random(seed)[0], probe.wind_range_mps, probe.start_distance_m, {"wind_mps": wind_mps}
+    )
     flights: dict[str, PlantFlight] = {}
     for kind in kinds:
         env = ThermalSoaringEnv(**_env_options(kind, base, observed))
         try:
             policy = load_policy(agent, env.config)
             ic = equivalent_initial(initial, atmosphere, env.config.dynamics)
-            start = {k: getattr(ic, k) for k in ("north_m", "east_m", "height_m", "heading_rad", "airspeed_mps",
-                                                 "flight_path_rad")}
+            start = {
+                k: getattr(ic, k)
+                for k in ("north_m", "east_m", "height_m", "heading_rad", "airspeed_mps", "flight_path_rad")
+            }
             flight = PlantFlight([], [], "time_limit", None)
 
             def keep(obs: np.ndarray, info: dict[str, Any], env: Any = env, flight: PlantFlight = flight) -> None:
@@ -273,24 +315,42 @@ def compare_policy(
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     """Register ``compare`` on an argparse subparsers object."""
     p = subparsers.add_parser(
-        "compare", help="fly the same commands or policy through JSBSim and the point-mass 'air' and 'paper' models",
+        "compare",
+        help="fly the same commands or policy through JSBSim and the point-mass 'air' and 'paper' models",
         description=__doc__.splitlines()[0],
     )
     p.add_argument("--wind-mps", type=float, default=0.0, help="mean wind u (m/s)")
-    p.add_argument("--bank-deg", type=float, default=None,
-                   help=f"constant commanded bank (default {DEFAULT_BANK_DEG:g}; not with --agent)")
-    p.add_argument("--alpha-deg", type=float, default=None,
-                   help=f"constant commanded AoA (default {DEFAULT_ALPHA_DEG:g}; not with --agent)")
+    p.add_argument(
+        "--bank-deg",
+        type=float,
+        default=None,
+        help=f"constant commanded bank (default {DEFAULT_BANK_DEG:g}; not with --agent)",
+    )
+    p.add_argument(
+        "--alpha-deg",
+        type=float,
+        default=None,
+        help=f"constant commanded AoA (default {DEFAULT_ALPHA_DEG:g}; not with --agent)",
+    )
     p.add_argument("--duration-s", type=float, default=60.0)
-    p.add_argument("--out", type=Path, default=None,
-                   help="report folder (default runs/compare/AGENT, or runs/compare/commands)")
+    p.add_argument(
+        "--out", type=Path, default=None, help="report folder (default runs/compare/AGENT, or runs/compare/commands)"
+    )
     p.add_argument("--seed", type=int, default=0, help="seed of the start heading")
-    p.add_argument("--plants", nargs="+", choices=PLANT_KINDS, default=list(PLANT_KINDS),
-                   help="which to fly: JSBSim and the point-mass formulations 'air' and 'paper' (default: all)")
+    p.add_argument(
+        "--plants",
+        nargs="+",
+        choices=PLANT_KINDS,
+        default=list(PLANT_KINDS),
+        help="which to fly: JSBSim and the point-mass formulations 'air' and 'paper' (default: all)",
+    )
     p.add_argument("--no-view", action="store_true", help="no viewer page (view.html) beside the figure")
-    p.add_argument("--agent", default=None,
-                   help="fly this policy through the env on each plant instead of fixed commands "
-                        "('circling', 'straight' or a model .zip; random start from --seed)")
+    p.add_argument(
+        "--agent",
+        default=None,
+        help="fly this policy through the env on each plant instead of fixed commands "
+        "('circling', 'straight' or a model .zip; random start from --seed)",
+    )
     p.set_defaults(func=run_compare)
     return p
 
@@ -303,14 +363,20 @@ def run_compare(args: argparse.Namespace) -> int:
 
     (args.wind_mps,) = check_winds([args.wind_mps], args.agent, "--wind-mps")
     if args.agent:
-        given = [flag for flag, value in (("--bank-deg", args.bank_deg), ("--alpha-deg", args.alpha_deg))
-                 if value is not None]
+        given = [
+            flag
+            for flag, value in (("--bank-deg", args.bank_deg), ("--alpha-deg", args.alpha_deg))
+            if value is not None
+        ]
         if given:
-            raise ConfigError(f"{' and '.join(given)} set the fixed commands flown without --agent; with --agent "
-                              f"{args.agent} the policy commands bank and AoA")
+            raise ConfigError(
+                f"{' and '.join(given)} set the fixed commands flown without --agent; with --agent "
+                f"{args.agent} the policy commands bank and AoA"
+            )
         out = args.out or default_out("compare", agent_name(args.agent))
-        report = compare_policy(args.agent, out, args.wind_mps, args.duration_s, args.seed,
-                                plants=args.plants, view=not args.no_view)
+        report = compare_policy(
+            args.agent, out, args.wind_mps, args.duration_s, args.seed, plants=args.plants, view=not args.no_view
+        )
         print_summaries(report, out)
         return 0
     args.out = args.out or default_out("compare", "commands")
@@ -329,10 +395,12 @@ def run_compare(args: argparse.Namespace) -> int:
     north = -25.0 * side * math.cos(heading + math.pi / 2)
     east = -25.0 * side * math.sin(heading + math.pi / 2)
     bank, alpha = math.radians(args.bank_deg), math.radians(args.alpha_deg)
-    initial = InitialCondition(north_m=north, east_m=east, heading_rad=heading,
-                               airspeed_mps=12.0, bank_rad=bank, alpha_rad=alpha)
+    initial = InitialCondition(
+        north_m=north, east_m=east, heading_rad=heading, airspeed_mps=12.0, bank_rad=bank, alpha_rad=alpha
+    )
     atm = Atmosphere(ThermalConfig(), wind_mps=args.wind_mps)
-    report = compare_plants([(0.0, bank, alpha)], args.out, initial, atm, args.duration_s, plants=args.plants,
-                            view=not args.no_view)
+    report = compare_plants(
+        [(0.0, bank, alpha)], args.out, initial, atm, args.duration_s, plants=args.plants, view=not args.no_view
+    )
     print_summaries(report, args.out)
     return 0

@@ -97,15 +97,18 @@ def equivalent_initial(initial: InitialCondition, atmosphere: Atmosphere, dynami
     """
     if dynamics != "paper":
         return initial
-    wn, we, wd = (float(c) for c in atmosphere.wind_ned_mps(
-        initial.north_m, initial.east_m, initial.height_m, initial.time_s).reshape(3))
+    wn, we, wd = (
+        float(c)
+        for c in atmosphere.wind_ned_mps(initial.north_m, initial.east_m, initial.height_m, initial.time_s).reshape(3)
+    )
     v, cg = initial.airspeed_mps, math.cos(initial.flight_path_rad)
     gn = v * cg * math.cos(initial.heading_rad) + wn
     ge = v * cg * math.sin(initial.heading_rad) + we
     gu = v * math.sin(initial.flight_path_rad) - wd
     speed = math.sqrt(gn * gn + ge * ge + gu * gu)
-    return dataclasses.replace(initial, airspeed_mps=speed, flight_path_rad=math.asin(gu / speed),
-                               heading_rad=math.atan2(ge, gn))
+    return dataclasses.replace(
+        initial, airspeed_mps=speed, flight_path_rad=math.asin(gu / speed), heading_rad=math.atan2(ge, gn)
+    )
 
 
 def _command_at(commands: Commands, t: float, state: PlantState) -> tuple[float, float]:
@@ -118,8 +121,14 @@ def _command_at(commands: Commands, t: float, state: PlantState) -> tuple[float,
     return bank, alpha
 
 
-def fly_plant(plant: Plant, initial: InitialCondition, atmosphere: Atmosphere, commands: Commands,
-              duration_s: float, step_s: float = 1.0) -> PlantFlight:
+def fly_plant(
+    plant: Plant,
+    initial: InitialCondition,
+    atmosphere: Atmosphere,
+    commands: Commands,
+    duration_s: float,
+    step_s: float = 1.0,
+) -> PlantFlight:
     """Fly one plant from ``initial`` as given (see :func:`equivalent_initial`)."""
     state = plant.reset(initial, atmosphere)
     flight = PlantFlight([state], [(initial.bank_rad, initial.alpha_rad)], "time_limit")
@@ -142,8 +151,14 @@ def fly_plant(plant: Plant, initial: InitialCondition, atmosphere: Atmosphere, c
     return flight
 
 
-def fly(plant: Plant, initial: InitialCondition, atmosphere: Atmosphere, commands: Commands,
-        duration_s: float, step_s: float = 1.0) -> tuple[list[PlantState], str]:
+def fly(
+    plant: Plant,
+    initial: InitialCondition,
+    atmosphere: Atmosphere,
+    commands: Commands,
+    duration_s: float,
+    step_s: float = 1.0,
+) -> tuple[list[PlantState], str]:
     """Fly one plant; returns the states every ``step_s`` and why the flight ended."""
     flight = fly_plant(plant, initial, atmosphere, commands, duration_s, step_s)
     return flight.states, flight.ended
@@ -154,24 +169,28 @@ def circling_radius_m(states: Sequence[PlantState]) -> float:
     flew straight)."""
     radii = []
     for a, b in itertools.pairwise(states):
-        dchi = math.atan2(math.sin(b.heading_rad - a.heading_rad),
-                          math.cos(b.heading_rad - a.heading_rad))
+        dchi = math.atan2(math.sin(b.heading_rad - a.heading_rad), math.cos(b.heading_rad - a.heading_rad))
         rate = abs(dchi) / max(b.time_s - a.time_s, 1e-9)
         if rate > 0.02:
             radii.append(b.airspeed_mps * math.cos(b.flight_path_rad) / rate)
     return float(np.mean(radii)) if radii else float("nan")
 
 
-def summarise(name: str, states: Sequence[PlantState], atmosphere: Atmosphere, ended: str,
-              settle_s: float = 0.0, commanded_alpha_rad: Sequence[float] | None = None,
-              in_thermal_m: float = IN_THERMAL_M) -> FlightSummary:
+def summarise(
+    name: str,
+    states: Sequence[PlantState],
+    atmosphere: Atmosphere,
+    ended: str,
+    settle_s: float = 0.0,
+    commanded_alpha_rad: Sequence[float] | None = None,
+    in_thermal_m: float = IN_THERMAL_M,
+) -> FlightSummary:
     """Figures of one flight over its samples after ``settle_s`` (all, if none are left)."""
     t0 = states[0].time_s
     keep = [i for i, s in enumerate(states) if s.time_s - t0 >= settle_s] or list(range(len(states)))
     kept = [states[i] for i in keep]
     span = max(kept[-1].time_s - kept[0].time_s, 1e-9)
-    dist = np.array([float(atmosphere.distance_to_centre_m(s.north_m, s.east_m, s.height_m, s.time_s))
-                     for s in kept])
+    dist = np.array([float(atmosphere.distance_to_centre_m(s.north_m, s.east_m, s.height_m, s.time_s)) for s in kept])
     cmd = [commanded_alpha_rad[i] for i in keep] if commanded_alpha_rad is not None else [s.alpha_rad for s in kept]
     return FlightSummary(
         plant=name,
@@ -197,10 +216,14 @@ def series(flight: PlantFlight, atmosphere: Atmosphere) -> dict[str, list[float]
         rel_e.append(s.east_m - ce)
     d = math.degrees
     return {
-        "time_s": [s.time_s for s in flight.states], "rel_north_m": rel_n, "rel_east_m": rel_e,
-        "height_m": [s.height_m for s in flight.states], "climb_mps": [s.climb_mps for s in flight.states],
+        "time_s": [s.time_s for s in flight.states],
+        "rel_north_m": rel_n,
+        "rel_east_m": rel_e,
+        "height_m": [s.height_m for s in flight.states],
+        "climb_mps": [s.climb_mps for s in flight.states],
         "airspeed_mps": [s.airspeed_mps for s in flight.states],
-        "bank_deg": [d(s.bank_rad) for s in flight.states], "bank_cmd_deg": [d(c[0]) for c in flight.commanded],
+        "bank_deg": [d(s.bank_rad) for s in flight.states],
+        "bank_cmd_deg": [d(c[0]) for c in flight.commanded],
         "aero_alpha_deg": [d(aero_alpha_rad(s)) for s in flight.states],
         "alpha_cmd_deg": [d(c[1]) for c in flight.commanded],
     }

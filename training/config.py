@@ -131,10 +131,16 @@ class AlgorithmConfig:
         set_(self, "learning_rate", float(_num(p + "learning_rate", self.learning_rate, 0.0, 1.0, low_open=True)))
         set_(self, "actor", _layers(p + "actor", self.actor))
         set_(self, "critic", _layers(p + "critic", self.critic))
-        for name, low, high in (("batch_size", 1, 1 << 20), ("buffer_size", 1, 100_000_000),
-                                ("train_freq", 1, 100_000), ("gradient_steps", 1, 100_000),
-                                ("learning_starts", 0, 10**9), ("policy_delay", 1, 1000),
-                                ("n_steps", 2, 1 << 20), ("n_epochs", 1, 1000)):
+        for name, low, high in (
+            ("batch_size", 1, 1 << 20),
+            ("buffer_size", 1, 100_000_000),
+            ("train_freq", 1, 100_000),
+            ("gradient_steps", 1, 100_000),
+            ("learning_starts", 0, 10**9),
+            ("policy_delay", 1, 1000),
+            ("n_steps", 2, 1 << 20),
+            ("n_epochs", 1, 1000),
+        ):
             set_(self, name, _num(p + name, getattr(self, name), low, high, integer=True))
         set_(self, "gamma", float(_num(p + "gamma", self.gamma, 0.0, 1.0)))
         set_(self, "tau", float(_num(p + "tau", self.tau, 0.0, 1.0, low_open=True)))
@@ -235,7 +241,9 @@ class TrainConfig:
     algorithm: AlgorithmConfig = field(default_factory=AlgorithmConfig)
     env: dict[str, Any] = field(default_factory=dict)
     curriculum: tuple[StageConfig, ...] = (
-        StageConfig(0.0, 2.0, 300_000), StageConfig(0.0, 4.0, 300_000), StageConfig(0.0, 6.0, 300_000),
+        StageConfig(0.0, 2.0, 300_000),
+        StageConfig(0.0, 4.0, 300_000),
+        StageConfig(0.0, 6.0, 300_000),
     )
     monitor: MonitorConfig | None = field(default_factory=MonitorConfig)
     #: an SB3 model zip whose policy weights the new run starts from (fine-tuning, e.g. a
@@ -297,8 +305,9 @@ def _stage(i: int, data: Any) -> StageConfig:
     _check_keys(name, data, StageConfig)
     missing = [k for k in ("u_max", "steps") if k not in data]
     if missing:  # a default would silently train u in [0, 2] for 100,000 steps
-        raise ConfigError(f"{name} lacks {' and '.join(missing)}; every stage gives u_max and steps "
-                          "(u_min defaults to 0)")
+        raise ConfigError(
+            f"{name} lacks {' and '.join(missing)}; every stage gives u_max and steps (u_min defaults to 0)"
+        )
     u_min = float(_num(f"{name}.u_min", data.get("u_min", 0.0), 0.0, 20.0))
     u_max = float(_num(f"{name}.u_max", data.get("u_max", 2.0), 0.0, 20.0))
     if u_min > u_max:
@@ -359,19 +368,26 @@ def from_dict(data: dict[str, Any]) -> TrainConfig:
         curriculum=tuple(_stage(i, s) for i, s in enumerate(stages)),
         monitor=_section(monitor, "monitor", MonitorConfig),
         init_from=_init_from(data.get("init_from")),
-        init_action_std=None if data.get("init_action_std") is None
+        init_action_std=None
+        if data.get("init_action_std") is None
         else _num("init_action_std", data["init_action_std"], 1e-4, 2.0),
         residual=_section(data.get("residual"), "residual", ResidualConfig),
     )
     if cfg.residual is not None and cfg.algorithm.name != "ppo":
-        raise ConfigError(f"residual agents are trained with PPO (its action layer starts at zero, so the "
-                          f"untrained agent flies as its base), got algorithm {cfg.algorithm.name!r}")
+        raise ConfigError(
+            f"residual agents are trained with PPO (its action layer starts at zero, so the "
+            f"untrained agent flies as its base), got algorithm {cfg.algorithm.name!r}"
+        )
     if cfg.init_action_std is not None and (cfg.init_from is None or cfg.algorithm.name != "ppo"):
-        raise ConfigError("init_action_std resets a PPO policy's noise after init_from: give init_from and "
-                          f"algorithm ppo (got init_from {cfg.init_from!r}, algorithm {cfg.algorithm.name!r})")
+        raise ConfigError(
+            "init_action_std resets a PPO policy's noise after init_from: give init_from and "
+            f"algorithm ppo (got init_from {cfg.init_from!r}, algorithm {cfg.algorithm.name!r})"
+        )
     if cfg.algorithm.name == "ppo" and cfg.algorithm.batch_size < 2:  # SB3 asserts on it mid-set-up
-        raise ConfigError(f"algorithm.batch_size must be in [2, {1 << 20}] for ppo (its advantages are normalised "
-                          f"over each minibatch), got {cfg.algorithm.batch_size}")
+        raise ConfigError(
+            f"algorithm.batch_size must be in [2, {1 << 20}] for ppo (its advantages are normalised "
+            f"over each minibatch), got {cfg.algorithm.batch_size}"
+        )
     env_cfg = cfg.env_config()  # unknown or out-of-range env options raise here, by name
     if cfg.vec_env == "batched":
         from thermalsoar.envs.vec_env import batch_refusal
@@ -401,8 +417,10 @@ def load_config(path: str | Path) -> TrainConfig:
     except OSError as exc:
         raise ConfigError(f"cannot read training config {str(path)!r}: {exc.strerror or exc}") from None
     if data is None:  # an empty file would silently train the defaults
-        raise ConfigError(f"{path.name} is empty or holds only comments; a training config needs at least "
-                          "one option (see training/configs/)")
+        raise ConfigError(
+            f"{path.name} is empty or holds only comments; a training config needs at least "
+            "one option (see training/configs/)"
+        )
     try:
         return from_dict(data)
     except ConfigError as exc:

@@ -52,8 +52,9 @@ def episode_plan(base_seed: int, winds_mps: Sequence[float], episodes: int) -> l
     return [(float(u), i, episode_seed(base_seed, u, i)) for u in winds_mps for i in range(int(episodes))]
 
 
-def run_episode(env: Any, policy: Policy, seed: int, options: dict[str, Any] | None = None,
-                observe: Observer | None = None) -> tuple[dict[str, Any], dict[str, list[float]]]:
+def run_episode(
+    env: Any, policy: Policy, seed: int, options: dict[str, Any] | None = None, observe: Observer | None = None
+) -> tuple[dict[str, Any], dict[str, list[float]]]:
     """Fly one seeded episode with ``policy(obs, info) -> action`` until it ends.
 
     Returns the episode's summary (``info["episode_summary"]`` plus the seed and the spread
@@ -75,7 +76,7 @@ def run_episode(env: Any, policy: Policy, seed: int, options: dict[str, Any] | N
         if terminated or truncated:
             break
     summary = dict(info["episode_summary"])
-    summary.update(seed=int(seed), bank_std_deg=float(np.degrees(np.std(banks))),
-                   alpha_std_deg=float(np.degrees(np.std(alphas))))
+    summary.update(
+        seed=int(seed), bank_std_deg=float(np.degrees(np.std(banks))), alpha_std_deg=float(np.degrees(np.std(alphas)))
+    )
     return summary, env.unwrapped.trajectory
-

@@ -42,20 +42,62 @@ from thermalsoar.training.config import ALGORITHMS
 from thermalsoar.training.episodes import episode_plan, episode_seed, run_episode
 from thermalsoar.training.policy import CONTROLLERS
 
-__all__ = ["controller_actor", "episode_row", "episode_seed", "evaluate", "format_table", "make_env", "policy_actor",
-           "resolve_source", "source_actor", "summarize_wind", "write_results"]
+__all__ = [
+    "controller_actor",
+    "episode_row",
+    "episode_seed",
+    "evaluate",
+    "format_table",
+    "make_env",
+    "policy_actor",
+    "resolve_source",
+    "source_actor",
+    "summarize_wind",
+    "write_results",
+]
 
 Actor = Callable[[np.ndarray, dict[str, Any]], np.ndarray]
 TRAJECTORY_WINDS = (1.0, 3.0, 5.0)
 #: what a recorded episode keeps of the env's trajectory (the figures' and the viewer's)
-VIEW_KEYS = ("time_s", "north_m", "east_m", "height_m", "climb_mps", "bank_rad", "alpha_rad", "distance_m",
-             "centre_north_m", "centre_east_m")
+VIEW_KEYS = (
+    "time_s",
+    "north_m",
+    "east_m",
+    "height_m",
+    "climb_mps",
+    "bank_rad",
+    "alpha_rad",
+    "distance_m",
+    "centre_north_m",
+    "centre_east_m",
+)
 #: what write_results writes (the figures' names are those of plots.evaluation_figures)
-OUTPUT_PATTERNS = ("evaluation.json", "evaluation.csv", "violins.png", "trajectories_3d.png", "position_hist.png",
-                   "climb_theta_hist.png", "attitude_std.png", "view.html")
-TABLE_FIELDS = ("wind_mps", "episodes", "climb_mean_mps", "climb_std_mps", "climb_median_mps", "eta_mean",
-                "eta_std", "time_in_thermal_mean", "time_in_thermal_std", "bank_std_deg", "alpha_std_deg",
-                "v_base_mps", "v_opt_mps", "terminations")
+OUTPUT_PATTERNS = (
+    "evaluation.json",
+    "evaluation.csv",
+    "violins.png",
+    "trajectories_3d.png",
+    "position_hist.png",
+    "climb_theta_hist.png",
+    "attitude_std.png",
+    "view.html",
+)
+TABLE_FIELDS = (
+    "wind_mps",
+    "episodes",
+    "climb_mean_mps",
+    "climb_std_mps",
+    "climb_median_mps",
+    "eta_mean",
+    "eta_std",
+    "time_in_thermal_mean",
+    "time_in_thermal_std",
+    "bank_std_deg",
+    "alpha_std_deg",
+    "v_base_mps",
+    "v_opt_mps",
+    "terminations",
+)
 
 
 def make_env(options: dict[str, Any]):
@@ -118,8 +160,12 @@ def episode_row(env: Any, act: Actor, wind_mps: float, seed: int, record: bool =
     if samples is not None:
         trajectory = {k: list(map(float, tr[k])) for k in VIEW_KEYS}
         trajectory["bank_cmd_rad"], trajectory["alpha_cmd_rad"] = (list(c) for c in zip(*samples.commands))
-        row["samples"] = {"relative_ne_m": np.asarray(samples.rel).tolist(), "climb_mps": samples.climbs,
-                          "theta_deg": samples.thetas, "trajectory": trajectory}
+        row["samples"] = {
+            "relative_ne_m": np.asarray(samples.rel).tolist(),
+            "climb_mps": samples.climbs,
+            "theta_deg": samples.thetas,
+            "trajectory": trajectory,
+        }
     return row
 
 
@@ -160,8 +206,9 @@ def _work(job: tuple[float, int, int, bool, str]) -> dict[str, Any]:
     return row
 
 
-def _fly_batched(source: dict[str, Any], env_options: dict[str, Any],
-                 jobs: list[tuple[float, int, int, bool, str]]) -> tuple[list[tuple], list[dict[str, Any]]]:
+def _fly_batched(
+    source: dict[str, Any], env_options: dict[str, Any], jobs: list[tuple[float, int, int, bool, str]]
+) -> tuple[list[tuple], list[dict[str, Any]]]:
     """Fly the jobs a plain SB3 model can fly on the batched point-mass env all at once
     (training/batch_eval.py: rows equal to the scalar env's); returns the jobs left for
     the scalar path (recorded episodes, the wind check's variants, anything else) and the
@@ -187,9 +234,16 @@ def _fly_batched(source: dict[str, Any], env_options: dict[str, Any],
     return [j for j in jobs if j[3] or j[4] != "normal"], rows
 
 
-def evaluate(source: dict[str, Any], env_options: dict[str, Any], winds: Sequence[float], episodes: int,
-             base_seed: int = 0, workers: int = 1, record_episodes: int = 5,
-             wind_check: float | None = None) -> dict[str, Any]:
+def evaluate(
+    source: dict[str, Any],
+    env_options: dict[str, Any],
+    winds: Sequence[float],
+    episodes: int,
+    base_seed: int = 0,
+    workers: int = 1,
+    record_episodes: int = 5,
+    wind_check: float | None = None,
+) -> dict[str, Any]:
     """Run the protocol; ``source`` is {"kind": "controller", "name"}, {"kind": "model",
     "path", "algorithm"} or {"kind": "callable", "name", "make"} (``make(env)`` -> actor).
 
@@ -232,11 +286,20 @@ def evaluate(source: dict[str, Any], env_options: dict[str, Any], winds: Sequenc
     order = {float(u): k for k, u in enumerate(winds)}
     rows = sorted([r for r in rows if "variant" not in r] + batched, key=lambda r: (order[r["wind_mps"]], r["index"]))
     table = [summarize_wind(u, [r for r in rows if r["wind_mps"] == u], bounds) for u in map(float, winds)]
-    result = {"source": {k: str(v) for k, v in source.items()}, "env_options": env_options,
-              "base_seed": base_seed, "episodes_per_wind": episodes,
-              "bounds": {"v_base_mps": bounds.v_base_mps, "v_opt_mps": bounds.v_opt_mps,
-                         "circle": bounds.circle.as_dict(), "glide": bounds.glide.as_dict()},
-              "table": table, "episodes": rows}
+    result = {
+        "source": {k: str(v) for k, v in source.items()},
+        "env_options": env_options,
+        "base_seed": base_seed,
+        "episodes_per_wind": episodes,
+        "bounds": {
+            "v_base_mps": bounds.v_base_mps,
+            "v_opt_mps": bounds.v_opt_mps,
+            "circle": bounds.circle.as_dict(),
+            "glide": bounds.glide.as_dict(),
+        },
+        "table": table,
+        "episodes": rows,
+    }
     if check is not None:
         from thermalsoar.training.wind_check import summarize
 
@@ -249,14 +312,19 @@ def summarize_wind(u: float, rows: list[dict[str, Any]], bounds: Any) -> dict[st
         return float(f([r[key] for r in rows]))
 
     return {
-        "wind_mps": u, "episodes": len(rows),
-        "climb_mean_mps": stat("mean_climb_mps"), "climb_std_mps": stat("mean_climb_mps", np.std),
+        "wind_mps": u,
+        "episodes": len(rows),
+        "climb_mean_mps": stat("mean_climb_mps"),
+        "climb_std_mps": stat("mean_climb_mps", np.std),
         "climb_median_mps": stat("mean_climb_mps", np.median),
-        "eta_mean": stat("eta"), "eta_std": stat("eta", np.std),
+        "eta_mean": stat("eta"),
+        "eta_std": stat("eta", np.std),
         "time_in_thermal_mean": stat("time_in_thermal_frac"),
         "time_in_thermal_std": stat("time_in_thermal_frac", np.std),
-        "bank_std_deg": stat("bank_std_deg"), "alpha_std_deg": stat("alpha_std_deg"),
-        "v_base_mps": bounds.v_base_mps, "v_opt_mps": bounds.v_opt_mps,
+        "bank_std_deg": stat("bank_std_deg"),
+        "alpha_std_deg": stat("alpha_std_deg"),
+        "v_base_mps": bounds.v_base_mps,
+        "v_opt_mps": bounds.v_opt_mps,
         "terminations": dict(Counter(r["termination"] for r in rows)),
     }
 
@@ -283,8 +351,12 @@ def write_results(result: dict[str, Any], out: Path, figures: bool = True, view:
         w.writeheader()
         for row in result["table"]:
             merged = {**extra.get(row["wind_mps"], {}), **row}
-            w.writerow({k: ";".join(f"{a}:{b}" for a, b in sorted(v.items())) if isinstance(v, dict) else v
-                        for k, v in merged.items()})
+            w.writerow(
+                {
+                    k: ";".join(f"{a}:{b}" for a, b in sorted(v.items())) if isinstance(v, dict) else v
+                    for k, v in merged.items()
+                }
+            )
     paths = [out / "evaluation.json", out / "evaluation.csv"]
     if figures:
         from thermalsoar.training.plots import evaluation_figures
@@ -302,17 +374,25 @@ def _view_page(result: dict[str, Any], out: Path) -> list[Path]:
     rows = [r for r in result["episodes"] if r.get("index") == 0 and "samples" in r]
     shown = [r for r in rows if float(r["wind_mps"]) in TRAJECTORY_WINDS] or rows
     name = agent_label(result["source"].get("name") or result["source"].get("path", "policy"))
-    sources = [recorded_source(r["samples"]["trajectory"], f"{name} u={r['wind_mps']:g} m/s", result["env_options"],
-                               float(r["wind_mps"])) for r in shown]
+    sources = [
+        recorded_source(
+            r["samples"]["trajectory"], f"{name} u={r['wind_mps']:g} m/s", result["env_options"], float(r["wind_mps"])
+        )
+        for r in shown
+    ]
     return [write_page(sources, out / "view.html", f"{name}: evaluation episode 0")] if sources else []
 
 
 def format_table(result: dict[str, Any]) -> str:
-    lines = [f"v_base = {result['bounds']['v_base_mps']:+.3f} m/s, v_opt = {result['bounds']['v_opt_mps']:+.3f} m/s",
-             "  u   climb (mean+-std)   eta    in-thermal  terminations"]
+    lines = [
+        f"v_base = {result['bounds']['v_base_mps']:+.3f} m/s, v_opt = {result['bounds']['v_opt_mps']:+.3f} m/s",
+        "  u   climb (mean+-std)   eta    in-thermal  terminations",
+    ]
     for r in result["table"]:
-        lines.append(f"{r['wind_mps']:4.1f}  {r['climb_mean_mps']:+.3f} +- {r['climb_std_mps']:.3f}   "
-                     f"{r['eta_mean']:+.3f}   {r['time_in_thermal_mean']:.2f}      {r['terminations']}")
+        lines.append(
+            f"{r['wind_mps']:4.1f}  {r['climb_mean_mps']:+.3f} +- {r['climb_std_mps']:.3f}   "
+            f"{r['eta_mean']:+.3f}   {r['time_in_thermal_mean']:.2f}      {r['terminations']}"
+        )
     return "\n".join(lines)
 
 
@@ -332,8 +412,10 @@ def model_algorithm(path: Path, asked: str | None) -> str:
             raise ConfigError("no run config next to the model: give --algorithm (ddpg, td3, sac, ppo)")
         return asked
     if asked is not None and asked.upper() != found and {asked.upper(), found} != {"TD3", "DDPG"}:
-        raise ConfigError(f"--algorithm {asked}: model {str(path)!r} was saved by {found} (its run config or zip "
-                          f"says so); give --algorithm {found.lower()} or none")
+        raise ConfigError(
+            f"--algorithm {asked}: model {str(path)!r} was saved by {found} (its run config or zip "
+            f"says so); give --algorithm {found.lower()} or none"
+        )
     return found.lower()
 
 
@@ -343,8 +425,10 @@ def resolve_source(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, 
     from thermalsoar.training.agent_world import parse_env_overrides, world_options
 
     if args.controller and args.model:
-        raise ConfigError(f"give a MODEL or --controller {args.controller}, not both (one source per evaluation; "
-                          "--task search|field flies baselines beside a model with --baselines)")
+        raise ConfigError(
+            f"give a MODEL or --controller {args.controller}, not both (one source per evaluation; "
+            "--task search|field flies baselines beside a model with --baselines)"
+        )
     if args.controller:
         source = {"kind": "controller", "name": args.controller}
         spec = args.controller
@@ -416,27 +500,46 @@ def _handler(args: argparse.Namespace) -> int:
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
-    p = subparsers.add_parser("evaluate", help="evaluate a model or controller over wind speeds (paper protocol)",
-                              description="Evaluate a trained model (or a scripted controller) on seeded episodes.")
+    p = subparsers.add_parser(
+        "evaluate",
+        help="evaluate a model or controller over wind speeds (paper protocol)",
+        description="Evaluate a trained model (or a scripted controller) on seeded episodes.",
+    )
     p.add_argument("model", nargs="?", help="model zip (a run's model.zip or an agent folder's) or exported .onnx")
-    p.add_argument("--controller", choices=sorted(CONTROLLERS),
-                   help="evaluate a scripted controller instead of a model")
+    p.add_argument(
+        "--controller", choices=sorted(CONTROLLERS), help="evaluate a scripted controller instead of a model"
+    )
     p.add_argument("--algorithm", choices=ALGORITHMS, help="needed when no run config is found")
     p.add_argument("--episodes", type=int, default=100, help="episodes per wind speed (default 100)")
     p.add_argument("--winds", type=float, nargs="+", default=[0, 1, 2, 3, 4, 5, 6], help="wind speeds, m/s")
     p.add_argument("--seed", type=int, default=0, help="base seed of the episode seeds (default 0)")
-    p.add_argument("--plant", choices=PLANTS, help="fly on this plant instead of the agent's own (the glider, "
-                   "formulation and sensors are kept where the plant has them; one line says what changed)")
+    p.add_argument(
+        "--plant",
+        choices=PLANTS,
+        help="fly on this plant instead of the agent's own (the glider, "
+        "formulation and sensors are kept where the plant has them; one line says what changed)",
+    )
     p.add_argument("--env", action="append", metavar="KEY=VALUE", help="override an env option (repeatable)")
-    p.add_argument("--workers", type=int, default=0,
-                   help="processes (default: up to 2; never more than the episodes nor 4 per core)")
-    p.add_argument("--out", help="output folder (default runs/evaluate/AGENT, AGENT the model's folder name or "
-                   "the controller)")
+    p.add_argument(
+        "--workers",
+        type=int,
+        default=0,
+        help="processes (default: up to 2; never more than the episodes nor 4 per core)",
+    )
+    p.add_argument(
+        "--out", help="output folder (default runs/evaluate/AGENT, AGENT the model's folder name or the controller)"
+    )
     p.add_argument("--no-figures", action="store_true", help="tables only")
     p.add_argument("--no-view", action="store_true", help="no viewer page (view.html) beside the figures")
-    p.add_argument("--wind-check", nargs="?", const="midpoint", default=None, metavar="U",
-                   help="also fly every episode told the wrong u (the wind channel reports U m/s; alone: the "
-                        "middle of the training wind range) and with theta = 0, and report the losses")
+    p.add_argument(
+        "--wind-check",
+        nargs="?",
+        const="midpoint",
+        default=None,
+        metavar="U",
+        help="also fly every episode told the wrong u (the wind channel reports U m/s; alone: the "
+        "middle of the training wind range) and with theta = 0, and report the losses",
+    )
     from thermalsoar.training.search_eval import add_task_arguments
 
     add_task_arguments(p)  # --task paper|search|field, --baselines

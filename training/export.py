@@ -328,8 +328,14 @@ def _run(args: argparse.Namespace) -> int:
     env_options, trained = None, None
     if args.env_config:
         env_options, trained = env_config_options(args.env_config)
-    info = export_onnx(args.model, args.onnx, env_options=env_options, algorithm=args.algorithm,
-                       vec_normalize=args.vec_normalize, training_wind_range_mps=trained)
+    info = export_onnx(
+        args.model,
+        args.onnx,
+        env_options=env_options,
+        algorithm=args.algorithm,
+        vec_normalize=args.vec_normalize,
+        training_wind_range_mps=trained,
+    )
     size_kb = Path(args.onnx).stat().st_size / 1024
     residual = info.get("residual")
     on_top = "" if residual is None else f" (a residual agent: then its {residual['base']} controller's features)"

@@ -71,8 +71,14 @@ def fly_episodes(
             recorder = EpisodeRecorder() if view and episode == 0 else None
             flown, trajectory = run_episode(env, policy, episode_seed, {"wind_mps": u}, recorder)
             if recorder is not None:
-                viewed.append(from_trajectory(trajectory, f"{agent} on {plant}, u={u:g} m/s",
-                                              atmosphere=env.atmosphere, extra=recorder.series()))
+                viewed.append(
+                    from_trajectory(
+                        trajectory,
+                        f"{agent} on {plant}, u={u:g} m/s",
+                        atmosphere=env.atmosphere,
+                        extra=recorder.series(),
+                    )
+                )
             row = {"plant": plant, "episode": episode, **flown}
             rows.append(row)
             if verbose:
@@ -121,8 +127,11 @@ def fly_episodes(
 
 def _bridge_options_given(args: argparse.Namespace) -> list[str]:
     """The bridge's options (--log-dir, --env-config, ...) set to other than their defaults."""
-    return [flag for flag, (dest, default) in getattr(args, "_bridge_defaults", {}).items()
-            if getattr(args, dest, default) != default]
+    return [
+        flag
+        for flag, (dest, default) in getattr(args, "_bridge_defaults", {}).items()
+        if getattr(args, dest, default) != default
+    ]
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -135,9 +144,11 @@ def _run(args: argparse.Namespace) -> int:
         return run_bridge(args)
     given = _bridge_options_given(args)
     if given:
-        raise ConfigError(f"{', '.join(given)} only appl{'ies' if len(given) == 1 else 'y'} to a flight over MAVLink "
-                          "(--connect URL); without --connect the env flies the agent in its own world (its run "
-                          "config or ONNX metadata)")
+        raise ConfigError(
+            f"{', '.join(given)} only appl{'ies' if len(given) == 1 else 'y'} to a flight over MAVLink "
+            "(--connect URL); without --connect the env flies the agent in its own world (its run "
+            "config or ONNX metadata)"
+        )
     from thermalsoar.training.agent_world import agent_name, check_winds
 
     winds = check_winds(args.wind_mps, args.agent, "--wind-mps")
@@ -146,14 +157,26 @@ def _run(args: argparse.Namespace) -> int:
     for plant in plants:
         start = time.monotonic()
         print(f"flying {args.agent!r} on {'its own plant' if plant is None else f'the {plant} plant'} ...", flush=True)
-        s = fly_episodes(plant, args.agent, winds, args.episodes, args.seed, out,
-                         {"episode_s": args.episode_s}, view=not args.no_view)
+        s = fly_episodes(
+            plant,
+            args.agent,
+            winds,
+            args.episodes,
+            args.seed,
+            out,
+            {"episode_s": args.episode_s},
+            view=not args.no_view,
+        )
         plant = s["plant"]
-        print(f"{plant}: glider {s['glider']}, v_base {s['v_base_mps']:+.3f} m/s, v_opt {s['v_opt_mps']:+.3f} m/s "
-              f"({time.monotonic() - start:.1f} s)")
+        print(
+            f"{plant}: glider {s['glider']}, v_base {s['v_base_mps']:+.3f} m/s, v_opt {s['v_opt_mps']:+.3f} m/s "
+            f"({time.monotonic() - start:.1f} s)"
+        )
         for u, m in s["per_wind"].items():
-            print(f"  u = {u} m/s: climb {m['mean_climb_mps']:+.3f} m/s, eta {m['eta']:+.3f}, "
-                  f"in thermal {100 * m['time_in_thermal_frac']:.0f} %, mean distance {m['mean_distance_m']:.1f} m")
+            print(
+                f"  u = {u} m/s: climb {m['mean_climb_mps']:+.3f} m/s, eta {m['eta']:+.3f}, "
+                f"in thermal {100 * m['time_in_thermal_frac']:.0f} %, mean distance {m['mean_distance_m']:.1f} m"
+            )
     print(f"plots, metrics{'' if args.no_view else ' and viewer pages'} written to {out}/")
     return 0
 
@@ -162,10 +185,17 @@ def add_parser(subparsers: Any) -> None:
     p = subparsers.add_parser(
         "fly", conflict_handler="resolve", help="fly a controller or agent in the env (or over MAVLink with --connect)"
     )
-    p.add_argument("--agent", default="circling",
-                   help="'circling', 'straight', a model .zip or an exported .onnx (default: circling)")
-    p.add_argument("--plant", default=None, choices=[*PLANTS, "both"],
-                   help="the plant to fly (default: the agent's own; a controller's: pointmass)")
+    p.add_argument(
+        "--agent",
+        default="circling",
+        help="'circling', 'straight', a model .zip or an exported .onnx (default: circling)",
+    )
+    p.add_argument(
+        "--plant",
+        default=None,
+        choices=[*PLANTS, "both"],
+        help="the plant to fly (default: the agent's own; a controller's: pointmass)",
+    )
     p.add_argument("--wind-mps", type=float, nargs="+", default=[0.0, 3.0], help="wind speeds to fly (m/s)")
     p.add_argument("--episodes", type=int, default=2, help="episodes per wind speed")
     p.add_argument("--episode-s", type=float, default=200.0, help="episode length (s)")

@@ -202,14 +202,19 @@ class OnnxPolicy:
         try:
             probe = np.asarray(self.predict_batch(np.zeros((1, *self.observation_shape), np.float32)))
         except Exception as exc:  # onnxruntime's own kinds for a graph that cannot run
-            raise ConfigError(f"{source}: the graph cannot be run on an observation of shape "
-                              f"{self.observation_shape} ({' '.join(str(exc).split())[:200]})") from None
+            raise ConfigError(
+                f"{source}: the graph cannot be run on an observation of shape "
+                f"{self.observation_shape} ({' '.join(str(exc).split())[:200]})"
+            ) from None
         if probe.shape != (1, *self.action_shape):
-            raise ConfigError(f"{source}: its graph gives actions of shape {probe.shape[1:]}, its metadata says "
-                              f"{self.action_shape}")
+            raise ConfigError(
+                f"{source}: its graph gives actions of shape {probe.shape[1:]}, its metadata says {self.action_shape}"
+            )
         if not np.all(np.isfinite(probe)):
-            raise ConfigError(f"{source}: its graph gives non-finite (NaN or infinite) actions; the exported "
-                              "model's weights are broken")
+            raise ConfigError(
+                f"{source}: its graph gives non-finite (NaN or infinite) actions; the exported "
+                "model's weights are broken"
+            )
 
     @property
     def description(self) -> str:

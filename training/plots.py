@@ -43,8 +43,11 @@ def violin_figure(result: dict[str, Any], path: Path) -> Path:
     winds = sorted(groups)
     b = result["bounds"]
     fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
-    keys = (("time_in_thermal_frac", "time within 80 m of the centre (fraction)"),
-            ("mean_climb_mps", "mean climb rate (m/s)"), ("eta", "efficiency eta"))
+    keys = (
+        ("time_in_thermal_frac", "time within 80 m of the centre (fraction)"),
+        ("mean_climb_mps", "mean climb rate (m/s)"),
+        ("eta", "efficiency eta"),
+    )
     for ax, (key, label) in zip(axes, keys, strict=True):
         _violin(ax, [np.array([r[key] for r in groups[u]], float) for u in winds], winds)
         ax.set_ylabel(label)
@@ -53,8 +56,10 @@ def violin_figure(result: dict[str, Any], path: Path) -> Path:
     axes[1].legend(loc="lower left", fontsize=8)
     axes[2].axhline(0.0, color="k", ls="--", lw=1)
     axes[2].axhline(1.0, color="g", ls="--", lw=1)
-    fig.suptitle(f"{result['source'].get('name') or Path(result['source'].get('path', '')).parent.name}: "
-                 f"{result['episodes_per_wind']} episodes per wind")
+    fig.suptitle(
+        f"{result['source'].get('name') or Path(result['source'].get('path', '')).parent.name}: "
+        f"{result['episodes_per_wind']} episodes per wind"
+    )
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -79,11 +84,18 @@ def trajectory_figure(result: dict[str, Any], path: Path, winds: tuple[float, ..
         if tr.get("field"):  # a field: each thermal's centre over time at the glider's height, by strength
             rows = np.asarray(tr["field"], float).reshape(-1, 5)
             heights = np.interp(rows[:, 0], tr["time_s"], tr["height_m"])
-            ax.scatter(rows[:, 2], rows[:, 3], heights, c=rows[:, 4], cmap="YlOrRd", s=6, marker="s",
-                       label="thermal centres")
+            ax.scatter(
+                rows[:, 2], rows[:, 3], heights, c=rows[:, 4], cmap="YlOrRd", s=6, marker="s", label="thermal centres"
+            )
         else:
-            ax.plot(tr["centre_north_m"], tr.get("centre_east_m", np.zeros(len(tr["height_m"]))), tr["height_m"],
-                    "r--", lw=1, label="thermal centre")
+            ax.plot(
+                tr["centre_north_m"],
+                tr.get("centre_east_m", np.zeros(len(tr["height_m"]))),
+                tr["height_m"],
+                "r--",
+                lw=1,
+                label="thermal centre",
+            )
         ax.set_xlabel("x, downwind (m)")
         ax.set_ylabel("y (m)")
         ax.set_zlabel("z (m)")
@@ -122,18 +134,33 @@ def _hist_grid(result: dict[str, Any], path: Path, xy, xlabel: str, ylabel: str,
 
 def position_histograms(result: dict[str, Any], path: Path) -> Path:
     """Position relative to the moving thermal centre, per u (paper Fig. 2e-g)."""
+
     def xy(s):
         rel = np.asarray(s["relative_ne_m"], float).reshape(-1, 2)
         return rel[:, 0].tolist(), rel[:, 1].tolist()
 
-    return _hist_grid(result, path, xy, "x - x_c, downwind (m)", "y - y_c (m)", [[-150, 150], [-150, 150]],
-                      "position relative to the thermal centre")
+    return _hist_grid(
+        result,
+        path,
+        xy,
+        "x - x_c, downwind (m)",
+        "y - y_c (m)",
+        [[-150, 150], [-150, 150]],
+        "position relative to the thermal centre",
+    )
 
 
 def climb_theta_histograms(result: dict[str, Any], path: Path) -> Path:
     """Climb rate against theta (0 = headwind), per u (paper Fig. 2h-j)."""
-    return _hist_grid(result, path, lambda s: (s["theta_deg"], s["climb_mps"]), "theta (deg)", "climb rate (m/s)",
-                      [[-180, 180], [-4, 4]], "climb rate against the angle to the wind")
+    return _hist_grid(
+        result,
+        path,
+        lambda s: (s["theta_deg"], s["climb_mps"]),
+        "theta (deg)",
+        "climb rate (m/s)",
+        [[-180, 180], [-4, 4]],
+        "climb rate against the angle to the wind",
+    )
 
 
 def attitude_std_figure(result: dict[str, Any], path: Path) -> Path:
@@ -153,10 +180,13 @@ def attitude_std_figure(result: dict[str, Any], path: Path) -> Path:
 
 
 def evaluation_figures(result: dict[str, Any], out: Path) -> list[Path]:
-    return [violin_figure(result, out / "violins.png"), trajectory_figure(result, out / "trajectories_3d.png"),
-            position_histograms(result, out / "position_hist.png"),
-            climb_theta_histograms(result, out / "climb_theta_hist.png"),
-            attitude_std_figure(result, out / "attitude_std.png")]
+    return [
+        violin_figure(result, out / "violins.png"),
+        trajectory_figure(result, out / "trajectories_3d.png"),
+        position_histograms(result, out / "position_hist.png"),
+        climb_theta_histograms(result, out / "climb_theta_hist.png"),
+        attitude_std_figure(result, out / "attitude_std.png"),
+    ]
 
 
 def learning_curve_figure(csv_path: Path, path: Path, bounds: dict[str, float] | None = None) -> Path:
@@ -213,8 +243,11 @@ def compare_figure(report: dict[str, Any], path: Path) -> Path:
         bank.plot(t, s["bank_cmd_deg"], color=c, ls="--", lw=1)
     track.add_patch(plt.Circle((0.0, 0.0), 80.0, fill=False, ls=":", color="k", lw=1))
     track.plot([0.0], [0.0], "k+", ms=10)
-    track.set(xlabel="east - centre (m)", ylabel="north - centre, downwind (m)",
-              title="track relative to the moving thermal centre (ring: 80 m)")
+    track.set(
+        xlabel="east - centre (m)",
+        ylabel="north - centre, downwind (m)",
+        title="track relative to the moving thermal centre (ring: 80 m)",
+    )
     track.set_aspect("equal", adjustable="datalim")
     height.set(xlabel="time (s)", ylabel="height (m)", title="height")
     climb.set(xlabel="time (s)", ylabel="climb rate (m/s)", title="climb rate")

@@ -134,8 +134,10 @@ def load_model(model_path: str | Path, algorithm: str | None = None) -> Any:
         raise ConfigError(f"algorithm must be one of {[a.lower() for a in ALGORITHMS]}, got {algorithm!r}")
     saved_by = algorithm_of(path) if algorithm else None
     if saved_by is not None and saved_by != name and {saved_by, name} != {"TD3", "DDPG"}:
-        raise ConfigError(f"model {str(path)!r} was saved by {saved_by}, not {name} (--algorithm "
-                          f"{name.lower()}): give --algorithm {saved_by.lower()} or none")
+        raise ConfigError(
+            f"model {str(path)!r} was saved by {saved_by}, not {name} (--algorithm "
+            f"{name.lower()}): give --algorithm {saved_by.lower()} or none"
+        )
     errors = []
     for candidate in [name] if name else list(ALGORITHMS):
         try:
@@ -155,8 +157,10 @@ def check_finite_weights(model: Any, path: str | Path) -> None:
 
     for key, value in model.policy.state_dict().items():
         if torch.is_tensor(value) and value.is_floating_point() and not bool(torch.isfinite(value).all()):
-            raise ConfigError(f"model {str(path)!r} has non-finite (NaN or infinite) weights in {key}: "
-                              "its training diverged; it cannot be flown or exported")
+            raise ConfigError(
+                f"model {str(path)!r} has non-finite (NaN or infinite) weights in {key}: "
+                "its training diverged; it cannot be flown or exported"
+            )
 
 
 def controller_policy(name: str, config: EnvConfig | None = None) -> AttitudeController:

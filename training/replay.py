@@ -56,9 +56,23 @@ from thermalsoar.training.replay_output import (  # the geodetic output, kept im
     write_igc,
 )
 
-__all__ = ["DEFAULT_START", "Flight", "acmi_text", "add_parser", "attitude_deg", "flight_from_trajectory",
-           "fly_agent", "fly_flight", "geodetic", "parse_origin", "parse_start", "read_flight", "save_trajectory",
-           "write_acmi", "write_igc"]
+__all__ = [
+    "DEFAULT_START",
+    "Flight",
+    "acmi_text",
+    "add_parser",
+    "attitude_deg",
+    "flight_from_trajectory",
+    "fly_agent",
+    "fly_flight",
+    "geodetic",
+    "parse_origin",
+    "parse_start",
+    "read_flight",
+    "save_trajectory",
+    "write_acmi",
+    "write_igc",
+]
 _POSITION = ("time_s", "north_m", "east_m", "height_m")
 
 
@@ -88,8 +102,17 @@ class Flight:
         n = len(self.time_s)
         if n < 2:
             raise TrackError(f"{self.name}: {n} samples, a flight needs at least 2")
-        for key in ("north_m", "east_m", "height_m", "roll_rad", "pitch_rad", "yaw_rad", "alpha_rad", "airspeed_mps",
-                    "climb_mps"):
+        for key in (
+            "north_m",
+            "east_m",
+            "height_m",
+            "roll_rad",
+            "pitch_rad",
+            "yaw_rad",
+            "alpha_rad",
+            "airspeed_mps",
+            "climb_mps",
+        ):
             value = getattr(self, key)
             if value is None:
                 continue
@@ -113,8 +136,9 @@ def _floats(data: Mapping[str, Any], key: str, name: str) -> np.ndarray:
         try:
             float(cell)
         except (TypeError, ValueError):
-            raise TrackError(f"{name}: column {key!r} has a cell that is not a number in row {row}: "
-                             f"{str(cell)[:40]!r}") from None
+            raise TrackError(
+                f"{name}: column {key!r} has a cell that is not a number in row {row}: {str(cell)[:40]!r}"
+            ) from None
     raise TrackError(f"{name}: column {key!r} is not a column of numbers")
 
 
@@ -159,8 +183,9 @@ def thermal_rows(atmosphere: Any, trajectory: Mapping[str, Any]) -> np.ndarray:
         at = np.interp(field[:, 0], t, h)
         return np.column_stack([field[:, :4], at, field[:, 4], atmosphere.thermal_radius_m(at)])
     centre = np.array([atmosphere.centre_ne_m(hi, ti) for hi, ti in zip(h.tolist(), t.tolist())]).reshape(-1, 2)
-    return np.column_stack([t, np.zeros_like(t), centre, h, atmosphere.core_updraft_mps(h),
-                            atmosphere.thermal_radius_m(h)])
+    return np.column_stack(
+        [t, np.zeros_like(t), centre, h, atmosphere.core_updraft_mps(h), atmosphere.thermal_radius_m(h)]
+    )
 
 
 def save_trajectory(trajectory: Mapping[str, Sequence[float]], path: str | Path) -> Path:
@@ -332,8 +357,9 @@ def _run(args: argparse.Namespace) -> int:
         (wind,) = check_winds([args.wind_mps], args.agent, "--wind-mps")
         flight, trajectory, row, options = fly_agent(args.agent, wind, args.episode_s, args.plant, args.seed)
         if row["termination"] != "time_limit":
-            print(f"the episode ended early, after {row['duration_s']:.0f} s of {args.episode_s:g}: "
-                  f"{row['termination']}")
+            print(
+                f"the episode ended early, after {row['duration_s']:.0f} s of {args.episode_s:g}: {row['termination']}"
+            )
         if args.save_trajectory:
             print(f"trajectory written to {save_trajectory(trajectory, args.save_trajectory)}")
     else:
@@ -354,8 +380,9 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _view_page(args: argparse.Namespace, flight: Flight, trajectory: Mapping[str, Any] | None,
-               options: Mapping[str, Any]) -> Path:
+def _view_page(
+    args: argparse.Namespace, flight: Flight, trajectory: Mapping[str, Any] | None, options: Mapping[str, Any]
+) -> Path:
     """view.html beside the first file written: the episode (with its thermal, flown with
     ``options``) or the log."""
     from thermalsoar.training.view_page import write_page

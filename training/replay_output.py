@@ -184,8 +184,10 @@ def _thermal_records(flight: Flight, origin: tuple[float, float, float]) -> dict
         for j in now:
             k = int(rows[j, 1])
             core = rows[j, 5]
-            record = (f"{ACMI_THERMAL_BASE + k:x},T={lon[j]:.7f}|{lat[j]:.7f}|{alt[j]:.2f},"
-                      f"Radius={rows[j, 6]:.1f},Updraft={core:.2f},Label=updraft {core:.1f} m/s")
+            record = (
+                f"{ACMI_THERMAL_BASE + k:x},T={lon[j]:.7f}|{lat[j]:.7f}|{alt[j]:.2f},"
+                f"Radius={rows[j, 6]:.1f},Updraft={core:.2f},Label=updraft {core:.1f} m/s"
+            )
             if k not in seen:
                 record += f",Type=Misc+Beacon,Name=Thermal {k},Color=Red"
                 seen.add(k)

@@ -69,8 +69,9 @@ def network_input_size(config: EnvConfig, residual: bool) -> int:
 
 def residual_action(base: np.ndarray, correction: np.ndarray, scale: float) -> np.ndarray:
     """The action flown: the base's plus the scaled correction, within [-1, 1]."""
-    return np.clip(np.asarray(base, dtype=np.float32) + np.float32(scale) * np.clip(correction, -1.0, 1.0),
-                   -1.0, 1.0).astype(np.float32)
+    return np.clip(
+        np.asarray(base, dtype=np.float32) + np.float32(scale) * np.clip(correction, -1.0, 1.0), -1.0, 1.0
+    ).astype(np.float32)
 
 
 class BaseFeatures:

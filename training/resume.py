@@ -43,8 +43,10 @@ def read_state(ckpt_dir: Path) -> dict[str, Any]:
     try:
         state = json.loads(path.read_text(encoding="utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ConfigError(f"resume: {path} is not a complete checkpoint state (truncated or damaged: {exc}); "
-                          "restore it or start a new run") from None
+        raise ConfigError(
+            f"resume: {path} is not a complete checkpoint state (truncated or damaged: {exc}); "
+            "restore it or start a new run"
+        ) from None
     if not isinstance(state, dict):
         raise ConfigError(f"resume: {path} must hold a mapping, got {type(state).__name__}")
     for key, kind in (("num_timesteps", int), ("model", str), ("curriculum", dict)):
@@ -55,8 +57,10 @@ def read_state(ckpt_dir: Path) -> dict[str, Any]:
         raise ConfigError(f"resume: {path} has num_timesteps {step}; it must be >= 0 (the steps trained so far)")
     named = _step_in_name(state["model"])
     if named is not None and named != step:
-        raise ConfigError(f"resume: {path} is inconsistent: num_timesteps {step}, but its model {state['model']!r} "
-                          f"was saved at step {named}; restore the state or start a new run")
+        raise ConfigError(
+            f"resume: {path} is inconsistent: num_timesteps {step}, but its model {state['model']!r} "
+            f"was saved at step {named}; restore the state or start a new run"
+        )
     for key in ("model", "replay_buffer", "vec_normalize", "best_model"):
         name = state.get(key)
         if name is not None and not (ckpt_dir / str(name)).is_file():
@@ -75,8 +79,10 @@ def tidy_resumed_run(run: Path, ckpt_dir: Path, state: dict[str, Any]) -> list[s
     notes = []
     removed = remove_partial_writes(run, ckpt_dir, state)
     if removed:
-        notes.append(f"removed {len(removed)} file(s) of the interval after the checkpoint: "
-                     + ", ".join(p.name for p in removed))
+        notes.append(
+            f"removed {len(removed)} file(s) of the interval after the checkpoint: "
+            + ", ".join(p.name for p in removed)
+        )
     step = int(state["num_timesteps"])
     kept, dropped = trim_learning_curve(run / "learning_curve.csv", step)
     if dropped:
@@ -89,8 +95,10 @@ def tidy_resumed_run(run: Path, ckpt_dir: Path, state: dict[str, Any]) -> list[s
 
 def remove_partial_writes(run: Path, ckpt_dir: Path, state: dict[str, Any]) -> list[Path]:
     """Temporary files in the run and checkpoint folders, and checkpoint files the state does not name."""
-    named = {STATE_NAME, *(str(state[k]) for k in ("model", "replay_buffer", "vec_normalize", "best_model")
-                          if state.get(k) is not None)}
+    named = {
+        STATE_NAME,
+        *(str(state[k]) for k in ("model", "replay_buffer", "vec_normalize", "best_model") if state.get(k) is not None),
+    }
     removed = []
     for folder in (run, ckpt_dir):
         for path in sorted(folder.iterdir()):
@@ -121,6 +129,7 @@ def trim_learning_curve(path: Path, step: int) -> tuple[list[dict[str, Any]], in
     rows = read_learning_curve(path)
     kept = [r for r in rows if r["step"] <= step]
     if len(kept) < len(rows):
+
         def write(p: Path) -> None:
             with p.open("w", newline="") as fh:
                 w = csv.DictWriter(fh, fieldnames=LEARNING_CURVE_FIELDS, extrasaction="ignore")
@@ -154,8 +163,10 @@ def restore_best(run: Path, ckpt_dir: Path, state: dict[str, Any], kept: list[di
         write_atomic(best_json, lambda p: p.write_text(json.dumps(_row_json(top), indent=2)))
         return f"best_model.zip: reset to the checkpoint's policy (step {step})"
     _remove(best_zip, best_json)
-    return (f"best_model.zip came from step {best_step}, after the checkpoint (step {step}), and the best "
-            "before it was not kept: removed; the resumed run's monitor chooses a new one")
+    return (
+        f"best_model.zip came from step {best_step}, after the checkpoint (step {step}), and the best "
+        "before it was not kept: removed; the resumed run's monitor chooses a new one"
+    )
 
 
 def _row_json(row: dict[str, Any]) -> dict[str, Any]:

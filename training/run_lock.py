@@ -74,15 +74,20 @@ class RunLock:
     def _refuse_or_clear(self) -> None:
         holder = read_lock(self.path)
         if holder is None:  # being written this instant, or damaged: a live writer finishes within a moment
-            raise ConfigError(f"run folder {self.run} has an unreadable {LOCK_NAME}; if no process trains in it, "
-                              f"remove {self.path}")
+            raise ConfigError(
+                f"run folder {self.run} has an unreadable {LOCK_NAME}; if no process trains in it, remove {self.path}"
+            )
         pid, host = holder.get("pid"), holder.get("host")
         if host != socket.gethostname():
-            raise ConfigError(f"run folder {self.run} is locked by process {pid} on host {host!r}; if that run is "
-                              f"over, remove {self.path}")
+            raise ConfigError(
+                f"run folder {self.run} is locked by process {pid} on host {host!r}; if that run is "
+                f"over, remove {self.path}"
+            )
         if isinstance(pid, int) and not isinstance(pid, bool) and pid_alive(pid) and pid != os.getpid():
-            raise ConfigError(f"run folder {self.run} is in use: process {pid} trains in it ({self.path}); wait for "
-                              "it to end or stop it first")
+            raise ConfigError(
+                f"run folder {self.run} is in use: process {pid} trains in it ({self.path}); wait for "
+                "it to end or stop it first"
+            )
         self.path.unlink(missing_ok=True)  # stale: its process is gone
         self.notes.append(f"removed a stale {LOCK_NAME} of process {pid}, which is no longer running")
 
@@ -97,6 +102,7 @@ class RunLock:
         self.acquire()
         return self
 
-    def __exit__(self, kind: type[BaseException] | None, value: BaseException | None,
-                 traceback: TracebackType | None) -> None:
+    def __exit__(
+        self, kind: type[BaseException] | None, value: BaseException | None, traceback: TracebackType | None
+    ) -> None:
         self.release()

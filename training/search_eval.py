@@ -62,8 +62,13 @@ def case_options(task: str, case: int, episode_s: float | None = None) -> dict[s
     """The env options a task's case sets (cases: the search's start bands; the field has
     one); ``episode_s`` (``--env episode_s=...``) replaces the task's episode length."""
     if task == "search":
-        return {"thermals": "single", "start_distance_m": SEARCH_BANDS_M[case], "start_shape": "ring",
-                "start_heading_deg": (0.0, 360.0), "episode_s": episode_s or SEARCH_EPISODE_S}
+        return {
+            "thermals": "single",
+            "start_distance_m": SEARCH_BANDS_M[case],
+            "start_shape": "ring",
+            "start_heading_deg": (0.0, 360.0),
+            "episode_s": episode_s or SEARCH_EPISODE_S,
+        }
     if task == "field":
         return {"thermals": "field", "episode_s": episode_s or FIELD_EPISODE_S}
     raise ConfigError(f"task must be one of {list(TASKS)}, got {task!r}")
@@ -91,8 +96,18 @@ def run_task_episode(env: Any, policy: Any, wind_mps: float, seed: int, record: 
     row, tr = run_episode(env, policy, seed, {"wind_mps": float(wind_mps)}, recorder)
     task_figures(row)
     if record:
-        keys = ("time_s", "north_m", "east_m", "height_m", "climb_mps", "bank_rad", "alpha_rad", "distance_m",
-                "centre_north_m", "centre_east_m")
+        keys = (
+            "time_s",
+            "north_m",
+            "east_m",
+            "height_m",
+            "climb_mps",
+            "bank_rad",
+            "alpha_rad",
+            "distance_m",
+            "centre_north_m",
+            "centre_east_m",
+        )
         row["trajectory"] = {k: [float(x) for x in tr[k]] for k in keys}
         row["trajectory"].update(recorder.series())
         if "field" in tr:
@@ -106,13 +121,21 @@ def task_figures(row: dict[str, Any]) -> dict[str, Any]:
     height; an episode that ends early keeps minus the start height)."""
     flying = row["termination"] == "time_limit"
     start = float(row["start_height_m"])
-    row.update(found=row["thermals_used"] > 0, flying_at_end=flying,
-               height_kept_m=float(row["final_height_m"]) - start if flying else -start)
+    row.update(
+        found=row["thermals_used"] > 0,
+        flying_at_end=flying,
+        height_kept_m=float(row["final_height_m"]) - start if flying else -start,
+    )
     return row
 
 
-def _fly_batched(task: str, sources: Sequence[tuple[str, str]], env_options: dict[str, Any],
-                 episode_s: float | None, jobs: list[tuple]) -> tuple[list[tuple], list[dict[str, Any]]]:
+def _fly_batched(
+    task: str,
+    sources: Sequence[tuple[str, str]],
+    env_options: dict[str, Any],
+    episode_s: float | None,
+    jobs: list[tuple],
+) -> tuple[list[tuple], list[dict[str, Any]]]:
     """Fly the jobs an SB3 model can fly N at a time on the batched point-mass env
     (training/batch_eval.py: rows equal to the scalar env's, episode for episode); returns
     the jobs left for the scalar path (recorded episodes, controllers, ONNX and residual
@@ -170,9 +193,16 @@ def _work(job: tuple[str, str, str, int, float, int, int, bool]) -> dict[str, An
     return row
 
 
-def evaluate_task(task: str, sources: Sequence[tuple[str, str]], env_options: dict[str, Any],
-                  winds: Sequence[float], episodes: int, base_seed: int = 0, workers: int = 1,
-                  episode_s: float | None = None) -> dict[str, Any]:
+def evaluate_task(
+    task: str,
+    sources: Sequence[tuple[str, str]],
+    env_options: dict[str, Any],
+    winds: Sequence[float],
+    episodes: int,
+    base_seed: int = 0,
+    workers: int = 1,
+    episode_s: float | None = None,
+) -> dict[str, Any]:
     """Fly every source (label, controller name or model path) on the task's seeded
     episodes; ``episode_s`` replaces the task's episode length (None: the task's own)."""
     if task not in TASKS:
@@ -186,9 +216,13 @@ def evaluate_task(task: str, sources: Sequence[tuple[str, str]], env_options: di
     for case in range(len(case_names(task))):  # validate, naming the option
         EnvConfig().replace(**{**env_options, **case_options(task, case, episode_s)})
     figure_winds = {min(winds, key=lambda u, f=f: abs(u - f)) for f in FIGURE_WINDS}
-    jobs = [(label, spec, task, case, float(u), i, task_seed(base_seed, task, case, u, i), i == 0 and u in figure_winds)
-            for label, spec in sources for case in range(len(case_names(task))) for u in winds
-            for i in range(episodes)]
+    jobs = [
+        (label, spec, task, case, float(u), i, task_seed(base_seed, task, case, u, i), i == 0 and u in figure_winds)
+        for label, spec in sources
+        for case in range(len(case_names(task)))
+        for u in winds
+        for i in range(episodes)
+    ]
     from thermalsoar.training.policy import CONTROLLERS
 
     models = any(spec not in CONTROLLERS for _, spec in sources)
@@ -213,9 +247,16 @@ def evaluate_task(task: str, sources: Sequence[tuple[str, str]], env_options: di
             for u in map(float, winds):
                 sel = [r for r in rows if r["source"] == label and r["case"] == case and r["wind_mps"] == u]
                 table.append(summarize(label, case, u, sel))
-    result = {"task": task, "sources": [{"label": a, "spec": b} for a, b in sources], "env_options": env_options,
-              "episode_s": case_options(task, 0, episode_s)["episode_s"], "base_seed": base_seed,
-              "episodes": episodes, "table": table, "rows": rows}
+    result = {
+        "task": task,
+        "sources": [{"label": a, "spec": b} for a, b in sources],
+        "env_options": env_options,
+        "episode_s": case_options(task, 0, episode_s)["episode_s"],
+        "base_seed": base_seed,
+        "episodes": episodes,
+        "table": table,
+        "rows": rows,
+    }
     flown = [label for label, _ in sources]
     result["paired"] = paired(result, PAIRED_REFERENCE) if PAIRED_REFERENCE in flown else []
     return result
@@ -227,11 +268,18 @@ def summarize(label: str, case: str, wind_mps: float, rows: list[dict[str, Any]]
 
     climbs = [r["mean_climb_mps"] for r in rows]
     return {
-        "source": label, "case": case, "wind_mps": wind_mps, "episodes": len(rows),
-        "climb_mean_mps": mean("mean_climb_mps"), "climb_std_mps": float(np.std(climbs)),
-        "climb_median_mps": float(np.median(climbs)), "eta_mean": mean("eta"),
-        "time_in_thermal_mean": mean("time_in_thermal_frac"), "found_frac": mean("found"),
-        "thermals_used_mean": mean("thermals_used"), "height_kept_mean_m": mean("height_kept_m"),
+        "source": label,
+        "case": case,
+        "wind_mps": wind_mps,
+        "episodes": len(rows),
+        "climb_mean_mps": mean("mean_climb_mps"),
+        "climb_std_mps": float(np.std(climbs)),
+        "climb_median_mps": float(np.median(climbs)),
+        "eta_mean": mean("eta"),
+        "time_in_thermal_mean": mean("time_in_thermal_frac"),
+        "found_frac": mean("found"),
+        "thermals_used_mean": mean("thermals_used"),
+        "height_kept_mean_m": mean("height_kept_m"),
         "flying_at_end_frac": mean("flying_at_end"),
         "kept_height_frac": float(np.mean([float(r["height_kept_m"]) >= 0.0 for r in rows])),
         "terminations": dict(Counter(r["termination"] for r in rows)),
@@ -257,44 +305,93 @@ def paired(result: dict[str, Any], reference: str) -> list[dict[str, Any]]:
     for (label, case, u), values in groups.items():
         d = np.array(values)
         se = float(d.std(ddof=1) / np.sqrt(d.size)) if d.size > 1 else float("nan")
-        out.append({"source": label, "reference": reference, "case": case, "wind_mps": u,
-                    "episodes": int(d.size), "quantity": key, "difference_mean": float(d.mean()),
-                    "difference_se": se, "wins": int((d > 0).sum()), "losses": int((d < 0).sum())})
+        out.append(
+            {
+                "source": label,
+                "reference": reference,
+                "case": case,
+                "wind_mps": u,
+                "episodes": int(d.size),
+                "quantity": key,
+                "difference_mean": float(d.mean()),
+                "difference_se": se,
+                "wins": int((d > 0).sum()),
+                "losses": int((d < 0).sum()),
+            }
+        )
     return out
 
 
 # -- output -------------------------------------------------------------------------------------
-TABLE_FIELDS = ("source", "case", "wind_mps", "episodes", "climb_mean_mps", "climb_std_mps", "climb_median_mps",
-                "eta_mean", "time_in_thermal_mean", "found_frac", "thermals_used_mean", "height_kept_mean_m",
-                "flying_at_end_frac", "kept_height_frac", "terminations")
+TABLE_FIELDS = (
+    "source",
+    "case",
+    "wind_mps",
+    "episodes",
+    "climb_mean_mps",
+    "climb_std_mps",
+    "climb_median_mps",
+    "eta_mean",
+    "time_in_thermal_mean",
+    "found_frac",
+    "thermals_used_mean",
+    "height_kept_mean_m",
+    "flying_at_end_frac",
+    "kept_height_frac",
+    "terminations",
+)
 #: what write_results writes (cleared before it writes again)
-OUTPUT_PATTERNS = ("search_eval.json", "search_eval.csv", "search_paired.csv", "climb.png", "trajectory_*.png",
-                   "view_u*.html")
-PAIRED_FIELDS = ("source", "reference", "case", "wind_mps", "episodes", "quantity", "difference_mean",
-                 "difference_se", "wins", "losses")
+OUTPUT_PATTERNS = (
+    "search_eval.json",
+    "search_eval.csv",
+    "search_paired.csv",
+    "climb.png",
+    "trajectory_*.png",
+    "view_u*.html",
+)
+PAIRED_FIELDS = (
+    "source",
+    "reference",
+    "case",
+    "wind_mps",
+    "episodes",
+    "quantity",
+    "difference_mean",
+    "difference_se",
+    "wins",
+    "losses",
+)
 
 
 def format_table(result: dict[str, Any]) -> str:
     field = result["task"] == "field"
-    head = ("source        case         u   climb (mean, median)   height kept   thermals   flying   kept"
-            if field else "source        case         u   climb (mean, median)   eta     in thermal  found")
+    head = (
+        "source        case         u   climb (mean, median)   height kept   thermals   flying   kept"
+        if field
+        else "source        case         u   climb (mean, median)   eta     in thermal  found"
+    )
     lines = [f"task {result['task']}, {result['episodes']} episodes per case and u", head]
     for r in result["table"]:
-        start = (f"{r['source'][:12]:12s}  {r['case']:10s} {r['wind_mps']:4.1f}   "
-                 f"{r['climb_mean_mps']:+.3f}, {r['climb_median_mps']:+.3f}     ")
+        start = (
+            f"{r['source'][:12]:12s}  {r['case']:10s} {r['wind_mps']:4.1f}   "
+            f"{r['climb_mean_mps']:+.3f}, {r['climb_median_mps']:+.3f}     "
+        )
         if field:
-            lines.append(start + f"{r['height_kept_mean_m']:+8.0f} m    {r['thermals_used_mean']:5.2f}    "
-                                 f"{r['flying_at_end_frac']:.2f}     {r['kept_height_frac']:.2f}")
+            lines.append(
+                start + f"{r['height_kept_mean_m']:+8.0f} m    {r['thermals_used_mean']:5.2f}    "
+                f"{r['flying_at_end_frac']:.2f}     {r['kept_height_frac']:.2f}"
+            )
         else:
-            lines.append(start + f"{r['eta_mean']:+.3f}   {r['time_in_thermal_mean']:.2f}        "
-                                 f"{r['found_frac']:.2f}")
+            lines.append(start + f"{r['eta_mean']:+.3f}   {r['time_in_thermal_mean']:.2f}        {r['found_frac']:.2f}")
     if result.get("paired"):
         unit = "m of height kept" if field else "m/s of climb"
         lines.append(f"paired with {result['paired'][0]['reference']} on the same episodes ({unit}):")
         for p in result["paired"]:
-            lines.append(f"{p['source'][:12]:12s}  {p['case']:10s} {p['wind_mps']:4.1f}   "
-                         f"{p['difference_mean']:+.3f} +- {p['difference_se']:.3f} (se), "
-                         f"better in {p['wins']} of {p['episodes']}")
+            lines.append(
+                f"{p['source'][:12]:12s}  {p['case']:10s} {p['wind_mps']:4.1f}   "
+                f"{p['difference_mean']:+.3f} +- {p['difference_se']:.3f} (se), "
+                f"better in {p['wins']} of {p['episodes']}"
+            )
     return "\n".join(lines)
 
 
@@ -312,8 +409,12 @@ def write_results(result: dict[str, Any], out: Path, figures: bool = True, view:
         writer = csv.DictWriter(fh, fieldnames=TABLE_FIELDS)
         writer.writeheader()
         for row in result["table"]:
-            writer.writerow({k: ";".join(f"{a}:{b}" for a, b in sorted(v.items())) if isinstance(v, dict) else v
-                             for k, v in row.items()})
+            writer.writerow(
+                {
+                    k: ";".join(f"{a}:{b}" for a, b in sorted(v.items())) if isinstance(v, dict) else v
+                    for k, v in row.items()
+                }
+            )
     paths = [out / "search_eval.json", out / "search_eval.csv"]
     if result.get("paired"):
         with (out / "search_paired.csv").open("w", newline="") as fh:
@@ -336,10 +437,18 @@ def _view_pages(result: dict[str, Any], out: Path) -> list[Path]:
     paths = []
     for u in sorted({float(r["wind_mps"]) for r in result["rows"] if "trajectory" in r}):
         rows = [r for r in result["rows"] if "trajectory" in r and float(r["wind_mps"]) == u]
-        sources = [recorded_source(r["trajectory"], f"{r['source']}" + ("" if len(names) == 1 else f" {r['case']}"),
-                                   {**result["env_options"],
-                                    **case_options(result["task"], names.index(r["case"]), result.get("episode_s"))},
-                                   u) for r in rows]
+        sources = [
+            recorded_source(
+                r["trajectory"],
+                f"{r['source']}" + ("" if len(names) == 1 else f" {r['case']}"),
+                {
+                    **result["env_options"],
+                    **case_options(result["task"], names.index(r["case"]), result.get("episode_s")),
+                },
+                u,
+            )
+            for r in rows
+        ]
         paths.append(write_page(sources, out / f"view_u{u:g}.html", f"{result['task']} task, u = {u:g} m/s"))
     return paths
 
@@ -360,8 +469,11 @@ def _figures(result: dict[str, Any], out: Path) -> list[Path]:
             rows = [r for r in result["table"] if r["source"] == src["label"] and r["case"] == case]
             ax.plot([r["wind_mps"] for r in rows], [r[key] for r in rows], "o-", label=src["label"])
         ax.axhline(0.0, color="k", lw=0.8)
-        ax.set(xlabel="wind u (m/s)", ylabel="height kept (m)" if key == "height_kept_mean_m" else
-               "mean climb rate (m/s)", title=f"{result['task']}: {case}")
+        ax.set(
+            xlabel="wind u (m/s)",
+            ylabel="height kept (m)" if key == "height_kept_mean_m" else "mean climb rate (m/s)",
+            title=f"{result['task']}: {case}",
+        )
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
     fig.tight_layout()
@@ -373,8 +485,9 @@ def _figures(result: dict[str, Any], out: Path) -> list[Path]:
             continue
         name = f"trajectory_{r['source']}_{r['case'].replace(' ', '').replace('-', 'to')}_u{r['wind_mps']:g}.png"
         case = "" if r["case"] == result["task"] else f" {r['case']}"
-        title = (f"{r['source']}, {result['task']}{case}, u = {r['wind_mps']:g} m/s: "
-                 f"climb {r['mean_climb_mps']:+.2f} m/s")
+        title = (
+            f"{r['source']}, {result['task']}{case}, u = {r['wind_mps']:g} m/s: climb {r['mean_climb_mps']:+.2f} m/s"
+        )
         fig = trajectory_figure(r["trajectory"], title=title)
         fig.savefig(out / name)
         plt.close(fig)
@@ -385,12 +498,21 @@ def _figures(result: dict[str, Any], out: Path) -> list[Path]:
 # -- command line ----------------------------------------------------------------------------------
 def add_task_arguments(p: argparse.ArgumentParser) -> None:
     """``evaluate``'s task options (the parser's other options are shared)."""
-    p.add_argument("--task", choices=("paper", *TASKS), default="paper",
-                   help="paper: the paper's protocol (default); search: 200 s from 80-150 and 150-300 m; "
-                        "field: 1800 s in a field of thermals (see thermalsoar.training.search_eval)")
-    p.add_argument("--baselines", nargs="*", default=list(DEFAULT_BASELINES), metavar="CONTROLLER",
-                   help=f"controllers flown on the same episodes with --task search|field "
-                        f"(default: {' '.join(DEFAULT_BASELINES)}; none: --baselines)")
+    p.add_argument(
+        "--task",
+        choices=("paper", *TASKS),
+        default="paper",
+        help="paper: the paper's protocol (default); search: 200 s from 80-150 and 150-300 m; "
+        "field: 1800 s in a field of thermals (see thermalsoar.training.search_eval)",
+    )
+    p.add_argument(
+        "--baselines",
+        nargs="*",
+        default=list(DEFAULT_BASELINES),
+        metavar="CONTROLLER",
+        help=f"controllers flown on the same episodes with --task search|field "
+        f"(default: {' '.join(DEFAULT_BASELINES)}; none: --baselines)",
+    )
 
 
 #: env options each task sets itself (the agent's own are replaced; --env episode_s is honoured)
@@ -420,9 +542,11 @@ def sources_and_options(args: argparse.Namespace) -> tuple[list[tuple[str, str]]
     episode_s = overrides.pop("episode_s", None)
     set_by_task = sorted(k for k in overrides if k in case_options(args.task, 0))
     if set_by_task:
-        raise ConfigError(f"--env {', '.join(set_by_task)}: the {args.task} task sets "
-                          f"{'it' if len(set_by_task) == 1 else 'them'} itself (of its options only episode_s "
-                          "can be changed)")
+        raise ConfigError(
+            f"--env {', '.join(set_by_task)}: the {args.task} task sets "
+            f"{'it' if len(set_by_task) == 1 else 'them'} itself (of its options only episode_s "
+            "can be changed)"
+        )
     if episode_s is not None:
         from thermalsoar.envs.validation import check_number
 

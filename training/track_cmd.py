@@ -83,8 +83,10 @@ def output_names(files: list[str]) -> list[str]:
         return os.fsencode(text).decode("utf-8", "replace").replace("\ufffd", "_").replace(os.sep, "_")
 
     stems = [printable(Path(f).stem) or "track" for f in files]
-    names = [f"{printable(Path(f).resolve().parent.name)}_{stem}" if stems.count(stem) > 1 else stem
-             for f, stem in zip(files, stems)]
+    names = [
+        f"{printable(Path(f).resolve().parent.name)}_{stem}" if stems.count(stem) > 1 else stem
+        for f, stem in zip(files, stems)
+    ]
     out: list[str] = []
     for name in names:
         candidate, k = name, 2
@@ -96,8 +98,13 @@ def output_names(files: list[str]) -> list[str]:
 
 def output_patterns(name: str) -> tuple[str, ...]:
     """The files ``track`` writes for one flight (cleared before it writes them again)."""
-    return (f"{name}.geojson", f"{name}_overview.png", f"{name}_view.html", f"{name}_thermals.csv",
-            f"{name}_thermals.png")
+    return (
+        f"{name}.geojson",
+        f"{name}_overview.png",
+        f"{name}_view.html",
+        f"{name}_thermals.csv",
+        f"{name}_thermals.png",
+    )
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -112,8 +119,10 @@ def _run(args: argparse.Namespace) -> int:
     if not 0.0 < max_gap_s <= 60.0:
         raise ConfigError(f"--max-gap-s must be in (0, 60] s, got {max_gap_s}")
     if not MIN_DURATION_S <= args.min_duration_s <= 3600.0:
-        raise ConfigError(f"--min-duration-s must be in [{MIN_DURATION_S:g}, 3600] s (a thermal needs three 1 Hz "
-                          f"samples), got {args.min_duration_s}")
+        raise ConfigError(
+            f"--min-duration-s must be in [{MIN_DURATION_S:g}, 3600] s (a thermal needs three 1 Hz "
+            f"samples), got {args.min_duration_s}"
+        )
     from thermalsoar.training.outputs import clear_outputs, default_out
 
     out = Path(args.out) if args.out else default_out("track")
@@ -156,10 +165,12 @@ def _run(args: argparse.Namespace) -> int:
                 "estimates them from sparser fixes, less accurately)"
             )
         for row in rows:
-            print(f"  thermal {row['thermal']}: {row['start_utc'] or _clock(track, row['start_s'])}, "
-                  f"{row['lat_deg']:.5f} {row['lon_deg']:.5f}, {row['entry_height_m']:.0f} -> "
-                  f"{row['exit_height_m']:.0f} m ({row['gain_m']:+.0f} m, {row['climb_mps']:+.2f} m/s), "
-                  f"wind {row['wind_mps']:.1f} m/s from {row['wind_from_deg']:.0f} deg")
+            print(
+                f"  thermal {row['thermal']}: {row['start_utc'] or _clock(track, row['start_s'])}, "
+                f"{row['lat_deg']:.5f} {row['lon_deg']:.5f}, {row['entry_height_m']:.0f} -> "
+                f"{row['exit_height_m']:.0f} m ({row['gain_m']:+.0f} m, {row['climb_mps']:+.2f} m/s), "
+                f"wind {row['wind_mps']:.1f} m/s from {row['wind_from_deg']:.0f} deg"
+            )
         with open(out / f"{track.name}_thermals.csv", "w", newline="") as fh:
             writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
             writer.writeheader()
@@ -183,8 +194,12 @@ def _run(args: argparse.Namespace) -> int:
 def add_parser(subparsers: Any) -> None:
     p = subparsers.add_parser("track", help="thermalling analysis of recorded flights (IGC files)")
     p.add_argument("files", nargs="+", help="IGC files")
-    p.add_argument("--min-duration-s", type=float, default=100.0,
-                   help=f"shortest thermal kept, in [{MIN_DURATION_S:g}, 3600] s (paper: 100 s)")
+    p.add_argument(
+        "--min-duration-s",
+        type=float,
+        default=100.0,
+        help=f"shortest thermal kept, in [{MIN_DURATION_S:g}, 3600] s (paper: 100 s)",
+    )
     p.add_argument(
         "--max-gap-s",
         type=float,

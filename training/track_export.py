@@ -47,32 +47,37 @@ def utc_text(start_utc_s: float, date: dt.date | None, t_s: float) -> str:
     return f"{s // 3600:02d}:{s % 3600 // 60:02d}:{s % 60:02d}Z"
 
 
-def thermal_table(track: Any, thermals: list, origin_deg: tuple[float, float],
-                  date: dt.date | None = None) -> list[dict[str, Any]]:
+def thermal_table(
+    track: Any, thermals: list, origin_deg: tuple[float, float], date: dt.date | None = None
+) -> list[dict[str, Any]]:
     """One row per thermal (see the module docstring); ``origin_deg`` is the (lat, lon)
     of the track's local origin, its first fix."""
     rows = []
     for k, th in enumerate(thermals, start=1):
         inside = (track.time_s >= th.start_s - 1e-9) & (track.time_s <= th.end_s + 1e-9)
-        lat, lon = ne_to_latlon(float(np.mean(track.north_m[inside])), float(np.mean(track.east_m[inside])),
-                                *origin_deg)
+        lat, lon = ne_to_latlon(
+            float(np.mean(track.north_m[inside])), float(np.mean(track.east_m[inside])), *origin_deg
+        )
         entry, exit_ = float(track.height_m[inside][0]), float(track.height_m[inside][-1])
-        rows.append({
-            "thermal": k,
-            "start_utc": utc_text(track.start_utc_s, date, th.start_s),
-            "lat_deg": round(lat, 6),
-            "lon_deg": round(lon, 6),
-            "entry_height_m": entry,
-            "exit_height_m": exit_,
-            "gain_m": exit_ - entry,
-            **th.summary(),
-            "wind_from_deg": wind_from_deg(th.wind_north_mps, th.wind_east_mps),
-        })
+        rows.append(
+            {
+                "thermal": k,
+                "start_utc": utc_text(track.start_utc_s, date, th.start_s),
+                "lat_deg": round(lat, 6),
+                "lon_deg": round(lon, 6),
+                "entry_height_m": entry,
+                "exit_height_m": exit_,
+                "gain_m": exit_ - entry,
+                **th.summary(),
+                "wind_from_deg": wind_from_deg(th.wind_north_mps, th.wind_east_mps),
+            }
+        )
     return rows
 
 
-def geojson(track: Any, rows: list[dict[str, Any]], origin_deg: tuple[float, float],
-            date: dt.date | None = None) -> dict[str, Any]:
+def geojson(
+    track: Any, rows: list[dict[str, Any]], origin_deg: tuple[float, float], date: dt.date | None = None
+) -> dict[str, Any]:
     """A FeatureCollection: the track (LineString, with the UTC time of its first fix) and
     one Point per thermal row (at its mean position and entry height)."""
     coordinates = []
@@ -84,18 +89,27 @@ def geojson(track: Any, rows: list[dict[str, Any]], origin_deg: tuple[float, flo
         return None if isinstance(value, float) and not math.isfinite(value) else value
 
     start = utc_text(track.start_utc_s, date, 0.0)
-    features = [{"type": "Feature", "geometry": {"type": "LineString", "coordinates": coordinates},
-                 "properties": {"name": track.name, "kind": "track", "start_utc": start}}]
+    features = [
+        {
+            "type": "Feature",
+            "geometry": {"type": "LineString", "coordinates": coordinates},
+            "properties": {"name": track.name, "kind": "track", "start_utc": start},
+        }
+    ]
     for row in rows:
-        features.append({"type": "Feature",
-                         "geometry": {"type": "Point", "coordinates": [row["lon_deg"], row["lat_deg"],
-                                                                       row["entry_height_m"]]},
-                         "properties": {"kind": "thermal", **{k: clean(v) for k, v in row.items()}}})
+        features.append(
+            {
+                "type": "Feature",
+                "geometry": {"type": "Point", "coordinates": [row["lon_deg"], row["lat_deg"], row["entry_height_m"]]},
+                "properties": {"kind": "thermal", **{k: clean(v) for k, v in row.items()}},
+            }
+        )
     return {"type": "FeatureCollection", "features": features}
 
 
-def write_geojson(path: Path, track: Any, rows: list[dict[str, Any]], origin_deg: tuple[float, float],
-                  date: dt.date | None = None) -> Path:
+def write_geojson(
+    path: Path, track: Any, rows: list[dict[str, Any]], origin_deg: tuple[float, float], date: dt.date | None = None
+) -> Path:
     path.write_text(json.dumps(geojson(track, rows, origin_deg, date), allow_nan=False), encoding="utf-8")
     return path
 
@@ -122,8 +136,7 @@ def overview_figure(track: Any, thermals: list, path: Path, title: str) -> Path:
         plan.annotate(str(k), centre_km, fontsize=8, weight="bold")
         side.axvspan(th.start_s / 60, th.end_s / 60, color="tab:orange", alpha=0.25, lw=0)
         side.annotate(str(k), (th.start_s / 60, float(np.max(track.height_m[inside]))), fontsize=8)
-    side.set(xlabel="time from the first fix (min)", ylabel="height (m)",
-             title=f"{len(thermals)} thermals (shaded)")
+    side.set(xlabel="time from the first fix (min)", ylabel="height (m)", title=f"{len(thermals)} thermals (shaded)")
     side.grid(True, alpha=0.3)
     fig.suptitle(title)
     fig.tight_layout()

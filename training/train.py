@@ -70,8 +70,9 @@ def build_vec_env(cfg: TrainConfig, seed: int, normalizer: Path | None = None):
         env = PointMassVecEnv(cfg.n_envs, seed=seed, **cfg.env_options())
     else:  # each env in a Monitor
         vec_cls = SubprocVecEnv if cfg.n_envs > 1 and kind == "subproc" else DummyVecEnv
-        env = make_vec_env(make_soaring_env, n_envs=cfg.n_envs, seed=seed, vec_env_cls=vec_cls,
-                           env_kwargs=cfg.env_options())
+        env = make_vec_env(
+            make_soaring_env, n_envs=cfg.n_envs, seed=seed, vec_env_cls=vec_cls, env_kwargs=cfg.env_options()
+        )
     if cfg.residual is not None:  # on the raw envs, whose reset infos the base needs
         from thermalsoar.training.residual_vec_env import ResidualVecEnv
 
@@ -112,18 +113,33 @@ def build_model(cfg: TrainConfig, env, tensorboard_log: str | None):
 
     a = cfg.algorithm
     lr = LinearSchedule(a.learning_rate) if a.lr_schedule == "linear" else a.learning_rate
-    common = dict(learning_rate=lr, gamma=a.gamma, seed=cfg.seed, device=a.device,
-                  tensorboard_log=tensorboard_log, verbose=0)
+    common = dict(
+        learning_rate=lr, gamma=a.gamma, seed=cfg.seed, device=a.device, tensorboard_log=tensorboard_log, verbose=0
+    )
     if a.name == "ppo":
         ent_coef = 0.0 if a.ent_coef == "auto" else a.ent_coef  # the default "auto" is SAC's; PPO's is 0
         return algorithm_class("ppo")(
-            "MlpPolicy", env, n_steps=a.n_steps, batch_size=a.batch_size, n_epochs=a.n_epochs,
-            gae_lambda=a.gae_lambda, clip_range=a.clip_range, ent_coef=ent_coef,
+            "MlpPolicy",
+            env,
+            n_steps=a.n_steps,
+            batch_size=a.batch_size,
+            n_epochs=a.n_epochs,
+            gae_lambda=a.gae_lambda,
+            clip_range=a.clip_range,
+            ent_coef=ent_coef,
             policy_kwargs={"net_arch": {"pi": list(a.actor), "vf": list(a.critic)}, "log_std_init": a.log_std_init},
-            **common)
-    off = dict(batch_size=a.batch_size, buffer_size=a.buffer_size, tau=a.tau, train_freq=(a.train_freq, "step"),
-               gradient_steps=a.gradient_steps, learning_starts=a.learning_starts,
-               policy_kwargs={"net_arch": {"pi": list(a.actor), "qf": list(a.critic)}}, **common)
+            **common,
+        )
+    off = dict(
+        batch_size=a.batch_size,
+        buffer_size=a.buffer_size,
+        tau=a.tau,
+        train_freq=(a.train_freq, "step"),
+        gradient_steps=a.gradient_steps,
+        learning_starts=a.learning_starts,
+        policy_kwargs={"net_arch": {"pi": list(a.actor), "qf": list(a.critic)}},
+        **common,
+    )
     if a.name == "sac":
         return algorithm_class("sac")("MlpPolicy", env, ent_coef=a.ent_coef, **off)
     n = env.action_space.shape[0]
@@ -147,8 +163,10 @@ def load_initial_weights(model: Any, cfg: TrainConfig) -> None:
     except Exception as exc:  # SB3 raises many kinds on a foreign or broken zip
         raise ConfigError(f"init_from: {path} is not a {cfg.algorithm.name} model ({exc})") from None
     if source.action_space.shape != model.action_space.shape:
-        raise ConfigError(f"init_from: {path} has action_space {source.action_space.shape}, the run's env has "
-                          f"{model.action_space.shape}")
+        raise ConfigError(
+            f"init_from: {path} has action_space {source.action_space.shape}, the run's env has "
+            f"{model.action_space.shape}"
+        )
     from thermalsoar.training.policy import check_finite_weights
 
     check_finite_weights(source, path)  # a diverged policy would start the run from NaN
@@ -181,8 +199,10 @@ def widened_memory(weights: dict[str, Any], path: Path, n_source: int, cfg: Trai
     from thermalsoar.training.policy import env_options_for
 
     if cfg.algorithm.name != "ppo":
-        raise ConfigError(f"init_from: {path} observes another memory; widening a memory is offered for PPO only, "
-                          f"the run is {cfg.algorithm.name}")
+        raise ConfigError(
+            f"init_from: {path} observes another memory; widening a memory is offered for PPO only, "
+            f"the run is {cfg.algorithm.name}"
+        )
     theirs, mine = EnvConfig().replace(**env_options_for(path)), cfg.env_config()
     n_vars = len(mine.observation)
     same_frames = theirs.observation == mine.observation and n_source == (theirs.memory + 1) * n_vars
@@ -245,8 +265,10 @@ def stop_on_signals(stop: Any, signals: Sequence[int] = (signal.SIGINT, signal.S
             signal.raise_signal(signum)
             return
         stop.request(name)
-        print(f"\n{name}: stopping after this step, saving the model and a checkpoint "
-              "(send it again to stop at once)", flush=True)
+        print(
+            f"\n{name}: stopping after this step, saving the model and a checkpoint (send it again to stop at once)",
+            flush=True,
+        )
 
     for sig in signals:
         previous[sig] = signal.signal(sig, handler)
@@ -257,25 +279,56 @@ def stop_on_signals(stop: Any, signals: Sequence[int] = (signal.SIGINT, signal.S
             signal.signal(sig, old)
 
 
-def train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool = True, threads: int = 1,
-          max_wall_s: float | None = None, extra_callbacks: Sequence[Any] = (), lock: bool = True) -> dict[str, Any]:
+def train(
+    cfg: TrainConfig,
+    run: Path,
+    *,
+    resume: bool = False,
+    progress: bool = True,
+    threads: int = 1,
+    max_wall_s: float | None = None,
+    extra_callbacks: Sequence[Any] = (),
+    lock: bool = True,
+) -> dict[str, Any]:
     """Train (or continue) the run in folder ``run``; returns the summary dict. ``lock``:
     hold the run folder's lock (:mod:`thermalsoar.training.run_lock`) while training, so
     a second process on the same folder is refused instead of mixing its rows and
     checkpoints in (False where the caller already holds it). The rest: :func:`_train`."""
     if not lock:
-        return _train(cfg, run, resume=resume, progress=progress, threads=threads, max_wall_s=max_wall_s,
-                      extra_callbacks=extra_callbacks)
+        return _train(
+            cfg,
+            run,
+            resume=resume,
+            progress=progress,
+            threads=threads,
+            max_wall_s=max_wall_s,
+            extra_callbacks=extra_callbacks,
+        )
     from thermalsoar.training.run_lock import RunLock
 
     Path(run).mkdir(parents=True, exist_ok=True)
     with RunLock(run):
-        return _train(cfg, run, resume=resume, progress=progress, threads=threads, max_wall_s=max_wall_s,
-                      extra_callbacks=extra_callbacks)
+        return _train(
+            cfg,
+            run,
+            resume=resume,
+            progress=progress,
+            threads=threads,
+            max_wall_s=max_wall_s,
+            extra_callbacks=extra_callbacks,
+        )
 
 
-def _train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool = True,
-           threads: int = 1, max_wall_s: float | None = None, extra_callbacks: Sequence[Any] = ()) -> dict[str, Any]:
+def _train(
+    cfg: TrainConfig,
+    run: Path,
+    *,
+    resume: bool = False,
+    progress: bool = True,
+    threads: int = 1,
+    max_wall_s: float | None = None,
+    extra_callbacks: Sequence[Any] = (),
+) -> dict[str, Any]:
     """Train (or continue) the run in folder ``run``; returns the summary dict.
 
     ``threads``: torch threads of the learner. ``max_wall_s``: stop after this much
@@ -320,11 +373,13 @@ def _train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool 
     try:
         if resume:
             try:
-                model = algorithm_class(cfg.algorithm.name).load(ckpt_dir / state["model"], env=env,
-                                                                  device=cfg.algorithm.device, tensorboard_log=tb)
+                model = algorithm_class(cfg.algorithm.name).load(
+                    ckpt_dir / state["model"], env=env, device=cfg.algorithm.device, tensorboard_log=tb
+                )
             except Exception as exc:  # SB3 raises many kinds on a damaged zip
-                raise ConfigError(f"resume: cannot load checkpoints/{state['model']} as a "
-                                  f"{cfg.algorithm.name} model ({exc})") from None
+                raise ConfigError(
+                    f"resume: cannot load checkpoints/{state['model']} as a {cfg.algorithm.name} model ({exc})"
+                ) from None
             if state.get("replay_buffer"):
                 model.load_replay_buffer(ckpt_dir / state["replay_buffer"])
         else:
@@ -341,26 +396,45 @@ def _train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool 
         stats.n_episodes = int(state.get("episodes", 0))
 
         def extra_state() -> dict[str, Any]:
-            return {"curriculum": curriculum.state_dict(), "episodes": stats.n_episodes,
-                    "wall_s": round(wall_before + time.monotonic() - t0, 1), "seed": cfg.seed}
+            return {
+                "curriculum": curriculum.state_dict(),
+                "episodes": stats.n_episodes,
+                "wall_s": round(wall_before + time.monotonic() - t0, 1),
+                "seed": cfg.seed,
+            }
 
         # the monitor runs before the checkpoint of the same step, so the checkpoint keeps its best
         monitor = None
         if cfg.monitor is not None:
             m = cfg.monitor
-            monitor = MonitorCallback(cfg.env_options(), run / "learning_curve.csv", m.every, m.episodes,
-                                      m.wind_mps, m.seed, lambda: curriculum.index, wall_before,
-                                      residual=cfg.residual)
+            monitor = MonitorCallback(
+                cfg.env_options(),
+                run / "learning_curve.csv",
+                m.every,
+                m.episodes,
+                m.wind_mps,
+                m.seed,
+                lambda: curriculum.index,
+                wall_before,
+                residual=cfg.residual,
+            )
             if last_row is not None:
                 monitor.last = dict(last_row)
-        checkpoint = CheckpointCallback(ckpt_dir, cfg.checkpoint_every, extra_state,
-                                        None if monitor is None else monitor.best_path,
-                                        first_steps=max(1, cfg.budget // 100))
+        checkpoint = CheckpointCallback(
+            ckpt_dir,
+            cfg.checkpoint_every,
+            extra_state,
+            None if monitor is None else monitor.best_path,
+            first_steps=max(1, cfg.budget // 100),
+        )
         stop = StopRequest()
         callbacks = [CurriculumCallback(curriculum), stats, *([monitor] if monitor else []), checkpoint, stop]
         if progress:
-            callbacks.append(ProgressCallback(cfg.budget, lambda: f"{curriculum.index + 1}/{len(cfg.curriculum)}",
-                                              stats.recent_climb))
+            callbacks.append(
+                ProgressCallback(
+                    cfg.budget, lambda: f"{curriculum.index + 1}/{len(cfg.curriculum)}", stats.recent_climb
+                )
+            )
         if max_wall_s is not None:
             callbacks.append(wall_clock_limit(max_wall_s))
         callbacks.extend(extra_callbacks)
@@ -374,8 +448,13 @@ def _train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool 
             gc.freeze()
             try:
                 with stop_on_signals(stop):
-                    model.learn(total_timesteps=remaining, callback=callbacks, reset_num_timesteps=not resume,
-                                tb_log_name="run", log_interval=1 if cfg.algorithm.name == "ppo" else 10)
+                    model.learn(
+                        total_timesteps=remaining,
+                        callback=callbacks,
+                        reset_num_timesteps=not resume,
+                        tb_log_name="run",
+                        log_interval=1 if cfg.algorithm.name == "ppo" else 10,
+                    )
             finally:
                 gc.unfreeze()
         else:  # a finished run resumed (killed while writing its last files): nothing to learn
@@ -395,13 +474,19 @@ def _train(cfg: TrainConfig, run: Path, *, resume: bool = False, progress: bool 
             from thermalsoar.training.plots import learning_curve_figure
 
             learning_curve_figure(run / "learning_curve.csv", run / "learning_curve.png")
-        write_atomic(run / "model.zip", lambda p: p.write_bytes((ckpt_dir / f"model_{model.num_timesteps}.zip")
-                                                               .read_bytes()))
-        summary = {"name": cfg.name, "algorithm": cfg.algorithm.name, "plant": cfg.plant,
-                   "simulated_s": int(model.num_timesteps) * cfg.env_config().decision_s,
-                   "num_timesteps": int(model.num_timesteps), **extra_state(),
-                   "wall_min": round((wall_before + time.monotonic() - t0) / 60.0, 2),
-                   "stopped_by": stop.reason}
+        write_atomic(
+            run / "model.zip", lambda p: p.write_bytes((ckpt_dir / f"model_{model.num_timesteps}.zip").read_bytes())
+        )
+        summary = {
+            "name": cfg.name,
+            "algorithm": cfg.algorithm.name,
+            "plant": cfg.plant,
+            "simulated_s": int(model.num_timesteps) * cfg.env_config().decision_s,
+            "num_timesteps": int(model.num_timesteps),
+            **extra_state(),
+            "wall_min": round((wall_before + time.monotonic() - t0) / 60.0, 2),
+            "stopped_by": stop.reason,
+        }
         from thermalsoar.training.json_io import dumps
 
         (run / "summary.json").write_text(dumps(summary, indent=2))  # strict JSON: null, never NaN
@@ -438,8 +523,10 @@ def _handler(args: argparse.Namespace) -> int:
         if args.stage_steps is not None:
             raise ConfigError("--stage-steps cannot change a run being resumed")
         if args.seed is not None and args.seed != saved.seed:
-            raise ConfigError(f"--seed {args.seed}: the run {run} was trained with seed {saved.seed}, and a resumed "
-                              "run keeps it (start a new run for another seed)")
+            raise ConfigError(
+                f"--seed {args.seed}: the run {run} was trained with seed {saved.seed}, and a resumed "
+                "run keeps it (start a new run for another seed)"
+            )
         cfg, resume = _apply_overrides(saved, args), True
     else:
         cfg = _apply_overrides(load_config(args.config), args)
@@ -453,14 +540,23 @@ def _handler(args: argparse.Namespace) -> int:
         print(f"run folder: {run}")
         for warning in speed_warnings(cfg):
             print(f"warning: {warning}")
-        summary = train(cfg, run, resume=resume, progress=not args.no_progress, threads=args.threads,
-                        max_wall_s=args.budget_s, lock=False)
+        summary = train(
+            cfg,
+            run,
+            resume=resume,
+            progress=not args.no_progress,
+            threads=args.threads,
+            max_wall_s=args.budget_s,
+            lock=False,
+        )
     print(json.dumps(summary, indent=2))
     print(f"model: {run / 'model.zip'}")
     if summary.get("stopped_by") or summary["num_timesteps"] < cfg.budget:
         why = summary.get("stopped_by") or "the wall-clock budget"
-        print(f"stopped by {why} at {summary['num_timesteps']} of {cfg.budget} steps; continue with: "
-              f"thermalsoar train --resume {run}")
+        print(
+            f"stopped by {why} at {summary['num_timesteps']} of {cfg.budget} steps; continue with: "
+            f"thermalsoar train --resume {run}"
+        )
     print(f"next: thermalsoar evaluate {run / 'model.zip'} --episodes 30")
     return {"SIGINT": 130, "SIGTERM": 143}.get(summary.get("stopped_by") or "", 0)
 
@@ -483,13 +579,17 @@ def speed_warnings(cfg: TrainConfig) -> list[str]:
                 f"{a.name} makes a gradient step per {per_update:g} decision(s) here ({cfg.n_envs} env(s), train_freq "
                 f"{a.train_freq}, gradient_steps {a.gradient_steps}): about 100 simulated s per wall-clock s, under "
                 f"{SLOW_RATE_SIM_S:g}; {cfg.budget:.3g} s would take about {cfg.budget / 100 / 3600:.1f} h. Fly many "
-                "envs per step (n_envs 64, vec_env batched: training/configs/ddpg_batched.yaml) to go faster")
+                "envs per step (n_envs 64, vec_env batched: training/configs/ddpg_batched.yaml) to go faster"
+            )
     return out
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
-    p = subparsers.add_parser("train", help="train an agent from a YAML config (or resume a run)",
-                              description="Train a soaring agent with SB3; see training/configs/.")
+    p = subparsers.add_parser(
+        "train",
+        help="train an agent from a YAML config (or resume a run)",
+        description="Train a soaring agent with SB3; see training/configs/.",
+    )
     p.add_argument("config", nargs="?", help="training config (YAML)")
     p.add_argument("--resume", metavar="RUN", help="continue the run in folder RUN from its last checkpoint")
     p.add_argument("--out", default="runs", help="parent folder of new run folders (default: runs)")
@@ -498,8 +598,11 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--n-envs", type=int, help="override the number of parallel envs")
     p.add_argument("--seed", type=int, help="override the seed")
     p.add_argument("--threads", type=int, default=1, help="torch threads in the learner (1-64, default 1)")
-    p.add_argument("--budget-s", type=float, help="stop cleanly after this much wall-clock time, s (the model and a "
-                   "resumable checkpoint are saved)")
+    p.add_argument(
+        "--budget-s",
+        type=float,
+        help="stop cleanly after this much wall-clock time, s (the model and a resumable checkpoint are saved)",
+    )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_handler)
     return p

@@ -31,8 +31,9 @@ from thermalsoar.training.outputs import RUNS
 from thermalsoar.training.view_data import MAX_POINTS, ViewSource, check_max_points
 
 
-def path_sources(path: Path, winds_mps: Sequence[float] | None, episode: int,
-                 bridge_velocity: str = "air") -> list[ViewSource]:
+def path_sources(
+    path: Path, winds_mps: Sequence[float] | None, episode: int, bridge_velocity: str = "air"
+) -> list[ViewSource]:
     """The sources one SOURCE argument names, by what it is."""
     from thermalsoar.training.view_sources import flight_file_source, folder_sources, igc_source
 
@@ -82,8 +83,9 @@ def _run(args: argparse.Namespace) -> int:
     from thermalsoar.training.view_page import write_page
 
     if not args.sources and not args.agent:
-        raise ConfigError("nothing to view: give a SOURCE (IGC, log, trajectory, evaluation or experiment folder) "
-                          "or --agent")
+        raise ConfigError(
+            "nothing to view: give a SOURCE (IGC, log, trajectory, evaluation or experiment folder) or --agent"
+        )
     if args.wind_mps:  # finite, within what the gliders fly, distinct
         from thermalsoar.training.agent_world import check_winds
 
@@ -120,27 +122,51 @@ def _run(args: argparse.Namespace) -> int:
 def add_parser(subparsers: Any) -> None:
     from thermalsoar.envs.config import PLANTS
 
-    p = subparsers.add_parser("view", help="see flights in the browser: 3-D path, thermal, wind and time plots",
-                              description=__doc__.splitlines()[0])
-    p.add_argument("sources", nargs="*", metavar="SOURCE",
-                   help="IGC file, trajectory .npz/.csv, SITL or bridge log, evaluation or task folder, or a training "
-                        "experiment's folder (each variant's first policy on one episode)")
-    p.add_argument("--agent", action="append", metavar="MODEL",
-                   help="fly an env episode: 'circling', 'ardusoar', ..., a model .zip or .onnx (repeatable)")
-    p.add_argument("--wind-mps", type=float, nargs="+", default=None,
-                   help="wind speeds of --agent's episodes (default 3) or of a folder's (default: its 1, 3, 5; an "
-                        "experiment's: 3)")
+    p = subparsers.add_parser(
+        "view",
+        help="see flights in the browser: 3-D path, thermal, wind and time plots",
+        description=__doc__.splitlines()[0],
+    )
+    p.add_argument(
+        "sources",
+        nargs="*",
+        metavar="SOURCE",
+        help="IGC file, trajectory .npz/.csv, SITL or bridge log, evaluation or task folder, or a training "
+        "experiment's folder (each variant's first policy on one episode)",
+    )
+    p.add_argument(
+        "--agent",
+        action="append",
+        metavar="MODEL",
+        help="fly an env episode: 'circling', 'ardusoar', ..., a model .zip or .onnx (repeatable)",
+    )
+    p.add_argument(
+        "--wind-mps",
+        type=float,
+        nargs="+",
+        default=None,
+        help="wind speeds of --agent's episodes (default 3) or of a folder's (default: its 1, 3, 5; an "
+        "experiment's: 3)",
+    )
     p.add_argument("--seed", type=int, default=0, help="with --agent: base seed, as fly's and evaluate's")
     p.add_argument("--episode", type=int, default=0, help="with a folder: which of its episodes per wind")
     p.add_argument("--plant", choices=PLANTS, default=None, help="with --agent: fly on this plant")
     p.add_argument("--episode-s", type=float, default=200.0, help="with --agent: episode length (s)")
     p.add_argument("--env", action="append", metavar="KEY=VALUE", help="with --agent: an env option (repeatable)")
-    p.add_argument("--bridge-velocity", choices=["air", "ground"], default="air",
-                   help="bridge logs: the velocity the policy observed (as replay's)")
+    p.add_argument(
+        "--bridge-velocity",
+        choices=["air", "ground"],
+        default="air",
+        help="bridge logs: the velocity the policy observed (as replay's)",
+    )
     p.add_argument("--out", default=str(RUNS / "view" / "view.html"), help="page to write (default %(default)s)")
     p.add_argument("--title", default="thermalsoar flight viewer")
-    p.add_argument("--max-points", type=int, default=MAX_POINTS,
-                   help="most samples kept per flight (default %(default)s; longer flights are thinned)")
+    p.add_argument(
+        "--max-points",
+        type=int,
+        default=MAX_POINTS,
+        help="most samples kept per flight (default %(default)s; longer flights are thinned)",
+    )
     p.add_argument("--serve", action="store_true", help="also serve the page on 127.0.0.1 until Ctrl-C")
     p.add_argument("--port", type=int, default=8000, help="with --serve (0: any free port)")
     p.set_defaults(func=_run)

@@ -107,8 +107,7 @@ class EpisodeRecorder:
         self.updraft_mps.append(-float(info["wind_ned_mps"][2]))
 
     def series(self) -> dict[str, list[float]]:
-        return {"bank_cmd_rad": self.bank_cmd_rad, "alpha_cmd_rad": self.alpha_cmd_rad,
-                "updraft_mps": self.updraft_mps}
+        return {"bank_cmd_rad": self.bank_cmd_rad, "alpha_cmd_rad": self.alpha_cmd_rad, "updraft_mps": self.updraft_mps}
 
 
 def profile_atmosphere(config: Any, wind_mps: float) -> Any:
@@ -119,9 +118,16 @@ def profile_atmosphere(config: Any, wind_mps: float) -> Any:
     return Atmosphere(dataclasses.replace(config.thermal(), field=None), float(wind_mps))
 
 
-def from_trajectory(trajectory: Mapping[str, Sequence[Any]], label: str, *, atmosphere: Any = None,
-                    config: Any = None, wind_mps: float | None = None,
-                    extra: Mapping[str, Sequence[float]] | None = None, kind: str = "episode") -> ViewSource:
+def from_trajectory(
+    trajectory: Mapping[str, Sequence[Any]],
+    label: str,
+    *,
+    atmosphere: Any = None,
+    config: Any = None,
+    wind_mps: float | None = None,
+    extra: Mapping[str, Sequence[float]] | None = None,
+    kind: str = "episode",
+) -> ViewSource:
     """A source from an env ``trajectory`` dict (or a SITL log's columns).
 
     ``atmosphere`` (the env's, still holding the episode) or ``config`` and ``wind_mps``
@@ -141,14 +147,29 @@ def from_trajectory(trajectory: Mapping[str, Sequence[Any]], label: str, *, atmo
     if rows is not None and len(rows):
         field_rows = _field_rows(np.asarray(rows, dtype=float).reshape(-1, 5), t, h, atmosphere)
     elif "centre_north_m" in columns and "centre_east_m" in columns:
-        core = {"centre_north_m": columns["centre_north_m"], "centre_east_m": columns["centre_east_m"],
-                "core_updraft_mps": np.full(len(t), math.nan), "radius_m": np.full(len(t), math.nan)}
+        core = {
+            "centre_north_m": columns["centre_north_m"],
+            "centre_east_m": columns["centre_east_m"],
+            "core_updraft_mps": np.full(len(t), math.nan),
+            "radius_m": np.full(len(t), math.nan),
+        }
         if atmosphere is not None and atmosphere.field is None:
             lean = float(atmosphere.lean)
             core["core_updraft_mps"] = atmosphere.core_updraft_mps(h)
             core["radius_m"] = atmosphere.thermal_radius_m(h)
-    return ViewSource(label, kind, t, n, e, h, series, core=core, lean_m_per_m=lean, field_rows=field_rows,
-                      wind_ne_mps=None if wind is None else (float(wind), 0.0))
+    return ViewSource(
+        label,
+        kind,
+        t,
+        n,
+        e,
+        h,
+        series,
+        core=core,
+        lean_m_per_m=lean,
+        field_rows=field_rows,
+        wind_ne_mps=None if wind is None else (float(wind), 0.0),
+    )
 
 
 def _field_rows(rows: np.ndarray, t: np.ndarray, h: np.ndarray, atmosphere: Any) -> np.ndarray:
@@ -169,10 +190,14 @@ def _field_rows(rows: np.ndarray, t: np.ndarray, h: np.ndarray, atmosphere: Any)
 
 def check_max_points(max_points: int) -> int:
     """``max_points`` if it is an allowed sample count, else a ConfigError naming the option."""
-    if isinstance(max_points, bool) or not isinstance(max_points, int) or not (
-            MAX_POINTS_RANGE[0] <= max_points <= MAX_POINTS_RANGE[1]):
-        raise ConfigError(f"--max-points must be an integer in [{MAX_POINTS_RANGE[0]}, {MAX_POINTS_RANGE[1]}], "
-                          f"got {max_points!r}")
+    if (
+        isinstance(max_points, bool)
+        or not isinstance(max_points, int)
+        or not (MAX_POINTS_RANGE[0] <= max_points <= MAX_POINTS_RANGE[1])
+    ):
+        raise ConfigError(
+            f"--max-points must be an integer in [{MAX_POINTS_RANGE[0]}, {MAX_POINTS_RANGE[1]}], got {max_points!r}"
+        )
     return max_points
 
 
@@ -197,8 +222,9 @@ def decimate(source: ViewSource, max_points: int = MAX_POINTS) -> ViewSource:
 
 def rounded(name: str, values: Any) -> Any:
     """Values as the page stores them: rounded by the unit their name ends in, NaN as None."""
-    decimals = next((d for suffix, d in sorted(DECIMALS.items(), key=lambda kv: -len(kv[0]))
-                     if name.endswith(suffix)), 4)
+    decimals = next(
+        (d for suffix, d in sorted(DECIMALS.items(), key=lambda kv: -len(kv[0])) if name.endswith(suffix)), 4
+    )
     array = np.round(np.asarray(values, dtype=float), decimals)
     if not array.ndim:
         return float(array) if math.isfinite(float(array)) else None
@@ -207,15 +233,17 @@ def rounded(name: str, values: Any) -> Any:
 
 def source_json(source: ViewSource) -> dict[str, Any]:
     """The page's record of one source (see the module docstring)."""
-    out: dict[str, Any] = {"label": source.label, "kind": source.kind,
-                           "samples_in_source": source.samples_in_source}
+    out: dict[str, Any] = {"label": source.label, "kind": source.kind, "samples_in_source": source.samples_in_source}
     for key in ("time_s", "north_m", "east_m", "height_m"):
         out[key] = rounded(key, getattr(source, key))
     out["series"] = {k: rounded(k, v) for k, v in source.series.items()}
     out["core"] = None if source.core is None else {k: rounded(k, v) for k, v in source.core.items()}
     out["lean_m_per_m"] = rounded("lean_m_per_m", source.lean_m_per_m)
-    out["field"] = None if source.field_rows is None else {
-        name: rounded(name, source.field_rows[:, j]) for j, name in enumerate(FIELD_COLUMNS)}
+    out["field"] = (
+        None
+        if source.field_rows is None
+        else {name: rounded(name, source.field_rows[:, j]) for j, name in enumerate(FIELD_COLUMNS)}
+    )
     out["wind_ne_mps"] = None if source.wind_ne_mps is None else [rounded("_mps", w) for w in source.wind_ne_mps]
     out["thermals"] = [{k: rounded(k, v) for k, v in th.items()} for th in source.thermals]
     out["start_utc_s"] = source.start_utc_s

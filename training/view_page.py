@@ -72,8 +72,9 @@ def _json_for_script(data: object) -> str:
     return json.dumps(data, separators=(",", ":"), allow_nan=False).replace("</", "<\\/")
 
 
-def page_html(sources: Sequence[ViewSource], title: str = "thermalsoar flight viewer",
-              max_points: int = MAX_POINTS) -> str:
+def page_html(
+    sources: Sequence[ViewSource], title: str = "thermalsoar flight viewer", max_points: int = MAX_POINTS
+) -> str:
     """The page for ``sources`` (each thinned to at most ``max_points`` samples)."""
     if not sources:
         from thermalsoar.envs.errors import ConfigError
@@ -83,41 +84,52 @@ def page_html(sources: Sequence[ViewSource], title: str = "thermalsoar flight vi
     data = {"title": title, "sources": [source_json(s) for s in shown]}
     version, bundle = plotly_bundle()
     notes = "; ".join(
-        f"{html.escape(s.label)}: {len(s.time_s)} of {s.samples_in_source} samples" for s in shown
-        if len(s.time_s) < s.samples_in_source)
-    return "\n".join([
-        "<!DOCTYPE html>",
-        '<html lang="en"><head><meta charset="utf-8">',
-        '<meta name="viewport" content="width=device-width, initial-scale=1">',
-        f"<title>{html.escape(title)}</title><style>{_STYLE}</style></head><body>",
-        f'<header><h1>{html.escape(title)}</h1><span id="status">loading ...</span></header>',
-        '<div id="controls"><button id="play" type="button">play</button>',
-        '<input id="time" type="range" min="0" max="1" step="1" value="0" aria-label="time">',
-        '<span id="clock"></span><label>speed <select id="speed">'
-        '<option value="1">x1</option><option value="10" selected>x10</option>'
-        '<option value="30">x30</option><option value="100">x100</option></select></label></div>',
-        '<div id="main"><div id="scene"></div><div id="plots"></div></div>',
-        '<div id="readout"></div>',
-        "<footer>Path coloured by climb rate; dashed: the thermal's core line, ring: its radius at the "
-        "glider's height (in a field: every living thermal, squares sized by its core updraft there); "
-        "times from each flight's own start. Drag to turn the scene; a legend click hides a flight."
-        + (f" Thinned for the page: {notes}." if notes else "") + f" plotly.js {html.escape(version)}.</footer>",
-        f'<script id="view-data" type="application/json">{_json_for_script(data)}</script>',
-        f'<script id="plotly-gz" type="application/octet-stream" data-version="{version}">{bundle}</script>',
-        f"<script>{PAGE_SCRIPT.read_text(encoding='utf-8')}</script>",
-        "</body></html>",
-    ])
+        f"{html.escape(s.label)}: {len(s.time_s)} of {s.samples_in_source} samples"
+        for s in shown
+        if len(s.time_s) < s.samples_in_source
+    )
+    return "\n".join(
+        [
+            "<!DOCTYPE html>",
+            '<html lang="en"><head><meta charset="utf-8">',
+            '<meta name="viewport" content="width=device-width, initial-scale=1">',
+            f"<title>{html.escape(title)}</title><style>{_STYLE}</style></head><body>",
+            f'<header><h1>{html.escape(title)}</h1><span id="status">loading ...</span></header>',
+            '<div id="controls"><button id="play" type="button">play</button>',
+            '<input id="time" type="range" min="0" max="1" step="1" value="0" aria-label="time">',
+            '<span id="clock"></span><label>speed <select id="speed">'
+            '<option value="1">x1</option><option value="10" selected>x10</option>'
+            '<option value="30">x30</option><option value="100">x100</option></select></label></div>',
+            '<div id="main"><div id="scene"></div><div id="plots"></div></div>',
+            '<div id="readout"></div>',
+            "<footer>Path coloured by climb rate; dashed: the thermal's core line, ring: its radius at the "
+            "glider's height (in a field: every living thermal, squares sized by its core updraft there); "
+            "times from each flight's own start. Drag to turn the scene; a legend click hides a flight."
+            + (f" Thinned for the page: {notes}." if notes else "")
+            + f" plotly.js {html.escape(version)}.</footer>",
+            f'<script id="view-data" type="application/json">{_json_for_script(data)}</script>',
+            f'<script id="plotly-gz" type="application/octet-stream" data-version="{version}">{bundle}</script>',
+            f"<script>{PAGE_SCRIPT.read_text(encoding='utf-8')}</script>",
+            "</body></html>",
+        ]
+    )
 
 
-def write_page(sources: Sequence[ViewSource], path: str | Path, title: str = "thermalsoar flight viewer",
-               max_points: int = MAX_POINTS) -> Path:
+def write_page(
+    sources: Sequence[ViewSource],
+    path: str | Path,
+    title: str = "thermalsoar flight viewer",
+    max_points: int = MAX_POINTS,
+) -> Path:
     """Write the page for ``sources`` to ``path`` (its folder is made) and return the path."""
     text = page_html(sources, title, max_points)
     if len(text) > MAX_PAGE_BYTES:
         from thermalsoar.envs.errors import ConfigError
 
-        raise ConfigError(f"the page would be {len(text) / 1e6:.1f} MB (limit {MAX_PAGE_BYTES / 1e6:.0f} MB): "
-                          "lower --max-points or view fewer sources")
+        raise ConfigError(
+            f"the page would be {len(text) / 1e6:.1f} MB (limit {MAX_PAGE_BYTES / 1e6:.0f} MB): "
+            "lower --max-points or view fewer sources"
+        )
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(text, encoding="utf-8")

@@ -47,8 +47,9 @@ def fly_source(spec: str, env_options: dict[str, Any], wind_mps: float, seed: in
         env.close()
 
 
-def agent_sources(agent: str, winds_mps: Sequence[float], seed: int, env_options: dict[str, Any],
-                  plant: str | None = None) -> list[ViewSource]:
+def agent_sources(
+    agent: str, winds_mps: Sequence[float], seed: int, env_options: dict[str, Any], plant: str | None = None
+) -> list[ViewSource]:
     """``agent`` flown at each wind from the start of episode 0 of ``fly --seed``, in its
     own world (``plant`` None: its own plant; options besides ``episode_s`` are reported
     overrides, :func:`~thermalsoar.training.agent_world.world_options`)."""
@@ -59,8 +60,9 @@ def agent_sources(agent: str, winds_mps: Sequence[float], seed: int, env_options
     overrides = {k: v for k, v in env_options.items() if k != "episode_s"}
     options = world_options(agent, plant=plant, overrides=overrides, protocol=protocol)
     options.pop("wind_range_mps", None)
-    return [fly_source(agent, options, u, episode_seed(seed, u, 0), f"{agent_label(agent)} u={u:g} m/s")
-            for u in winds_mps]
+    return [
+        fly_source(agent, options, u, episode_seed(seed, u, 0), f"{agent_label(agent)} u={u:g} m/s") for u in winds_mps
+    ]
 
 
 def _policy_path(spec: str, folder: Path) -> str:
@@ -101,8 +103,10 @@ def folder_sources(folder: Path, winds_mps: Sequence[float] | None, episode: int
     if not rows:
         raise ConfigError(f"--episode must be in [0, {result['episodes_per_wind'] - 1}] for {folder}, got {episode}")
     seeds = {float(r["wind_mps"]): int(r["seed"]) for r in rows}
-    return [fly_source(spec, dict(result["env_options"]), u, seeds[u], f"{agent_label(spec)} u={u:g} m/s #{episode}")
-            for u in _winds_of(folder, list(seeds), winds_mps)]
+    return [
+        fly_source(spec, dict(result["env_options"]), u, seeds[u], f"{agent_label(spec)} u={u:g} m/s #{episode}")
+        for u in _winds_of(folder, list(seeds), winds_mps)
+    ]
 
 
 def _experiment_sources(folder: Path, winds_mps: Sequence[float] | None, episode: int) -> list[ViewSource]:
@@ -113,8 +117,10 @@ def _experiment_sources(folder: Path, winds_mps: Sequence[float] | None, episode
     result = json.loads((folder / "results.json").read_text(encoding="utf-8"))
     policies = result.get("policies") if isinstance(result, dict) else None
     if not policies:
-        raise TrackError(f"{folder}: its results.json has no trained policies (an evaluation-only experiment: "
-                         "view the agent it evaluated instead)")
+        raise TrackError(
+            f"{folder}: its results.json has no trained policies (an evaluation-only experiment: "
+            "view the agent it evaluated instead)"
+        )
     if episode < 0:
         raise ConfigError(f"--episode must be >= 0, got {episode}")
     winds = [float(u) for u in winds_mps] if winds_mps else [3.0]
@@ -132,8 +138,15 @@ def _experiment_sources(folder: Path, winds_mps: Sequence[float] | None, episode
         options = world_options(str(path))
         options.pop("wind_range_mps", None)
         for u in winds:
-            sources.append(fly_source(str(path), options, u, episode_seed(0, u, episode),
-                                      f"{experiment} {name} s{p['seed']} u={u:g} m/s #{episode}"))
+            sources.append(
+                fly_source(
+                    str(path),
+                    options,
+                    u,
+                    episode_seed(0, u, episode),
+                    f"{experiment} {name} s{p['seed']} u={u:g} m/s #{episode}",
+                )
+            )
     return sources
 
 
@@ -147,7 +160,7 @@ def _task_sources(folder: Path, winds_mps: Sequence[float] | None, episode: int)
         raise ConfigError(f"--episode must be in [0, {result['episodes'] - 1}] for {folder}, got {episode}")
     winds = _winds_of(folder, sorted({float(r["wind_mps"]) for r in rows}), winds_mps)
     if not winds_mps:
-        winds = winds[len(winds) // 2:][:1]  # one wind: every source of the folder on one episode
+        winds = winds[len(winds) // 2 :][:1]  # one wind: every source of the folder on one episode
     options = {**result["env_options"], **case_options(task, 0, result.get("episode_s"))}
     sources = []
     for src in result["sources"]:
@@ -176,17 +189,35 @@ def track_source(track: Any, thermals: Sequence[Any]) -> ViewSource:
     for th in thermals:
         i, j = np.searchsorted(track.time_s, [th.start_s, th.end_s])
         j = min(j, len(track.time_s) - 1)
-        marked.append({"start_s": th.start_s, "end_s": th.end_s, "climb_mps": th.climb_mps,
-                       "gain_m": float(track.height_m[j] - track.height_m[i]), "radius_m": th.radius_m,
-                       "bank_rad": math.radians(th.bank_deg)})
+        marked.append(
+            {
+                "start_s": th.start_s,
+                "end_s": th.end_s,
+                "climb_mps": th.climb_mps,
+                "gain_m": float(track.height_m[j] - track.height_m[i]),
+                "radius_m": th.radius_m,
+                "bank_rad": math.radians(th.bank_deg),
+            }
+        )
     wind = None
     if thermals:
         weights = np.array([th.duration_s for th in thermals])
-        wind = (float(np.average([th.wind_north_mps for th in thermals], weights=weights)),
-                float(np.average([th.wind_east_mps for th in thermals], weights=weights)))
+        wind = (
+            float(np.average([th.wind_north_mps for th in thermals], weights=weights)),
+            float(np.average([th.wind_east_mps for th in thermals], weights=weights)),
+        )
     start = track.start_utc_s if math.isfinite(track.start_utc_s) else None
-    return ViewSource(track.name, "igc", track.time_s, track.north_m, track.east_m, track.height_m,
-                      wind_ne_mps=wind, thermals=marked, start_utc_s=start)
+    return ViewSource(
+        track.name,
+        "igc",
+        track.time_s,
+        track.north_m,
+        track.east_m,
+        track.height_m,
+        wind_ne_mps=wind,
+        thermals=marked,
+        start_utc_s=start,
+    )
 
 
 def _columns(path: Path) -> dict[str, Any]:
@@ -227,9 +258,15 @@ def flight_file_source(path: Path, bridge_velocity: str = "air") -> ViewSource:
         decision = np.array([k == "decision" for k in columns["kind"]])
         times = np.asarray(columns["vehicle_time_s"], float)[decision]
         rows = np.clip(np.searchsorted(times, flight.time_s), 0, len(times) - 1)
-        series = {"time_s": flight.time_s, "north_m": flight.north_m, "east_m": flight.east_m,
-                  "height_m": flight.height_m, "bank_rad": flight.roll_rad, "alpha_rad": flight.alpha_rad,
-                  **{k: np.asarray(columns[c], float)[decision][rows] for k, c in commands.items() if c in columns}}
+        series = {
+            "time_s": flight.time_s,
+            "north_m": flight.north_m,
+            "east_m": flight.east_m,
+            "height_m": flight.height_m,
+            "bank_rad": flight.roll_rad,
+            "alpha_rad": flight.alpha_rad,
+            **{k: np.asarray(columns[c], float)[decision][rows] for k, c in commands.items() if c in columns},
+        }
         for key in ("climb_mps", "wind_north_mps", "wind_east_mps"):
             series[key] = np.asarray(columns[key], float)[decision][rows]
         kind = "bridge"
@@ -243,8 +280,9 @@ def flight_file_source(path: Path, bridge_velocity: str = "air") -> ViewSource:
     return source
 
 
-def recorded_source(trajectory: Mapping[str, Sequence[Any]], label: str, env_options: Mapping[str, Any],
-                    wind_mps: float) -> ViewSource:
+def recorded_source(
+    trajectory: Mapping[str, Sequence[Any]], label: str, env_options: Mapping[str, Any], wind_mps: float
+) -> ViewSource:
     """An episode a command has flown and kept (its trajectory dict), drawn with the
     thermal profile of the env options it was flown with."""
     from thermalsoar.envs.config import EnvConfig
@@ -266,10 +304,18 @@ def plant_flight_source(label: str, flight: Any, atmosphere: Any) -> ViewSource:
     t, h = np.array([s.time_s for s in states]), np.array([s.height_m for s in states])
     n, e = np.array([s.north_m for s in states]), np.array([s.east_m for s in states])
     centres = np.array([atmosphere.centre_ne_m(z, time) for z, time in zip(h, t)])
-    columns = {"time_s": t, "north_m": n, "east_m": e, "height_m": h,
-               "climb_mps": [s.climb_mps for s in states], "bank_rad": [s.bank_rad for s in states],
-               "alpha_rad": [aero_alpha_rad(s) for s in states],
-               "bank_cmd_rad": [c[0] for c in flight.commanded], "alpha_cmd_rad": [c[1] for c in flight.commanded],
-               "centre_north_m": centres[:, 0], "centre_east_m": centres[:, 1],
-               "distance_m": np.hypot(n - centres[:, 0], e - centres[:, 1])}
+    columns = {
+        "time_s": t,
+        "north_m": n,
+        "east_m": e,
+        "height_m": h,
+        "climb_mps": [s.climb_mps for s in states],
+        "bank_rad": [s.bank_rad for s in states],
+        "alpha_rad": [aero_alpha_rad(s) for s in states],
+        "bank_cmd_rad": [c[0] for c in flight.commanded],
+        "alpha_cmd_rad": [c[1] for c in flight.commanded],
+        "centre_north_m": centres[:, 0],
+        "centre_east_m": centres[:, 1],
+        "distance_m": np.hypot(n - centres[:, 0], e - centres[:, 1]),
+    }
     return from_trajectory(columns, label, atmosphere=atmosphere, kind="compare")

@@ -126,8 +126,10 @@ def reported_wind(value: str | float | None, model_path: str | None, env_options
     except (TypeError, ValueError):
         u = math.nan
     if not 0.0 <= u <= MAX_REPORTED_MPS:
-        raise ConfigError(f"--wind-check must be a wind speed in [0, {MAX_REPORTED_MPS:g}] m/s "
-                          f"(or given alone: the training midpoint), got {value!r}")
+        raise ConfigError(
+            f"--wind-check must be a wind speed in [0, {MAX_REPORTED_MPS:g}] m/s "
+            f"(or given alone: the training midpoint), got {value!r}"
+        )
     return u
 
 
@@ -137,16 +139,25 @@ def _paired(base: dict[int, dict[str, Any]], other: dict[int, dict[str, Any]], k
     return float(np.mean(d)), se
 
 
-def summarize(normal: list[dict[str, Any]], variant_rows: list[dict[str, Any]], winds: Sequence[float],
-              reported_wind_mps: float, variants: Sequence[str]) -> dict[str, Any]:
+def summarize(
+    normal: list[dict[str, Any]],
+    variant_rows: list[dict[str, Any]],
+    winds: Sequence[float],
+    reported_wind_mps: float,
+    variants: Sequence[str],
+) -> dict[str, Any]:
     """Per u: mean climb and eta normal and per variant, the paired differences (variant
     minus normal) and their standard errors (std of the differences / sqrt(n))."""
     table = []
     for u in map(float, winds):
         base = {r["index"]: r for r in normal if r["wind_mps"] == u}
-        row: dict[str, Any] = {"wind_mps": u, "reported_wind_mps": reported_wind_mps, "episodes": len(base),
-                               "climb_normal_mps": float(np.mean([r["mean_climb_mps"] for r in base.values()])),
-                               "eta_normal": float(np.mean([r["eta"] for r in base.values()]))}
+        row: dict[str, Any] = {
+            "wind_mps": u,
+            "reported_wind_mps": reported_wind_mps,
+            "episodes": len(base),
+            "climb_normal_mps": float(np.mean([r["mean_climb_mps"] for r in base.values()])),
+            "eta_normal": float(np.mean([r["eta"] for r in base.values()])),
+        }
         for v in variants:
             other = {r["index"]: r for r in variant_rows if r["variant"] == v and r["wind_mps"] == u}
             if set(other) != set(base):
@@ -158,16 +169,27 @@ def summarize(normal: list[dict[str, Any]], variant_rows: list[dict[str, Any]], 
             row[f"terminations_{v}"] = dict(Counter(r["termination"] for r in other.values()))
         table.append(row)
     keep = ("variant", "wind_mps", "index", "seed", "mean_climb_mps", "eta", "time_in_thermal_frac", "termination")
-    return {"reported_wind_mps": reported_wind_mps, "variants": list(variants), "table": table,
-            "episodes": [{k: r[k] for k in keep if k in r} for r in variant_rows]}
+    return {
+        "reported_wind_mps": reported_wind_mps,
+        "variants": list(variants),
+        "table": table,
+        "episodes": [{k: r[k] for k in keep if k in r} for r in variant_rows],
+    }
 
 
 def csv_fields(variants: Sequence[str]) -> list[str]:
     """The columns the check adds to evaluation.csv."""
     fields = ["reported_wind_mps", "climb_normal_mps", "eta_normal"]
     for v in variants:
-        fields += [f"climb_{v}_mps", f"d_climb_{v}_mps", f"d_climb_{v}_se", f"eta_{v}", f"d_eta_{v}",
-                   f"d_eta_{v}_se", f"terminations_{v}"]
+        fields += [
+            f"climb_{v}_mps",
+            f"d_climb_{v}_mps",
+            f"d_climb_{v}_se",
+            f"eta_{v}",
+            f"d_eta_{v}",
+            f"d_eta_{v}_se",
+            f"terminations_{v}",
+        ]
     return fields
 
 
@@ -177,13 +199,18 @@ def format_table(check: dict[str, Any]) -> str:
     cols = "| " + "climb ".ljust(8) + "d climb +- se".ljust(17) + " eta  ".ljust(8) + "d eta +- se".ljust(17)
     head1 = " " * 11 + "normal".ljust(16) + "".join("| " + TITLES[v].ljust(50) for v in variants)
     head2 = "   u    n  climb    eta   " + " " + cols * len(variants)
-    lines = [f"wind check: wrong u = the wind channel reports {check['reported_wind_mps']:g} m/s; theta = 0 in "
-             "every frame; d = variant - normal on the same episodes (+- standard error)", head1.rstrip(),
-             head2.rstrip()]
+    lines = [
+        f"wind check: wrong u = the wind channel reports {check['reported_wind_mps']:g} m/s; theta = 0 in "
+        "every frame; d = variant - normal on the same episodes (+- standard error)",
+        head1.rstrip(),
+        head2.rstrip(),
+    ]
     for r in check["table"]:
         cells = f"{r['wind_mps']:4.1f} {r['episodes']:4d}  {r['climb_normal_mps']:+.3f}  {r['eta_normal']:+.3f}  "
         for v in variants:
-            cells += (f"| {r[f'climb_{v}_mps']:+.3f}  {r[f'd_climb_{v}_mps']:+.3f} +- {r[f'd_climb_{v}_se']:.3f}  "
-                      f"{r[f'eta_{v}']:+.3f}  {r[f'd_eta_{v}']:+.3f} +- {r[f'd_eta_{v}_se']:.3f}  ")
+            cells += (
+                f"| {r[f'climb_{v}_mps']:+.3f}  {r[f'd_climb_{v}_mps']:+.3f} +- {r[f'd_climb_{v}_se']:.3f}  "
+                f"{r[f'eta_{v}']:+.3f}  {r[f'd_eta_{v}']:+.3f} +- {r[f'd_eta_{v}_se']:.3f}  "
+            )
         lines.append(cells.rstrip())
     return "\n".join(lines)

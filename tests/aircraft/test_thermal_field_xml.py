@@ -18,13 +18,14 @@ from thermalsoar.envs.thermal_field import FieldConfig
 
 #: short lives on a small square: thermals are born and die during the flight, and nine
 #: of them are more than the XML's eight slots
-FAST = FieldConfig(density_per_km2=9.0, size_m=1000.0, min_spacing_m=120.0, growth_s=20.0, mature_s=(10.0, 30.0),
-                   decay_s=15.0)
+FAST = FieldConfig(
+    density_per_km2=9.0, size_m=1000.0, min_spacing_m=120.0, growth_s=20.0, mature_s=(10.0, 30.0), decay_s=15.0
+)
 
 
 def test_the_file_is_the_generators_output() -> None:
     assert xml_path().read_text() == thermal_field_xml()
-    assert thermal_field_xml().count("/updraft-mps\">") == FIELD_SLOTS + 1
+    assert thermal_field_xml().count('/updraft-mps">') == FIELD_SLOTS + 1
 
 
 def test_the_standalone_program_flies_the_single_thermal() -> None:
@@ -46,8 +47,15 @@ def test_the_standalone_program_flies_the_single_thermal() -> None:
 
 def start_near(atm: Atmosphere, offset_east_m: float = -30.0) -> InitialCondition:
     cn, ce = atm.centre_ne_m(500.0, 0.0)
-    return InitialCondition(north_m=cn, east_m=ce + offset_east_m, height_m=500.0, airspeed_mps=12.0,
-                            heading_rad=0.0, bank_rad=math.radians(30.0), alpha_rad=math.radians(12.0))
+    return InitialCondition(
+        north_m=cn,
+        east_m=ce + offset_east_m,
+        height_m=500.0,
+        airspeed_mps=12.0,
+        heading_rad=0.0,
+        bank_rad=math.radians(30.0),
+        alpha_rad=math.radians(12.0),
+    )
 
 
 @pytest.mark.parametrize("drift", ["wind", "mountain"])
@@ -64,8 +72,9 @@ def test_jsbsim_flies_the_field_of_the_atmosphere(drift: str) -> None:
             fdm = plant.fdm
             if source == "xml":
                 # the XML's updraft at the aircraft, this step, against the Python field's
-                ref = atm.wind_rates(fdm["thermal/north-m"], fdm["thermal/east-m"], fdm["thermal/height-m"],
-                                     s.time_s)[1]
+                ref = atm.wind_rates(fdm["thermal/north-m"], fdm["thermal/east-m"], fdm["thermal/height-m"], s.time_s)[
+                    1
+                ]
                 worst = max(worst, abs(fdm["thermal/field/updraft-mps"] - ref))
             rows.append((s.north_m, s.east_m, s.height_m, s.wind_down_mps))
             updrafts.append(-s.wind_down_mps)

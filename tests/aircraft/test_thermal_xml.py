@@ -63,9 +63,16 @@ def test_defaults_are_the_default_thermal_drifting_with_a_uniform_wind() -> None
     [(0.0, 0.0, 0.0), (0.0, -1.5, -1.5), (0.5, 1.0, 0.5 * WIND_MPS + 1.0)],
 )
 def test_drift_rate_is_wind_factor_times_u_plus_speed(factor: float, speed_mps: float, rate_mps: float) -> None:
-    fdm = fly_reset00(5.0, {"thermal/wind-speed-mps": WIND_MPS, "thermal/drift-wind-factor-norm": factor,
-                            "thermal/drift-speed-mps": speed_mps, "thermal/drift-offset-m": 7.0,
-                            "thermal/lean-m_per_m": 0.2})
+    fdm = fly_reset00(
+        5.0,
+        {
+            "thermal/wind-speed-mps": WIND_MPS,
+            "thermal/drift-wind-factor-norm": factor,
+            "thermal/drift-speed-mps": speed_mps,
+            "thermal/drift-offset-m": 7.0,
+            "thermal/lean-m_per_m": 0.2,
+        },
+    )
     t = fdm["simulation/sim-time-sec"]
     h = fdm["thermal/height-m"]
     assert fdm["thermal/centre-north-now-m"] == pytest.approx(7.0 + rate_mps * t + 0.2 * h, abs=1e-9)
@@ -75,12 +82,19 @@ def test_drift_rate_is_wind_factor_times_u_plus_speed(factor: float, speed_mps: 
 
 @pytest.mark.parametrize(("profile", "profile_id"), [("power", 1.0), ("log", 2.0)])
 def test_wind_profiles_scale_the_reference_wind(profile: str, profile_id: float) -> None:
-    cfg = ThermalConfig(wind_profile=profile, wind_ref_height_m=150.0, wind_profile_exponent=0.3,
-                        roughness_length_m=0.3)
-    fdm = fly_reset00(2.0, {"thermal/wind-speed-mps": WIND_MPS, "thermal/wind-profile-id": profile_id,
-                            "thermal/wind-ref-height-m": cfg.wind_ref_height_m,
-                            "thermal/wind-profile-exponent-norm": cfg.wind_profile_exponent,
-                            "thermal/roughness-length-m": cfg.roughness_length_m})
+    cfg = ThermalConfig(
+        wind_profile=profile, wind_ref_height_m=150.0, wind_profile_exponent=0.3, roughness_length_m=0.3
+    )
+    fdm = fly_reset00(
+        2.0,
+        {
+            "thermal/wind-speed-mps": WIND_MPS,
+            "thermal/wind-profile-id": profile_id,
+            "thermal/wind-ref-height-m": cfg.wind_ref_height_m,
+            "thermal/wind-profile-exponent-norm": cfg.wind_profile_exponent,
+            "thermal/roughness-length-m": cfg.roughness_length_m,
+        },
+    )
     u_mps = float(Atmosphere(cfg, WIND_MPS).wind_at_height_mps(fdm["thermal/height-m"], 0.0))
     assert u_mps > 1.15 * WIND_MPS  # 490 m is well above the 150 m reference height
     assert fdm["thermal/wind-profile-norm"] == pytest.approx(u_mps / WIND_MPS, rel=1e-9)
@@ -100,14 +114,20 @@ def test_the_windy_plume_leans_and_shears_alike_in_python_and_the_xml(wind_mps: 
     cfg = EnvConfig(**scenario_options("windy-plume")).thermal()
     atm = Atmosphere(cfg, wind_mps)
     factor, speed = xml_drift(cfg)
-    fdm = fly_reset00(10.0, {
-        "thermal/wind-speed-mps": wind_mps, "thermal/lean-m_per_m": atm.lean,
-        "thermal/drift-wind-factor-norm": factor, "thermal/drift-speed-mps": speed,
-        "thermal/wind-profile-id": float(WIND_PROFILE_IDS[cfg.wind_profile]),
-        "thermal/wind-ref-height-m": cfg.wind_ref_height_m,
-        "thermal/wind-profile-exponent-norm": cfg.wind_profile_exponent,
-        "thermal/w-star-mps": cfg.w_star_mps, "thermal/z-star-m": cfg.z_star_m,
-    })
+    fdm = fly_reset00(
+        10.0,
+        {
+            "thermal/wind-speed-mps": wind_mps,
+            "thermal/lean-m_per_m": atm.lean,
+            "thermal/drift-wind-factor-norm": factor,
+            "thermal/drift-speed-mps": speed,
+            "thermal/wind-profile-id": float(WIND_PROFILE_IDS[cfg.wind_profile]),
+            "thermal/wind-ref-height-m": cfg.wind_ref_height_m,
+            "thermal/wind-profile-exponent-norm": cfg.wind_profile_exponent,
+            "thermal/w-star-mps": cfg.w_star_mps,
+            "thermal/z-star-m": cfg.z_star_m,
+        },
+    )
     t, h = fdm["simulation/sim-time-sec"], fdm["thermal/height-m"]
     north, east = fdm["thermal/north-m"], fdm["thermal/east-m"]
     centre_n, centre_e = atm.centre_ne_m(h, t)

@@ -36,7 +36,11 @@ def test_loads_with_stock_jsbsim_without_warnings() -> None:
     env = {k: v for k, v in os.environ.items() if k != "JSBSIM_DEBUG"}
     out = subprocess.run(
         [sys.executable, "-c", LOAD_SCRIPT, str(aircraft_root_dir())],
-        capture_output=True, text=True, env=env, timeout=60, check=False,
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=60,
+        check=False,
     )
     text = out.stdout + out.stderr
     assert out.returncode == 0, text
@@ -62,8 +66,7 @@ def point_mass_glide(alpha_rad: float) -> tuple[float, float]:
 
 def jsbsim_glide(plant: JSBSimPlant, alpha_rad: float) -> tuple[float, float]:
     v0, sink0 = point_mass_glide(alpha_rad)
-    ic = InitialCondition(height_m=300.0, airspeed_mps=v0,
-                          flight_path_rad=-math.asin(sink0 / v0), alpha_rad=alpha_rad)
+    ic = InitialCondition(height_m=300.0, airspeed_mps=v0, flight_path_rad=-math.asin(sink0 / v0), alpha_rad=alpha_rad)
     plant.reset(ic, Atmosphere(STILL_AIR))
     plant.advance(20.0)
     vs, sinks = [], []

@@ -64,8 +64,9 @@ def test_a_new_episode_starts_it_afresh() -> None:
 def climbs(plant: str, name: str, episodes: int, episode_s: float) -> np.ndarray:
     env = ThermalSoaringEnv(plant=plant, start_distance_m=(20.0, 80.0), episode_s=episode_s)
     policy = controller_policy(name, env.config)
-    out = [fly(env, policy, seed=100 + i, wind_mps=3.0)[0]["episode_summary"]["mean_climb_mps"]
-           for i in range(episodes)]
+    out = [
+        fly(env, policy, seed=100 + i, wind_mps=3.0)[0]["episode_summary"]["mean_climb_mps"] for i in range(episodes)
+    ]
     env.close()
     return np.array(out)
 

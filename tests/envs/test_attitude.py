@@ -16,8 +16,13 @@ def envelope(n: int, seed: int = 0):
     """Random attitudes within a glider's envelope (|roll| <= 60, |pitch| <= 34 deg, AoA -6..31 deg)."""
     rng = np.random.default_rng(seed)
     for _ in range(n):
-        yield (float(rng.uniform(-1.05, 1.05)), float(rng.uniform(-0.6, 0.6)), float(rng.uniform(-3.1, 3.1)),
-               float(rng.uniform(-0.1, 0.55)), float(rng.uniform(-0.2, 0.2)))
+        yield (
+            float(rng.uniform(-1.05, 1.05)),
+            float(rng.uniform(-0.6, 0.6)),
+            float(rng.uniform(-3.1, 3.1)),
+            float(rng.uniform(-0.1, 0.55)),
+            float(rng.uniform(-0.2, 0.2)),
+        )
 
 
 def test_rotations_invert_each_other_exactly():
@@ -28,8 +33,9 @@ def test_rotations_invert_each_other_exactly():
         assert np.allclose(diff, 0.0, atol=1e-12)
         assert att.pitch_for_alpha(roll, alpha, path.gamma_rad, beta) == pytest.approx(pitch, abs=1e-12)
         assert att.alpha_for_pitch(roll, pitch, path.gamma_rad, beta) == pytest.approx(alpha, abs=1e-12)
-        assert math.remainder(att.yaw_for_course(roll, pitch, alpha, beta, path.course_rad) - yaw,
-                              2 * math.pi) == pytest.approx(0.0, abs=1e-12)
+        assert math.remainder(
+            att.yaw_for_course(roll, pitch, alpha, beta, path.course_rad) - yaw, 2 * math.pi
+        ) == pytest.approx(0.0, abs=1e-12)
 
 
 def test_wings_level_reduces_to_pitch_is_aoa_plus_gamma():

@@ -53,8 +53,7 @@ def test_a_wind_axis_bank_is_clipped_to_the_euler_roll_limit():
 
 def hold_full_aoa(limits_deg):
     """A wings-level glider pulled to the AoA limit: the largest Euler pitch each second."""
-    env = ThermalSoaringEnv(dynamics="air",
-                            autopilot_limits_deg=limits_deg, start_distance_m=(2000.0, 2000.0))
+    env = ThermalSoaringEnv(dynamics="air", autopilot_limits_deg=limits_deg, start_distance_m=(2000.0, 2000.0))
     env.reset(seed=3, options={"wind_mps": 0.0})
     pitches = []
     for _ in range(25):

@@ -45,8 +45,12 @@ def test_circling_controller_climbs(dynamics, wind):
     env = ThermalSoaringEnv(dynamics=dynamics)
     climbs = []
     for seed, north in enumerate((10.0, 20.0, 30.0)):
-        infos = fly(env, circling_controller(30.0, 12.0), seed=seed,
-                    options={"wind_mps": wind, "start": {"north_m": north, "east_m": 0.0, "heading_rad": math.pi / 2}})
+        infos = fly(
+            env,
+            circling_controller(30.0, 12.0),
+            seed=seed,
+            options={"wind_mps": wind, "start": {"north_m": north, "east_m": 0.0, "heading_rad": math.pi / 2}},
+        )
         summary = infos[-1]["episode_summary"]
         assert summary["termination"] == "time_limit"
         assert summary["duration_s"] == pytest.approx(200.0)
@@ -60,8 +64,12 @@ def test_paper_formulation_circle_at_constant_commands_leaves_a_drifting_thermal
     so in a 3 m/s wind it falls out of the thermal that drifts with the air; in the air
     formulation the same circle stays (test above): the wind matters only in "paper"."""
     env = ThermalSoaringEnv(dynamics="paper")
-    infos = fly(env, circling_controller(30.0, 12.0), seed=0,
-                options={"wind_mps": 3.0, "start": {"north_m": 20.0, "east_m": 0.0, "heading_rad": math.pi / 2}})
+    infos = fly(
+        env,
+        circling_controller(30.0, 12.0),
+        seed=0,
+        options={"wind_mps": 3.0, "start": {"north_m": 20.0, "east_m": 0.0, "heading_rad": math.pi / 2}},
+    )
     summary = infos[-1]["episode_summary"]
     assert summary["time_in_thermal_frac"] < 0.5
     assert summary["mean_climb_mps"] < -0.5
@@ -194,8 +202,11 @@ def test_bad_options_name_the_option(options, match):
 
 
 def test_optional_observations_actions_and_memory():
-    env = ThermalSoaringEnv(observation=("airspeed", "climb", "distance", "wing_updraft_diff"), memory=0,
-                            actions=("bank", "alpha", "sideslip"))
+    env = ThermalSoaringEnv(
+        observation=("airspeed", "climb", "distance", "wing_updraft_diff"),
+        memory=0,
+        actions=("bank", "alpha", "sideslip"),
+    )
     obs, _ = env.reset(seed=0, options={"start": {"north_m": 40.0, "east_m": 0.0}})
     assert obs.shape == (4,) and env.action_space.shape == (3,)
     assert obs[2] == pytest.approx((40.0 - 100.0) / 100.0, abs=1e-6)
@@ -243,9 +254,12 @@ def test_restating_the_plant_keeps_the_glider_and_formulation():
     nominal = EnvConfig()
     assert nominal.replace(plant="jsbsim").glider == "vulture"  # the only JSBSim glider
     assert cfg.replace(dynamics="paper").observed_velocity == "ground"
-    assert cfg.differences(nominal) == {"glider": ("nominal", "vulture"), "dynamics": ("paper", "air"),
-                                        "observed_velocity": ("ground", "air"),
-                                        "pointmass_tolerance": (PAPER_TOLERANCE, None)}
+    assert cfg.differences(nominal) == {
+        "glider": ("nominal", "vulture"),
+        "dynamics": ("paper", "air"),
+        "observed_velocity": ("ground", "air"),
+        "pointmass_tolerance": (PAPER_TOLERANCE, None),
+    }
 
 
 def test_a_reset_wind_beyond_what_the_gliders_fly_is_refused():

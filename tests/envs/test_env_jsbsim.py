@@ -25,8 +25,9 @@ def test_env_checkers_pass_on_jsbsim():
 def test_circling_controller_climbs_on_jsbsim(wind):
     env = ThermalSoaringEnv(plant="jsbsim", episode_s=120.0)
     controller = circling_controller(30.0, 12.0)
-    obs, info = env.reset(seed=0, options={"wind_mps": wind,
-                                           "start": {"north_m": 25.0, "east_m": 0.0, "heading_rad": math.pi / 2}})
+    obs, info = env.reset(
+        seed=0, options={"wind_mps": wind, "start": {"north_m": 25.0, "east_m": 0.0, "heading_rad": math.pi / 2}}
+    )
     done = False
     while not done:
         obs, reward, terminated, truncated, info = env.step(controller(obs, info))
@@ -61,13 +62,26 @@ def test_jsbsim_env_flies_in_the_configured_thermal_drift_and_wind_profile():
     # The env's thermal options reach the JSBSim plant's XML thermal: along a flight the
     # wind JSBSim applies is the env's Atmosphere's at the aircraft (mountain thermal,
     # leaning 1.3 m per m at u = 3 m/s, a log wind profile and gusts).
-    env = ThermalSoaringEnv(plant="jsbsim", episode_s=40.0, thermal_drift="mountain", wind_profile="log",
-                            wind_ref_height_m=100.0, roughness_length_m=0.5, gust_std_mps=1.0, gust_period_s=5.0)
+    env = ThermalSoaringEnv(
+        plant="jsbsim",
+        episode_s=40.0,
+        thermal_drift="mountain",
+        wind_profile="log",
+        wind_ref_height_m=100.0,
+        roughness_length_m=0.5,
+        gust_std_mps=1.0,
+        gust_period_s=5.0,
+    )
     centre_north_m, _ = Atmosphere(env.config.thermal(), 3.0).centre_ne_m(env.config.start_height_m, 0.0)
     assert centre_north_m > 600.0
     controller = circling_controller(30.0, 12.0)
-    obs, info = env.reset(seed=1, options={"wind_mps": 3.0, "start": {"north_m": centre_north_m + 25.0,
-                                                                     "east_m": 0.0, "heading_rad": math.pi / 2}})
+    obs, info = env.reset(
+        seed=1,
+        options={
+            "wind_mps": 3.0,
+            "start": {"north_m": centre_north_m + 25.0, "east_m": 0.0, "heading_rad": math.pi / 2},
+        },
+    )
     worst = updraft = 0.0
     done = False
     while not done:
@@ -91,14 +105,18 @@ def test_circling_leaves_an_anchored_thermal_in_wind_on_jsbsim():
     controller = circling_controller(30.0, 10.0)
     final = {}
     for wind in (0.0, 4.0):
-        obs, info = env.reset(seed=0, options={"wind_mps": wind,
-                                               "start": {"north_m": 30.0, "east_m": 0.0, "heading_rad": math.pi / 2}})
+        obs, info = env.reset(
+            seed=0, options={"wind_mps": wind, "start": {"north_m": 30.0, "east_m": 0.0, "heading_rad": math.pi / 2}}
+        )
         done = False
         while not done:
             obs, _, terminated, truncated, info = env.step(controller(obs, info))
             done = terminated or truncated
-        final[wind] = (info["distance_to_centre_m"], float(env.atmosphere.thermal_radius_m(info["height_m"])),
-                       info["episode_summary"])
+        final[wind] = (
+            info["distance_to_centre_m"],
+            float(env.atmosphere.thermal_radius_m(info["height_m"])),
+            info["episode_summary"],
+        )
     d0, r0, summary0 = final[0.0]
     d4, r4, summary4 = final[4.0]
     assert d0 < r0 and summary0["mean_climb_mps"] > 0.2

@@ -26,9 +26,16 @@ STILL_AIR = ThermalConfig(centre_start_ne_m=(1e5, 1e5))
 
 def circling_start(radius_m: float = 25.0, bank_deg: float = 30.0) -> InitialCondition:
     """West of the thermal's start, heading north, banked right: a circle around it."""
-    return InitialCondition(north_m=0.0, east_m=-radius_m, height_m=500.0, airspeed_mps=12.0,
-                            flight_path_rad=math.radians(-5.0), heading_rad=0.0,
-                            bank_rad=math.radians(bank_deg), alpha_rad=math.radians(12.0))
+    return InitialCondition(
+        north_m=0.0,
+        east_m=-radius_m,
+        height_m=500.0,
+        airspeed_mps=12.0,
+        flight_path_rad=math.radians(-5.0),
+        heading_rad=0.0,
+        bank_rad=math.radians(bank_deg),
+        alpha_rad=math.radians(12.0),
+    )
 
 
 @pytest.fixture(scope="module")
@@ -37,9 +44,16 @@ def plant() -> JSBSimPlant:
 
 
 def test_reset_state_matches_initial_condition(plant: JSBSimPlant) -> None:
-    ic = InitialCondition(north_m=30.0, east_m=-40.0, height_m=600.0, airspeed_mps=14.0,
-                          heading_rad=1.0, bank_rad=math.radians(20.0),
-                          alpha_rad=math.radians(7.0), time_s=15.0)
+    ic = InitialCondition(
+        north_m=30.0,
+        east_m=-40.0,
+        height_m=600.0,
+        airspeed_mps=14.0,
+        heading_rad=1.0,
+        bank_rad=math.radians(20.0),
+        alpha_rad=math.radians(7.0),
+        time_s=15.0,
+    )
     s = plant.reset(ic, Atmosphere(ThermalConfig(), wind_mps=2.0))
     assert plant.name == "jsbsim"
     assert s.time_s == pytest.approx(15.0)
@@ -52,8 +66,7 @@ def test_reset_state_matches_initial_condition(plant: JSBSimPlant) -> None:
     assert abs(s.beta_rad) < 3e-3
     assert s.wind_north_mps == pytest.approx(2.0)
     # ground velocity = air velocity + wind
-    assert s.vel_north_mps == pytest.approx(14.0 * math.cos(ic.flight_path_rad) * math.cos(1.0)
-                                            + 2.0, abs=1e-6)
+    assert s.vel_north_mps == pytest.approx(14.0 * math.cos(ic.flight_path_rad) * math.cos(1.0) + 2.0, abs=1e-6)
     assert not s.ground_contact and not s.pitch_loop
     s2 = plant.advance(1.0)
     assert s2.time_s == pytest.approx(16.0)
@@ -62,8 +75,11 @@ def test_reset_state_matches_initial_condition(plant: JSBSimPlant) -> None:
 @pytest.mark.parametrize("source", ["xml", "python"])
 @pytest.mark.parametrize("gust_std", [0.0, 1.5])
 def test_wind_in_jsbsim_matches_atmosphere(source: str, gust_std: float) -> None:
-    atm = Atmosphere(ThermalConfig(gust_std_mps=gust_std, gust_period_s=5.0, lean_m_per_m=0.05),
-                     wind_mps=3.0, rng=np.random.default_rng(3))
+    atm = Atmosphere(
+        ThermalConfig(gust_std_mps=gust_std, gust_period_s=5.0, lean_m_per_m=0.05),
+        wind_mps=3.0,
+        rng=np.random.default_rng(3),
+    )
     plant = JSBSimPlant(thermal_source=source)
     plant.reset(circling_start(), atm)
     plant.set_commands(math.radians(30.0), math.radians(12.0))
@@ -95,8 +111,16 @@ NEW_THERMALS: dict[str, tuple[dict[str, Any], float]] = {
     "log": ({"wind_profile": "log", "wind_ref_height_m": 100.0, "roughness_length_m": 0.5}, 0.0),
     "gusts+speed": ({"drift": "speed", "drift_speed_mps": 2.0, "gust_std_mps": 1.5, "gust_period_s": 5.0}, 0.0),
     "gusts+anchored": ({"drift": "anchored", "gust_std_mps": 1.5, "gust_period_s": 5.0}, 7.0),
-    "gusts+mountain+power": ({"drift": "mountain", "wind_profile": "power", "wind_ref_height_m": 200.0,
-                              "gust_std_mps": 1.0, "gust_period_s": 5.0}, 0.0),
+    "gusts+mountain+power": (
+        {
+            "drift": "mountain",
+            "wind_profile": "power",
+            "wind_ref_height_m": 200.0,
+            "gust_std_mps": 1.0,
+            "gust_period_s": 5.0,
+        },
+        0.0,
+    ),
 }
 
 
@@ -105,10 +129,17 @@ def centred_circling_start(atm: Atmosphere, time_s: float, radius_m: float = 25.
     mountain thermal's centre at 500 m is hundreds of metres downwind of its base)."""
     ic = circling_start(radius_m)
     cn, ce = atm.centre_ne_m(ic.height_m, time_s)
-    return InitialCondition(north_m=ic.north_m + cn, east_m=ic.east_m + ce, height_m=ic.height_m,
-                            airspeed_mps=ic.airspeed_mps, flight_path_rad=ic.flight_path_rad,
-                            heading_rad=ic.heading_rad, bank_rad=ic.bank_rad, alpha_rad=ic.alpha_rad,
-                            time_s=time_s)
+    return InitialCondition(
+        north_m=ic.north_m + cn,
+        east_m=ic.east_m + ce,
+        height_m=ic.height_m,
+        airspeed_mps=ic.airspeed_mps,
+        flight_path_rad=ic.flight_path_rad,
+        heading_rad=ic.heading_rad,
+        bank_rad=ic.bank_rad,
+        alpha_rad=ic.alpha_rad,
+        time_s=time_s,
+    )
 
 
 @pytest.mark.parametrize("source", ["xml", "python"])
@@ -159,8 +190,7 @@ def test_xml_and_python_thermal_sources_fly_the_same_flight(case: str) -> None:
         plant.reset(centred_circling_start(atm, t0), atm)
         plant.set_commands(math.radians(30.0), math.radians(12.0))
         states = [plant.advance(0.5) for _ in range(60)]
-        flights.append(np.array([[s.north_m, s.east_m, s.height_m, s.wind_north_mps, s.wind_down_mps]
-                                 for s in states]))
+        flights.append(np.array([[s.north_m, s.east_m, s.height_m, s.wind_north_mps, s.wind_down_mps] for s in states]))
     diff = np.abs(flights[0] - flights[1]).max(axis=0)
     print(f"{case}: xml vs python position {diff[:3].max():.1e} m, wind {diff[3:].max():.1e} m/s")
     assert diff[:3].max() < 1e-5 and diff[3:].max() < 1e-6
@@ -187,8 +217,10 @@ def test_constant_circle_drifts_out_of_anchored_thermal_in_wind(source: str) -> 
         assert s.time_s == pytest.approx(120.0) and not s.ground_contact and not s.pitch_loop
         climb = (heights[-1] - heights[59]) / 60.0  # over the last minute
         results[wind_mps] = (distances, radii, climb, s.updraft_mps)
-        print(f"{source} u={wind_mps}: distance {min(distances):.0f}-{max(distances):.0f} m, "
-              f"final {distances[-1]:.0f} m, R {radii[-1]:.0f} m, last-minute climb {climb:+.2f} m/s")
+        print(
+            f"{source} u={wind_mps}: distance {min(distances):.0f}-{max(distances):.0f} m, "
+            f"final {distances[-1]:.0f} m, R {radii[-1]:.0f} m, last-minute climb {climb:+.2f} m/s"
+        )
     still_d, still_r, still_climb, _ = results[0.0]
     assert max(d - r for d, r in zip(still_d, still_r)) < 0.0  # always within R
     assert still_climb > 0.3
@@ -211,11 +243,9 @@ def test_constant_bank_circle_around_thermal_climbs(plant: JSBSimPlant, wind_mps
     distances = []
     for _ in range(60):
         s = plant.advance(1.0)
-        distances.append(float(atm.distance_to_centre_m(s.north_m, s.east_m, s.height_m,
-                                                        s.time_s)))
+        distances.append(float(atm.distance_to_centre_m(s.north_m, s.east_m, s.height_m, s.time_s)))
     climb = (s.height_m - h20) / 60.0
-    print(f"u={wind_mps}: mean climb {climb:.2f} m/s, distance {min(distances):.0f}-"
-          f"{max(distances):.0f} m")
+    print(f"u={wind_mps}: mean climb {climb:.2f} m/s, distance {min(distances):.0f}-{max(distances):.0f} m")
     assert climb > 0.3
     assert max(distances) < 60.0
     assert s.height_m > s0.height_m
@@ -249,8 +279,7 @@ def test_ground_contact_stops_the_flight(plant: JSBSimPlant) -> None:
 
 
 def test_pitch_loop_detected_and_steady_turns_are_not_loops(plant: JSBSimPlant) -> None:
-    fast = InitialCondition(height_m=800.0, airspeed_mps=45.0, flight_path_rad=0.0,
-                            alpha_rad=math.radians(3.0))
+    fast = InitialCondition(height_m=800.0, airspeed_mps=45.0, flight_path_rad=0.0, alpha_rad=math.radians(3.0))
     plant.reset(fast, Atmosphere(STILL_AIR))
     plant.set_commands(0.0, math.radians(25.0))  # a hard pull at high speed loops
     s = plant.advance(30.0)

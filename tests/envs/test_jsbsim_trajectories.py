@@ -35,10 +35,20 @@ FIXTURE = Path(__file__).parent / "data" / "jsbsim_trajectories.npz"
 #: recorded PlantState fields and their tolerance (absolute, SI units)
 COLUMNS: dict[str, float] = {
     "time_s": 1e-5,
-    "north_m": 1e-2, "east_m": 1e-2, "height_m": 1e-2,
-    "airspeed_mps": 1e-3, "climb_mps": 1e-3, "vel_north_mps": 1e-3, "vel_east_mps": 1e-3,
-    "wind_north_mps": 1e-3, "wind_down_mps": 1e-3,
-    "bank_rad": 1e-4, "alpha_rad": 1e-4, "beta_rad": 1e-4, "pitch_rad": 1e-4, "heading_rad": 1e-4,
+    "north_m": 1e-2,
+    "east_m": 1e-2,
+    "height_m": 1e-2,
+    "airspeed_mps": 1e-3,
+    "climb_mps": 1e-3,
+    "vel_north_mps": 1e-3,
+    "vel_east_mps": 1e-3,
+    "wind_north_mps": 1e-3,
+    "wind_down_mps": 1e-3,
+    "bank_rad": 1e-4,
+    "alpha_rad": 1e-4,
+    "beta_rad": 1e-4,
+    "pitch_rad": 1e-4,
+    "heading_rad": 1e-4,
 }
 EVERY_S = 2
 FLIGHT_S = 60
@@ -49,12 +59,24 @@ def _row(s: PlantState) -> list[float]:
 
 
 def _start(height_m: float = 1500.0, radius_m: float = 25.0) -> InitialCondition:
-    return InitialCondition(north_m=0.0, east_m=-radius_m, height_m=height_m, airspeed_mps=12.0,
-                            heading_rad=0.0, bank_rad=math.radians(30.0), alpha_rad=math.radians(11.0))
+    return InitialCondition(
+        north_m=0.0,
+        east_m=-radius_m,
+        height_m=height_m,
+        airspeed_mps=12.0,
+        heading_rad=0.0,
+        bank_rad=math.radians(30.0),
+        alpha_rad=math.radians(11.0),
+    )
 
 
-def _fly(source: str, atm: Atmosphere, ic: InitialCondition, commands: Callable[[int], tuple[float, float]],
-         seconds: int = FLIGHT_S) -> np.ndarray:
+def _fly(
+    source: str,
+    atm: Atmosphere,
+    ic: InitialCondition,
+    commands: Callable[[int], tuple[float, float]],
+    seconds: int = FLIGHT_S,
+) -> np.ndarray:
     """Fly one plant flight in 1-s decisions, recording every EVERY_S s (and the last state)."""
     plant = JSBSimPlant(thermal_source=source)
     rows = [_row(plant.reset(ic, atm))]
@@ -89,20 +111,30 @@ def _env_episode() -> np.ndarray:
     return np.array(rows)
 
 
-FAST_FIELD = FieldConfig(density_per_km2=9.0, size_m=1000.0, min_spacing_m=120.0, growth_s=20.0,
-                         mature_s=(10.0, 30.0), decay_s=15.0)
+FAST_FIELD = FieldConfig(
+    density_per_km2=9.0, size_m=1000.0, min_spacing_m=120.0, growth_s=20.0, mature_s=(10.0, 30.0), decay_s=15.0
+)
 
 FLIGHTS: dict[str, Callable[[], np.ndarray]] = {
     "circle_xml": lambda: _fly("xml", Atmosphere(ThermalConfig(), wind_mps=3.0), _start(), lambda k: (30.0, 11.0)),
     "stepped_gusty_xml": lambda: _fly(
-        "xml", Atmosphere(ThermalConfig(gust_std_mps=1.0), wind_mps=2.0, rng=np.random.default_rng(7)),
-        _start(), _stepped),
-    "stepped_python": lambda: _fly("python", Atmosphere(ThermalConfig(drift="anchored"), wind_mps=2.0),
-                                   _start(), _stepped, seconds=30),
-    "field_xml": lambda: _fly("xml", Atmosphere(ThermalConfig(field=FAST_FIELD), 3.0, rng=np.random.default_rng(5)),
-                              _start(), lambda k: (25.0, 10.0)),
-    "into_ground": lambda: _fly("xml", Atmosphere(ThermalConfig(centre_start_ne_m=(1e5, 1e5))),
-                                _start(height_m=40.0), lambda k: (0.0, 3.0)),
+        "xml",
+        Atmosphere(ThermalConfig(gust_std_mps=1.0), wind_mps=2.0, rng=np.random.default_rng(7)),
+        _start(),
+        _stepped,
+    ),
+    "stepped_python": lambda: _fly(
+        "python", Atmosphere(ThermalConfig(drift="anchored"), wind_mps=2.0), _start(), _stepped, seconds=30
+    ),
+    "field_xml": lambda: _fly(
+        "xml",
+        Atmosphere(ThermalConfig(field=FAST_FIELD), 3.0, rng=np.random.default_rng(5)),
+        _start(),
+        lambda k: (25.0, 10.0),
+    ),
+    "into_ground": lambda: _fly(
+        "xml", Atmosphere(ThermalConfig(centre_start_ne_m=(1e5, 1e5))), _start(height_m=40.0), lambda k: (0.0, 3.0)
+    ),
     "env_circling": _env_episode,
 }
 
@@ -135,13 +167,16 @@ def test_plant_reproduces_todays_trajectory(name: str, recorded: dict[str, np.nd
     tol = np.array(list(COLUMNS.values()))
     worst = np.abs(diff) / tol
     row, col = np.unravel_index(np.argmax(worst), worst.shape)
-    assert worst.max() <= 1.0, (f"{name}: {list(COLUMNS)[col]} differs by {diff[row, col]:.3g} at "
-                                f"t = {old[row, 0]:.1f} s (tolerance {tol[col]:g})")
+    assert worst.max() <= 1.0, (
+        f"{name}: {list(COLUMNS)[col]} differs by {diff[row, col]:.3g} at "
+        f"t = {old[row, 0]:.1f} s (tolerance {tol[col]:g})"
+    )
 
 
 if __name__ == "__main__":
     flights = record()
     FIXTURE.parent.mkdir(parents=True, exist_ok=True)
     np.savez_compressed(FIXTURE, **{k: v.astype(np.float32) for k, v in flights.items()})
-    print(f"wrote {FIXTURE} ({FIXTURE.stat().st_size} bytes):", {k: v.shape for k, v in flights.items()},
-          file=sys.stderr)
+    print(
+        f"wrote {FIXTURE} ({FIXTURE.stat().st_size} bytes):", {k: v.shape for k, v in flights.items()}, file=sys.stderr
+    )

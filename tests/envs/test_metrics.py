@@ -49,8 +49,7 @@ def test_an_early_end_scores_the_aircraft_lost_below_every_full_flight():
     """A zoom climb that ends after 2 s (+5 m/s while it flew) scores the start height lost
     over the whole episode, below the worst flight that is still up at the time limit."""
     b = efficiency_bounds(nominal_glider(), ThermalConfig())
-    early = summarize_episode([500, 505, 510], [10, 10, 10], [0, 1, 2], b, 3.0, "instability", -198.0,
-                              episode_s=200.0)
+    early = summarize_episode([500, 505, 510], [10, 10, 10], [0, 1, 2], b, 3.0, "instability", -198.0, episode_s=200.0)
     assert early.ended_early and early.flown_climb_mps == pytest.approx(5.0)
     assert early.mean_climb_mps == pytest.approx(-500.0 / 200.0)
     assert early.eta == pytest.approx(b.eta(-2.5))
@@ -66,9 +65,12 @@ def test_the_shipped_search_tables_flattering_case_now_scores_below_the_full_fli
     """The case of the old pointmass_paper search table: two 1 s "diverged" episodes at +6.9
     and +6.4 m/s made eta +1.055 at u = 3; counted as lost they pull the mean down."""
     b = efficiency_bounds(nominal_glider(), ThermalConfig())
-    rows = [summarize_episode([500, 500 + c], [10, 10], [0, 1], b, 3.0, "diverged", 0.0, episode_s=200.0)
-            for c in (6.9, 6.4)]
-    rows += [summarize_episode([500, 500 - 0.65 * 200], [10, 10], [0, 200], b, 3.0, "time_limit", 0.0,
-                               episode_s=200.0)] * 8
+    rows = [
+        summarize_episode([500, 500 + c], [10, 10], [0, 1], b, 3.0, "diverged", 0.0, episode_s=200.0)
+        for c in (6.9, 6.4)
+    ]
+    rows += [
+        summarize_episode([500, 500 - 0.65 * 200], [10, 10], [0, 200], b, 3.0, "time_limit", 0.0, episode_s=200.0)
+    ] * 8
     assert all(r.eta < 0 for r in rows[:2])
     assert sum(r.eta for r in rows) / len(rows) < b.eta(-0.65)

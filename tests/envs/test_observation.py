@@ -8,8 +8,15 @@ from thermalsoar.envs.observation import ObservationBuilder, SensorSample, theta
 
 
 def sample(**kw):
-    base = dict(airspeed_mps=15.0, climb_mps=1.0, bank_rad=math.radians(25.0), alpha_rad=math.radians(9.0),
-                heading_rad=0.0, wind_north_mps=3.0, wind_east_mps=0.0)
+    base = dict(
+        airspeed_mps=15.0,
+        climb_mps=1.0,
+        bank_rad=math.radians(25.0),
+        alpha_rad=math.radians(9.0),
+        heading_rad=0.0,
+        wind_north_mps=3.0,
+        wind_east_mps=0.0,
+    )
     base.update(kw)
     return SensorSample(**base)
 

@@ -25,26 +25,73 @@ from thermalsoar.envs.soaring_env import ThermalSoaringEnv
 # name: (u, w*, start north, heading deg, bank deg, AoA deg, start height,
 #        {t: (north, east, height)} of the published code)
 REFERENCE = {
-    "still-air glide": (0.0, 0.0, 0.0, 0.0, 0.0, 6.0, 1900.0,
-                        {60: (984.031, 0.0, 1852.422), 120: (1968.661, 0.0, 1806.962)}),
-    "tailwind glide, u = 3": (3.0, 0.0, 0.0, 0.0, 0.0, 6.0, 1900.0,
-                              {60: (1137.001, 0.0, 1848.728), 120: (2277.731, 0.0, 1803.414)}),
+    "still-air glide": (
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        6.0,
+        1900.0,
+        {60: (984.031, 0.0, 1852.422), 120: (1968.661, 0.0, 1806.962)},
+    ),
+    "tailwind glide, u = 3": (
+        3.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        6.0,
+        1900.0,
+        {60: (1137.001, 0.0, 1848.728), 120: (2277.731, 0.0, 1803.414)},
+    ),
     # unstable at constant commands: it pitches up and loops 22 times in 120 s
-    "headwind glide, u = 3": (3.0, 0.0, 0.0, 180.0, 0.0, 6.0, 1900.0,
-                              {60: (-113.446, 0.0, 1304.262), 120: (-157.527, 0.0, 659.860)}),
-    "circle in the thermal, u = 0": (0.0, 5.0, 20.0, 90.0, 30.0, 10.0, 500.0,
-                                     {60: (19.265, -1.533, 544.565), 120: (21.613, -2.968, 583.941)}),
+    "headwind glide, u = 3": (
+        3.0,
+        0.0,
+        0.0,
+        180.0,
+        0.0,
+        6.0,
+        1900.0,
+        {60: (-113.446, 0.0, 1304.262), 120: (-157.527, 0.0, 659.860)},
+    ),
+    "circle in the thermal, u = 0": (
+        0.0,
+        5.0,
+        20.0,
+        90.0,
+        30.0,
+        10.0,
+        500.0,
+        {60: (19.265, -1.533, 544.565), 120: (21.613, -2.968, 583.941)},
+    ),
     # a circle over the ground: the drifting thermal leaves it, and it loops too
-    "circle, thermal moving, u = 3": (3.0, 5.0, 20.0, 90.0, 30.0, 10.0, 500.0,
-                                      {60: (228.824, 239.392, 445.721), 120: (405.784, 472.146, 386.009)}),
+    "circle, thermal moving, u = 3": (
+        3.0,
+        5.0,
+        20.0,
+        90.0,
+        30.0,
+        10.0,
+        500.0,
+        {60: (228.824, 239.392, 445.721), 120: (405.784, 472.146, 386.009)},
+    ),
 }
 
 
 def fly(u, w_star, north, heading_deg, bank_deg, alpha_deg, height, seconds=120, tolerance=None):
     plant = PointMassPlant(nominal_glider(), dynamics="paper", tolerance=tolerance)
-    ic = InitialCondition(north_m=north, east_m=0.0, height_m=height, airspeed_mps=15.0,
-                          flight_path_rad=math.radians(-5.0), heading_rad=math.radians(heading_deg),
-                          bank_rad=math.radians(bank_deg), alpha_rad=math.radians(alpha_deg))
+    ic = InitialCondition(
+        north_m=north,
+        east_m=0.0,
+        height_m=height,
+        airspeed_mps=15.0,
+        flight_path_rad=math.radians(-5.0),
+        heading_rad=math.radians(heading_deg),
+        bank_rad=math.radians(bank_deg),
+        alpha_rad=math.radians(alpha_deg),
+    )
     plant.reset(ic, Atmosphere(ThermalConfig(w_star_mps=w_star), u))
     plant.set_commands(math.radians(bank_deg), math.radians(alpha_deg), 0.0)
     track = {0: np.array(plant.integrated_state[:3])}
@@ -80,8 +127,13 @@ def test_dchi_has_no_cos_gamma_as_in_the_published_code():
     """In a steep climb a 1/cos(gamma) would turn the glider much faster; the code's
     dchi/dt = F_y / V does not (a circle at 30 deg bank, 10 deg AoA climbing at 60 deg)."""
     plant = PointMassPlant(nominal_glider(), dynamics="paper")
-    ic = InitialCondition(height_m=1000.0, airspeed_mps=20.0, flight_path_rad=math.radians(60.0),
-                          bank_rad=math.radians(30.0), alpha_rad=math.radians(10.0))
+    ic = InitialCondition(
+        height_m=1000.0,
+        airspeed_mps=20.0,
+        flight_path_rad=math.radians(60.0),
+        bank_rad=math.radians(30.0),
+        alpha_rad=math.radians(10.0),
+    )
     plant.reset(ic, Atmosphere(ThermalConfig(w_star_mps=0.0), 0.0))
     plant.set_commands(math.radians(30.0), math.radians(10.0), 0.0)
     x0 = plant.integrated_state
@@ -101,8 +153,13 @@ def test_the_plant_flies_on_through_loops_and_the_env_ends_on_the_first():
     track = fly(3.0, 0.0, 0.0, 180.0, 0.0, 6.0, 1900.0, seconds=60)
     assert np.isfinite(track[60]).all()
     env = ThermalSoaringEnv(w_star_mps=0.0, start_height_m=1900.0, alpha_limit_deg=30.0)
-    env.reset(seed=0, options={"wind_mps": 3.0, "start": {"north_m": 0.0, "east_m": 0.0, "heading_rad": math.pi,
-                                                          "flight_path_rad": math.radians(-5.0)}})
+    env.reset(
+        seed=0,
+        options={
+            "wind_mps": 3.0,
+            "start": {"north_m": 0.0, "east_m": 0.0, "heading_rad": math.pi, "flight_path_rad": math.radians(-5.0)},
+        },
+    )
     # hold the start commands (bank 0, the start AoA) by a zero action
     for _ in range(200):
         _, reward, terminated, truncated, info = env.step(np.zeros(2))
@@ -144,9 +201,18 @@ def test_one_decision_at_the_default_tolerance_stays_near_a_tight_reference():
 
     n, rng = 64, np.random.default_rng(1)
     atms = [Atmosphere(ThermalConfig(), float(u)) for u in rng.uniform(0.0, 7.0, n)]
-    ics = [InitialCondition(north_m=float(rng.uniform(-100, 100)), east_m=float(rng.uniform(-100, 100)),
-                            height_m=400.0, airspeed_mps=12.0, flight_path_rad=-0.1,
-                            heading_rad=float(rng.uniform(0, 2 * math.pi)), alpha_rad=0.15) for _ in range(n)]
+    ics = [
+        InitialCondition(
+            north_m=float(rng.uniform(-100, 100)),
+            east_m=float(rng.uniform(-100, 100)),
+            height_m=400.0,
+            airspeed_mps=12.0,
+            flight_path_rad=-0.1,
+            heading_rad=float(rng.uniform(0, 2 * math.pi)),
+            alpha_rad=0.15,
+        )
+        for _ in range(n)
+    ]
     ref = PointMassBatch(nominal_glider(), n, "paper", tolerance=1e-9)
     fast = PointMassBatch(nominal_glider(), n, "paper", tolerance=PAPER_TOLERANCE)
     ref.reset_many(range(n), ics, atms)

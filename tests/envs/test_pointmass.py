@@ -72,8 +72,14 @@ def test_constant_bank_circle_centred_in_a_still_air_thermal_climbs():
     s = settle(plant, 30.0, 12.0, seconds=30.0)
     radius = s.airspeed_mps**2 * math.cos(s.flight_path_rad) / (G_MPS2 * math.tan(bank))
     start = InitialCondition(
-        north_m=radius, east_m=0.0, height_m=500.0, airspeed_mps=s.airspeed_mps,
-        flight_path_rad=s.flight_path_rad, heading_rad=math.pi / 2, bank_rad=bank, alpha_rad=alpha,
+        north_m=radius,
+        east_m=0.0,
+        height_m=500.0,
+        airspeed_mps=s.airspeed_mps,
+        flight_path_rad=s.flight_path_rad,
+        heading_rad=math.pi / 2,
+        bank_rad=bank,
+        alpha_rad=alpha,
     )
     plant.reset(start, Atmosphere(ThermalConfig(), 0.0))
     s = plant.advance(120.0)
@@ -91,16 +97,19 @@ def test_crash_is_detected_at_the_ground():
 
 def test_a_loop_in_pitch_is_detected():
     plant = PointMassPlant(nominal_glider())
-    plant.reset(InitialCondition(height_m=500.0, airspeed_mps=30.0, flight_path_rad=0.0,
-                                 alpha_rad=math.radians(30.0)), Atmosphere(STILL, 0.0))
+    plant.reset(
+        InitialCondition(height_m=500.0, airspeed_mps=30.0, flight_path_rad=0.0, alpha_rad=math.radians(30.0)),
+        Atmosphere(STILL, 0.0),
+    )
     s = plant.advance(10.0)
     assert s.pitch_loop
     assert s.time_s < 10.0
 
 
 def test_wind_jump_keeps_ground_velocity():
-    atm = Atmosphere(ThermalConfig(w_star_mps=0.0, gust_std_mps=2.0, gust_period_s=1.0), 3.0,
-                     rng=np.random.default_rng(5))
+    atm = Atmosphere(
+        ThermalConfig(w_star_mps=0.0, gust_std_mps=2.0, gust_period_s=1.0), 3.0, rng=np.random.default_rng(5)
+    )
     plant = PointMassPlant(nominal_glider())
     plant.reset(InitialCondition(height_m=900.0, airspeed_mps=16.43, flight_path_rad=-0.046), atm)
     prev = plant.advance(0.9)

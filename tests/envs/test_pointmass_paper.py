@@ -18,12 +18,18 @@ STILL = ThermalConfig(w_star_mps=0.0)
 r = math.radians
 
 
-def flight(dynamics, wind_mps, heading_rad, bank_deg, alpha_deg, seconds, thermal=STILL, north_m=0.0,
-           step_s=1.0):
+def flight(dynamics, wind_mps, heading_rad, bank_deg, alpha_deg, seconds, thermal=STILL, north_m=0.0, step_s=1.0):
     """The paper's reset (V 15 m/s, gamma +5 deg, 500 m) and constant commands."""
     plant = PointMassPlant(nominal_glider(), dynamics=dynamics)
-    start = InitialCondition(north_m=north_m, height_m=500.0, airspeed_mps=15.0, flight_path_rad=r(5.0),
-                             heading_rad=heading_rad, bank_rad=r(bank_deg), alpha_rad=r(alpha_deg))
+    start = InitialCondition(
+        north_m=north_m,
+        height_m=500.0,
+        airspeed_mps=15.0,
+        flight_path_rad=r(5.0),
+        heading_rad=heading_rad,
+        bank_rad=r(bank_deg),
+        alpha_rad=r(alpha_deg),
+    )
     states = [plant.reset(start, Atmosphere(thermal, wind_mps))]
     plant.set_commands(r(bank_deg), r(alpha_deg))
     for _ in range(round(seconds / step_s)):
@@ -48,8 +54,12 @@ def test_tailwind_raises_the_aerodynamic_angle_of_attack():
 
 def test_headwind_glide_at_the_same_commands_is_unstable_and_ends_on_the_ground():
     plant = PointMassPlant(nominal_glider(), dynamics="paper")
-    plant.reset(InitialCondition(height_m=500.0, airspeed_mps=15.0, flight_path_rad=r(5.0), heading_rad=math.pi,
-                                 alpha_rad=r(6.0)), Atmosphere(STILL, 3.0))
+    plant.reset(
+        InitialCondition(
+            height_m=500.0, airspeed_mps=15.0, flight_path_rad=r(5.0), heading_rad=math.pi, alpha_rad=r(6.0)
+        ),
+        Atmosphere(STILL, 3.0),
+    )
     plant.set_commands(0.0, r(6.0))
     looped = False
     for _ in range(600):
@@ -63,8 +73,7 @@ def test_headwind_glide_at_the_same_commands_is_unstable_and_ends_on_the_ground(
 
 def test_circle_near_the_core_climbs_as_the_papers_code_and_meets_a_higher_aoa():
     # The published code integrates 0.99 s per decision: its "120 s" are 118.8 s of flight.
-    states = flight("paper", 0.0, math.pi / 2, 30.0, 10.0, 118.8, thermal=ThermalConfig(), north_m=20.0,
-                    step_s=0.99)
+    states = flight("paper", 0.0, math.pi / 2, 30.0, 10.0, 118.8, thermal=ThermalConfig(), north_m=20.0, step_s=0.99)
     climb = (states[-1].height_m - states[0].height_m) / (states[-1].time_s - states[0].time_s)
     assert climb == pytest.approx(0.69, abs=0.03)
     core_aoa = np.mean([math.degrees(s.aero_alpha_rad) for s in states[60:]])
@@ -102,8 +111,7 @@ def test_constant_command_circle_drifts_out_of_an_anchored_thermal(dynamics):
         thermal = ThermalConfig(drift="anchored")
         atm = Atmosphere(thermal, wind)
         states = flight(dynamics, wind, math.pi / 2, 30.0, 12.0, 120.0, thermal=thermal, north_m=20.0)
-        distances[wind] = [math.hypot(s.north_m - atm.centre_ne_m(s.height_m, s.time_s)[0], s.east_m)
-                           for s in states]
+        distances[wind] = [math.hypot(s.north_m - atm.centre_ne_m(s.height_m, s.time_s)[0], s.east_m) for s in states]
     radius = float(Atmosphere(ThermalConfig(), 0.0).thermal_radius_m(500.0))
     assert max(distances[0.0]) < 0.6 * radius
     assert distances[4.0][-1] > radius

@@ -24,8 +24,9 @@ def test_the_windy_plume_leans_downwind_from_a_ground_source():
             n, e = atm.centre_ne_m(500.0, t)
             assert n == pytest.approx(500.0 * u / (MOUNTAIN_UPDRAFT_FACTOR * 5.0)) and e == 0.0
         assert atm.centre_ne_m(0.0, 0.0)[0] == pytest.approx(0.0)
-    wind = Atmosphere(cfg.thermal(), 3.0).wind_ned_mps(np.array([0.0, 0.0]), np.array([0.0, 0.0]),
-                                                       np.array([100.0, 500.0]), 0.0)
+    wind = Atmosphere(cfg.thermal(), 3.0).wind_ned_mps(
+        np.array([0.0, 0.0]), np.array([0.0, 0.0]), np.array([100.0, 500.0]), 0.0
+    )
     assert wind[1, 0] == pytest.approx(3.0) and wind[0, 0] == pytest.approx(3.0 * 0.2 ** (1 / 7))
     with pytest.raises(ConfigError, match="windy-plume"):
         scenario_options("windy")

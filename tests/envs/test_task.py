@@ -17,21 +17,31 @@ from thermalsoar.envs.task import TERMINATIONS, UNSTABLE_CODES, ending_codes
 
 
 def _names(dynamics, diverged, contact, height, loop, speed, climb, wind):
-    codes = ending_codes(dynamics, np.array(diverged), np.array(contact), np.array(height), np.array(loop),
-                         np.array(speed), np.array(climb), np.array(wind))
+    codes = ending_codes(
+        dynamics,
+        np.array(diverged),
+        np.array(contact),
+        np.array(height),
+        np.array(loop),
+        np.array(speed),
+        np.array(climb),
+        np.array(wind),
+    )
     return [TERMINATIONS[c] for c in codes]
 
 
 def test_each_env_gets_the_highest_priority_ending():
     #         diverged beats all | crash beats loop | loop beats slow | slow | flying on
-    got = _names("paper",
-                 [True, False, False, False, False],
-                 [True, True, False, False, False],
-                 [-5.0, 100.0, 100.0, 100.0, 100.0],
-                 [True, True, True, False, False],
-                 [0.1, 0.1, 0.1, 2.0, 14.0],
-                 [0.0, 0.0, 0.0, 0.0, 0.5],
-                 [3.0, 3.0, 3.0, 3.0, 3.0])
+    got = _names(
+        "paper",
+        [True, False, False, False, False],
+        [True, True, False, False, False],
+        [-5.0, 100.0, 100.0, 100.0, 100.0],
+        [True, True, True, False, False],
+        [0.1, 0.1, 0.1, 2.0, 14.0],
+        [0.0, 0.0, 0.0, 0.0, 0.5],
+        [3.0, 3.0, 3.0, 3.0, 3.0],
+    )
     assert got == ["diverged", "crash", "instability", "movement_error", None]
     # the movement error is the published simulator's own: the air-relative formulation flies on
     assert _names("air", [False], [False], [100.0], [False], [2.0], [0.0], [3.0]) == [None]
@@ -52,8 +62,19 @@ def test_one_gliders_floats_get_what_its_row_of_the_arrays_gets():
     speed, climb, wind = rng.uniform(0.0, 8.0, n), rng.uniform(-3.0, 3.0, n), rng.uniform(0.0, 6.0, n)
     codes = ending_codes("paper", diverged, contact, height, loop, speed, climb, wind)
     assert set(codes.tolist()) == {0, 1, 2, 3, 5}  # every ending drawn
-    one = [ending_codes("paper", bool(diverged[i]), bool(contact[i]), float(height[i]), bool(loop[i]),
-                        float(speed[i]), float(climb[i]), float(wind[i])) for i in range(n)]
+    one = [
+        ending_codes(
+            "paper",
+            bool(diverged[i]),
+            bool(contact[i]),
+            float(height[i]),
+            bool(loop[i]),
+            float(speed[i]),
+            float(climb[i]),
+            float(wind[i]),
+        )
+        for i in range(n)
+    ]
     assert all(type(c) is int for c in one)
     assert one == codes.tolist()
 
@@ -63,8 +84,9 @@ def test_one_gliders_floats_get_what_its_row_of_the_arrays_gets():
     terms = reward_terms(cfg, climb, distance, unstable, crashed, left)
     total = total_reward(terms)
     for i in range(n):
-        row = reward_terms(cfg, float(climb[i]), float(distance[i]), bool(unstable[i]), bool(crashed[i]),
-                           float(left[i]))
+        row = reward_terms(
+            cfg, float(climb[i]), float(distance[i]), bool(unstable[i]), bool(crashed[i]), float(left[i])
+        )
         assert {k: float(v) for k, v in row.items()} == {k: float(v[i]) for k, v in terms.items()}
         assert float(total_reward(row)) == float(total[i])
         assert all(math.copysign(1.0, v) > 0 for k, v in row.items() if v == 0.0)  # no "-0.0" in the logs
@@ -76,8 +98,9 @@ def test_one_gliders_floats_get_what_its_row_of_the_arrays_gets():
     wind_n = np.where(rng.random(n) < 0.2, rng.choice([0.0, -0.0], n), rng.uniform(-6.0, 6.0, n))
     wind_e = np.where(wind_n == 0.0, rng.choice([0.0, -0.0], n), rng.uniform(-6.0, 6.0, n))
     theta = theta_rad(heading, wind_n, wind_e, bank)
-    assert [float(theta_rad(float(h), float(a), float(b), float(c))) for h, a, b, c in
-            zip(heading, wind_n, wind_e, bank)] == theta.tolist()
+    assert [
+        float(theta_rad(float(h), float(a), float(b), float(c))) for h, a, b, c in zip(heading, wind_n, wind_e, bank)
+    ] == theta.tolist()
     calm = (wind_n == 0.0) & (wind_e == 0.0)
     assert calm.any()  # calm air, signed zeros included: the course is measured from north
     want = np.mod(heading[calm], 2.0 * math.pi) - math.pi

@@ -15,8 +15,9 @@ W_MPS, R_M = 2.5, 60.0
 WIND = np.array([3.0, -1.0])
 
 
-def circle_and_measure(ekf: ThermalEKF, circles: float, seed: int, wind_known: bool = True,
-                       radius_m: float = 30.0, speed_mps: float = 13.0) -> tuple[float, float]:
+def circle_and_measure(
+    ekf: ThermalEKF, circles: float, seed: int, wind_known: bool = True, radius_m: float = 30.0, speed_mps: float = 13.0
+) -> tuple[float, float]:
     """Circle (in the air) about a point 25 m from a Gaussian thermal that drifts with the
     wind, sampling netto once a second (noise 0.1 m/s); the filter starts 15 m ahead of
     the aircraft. Returns the centre error at the start and at the end, m."""

@@ -15,8 +15,9 @@ from thermalsoar.envs.soaring_env import ThermalSoaringEnv
 from thermalsoar.envs.thermal_field import BIRTH, DECAY, GROWTH, MATURE, W_STAR, FieldConfig, envelope
 
 #: a small, fast-living field: several generations within a minute or two
-FAST = FieldConfig(density_per_km2=6.0, size_m=1000.0, min_spacing_m=150.0, growth_s=20.0, mature_s=(10.0, 30.0),
-                   decay_s=15.0)
+FAST = FieldConfig(
+    density_per_km2=6.0, size_m=1000.0, min_spacing_m=150.0, growth_s=20.0, mature_s=(10.0, 30.0), decay_s=15.0
+)
 
 
 def wrapped_distance(a: np.ndarray, b: np.ndarray, size: float) -> float:
@@ -35,17 +36,20 @@ def test_the_single_thermal_stays_the_default_and_draws_nothing() -> None:
     assert rng.bit_generator.state != before  # a field seeds its own generator from the env's
 
 
-@pytest.mark.parametrize(("option", "value", "match"), [
-    ("thermals", "many", "thermals"),
-    ("field_density_per_km2", 0.0, "field_density_per_km2"),
-    ("field_density_per_km2", 20.0, "field_density_per_km2"),  # 180 thermals on 3 km x 3 km
-    ("field_size_m", 50.0, "field_size_m"),
-    ("field_min_spacing_m", 900.0, "field_min_spacing_m"),  # nine thermals cannot be 900 m apart on 3 km
-    ("field_w_star_mps", (5.0, 2.0), "field_w_star_mps"),
-    ("field_growth_s", 0.0, "field_growth_s"),
-    ("field_mature_s", (-1.0, 10.0), "field_mature_s"),
-    ("field_decay_s", math.nan, "field_decay_s"),
-])
+@pytest.mark.parametrize(
+    ("option", "value", "match"),
+    [
+        ("thermals", "many", "thermals"),
+        ("field_density_per_km2", 0.0, "field_density_per_km2"),
+        ("field_density_per_km2", 20.0, "field_density_per_km2"),  # 180 thermals on 3 km x 3 km
+        ("field_size_m", 50.0, "field_size_m"),
+        ("field_min_spacing_m", 900.0, "field_min_spacing_m"),  # nine thermals cannot be 900 m apart on 3 km
+        ("field_w_star_mps", (5.0, 2.0), "field_w_star_mps"),
+        ("field_growth_s", 0.0, "field_growth_s"),
+        ("field_mature_s", (-1.0, 10.0), "field_mature_s"),
+        ("field_decay_s", math.nan, "field_decay_s"),
+    ],
+)
 def test_bad_field_options_name_the_option(option: str, value: object, match: str) -> None:
     with pytest.raises(ConfigError, match=match):
         EnvConfig(**{option: value})
@@ -74,7 +78,7 @@ def test_thermals_grow_mature_decay_and_are_replaced_elsewhere() -> None:
         assert sum(x > 0.0 for x in s) == FAST.count, t  # the density holds at every moment
     instances = atm.field.instances()
     assert len(instances) > 4 * FAST.count  # generations came and went
-    for k, row in enumerate(instances[FAST.count:], start=FAST.count):
+    for k, row in enumerate(instances[FAST.count :], start=FAST.count):
         born = row[BIRTH]
         # replacements keep their distance from every thermal living at their birth
         for other in instances[:k]:
@@ -131,8 +135,9 @@ def test_updraft_sums_the_thermals_drifts_and_tiles(drift: str) -> None:
 
 
 def test_rates_in_a_field_match_finite_differences_growth_and_decay_included() -> None:
-    atm = Atmosphere(ThermalConfig(field=FAST, drift="mountain", wind_profile="power"), 4.0,
-                     rng=np.random.default_rng(3))
+    atm = Atmosphere(
+        ThermalConfig(field=FAST, drift="mountain", wind_profile="power"), 4.0, rng=np.random.default_rng(3)
+    )
     rng = np.random.default_rng(1)
     checked = 0
     for _ in range(200):
@@ -153,9 +158,17 @@ def test_rates_in_a_field_match_finite_differences_growth_and_decay_included() -
 
 
 def test_the_env_centre_is_the_nearest_living_thermal() -> None:
-    env = ThermalSoaringEnv(thermals="field", field_density_per_km2=6.0, field_size_m=1000.0,
-                            field_min_spacing_m=150.0, field_growth_s=20.0, field_mature_s=(10.0, 30.0),
-                            field_decay_s=15.0, episode_s=120.0, start_distance_m=(0.0, 50.0))
+    env = ThermalSoaringEnv(
+        thermals="field",
+        field_density_per_km2=6.0,
+        field_size_m=1000.0,
+        field_min_spacing_m=150.0,
+        field_growth_s=20.0,
+        field_mature_s=(10.0, 30.0),
+        field_decay_s=15.0,
+        episode_s=120.0,
+        start_distance_m=(0.0, 50.0),
+    )
     obs, info = env.reset(seed=3, options={"wind_mps": 2.0})
     ids = set()
     for _ in range(120):

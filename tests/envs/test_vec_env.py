@@ -18,8 +18,15 @@ from thermalsoar.envs.step_info import StepInfo
 
 # memory, sensor noise (its draws interleave with the gusts' and the starts' in each
 # env's generator), gusts, a low start so that episodes end in every way within the test
-HARD = dict(memory=3, sensor_noise_std={"climb": 0.2, "theta": 0.05}, gust_std_mps=1.0, gust_period_s=7.0,
-            episode_s=20.0, start_height_m=50.0, wind_range_mps=(0.0, 4.0))
+HARD = dict(
+    memory=3,
+    sensor_noise_std={"climb": 0.2, "theta": 0.05},
+    gust_std_mps=1.0,
+    gust_period_s=7.0,
+    episode_s=20.0,
+    start_height_m=50.0,
+    wind_range_mps=(0.0, 4.0),
+)
 
 
 def assert_same(a, b, path="info"):
@@ -87,10 +94,23 @@ def test_each_env_flies_as_the_scalar_env_through_auto_resets(dynamics):
 def test_a_field_of_thermals_flies_as_in_the_scalar_env(dynamics):
     # short-lived thermals on a small square (several generations per episode), gusts and
     # noise: the batch's field rows and nearest-thermal centres are the scalar env's
-    options = dict(thermals="field", field_size_m=1000.0, field_density_per_km2=8.0, field_min_spacing_m=150.0,
-                   field_growth_s=5.0, field_mature_s=(3.0, 10.0), field_decay_s=4.0, episode_s=40.0,
-                   start_distance_m=(0.0, 60.0), gust_std_mps=1.0, gust_period_s=7.0, memory=2,
-                   sensor_noise_std={"climb": 0.2}, thermal_drift="mountain", dynamics=dynamics)
+    options = dict(
+        thermals="field",
+        field_size_m=1000.0,
+        field_density_per_km2=8.0,
+        field_min_spacing_m=150.0,
+        field_growth_s=5.0,
+        field_mature_s=(3.0, 10.0),
+        field_decay_s=4.0,
+        episode_s=40.0,
+        start_distance_m=(0.0, 60.0),
+        gust_std_mps=1.0,
+        gust_period_s=7.0,
+        memory=2,
+        sensor_noise_std={"climb": 0.2},
+        thermal_drift="mountain",
+        dynamics=dynamics,
+    )
     centres = set()
     for (v_obs, _, _, v_infos), expected in fly_both(options, steps=90):
         for i, (o, _, _, info) in enumerate(expected):
@@ -101,9 +121,13 @@ def test_a_field_of_thermals_flies_as_in_the_scalar_env(dynamics):
 
 
 def test_privileged_observations_and_air_velocity_match():
-    options = dict(observed_velocity="air", memory=1, episode_s=12.0, dynamics="paper",
-                   observation=("airspeed", "climb", "bank", "alpha", "theta", "wind", "distance",
-                                "wing_updraft_diff"))
+    options = dict(
+        observed_velocity="air",
+        memory=1,
+        episode_s=12.0,
+        dynamics="paper",
+        observation=("airspeed", "climb", "bank", "alpha", "theta", "wind", "distance", "wing_updraft_diff"),
+    )
     for (v_obs, _, _, _), expected in fly_both(options, n=2, steps=30):
         np.testing.assert_allclose(v_obs, np.stack([e[0] for e in expected]), rtol=0, atol=1e-9)
 

@@ -22,14 +22,35 @@ def free_udp_port() -> int:
 
 
 def start_sitl(port: int, log: Path, *args: str) -> subprocess.Popen:
-    cmd = [sys.executable, "-m", "thermalsoar.hil.sitl_cli", "--listen", f"udpin:127.0.0.1:{port}",
-           "--log", str(log), "--log-hz", "20", "--wait-for-gcs", *args]
+    cmd = [
+        sys.executable,
+        "-m",
+        "thermalsoar.hil.sitl_cli",
+        "--listen",
+        f"udpin:127.0.0.1:{port}",
+        "--log",
+        str(log),
+        "--log-hz",
+        "20",
+        "--wait-for-gcs",
+        *args,
+    ]
     return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
 
 
 def start_bridge(port: int, log_dir: Path, *args: str) -> subprocess.Popen:
-    cmd = [sys.executable, "-m", "thermalsoar.hil.bridge_cli", "--connect", f"udpout:127.0.0.1:{port}",
-           "--log-dir", str(log_dir), "--connect-timeout-s", "20", *args]
+    cmd = [
+        sys.executable,
+        "-m",
+        "thermalsoar.hil.bridge_cli",
+        "--connect",
+        f"udpout:127.0.0.1:{port}",
+        "--log-dir",
+        str(log_dir),
+        "--connect-timeout-s",
+        "20",
+        *args,
+    ]
     return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
 
 

@@ -44,12 +44,23 @@ class Rig:
         # turning: a circle about the thermal's centre; straight: a pass through it
         start = (radius, 0.0, math.pi / 2) if bank_deg else (-40.0, 0.0, 0.0)
         initial = InitialCondition(
-            north_m=start[0], east_m=start[1], heading_rad=start[2], height_m=500.0, airspeed_mps=AIRSPEED_MPS,
-            flight_path_rad=math.radians(-4.0), bank_rad=bank, alpha_rad=math.radians(alpha_deg),
+            north_m=start[0],
+            east_m=start[1],
+            heading_rad=start[2],
+            height_m=500.0,
+            airspeed_mps=AIRSPEED_MPS,
+            flight_path_rad=math.radians(-4.0),
+            bank_rad=bank,
+            alpha_rad=math.radians(alpha_deg),
         )
         atmosphere = Atmosphere(ThermalConfig(w_star_mps=5.0 if core else 0.0), wind_mps)
-        self.vehicle = SitlVehicle(JSBSimPlant(), atmosphere, initial, f"udpin:127.0.0.1:{port}",
-                                   SitlOptions(initial_mode=ap.GUIDED, **RAISED_LIMITS))
+        self.vehicle = SitlVehicle(
+            JSBSimPlant(),
+            atmosphere,
+            initial,
+            f"udpin:127.0.0.1:{port}",
+            SitlOptions(initial_mode=ap.GUIDED, **RAISED_LIMITS),
+        )
         self.companion = mavlink.MAVLink(None, srcSystem=1, srcComponent=191)
         self.parser = mavlink.MAVLink(None)
         self.telemetry = TelemetryCache()
@@ -61,8 +72,14 @@ class Rig:
     def fly(self, seconds: float, target=None, settle_s: float = 8.0) -> dict[str, np.ndarray]:
         """Fly, re-targeting at 10 Hz; per-frame records after ``settle_s``."""
         v = self.vehicle
-        out: dict[str, list[float]] = {"alpha_err_deg": [], "updraft_mps": [], "bank_deg": [], "course_err_deg": [],
-                                       "theta_err_deg": [], "yaw_minus_course_deg": []}
+        out: dict[str, list[float]] = {
+            "alpha_err_deg": [],
+            "updraft_mps": [],
+            "bank_deg": [],
+            "course_err_deg": [],
+            "theta_err_deg": [],
+            "yaw_minus_course_deg": [],
+        }
         next_send = 0.0
         for _ in range(round(seconds / v.options.frame_s)):
             t = v.sim_time_s
@@ -72,23 +89,30 @@ class Rig:
                     self.telemetry.update(self._wire(sm.encode(v, name), v.mav), t)
                 bank, alpha = self.commands
                 if target is None:
-                    roll, pitch = attitude_target(bank, alpha, self.telemetry.flight_path_rad(), "body",
-                                                  roll_now_rad=self.telemetry.roll_rad())  # as the bridge does
+                    roll, pitch = attitude_target(
+                        bank, alpha, self.telemetry.flight_path_rad(), "body", roll_now_rad=self.telemetry.roll_rad()
+                    )  # as the bridge does
                 else:
                     roll, pitch = target(bank, alpha, self.telemetry)
                 q = ap.euler_to_quaternion(roll, pitch, 0.0)
-                v.handle(self._wire(self.companion.set_attitude_target_encode(
-                    0, 1, 1, ap.ROLL_PITCH_TYPE_MASK, q, 0, 0, 0, 0), self.companion))
+                v.handle(
+                    self._wire(
+                        self.companion.set_attitude_target_encode(0, 1, 1, ap.ROLL_PITCH_TYPE_MASK, q, 0, 0, 0, 0),
+                        self.companion,
+                    )
+                )
                 sample = self.telemetry.sample("air")
                 s = v.state  # the telemetry of this instant
                 if t >= settle_s:
-                    out["course_err_deg"].append(math.degrees(math.remainder(sample.heading_rad - s.heading_rad,
-                                                                             2 * math.pi)))
+                    out["course_err_deg"].append(
+                        math.degrees(math.remainder(sample.heading_rad - s.heading_rad, 2 * math.pi))
+                    )
                     want = theta_rad(s.heading_rad, s.wind_north_mps, s.wind_east_mps, s.bank_rad)
                     got = theta_rad(sample.heading_rad, sample.wind_north_mps, sample.wind_east_mps, sample.bank_rad)
                     out["theta_err_deg"].append(math.degrees(math.remainder(got - want, 2 * math.pi)))
-                    out["yaw_minus_course_deg"].append(math.degrees(math.remainder(
-                        self.telemetry.yaw_rad() - s.heading_rad, 2 * math.pi)))
+                    out["yaw_minus_course_deg"].append(
+                        math.degrees(math.remainder(self.telemetry.yaw_rad() - s.heading_rad, 2 * math.pi))
+                    )
             v.step()
             if v.sim_time_s >= settle_s:
                 out["alpha_err_deg"].append(math.degrees(v.state.alpha_rad - self.commands[1]))

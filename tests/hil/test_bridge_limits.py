@@ -43,15 +43,28 @@ def test_bridge_reads_the_limits_and_never_sends_beyond_them(port, tmp_path):
     measured, the vehicle clips none, the operator is told once and the clipped decisions
     are counted."""
     limits = ("--roll-limit-deg", "25", "--pitch-max-deg", "3", "--pitch-min-deg", "-20")
-    sitl = start_sitl(port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP,
-                      "--duration-s", "45", *limits, *START)
-    bridge = start_bridge(port, tmp_path / "logs", "--agent", "circling", "--allow-mode-switch",
-                          "--time-scale", SPEEDUP, "--duration-s", "30", "--status-interval-s", "1")
+    sitl = start_sitl(
+        port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP, "--duration-s", "45", *limits, *START
+    )
+    bridge = start_bridge(
+        port,
+        tmp_path / "logs",
+        "--agent",
+        "circling",
+        "--allow-mode-switch",
+        "--time-scale",
+        SPEEDUP,
+        "--duration-s",
+        "30",
+        "--status-interval-s",
+        "1",
+    )
     out = finish(bridge, 90)
     finish(sitl, 60)
     assert bridge.returncode == 0, out
-    assert ("vehicle limits ROLL_LIMIT_DEG 25, PTCH_LIM_MAX_DEG 3, PTCH_LIM_MIN_DEG -20 (read from the vehicle)"
-            in out), out
+    assert (
+        "vehicle limits ROLL_LIMIT_DEG 25, PTCH_LIM_MAX_DEG 3, PTCH_LIM_MIN_DEG -20 (read from the vehicle)" in out
+    ), out
     assert out.count("the policy asks for more than the vehicle's limits") == 1, out
     assert "SIM_SPEEDUP" not in out and "not commanding" not in out, out  # matched time scale, quiet start
     # nothing sent beyond the limits in force at the attitude measured before it
@@ -86,16 +99,31 @@ def test_bridge_reads_the_limits_and_never_sends_beyond_them(port, tmp_path):
 def test_older_firmware_limits_and_a_time_scale_mismatch(port, tmp_path):
     """A vehicle with LIM_ROLL_CD & co. (centidegrees) and SIM_SPEEDUP 4, a bridge told
     --time-scale 2: the limits are read by their old names and the mismatch is warned about."""
-    sitl = start_sitl(port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", "4", "--duration-s", "30",
-                      "--legacy-limit-params", "--roll-limit-deg", "35", *START)
-    bridge = start_bridge(port, tmp_path / "logs", "--agent", "circling", "--allow-mode-switch",
-                          "--time-scale", "2", "--duration-s", "8")
+    sitl = start_sitl(
+        port,
+        tmp_path / "sitl.csv",
+        "--plant",
+        "pointmass",
+        "--speedup",
+        "4",
+        "--duration-s",
+        "30",
+        "--legacy-limit-params",
+        "--roll-limit-deg",
+        "35",
+        *START,
+    )
+    bridge = start_bridge(
+        port, tmp_path / "logs", "--agent", "circling", "--allow-mode-switch", "--time-scale", "2", "--duration-s", "8"
+    )
     out = finish(bridge, 60)
     sitl.terminate()
     finish(sitl, 30)
     assert bridge.returncode == 0, out
-    assert "vehicle limits ROLL_LIMIT_DEG 35, PTCH_LIM_MAX_DEG 20, PTCH_LIM_MIN_DEG -25 (read from the vehicle " \
-           "(LIM_ROLL_CD, LIM_PITCH_MAX, LIM_PITCH_MIN))" in out, out
+    assert (
+        "vehicle limits ROLL_LIMIT_DEG 35, PTCH_LIM_MAX_DEG 20, PTCH_LIM_MIN_DEG -25 (read from the vehicle "
+        "(LIM_ROLL_CD, LIM_PITCH_MAX, LIM_PITCH_MIN))" in out
+    ), out
     assert "the vehicle's SIM_SPEEDUP is 4 but the bridge's time scale is 2" in out, out
     assert "pass --time-scale 4" in out
     rows = read_log(bridge_csv(tmp_path / "logs"))

@@ -69,10 +69,20 @@ def wait_for_decisions(log_dir: Path, n: int, timeout_s: float) -> None:
 
 
 def test_bridge_flies_circling_and_climbs_like_the_env(port, tmp_path):
-    sitl = start_sitl(port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP,
-                      "--duration-s", "95", *START)
-    bridge = start_bridge(port, tmp_path / "logs", "--agent", "circling", "--allow-mode-switch",
-                          "--time-scale", SPEEDUP, "--duration-s", "85")
+    sitl = start_sitl(
+        port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP, "--duration-s", "95", *START
+    )
+    bridge = start_bridge(
+        port,
+        tmp_path / "logs",
+        "--agent",
+        "circling",
+        "--allow-mode-switch",
+        "--time-scale",
+        SPEEDUP,
+        "--duration-s",
+        "85",
+    )
     out = finish(bridge, 120)
     finish(sitl, 30)
     assert bridge.returncode == 0, out
@@ -110,9 +120,17 @@ def test_bridge_flies_circling_and_climbs_like_the_env(port, tmp_path):
     from thermalsoar.envs.soaring_env import ThermalSoaringEnv
 
     env = ThermalSoaringEnv(config=EnvConfig(episode_s=span, dynamics="air"))  # the SITL's formulation
-    obs, info = env.reset(seed=0, options={"wind_mps": 2.0, "start": {
-        "north_m": veh["north_m"][guided][0], "east_m": veh["east_m"][guided][0],
-        "heading_rad": veh["heading_rad"][guided][0]}})
+    obs, info = env.reset(
+        seed=0,
+        options={
+            "wind_mps": 2.0,
+            "start": {
+                "north_m": veh["north_m"][guided][0],
+                "east_m": veh["east_m"][guided][0],
+                "heading_rad": veh["heading_rad"][guided][0],
+            },
+        },
+    )
     h0, c, done = info["height_m"], circling_controller(), False
     while not done:
         obs, _, term, trunc, info = env.step(c(obs, info))
@@ -122,10 +140,12 @@ def test_bridge_flies_circling_and_climbs_like_the_env(port, tmp_path):
 
 
 def test_killed_bridge_leaves_the_vehicle_wings_level(port, tmp_path):
-    sitl = start_sitl(port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP,
-                      "--duration-s", "35", *START)
-    bridge = start_bridge(port, tmp_path / "logs", "--agent", "circling", "--allow-mode-switch",
-                          "--time-scale", SPEEDUP)
+    sitl = start_sitl(
+        port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP, "--duration-s", "35", *START
+    )
+    bridge = start_bridge(
+        port, tmp_path / "logs", "--agent", "circling", "--allow-mode-switch", "--time-scale", SPEEDUP
+    )
     wait_for_decisions(tmp_path / "logs", 12, 20)
     bridge.kill()
     finish(bridge, 10)
@@ -141,10 +161,20 @@ def test_killed_bridge_leaves_the_vehicle_wings_level(port, tmp_path):
 
 
 def test_leaving_guided_stops_the_commands(port, tmp_path):
-    sitl = start_sitl(port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP,
-                      "--duration-s", "40", *START)
-    bridge = start_bridge(port, tmp_path / "logs", "--agent", "circling", "--allow-mode-switch",
-                          "--time-scale", SPEEDUP, "--duration-s", "30")
+    sitl = start_sitl(
+        port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP, "--duration-s", "40", *START
+    )
+    bridge = start_bridge(
+        port,
+        tmp_path / "logs",
+        "--agent",
+        "circling",
+        "--allow-mode-switch",
+        "--time-scale",
+        SPEEDUP,
+        "--duration-s",
+        "30",
+    )
     wait_for_decisions(tmp_path / "logs", 10, 20)
     pilot = open_connection(f"udpout:127.0.0.1:{port}", 250, 190)
     pilot.mav.heartbeat_send(mavlink.MAV_TYPE_GCS, mavlink.MAV_AUTOPILOT_INVALID, 0, 0, 0)
@@ -176,10 +206,20 @@ def test_shipped_agent_flies_over_mavlink_and_climbs(port, tmp_path):
     run's env options), climbs in the SITL's thermal, and every decision it sent is the
     policy's action on the logged observation."""
     agent = Path(__file__).resolve().parents[2] / "training" / "agents" / "pointmass_air" / "model.zip"
-    sitl = start_sitl(port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP,
-                      "--duration-s", "95", *START)
-    bridge = start_bridge(port, tmp_path / "logs", "--agent", str(agent), "--allow-mode-switch",
-                          "--time-scale", SPEEDUP, "--duration-s", "85")
+    sitl = start_sitl(
+        port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP, "--duration-s", "95", *START
+    )
+    bridge = start_bridge(
+        port,
+        tmp_path / "logs",
+        "--agent",
+        str(agent),
+        "--allow-mode-switch",
+        "--time-scale",
+        SPEEDUP,
+        "--duration-s",
+        "85",
+    )
     out = finish(bridge, 120)
     finish(sitl, 30)
     assert bridge.returncode == 0, out

@@ -47,16 +47,31 @@ class FakeVehicle:
                     self.conn.mav.command_ack_send(msg.command, mavlink.MAV_RESULT_ACCEPTED)
                 elif msg.get_type() == "PARAM_REQUEST_READ" and msg.param_id in self.params:
                     names = list(self.params)
-                    self.conn.mav.param_value_send(msg.param_id.encode(), self.params[msg.param_id],
-                                                   mavlink.MAV_PARAM_TYPE_REAL32, len(names), names.index(msg.param_id))
+                    self.conn.mav.param_value_send(
+                        msg.param_id.encode(),
+                        self.params[msg.param_id],
+                        mavlink.MAV_PARAM_TYPE_REAL32,
+                        len(names),
+                        names.index(msg.param_id),
+                    )
             if t >= next_hb:
                 next_hb += 0.5
                 if self.heartbeat_on:
-                    self.conn.mav.heartbeat_send(mavlink.MAV_TYPE_FIXED_WING, mavlink.MAV_AUTOPILOT_ARDUPILOTMEGA,
-                                                 1, ap.GUIDED, mavlink.MAV_STATE_ACTIVE)
+                    self.conn.mav.heartbeat_send(
+                        mavlink.MAV_TYPE_FIXED_WING,
+                        mavlink.MAV_AUTOPILOT_ARDUPILOTMEGA,
+                        1,
+                        ap.GUIDED,
+                        mavlink.MAV_STATE_ACTIVE,
+                    )
                 if foreign_noise:  # another vehicle in MANUAL with broken telemetry, and line noise
-                    self.foreign.heartbeat_send(mavlink.MAV_TYPE_FIXED_WING, mavlink.MAV_AUTOPILOT_ARDUPILOTMEGA,
-                                                1, ap.MANUAL, mavlink.MAV_STATE_ACTIVE)
+                    self.foreign.heartbeat_send(
+                        mavlink.MAV_TYPE_FIXED_WING,
+                        mavlink.MAV_AUTOPILOT_ARDUPILOTMEGA,
+                        1,
+                        ap.MANUAL,
+                        mavlink.MAV_STATE_ACTIVE,
+                    )
                     self.foreign.vfr_hud_send(math.nan, 0, 0, 0, 0, math.nan)
                     self.conn.write(bytes(rng.integers(0, 256, size=80, dtype=np.uint8)))
             if t >= next_tel:

@@ -20,15 +20,18 @@ from thermalsoar.hil.sitl import SitlOptions
 from .conftest import finish, free_udp_port, start_bridge
 
 
-@pytest.mark.parametrize("options, field", [
-    ({"duration_s": math.nan}, "duration_s"),
-    ({"duration_s": -1.0}, "duration_s"),
-    ({"origin": (100.0, 0.0, 0.0)}, "origin latitude"),
-    ({"origin": (0.0, 181.0, 0.0)}, "origin longitude"),
-    ({"gcs_sysid": -1}, "gcs_sysid"),
-    ({"gcs_sysid": 256}, "gcs_sysid"),
-    ({"sysid": 0}, "sysid"),
-])
+@pytest.mark.parametrize(
+    "options, field",
+    [
+        ({"duration_s": math.nan}, "duration_s"),
+        ({"duration_s": -1.0}, "duration_s"),
+        ({"origin": (100.0, 0.0, 0.0)}, "origin latitude"),
+        ({"origin": (0.0, 181.0, 0.0)}, "origin longitude"),
+        ({"gcs_sysid": -1}, "gcs_sysid"),
+        ({"gcs_sysid": 256}, "gcs_sysid"),
+        ({"sysid": 0}, "sysid"),
+    ],
+)
 def test_sitl_options_refuse_values_out_of_range(options, field):
     with pytest.raises(ConfigError, match=field):
         SitlOptions(**options)
@@ -63,9 +66,22 @@ def test_waiting_for_a_vehicle_ends_when_asked_to_stop():
 
 
 def test_the_sitl_command_refuses_a_duration_of_nan():
-    out = subprocess.run([sys.executable, "-m", "thermalsoar.hil.sitl_cli", "--plant", "pointmass",
-                          "--duration-s", "nan", "--listen", f"udpin:127.0.0.1:{free_udp_port()}"],
-                         capture_output=True, text=True, timeout=120)
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "thermalsoar.hil.sitl_cli",
+            "--plant",
+            "pointmass",
+            "--duration-s",
+            "nan",
+            "--listen",
+            f"udpin:127.0.0.1:{free_udp_port()}",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert out.returncode == 2 and "duration_s" in out.stderr, out.stderr
 
 

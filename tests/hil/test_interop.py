@@ -48,8 +48,18 @@ def quiet_mavsdk():
 
 
 def test_mavsdk_reads_commands_and_flies_the_sitl(port, tmp_path, quiet_mavsdk):
-    sitl = start_sitl(port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", str(SPEEDUP),
-                      "--mode", "MANUAL", "--duration-s", "300")
+    sitl = start_sitl(
+        port,
+        tmp_path / "sitl.csv",
+        "--plant",
+        "pointmass",
+        "--speedup",
+        str(SPEEDUP),
+        "--mode",
+        "MANUAL",
+        "--duration-s",
+        "300",
+    )
     mav = Mavsdk(Configuration.create_with_component_type(ComponentType.GROUND_STATION))
     try:
         assert mav.add_any_connection(f"udpout://127.0.0.1:{port}") == ConnectionResult.SUCCESS
@@ -58,8 +68,13 @@ def test_mavsdk_reads_commands_and_flies_the_sitl(port, tmp_path, quiet_mavsdk):
         assert (system.autopilot_type(), system.vehicle_type()) == (Autopilot.ARDUPILOT, Vehicle.FIXED_WING)
 
         tel = Telemetry(system)
-        wait_for(lambda: tel.landed_state() == LandedState.IN_AIR and math.isfinite(tel.position().latitude_deg)
-                 and tel.armed(), 10.0, "telemetry")
+        wait_for(
+            lambda: (
+                tel.landed_state() == LandedState.IN_AIR and math.isfinite(tel.position().latitude_deg) and tel.armed()
+            ),
+            10.0,
+            "telemetry",
+        )
         pos = tel.position()
         assert pos.latitude_deg == pytest.approx(DEFAULT_ORIGIN[0], abs=0.01)
         assert pos.relative_altitude_m == pytest.approx(500.0, abs=20.0)
@@ -77,8 +92,11 @@ def test_mavsdk_reads_commands_and_flies_the_sitl(port, tmp_path, quiet_mavsdk):
             par.get_param_float("NO_SUCH_PARAM")
         assert unknown.value.result == ParamResult.DOES_NOT_EXIST and time.monotonic() - t0 < 1.0
         assert len(par.get_all_params().float_params) == 10
-        assert (par.get_param_float("ROLL_LIMIT_DEG"), par.get_param_float("PTCH_LIM_MAX_DEG"),
-                par.get_param_float("PTCH_LIM_MIN_DEG")) == (45.0, 20.0, -25.0)
+        assert (
+            par.get_param_float("ROLL_LIMIT_DEG"),
+            par.get_param_float("PTCH_LIM_MAX_DEG"),
+            par.get_param_float("PTCH_LIM_MIN_DEG"),
+        ) == (45.0, 20.0, -25.0)
         with pytest.raises(ParamError) as out_of_range:
             par.set_param_float("PTCH_LIM_MAX_DEG", 120.0)  # documented range 0..90
         assert out_of_range.value.result != ParamResult.SUCCESS
@@ -92,8 +110,11 @@ def test_mavsdk_reads_commands_and_flies_the_sitl(port, tmp_path, quiet_mavsdk):
         offboard = Offboard(system)
         offboard.set_attitude(Attitude(30.0, 5.0, 0.0, 0.0))
         offboard.start()  # MAVSDK selects GUIDED on ArduPlane
-        wait_for(lambda: abs(tel.attitude_euler().roll_deg - 30.0) < 0.5
-                 and abs(tel.attitude_euler().pitch_deg - 5.0) < 0.5, 5.0, "attitude held")
+        wait_for(
+            lambda: abs(tel.attitude_euler().roll_deg - 30.0) < 0.5 and abs(tel.attitude_euler().pitch_deg - 5.0) < 0.5,
+            5.0,
+            "attitude held",
+        )
         # beyond the stock roll limit: held at 45 deg x cos(5 deg), until the limit is raised
         offboard.set_attitude(Attitude(50.0, 5.0, 0.0, 0.0))
         clipped_roll = 45.0 * math.cos(math.radians(5.0))

@@ -27,8 +27,10 @@ def test_defaults_are_arduplanes():
     assert lim.describe() == "ROLL_LIMIT_DEG 45, PTCH_LIM_MAX_DEG 20, PTCH_LIM_MIN_DEG -25"
 
 
-@pytest.mark.parametrize(("field", "value"), [("roll_limit_rad", D(91)), ("pitch_max_rad", -0.1),
-                                              ("pitch_min_rad", 0.1), ("roll_limit_rad", math.nan)])
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [("roll_limit_rad", D(91)), ("pitch_max_rad", -0.1), ("pitch_min_rad", 0.1), ("roll_limit_rad", math.nan)],
+)
 def test_limits_outside_the_documented_ranges_are_refused_by_name(field, value):
     with pytest.raises(ConfigError, match=field):
         AttitudeLimits(**{field: value})
@@ -57,9 +59,16 @@ def test_clip_at_custom_limits_and_unforced_axes():
 
 
 def test_limits_from_parameters_degrees_first_then_centidegrees():
-    assert AttitudeLimits.from_params({"ROLL_LIMIT_DEG": 55, "PTCH_LIM_MAX_DEG": 25, "PTCH_LIM_MIN_DEG": -20,
-                                       "LIM_ROLL_CD": 3000, "LIM_PITCH_MAX": 1000, "LIM_PITCH_MIN": -1000}
-                                      ).degrees() == pytest.approx((55, 25, -20))
+    assert AttitudeLimits.from_params(
+        {
+            "ROLL_LIMIT_DEG": 55,
+            "PTCH_LIM_MAX_DEG": 25,
+            "PTCH_LIM_MIN_DEG": -20,
+            "LIM_ROLL_CD": 3000,
+            "LIM_PITCH_MAX": 1000,
+            "LIM_PITCH_MIN": -1000,
+        }
+    ).degrees() == pytest.approx((55, 25, -20))
     legacy = AttitudeLimits.from_params({"LIM_ROLL_CD": 3000, "LIM_PITCH_MAX": 1500, "LIM_PITCH_MIN": -2000})
     assert legacy.degrees() == pytest.approx((30, 15, -20))
     assert AttitudeLimits.from_params({"ROLL_LIMIT_DEG": 55, "PTCH_LIM_MAX_DEG": 25}) is None
@@ -68,12 +77,18 @@ def test_limits_from_parameters_degrees_first_then_centidegrees():
 
 
 @pytest.mark.parametrize("bank_axis", ["body", "wind"])
-@pytest.mark.parametrize(("bank_deg", "alpha_deg", "gamma_deg", "roll_now_deg", "pitch_now_deg"), [
-    (50.0, 25.0, -6.0, 48.0, 12.0), (-50.0, 30.0, 3.0, -40.0, 18.0), (20.0, -25.0, -20.0, 15.0, -20.0),
-    (10.0, 8.0, -4.0, 10.0, 4.0),
-])
-def test_planned_target_stays_inside_the_limits_and_states_the_aoa_left(bank_axis, bank_deg, alpha_deg, gamma_deg,
-                                                                        roll_now_deg, pitch_now_deg):
+@pytest.mark.parametrize(
+    ("bank_deg", "alpha_deg", "gamma_deg", "roll_now_deg", "pitch_now_deg"),
+    [
+        (50.0, 25.0, -6.0, 48.0, 12.0),
+        (-50.0, 30.0, 3.0, -40.0, 18.0),
+        (20.0, -25.0, -20.0, 15.0, -20.0),
+        (10.0, 8.0, -4.0, 10.0, 4.0),
+    ],
+)
+def test_planned_target_stays_inside_the_limits_and_states_the_aoa_left(
+    bank_axis, bank_deg, alpha_deg, gamma_deg, roll_now_deg, pitch_now_deg
+):
     lim, margin = AttitudeLimits(), D(0.5)
     roll_now, pitch_now, gamma = D(roll_now_deg), D(pitch_now_deg), D(gamma_deg)
     p = plan_target(D(bank_deg), D(alpha_deg), gamma, bank_axis, roll_now, pitch_now, lim, margin)

@@ -59,10 +59,23 @@ def test_every_decision_is_on_disk_as_soon_as_it_is_made(tmp_path):
     log = DecisionLog(tmp_path / "b.csv", n_obs=3, n_actions=2)
     sample = SensorSample(14.0, -0.8, 0.5, 0.2, 1.0, 2.0, 0.0)
     for step in range(3):
-        log.decision(mono_s=float(step), vehicle_time_s=float(step), mode="GUIDED", step=step, obs_reset=step == 0,
-                     sample=sample, height_m=500.0, gamma_rad=-0.05, prev_commands=(0.0, 0.1, 0.0),
-                     action=np.array([0.5, -0.5]), commands=(0.1, 0.2, 0.0), roll_target_rad=0.1,
-                     pitch_target_rad=0.15, latency_ms=0.4, observation=np.zeros(3))
+        log.decision(
+            mono_s=float(step),
+            vehicle_time_s=float(step),
+            mode="GUIDED",
+            step=step,
+            obs_reset=step == 0,
+            sample=sample,
+            height_m=500.0,
+            gamma_rad=-0.05,
+            prev_commands=(0.0, 0.1, 0.0),
+            action=np.array([0.5, -0.5]),
+            commands=(0.1, 0.2, 0.0),
+            roll_target_rad=0.1,
+            pitch_target_rad=0.15,
+            latency_ms=0.4,
+            observation=np.zeros(3),
+        )
         rows = read_log(tmp_path / "b.csv")
         assert [r["step"] for r in rows] == list(range(step + 1))
     log.close()

@@ -26,11 +26,19 @@ MAVPROXY = shutil.which("mavproxy.py") or str(Path(sys.executable).with_name("ma
 
 
 def start_mavproxy(vehicle_port: int, outs: list[int], cwd: Path) -> subprocess.Popen:
-    cmd = [sys.executable, MAVPROXY, f"--master=udpout:127.0.0.1:{vehicle_port}",
-           *[f"--out=udpin:127.0.0.1:{p}" for p in outs],
-           "--daemon", "--non-interactive", "--default-modules=link", f"--state-basedir={cwd}"]
-    return subprocess.Popen(cmd, cwd=cwd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True)
+    cmd = [
+        sys.executable,
+        MAVPROXY,
+        f"--master=udpout:127.0.0.1:{vehicle_port}",
+        *[f"--out=udpin:127.0.0.1:{p}" for p in outs],
+        "--daemon",
+        "--non-interactive",
+        "--default-modules=link",
+        f"--state-basedir={cwd}",
+    ]
+    return subprocess.Popen(
+        cmd, cwd=cwd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
+    )
 
 
 def wait_for_output(folder: Path, pattern: str, timeout_s: float) -> None:
@@ -45,11 +53,21 @@ def wait_for_output(folder: Path, pattern: str, timeout_s: float) -> None:
 def test_bridge_flies_through_mavproxy_and_reasserts_over_a_second_gcs(port, tmp_path):
     bridge_port, gcs_port = free_udp_port(), free_udp_port()
     router = start_mavproxy(port, [bridge_port, gcs_port], tmp_path)
-    bridge = start_bridge(bridge_port, tmp_path / "logs", "--agent", "circling", "--allow-mode-switch",
-                          "--time-scale", "5", "--duration-s", "40")
+    bridge = start_bridge(
+        bridge_port,
+        tmp_path / "logs",
+        "--agent",
+        "circling",
+        "--allow-mode-switch",
+        "--time-scale",
+        "5",
+        "--duration-s",
+        "40",
+    )
     wait_for_output(tmp_path / "logs", "bridge-*.tlog", 30.0)  # the bridge is up and listening
-    sitl = start_sitl(port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", "5",
-                      "--duration-s", "50", *START)
+    sitl = start_sitl(
+        port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", "5", "--duration-s", "50", *START
+    )
     gcs = open_connection(f"udpout:127.0.0.1:{gcs_port}", 250, 190)
     try:
         wait_for_decisions(tmp_path / "logs", 5, 40)

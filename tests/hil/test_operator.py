@@ -20,10 +20,20 @@ def bridge_lines(out: str) -> list[str]:
 
 
 def test_a_vehicle_that_goes_away_ends_the_session_in_one_line(port, tmp_path):
-    sitl = start_sitl(port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP,
-                      "--duration-s", "20", *START)
-    bridge = start_bridge(port, tmp_path / "logs", "--agent", "circling", "--allow-mode-switch",
-                          "--time-scale", SPEEDUP, "--status-interval-s", "0")  # no duration: until it goes
+    sitl = start_sitl(
+        port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP, "--duration-s", "20", *START
+    )
+    bridge = start_bridge(
+        port,
+        tmp_path / "logs",
+        "--agent",
+        "circling",
+        "--allow-mode-switch",
+        "--time-scale",
+        SPEEDUP,
+        "--status-interval-s",
+        "0",
+    )  # no duration: until it goes
     out = finish(bridge, 90)
     finish(sitl, 30)
     assert bridge.returncode == EXIT_VEHICLE_GONE, out
@@ -32,7 +42,7 @@ def test_a_vehicle_that_goes_away_ends_the_session_in_one_line(port, tmp_path):
     assert len(gone) == 1, out
     # after the vehicle stopped: the failsafe, the stop, the summary; no re-requests of streams
     failsafe = max(i for i, line in enumerate(lines) if "failsafe: commands stopped" in line)
-    assert lines[failsafe + 1:] == [lines[gone[0]], lines[-1]], out
+    assert lines[failsafe + 1 :] == [lines[gone[0]], lines[-1]], out
     assert lines[-1].startswith("bridge: ") and "decisions" in lines[-1]
     assert "not commanding" not in out, out
 
@@ -40,10 +50,21 @@ def test_a_vehicle_that_goes_away_ends_the_session_in_one_line(port, tmp_path):
 def test_waiting_is_told_after_the_start_up_and_the_status_line_says_why(port, tmp_path):
     """No --allow-mode-switch and a vehicle in FBWA: the connect warns, the status lines say
     what it waits for, and "not commanding" comes once, after the start-up grace."""
-    sitl = start_sitl(port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP,
-                      "--duration-s", "60", *START)
-    bridge = start_bridge(port, tmp_path / "logs", "--agent", "circling", "--time-scale", SPEEDUP,
-                          "--duration-s", "30", "--status-interval-s", "1")
+    sitl = start_sitl(
+        port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP, "--duration-s", "60", *START
+    )
+    bridge = start_bridge(
+        port,
+        tmp_path / "logs",
+        "--agent",
+        "circling",
+        "--time-scale",
+        SPEEDUP,
+        "--duration-s",
+        "30",
+        "--status-interval-s",
+        "1",
+    )
     out = finish(bridge, 90)
     sitl.terminate()
     finish(sitl, 30)

@@ -26,10 +26,24 @@ def message(kind, time_boot_ms=1000, **fields):
 def cache_at(lat_e7: int, lon_e7: int, boot_ms: int) -> TelemetryCache:
     c = TelemetryCache("vfr_hud")
     c.update(message("ATTITUDE", boot_ms, roll=0.3, pitch=0.05, yaw=1.2), 0.0)
-    c.update(message("GLOBAL_POSITION_INT", boot_ms, lat=lat_e7, lon=lon_e7, alt=600_000, relative_alt=450_000,
-                     vx=300, vy=1400, vz=-50, hdg=0), 0.0)
-    c.update(message("VFR_HUD", boot_ms, airspeed=14.2, groundspeed=14.3, heading=80, throttle=0, alt=600.0,
-                     climb=0.5), 0.0)
+    c.update(
+        message(
+            "GLOBAL_POSITION_INT",
+            boot_ms,
+            lat=lat_e7,
+            lon=lon_e7,
+            alt=600_000,
+            relative_alt=450_000,
+            vx=300,
+            vy=1400,
+            vz=-50,
+            hdg=0,
+        ),
+        0.0,
+    )
+    c.update(
+        message("VFR_HUD", boot_ms, airspeed=14.2, groundspeed=14.3, heading=80, throttle=0, alt=600.0, climb=0.5), 0.0
+    )
     c.update(message("WIND", boot_ms, direction=180.0, speed=3.0, speed_z=0.0), 0.0)
     c.update(message("AOA_SSA", boot_ms, AOA=9.0, SSA=0.0), 0.0)
     return c
@@ -51,10 +65,20 @@ def test_the_entries_are_the_envs_sensor_entries() -> None:
 
 @pytest.mark.slow
 def test_ardusoar_flies_the_sitl_over_mavlink_and_climbs(port, tmp_path) -> None:
-    sitl = start_sitl(port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP,
-                      "--duration-s", "95", *START)
-    bridge = start_bridge(port, tmp_path / "logs", "--agent", "ardusoar", "--allow-mode-switch",
-                          "--time-scale", SPEEDUP, "--duration-s", "85")
+    sitl = start_sitl(
+        port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP, "--duration-s", "95", *START
+    )
+    bridge = start_bridge(
+        port,
+        tmp_path / "logs",
+        "--agent",
+        "ardusoar",
+        "--allow-mode-switch",
+        "--time-scale",
+        SPEEDUP,
+        "--duration-s",
+        "85",
+    )
     out = finish(bridge, 90)
     finish(sitl, 30)
     assert bridge.returncode == 0, out

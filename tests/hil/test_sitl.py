@@ -27,7 +27,10 @@ from thermalsoar.hil.sitl import SitlOptions, SitlVehicle
 def rig(port, tmp_path):
     plant = PointMassPlant()
     vehicle = SitlVehicle(
-        plant, Atmosphere(ThermalConfig(), 2.0), InitialCondition(north_m=-60.0), f"udpin:127.0.0.1:{port}",
+        plant,
+        Atmosphere(ThermalConfig(), 2.0),
+        InitialCondition(north_m=-60.0),
+        f"udpin:127.0.0.1:{port}",
         SitlOptions(log_path=tmp_path / "sitl.csv"),
     )
     gcs = open_connection(f"udpout:127.0.0.1:{port}", 255, 190)
@@ -71,7 +74,10 @@ def test_heartbeat_and_ground_station_basics(rig):
     msgs = collect(vehicle, gcs, frames=25)
     hb = of_type(msgs, "HEARTBEAT")[0]
     assert (hb.type, hb.autopilot, hb.custom_mode) == (
-        mavlink.MAV_TYPE_FIXED_WING, mavlink.MAV_AUTOPILOT_ARDUPILOTMEGA, ap.FBWA)
+        mavlink.MAV_TYPE_FIXED_WING,
+        mavlink.MAV_AUTOPILOT_ARDUPILOTMEGA,
+        ap.FBWA,
+    )
     assert of_type(msgs, "GPS_RAW_INT")[0].fix_type == mavlink.GPS_FIX_TYPE_3D_FIX
     assert of_type(msgs, "SYS_STATUS")
     for name in ("ATTITUDE", "GLOBAL_POSITION_INT", "VFR_HUD", "WIND", "AOA_SSA"):
@@ -103,11 +109,15 @@ def test_parameters(rig):
 
 def test_modes_and_message_intervals(rig):
     vehicle, gcs = rig
-    assert ack_result(command(vehicle, gcs, mavlink.MAV_CMD_DO_SET_MODE, 1, ap.GUIDED),
-                      mavlink.MAV_CMD_DO_SET_MODE) == mavlink.MAV_RESULT_ACCEPTED
+    assert (
+        ack_result(command(vehicle, gcs, mavlink.MAV_CMD_DO_SET_MODE, 1, ap.GUIDED), mavlink.MAV_CMD_DO_SET_MODE)
+        == mavlink.MAV_RESULT_ACCEPTED
+    )
     assert vehicle.mode == ap.GUIDED
-    assert ack_result(command(vehicle, gcs, mavlink.MAV_CMD_DO_SET_MODE, 1, 11),
-                      mavlink.MAV_CMD_DO_SET_MODE) == mavlink.MAV_RESULT_DENIED
+    assert (
+        ack_result(command(vehicle, gcs, mavlink.MAV_CMD_DO_SET_MODE, 1, 11), mavlink.MAV_CMD_DO_SET_MODE)
+        == mavlink.MAV_RESULT_DENIED
+    )
     gcs.mav.set_mode_send(1, 1, ap.CIRCLE)
     collect(vehicle, gcs, frames=0, wait_s=0.1)
     assert vehicle.mode == ap.CIRCLE
@@ -198,8 +208,10 @@ def test_protocol_gaps_a_ground_station_trips_over(rig):
     assert ack_result(msgs, mavlink.MAV_CMD_SET_MESSAGE_INTERVAL) == mavlink.MAV_RESULT_DENIED
     assert len(of_type(collect(vehicle, gcs, frames=20), "ATTITUDE")) >= 9  # 10 Hz for 1 s
     # a command whose handler fails is still answered
-    assert ack_result(command(vehicle, gcs, mavlink.MAV_CMD_DO_SET_MODE, 1, math.nan),
-                      mavlink.MAV_CMD_DO_SET_MODE) == mavlink.MAV_RESULT_FAILED
+    assert (
+        ack_result(command(vehicle, gcs, mavlink.MAV_CMD_DO_SET_MODE, 1, math.nan), mavlink.MAV_CMD_DO_SET_MODE)
+        == mavlink.MAV_RESULT_FAILED
+    )
     # EXTENDED_SYS_STATE, and a fence that is neither there nor breached
     msgs = collect(vehicle, gcs, frames=21)
     ext = of_type(msgs, "EXTENDED_SYS_STATE")[-1]
@@ -232,8 +244,11 @@ def test_ftp_gets_a_nak_at_once(rig):
     by_seq = {int.from_bytes(r[0:2], "little"): r for r in replies}
     assert sorted(by_seq) == [8, 9, 10]  # the request's seq + 1
     nak, err = mavlink.MAV_FTP_OPCODE_NAK, 12  # data starts after the 12-byte header
-    assert (by_seq[8][3], by_seq[8][5], by_seq[8][err]) == (nak, mavlink.MAV_FTP_OPCODE_OPENFILERO,
-                                                           mavlink.MAV_FTP_ERR_FILENOTFOUND)
+    assert (by_seq[8][3], by_seq[8][5], by_seq[8][err]) == (
+        nak,
+        mavlink.MAV_FTP_OPCODE_OPENFILERO,
+        mavlink.MAV_FTP_ERR_FILENOTFOUND,
+    )
     assert (by_seq[9][3], by_seq[9][err]) == (nak, mavlink.MAV_FTP_ERR_UNKNOWNCOMMAND)
     assert by_seq[10][3] == mavlink.MAV_FTP_OPCODE_ACK
 
@@ -247,9 +262,11 @@ def test_refused_parameter_sets_are_answered(rig):
     values = {v.param_id: v.param_value for v in of_type(msgs, "PARAM_VALUE")}
     assert values == {"SIM_SPEEDUP": 1.0, "FBWA_AOA_DEG": 6.0}  # unchanged, as ArduPilot answers
     errors = {e.param_id: e.error for e in of_type(msgs, "PARAM_ERROR")}
-    assert errors == {"SIM_SPEEDUP": mavlink.MAV_PARAM_ERROR_READ_ONLY,
-                      "FBWA_AOA_DEG": mavlink.MAV_PARAM_ERROR_VALUE_OUT_OF_RANGE,
-                      "NO_SUCH_PARAM": mavlink.MAV_PARAM_ERROR_DOES_NOT_EXIST}
+    assert errors == {
+        "SIM_SPEEDUP": mavlink.MAV_PARAM_ERROR_READ_ONLY,
+        "FBWA_AOA_DEG": mavlink.MAV_PARAM_ERROR_VALUE_OUT_OF_RANGE,
+        "NO_SUCH_PARAM": mavlink.MAV_PARAM_ERROR_DOES_NOT_EXIST,
+    }
     gcs.mav.param_request_read_send(1, 1, b"NO_SUCH_PARAM", -1)  # a read: no PARAM_VALUE, an error at once
     msgs = collect(vehicle, gcs, frames=0, wait_s=0.1)
     assert not of_type(msgs, "PARAM_VALUE")
@@ -257,8 +274,12 @@ def test_refused_parameter_sets_are_answered(rig):
 
 
 def test_a_bad_listen_url_is_a_clean_error():
-    out = subprocess.run([sys.executable, "-m", "thermalsoar.hil.sitl_cli", "--plant", "pointmass", "--listen",
-                          "bogus://x"], capture_output=True, text=True, timeout=60)
+    out = subprocess.run(
+        [sys.executable, "-m", "thermalsoar.hil.sitl_cli", "--plant", "pointmass", "--listen", "bogus://x"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert out.returncode == 2 and "Traceback" not in out.stderr
     assert out.stderr.strip().splitlines()[-1].startswith("thermalsoar sitl: error: connection must look like")
 
@@ -288,8 +309,7 @@ def step_and_check_clip(vehicle, gcs, roll_target, pitch_target, limits_deg, fra
 def test_guided_targets_are_clipped_to_arduplanes_default_limits(rig):
     vehicle, gcs = rig
     command(vehicle, gcs, mavlink.MAV_CMD_DO_SET_MODE, 1, ap.GUIDED)
-    clipped = step_and_check_clip(vehicle, gcs, math.radians(60.0), math.radians(8.0), (45.0, 20.0, -25.0),
-                                  frames=80)
+    clipped = step_and_check_clip(vehicle, gcs, math.radians(60.0), math.radians(8.0), (45.0, 20.0, -25.0), frames=80)
     assert all(clipped)
     roll, pitch, _ = vehicle.euler  # flown at the roll limit: 45 deg x cos(8 deg)
     assert roll == pytest.approx(math.radians(45.0) * math.cos(math.radians(8.0)), abs=5e-3)
@@ -313,8 +333,13 @@ def test_limit_parameters_are_reported_set_and_applied(rig):
     values = {v.param_id: v.param_value for v in of_type(collect(vehicle, gcs, frames=0, wait_s=0.1), "PARAM_VALUE")}
     assert (values["ROLL_LIMIT_DEG"], values["PTCH_LIM_MAX_DEG"], values["PTCH_LIM_MIN_DEG"]) == (45.0, 20.0, -25.0)
     assert "LIM_ROLL_CD" not in values
-    for name, value in ((b"ROLL_LIMIT_DEG", 60.0), (b"PTCH_LIM_MAX_DEG", 35.0), (b"PTCH_LIM_MIN_DEG", -10.0),
-                        (b"ROLL_LIMIT_DEG", 95.0), (b"PTCH_LIM_MIN_DEG", 5.0)):  # the last two out of range
+    for name, value in (
+        (b"ROLL_LIMIT_DEG", 60.0),
+        (b"PTCH_LIM_MAX_DEG", 35.0),
+        (b"PTCH_LIM_MIN_DEG", -10.0),
+        (b"ROLL_LIMIT_DEG", 95.0),
+        (b"PTCH_LIM_MIN_DEG", 5.0),
+    ):  # the last two out of range
         gcs.mav.param_set_send(1, 1, name, value, mavlink.MAV_PARAM_TYPE_REAL32)
     msgs = collect(vehicle, gcs, frames=0, wait_s=0.1)
     assert [v.param_value for v in of_type(msgs, "PARAM_VALUE")] == [60.0, 35.0, -10.0, 60.0, -10.0]
@@ -330,8 +355,13 @@ def test_limit_parameters_are_reported_set_and_applied(rig):
 
 
 def test_a_vehicle_of_older_firmware_has_the_centidegree_names(port, tmp_path):
-    vehicle = SitlVehicle(PointMassPlant(), Atmosphere(ThermalConfig(), 0.0), InitialCondition(),
-                          f"udpin:127.0.0.1:{port}", SitlOptions(legacy_limit_params=True, roll_limit_deg=35.0))
+    vehicle = SitlVehicle(
+        PointMassPlant(),
+        Atmosphere(ThermalConfig(), 0.0),
+        InitialCondition(),
+        f"udpin:127.0.0.1:{port}",
+        SitlOptions(legacy_limit_params=True, roll_limit_deg=35.0),
+    )
     gcs = open_connection(f"udpout:127.0.0.1:{port}", 255, 190)
     try:
         gcs.mav.heartbeat_send(mavlink.MAV_TYPE_GCS, mavlink.MAV_AUTOPILOT_INVALID, 0, 0, 0)

@@ -55,10 +55,20 @@ def test_bridge_reasserts_its_rates_over_a_second_ground_station(port, tmp_path)
     """A ground station asks for every stream at 4 Hz, as MAVProxy does on connect and
     every 15 s after; the bridge's rate comes back to 10 Hz, it keeps commanding and no
     failsafe trips."""
-    sitl = start_sitl(port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP,
-                      "--duration-s", "60", *START)
-    bridge = start_bridge(port, tmp_path / "logs", "--agent", "circling", "--allow-mode-switch",
-                          "--time-scale", SPEEDUP, "--duration-s", "50")
+    sitl = start_sitl(
+        port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP, "--duration-s", "60", *START
+    )
+    bridge = start_bridge(
+        port,
+        tmp_path / "logs",
+        "--agent",
+        "circling",
+        "--allow-mode-switch",
+        "--time-scale",
+        SPEEDUP,
+        "--duration-s",
+        "50",
+    )
     gcs = open_connection(f"udpout:127.0.0.1:{port}", 255, 190)
     try:
         wait_for_decisions(tmp_path / "logs", 5, 30)

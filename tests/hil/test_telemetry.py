@@ -25,8 +25,10 @@ def cache():
     c = TelemetryCache("vfr_hud")
     c.update(message("ATTITUDE", roll=ROLL, pitch=PITCH, yaw=YAW), 0.0)
     # flying east at 14 m/s over the ground, 1 m/s down, in a 3 m/s wind from the south
-    c.update(message("GLOBAL_POSITION_INT", lat=0, lon=0, alt=500_000, relative_alt=500_000,
-                     vx=300, vy=1400, vz=100, hdg=0), 0.0)
+    c.update(
+        message("GLOBAL_POSITION_INT", lat=0, lon=0, alt=500_000, relative_alt=500_000, vx=300, vy=1400, vz=100, hdg=0),
+        0.0,
+    )
     c.update(message("VFR_HUD", airspeed=14.2, groundspeed=14.3, heading=80, throttle=0, alt=500.0, climb=-1.0), 0.0)
     c.update(message("WIND", direction=180.0, speed=3.0, speed_z=0.0), 0.0)
     c.update(message("AOA_SSA", AOA=15.0, SSA=1.0), 0.0)

@@ -13,8 +13,14 @@ TINY = {
     "seed": 3,
     "n_envs": 1,
     "checkpoint_every": 500,
-    "algorithm": {"name": "ddpg", "actor": [16, 16], "critic": [16, 16], "learning_starts": 100,
-                  "batch_size": 32, "buffer_size": 5000},
+    "algorithm": {
+        "name": "ddpg",
+        "actor": [16, 16],
+        "critic": [16, 16],
+        "learning_starts": 100,
+        "batch_size": 32,
+        "buffer_size": 5000,
+    },
     "curriculum": [{"u_min": 0, "u_max": 2, "steps": 600}, {"u_min": 0, "u_max": 4, "steps": 600}],
     "monitor": {"every": 500, "episodes": 1, "wind_mps": 3.0},
 }

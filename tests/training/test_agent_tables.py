@@ -42,8 +42,15 @@ A hand-written eta +1.055 stays as it is.
 
 
 def _result(climb: float, eta: float, terminations: dict[str, int]) -> dict[str, Any]:
-    row = {"wind_mps": 3.0, "climb_mean_mps": climb, "climb_std_mps": 0.25, "eta_mean": eta,
-           "time_in_thermal_mean": 0.9, "bank_std_deg": 4.0, "terminations": terminations}
+    row = {
+        "wind_mps": 3.0,
+        "climb_mean_mps": climb,
+        "climb_std_mps": 0.25,
+        "eta_mean": eta,
+        "time_in_thermal_mean": 0.9,
+        "bank_std_deg": 4.0,
+        "terminations": terminations,
+    }
     return {"table": [row], "bounds": {"v_base_mps": -0.8, "v_opt_mps": 0.75}, "wind_check": {"n": 7}}
 
 
@@ -60,8 +67,10 @@ def test_sections_are_found_with_their_commands_and_bodies():
 
 
 def test_retarget_points_out_into_the_agent_folder_and_keeps_quoting_semantics():
-    args = retarget('thermalsoar evaluate m.zip --env dynamics="paper" --out runs/agents/demo/evaluation_on_x',
-                    "training/agents/demo")
+    args = retarget(
+        'thermalsoar evaluate m.zip --env dynamics="paper" --out runs/agents/demo/evaluation_on_x',
+        "training/agents/demo",
+    )
     assert args == ["evaluate", "m.zip", "--env", "dynamics=paper", "--out", "training/agents/demo/evaluation_on_x"]
     assert retarget("thermalsoar evaluate m.zip", "A")[-2:] == ["--out", "A/evaluation"]
 

@@ -90,13 +90,11 @@ def test_winds_are_checked_deduplicated_and_warned_about_once():
     with pytest.raises(ConfigError, match=r"\[-15, 15\] m/s"):
         check_winds([30.0])
     check_winds([1.0, 7.0, 8.0], PAPER, say=lines.append)
-    assert lines == ["warning: pointmass_paper was trained in winds of 0-6.5 m/s; u = 7, 8 m/s lies outside that "
-                     "range"]
+    assert lines == ["warning: pointmass_paper was trained in winds of 0-6.5 m/s; u = 7, 8 m/s lies outside that range"]
 
 
 def test_env_overrides_are_yaml_and_bad_yaml_is_one_error():
-    assert parse_env_overrides(["start_distance_m=[20,80]", "memory=4"]) == {"start_distance_m": (20, 80),
-                                                                             "memory": 4}
+    assert parse_env_overrides(["start_distance_m=[20,80]", "memory=4"]) == {"start_distance_m": (20, 80), "memory": 4}
     with pytest.raises(ConfigError, match="not a YAML value"):
         parse_env_overrides(["memory=[1"])
 
@@ -105,15 +103,47 @@ def test_env_overrides_are_yaml_and_bad_yaml_is_one_error():
 def test_fly_and_replay_fly_a_jsbsim_agent_on_jsbsim(tmp_path, capsys):
     """issue 23 item 1: the JSBSim agent was flown on the point mass ("diverged", eta -0.01)."""
     out = tmp_path / "fly"
-    assert main(["fly", "--agent", JSBSIM, "--wind-mps", "3", "--episodes", "1", "--episode-s", "20",
-                 "--no-view", "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "fly",
+                "--agent",
+                JSBSIM,
+                "--wind-mps",
+                "3",
+                "--episodes",
+                "1",
+                "--episode-s",
+                "20",
+                "--no-view",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     printed = capsys.readouterr().out
     assert "note:" not in printed  # nothing changed: nothing said
     summary = json.loads((out / "metrics_jsbsim.json").read_text())
     assert summary["plant"] == "jsbsim" and summary["episodes"][0]["termination"] == "time_limit"
     assert not (out / "metrics_pointmass.json").exists()
-    assert main(["replay", "--agent", JSBSIM, "--wind-mps", "3", "--episode-s", "10", "--no-view",
-                 "--igc", str(tmp_path / "f.igc")]) == 0
+    assert (
+        main(
+            [
+                "replay",
+                "--agent",
+                JSBSIM,
+                "--wind-mps",
+                "3",
+                "--episode-s",
+                "10",
+                "--no-view",
+                "--igc",
+                str(tmp_path / "f.igc"),
+            ]
+        )
+        == 0
+    )
     printed = capsys.readouterr().out
     assert "jsbsim_vulture_jsbsim_u3" in printed and "ended early" not in printed
 
@@ -121,8 +151,26 @@ def test_fly_and_replay_fly_a_jsbsim_agent_on_jsbsim(tmp_path, capsys):
 @pytest.mark.slow
 def test_evaluate_restating_the_plant_keeps_the_vulture(tmp_path, capsys):
     out = tmp_path / "ev"
-    assert main(["evaluate", RESIDUAL, "--plant", "pointmass", "--episodes", "1", "--winds", "3", "--workers", "1",
-                 "--no-figures", "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "evaluate",
+                RESIDUAL,
+                "--plant",
+                "pointmass",
+                "--episodes",
+                "1",
+                "--winds",
+                "3",
+                "--workers",
+                "1",
+                "--no-figures",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     assert "note:" not in capsys.readouterr().out
     result = json.loads((out / "evaluation.json").read_text())
     assert result["bounds"]["v_opt_mps"] == pytest.approx(0.774, abs=0.001)  # the vulture's, not the nominal's
@@ -132,4 +180,7 @@ def test_evaluate_restating_the_plant_keeps_the_vulture(tmp_path, capsys):
 def test_env_overrides_read_scientific_notation_as_numbers():
     """YAML 1.1 leaves 1e-5 (no decimal point) a string; on the command line it is a number."""
     assert parse_env_overrides(["pointmass_tolerance=1e-5", "center_scale_m=5E1", "dynamics=air"]) == {
-        "pointmass_tolerance": 1e-5, "center_scale_m": 50.0, "dynamics": "air"}
+        "pointmass_tolerance": 1e-5,
+        "center_scale_m": 50.0,
+        "dynamics": "air",
+    }

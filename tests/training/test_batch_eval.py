@@ -9,8 +9,17 @@ from thermalsoar.training.batch_eval import batched_episodes, can_batch, model_b
 from thermalsoar.training.episodes import episode_plan
 from thermalsoar.training.evaluate import episode_row, policy_actor
 
-KEYS = ("mean_climb_mps", "eta", "duration_s", "time_in_thermal_frac", "mean_distance_m", "flown_climb_mps",
-        "bank_std_deg", "alpha_std_deg", "episode_return")
+KEYS = (
+    "mean_climb_mps",
+    "eta",
+    "duration_s",
+    "time_in_thermal_frac",
+    "mean_distance_m",
+    "flown_climb_mps",
+    "bank_std_deg",
+    "alpha_std_deg",
+    "episode_return",
+)
 
 
 def _model(options, seed=0):
@@ -63,10 +72,16 @@ def test_evaluate_flies_a_model_batched_with_the_scalar_paths_figures(tmp_path):
     model = _model(options, seed=4)
     path = tmp_path / "model.zip"
     model.save(path)
-    batched = evaluate({"kind": "model", "path": str(path), "algorithm": "ppo"}, options, [1.0, 4.0], 4,
-                       record_episodes=1)
-    scalar = evaluate({"kind": "callable", "name": "same", "make": lambda env: policy_actor(model)}, options,
-                      [1.0, 4.0], 4, record_episodes=1)
+    batched = evaluate(
+        {"kind": "model", "path": str(path), "algorithm": "ppo"}, options, [1.0, 4.0], 4, record_episodes=1
+    )
+    scalar = evaluate(
+        {"kind": "callable", "name": "same", "make": lambda env: policy_actor(model)},
+        options,
+        [1.0, 4.0],
+        4,
+        record_episodes=1,
+    )
     assert [(r["wind_mps"], r["index"]) for r in batched["episodes"]] == [(u, i) for u in (1.0, 4.0) for i in range(4)]
     for a, b in zip(batched["episodes"], scalar["episodes"], strict=True):
         assert a["seed"] == b["seed"] and a["termination"] == b["termination"]

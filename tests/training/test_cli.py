@@ -44,6 +44,24 @@ def test_a_paper_formulation_agent_flies_on_jsbsim_too(tmp_path, capsys):
     from pathlib import Path
 
     agent = str(Path(__file__).resolve().parents[2] / "training" / "agents" / "pointmass_paper" / "model.zip")
-    assert main(["fly", "--agent", agent, "--plant", "jsbsim", "--wind-mps", "3", "--episodes", "1",
-                 "--episode-s", "30", "--out", str(tmp_path)]) == 0
+    assert (
+        main(
+            [
+                "fly",
+                "--agent",
+                agent,
+                "--plant",
+                "jsbsim",
+                "--wind-mps",
+                "3",
+                "--episodes",
+                "1",
+                "--episode-s",
+                "30",
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 0
+    )
     assert (tmp_path / "metrics_jsbsim.json").is_file()

@@ -32,8 +32,12 @@ IN_PROCESS_LIMIT_S = 10.0
 @pytest.fixture
 def files(tmp_path: Path) -> dict[str, str]:
     """Bad files of every kind, plus a run folder whose checkpoint is damaged in two ways."""
-    f = {"missing": str(tmp_path / "missing.yaml"), "missing_zip": str(tmp_path / "missing.zip"),
-         "out": str(tmp_path / "out"), "runs": str(tmp_path / "runs")}
+    f = {
+        "missing": str(tmp_path / "missing.yaml"),
+        "missing_zip": str(tmp_path / "missing.zip"),
+        "out": str(tmp_path / "out"),
+        "runs": str(tmp_path / "runs"),
+    }
     (tmp_path / "empty.yaml").write_text("")
     (tmp_path / "comments.yaml").write_text("# a config with\n# only comments\n")
     (tmp_path / "binary.bin").write_bytes(b"\x89PNG\r\n\x1a\n\x00\x00\xff\xfe" + bytes(range(256)))
@@ -42,10 +46,14 @@ def files(tmp_path: Path) -> dict[str, str]:
     (tmp_path / "malformed.igc").write_text("hello\nthis is no IGC file\n")
     for name in ("empty.yaml", "comments.yaml", "binary.bin", "bad.yaml", "text.zip", "malformed.igc"):
         f[name.split(".")[0]] = str(tmp_path / name)
-    for name, text in {"monitor_seed": "monitor: {seed: -1}\n", "monitor_every": "monitor: {every: abc}\n",
-                       "plant_options": "env: {plant_options: {step: 0.1}}\n",
-                       "bank_step": "env: {bank_step_deg: 90}\n", "observation": "env: {observation: airspeed}\n",
-                       "not_mapping": "- just\n- a list\n"}.items():
+    for name, text in {
+        "monitor_seed": "monitor: {seed: -1}\n",
+        "monitor_every": "monitor: {every: abc}\n",
+        "plant_options": "env: {plant_options: {step: 0.1}}\n",
+        "bank_step": "env: {bank_step_deg: 90}\n",
+        "observation": "env: {observation: airspeed}\n",
+        "not_mapping": "- just\n- a list\n",
+    }.items():
         (tmp_path / f"{name}.yaml").write_text(text)
         f[name] = str(tmp_path / f"{name}.yaml")
     agent = tmp_path / "agent"  # an empty model next to a real run config
@@ -63,12 +71,22 @@ def files(tmp_path: Path) -> dict[str, str]:
         run = tmp_path / f"run_{kind}"
         (run / "checkpoints").mkdir(parents=True)
         shutil.copy(AGENT / "config.yaml", run / "config.yaml")
-        state = {"num_timesteps": 150000, "model": "model_150000.zip", "replay_buffer": None,
-                 "vec_normalize": None, "curriculum": {"index": 0, "stage_start_step": 0}}
+        state = {
+            "num_timesteps": 150000,
+            "model": "model_150000.zip",
+            "replay_buffer": None,
+            "vec_normalize": None,
+            "curriculum": {"index": 0, "stage_start_step": 0},
+        }
         text = json.dumps(state, indent=2).encode()
-        content = {"truncated": text[: len(text) // 2], "no_model": text, "binary_state": b"\xff\xfe\x00\x89",
-                   "list_state": b"[1, 2]", "negative": json.dumps({**state, "num_timesteps": -5}).encode(),
-                   "inconsistent": json.dumps({**state, "num_timesteps": 90000}).encode()}[kind]
+        content = {
+            "truncated": text[: len(text) // 2],
+            "no_model": text,
+            "binary_state": b"\xff\xfe\x00\x89",
+            "list_state": b"[1, 2]",
+            "negative": json.dumps({**state, "num_timesteps": -5}).encode(),
+            "inconsistent": json.dumps({**state, "num_timesteps": 90000}).encode(),
+        }[kind]
         (run / "checkpoints" / "state.json").write_bytes(content)
         f[f"run_{kind}"] = str(run)
     import zipfile
@@ -80,8 +98,10 @@ def files(tmp_path: Path) -> dict[str, str]:
     f["text_cell"] = str(tmp_path / "text_cell.csv")
     (tmp_path / "corrupt.npz").write_bytes(b"PK\x03\x04" + b"\x00" * 40)
     f["corrupt_npz"] = str(tmp_path / "corrupt.npz")
-    for name, text in {"ppo_batch1": "algorithm: {name: ppo, batch_size: 1}\n",
-                       "stage_missing": "curriculum:\n  - {u_min: 0}\n"}.items():
+    for name, text in {
+        "ppo_batch1": "algorithm: {name: ppo, batch_size: 1}\n",
+        "stage_missing": "curriculum:\n  - {u_min: 0}\n",
+    }.items():
         (tmp_path / f"{name}.yaml").write_text(text)
         f[name] = str(tmp_path / f"{name}.yaml")
     overview = tmp_path / "overview" / "rewards"
@@ -141,17 +161,44 @@ CASES = {
     "evaluate-search-negative-seed": ["evaluate", "--task", "search", "--baselines", "ardusoar", "--seed", "-1"],
     "evaluate-search-bad-yaml": ["evaluate", "--task", "search", "--baselines", "ardusoar", "--env", "memory=[1"],
     "evaluate-search-wind-check": ["evaluate", "--task", "search", "--baselines", "ardusoar", "--wind-check"],
-    "evaluate-search-start": ["evaluate", "--task", "search", "--baselines", "ardusoar", "--env",
-                              "start_distance_m=[0,10]"],
+    "evaluate-search-start": [
+        "evaluate",
+        "--task",
+        "search",
+        "--baselines",
+        "ardusoar",
+        "--env",
+        "start_distance_m=[0,10]",
+    ],
     "evaluate-missing-model": ["evaluate", "{missing_zip}"],
     "evaluate-empty-model": ["evaluate", "{empty_model}", "--episodes", "1", "--winds", "3", "--workers", "1"],
     "evaluate-text-model": ["evaluate", "{text}", "--algorithm", "ppo"],
     "evaluate-binary-run-config": ["evaluate", "{binary_config_model}"],
     "evaluate-empty-run-config": ["evaluate", "{empty_config_model}"],
-    "evaluate-other-observation": ["evaluate", MODEL, "--env", "memory=4", "--episodes", "1", "--winds", "3",
-                                   "--workers", "2"],
-    "evaluate-other-observation-1-worker": ["evaluate", MODEL, "--env", "memory=4", "--episodes", "1",
-                                            "--winds", "3", "--workers", "1"],
+    "evaluate-other-observation": [
+        "evaluate",
+        MODEL,
+        "--env",
+        "memory=4",
+        "--episodes",
+        "1",
+        "--winds",
+        "3",
+        "--workers",
+        "2",
+    ],
+    "evaluate-other-observation-1-worker": [
+        "evaluate",
+        MODEL,
+        "--env",
+        "memory=4",
+        "--episodes",
+        "1",
+        "--winds",
+        "3",
+        "--workers",
+        "1",
+    ],
     "evaluate-nan-wind": ["evaluate", "--controller", "circling", "--winds", "nan", "--episodes", "1"],
     "evaluate-inf-wind": ["evaluate", "--controller", "circling", "--winds", "3", "inf", "--episodes", "1"],
     "evaluate-zero-episodes": ["evaluate", "--controller", "circling", "--episodes", "0"],
@@ -166,8 +213,7 @@ CASES = {
     "evaluate-env-plant-options": ["evaluate", "--controller", "circling", "--env", "plant_options={{step: 1}}"],
     "evaluate-env-bad-yaml": ["evaluate", "--controller", "circling", "--env", "memory=[1"],
     "evaluate-wind-check-nan": ["evaluate", "--controller", "circling", "--episodes", "1", "--wind-check", "nan"],
-    "evaluate-wind-check-negative": ["evaluate", "--controller", "circling", "--episodes", "1",
-                                     "--wind-check", "-1"],
+    "evaluate-wind-check-negative": ["evaluate", "--controller", "circling", "--episodes", "1", "--wind-check", "-1"],
     # train
     "train-nothing": ["train"],
     "train-missing-config": ["train", "{missing}"],
@@ -240,8 +286,15 @@ CASES = {
     "replay-wind-30": ["replay", "--agent", "circling", "--wind-mps", "30", "--igc", "{out}/x.igc"],
     "experiment-model-for-training": ["experiment", "rewards", "--model", MODEL, "--dry-run"],
     "experiment-overview-wrong-shape": ["experiment", "--overview", "--out", "{overview}"],
-    "sweep-negative-seed": ["sweep", str(REPO / "training/configs/paper.yaml"), "--space",
-                            str(REPO / "training/configs/sweep_paper.yaml"), "--seed", "-1", "--dry-run"],
+    "sweep-negative-seed": [
+        "sweep",
+        str(REPO / "training/configs/paper.yaml"),
+        "--space",
+        str(REPO / "training/configs/sweep_paper.yaml"),
+        "--seed",
+        "-1",
+        "--dry-run",
+    ],
     "export-missing-model": ["export", "{missing_zip}", "--onnx", "{out}/x.onnx"],
     "export-empty-model": ["export", "{empty_model}", "--onnx", "{out}/x.onnx"],
     "experiment-unknown": ["experiment", "no-such-experiment"],
@@ -269,26 +322,46 @@ def test_bad_input_is_one_clean_line(case, files, capsys):
 def test_messages_name_what_is_wrong(files, capsys):
     """The one line says which option or file, not just that something failed."""
     expect = {
-        "fly-zero-episodes": "episodes", "fly-negative-seed": "seed", "fly-nan-wind": "wind",
-        "evaluate-empty-model": "could not load", "evaluate-other-observation": "shape",
-        "evaluate-nan-wind": "wind", "train-empty-config": "empty", "train-binary-config": "not a text file",
-        "train-monitor-seed": "monitor.seed", "train-plant-options": "plant_options",
-        "train-bank-step-90": "bank_step_deg", "train-observation-string": "string 'airspeed'",
-        "train-resume-truncated-state": "state.json", "train-resume-missing-model": "'model_150000.zip'",
+        "fly-zero-episodes": "episodes",
+        "fly-negative-seed": "seed",
+        "fly-nan-wind": "wind",
+        "evaluate-empty-model": "could not load",
+        "evaluate-other-observation": "shape",
+        "evaluate-nan-wind": "wind",
+        "train-empty-config": "empty",
+        "train-binary-config": "not a text file",
+        "train-monitor-seed": "monitor.seed",
+        "train-plant-options": "plant_options",
+        "train-bank-step-90": "bank_step_deg",
+        "train-observation-string": "string 'airspeed'",
+        "train-resume-truncated-state": "state.json",
+        "train-resume-missing-model": "'model_150000.zip'",
         "metrics-nan-bank-limit": "--bank-limit-deg",
         "fly-log-dir-without-connect": "--log-dir only applies to a flight over MAVLink",
-        "fly-env-config-missing": "--env-config", "fly-wind-30": "[-15, 15] m/s",
-        "evaluate-model-and-controller": "not both", "evaluate-wrong-algorithm": "saved by PPO",
-        "evaluate-foreign-zip": "--algorithm", "evaluate-winds-twice": "twice",
-        "evaluate-search-negative-seed": "--seed", "evaluate-search-bad-yaml": "not a YAML value",
-        "evaluate-search-wind-check": "--wind-check", "evaluate-search-start": "start_distance_m",
-        "train-resume-negative-steps": "num_timesteps -5", "train-resume-inconsistent-steps": "inconsistent",
-        "train-ppo-batch-1": "algorithm.batch_size", "train-stage-missing-keys": "curriculum[0] lacks u_max",
-        "compare-agent-with-bank": "--bank-deg", "metrics-height-above-z-star": "(0, 2000] m",
-        "track-zero-min-duration": "--min-duration-s must be in [3, 3600]", "replay-text-cell": "row 2",
-        "replay-corrupt-npz": "corrupt.npz", "replay-negative-seed": "seed",
-        "replay-negative-seed-no-output": "--seed must be an integer >= 0", "replay-wind-30": "[-15, 15]",
-        "experiment-model-for-training": "--model", "experiment-overview-wrong-shape": "'claims'",
+        "fly-env-config-missing": "--env-config",
+        "fly-wind-30": "[-15, 15] m/s",
+        "evaluate-model-and-controller": "not both",
+        "evaluate-wrong-algorithm": "saved by PPO",
+        "evaluate-foreign-zip": "--algorithm",
+        "evaluate-winds-twice": "twice",
+        "evaluate-search-negative-seed": "--seed",
+        "evaluate-search-bad-yaml": "not a YAML value",
+        "evaluate-search-wind-check": "--wind-check",
+        "evaluate-search-start": "start_distance_m",
+        "train-resume-negative-steps": "num_timesteps -5",
+        "train-resume-inconsistent-steps": "inconsistent",
+        "train-ppo-batch-1": "algorithm.batch_size",
+        "train-stage-missing-keys": "curriculum[0] lacks u_max",
+        "compare-agent-with-bank": "--bank-deg",
+        "metrics-height-above-z-star": "(0, 2000] m",
+        "track-zero-min-duration": "--min-duration-s must be in [3, 3600]",
+        "replay-text-cell": "row 2",
+        "replay-corrupt-npz": "corrupt.npz",
+        "replay-negative-seed": "seed",
+        "replay-negative-seed-no-output": "--seed must be an integer >= 0",
+        "replay-wind-30": "[-15, 15]",
+        "experiment-model-for-training": "--model",
+        "experiment-overview-wrong-shape": "'claims'",
         "sweep-negative-seed": "--seed",
     }
     for case, words in expect.items():
@@ -305,12 +378,26 @@ def test_evaluate_of_an_unloadable_model_ends_instead_of_hanging(files):
     command must end with the error instead. Own process, with a timeout, so a
     regression cannot hang the suite: a fresh interpreter importing torch and SB3 takes
     seconds on a loaded 2-core machine, the hang never ends."""
-    argv = [sys.executable, "-m", "thermalsoar.training.cli", "evaluate", files["empty_model"], "--episodes", "1",
-            "--winds", "3", "--workers", "2", "--out", files["out"]]
+    argv = [
+        sys.executable,
+        "-m",
+        "thermalsoar.training.cli",
+        "evaluate",
+        files["empty_model"],
+        "--episodes",
+        "1",
+        "--winds",
+        "3",
+        "--workers",
+        "2",
+        "--out",
+        files["out"],
+    ]
     start = time.monotonic()
     try:
-        done = subprocess.run(argv, capture_output=True, text=True, timeout=60,
-                              env={**os.environ, "PYTHONWARNINGS": "ignore"})
+        done = subprocess.run(
+            argv, capture_output=True, text=True, timeout=60, env={**os.environ, "PYTHONWARNINGS": "ignore"}
+        )
     except subprocess.TimeoutExpired:
         pytest.fail("evaluate of an empty model.zip hung (the pool's initialiser is restarted without end)")
     assert done.returncode == 2, done.stderr

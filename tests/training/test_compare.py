@@ -18,8 +18,9 @@ from thermalsoar.training.compare import add_parser, compare_plants
 def test_report_for_a_fixed_command_sequence(tmp_path: Path) -> None:
     commands = [(0.0, 0.0, math.radians(8.0)), (5.0, math.radians(30.0), math.radians(12.0))]
     ic = InitialCondition(east_m=-25.0, airspeed_mps=12.0, alpha_rad=math.radians(8.0))
-    report = compare_plants(commands, tmp_path, ic, Atmosphere(ThermalConfig(), wind_mps=1.0),
-                            duration_s=30.0, plants=("air", "jsbsim"))
+    report = compare_plants(
+        commands, tmp_path, ic, Atmosphere(ThermalConfig(), wind_mps=1.0), duration_s=30.0, plants=("air", "jsbsim")
+    )
     for name in ("report.json", "report.md", "trajectories.png"):
         assert (tmp_path / name).stat().st_size > 100
     on_disk = json.loads((tmp_path / "report.json").read_text())
@@ -29,8 +30,7 @@ def test_report_for_a_fixed_command_sequence(tmp_path: Path) -> None:
     # both circle at similar radius and airspeed: the same glider, the same commands
     assert js["mean_circling_radius_m"] == pytest.approx(pm["mean_circling_radius_m"], rel=0.3)
     assert js["mean_airspeed_mps"] == pytest.approx(pm["mean_airspeed_mps"], rel=0.15)
-    assert report["difference"]["mean_airspeed_mps"] == pytest.approx(
-        js["mean_airspeed_mps"] - pm["mean_airspeed_mps"])
+    assert report["difference"]["mean_airspeed_mps"] == pytest.approx(js["mean_airspeed_mps"] - pm["mean_airspeed_mps"])
     assert len(on_disk["trajectories"]["jsbsim"]) == 31
     assert "| mean_climb_mps |" in (tmp_path / "report.md").read_text()
 
@@ -38,13 +38,27 @@ def test_report_for_a_fixed_command_sequence(tmp_path: Path) -> None:
 def test_callable_policy_and_cli(tmp_path: Path, capsys) -> None:
     parser = argparse.ArgumentParser()
     add_parser(parser.add_subparsers())
-    args = parser.parse_args(["compare", "--wind-mps", "2", "--bank-deg", "30", "--alpha-deg",
-                              "12", "--duration-s", "20", "--out", str(tmp_path), "--seed", "1"])
+    args = parser.parse_args(
+        [
+            "compare",
+            "--wind-mps",
+            "2",
+            "--bank-deg",
+            "30",
+            "--alpha-deg",
+            "12",
+            "--duration-s",
+            "20",
+            "--out",
+            str(tmp_path),
+            "--seed",
+            "1",
+        ]
+    )
     assert args.func(args) == 0
     assert "jsbsim" in capsys.readouterr().out
     assert (tmp_path / "report.json").exists()
-    report = compare_plants(lambda s: (math.radians(20.0), math.radians(10.0)), tmp_path / "b",
-                            duration_s=5.0)
+    report = compare_plants(lambda s: (math.radians(20.0), math.radians(10.0)), tmp_path / "b", duration_s=5.0)
     assert report["summaries"]["jsbsim"]["duration_s"] == pytest.approx(5.0)
     with pytest.raises(ConfigError, match="duration_s"):
         compare_plants([(0.0, 0.0, 0.1)], tmp_path, duration_s=0.0)
@@ -98,8 +112,15 @@ def test_paper_wing_meets_another_aoa_than_commanded_in_wind(tmp_path: Path) -> 
     every sample; the "paper" one (AoA set about the ground velocity) does not."""
     bank, alpha = math.radians(30.0), math.radians(12.0)
     ic = InitialCondition(east_m=-25.0, airspeed_mps=12.0, bank_rad=bank, alpha_rad=alpha)
-    report = compare_plants([(0.0, bank, alpha)], tmp_path, ic, Atmosphere(ThermalConfig(), wind_mps=3.0),
-                            duration_s=20.0, settle_s=0.0, plants=["air", "paper"])
+    report = compare_plants(
+        [(0.0, bank, alpha)],
+        tmp_path,
+        ic,
+        Atmosphere(ThermalConfig(), wind_mps=3.0),
+        duration_s=20.0,
+        settle_s=0.0,
+        plants=["air", "paper"],
+    )
     air, paper = report["series"]["pointmass-air"], report["series"]["pointmass-paper"]
     assert air["aero_alpha_deg"] == pytest.approx(air["alpha_cmd_deg"], abs=1e-9)
     # (the paper's model may end early: at constant commands it is unstable into the wind)
@@ -121,8 +142,9 @@ def test_equivalent_start_of_the_paper_formulation_is_the_ground_velocity() -> N
     assert equivalent_initial(far, atm, "air") == far and equivalent_initial(far, atm, None) == far
     tail = equivalent_initial(far, atm, "paper")  # out of the thermal: the tailwind only
     assert tail.airspeed_mps == pytest.approx(15.0) and tail.heading_rad == pytest.approx(0.0)
-    cross = equivalent_initial(InitialCondition(north_m=2000.0, airspeed_mps=4.0, flight_path_rad=0.0,
-                                                heading_rad=math.pi / 2), atm, "paper")
+    cross = equivalent_initial(
+        InitialCondition(north_m=2000.0, airspeed_mps=4.0, flight_path_rad=0.0, heading_rad=math.pi / 2), atm, "paper"
+    )
     assert cross.airspeed_mps == pytest.approx(5.0) and cross.heading_rad == pytest.approx(math.atan2(4.0, 3.0))
     centre = equivalent_initial(InitialCondition(airspeed_mps=12.0, flight_path_rad=0.0), atm, "paper")
     w = float(atm.core_updraft_mps(500.0))

@@ -28,9 +28,15 @@ def test_nominal_is_the_paper_configuration():
     assert set(cfg.env_config().reward_terms) == {"climb", "center", "stability", "crash"}
 
 
-@pytest.mark.parametrize("name, terms", [("vz_only", ["climb"]), ("vz_stab", ["climb", "stability"]),
-                                         ("vz_center", ["climb", "center", "crash"]),
-                                         ("all", ["climb", "center", "stability", "crash"])])
+@pytest.mark.parametrize(
+    "name, terms",
+    [
+        ("vz_only", ["climb"]),
+        ("vz_stab", ["climb", "stability"]),
+        ("vz_center", ["climb", "center", "crash"]),
+        ("all", ["climb", "center", "stability", "crash"]),
+    ],
+)
 def test_reward_shaping_variants(name, terms):
     assert list(load_config(CONFIGS / f"{name}.yaml").env_config().reward_terms) == terms
 
@@ -40,22 +46,25 @@ def test_jsbsim_config_uses_the_jsbsim_plant():
     assert cfg.plant == "jsbsim" and cfg.env_config().glider == "vulture"
 
 
-@pytest.mark.parametrize("patch, words", [
-    ({"algorithm": {"name": "dqn"}}, ["algorithm.name", "ddpg"]),
-    ({"algorithm": {"learning_rate": -1e-3}}, ["algorithm.learning_rate", "(0.0, 1.0]"]),
-    ({"algorithm": {"batch_size": 0}}, ["algorithm.batch_size"]),
-    ({"algorithm": {"action_noise": "pink"}}, ["algorithm.action_noise", "ou"]),
-    ({"algorithm": {"lr": 1e-3}}, ["unknown", "lr"]),
-    ({"env": {"wingspan": 3}}, ["unknown env option", "wingspan"]),
-    ({"env": {"memory": 99}}, ["memory"]),
-    ({"plant": "xplane"}, ["plant", "jsbsim"]),
-    ({"n_envs": 0}, ["n_envs"]),
-    ({"curriculum": [{"u_min": 3, "u_max": 1, "steps": 10}]}, ["curriculum[0]", "u_min"]),
-    ({"curriculum": [{"u_min": 0, "u_max": 2, "steps": -5}]}, ["curriculum[0].steps"]),
-    ({"curriculum": [{"u_min": 0, "u_max": 2, "steps": 5, "gate": {"mode": "maybe"}}]}, ["gate.mode"]),
-    ({"curriculum": []}, ["curriculum"]),
-    ({"colour": "red"}, ["unknown", "colour"]),
-])
+@pytest.mark.parametrize(
+    "patch, words",
+    [
+        ({"algorithm": {"name": "dqn"}}, ["algorithm.name", "ddpg"]),
+        ({"algorithm": {"learning_rate": -1e-3}}, ["algorithm.learning_rate", "(0.0, 1.0]"]),
+        ({"algorithm": {"batch_size": 0}}, ["algorithm.batch_size"]),
+        ({"algorithm": {"action_noise": "pink"}}, ["algorithm.action_noise", "ou"]),
+        ({"algorithm": {"lr": 1e-3}}, ["unknown", "lr"]),
+        ({"env": {"wingspan": 3}}, ["unknown env option", "wingspan"]),
+        ({"env": {"memory": 99}}, ["memory"]),
+        ({"plant": "xplane"}, ["plant", "jsbsim"]),
+        ({"n_envs": 0}, ["n_envs"]),
+        ({"curriculum": [{"u_min": 3, "u_max": 1, "steps": 10}]}, ["curriculum[0]", "u_min"]),
+        ({"curriculum": [{"u_min": 0, "u_max": 2, "steps": -5}]}, ["curriculum[0].steps"]),
+        ({"curriculum": [{"u_min": 0, "u_max": 2, "steps": 5, "gate": {"mode": "maybe"}}]}, ["gate.mode"]),
+        ({"curriculum": []}, ["curriculum"]),
+        ({"colour": "red"}, ["unknown", "colour"]),
+    ],
+)
 def test_config_errors_name_the_field(tiny_dict, patch, words):
     data = dict(tiny_dict)
     for k, v in patch.items():

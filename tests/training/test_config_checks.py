@@ -20,23 +20,33 @@ def test_monitor_values_are_cleaned_and_kept(tiny_dict):
     assert all(type(v) is t for v, t in ((m.every, int), (m.episodes, int), (m.wind_mps, float), (m.seed, int)))
 
 
-@pytest.mark.parametrize("monitor, words", [
-    ({"seed": -1}, "monitor.seed"), ({"seed": "x"}, "monitor.seed"), ({"seed": 1.5}, "monitor.seed"),
-    ({"every": "abc"}, "monitor.every"), ({"episodes": 0}, "monitor.episodes"), ({"wind_mps": "nan"}, "monitor.wind"),
-])
+@pytest.mark.parametrize(
+    "monitor, words",
+    [
+        ({"seed": -1}, "monitor.seed"),
+        ({"seed": "x"}, "monitor.seed"),
+        ({"seed": 1.5}, "monitor.seed"),
+        ({"every": "abc"}, "monitor.every"),
+        ({"episodes": 0}, "monitor.episodes"),
+        ({"wind_mps": "nan"}, "monitor.wind"),
+    ],
+)
 def test_monitor_errors_name_the_field(tiny_dict, monitor, words):
     with pytest.raises(ConfigError, match=words):
         from_dict({**tiny_dict, "monitor": monitor})
 
 
-@pytest.mark.parametrize("options, words", [
-    ({"plant_options": {"stepsize": 0.1}}, ["stepsize", "pointmass"]),
-    ({"plant_options": {"step_s": 0.1}}, ["step_s", "pointmass_step_s"]),
-    ({"plant": "jsbsim", "plant_options": {"fdm_rate": 60}}, ["fdm_rate", "fdm_rate_hz"]),
-    ({"plant": "jsbsim", "plant_options": {"fdm_rate_hz": "60"}}, ["fdm_rate_hz", "float"]),
-    ({"plant": "jsbsim", "plant_options": {"quiet": 1}}, ["quiet", "bool"]),
-    ({"plant_options": ["fdm_rate_hz"]}, ["plant_options", "mapping"]),
-])
+@pytest.mark.parametrize(
+    "options, words",
+    [
+        ({"plant_options": {"stepsize": 0.1}}, ["stepsize", "pointmass"]),
+        ({"plant_options": {"step_s": 0.1}}, ["step_s", "pointmass_step_s"]),
+        ({"plant": "jsbsim", "plant_options": {"fdm_rate": 60}}, ["fdm_rate", "fdm_rate_hz"]),
+        ({"plant": "jsbsim", "plant_options": {"fdm_rate_hz": "60"}}, ["fdm_rate_hz", "float"]),
+        ({"plant": "jsbsim", "plant_options": {"quiet": 1}}, ["quiet", "bool"]),
+        ({"plant_options": ["fdm_rate_hz"]}, ["plant_options", "mapping"]),
+    ],
+)
 def test_plant_options_are_checked_against_the_plant_constructor(options, words):
     for make in (lambda: EnvConfig(**options), lambda: gym.make("thermalsoar/ThermalSoaring-v0", **options)):
         with pytest.raises(ConfigError) as exc:
@@ -76,8 +86,7 @@ def test_a_step_the_env_accepts_is_one_the_action_limits_accept():
     env.step(env.action_space.sample())
 
 
-@pytest.mark.parametrize("option, value", [("observation", "airspeed"), ("actions", "bank"),
-                                           ("reward_terms", "climb")])
+@pytest.mark.parametrize("option, value", [("observation", "airspeed"), ("actions", "bank"), ("reward_terms", "climb")])
 def test_a_string_is_not_read_as_a_list_of_letters(option, value):
     with pytest.raises(ConfigError) as exc:
         EnvConfig(**{option: value})

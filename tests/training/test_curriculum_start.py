@@ -11,8 +11,7 @@ from thermalsoar.training.curriculum import Curriculum, CurriculumCallback
 
 
 def test_stage_start_distance_reaches_the_envs():
-    cfg = from_dict({"curriculum": [{"u_max": 2, "steps": 10, "start_distance_m": [0, 5]},
-                                    {"u_max": 4, "steps": 10}]})
+    cfg = from_dict({"curriculum": [{"u_max": 2, "steps": 10, "start_distance_m": [0, 5]}, {"u_max": 4, "steps": 10}]})
     assert cfg.curriculum[0].start_distance_m == (0.0, 5.0)
     assert cfg.curriculum[1].start_distance_m is None
     vec = DummyVecEnv([ThermalSoaringEnv])

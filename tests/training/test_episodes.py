@@ -28,8 +28,13 @@ def test_seeds_of_non_negative_winds_are_those_of_the_shipped_tables():
 def test_any_finite_wind_has_a_seed_and_bad_ones_are_config_errors():
     seeds = {episode_seed(0, u, 0) for u in (-3.0, 3.0, -0.5, 0.5, 1e300, -1e300)}
     assert len(seeds) == 6  # -u and +u start differently
-    for base, u, i, word in ((0, math.nan, 0, "wind"), (0, math.inf, 0, "wind"), (-1, 3.0, 0, "seed"),
-                             (0, 3.0, -1, "episode"), (0, "3", 0, "wind")):
+    for base, u, i, word in (
+        (0, math.nan, 0, "wind"),
+        (0, math.inf, 0, "wind"),
+        (-1, 3.0, 0, "seed"),
+        (0, 3.0, -1, "episode"),
+        (0, "3", 0, "wind"),
+    ):
         with pytest.raises(ConfigError, match=word):
             episode_seed(base, u, i)
     with pytest.raises(ConfigError, match="episodes"):
@@ -40,8 +45,13 @@ def test_any_finite_wind_has_a_seed_and_bad_ones_are_config_errors():
 def test_run_episode_returns_summary_and_trajectory_and_shows_every_step():
     env = ThermalSoaringEnv(episode_s=10.0)
     seen = []
-    summary, trajectory = run_episode(env, controller_policy("circling", env.config), 5, {"wind_mps": 2.0},
-                                      lambda obs, info: seen.append(info["time_s"]))
+    summary, trajectory = run_episode(
+        env,
+        controller_policy("circling", env.config),
+        5,
+        {"wind_mps": 2.0},
+        lambda obs, info: seen.append(info["time_s"]),
+    )
     assert summary["seed"] == 5 and summary["wind_mps"] == 2.0 and summary["termination"] == "time_limit"
     assert summary["bank_std_deg"] >= 0.0 and summary["alpha_std_deg"] >= 0.0
     assert seen == pytest.approx([float(t) for t in range(11)])  # the reset and the 10 decisions
@@ -53,8 +63,9 @@ def test_run_episode_returns_summary_and_trajectory_and_shows_every_step():
 def test_fly_and_evaluate_start_alike_for_the_same_seed(tmp_path):
     from thermalsoar.training.fly import fly_episodes
 
-    flown = fly_episodes("pointmass", "circling", [3.0, -3.0], 2, 4, tmp_path, {"episode_s": 20.0},
-                         verbose=False)["episodes"]
+    flown = fly_episodes("pointmass", "circling", [3.0, -3.0], 2, 4, tmp_path, {"episode_s": 20.0}, verbose=False)[
+        "episodes"
+    ]
     evaluated = evaluate(CIRCLING, {"episode_s": 20.0}, [3.0, -3.0], 2, base_seed=4, record_episodes=0)["episodes"]
     assert [r["seed"] for r in flown] == [r["seed"] for r in evaluated]
     for a, b in zip(flown, evaluated, strict=True):

@@ -45,8 +45,19 @@ def test_same_seeds_give_identical_results_in_parallel_too():
 @pytest.mark.slow
 def test_model_evaluation_uses_the_run_config(tiny_run, tmp_path):
     out = tmp_path / "eval"
-    argv = ["evaluate", str(tiny_run / "model.zip"), "--episodes", "2", "--winds", "0", "3",
-            "--workers", "1", "--out", str(out)]
+    argv = [
+        "evaluate",
+        str(tiny_run / "model.zip"),
+        "--episodes",
+        "2",
+        "--winds",
+        "0",
+        "3",
+        "--workers",
+        "1",
+        "--out",
+        str(out),
+    ]
     assert cli.main(argv) == 0
     first = json.loads((out / "evaluation.json").read_text())
     assert first["source"]["algorithm"] == "ddpg" and (out / "violins.png").is_file()
@@ -79,8 +90,9 @@ def _shipped(name: str) -> tuple[dict, dict]:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["pointmass_paper", "pointmass_air", "jsbsim_vulture", "plume_vulture",
-                                  "plume_jsbsim"])
+@pytest.mark.parametrize(
+    "name", ["pointmass_paper", "pointmass_air", "jsbsim_vulture", "plume_vulture", "plume_jsbsim"]
+)
 def test_shipped_agent_climbs_at_3_mps_on_its_own_plant(name):
     """The issue's acceptance test: 10 seeded episodes at u = 3 m/s on the agent's own plant
     and start distance, deterministic policy: every episode flies its 200 s, the mean climb
@@ -93,8 +105,9 @@ def test_shipped_agent_climbs_at_3_mps_on_its_own_plant(name):
     assert row["climb_mean_mps"] > circler["climb_mean_mps"] + 0.2
 
 
-@pytest.mark.parametrize("name", ["pointmass_paper", "pointmass_air", "plume_vulture",
-                                  pytest.param("plume_jsbsim", marks=pytest.mark.slow)])
+@pytest.mark.parametrize(
+    "name", ["pointmass_paper", "pointmass_air", "plume_vulture", pytest.param("plume_jsbsim", marks=pytest.mark.slow)]
+)
 def test_untrained_policy_does_not_climb_on_the_shipped_protocol(tmp_path, name):
     """The climbing test above discriminates: the same episodes flown by a freshly
     initialised policy of the agent's kind (on JSBSim for plume_jsbsim) sink on average."""
@@ -199,8 +212,24 @@ def test_wind_check_option_and_its_reported_wind(tmp_path, capsys):
     assert reported_wind("midpoint", str(AGENTS / "pointmass_air" / "model.zip"), {}) == 4.0  # 0..8 m/s
     with pytest.raises(ConfigError, match="--wind-check"):
         reported_wind("-1", None, {})
-    argv = ["evaluate", "--controller", "circling", "--episodes", "1", "--winds", "3", "--workers", "1",
-            "--env", "episode_s=10", "--no-figures", "--out", str(tmp_path), "--wind-check", "2"]
+    argv = [
+        "evaluate",
+        "--controller",
+        "circling",
+        "--episodes",
+        "1",
+        "--winds",
+        "3",
+        "--workers",
+        "1",
+        "--env",
+        "episode_s=10",
+        "--no-figures",
+        "--out",
+        str(tmp_path),
+        "--wind-check",
+        "2",
+    ]
     assert cli.main(argv) == 0
     assert "wind check: wrong u = the wind channel reports 2 m/s" in capsys.readouterr().out
     assert "d_eta_theta0_se" in (tmp_path / "evaluation.csv").read_text().splitlines()[0]

@@ -66,8 +66,11 @@ def test_a_model_of_another_observation_is_refused_naming_both_shapes(deadline, 
 
 def test_bad_counts_are_config_errors():
     source = {"kind": "controller", "name": "circling"}
-    for kwargs, word in (({"episodes": 0}, "episodes"), ({"episodes": 1, "workers": 0}, "workers"),
-                         ({"episodes": 1, "base_seed": -1}, "seed")):
+    for kwargs, word in (
+        ({"episodes": 0}, "episodes"),
+        ({"episodes": 1, "workers": 0}, "workers"),
+        ({"episodes": 1, "base_seed": -1}, "seed"),
+    ):
         with pytest.raises(ConfigError, match=word):
             evaluate(source, {}, [3.0], **kwargs)
     with pytest.raises(ConfigError, match="wind"):

@@ -345,8 +345,16 @@ def test_fly_on_flies_each_trained_policy_on_the_other_plant_without_training(ti
     out, _ = tiny_experiment
     exp = EXPERIMENTS["rewards"]
     flown = tmp_path / "rewards-on-jsbsim"
-    p = runner.plan(exp, flown, seeds=1, budget_s=None, episodes=1, variants=["vz", "vz_stab_center"],
-                    fly_on="jsbsim", policies_from=out)
+    p = runner.plan(
+        exp,
+        flown,
+        seeds=1,
+        budget_s=None,
+        episodes=1,
+        variants=["vz", "vz_stab_center"],
+        fly_on="jsbsim",
+        policies_from=out,
+    )
     assert p.train_estimate_s() == 0.0
     for job in p.pending:
         assert job["config"] is None and job["env_options"]["plant"] == "jsbsim"
@@ -361,22 +369,28 @@ def test_fly_on_flies_each_trained_policy_on_the_other_plant_without_training(ti
     assert "--fly-on jsbsim --policies-from" in text and "nothing was trained here" in text
     assert "flown on the jsbsim plant without retraining" in text
     with pytest.raises(ConfigError, match=r"vz-s1\.onnx does not exist"):
-        runner.plan(exp, tmp_path / "x", seeds=2, budget_s=None, episodes=1, variants=["vz"], fly_on="jsbsim",
-                    policies_from=out)
+        runner.plan(
+            exp, tmp_path / "x", seeds=2, budget_s=None, episodes=1, variants=["vz"], fly_on="jsbsim", policies_from=out
+        )
     with pytest.raises(ConfigError, match="trained on pointmass already"):
-        runner.plan(exp, tmp_path / "x", seeds=1, budget_s=None, variants=["vz"], fly_on="pointmass",
-                    policies_from=out)
+        runner.plan(exp, tmp_path / "x", seeds=1, budget_s=None, variants=["vz"], fly_on="pointmass", policies_from=out)
     with pytest.raises(ConfigError, match="has no policies/ folder"):
-        runner.plan(exp, tmp_path / "x", seeds=1, budget_s=None, variants=["vz"], fly_on="jsbsim",
-                    policies_from=tmp_path)
+        runner.plan(
+            exp, tmp_path / "x", seeds=1, budget_s=None, variants=["vz"], fly_on="jsbsim", policies_from=tmp_path
+        )
     with pytest.raises(ConfigError, match="flies one agent: give it with --model"):
         runner.plan(EXPERIMENTS["robustness"], tmp_path / "x", fly_on="jsbsim", policies_from=out)
     # an experiment that flies one agent flies it on the other plant, in its own world there
     onnx = out / "policies" / "vz-s0.onnx"
-    robust = runner.plan(EXPERIMENTS["robustness"], tmp_path / "r", episodes=1, model=str(onnx), fly_on="jsbsim",
-                         scenario="windy-plume")
-    assert robust.pending and all(j["env_options"]["plant"] == "jsbsim" and j["model"] == str(onnx.resolve())
-                                  and j["env_options"]["thermal_drift"] == "mountain" for j in robust.pending)
+    robust = runner.plan(
+        EXPERIMENTS["robustness"], tmp_path / "r", episodes=1, model=str(onnx), fly_on="jsbsim", scenario="windy-plume"
+    )
+    assert robust.pending and all(
+        j["env_options"]["plant"] == "jsbsim"
+        and j["model"] == str(onnx.resolve())
+        and j["env_options"]["thermal_drift"] == "mountain"
+        for j in robust.pending
+    )
     assert cli.main(["experiment", "rewards", "--policies-from", str(out)]) == 2
     assert "give --fly-on too" in capsys.readouterr().err
 
@@ -526,8 +540,17 @@ def test_a_simulated_seconds_budget_flies_the_same_whatever_the_learners_speed(t
     exp = EXPERIMENTS["rewards"]
 
     def job(folder: str) -> dict:
-        p = runner.plan(exp, tmp_path / folder, seeds=1, budget_s=None, sim_s=20_000, episodes=1, variants=["vz"],
-                        curve_points=2, curve_episodes=1)
+        p = runner.plan(
+            exp,
+            tmp_path / folder,
+            seeds=1,
+            budget_s=None,
+            sim_s=20_000,
+            episodes=1,
+            variants=["vz"],
+            curve_points=2,
+            curve_episodes=1,
+        )
         assert p.sim_s == 20_000 and p.budget_s is None
         return p.pending[0]
 
@@ -579,12 +602,30 @@ def test_welchs_test_gives_the_known_interval_on_a_synthetic_result():
 
 def test_a_greater_claim_reports_welchs_p_value_across_seeds():
     def job(seed, etas):
-        return {"seed": seed, "episode_s": 200.0, "evaluation": {"episodes": [
-            {"wind_mps": 3.0, "index": i, "eta": e, "mean_climb_mps": 0.0, "time_in_thermal_frac": 1.0,
-             "duration_s": 200.0} for i, e in enumerate(etas)]}}
+        return {
+            "seed": seed,
+            "episode_s": 200.0,
+            "evaluation": {
+                "episodes": [
+                    {
+                        "wind_mps": 3.0,
+                        "index": i,
+                        "eta": e,
+                        "mean_climb_mps": 0.0,
+                        "time_in_thermal_frac": 1.0,
+                        "duration_s": 200.0,
+                    }
+                    for i, e in enumerate(etas)
+                ]
+            },
+        }
 
-    m = c.Measured({"a": [job(0, [1.0, 1.0]), job(1, [1.2, 1.2]), job(2, [0.8, 0.8])],
-                    "b": [job(0, [0.0, 0.0]), job(1, [0.2, 0.2]), job(2, [-0.2, -0.2])]})
+    m = c.Measured(
+        {
+            "a": [job(0, [1.0, 1.0]), job(1, [1.2, 1.2]), job(2, [0.8, 0.8])],
+            "b": [job(0, [0.0, 0.0]), job(1, [0.2, 0.2]), job(2, [-0.2, -0.2])],
+        }
+    )
     v = c.greater(m, "a", "b")
     assert v.held and "df 4.0" in v.measured and "p = 0.00" in v.measured
     assert not c.greater(m, "b", "a").held
@@ -640,8 +681,12 @@ def test_a_scenario_reaches_every_training_and_evaluation_job(tmp_path):
     env = p.pending[0]["config"]["env"]
     assert env["thermal_drift"] == "mountain" and env["wind_profile"] == "power" and env["dynamics"] == "air"
     assert env["glider"] == "vulture"  # the JSBSim aircraft's twin, so its policies fly on JSBSim as themselves
-    assert "wind" not in job_config(exp, exp.variant("without_u"), 0, None, sim_s=1000,
-                                    scenario="windy-plume").env_config().observation
+    assert (
+        "wind"
+        not in job_config(exp, exp.variant("without_u"), 0, None, sim_s=1000, scenario="windy-plume")
+        .env_config()
+        .observation
+    )
     robustness = runner.plan(EXPERIMENTS["robustness"], tmp_path / "r", episodes=1, scenario="windy-plume")
     assert all(j["eval_env"]["thermal_drift"] == "mountain" for j in robustness.pending)
     with pytest.raises(ConfigError, match="unknown scenario"):
@@ -668,8 +713,10 @@ def test_convergence_tells_a_flat_learning_curve_from_a_rising_one():
     steps = np.linspace(0, 1e6, 21)
 
     def runs(rise):
-        return [{"curve": [{"step": s, "eta_mean": 0.8 + rise * s / 1e6 + rng.normal(0, 0.01)} for s in steps]}
-                for _ in range(5)]
+        return [
+            {"curve": [{"step": s, "eta_mean": 0.8 + rise * s / 1e6 + rng.normal(0, 0.01)} for s in steps]}
+            for _ in range(5)
+        ]
 
     flat = convergence(runs(0.0))
     assert flat["flat"] and abs(flat["eta_change"]) < 0.03 and flat["seeds"] == 5 and flat["from_step"] == 8e5

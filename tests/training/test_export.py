@@ -350,8 +350,24 @@ def test_evaluate_flies_an_exported_policy_as_its_zip(shipped, tmp_path):
     rows = {}
     for name, model in (("zip", AGENT), ("onnx", shipped)):
         out = tmp_path / name
-        assert main(["evaluate", str(model), "--episodes", "2", "--winds", "3", "--workers", "1",
-                     "--no-figures", "--out", str(out)]) == 0
+        assert (
+            main(
+                [
+                    "evaluate",
+                    str(model),
+                    "--episodes",
+                    "2",
+                    "--winds",
+                    "3",
+                    "--workers",
+                    "1",
+                    "--no-figures",
+                    "--out",
+                    str(out),
+                ]
+            )
+            == 0
+        )
         rows[name] = json.loads((out / "evaluation.json").read_text())["table"][0]
     assert rows["onnx"]["climb_mean_mps"] == pytest.approx(rows["zip"]["climb_mean_mps"], abs=1e-4)
     assert rows["onnx"]["terminations"] == rows["zip"]["terminations"]
@@ -365,8 +381,10 @@ def test_env_config_reads_the_whole_run_config_plant_included(tmp_path, capsys):
 
     shutil.copy(jsbsim / "model.zip", tmp_path / "model.zip")  # no run config beside it
     out = tmp_path / "p.onnx"
-    assert main(["export", str(tmp_path / "model.zip"), "--onnx", str(out),
-                 "--env-config", str(jsbsim / "config.yaml")]) == 0
+    assert (
+        main(["export", str(tmp_path / "model.zip"), "--onnx", str(out), "--env-config", str(jsbsim / "config.yaml")])
+        == 0
+    )
     capsys.readouterr()
     policy = OnnxPolicy(out)
     assert policy.env_config.plant == "jsbsim" and policy.metadata["plant"] == "jsbsim"
@@ -386,11 +404,32 @@ def test_a_model_with_nan_weights_is_refused_everywhere(tmp_path, capsys):
     with torch.no_grad():
         next(model.policy.parameters()).fill_(float("nan"))
     model.save(agent / "model.zip")
-    for argv in (["fly", "--agent", str(agent / "model.zip"), "--episodes", "1", "--wind-mps", "3",
-                  "--out", str(tmp_path / "fly")],
-                 ["evaluate", str(agent / "model.zip"), "--episodes", "1", "--winds", "3", "--workers", "1",
-                  "--out", str(tmp_path / "ev")],
-                 ["export", str(agent / "model.zip"), "--onnx", str(tmp_path / "x.onnx")]):
+    for argv in (
+        [
+            "fly",
+            "--agent",
+            str(agent / "model.zip"),
+            "--episodes",
+            "1",
+            "--wind-mps",
+            "3",
+            "--out",
+            str(tmp_path / "fly"),
+        ],
+        [
+            "evaluate",
+            str(agent / "model.zip"),
+            "--episodes",
+            "1",
+            "--winds",
+            "3",
+            "--workers",
+            "1",
+            "--out",
+            str(tmp_path / "ev"),
+        ],
+        ["export", str(agent / "model.zip"), "--onnx", str(tmp_path / "x.onnx")],
+    ):
         assert main(argv) == 2
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and "non-finite (NaN or infinite) weights" in err[0], (argv[0], err)

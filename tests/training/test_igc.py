@@ -17,8 +17,7 @@ def test_a_flight_across_the_antimeridian_is_written_west_of_it(tmp_path):
     assert wrap_longitude(-180.0) == -180.0 and wrap_longitude(540.5) == pytest.approx(-179.5)
     t = np.arange(12.0)
     lon = 179.9995 + 0.0002 * t  # from 179.9995 E to 180.0017 E
-    text = igc_text(dt.datetime(2024, 6, 21, 12, tzinfo=dt.timezone.utc), t, np.full(12, 10.0), lon,
-                    np.full(12, 500.0))
+    text = igc_text(dt.datetime(2024, 6, 21, 12, tzinfo=dt.timezone.utc), t, np.full(12, 10.0), lon, np.full(12, 500.0))
     (tmp_path / "f.igc").write_text(text)
     fixes = read_igc_fixes(tmp_path / "f.igc")
     assert len(fixes.lon_deg) == 12

@@ -25,8 +25,12 @@ def test_non_finite_numbers_become_null():
 
 def test_a_compare_report_with_nan_radius_is_strict_json(tmp_path, capsys):
     """issue 23 item 13: report.json held NaN (the circling radius of a straight flight)."""
-    assert main(["compare", "--plants", "air", "--duration-s", "5", "--bank-deg", "0", "--no-view",
-                 "--out", str(tmp_path)]) == 0
+    assert (
+        main(
+            ["compare", "--plants", "air", "--duration-s", "5", "--bank-deg", "0", "--no-view", "--out", str(tmp_path)]
+        )
+        == 0
+    )
     capsys.readouterr()
     report = _strict((tmp_path / "report.json").read_text())
     assert report["summaries"]["pointmass-air"]["mean_circling_radius_m"] is None

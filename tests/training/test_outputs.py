@@ -43,7 +43,10 @@ def test_evaluate_writes_under_runs_by_model_never_beside_it(tmp_path, monkeypat
     assert main(["evaluate", str(run / "model.zip"), "--plant", "jsbsim", "--env", "episode_s=5", *base]) == 0
     capsys.readouterr()
     assert sorted(p.name for p in (work / "runs" / "evaluate").iterdir()) == [
-        "myrun", "myrun-best_model", "myrun-on-jsbsim"]
+        "myrun",
+        "myrun-best_model",
+        "myrun-on-jsbsim",
+    ]
     assert sorted(p.name for p in run.iterdir()) == ["best_model.zip", "config.yaml", "model.zip"]
 
 
@@ -53,8 +56,25 @@ def test_a_reused_folder_loses_its_stale_figures(tmp_path, capsys):
     for stale in ("violins.png", "view.html", "trajectories_3d.png"):
         (out / stale).write_text("from an earlier evaluation")
     (out / "mine.txt").write_text("not the command's")
-    assert main(["evaluate", "--controller", "circling", "--episodes", "1", "--winds", "3", "--workers", "1",
-                 "--no-figures", "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "evaluate",
+                "--controller",
+                "circling",
+                "--episodes",
+                "1",
+                "--winds",
+                "3",
+                "--workers",
+                "1",
+                "--no-figures",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     capsys.readouterr()
     assert sorted(p.name for p in out.iterdir()) == ["evaluation.csv", "evaluation.json", "mine.txt"]
 
@@ -64,11 +84,17 @@ def test_fly_gives_close_winds_their_own_files(tmp_path, capsys):
     out = tmp_path / "fly"
     (out).mkdir()
     (out / "trajectory_pointmass_u5.0.png").write_text("an earlier run's wind")
-    assert main(["fly", "--wind-mps", "3.0", "3.04", "--episodes", "1", "--episode-s", "5", "--no-view",
-                 "--out", str(out)]) == 0
+    assert (
+        main(
+            ["fly", "--wind-mps", "3.0", "3.04", "--episodes", "1", "--episode-s", "5", "--no-view", "--out", str(out)]
+        )
+        == 0
+    )
     capsys.readouterr()
-    assert sorted(p.name for p in out.glob("trajectory_*.png")) == ["trajectory_pointmass_u3.0.png",
-                                                                    "trajectory_pointmass_u3.04.png"]
+    assert sorted(p.name for p in out.glob("trajectory_*.png")) == [
+        "trajectory_pointmass_u3.0.png",
+        "trajectory_pointmass_u3.04.png",
+    ]
     assert set(json.loads((out / "metrics_pointmass.json").read_text())["per_wind"]) == {"3.0", "3.04"}
 
 

@@ -41,11 +41,24 @@ def test_overview_lists_every_claim_of_every_experiment_and_marks_missing_ones_n
         training=[{"seed": 0}],
     )
     third = rewards.claims[2].paper
-    _results(tmp_path / "rewards-windy-plume", [{"paper": third, "held": True, "measured": "eta 0.5"}],
-             seeds=3, sim_s=4e6, episodes=10, scenario="windy-plume", training=[{"seed": 0}])
-    _results(tmp_path / "rewards-windy-plume-on-jsbsim", [{"paper": third, "held": False, "measured": "eta -0.2"}],
-             seeds=3, episodes=10, scenario="windy-plume", fly_on="jsbsim",
-             policies_from="training/experiments/rewards-windy-plume")
+    _results(
+        tmp_path / "rewards-windy-plume",
+        [{"paper": third, "held": True, "measured": "eta 0.5"}],
+        seeds=3,
+        sim_s=4e6,
+        episodes=10,
+        scenario="windy-plume",
+        training=[{"seed": 0}],
+    )
+    _results(
+        tmp_path / "rewards-windy-plume-on-jsbsim",
+        [{"paper": third, "held": False, "measured": "eta -0.2"}],
+        seeds=3,
+        episodes=10,
+        scenario="windy-plume",
+        fly_on="jsbsim",
+        policies_from="training/experiments/rewards-windy-plume",
+    )
     gusts = robustness.claims[-1].paper
     _results(
         tmp_path / "robustness-jsbsim",
@@ -77,12 +90,18 @@ def test_overview_lists_every_claim_of_every_experiment_and_marks_missing_ones_n
     assert "| `rewards-windy-plume-on-jsbsim` | " + third + " | eta -0.2 | not held |" in flown
     assert "| `robustness-jsbsim` | " + gusts + " | climb \\| 0.1 | not held |" in jsbsim
     runs = text.split("## Runs")[1]
-    assert "| `rewards` | Fig. 4 | 2 seeds x 3 s (wall clock) of training per variant, 5 episodes per u, " \
+    assert (
+        "| `rewards` | Fig. 4 | 2 seeds x 3 s (wall clock) of training per variant, 5 episodes per u, "
         "version 0.1.0 | 3 seeds x 4e+06 simulated s of training per variant" in runs
-    assert "| `robustness` | Fig. 6 | not run | not run | not run | `jsbsim_vulture`, evaluated only, 20 episodes " \
+    )
+    assert (
+        "| `robustness` | Fig. 6 | not run | not run | not run | `jsbsim_vulture`, evaluated only, 20 episodes "
         "per u, version 0.1.0 |" in runs
-    assert "the policies of 3 seeds per variant from `training/experiments/rewards-windy-plume`, flown untrained, " \
+    )
+    assert (
+        "the policies of 3 seeds per variant from `training/experiments/rewards-windy-plume`, flown untrained, "
         "10 episodes per u" in runs
+    )
 
 
 def test_overview_refuses_a_name_and_reports_broken_results(tmp_path, capsys):

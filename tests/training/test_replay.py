@@ -132,15 +132,29 @@ def test_acmi_field_thermals_appear_and_are_removed_when_they_decay():
     from thermalsoar.training.replay import Flight
 
     t = np.arange(0.0, 31.0)
-    rows = np.array([[0, 1, 10, 0, 500, 2.0, 60], [0, 2, 300, 0, 500, 1.5, 60],
-                     [10, 1, 12, 0, 505, 2.1, 60], [10, 2, 302, 0, 505, 0.4, 60],
-                     [20, 1, 14, 0, 510, 2.2, 60], [20, 3, -200, 50, 510, 0.2, 60]], float)
+    rows = np.array(
+        [
+            [0, 1, 10, 0, 500, 2.0, 60],
+            [0, 2, 300, 0, 500, 1.5, 60],
+            [10, 1, 12, 0, 505, 2.1, 60],
+            [10, 2, 302, 0, 505, 0.4, 60],
+            [20, 1, 14, 0, 510, 2.2, 60],
+            [20, 3, -200, 50, 510, 0.2, 60],
+        ],
+        float,
+    )
     flight = Flight(t, np.zeros_like(t), t, np.full_like(t, 500.0), thermals=rows, name="field")
     _, frames = _parse_acmi(acmi_text(flight, ORIGIN), obj_id=None)
     events = [(time, k, "removed" in p, "Name" in p) for time, k, p in frames if k != 0x101]
-    assert events == [(0, 0x201, False, True), (0, 0x202, False, True), (10, 0x201, False, False),
-                      (10, 0x202, False, False), (20, 0x202, True, False), (20, 0x201, False, False),
-                      (20, 0x203, False, True)]
+    assert events == [
+        (0, 0x201, False, True),
+        (0, 0x202, False, True),
+        (10, 0x201, False, False),
+        (10, 0x202, False, False),
+        (20, 0x202, True, False),
+        (20, 0x201, False, False),
+        (20, 0x203, False, True),
+    ]
 
 
 def test_trajectory_files_round_trip(circling, tmp_path):

@@ -19,8 +19,14 @@ from thermalsoar.training.residual import (
     residual_action,
 )
 
-OPTIONS = {"glider": "vulture", "dynamics": "air", "alpha_limit_deg": 20.0, "episode_s": 60.0,
-           "start_distance_m": (80.0, 150.0), "wind_range_mps": (3.0, 3.0)}
+OPTIONS = {
+    "glider": "vulture",
+    "dynamics": "air",
+    "alpha_limit_deg": 20.0,
+    "episode_s": 60.0,
+    "start_distance_m": (80.0, 150.0),
+    "wind_range_mps": (3.0, 3.0),
+}
 RESIDUAL_RUN = {
     "name": "tiny_residual",
     "seed": 4,
@@ -28,8 +34,7 @@ RESIDUAL_RUN = {
     "vec_env": "batched",
     "checkpoint_every": 512,
     "residual": {"base": "ardusoar", "scale": 1.0, "action_std": 0.2},
-    "algorithm": {"name": "ppo", "actor": [16, 16], "critic": [16, 16], "n_steps": 64, "batch_size": 64,
-                  "n_epochs": 1},
+    "algorithm": {"name": "ppo", "actor": [16, 16], "critic": [16, 16], "n_steps": 64, "batch_size": 64, "n_epochs": 1},
     "env": {k: list(v) if isinstance(v, tuple) else v for k, v in OPTIONS.items()},
     "curriculum": [{"u_min": 0, "u_max": 6, "steps": 512}],
     "monitor": {"every": 256, "episodes": 1, "wind_mps": 3.0},
@@ -67,7 +72,7 @@ def test_the_network_sees_the_observation_then_the_base_features():
     run_episode(env, ResidualPolicy(network, "ardusoar", 0.5, env.config), seed=3)
     n_obs = env.observation_space.shape[0]
     assert all(s.shape == (n_obs + n_features(env.config),) for s in seen)
-    modes = np.array([s[n_obs + 2:n_obs + 5] for s in seen])
+    modes = np.array([s[n_obs + 2 : n_obs + 5] for s in seen])
     assert np.all(modes.sum(axis=1) == 1.0)  # one mode at a time
     assert N_STATE_FEATURES == 6
 
@@ -127,16 +132,19 @@ def test_residual_vec_env_with_zero_corrections_flies_as_the_base():
         obs, *_ = env.step(np.zeros((1, 2), dtype=np.float32))
         twin_obs, _, _, infos = twin.step(base(twin_obs[0], info)[None, :])
         info = infos[0]
-        np.testing.assert_array_equal(obs[0, :twin_obs.shape[1]], twin_obs[0])
+        np.testing.assert_array_equal(obs[0, : twin_obs.shape[1]], twin_obs[0])
 
 
-@pytest.mark.parametrize(("change", "field"), [
-    ({"residual": {"scale": 0.0}}, "residual.scale"),
-    ({"residual": {"base": "circling"}}, "residual.base"),
-    ({"residual": {"action_std": -1}}, "residual.action_std"),
-    ({"residual": {"bias": 1}}, "bias"),
-    ({"algorithm": {"name": "ddpg"}}, "PPO"),
-])
+@pytest.mark.parametrize(
+    ("change", "field"),
+    [
+        ({"residual": {"scale": 0.0}}, "residual.scale"),
+        ({"residual": {"base": "circling"}}, "residual.base"),
+        ({"residual": {"action_std": -1}}, "residual.action_std"),
+        ({"residual": {"bias": 1}}, "bias"),
+        ({"algorithm": {"name": "ddpg"}}, "PPO"),
+    ],
+)
 def test_residual_config_errors_name_the_field(change, field):
     data = {**RESIDUAL_RUN, **change}
     with pytest.raises(ConfigError, match=field):
@@ -168,8 +176,9 @@ def test_a_trained_residual_agent_is_loaded_flown_and_exported(tmp_path):
     import csv
 
     first = next(csv.DictReader((run / "learning_curve.csv").open()))
-    base_row, _ = run_episode(env, controller_policy("ardusoar", env.config),
-                              seed=cfg.monitor.seed, options={"wind_mps": 3.0})
+    base_row, _ = run_episode(
+        env, controller_policy("ardusoar", env.config), seed=cfg.monitor.seed, options={"wind_mps": 3.0}
+    )
     assert float(first["climb_mean_mps"]) == pytest.approx(base_row["mean_climb_mps"])
 
     policy = load_policy(str(run / "model.zip"), env.config)

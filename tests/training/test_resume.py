@@ -26,8 +26,18 @@ def _write_rows(path: Path, rows: list[dict]) -> None:
 
 
 def _row(step: int, climb: float, wall_s: float) -> dict:
-    return {"step": step, "wall_s": wall_s, "stage": 0, "wind_mps": 3.0, "episodes": 1, "climb_mean_mps": climb,
-            "climb_std_mps": 0.0, "eta_mean": 0.0, "time_in_thermal_frac": 0.0, "stable_frac": 1.0}
+    return {
+        "step": step,
+        "wall_s": wall_s,
+        "stage": 0,
+        "wind_mps": 3.0,
+        "episodes": 1,
+        "climb_mean_mps": climb,
+        "climb_std_mps": 0.0,
+        "eta_mean": 0.0,
+        "time_in_thermal_frac": 0.0,
+        "stable_frac": 1.0,
+    }
 
 
 @pytest.mark.slow
@@ -52,8 +62,12 @@ def test_resume_drops_what_the_lost_interval_wrote(tiny_run, tmp_path, capsys):
     _write_rows(curve, _rows(curve) + lost)
     (run / "best_model.json").write_text(json.dumps(lost[1]))
     (run / "best_model.zip").write_bytes(b"policy of the lost interval")
-    for junk in (run / ".model.zip.tmp", run / "checkpoints" / ".model_1500.zip.tmp",
-                 run / "checkpoints" / "model_1500.zip", run / "checkpoints" / "best_model_1400.zip"):
+    for junk in (
+        run / ".model.zip.tmp",
+        run / "checkpoints" / ".model_1500.zip.tmp",
+        run / "checkpoints" / "model_1500.zip",
+        run / "checkpoints" / "best_model_1400.zip",
+    ):
         junk.write_bytes(b"half written")
     assert cli.main(["train", "--resume", str(run), "--total-steps", "1300", "--no-progress"]) == 0
     assert "dropped 2 row(s) after step 1200" in capsys.readouterr().out
@@ -84,8 +98,14 @@ def _run_folder(tmp_path: Path, state_extra: dict, best_step: int) -> tuple[Path
     run = tmp_path / "run"
     (run / "checkpoints").mkdir(parents=True)
     (run / "checkpoints" / "model_600.zip").write_bytes(b"policy at 600")
-    state = {"num_timesteps": 600, "model": "model_600.zip", "replay_buffer": None, "vec_normalize": None,
-             "curriculum": {"index": 0, "stage_start_step": 0}, **state_extra}
+    state = {
+        "num_timesteps": 600,
+        "model": "model_600.zip",
+        "replay_buffer": None,
+        "vec_normalize": None,
+        "curriculum": {"index": 0, "stage_start_step": 0},
+        **state_extra,
+    }
     (run / "checkpoints" / "state.json").write_text(json.dumps(state))
     _write_rows(run / "learning_curve.csv", [_row(500, -1.0, 10.0), _row(600, 0.5, 12.0), _row(700, 2.0, 14.0)])
     (run / "best_model.json").write_text(json.dumps(_row(best_step, 2.0, 14.0)))
@@ -129,10 +149,13 @@ def test_older_checkpoints_fall_back_to_the_checkpoints_own_policy(tmp_path):
     assert (run / "best_model.zip").read_bytes() == b"policy at 500"
 
 
-@pytest.mark.parametrize("step, model, words", [
-    (-5, "model_150000.zip", "num_timesteps -5; it must be >= 0"),
-    (90000, "model_150000.zip", "inconsistent: num_timesteps 90000, but its model 'model_150000.zip'"),
-])
+@pytest.mark.parametrize(
+    "step, model, words",
+    [
+        (-5, "model_150000.zip", "num_timesteps -5; it must be >= 0"),
+        (90000, "model_150000.zip", "inconsistent: num_timesteps 90000, but its model 'model_150000.zip'"),
+    ],
+)
 def test_a_negative_or_contradicting_step_count_is_one_error(tmp_path, step, model, words):
     """issue 23 item 10: a negative num_timesteps wiped the curve and trained past --total-steps."""
     from thermalsoar.envs.errors import ConfigError

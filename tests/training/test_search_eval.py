@@ -21,9 +21,12 @@ from thermalsoar.training.search_eval import (
 
 
 def test_a_thermal_is_used_when_one_stay_near_it_gains_the_height() -> None:
-    tr = {"thermal_id": [0, 0, 0, 0, 0, 3, 3, 3, 3, 0, 0],
-          "distance_m": [50, 50, 50, 90, 50, 40, 40, 40, 40, 40, 40],
-          "height_m": [500, 520, 525, 540, 540, 500, 520, 540, 560, 600, 601]}
+    tr = {
+        "thermal_id": [0, 0, 0, 0, 0, 3, 3, 3, 3, 0, 0],
+        "distance_m": [50, 50, 50, 90, 50, 40, 40, 40, 40, 40, 40],
+        "height_m": [500, 520, 525, 540, 540, 500, 520, 540, 560, 600, 601],
+    }
+
     # thermal 0: 25 m in its first stay (broken by 90 m), 1 m in its last; thermal 3: 60 m
     def used(in_thermal_m: float, gain_m: float) -> int:
         return thermals_used(tr["thermal_id"], tr["distance_m"], tr["height_m"], in_thermal_m, gain_m)
@@ -36,28 +39,41 @@ def test_a_thermal_is_used_when_one_stay_near_it_gains_the_height() -> None:
 def test_the_cases_and_their_seeds() -> None:
     assert case_options("search", 1)["start_distance_m"] == SEARCH_BANDS_M[1] == (150.0, 300.0)
     assert case_options("field", 0)["thermals"] == "field" and case_options("field", 0)["episode_s"] == 1800.0
-    seeds = {task_seed(0, t, c, u, i) for t, c in (("search", 0), ("search", 1), ("field", 0))
-             for u in (0.0, 3.0) for i in range(3)}
+    seeds = {
+        task_seed(0, t, c, u, i)
+        for t, c in (("search", 0), ("search", 1), ("field", 0))
+        for u in (0.0, 3.0)
+        for i in range(3)
+    }
     assert len(seeds) == 18
     with pytest.raises(ConfigError, match="task"):
         case_options("race", 0)
 
 
 def test_every_source_flies_the_same_episodes(tmp_path) -> None:
-    result = evaluate_task("search", [("ardusoar", "ardusoar"), ("circling", "circling")], {"episode_s": 50.0},
-                           [3.0], episodes=1, base_seed=4)
+    result = evaluate_task(
+        "search",
+        [("ardusoar", "ardusoar"), ("circling", "circling")],
+        {"episode_s": 50.0},
+        [3.0],
+        episodes=1,
+        base_seed=4,
+    )
     rows = result["rows"]
     assert len(rows) == 2 * 2 and all(r["duration_s"] == pytest.approx(200.0) for r in rows)  # the task's length
     for case in ("80-150 m", "150-300 m"):
-        by_source = {s: sorted(r["seed"] for r in rows if r["source"] == s and r["case"] == case)
-                     for s in ("ardusoar", "circling")}
+        by_source = {
+            s: sorted(r["seed"] for r in rows if r["source"] == s and r["case"] == case)
+            for s in ("ardusoar", "circling")
+        }
         assert by_source["ardusoar"] == by_source["circling"]
     table = {(r["source"], r["case"]): r for r in result["table"]}
     assert table[("ardusoar", "80-150 m")]["climb_mean_mps"] > table[("circling", "80-150 m")]["climb_mean_mps"]
     (near,) = [p for p in result["paired"] if p["case"] == "80-150 m"]
     assert near["source"] == "circling" and near["reference"] == "ardusoar" and near["episodes"] == 1
-    assert near["difference_mean"] == pytest.approx(table[("circling", "80-150 m")]["climb_mean_mps"]
-                                                    - table[("ardusoar", "80-150 m")]["climb_mean_mps"])
+    assert near["difference_mean"] == pytest.approx(
+        table[("circling", "80-150 m")]["climb_mean_mps"] - table[("ardusoar", "80-150 m")]["climb_mean_mps"]
+    )
     write_results(result, tmp_path, figures=False)
     saved = json.loads((tmp_path / "search_eval.json").read_text())
     assert saved["task"] == "search" and len(saved["table"]) == 4 and "trajectory" not in saved["rows"][0]
@@ -65,10 +81,17 @@ def test_every_source_flies_the_same_episodes(tmp_path) -> None:
 
 
 def test_the_paired_comparison_matches_episodes_by_their_index() -> None:
-    rows = [{"source": s, "case": "field", "wind_mps": 0.0, "index": i, "height_kept_m": h}
-            for s, hs in (("ardusoar", [10.0, -50.0, 30.0]), ("agent", [40.0, -20.0, 20.0])) for i, h in enumerate(hs)]
-    result = {"task": "field", "sources": [{"label": "ardusoar"}, {"label": "agent"}], "rows": rows,
-              "table": [{"case": "field", "wind_mps": 0.0}]}
+    rows = [
+        {"source": s, "case": "field", "wind_mps": 0.0, "index": i, "height_kept_m": h}
+        for s, hs in (("ardusoar", [10.0, -50.0, 30.0]), ("agent", [40.0, -20.0, 20.0]))
+        for i, h in enumerate(hs)
+    ]
+    result = {
+        "task": "field",
+        "sources": [{"label": "ardusoar"}, {"label": "agent"}],
+        "rows": rows,
+        "table": [{"case": "field", "wind_mps": 0.0}],
+    }
     (p,) = paired(result, "ardusoar")
     assert p["quantity"] == "height_kept_m" and p["episodes"] == 3
     assert p["difference_mean"] == pytest.approx((30.0 + 30.0 - 10.0) / 3)
@@ -103,8 +126,28 @@ def test_the_command_line(tmp_path, capsys) -> None:
     from thermalsoar.training.cli import main
 
     out = tmp_path / "search"
-    assert main(["evaluate", "--task", "search", "--controller", "ardusoar", "--baselines", "--episodes", "1",
-                 "--winds", "2", "--workers", "1", "--no-figures", "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "evaluate",
+                "--task",
+                "search",
+                "--controller",
+                "ardusoar",
+                "--baselines",
+                "--episodes",
+                "1",
+                "--winds",
+                "2",
+                "--workers",
+                "1",
+                "--no-figures",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     saved = json.loads((out / "search_eval.json").read_text())
     assert [s["label"] for s in saved["sources"]] == ["ardusoar"] and len(saved["rows"]) == 2
     assert "80-150 m" in capsys.readouterr().out
@@ -135,8 +178,29 @@ def test_the_command_lines_episode_length_is_flown_and_recorded(tmp_path, capsys
     from thermalsoar.training.cli import main
 
     out = tmp_path / "search"
-    assert main(["evaluate", "--task", "search", "--baselines", "ardusoar", "--episodes", "1", "--winds", "3",
-                 "--env", "episode_s=20", "--workers", "1", "--no-figures", "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "evaluate",
+                "--task",
+                "search",
+                "--baselines",
+                "ardusoar",
+                "--episodes",
+                "1",
+                "--winds",
+                "3",
+                "--env",
+                "episode_s=20",
+                "--workers",
+                "1",
+                "--no-figures",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     capsys.readouterr()
     saved = json.loads((out / "search_eval.json").read_text())
     assert saved["episode_s"] == 20.0 and "episode_s" not in saved["env_options"]
@@ -168,7 +232,12 @@ def test_a_model_flies_the_task_n_at_a_time_as_the_scalar_env_flies_it(task, mon
     assert len(batched["rows"]) == len(scalar["rows"]) == 2 * 2 * 4 * (2 if task == "search" else 1)
     used = 0
     for b, s in zip(batched["rows"], scalar["rows"], strict=True):
-        assert (b["source"], b["case"], b["wind_mps"], b["index"]) == (s["source"], s["case"], s["wind_mps"], s["index"])
+        assert (b["source"], b["case"], b["wind_mps"], b["index"]) == (
+            s["source"],
+            s["case"],
+            s["wind_mps"],
+            s["index"],
+        )
         assert b["termination"] == s["termination"] and b["thermals_used"] == s["thermals_used"]
         assert b["found"] == s["found"] and b["flying_at_end"] == s["flying_at_end"]
         # the same bits: a trained agent's circling flight would grow any rounding difference

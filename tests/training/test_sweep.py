@@ -184,8 +184,19 @@ def test_a_truncated_trial_result_is_one_error_naming_it(tmp_path, capsys):
     (first,) = sweep.plan(PAPER, space, out, trials=1, budget_s=60.0).pending
     Path(first["run_dir"]).mkdir(parents=True)
     (Path(first["run_dir"]) / "result.json").write_text('{"trial": 0, "evalua')
-    argv = ["sweep", str(PAPER), "--space", str(space), "--trials", "1", "--budget-s", "60", "--out", str(out),
-            "--dry-run"]
+    argv = [
+        "sweep",
+        str(PAPER),
+        "--space",
+        str(space),
+        "--trials",
+        "1",
+        "--budget-s",
+        "60",
+        "--out",
+        str(out),
+        "--dry-run",
+    ]
     assert cli.main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "result.json is not a complete trial result" in err[0]

@@ -19,8 +19,9 @@ from thermalsoar.training.track_export import utc_text, wind_from_deg
 @pytest.fixture(scope="module")
 def circles():
     """400 s of constant-bank circles drifting with a 3 m/s wind towards +north."""
-    flight, _ = fly_flight("circling", 3.0, 400.0, env_options={"dynamics": "air", "glider": "vulture",
-                                                                  "start_distance_m": (10.0, 20.0)})
+    flight, _ = fly_flight(
+        "circling", 3.0, 400.0, env_options={"dynamics": "air", "glider": "vulture", "start_distance_m": (10.0, 20.0)}
+    )
     return flight
 
 
@@ -64,8 +65,9 @@ def test_track_writes_table_geojson_overview_and_page(circles, tmp_path, capsys)
 
 def test_the_gap_message_names_the_option(circles, tmp_path, capsys):
     every = slice(None, None, 4)
-    sparse = Flight(circles.time_s[every], circles.north_m[every], circles.east_m[every], circles.height_m[every],
-                    name="sparse")
+    sparse = Flight(
+        circles.time_s[every], circles.north_m[every], circles.east_m[every], circles.height_m[every], name="sparse"
+    )
     igc = write_igc(sparse, tmp_path / "sparse.igc")
     assert main(["track", str(igc), "--out", str(tmp_path / "out"), "--no-view"]) == 0
     printed = capsys.readouterr().out

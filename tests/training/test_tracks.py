@@ -352,8 +352,20 @@ def test_a_file_name_that_is_not_utf8_is_analysed(tmp_path):
 
     name = os.fsdecode(b"caf\xe9.igc")  # Latin-1 bytes: not UTF-8
     circling_log(tmp_path / name)
-    done = subprocess.run([sys.executable, "-m", "thermalsoar.training.cli", "track", str(tmp_path / name),
-                           "--no-view", "--out", str(tmp_path / "out")], capture_output=True, timeout=120,
-                          env={**os.environ, "PYTHONIOENCODING": "utf-8", "PYTHONWARNINGS": "ignore"})
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "thermalsoar.training.cli",
+            "track",
+            str(tmp_path / name),
+            "--no-view",
+            "--out",
+            str(tmp_path / "out"),
+        ],
+        capture_output=True,
+        timeout=120,
+        env={**os.environ, "PYTHONIOENCODING": "utf-8", "PYTHONWARNINGS": "ignore"},
+    )
     assert done.returncode == 0, done.stderr.decode(errors="replace")
     assert b"caf_: " in done.stdout and (tmp_path / "out" / "caf_.geojson").is_file()

@@ -15,8 +15,14 @@ from thermalsoar.training.config import from_dict, load_config
 
 @pytest.mark.slow
 def test_tiny_run_writes_everything(tiny_run):
-    for name in ("config.yaml", "model.zip", "summary.json", "learning_curve.csv", "learning_curve.png",
-                 "checkpoints/state.json"):
+    for name in (
+        "config.yaml",
+        "model.zip",
+        "summary.json",
+        "learning_curve.csv",
+        "learning_curve.png",
+        "checkpoints/state.json",
+    ):
         assert (tiny_run / name).is_file(), name
     assert any((tiny_run / "tb").rglob("events.out.tfevents*"))
     state = json.loads((tiny_run / "checkpoints" / "state.json").read_text())
@@ -103,11 +109,18 @@ def test_ppo_with_linear_lr_and_reward_normalization_resumes(tmp_path, tiny_dict
 
     from thermalsoar.training.train import LinearSchedule, train
 
-    tiny_dict["algorithm"] = {"name": "ppo", "actor": [16, 16], "critic": [16, 16], "n_steps": 64,
-                              "batch_size": 32, "n_epochs": 2, "learning_rate": 1e-3,
-                              "lr_schedule": "linear", "normalize_reward": True}
-    tiny_dict.update(n_envs=2, checkpoint_every=256, monitor=None,
-                     curriculum=[{"u_min": 0, "u_max": 2, "steps": 512}])
+    tiny_dict["algorithm"] = {
+        "name": "ppo",
+        "actor": [16, 16],
+        "critic": [16, 16],
+        "n_steps": 64,
+        "batch_size": 32,
+        "n_epochs": 2,
+        "learning_rate": 1e-3,
+        "lr_schedule": "linear",
+        "normalize_reward": True,
+    }
+    tiny_dict.update(n_envs=2, checkpoint_every=256, monitor=None, curriculum=[{"u_min": 0, "u_max": 2, "steps": 512}])
     cfg = from_dict(tiny_dict)
     train(cfg, tmp_path, progress=False)
     state = json.loads((tmp_path / "checkpoints" / "state.json").read_text())
@@ -115,6 +128,7 @@ def test_ppo_with_linear_lr_and_reward_normalization_resumes(tmp_path, tiny_dict
     model = PPO.load(tmp_path / "model.zip", device="cpu")
     assert model.lr_schedule(1.0) == pytest.approx(1e-3) and model.lr_schedule(0.25) == pytest.approx(2.5e-4)
     assert LinearSchedule(1e-3)(-0.1) == 0.0
+
     def return_count(state: dict) -> float:
         with (tmp_path / "checkpoints" / state["vec_normalize"]).open("rb") as fh:
             return float(pickle.load(fh).ret_rms.count)
@@ -138,8 +152,12 @@ def test_vec_env_choice(tiny_dict):
     from thermalsoar.training.train import build_vec_env
 
     tiny_dict["n_envs"] = 2
-    for kind, expected in (("auto", "PointMassVecEnv"), ("batched", "PointMassVecEnv"), ("dummy", "DummyVecEnv"),
-                           ("subproc", "SubprocVecEnv")):
+    for kind, expected in (
+        ("auto", "PointMassVecEnv"),
+        ("batched", "PointMassVecEnv"),
+        ("dummy", "DummyVecEnv"),
+        ("subproc", "SubprocVecEnv"),
+    ):
         env = build_vec_env(from_dict({**tiny_dict, "vec_env": kind}), seed=0)
         try:
             assert type(env.unwrapped).__name__ == expected and env.num_envs == 2
@@ -173,8 +191,12 @@ def test_batched_env_is_seeded_like_make_vec_env(tiny_dict):
 def test_wall_clock_limit_stops_training_and_still_saves(tmp_path, tiny_dict):
     from thermalsoar.training.train import train
 
-    tiny_dict.update(n_envs=4, vec_env="batched", monitor=None,
-                     algorithm={"name": "ppo", "actor": [8], "critic": [8], "n_steps": 16, "batch_size": 32})
+    tiny_dict.update(
+        n_envs=4,
+        vec_env="batched",
+        monitor=None,
+        algorithm={"name": "ppo", "actor": [8], "critic": [8], "n_steps": 16, "batch_size": 32},
+    )
     summary = train(from_dict(tiny_dict), tmp_path, progress=False, max_wall_s=0.0)
     assert summary["num_timesteps"] == 4  # stopped after the first vector step, not at the 1200-step budget
     assert (tmp_path / "model.zip").is_file()
@@ -187,11 +209,22 @@ def test_batched_ppo_checkpoints_and_resumes(tmp_path, tiny_dict):
     from thermalsoar.training.train import train
 
     tiny_dict.update(
-        n_envs=16, vec_env="batched", checkpoint_every=512, env={"episode_s": 20.0},
-        algorithm={"name": "ppo", "actor": [16, 16], "critic": [16, 16], "n_steps": 32, "batch_size": 128,
-                   "n_epochs": 2, "normalize_reward": True},
+        n_envs=16,
+        vec_env="batched",
+        checkpoint_every=512,
+        env={"episode_s": 20.0},
+        algorithm={
+            "name": "ppo",
+            "actor": [16, 16],
+            "critic": [16, 16],
+            "n_steps": 32,
+            "batch_size": 128,
+            "n_epochs": 2,
+            "normalize_reward": True,
+        },
         curriculum=[{"u_min": 0, "u_max": 2, "steps": 512}, {"u_min": 3, "u_max": 4, "steps": 512}],
-        monitor={"every": 512, "episodes": 1, "wind_mps": 3.0})
+        monitor={"every": 512, "episodes": 1, "wind_mps": 3.0},
+    )
     cfg = from_dict(tiny_dict)
     train(cfg, tmp_path, progress=False)
     state = json.loads((tmp_path / "checkpoints" / "state.json").read_text())
@@ -237,15 +270,26 @@ def test_init_from_starts_a_new_run_from_a_trained_policy(tiny_run, tiny_dict, t
         obs = np.random.default_rng(0).uniform(-1, 1, (5, *env.observation_space.shape)).astype(np.float32)
         assert not np.allclose(fresh.predict(obs, deterministic=True)[0], source.predict(obs, deterministic=True)[0])
         load_initial_weights(fresh, cfg)
-        np.testing.assert_allclose(fresh.predict(obs, deterministic=True)[0],
-                                   source.predict(obs, deterministic=True)[0], atol=1e-6)
-        other = from_dict({**tiny_dict, "init_from": str(tiny_run / "model.zip"),
-                           "algorithm": {**tiny_dict["algorithm"], "actor": [8, 8], "critic": [8, 8]}})
+        np.testing.assert_allclose(
+            fresh.predict(obs, deterministic=True)[0], source.predict(obs, deterministic=True)[0], atol=1e-6
+        )
+        other = from_dict(
+            {
+                **tiny_dict,
+                "init_from": str(tiny_run / "model.zip"),
+                "algorithm": {**tiny_dict["algorithm"], "actor": [8, 8], "critic": [8, 8]},
+            }
+        )
         with pytest.raises(ConfigError, match="another network"):
             load_initial_weights(build_model(other, env, None), other)
         env_options = tiny_dict.get("env", {})
-        wider = from_dict({**tiny_dict, "init_from": str(tiny_run / "model.zip"),
-                           "env": {**env_options, "memory": env_options.get("memory", 8) + 4}})
+        wider = from_dict(
+            {
+                **tiny_dict,
+                "init_from": str(tiny_run / "model.zip"),
+                "env": {**env_options, "memory": env_options.get("memory", 8) + 4},
+            }
+        )
         wider_env = build_vec_env(wider, seed=0)
         try:  # an off-policy critic takes observation and action in one layer: not widened
             with pytest.raises(ConfigError, match="PPO only"):
@@ -298,8 +342,9 @@ def test_init_action_std_re_injects_exploration_after_init_from(tiny_dict):
     data = _fine_tuning(init_action_std=0.2)
     with _fine_tuned(data) as (env, model, source):
         obs = np.random.default_rng(1).uniform(-1, 1, (5, *env.observation_space.shape)).astype(np.float32)
-        np.testing.assert_allclose(model.predict(obs, deterministic=True)[0],
-                                   source.predict(obs, deterministic=True)[0], atol=1e-6)
+        np.testing.assert_allclose(
+            model.predict(obs, deterministic=True)[0], source.predict(obs, deterministic=True)[0], atol=1e-6
+        )
         np.testing.assert_allclose(model.policy.log_std.exp().detach().numpy(), 0.2, rtol=1e-6)
         assert float(source.policy.log_std.detach().exp().max()) < 0.1  # the source's noise had shrunk
     with pytest.raises(ConfigError, match="init_action_std"):
@@ -322,8 +367,9 @@ def test_init_from_widens_the_memory_with_zero_weights(tiny_dict):
         n = source.observation_space.shape[0]
         assert env.observation_space.shape[0] == n + 12 * (n // (memory + 1))
         obs = np.random.default_rng(2).uniform(-1, 1, (6, *env.observation_space.shape)).astype(np.float32)
-        np.testing.assert_allclose(model.predict(obs, deterministic=True)[0],
-                                   source.predict(obs[:, :n], deterministic=True)[0], atol=1e-6)
+        np.testing.assert_allclose(
+            model.predict(obs, deterministic=True)[0], source.predict(obs[:, :n], deterministic=True)[0], atol=1e-6
+        )
         values = model.policy.predict_values(model.policy.obs_to_tensor(obs)[0]).detach().numpy()
         theirs = source.policy.predict_values(source.policy.obs_to_tensor(obs[:, :n])[0]).detach().numpy()
         np.testing.assert_allclose(values, theirs, rtol=1e-5, atol=1e-5)
@@ -392,9 +438,21 @@ def test_ctrl_c_on_the_train_command_exits_130_with_the_model_saved(tmp_path, ti
     tiny_dict.update(monitor=None, total_steps=10_000_000, checkpoint_every=1_000)
     config = tmp_path / "tiny.yaml"
     config.write_text(yaml.safe_dump(tiny_dict))
-    proc = subprocess.Popen([sys.executable, "-m", "thermalsoar.training.cli", "train", str(config), "--out",
-                             str(tmp_path / "runs"), "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                            text=True)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "thermalsoar.training.cli",
+            "train",
+            str(config),
+            "--out",
+            str(tmp_path / "runs"),
+            "--no-progress",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
     deadline = time.monotonic() + 120
     runs = tmp_path / "runs"
     while time.monotonic() < deadline and not list(runs.glob("*/checkpoints/state.json")):

@@ -34,8 +34,15 @@ from thermalsoar.training.view_page import write_page
 from thermalsoar.training.view_sources import agent_sources, flight_file_source, igc_source
 
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
-BROWSER_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                "--disable-component-update", "--disable-sync", "--no-first-run"]
+BROWSER_ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+]
 #: traces of one flight in the 3-D scene and in the time plots, by what the source has
 EPISODE_TRACES = (5, 8)  # path, marker, core line, ring, wind / height, climb, updraft, bank x2, AoA x2, distance
 TRAJECTORY_TRACES = (4, 5)  # path, marker, core line, ring / height, climb, bank, AoA, distance
@@ -70,8 +77,10 @@ def pages(tmp_path_factory) -> dict[str, Path]:
     field = agent_sources("circling", [2.0], 1, {"episode_s": 120.0, "thermals": "field", **AIR})
     _, trajectory = fly_flight("circling", 3.0, 200.0, env_options=AIR)
     csv = save_trajectory({k: v for k, v in trajectory.items() if k != "field"}, folder / "flown.csv")
-    return {"one": write_page(episode, folder / "one.html"),
-            "three": write_page([*episode, *field, flight_file_source(csv)], folder / "three.html")}
+    return {
+        "one": write_page(episode, folder / "one.html"),
+        "three": write_page([*episode, *field, flight_file_source(csv)], folder / "three.html"),
+    }
 
 
 # -- the data -----------------------------------------------------------------------------------
@@ -119,8 +128,9 @@ def test_long_flights_are_thinned_and_keep_their_ends():
 
 
 def test_an_igc_file_is_viewed_with_its_thermals(tmp_path):
-    flight, _ = fly_flight("circling", 3.0, 400.0, env_options={"dynamics": "air", "glider": "vulture",
-                                                                  "start_distance_m": (10.0, 20.0)})
+    flight, _ = fly_flight(
+        "circling", 3.0, 400.0, env_options={"dynamics": "air", "glider": "vulture", "start_distance_m": (10.0, 20.0)}
+    )
     igc = write_igc(flight, tmp_path / "circles.igc")
     src = igc_source(igc)
     assert src.kind == "igc" and src.start_utc_s == 12 * 3600.0  # replay's default start, 12:00 UTC
@@ -128,8 +138,9 @@ def test_an_igc_file_is_viewed_with_its_thermals(tmp_path):
     for key in ("time_s", "north_m", "east_m", "height_m"):
         np.testing.assert_array_equal(getattr(src, key), getattr(track, key), err_msg=key)
     # heights above sea level, in whole metres: the flight's plus the origin's altitude
-    np.testing.assert_allclose(src.height_m, np.interp(src.time_s, flight.time_s, flight.height_m) + DEFAULT_ORIGIN[2],
-                               atol=0.51)
+    np.testing.assert_allclose(
+        src.height_m, np.interp(src.time_s, flight.time_s, flight.height_m) + DEFAULT_ORIGIN[2], atol=0.51
+    )
     assert len(src.thermals) == 1 and src.thermals[0]["climb_mps"] > 0.0
     assert src.wind_ne_mps[0] == pytest.approx(3.0, abs=0.3)  # the drift of its circles
     data = page_data(write_page([src], tmp_path / "igc.html"))["sources"][0]
@@ -143,12 +154,32 @@ def test_a_bridge_log_is_viewed_dead_reckoned_with_its_commands(tmp_path):
 
     log = DecisionLog(tmp_path / "bridge.csv", n_obs=6, n_actions=2)
     for k in range(60):
-        sample = SensorSample(airspeed_mps=13.0, climb_mps=0.4, bank_rad=0.4, alpha_rad=0.15,
-                              heading_rad=0.3 * k % (2 * math.pi), wind_north_mps=2.0, wind_east_mps=-1.0)
-        log.decision(mono_s=k, vehicle_time_s=float(k), mode="GUIDED", step=k, obs_reset=k == 0, sample=sample,
-                     height_m=300.0 + 0.4 * k, gamma_rad=0.03, prev_commands=(0.0, 0.0, 0.0), action=np.zeros(2),
-                     commands=(0.01 * k, 0.2, 0.0), roll_target_rad=0.0, pitch_target_rad=0.0, latency_ms=1.0,
-                     observation=np.zeros(6))
+        sample = SensorSample(
+            airspeed_mps=13.0,
+            climb_mps=0.4,
+            bank_rad=0.4,
+            alpha_rad=0.15,
+            heading_rad=0.3 * k % (2 * math.pi),
+            wind_north_mps=2.0,
+            wind_east_mps=-1.0,
+        )
+        log.decision(
+            mono_s=k,
+            vehicle_time_s=float(k),
+            mode="GUIDED",
+            step=k,
+            obs_reset=k == 0,
+            sample=sample,
+            height_m=300.0 + 0.4 * k,
+            gamma_rad=0.03,
+            prev_commands=(0.0, 0.0, 0.0),
+            action=np.zeros(2),
+            commands=(0.01 * k, 0.2, 0.0),
+            roll_target_rad=0.0,
+            pitch_target_rad=0.0,
+            latency_ms=1.0,
+            observation=np.zeros(6),
+        )
         if k == 30:  # a health row between decisions: not a sample
             log.event(kind="failsafe", mono_s=k, vehicle_time_s=float(k), mode="GUIDED", healthy=False, reason="t")
     log.close()
@@ -164,11 +195,13 @@ def test_the_view_command_and_its_errors(tmp_path, capsys):
     out = tmp_path / "v.html"
     assert main(["view", "--agent", "circling", "--wind-mps", "2", "--episode-s", "30", "--out", str(out)]) == 0
     assert page_data(out)["sources"][0]["time_s"][-1] == 30.0
-    for argv, needle in ((["--agent", "circling", "--wind-mps", "99"], "--wind-mps"),
-                         (["--agent", "circling", "--max-points", "5"], "--max-points"),
-                         ([str(tmp_path / "missing.igc")], "missing.igc"),
-                         ([], "nothing to view"),
-                         ([str(tmp_path)], "not an evaluation folder")):
+    for argv, needle in (
+        (["--agent", "circling", "--wind-mps", "99"], "--wind-mps"),
+        (["--agent", "circling", "--max-points", "5"], "--max-points"),
+        ([str(tmp_path / "missing.igc")], "missing.igc"),
+        ([], "nothing to view"),
+        ([str(tmp_path)], "not an evaluation folder"),
+    ):
         assert main(["view", *argv, "--out", str(out)]) == 2, argv
         assert needle in capsys.readouterr().err, argv
     with pytest.raises(TrackError, match="needs at least 2"):
@@ -179,8 +212,9 @@ def test_the_view_command_and_its_errors(tmp_path, capsys):
 def test_an_evaluation_folder_is_flown_again_as_evaluate_flew_it(tmp_path):
     from thermalsoar.training.evaluate import evaluate, write_results
 
-    result = evaluate({"kind": "controller", "name": "circling"}, {"episode_s": 40.0, **AIR}, [3.0], 2,
-                      record_episodes=1)
+    result = evaluate(
+        {"kind": "controller", "name": "circling"}, {"episode_s": 40.0, **AIR}, [3.0], 2, record_episodes=1
+    )
     write_results(result, tmp_path / "eval")
     written = page_data(tmp_path / "eval" / "view.html")["sources"][0]
     assert main(["view", str(tmp_path / "eval"), "--out", str(tmp_path / "again.html")]) == 0
@@ -207,8 +241,9 @@ def test_an_experiment_folder_shows_each_variant_on_the_same_episode(tmp_path, c
     policy = str(folder / "policies" / "without_u-s0.onnx")
     options = world_options(policy)
     options.pop("wind_range_mps", None)
-    flown = evaluate({"kind": "model", "path": policy, "algorithm": "ppo"}, options, [3.0], 1,
-                     record_episodes=1)["episodes"][0]["samples"]["trajectory"]
+    flown = evaluate({"kind": "model", "path": policy, "algorithm": "ppo"}, options, [3.0], 1, record_episodes=1)[
+        "episodes"
+    ][0]["samples"]["trajectory"]
     for key in ("north_m", "height_m"):
         np.testing.assert_allclose(sources[1][key], flown[key], atol=5e-3)
     assert main(["view", str(folder.parent / "robustness"), "--out", str(tmp_path / "r.html")]) == 2
@@ -221,17 +256,26 @@ def test_fly_compare_and_replay_write_a_page_unless_told_not_to(tmp_path):
 
     fly_episodes("pointmass", "circling", [0.0, 3.0], 1, 0, tmp_path / "fly", {"episode_s": 20.0}, verbose=False)
     assert [s["label"] for s in page_data(tmp_path / "fly" / "view_pointmass.html")["sources"]] == [
-        "circling on pointmass, u=0 m/s", "circling on pointmass, u=3 m/s"]
+        "circling on pointmass, u=0 m/s",
+        "circling on pointmass, u=3 m/s",
+    ]
     fly_episodes("pointmass", "circling", [3.0], 1, 0, tmp_path / "nofly", {"episode_s": 5.0}, False, view=False)
     assert not (tmp_path / "nofly" / "view_pointmass.html").exists()
-    compare_plants([(0.0, math.radians(30.0), math.radians(10.0))], tmp_path / "cmp", duration_s=10.0,
-                   plants=["air", "paper"])
+    compare_plants(
+        [(0.0, math.radians(30.0), math.radians(10.0))], tmp_path / "cmp", duration_s=10.0, plants=["air", "paper"]
+    )
     assert [s["label"] for s in page_data(tmp_path / "cmp" / "view.html")["sources"]] == [
-        "pointmass-air", "pointmass-paper"]
+        "pointmass-air",
+        "pointmass-paper",
+    ]
     assert main(["replay", "--agent", "circling", "--episode-s", "10", "--igc", str(tmp_path / "r" / "a.igc")]) == 0
     assert page_data(tmp_path / "r" / "view.html")["sources"][0]["core"] is not None
-    assert main(["replay", "--agent", "circling", "--episode-s", "10", "--no-view",
-                 "--igc", str(tmp_path / "q" / "a.igc")]) == 0
+    assert (
+        main(
+            ["replay", "--agent", "circling", "--episode-s", "10", "--no-view", "--igc", str(tmp_path / "q" / "a.igc")]
+        )
+        == 0
+    )
     assert not (tmp_path / "q" / "view.html").exists()
 
 
@@ -276,8 +320,10 @@ def open_page(browser, path: Path):
 
     page.route("**/*", only_local)
     page.goto(path.resolve().as_uri())
-    page.wait_for_function("() => window.thermalsoarView.ready || document.getElementById('status')"
-                           ".textContent.startsWith('could')", timeout=60_000)
+    page.wait_for_function(
+        "() => window.thermalsoarView.ready || document.getElementById('status').textContent.startsWith('could')",
+        timeout=60_000,
+    )
     return page, problems
 
 
@@ -293,8 +339,9 @@ def test_one_flight_draws_without_errors_or_network(browser, pages):
     try:
         assert page.evaluate("window.thermalsoarView.ready"), page.text_content("#status")
         assert problems == []
-        counts = page.evaluate("[document.getElementById('scene').data.length, "
-                               "document.getElementById('plots').data.length]")
+        counts = page.evaluate(
+            "[document.getElementById('scene').data.length, document.getElementById('plots').data.length]"
+        )
         assert tuple(counts) == EPISODE_TRACES
         assert distinct_colours(page.screenshot()) > 200  # a drawn scene, not a blank page
     finally:
@@ -323,10 +370,13 @@ def test_the_slider_moves_the_glider_and_the_thermal(browser, pages):
     data = page_data(pages["one"])["sources"][0]
     page, problems = open_page(browser, pages["one"])
     try:
+
         def marker() -> list[float]:
-            return page.evaluate("(() => { const s = window.thermalsoarView.sources[0]; const d = "
-                                 "document.getElementById('scene').data; return [d[s.idx.marker].x[0], "
-                                 "d[s.idx.marker].y[0], d[s.idx.marker].z[0], d[s.idx.core].y[0]]; })()")
+            return page.evaluate(
+                "(() => { const s = window.thermalsoarView.sources[0]; const d = "
+                "document.getElementById('scene').data; return [d[s.idx.marker].x[0], "
+                "d[s.idx.marker].y[0], d[s.idx.marker].z[0], d[s.idx.core].y[0]]; })()"
+            )
 
         assert marker()[:3] == [data["east_m"][0], data["north_m"][0], data["height_m"][0]]
         page.eval_on_selector("#time", "el => { el.value = 120; el.dispatchEvent(new Event('input')); }")

@@ -74,8 +74,9 @@ class TTest:
     def __str__(self) -> str:
         if not math.isfinite(self.p):
             return f"difference {self.difference:+.3f} (no spread to test)"
-        return (f"difference {self.difference:+.3f} ± {self.se:.3f}, t = {self.t:.2f} (df {self.df:.1f}), "
-                f"p = {self.p:.3g}")
+        return (
+            f"difference {self.difference:+.3f} ± {self.se:.3f}, t = {self.t:.2f} (df {self.df:.1f}), p = {self.p:.3g}"
+        )
 
 
 def _t_sf(t: float, df: float) -> float:

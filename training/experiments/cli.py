@@ -45,14 +45,19 @@ def _handler(args: argparse.Namespace) -> int:
         raise ConfigError(f"--workers must be >= 1, got {args.workers}")
     exp = registry.get(args.name)
     if exp.trains and args.model is not None:
-        raise ConfigError(f"--model is for the experiments that evaluate one agent without training; {exp.name} "
-                          "trains its own variants (give no --model)")
+        raise ConfigError(
+            f"--model is for the experiments that evaluate one agent without training; {exp.name} "
+            "trains its own variants (give no --model)"
+        )
     args.model = registry.agent_for(exp, args.plant, args.model)  # on JSBSim, its JSBSim agent
     if args.policies_from is not None and args.fly_on is None:
         raise ConfigError("--policies-from names the policies --fly-on flies: give --fly-on too")
     # never the committed results in training/experiments/ unless --out names them
-    out = Path(args.out) if args.out else RUNS / "experiments" / registry.folder_name(
-        exp.name, args.plant, args.scenario, args.fly_on)
+    out = (
+        Path(args.out)
+        if args.out
+        else RUNS / "experiments" / registry.folder_name(exp.name, args.plant, args.scenario, args.fly_on)
+    )
     if exp.run is not None:  # its own protocol (tracks): no variants, seeds or training jobs
         options = {"episodes": args.episodes, "model": args.model, "igc": args.igc, "plant": args.plant}
         results = exp.run(exp, out, **options, address=args.address, workers=args.workers, dry_run=args.dry_run)
@@ -172,8 +177,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="tracks: IGC logs (files or folders) whose thermalling segments the agent is compared with "
         "(default: the vulture figures the paper states)",
     )
-    p.add_argument("--out", help="output folder (default runs/experiments/NAME; the committed results are in "
-                   "training/experiments/NAME)")
+    p.add_argument(
+        "--out",
+        help="output folder (default runs/experiments/NAME; the committed results are in training/experiments/NAME)",
+    )
     p.add_argument("--variants", help="comma-separated subset of the variants (default all)")
     p.add_argument("--model", help="experiments without training: the model to evaluate (default: theirs)")
     from thermalsoar.training.experiments import runner

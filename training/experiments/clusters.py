@@ -203,8 +203,9 @@ class ClusterFlight:
     north_m: np.ndarray
 
 
-def fly(model: Any, options: dict[str, Any], winds: Sequence[float], episodes: int,
-        base_seed: int) -> list[ClusterFlight]:
+def fly(
+    model: Any, options: dict[str, Any], winds: Sequence[float], episodes: int, base_seed: int
+) -> list[ClusterFlight]:
     """The seeded episodes of the evaluation protocol (:mod:`thermalsoar.training.episodes`),
     recording every decision. theta is the air-relative heading against the wind, mirrored
     by the turn direction as in the observation, from the env's info (no sensor noise)."""
@@ -251,8 +252,9 @@ def _eta(row: Mapping[str, Any]) -> float:
     return float(eta) if eta is not None and math.isfinite(float(eta)) else 0.0
 
 
-def _first_per_wind(flights: Sequence[ClusterFlight],
-                    labels: Sequence[np.ndarray]) -> list[tuple[ClusterFlight, np.ndarray]]:
+def _first_per_wind(
+    flights: Sequence[ClusterFlight], labels: Sequence[np.ndarray]
+) -> list[tuple[ClusterFlight, np.ndarray]]:
     """The first :data:`TRACKS` winds' first episodes, with their labels (the figure's tracks)."""
     first = [i for i, f in enumerate(flights) if i == 0 or flights[i - 1].wind_mps != f.wind_mps]
     return [(flights[i], labels[i]) for i in first[:TRACKS]]

@@ -117,8 +117,9 @@ def fan_out(
         raise ConfigError(
             f"--address {address!r} needs Ray Tune: pip install 'thermalsoar[experiments]' (or use --address local)"
         )
-    with ProcessPoolExecutor(max_workers=min(workers, len(items)), mp_context=_spawn(),
-                             initializer=exit_with_parent, initargs=(os.getpid(),)) as pool:
+    with ProcessPoolExecutor(
+        max_workers=min(workers, len(items)), mp_context=_spawn(), initializer=exit_with_parent, initargs=(os.getpid(),)
+    ) as pool:
         futures = {pool.submit(func, item): item for item in items}
         for future in as_completed(futures):
             try:

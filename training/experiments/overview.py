@@ -40,7 +40,7 @@ INTRO = (
     "is generated from their `results.json` files by `thermalsoar experiment --overview`.",
     "",
     "**Version:** the Runs table names the version each experiment was measured with. Those of version 0.1.0 "
-    "predate the \"paper\" formulation becoming the published simulator (no 1/cos(gamma) in dchi/dt, flying "
+    'predate the "paper" formulation becoming the published simulator (no 1/cos(gamma) in dchi/dt, flying '
     "on through loops, the movement-error ending) and early endings scoring as the aircraft lost (CHANGELOG.md, "
     "0.2.0), on wall-clock budgets of 240 s (2-3e6 simulated s) per job: rerun them with `--sim-s` to replace "
     "their rows.",
@@ -69,13 +69,17 @@ def check_shape(results: Any, path: Path) -> None:
     """Refuse a results file that is JSON but not an experiment's results: a mapping whose
     ``claims`` and ``variants`` (where present) are lists of mappings."""
     if not isinstance(results, dict):
-        raise ConfigError(f"{path}: expected an experiment's results (a JSON object), got {type(results).__name__}; "
-                          "rerun its experiment to rewrite it")
+        raise ConfigError(
+            f"{path}: expected an experiment's results (a JSON object), got {type(results).__name__}; "
+            "rerun its experiment to rewrite it"
+        )
     for key in ("claims", "variants"):
         value = results.get(key)
         if value is not None and not (isinstance(value, list) and all(isinstance(v, dict) for v in value)):
-            raise ConfigError(f"{path}: {key!r} must be a list of objects, got {str(value)[:60]!r}; rerun its "
-                              "experiment to rewrite it")
+            raise ConfigError(
+                f"{path}: {key!r} must be a list of objects, got {str(value)[:60]!r}; rerun its "
+                "experiment to rewrite it"
+            )
 
 
 def _claim(results: dict[str, Any] | None, paper: str) -> dict[str, Any] | None:
@@ -108,8 +112,10 @@ def runs(results: dict[str, Any] | None) -> str:
     trained = any(v.get("training") for v in results.get("variants") or ())
     if results.get("fly_on"):
         seeds = results.get("seeds")
-        return (f"the policies of {seeds} seed{'' if seeds == 1 else 's'} per variant from "
-                f"`{results.get('policies_from')}`, flown untrained, {per_u}, {_version(results)}")
+        return (
+            f"the policies of {seeds} seed{'' if seeds == 1 else 's'} per variant from "
+            f"`{results.get('policies_from')}`, flown untrained, {per_u}, {_version(results)}"
+        )
     if trained:
         from thermalsoar.training.experiments.report import budget_text
 
@@ -130,10 +136,16 @@ def _version(results: dict[str, Any]) -> str:
 #: folder name of each (registry.folder_name's arguments after the experiment's name)
 SETTINGS: tuple[tuple[str, str, dict[str, Any]], ...] = (
     ("paper formulation", "The paper's formulation (point mass, its moving thermal)", {}),
-    ("physical: point mass", f"Physical: point mass \"air\", vulture, {PHYSICAL_SCENARIO}",
-     {"scenario": PHYSICAL_SCENARIO}),
-    ("physical: JSBSim", f"Physical: JSBSim, {PHYSICAL_SCENARIO} (the point-mass policies flown untrained)",
-     {"scenario": PHYSICAL_SCENARIO, "fly_on": "jsbsim"}),
+    (
+        "physical: point mass",
+        f'Physical: point mass "air", vulture, {PHYSICAL_SCENARIO}',
+        {"scenario": PHYSICAL_SCENARIO},
+    ),
+    (
+        "physical: JSBSim",
+        f"Physical: JSBSim, {PHYSICAL_SCENARIO} (the point-mass policies flown untrained)",
+        {"scenario": PHYSICAL_SCENARIO, "fly_on": "jsbsim"},
+    ),
     ("trained on JSBSim", "Trained on JSBSim (the paper's moving thermal)", {"plant": "jsbsim"}),
 )
 
@@ -167,7 +179,7 @@ def render(experiments: list[Experiment], out: Path) -> str:
         "test and its thresholds; the numbers are below); 'not run': no results for that experiment, setting or "
         "claim's variants yet. The physical settings are the question of which of the paper's principles hold "
         f"for an air-relative glider where wind truly matters: the {PHYSICAL_SCENARIO} scenario "
-        "(thermalsoar.envs.scenarios), flown on the point mass's \"air\" formulation and, with the same "
+        '(thermalsoar.envs.scenarios), flown on the point mass\'s "air" formulation and, with the same '
         "policies, on JSBSim.",
         "",
         "## Measured",
@@ -181,7 +193,7 @@ def render(experiments: list[Experiment], out: Path) -> str:
                 if held != NOT_RUN:
                     rows.append(f"| `{folder_name(exp.name, **where)}` | {_cell(claim.paper)} | {measured} | {held} |")
         lines += ["", f"### {title}", ""]
-        lines += (["| folder | claim | measured | held |", "|---|---|---|---|", *rows] if rows else ["Not run yet."])
+        lines += ["| folder | claim | measured | held |", "|---|---|---|---|", *rows] if rows else ["Not run yet."]
     lines += [
         "",
         "## Runs",

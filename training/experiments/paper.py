@@ -260,6 +260,7 @@ CURRICULUM = Experiment(
     ),
 )
 
+
 # -- algorithms ------------------------------------------------------------------------------------
 def _ddpg(m: c.Measured) -> list[str]:
     """The DDPG variant a claim tests: the batched one where it ran (the paper's learner at
@@ -292,8 +293,11 @@ ALGORITHMS = Experiment(
         "would manage about 50 simulated s per wall-clock second there"
     ),
     claims=(
-        Claim("DDPG learns to soar", "eta over u = 0..6 m/s > 0 (DDPG on batched envs where it ran, else DDPG)",
-              lambda m: c.each(m, _ddpg(m), "eta", ">", 0.0)),
+        Claim(
+            "DDPG learns to soar",
+            "eta over u = 0..6 m/s > 0 (DDPG on batched envs where it ran, else DDPG)",
+            lambda m: c.each(m, _ddpg(m), "eta", ">", 0.0),
+        ),
         Claim("PPO also learns to soar", "eta over u = 0..6 m/s > 0", lambda m: c.each(m, ["ppo"], "eta", ">", 0.0)),
         Claim(
             "PPO learns more slowly than DDPG",

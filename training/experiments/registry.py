@@ -283,19 +283,25 @@ def scenario_env(scenario: str | None, plant: str = "pointmass") -> dict[str, An
     return env
 
 
-def folder_name(experiment: str, plant: str = "pointmass", scenario: str | None = None,
-                fly_on: str | None = None) -> str:
+def folder_name(
+    experiment: str, plant: str = "pointmass", scenario: str | None = None, fly_on: str | None = None
+) -> str:
     """An experiment's output folder name, for one setting: ``NAME``, ``NAME-jsbsim``
     (trained on JSBSim), ``NAME[-jsbsim]-SCENARIO`` (in a named scenario), and
     ``...-on-PLANT`` (policies trained in the folder without it, flown on PLANT by
     ``--fly-on``). The command line, the reports' Reproduce lines and the overview all
     name folders by it."""
-    return (experiment + ("-jsbsim" if plant == "jsbsim" else "") + (f"-{scenario}" if scenario else "")
-            + (f"-on-{fly_on}" if fly_on else ""))
+    return (
+        experiment
+        + ("-jsbsim" if plant == "jsbsim" else "")
+        + (f"-{scenario}" if scenario else "")
+        + (f"-on-{fly_on}" if fly_on else "")
+    )
 
 
-def variant_dict(experiment: Experiment, variant: Variant, plant: str = "pointmass",
-                 scenario: str | None = None) -> dict[str, Any]:
+def variant_dict(
+    experiment: Experiment, variant: Variant, plant: str = "pointmass", scenario: str | None = None
+) -> dict[str, Any]:
     """The variant's training config as a mapping, before any budget sizing; on JSBSim
     through :func:`on_jsbsim` (a ConfigError where the experiment does not offer it); in a
     named ``scenario`` with its env options over the variant's."""
@@ -323,14 +329,18 @@ def reference_rate(data: Mapping[str, Any], rate_scale: float = 1.0) -> float:
     if algo != "ppo" and data.get("plant") != "jsbsim":
         # an off-policy learner's cost is its gradient steps: the rate grows with the decisions
         # per gradient step (n_envs x train_freq / gradient_steps) until the envs cost more
-        per_update = int(data.get("n_envs", 1)) * int(algorithm.get("train_freq", 1)) / max(
-            int(algorithm.get("gradient_steps", 1)), 1)
+        per_update = (
+            int(data.get("n_envs", 1))
+            * int(algorithm.get("train_freq", 1))
+            / max(int(algorithm.get("gradient_steps", 1)), 1)
+        )
         rate = min(rate * max(per_update, 1.0), OFF_POLICY_RATE_CAP)
     return rate * rate_scale
 
 
-def sized(data: Mapping[str, Any], budget_s: float | None, rate_scale: float = 1.0,
-          sim_s: float | None = None) -> dict[str, Any]:
+def sized(
+    data: Mapping[str, Any], budget_s: float | None, rate_scale: float = 1.0, sim_s: float | None = None
+) -> dict[str, Any]:
     """A config mapping sized for ``sim_s`` simulated seconds of training (exactly that many
     env steps, whatever the machine's speed) or, without it, for ``budget_s`` of wall-clock
     training (module docstring)."""

@@ -302,8 +302,9 @@ def readme(results: dict[str, Any], figures: list[Path], out: Path | None = None
     scenario, fly_on = r.get("scenario"), r.get("fly_on")
     flags = budget_flags(r)
     if fly_on:
-        flags = f"--fly-on {fly_on}" + (f" --policies-from {r['policies_from']}" if r.get("policies_from")
-                                        else f" --model {r.get('model')}")
+        flags = f"--fly-on {fly_on}" + (
+            f" --policies-from {r['policies_from']}" if r.get("policies_from") else f" --model {r.get('model')}"
+        )
     lines = [
         f"# Experiment `{exp}`: {r['title']} (paper: {r['figure']})",
         "",
@@ -313,18 +314,23 @@ def readme(results: dict[str, Any], figures: list[Path], out: Path | None = None
         f"`--out training/experiments/{_folder(r)}` would add to the committed results):",
         "",
         f"    thermalsoar experiment {exp} --seeds {r['seeds']} {flags} "
-        f"--episodes {r['episodes']}" + _variants_flag(r) + (" --plant jsbsim" if jsbsim else "")
-        + (f" --scenario {scenario}" if scenario else "") + f" --out runs/experiments/{_folder(r)}",
+        f"--episodes {r['episodes']}"
+        + _variants_flag(r)
+        + (" --plant jsbsim" if jsbsim else "")
+        + (f" --scenario {scenario}" if scenario else "")
+        + f" --out runs/experiments/{_folder(r)}",
         "",
     ]
     trains = any(v["training"] for v in r["variants"])
     if trains:
         lines.append(f"Each variant: {r['seeds']} seed(s), {budget_text(r)} of training each; ")
     elif fly_on and r.get("policies_from"):
-        lines.append(f"Each variant: the final policies of its {r['seeds']} seed(s) from `{r.get('policies_from')}` "
-                     f"(trained on the {r.get('plant') or 'pointmass'} plant"
-                     + (f" in the {scenario} scenario" if scenario else "")
-                     + f"), flown on the {fly_on} plant without retraining; ")
+        lines.append(
+            f"Each variant: the final policies of its {r['seeds']} seed(s) from `{r.get('policies_from')}` "
+            f"(trained on the {r.get('plant') or 'pointmass'} plant"
+            + (f" in the {scenario} scenario" if scenario else "")
+            + f"), flown on the {fly_on} plant without retraining; "
+        )
     else:
         lines.append(f"One trained agent, evaluated only: `{r.get('model')}`; ")
     lines[-1] += (
@@ -358,16 +364,24 @@ def readme(results: dict[str, Any], figures: list[Path], out: Path | None = None
                 f"{_pm(row['length_frac'], row['length_se'])} | {terms} |"
             )
     if trains:
-        lines += ["", "## Converged?", "",
-                  "The change in eta over the last fifth of training (a straight line fitted to each seed's "
-                  "learning curve at the curve's wind, mean ± s.e. over seeds; flat: within two standard errors "
-                  "of 0 or under 0.05):", "",
-                  "| variant | from step | change in eta | flat |", "|---|---|---|---|"]
+        lines += [
+            "",
+            "## Converged?",
+            "",
+            "The change in eta over the last fifth of training (a straight line fitted to each seed's "
+            "learning curve at the curve's wind, mean ± s.e. over seeds; flat: within two standard errors "
+            "of 0 or under 0.05):",
+            "",
+            "| variant | from step | change in eta | flat |",
+            "|---|---|---|---|",
+        ]
         for v in r["variants"]:
             c = v.get("convergence")
             if c:
-                lines.append(f"| {v['label']} | {c['from_step']:.3g} | {_pm(c['eta_change'], c['eta_change_se'])} | "
-                             f"{'yes' if c['flat'] else 'no: still changing'} |")
+                lines.append(
+                    f"| {v['label']} | {c['from_step']:.3g} | {_pm(c['eta_change'], c['eta_change_se'])} | "
+                    f"{'yes' if c['flat'] else 'no: still changing'} |"
+                )
         lines += [
             "",
             "## Training",
@@ -385,8 +399,11 @@ def readme(results: dict[str, Any], figures: list[Path], out: Path | None = None
         lines += ["", "## Figures", ""] + [f"![{p.stem}]({p.name})" for p in figures]
     notes = list(r["notes"])
     if not trains and r.get("plant") != "jsbsim" and _other_agent(r):
-        notes.insert(0, f"The agent evaluated here is `{r.get('model')}` (`--model`), not the experiment's default; "
-                        "where the notes below name an agent, they describe the default run.")
+        notes.insert(
+            0,
+            f"The agent evaluated here is `{r.get('model')}` (`--model`), not the experiment's default; "
+            "where the notes below name an agent, they describe the default run.",
+        )
     if r.get("plant") == "jsbsim" and trains:
         notes.insert(
             0,
@@ -405,7 +422,8 @@ def readme(results: dict[str, Any], figures: list[Path], out: Path | None = None
         notes.insert(
             0,
             f"Run with --fly-on {r['fly_on']}: nothing was trained here; every number is a flight on the "
-            f"{r['fly_on']} plant" + (f", in the same {r['scenario']} scenario," if r.get("scenario") else "")
+            f"{r['fly_on']} plant"
+            + (f", in the same {r['scenario']} scenario," if r.get("scenario") else "")
             + f" of a policy trained on the {r.get('plant') or 'pointmass'} plant "
             f"(`{r.get('policies_from') or r.get('model')}`), with its sensors and actions as trained; the notes "
             "below describe the training run.",

@@ -147,12 +147,21 @@ def plan(
         raise ConfigError(f"--sim-s must be a positive number of simulated seconds, got {sim_s}")
     from thermalsoar.training.experiments.registry import reference_rate, scenario_env, variant_dict
 
-    p = Plan(experiment, out, seeds if experiment.trains else 1, None if budget_s is None else float(budget_s),
-             episodes, plant, None if sim_s is None else float(sim_s), scenario=scenario)
+    p = Plan(
+        experiment,
+        out,
+        seeds if experiment.trains else 1,
+        None if budget_s is None else float(budget_s),
+        episodes,
+        plant,
+        None if sim_s is None else float(sim_s),
+        scenario=scenario,
+    )
     extra_env = scenario_env(scenario, plant)  # also checks the name
     fly_env: dict[str, Any] = {}
     if fly_on is not None:
         from thermalsoar.training.agent_world import world_options
+
         p.fly_on, p.policies_from, fly_env = _flown_policies(experiment, fly_on, policies_from, plant, scenario)
     if experiment.trains and chosen:
         p.rate = reference_rate(variant_dict(experiment, chosen[0], plant, scenario), rate_scale)
@@ -192,28 +201,38 @@ def plan(
                     )
                 # the policy's own world moved to the plant (its glider, sensors and actions kept),
                 # in the scenario's atmosphere there; the variant's evaluation changes on top
-                job.update(model=str(policy.resolve()), budget_s=None, sim_s=None, eval_env=dict(variant.eval_env),
-                           env_options=world_options(str(policy), plant=p.fly_on, overrides=fly_env,
-                                                     say=lambda _: None))
+                job.update(
+                    model=str(policy.resolve()),
+                    budget_s=None,
+                    sim_s=None,
+                    eval_env=dict(variant.eval_env),
+                    env_options=world_options(str(policy), plant=p.fly_on, overrides=fly_env, say=lambda _: None),
+                )
             elif experiment.trains:
-                job["config"] = job_config(experiment, variant, seed, p.budget_s, rate_scale, plant,
-                                           p.sim_s, scenario).to_dict()
+                job["config"] = job_config(
+                    experiment, variant, seed, p.budget_s, rate_scale, plant, p.sim_s, scenario
+                ).to_dict()
             else:
                 job["model"] = str(Path(model or experiment.model).resolve())
                 if p.fly_on is not None:  # the one agent flown on the other plant, in its own world there
-                    job.update(eval_env=dict(variant.eval_env),
-                               env_options=world_options(job["model"], plant=p.fly_on, overrides=fly_env,
-                                                         say=lambda _: None))
+                    job.update(
+                        eval_env=dict(variant.eval_env),
+                        env_options=world_options(job["model"], plant=p.fly_on, overrides=fly_env, say=lambda _: None),
+                    )
             if (run / RESULT_NAME).is_file():
                 try:
                     old = json.loads((run / RESULT_NAME).read_text())
                 except ValueError:
                     old = None
                 if not isinstance(old, dict) or "evaluation" not in old:
-                    raise ConfigError(f"{shown_path(run / RESULT_NAME)} is not a complete job result; remove it "
-                                      "to run that job again")
-                if (experiment.trains and p.fly_on is None
-                        and (old.get("sim_s"), old.get("budget_s")) != (p.sim_s, p.budget_s)):
+                    raise ConfigError(
+                        f"{shown_path(run / RESULT_NAME)} is not a complete job result; remove it to run that job again"
+                    )
+                if (
+                    experiment.trains
+                    and p.fly_on is None
+                    and (old.get("sim_s"), old.get("budget_s")) != (p.sim_s, p.budget_s)
+                ):
                     raise ConfigError(
                         f"{shown_path(run)} was trained for sim_s={old.get('sim_s')}, budget_s={old.get('budget_s')}, "
                         f"not sim_s={p.sim_s}, budget_s={p.budget_s}: give another --out (or the same budget)"
@@ -224,8 +243,9 @@ def plan(
     return p
 
 
-def _flown_policies(experiment: Experiment, fly_on: str, policies_from: Path | None, plant: str,
-                    scenario: str | None) -> tuple[str, Path | None, dict[str, Any]]:
+def _flown_policies(
+    experiment: Experiment, fly_on: str, policies_from: Path | None, plant: str, scenario: str | None
+) -> tuple[str, Path | None, dict[str, Any]]:
     """``--fly-on``'s plant, the folder its policies come from (None for an experiment
     that flies one agent, its ``--model``), and the scenario's env options on that plant;
     ConfigErrors name the option."""
@@ -238,15 +258,22 @@ def _flown_policies(experiment: Experiment, fly_on: str, policies_from: Path | N
         raise ConfigError(f"--fly-on {fly_on}: the policies were trained on {plant} already; name another plant")
     if not experiment.trains:  # its one agent (--model) flown on the plant
         if policies_from is not None:
-            raise ConfigError(f"--policies-from names a training experiment's policies; {experiment.name} flies one "
-                              "agent: give it with --model")
+            raise ConfigError(
+                f"--policies-from names a training experiment's policies; {experiment.name} flies one "
+                "agent: give it with --model"
+            )
         return fly_on, None, scenario_env(scenario, fly_on)
-    source = Path(policies_from) if policies_from is not None else DEFAULT_OUT / folder_name(
-        experiment.name, plant, scenario)
+    source = (
+        Path(policies_from)
+        if policies_from is not None
+        else DEFAULT_OUT / folder_name(experiment.name, plant, scenario)
+    )
     if not (source / policies.FOLDER).is_dir():
-        raise ConfigError(f"--policies-from {shown_path(source)} has no {policies.FOLDER}/ folder: run "
-                          f"'thermalsoar experiment {experiment.name}' with the same settings first, or name its "
-                          "committed folder")
+        raise ConfigError(
+            f"--policies-from {shown_path(source)} has no {policies.FOLDER}/ folder: run "
+            f"'thermalsoar experiment {experiment.name}' with the same settings first, or name its "
+            "committed folder"
+        )
     return fly_on, source.resolve(), scenario_env(scenario, fly_on)
 
 

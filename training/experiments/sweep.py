@@ -162,11 +162,14 @@ def _finished_result(path: Path) -> dict[str, Any]:
     try:
         result = json.loads(path.read_text(encoding="utf-8"))
     except (ValueError, UnicodeDecodeError) as exc:
-        raise ConfigError(f"{path} is not a complete trial result ({' '.join(str(exc).split())}); delete it to "
-                          "run that trial again") from None
+        raise ConfigError(
+            f"{path} is not a complete trial result ({' '.join(str(exc).split())}); delete it to run that trial again"
+        ) from None
     if not isinstance(result, dict):
-        raise ConfigError(f"{path} must hold a trial's result (a JSON object), got {type(result).__name__}; "
-                          "delete it to run that trial again")
+        raise ConfigError(
+            f"{path} must hold a trial's result (a JSON object), got {type(result).__name__}; "
+            "delete it to run that trial again"
+        )
     return result
 
 
@@ -348,8 +351,11 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     p.add_argument("--metric", choices=tuple(METRICS), default="eta", help="what ranks the trials (default eta)")
     p.add_argument("--seed", type=int, default=0, help="the sampling seed (default 0)")
-    p.add_argument("--out", help="output folder (default runs/sweeps/CONFIG-SPACE; the committed sweeps are in "
-                   "training/experiments/sweeps)")
+    p.add_argument(
+        "--out",
+        help="output folder (default runs/sweeps/CONFIG-SPACE; the committed sweeps are in "
+        "training/experiments/sweeps)",
+    )
     from thermalsoar.training.experiments import runner
 
     runner.add_run_arguments(p, "trials", CURVE_POINTS, CURVE_EPISODES)

@@ -182,9 +182,9 @@ USED_GAIN_M = 30.0
 
 
 def thermals_used(
-    thermal_ids: Sequence[float],
-    distances_m: Sequence[float],
-    heights_m: Sequence[float],
+    thermal_ids: Sequence[float] | np.ndarray,
+    distances_m: Sequence[float] | np.ndarray,
+    heights_m: Sequence[float] | np.ndarray,
     in_thermal_m: float,
     gain_m: float = USED_GAIN_M,
 ) -> int:

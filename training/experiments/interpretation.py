@@ -124,6 +124,9 @@ CLUSTERS = Experiment(
     base=_base,
     episodes=20,
     curve_wind_mps=1.5,
+    # the ages are learning-curve points of a run of this many simulated seconds, the same
+    # on any machine (the 0.2.3 runs' 300 s of wall clock flew about 4.5e6 s each)
+    sim_s=4.5e6,
     figures=("learning_curves", "cluster_sse", "cluster_tracks", "cluster_theta"),
     claims=(
         Claim(

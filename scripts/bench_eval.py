@@ -1,6 +1,6 @@
 """Evaluation throughput: the seeded protocol flown one env at a time against all at once.
 
-    python scripts/bench_eval.py [MODEL.zip] [--episodes 30] [--winds 0 3 6] [--task search|field]
+    python scripts/bench_eval.py [MODEL.zip] [--episodes 30] [--wind-mps 0 3 6] [--task search|field]
 
 Flies the same seeded episodes (``thermalsoar evaluate``'s seeds) of a point-mass agent
 (default: the shipped pointmass_paper) twice, on the scalar env and on the batched env
@@ -84,7 +84,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("model", nargs="?", default="training/agents/pointmass_paper/model.zip")
     parser.add_argument("--episodes", type=int, default=30)
-    parser.add_argument("--winds", type=float, nargs="+", default=[0.0, 3.0, 6.0])
+    parser.add_argument("--wind-mps", "--winds", dest="winds", type=float, nargs="+", default=[0.0, 3.0, 6.0])
     parser.add_argument(
         "--task",
         choices=("search", "field"),

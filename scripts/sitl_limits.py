@@ -8,7 +8,7 @@ for every agent and limit set. Results go to ``--out`` as one CSV row per flight
 skips the flights already there, so an interrupted run resumes) and a Markdown table.
 Usage::
 
-    python scripts/sitl_limits.py --out training/agents/sitl_limits [--flights 5] [--winds 0 3 6]
+    python scripts/sitl_limits.py --out training/agents/sitl_limits [--flights 5] [--wind-mps 0 3 6]
 
 A flight the vehicle ended before ``--duration-s`` (a crash, the vehicle gone) is counted
 in the table's "ended early" column and scored as the aircraft lost (its start height
@@ -86,7 +86,7 @@ def summary(rows: list[dict]) -> str:
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--agents", nargs="*", default=None, help="agent zips (default: every training/agents/*/model.zip)")
-    p.add_argument("--winds", nargs="*", type=float, default=[0.0, 3.0, 6.0])
+    p.add_argument("--wind-mps", "--winds", dest="winds", nargs="*", type=float, default=[0.0, 3.0, 6.0])
     p.add_argument("--flights", type=int, default=5)
     p.add_argument("--duration-s", type=float, default=120.0)
     p.add_argument("--speedup", type=float, default=10.0)

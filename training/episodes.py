@@ -3,7 +3,7 @@
 Every command that flies a policy through the env goes through :func:`run_episode`, and
 every seeded episode gets its seed from :func:`episode_seed`, so the same base seed, wind
 speed and episode number give the same start whichever command flies it (``fly --seed 0
---wind-mps 3`` starts its first episode where ``evaluate --seed 0 --winds 3`` does).
+--wind-mps 3`` starts its first episode where ``evaluate --seed 0 --wind-mps 3`` does).
 
 Episode ``i`` at wind ``u`` is reset with a seed derived only from (base seed, u, i):
 two agents evaluated with the same base seed meet exactly the same starts and can be

@@ -482,7 +482,7 @@ def _handler(args: argparse.Namespace) -> int:
     from thermalsoar.training.agent_world import check_winds
 
     spec = source.get("path") or source.get("name")
-    winds = check_winds(args.winds, spec, "--winds")
+    winds = check_winds(args.winds, spec, "--wind-mps")
     workers = worker_count(args.workers or min(2, os.cpu_count() or 1), len(winds) * args.episodes)
     from thermalsoar.training.wind_check import reported_wind
 
@@ -511,7 +511,15 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     p.add_argument("--algorithm", choices=ALGORITHMS, help="needed when no run config is found")
     p.add_argument("--episodes", type=int, default=100, help="episodes per wind speed (default 100)")
-    p.add_argument("--winds", type=float, nargs="+", default=[0, 1, 2, 3, 4, 5, 6], help="wind speeds, m/s")
+    p.add_argument(
+        "--wind-mps",
+        "--winds",
+        dest="winds",
+        type=float,
+        nargs="+",
+        default=[0, 1, 2, 3, 4, 5, 6],
+        help="wind speeds, m/s (as fly's --wind-mps; --winds is the older spelling)",
+    )
     p.add_argument("--seed", type=int, default=0, help="base seed of the episode seeds (default 0)")
     p.add_argument(
         "--plant",

@@ -568,7 +568,7 @@ def run_task(args: argparse.Namespace) -> int:
     sources, options, episode_s = sources_and_options(args)
     from thermalsoar.training.agent_world import check_winds
 
-    winds = check_winds(args.winds, sources[0][1], "--winds")
+    winds = check_winds(args.winds, sources[0][1], "--wind-mps")
     workers = args.workers or min(2, os.cpu_count() or 1)
     result = evaluate_task(args.task, sources, options, winds, args.episodes, args.seed, workers, episode_s)
     if args.out:

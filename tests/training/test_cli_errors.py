@@ -158,6 +158,7 @@ CASES = {
     "evaluate-foreign-zip": ["evaluate", "{foreign_zip}"],
     "evaluate-winds-twice": ["evaluate", "--controller", "circling", "--winds", "3", "3", "--episodes", "1"],
     "evaluate-winds-30": ["evaluate", "--controller", "circling", "--winds", "30", "--episodes", "1"],
+    "evaluate-wind-mps-30": ["evaluate", "--controller", "circling", "--wind-mps", "30", "--episodes", "1"],
     "evaluate-search-negative-seed": ["evaluate", "--task", "search", "--baselines", "ardusoar", "--seed", "-1"],
     "evaluate-search-bad-yaml": ["evaluate", "--task", "search", "--baselines", "ardusoar", "--env", "memory=[1"],
     "evaluate-search-wind-check": ["evaluate", "--task", "search", "--baselines", "ardusoar", "--wind-check"],
@@ -344,6 +345,7 @@ def test_messages_name_what_is_wrong(files, capsys):
         "evaluate-wrong-algorithm": "saved by PPO",
         "evaluate-foreign-zip": "--algorithm",
         "evaluate-winds-twice": "twice",
+        "evaluate-wind-mps-30": "--wind-mps",  # fly's spelling; --winds is an alias
         "evaluate-search-negative-seed": "--seed",
         "evaluate-search-bad-yaml": "not a YAML value",
         "evaluate-search-wind-check": "--wind-check",

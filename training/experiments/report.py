@@ -242,7 +242,7 @@ def _policies(r: dict[str, Any], out: Path | None) -> list[str]:
             "",
             "Re-check a number without torch (the same seeded starts as above):",
             "",
-            f"    thermalsoar evaluate {where} --winds {' '.join(f'{u:g}' for u in r['winds'])} "
+            f"    thermalsoar evaluate {where} --wind-mps {' '.join(f'{u:g}' for u in r['winds'])} "
             f"--episodes {r['episodes']} --out runs/recheck-{stem}",
         ]
     return lines

@@ -347,7 +347,12 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--budget-s", type=float, default=300.0, help="wall-clock training seconds per trial (default 300)")
     p.add_argument("--episodes", type=int, default=20, help="evaluation episodes per wind speed (default 20)")
     p.add_argument(
-        "--winds", type=float, nargs="+", help="evaluation wind speeds, m/s (default: the config's monitor wind)"
+        "--wind-mps",
+        "--winds",
+        dest="winds",
+        type=float,
+        nargs="+",
+        help="evaluation wind speeds, m/s (default: the config's monitor wind)",
     )
     p.add_argument("--metric", choices=tuple(METRICS), default="eta", help="what ranks the trials (default eta)")
     p.add_argument("--seed", type=int, default=0, help="the sampling seed (default 0)")

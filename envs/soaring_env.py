@@ -9,7 +9,7 @@ flies. Each step is one decision (1 s of flight by default).
 
 | variable            | meaning                                              | scaled range   |
 |---------------------|------------------------------------------------------|----------------|
-| airspeed            | true airspeed V                                      | 0..30 m/s      |
+| airspeed            | speed V: ground speed, climb included ("paper"), else true airspeed | 0..30 m/s |
 | climb               | climb rate v_z (ground-referenced, up positive)      | -5..5 m/s      |
 | bank                | bank angle sigma                                     | +-50 deg       |
 | alpha               | angle of attack                                      | +-30 deg       |

@@ -107,3 +107,17 @@ def test_a_batched_evaluation_runs_torch_on_one_thread_and_restores_it():
         assert torch.get_num_threads() == 2
     finally:
         torch.set_num_threads(before)
+
+
+def test_what_the_batched_env_cannot_fly_flies_one_env_at_a_time(tmp_path):
+    """An autopilot between policy and plant re-plans within the decision, which only the
+    scalar env does: ``evaluate`` flies such a model's episodes there instead of failing."""
+    from thermalsoar.training.evaluate import evaluate
+
+    limited = {"episode_s": 20.0, "autopilot_limits_deg": [45.0, 20.0, -25.0]}
+    assert not can_batch(limited)
+    model = _model({"episode_s": 20.0}, seed=5)
+    path = tmp_path / "model.zip"
+    model.save(path)
+    result = evaluate({"kind": "model", "path": str(path), "algorithm": "ppo"}, limited, [2.0], 3, record_episodes=0)
+    assert [r["index"] for r in result["episodes"]] == [0, 1, 2]

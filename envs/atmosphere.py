@@ -6,7 +6,8 @@ The mean horizontal wind blows along +north (the paper's +x), so a wind of ``u``
 ``height_m = -down_m``.
 
 Updraft around the centre line, in cylindrical coordinates (Bencatel's combination of
-Gedeon's radial shape and Lenschow's core profile, as used by the paper)::
+Gedeon's radial shape and Lenschow's core profile, as used by the paper; the formulas
+live once, in :mod:`thermalsoar.envs.thermal_shape`)::
 
     w(r, z)   = w_core(z) exp(-(r/R)^2) (1 - (r/R)^2)
     w_core(z) = w* (z/z*)^(1/3) (1 - 1.1 z/z*)
@@ -51,18 +52,18 @@ from typing import Any
 
 import numpy as np
 
-from thermalsoar.envs.atmosphere_kernels import _profile_any, field_wind_at, profile_at, wind_at
+from thermalsoar.envs.atmosphere_kernels import field_wind_at, profile_at, wind_at
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.thermal_field import (
     LEAN,
     W_STAR,
     FieldConfig,
     ThermalField,
-    core_profile,
     envelope,
     nearest_row,
     wrap,
 )
+from thermalsoar.envs.thermal_shape import core_profile, core_profile_any, radial_shape_any
 from thermalsoar.envs.validation import check_number
 
 ArrayLike = Any
@@ -154,14 +155,6 @@ class ThermalConfig:
             float(self.wind_profile_exponent),
             float(self.roughness_length_m),
         )
-
-
-def _updraft(r2: Any, w_core: Any, radius: Any, exp: Any) -> tuple[Any, Any]:
-    """Updraft w and the factor f = exp(-q)(q - 2) w_core / R^2 with dw/dr = 2 r f."""
-    q = r2 / (radius * radius)
-    eq = exp(-q)
-    w = w_core * eq * (1.0 - q)
-    return w, w_core * eq * (q - 2.0) / (radius * radius)
 
 
 class Atmosphere:
@@ -344,9 +337,9 @@ class Atmosphere:
         z = np.asarray(height_m, dtype=float)
         cfg = self.config
         zeta = np.maximum(z, 1e-9) / cfg.z_star_m
-        w_core, radius, _, _ = _profile_any(zeta, cfg.w_star_mps, cfg.z_star_m)
-        w, _ = _updraft(r * r, w_core, radius, np.exp)
-        return np.where(z > 0.0, w, 0.0)
+        core, radius, _, _ = core_profile_any(zeta, cfg.z_star_m)
+        shape, _ = radial_shape_any(r * r / (radius * radius))
+        return np.where(z > 0.0, cfg.w_star_mps * core * shape, 0.0)
 
     def core_updraft_mps(self, height_m: ArrayLike) -> np.ndarray:
         """w_core(z): the updraft on the centre line, m/s."""
@@ -356,7 +349,7 @@ class Atmosphere:
         """R(z): the radius at which the updraft changes sign, m."""
         z = np.asarray(height_m, dtype=float)
         zeta = np.maximum(z, 1e-9) / self.config.z_star_m
-        _, radius, _, _ = _profile_any(zeta, self.config.w_star_mps, self.config.z_star_m)
+        _, radius, _, _ = core_profile_any(zeta, self.config.z_star_m)
         return np.where(z > 0.0, radius, 0.0)
 
     def distance_to_centre_m(

@@ -12,26 +12,11 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from thermalsoar.envs.jit import jit
 from thermalsoar.envs.thermal_field import field_updraft
+from thermalsoar.envs.thermal_shape import core_profile, radial_shape
 
 __all__ = ["field_wind_at", "profile_at", "wind_at"]
-
-
-def _profile_any(zeta, w_star, z_star):
-    """w_core, R and their height derivatives at zeta = z/z* > 0 (floats or arrays)."""
-    c = np.cbrt(zeta)
-    w_core = w_star * c * (1.0 - 1.1 * zeta)
-    radius = 0.08 * z_star * c * (1.0 - 0.25 * zeta)
-    dc_dz = c / (3.0 * zeta * z_star)
-    dw_core_dz = w_star * (dc_dz * (1.0 - 1.1 * zeta) - 1.1 * c / z_star)
-    dradius_dz = 0.08 * z_star * (dc_dz * (1.0 - 0.25 * zeta) - 0.25 * c / z_star)
-    return w_core, radius, dw_core_dz, dradius_dz
-
-
-_profile = jit(_profile_any)  # the compiled scalar form, for wind_at
 
 
 @jit
@@ -75,15 +60,16 @@ def wind_at(
     u = u_ref * f
     dn = north_m - (th[2] + drift_m + lean * height_m)
     de = east_m - th[3]
-    w_core, radius, dwc_dz, dr_dz = _profile(height_m / th[1], th[0], th[1])
+    core, radius, dcore_dz, dr_dz = core_profile(height_m / th[1], th[1])
+    w_core, dwc_dz = th[0] * core, th[0] * dcore_dz
     r2 = dn * dn + de * de
     inv_r2 = 1.0 / (radius * radius)
     q = r2 * inv_r2
-    eq = math.exp(-q)
-    w = w_core * eq * (1.0 - q)
-    fac = w_core * eq * (q - 2.0) * inv_r2  # dw/dr = 2 r fac
+    shape, slope = radial_shape(q)
+    w = w_core * shape
+    fac = w_core * slope * inv_r2  # dw/dr = 2 r fac
     # dw/dz at fixed r: through w_core and through R (q = r^2/R^2).
-    dw_dz = dwc_dz * eq * (1.0 - q) - 2.0 * q * fac * radius * dr_dz
+    dw_dz = dwc_dz * shape - 2.0 * q * fac * radius * dr_dz
     climb = air_up_mps + w
     # d(dn)/dt = ground north velocity - the centre's motion (its drift and its lean)
     dn_dot = air_north_mps + u - drift_rate_mps - lean * climb

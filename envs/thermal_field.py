@@ -47,6 +47,7 @@ import numpy as np
 
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.jit import jit
+from thermalsoar.envs.thermal_shape import core_profile, radial_shape
 from thermalsoar.envs.validation import check_number, check_pair
 
 #: most thermals a field may hold at once
@@ -137,18 +138,6 @@ def wrap(x, size):
 
 
 @jit
-def core_profile(zeta, z_star):
-    """w_core / w*, R and their height derivatives at zeta = z/z* > 0."""
-    c = zeta ** (1.0 / 3.0)
-    core = c * (1.0 - 1.1 * zeta)
-    radius = 0.08 * z_star * c * (1.0 - 0.25 * zeta)
-    dc_dz = c / (3.0 * zeta * z_star)
-    dcore_dz = dc_dz * (1.0 - 1.1 * zeta) - 1.1 * c / z_star
-    dradius_dz = 0.08 * z_star * (dc_dz * (1.0 - 0.25 * zeta) - 0.25 * c / z_star)
-    return core, radius, dcore_dz, dradius_dz
-
-
-@jit
 def field_updraft(
     rows,
     m,
@@ -190,12 +179,11 @@ def field_updraft(
         q = (dn * dn + de * de) * inv_r2
         if q > 60.0:
             continue
-        eq = math.exp(-q)
-        shape = eq * (1.0 - q)
+        shape, slope = radial_shape(q)
         w_star = rows[j, W_STAR]
         ws = w_star * s
         w_sum += ws * core1 * shape
-        fac = ws * core1 * eq * (q - 2.0) * inv_r2  # dw/dr = 2 r fac
+        fac = ws * core1 * slope * inv_r2  # dw/dr = 2 r fac
         dw_dz = ws * dcore1_dz * shape - 2.0 * q * fac * radius * dr_dz
         rate_h += 2.0 * fac * (dn * ground_n + de * air_east_mps) + w_star * ds * core1 * shape
         rate_z += dw_dz - 2.0 * fac * dn * lean

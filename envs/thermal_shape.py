@@ -1,0 +1,51 @@
+"""The paper's thermal, written once: its core profile over height and its radial shape.
+
+Bencatel's combination of Lenschow's core profile and Gedeon's radial shape, as the
+paper uses it (Eq. 3-4), per unit of w*::
+
+    w(r, z) / w* = core(z) shape(q),   q = (r / R(z))^2
+    core(z)      = (z/z*)^(1/3) (1 - 1.1 z/z*)
+    R(z)         = 0.08 (z/z*)^(1/3) (1 - 0.25 z/z*) z*
+    shape(q)     = exp(-q) (1 - q)
+
+Every updraft of the project comes from these two functions: the single thermal's NumPy
+queries (:class:`thermalsoar.envs.atmosphere.Atmosphere`), its compiled kernel
+(:func:`thermalsoar.envs.atmosphere_kernels.wind_at`) and the field's
+(:func:`thermalsoar.envs.thermal_field.field_updraft`). Each is plain arithmetic on
+floats or NumPy arrays (``*_any``) and compiled once for the kernels (envs/jit.py).
+The JSBSim thermal (aircraft/systems/thermal.xml, thermal_field.xml) states the same
+formulas in JSBSim's own language; tests/aircraft checks it against these.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from thermalsoar.envs.jit import jit
+
+__all__ = ["core_profile", "core_profile_any", "radial_shape", "radial_shape_any"]
+
+
+def core_profile_any(zeta: Any, z_star: Any) -> tuple[Any, Any, Any, Any]:
+    """core(z) = w_core / w*, R and their height derivatives at zeta = z/z* > 0 (floats
+    or arrays)."""
+    c = np.cbrt(zeta)
+    core = c * (1.0 - 1.1 * zeta)
+    radius = 0.08 * z_star * c * (1.0 - 0.25 * zeta)
+    dc_dz = c / (3.0 * zeta * z_star)
+    dcore_dz = dc_dz * (1.0 - 1.1 * zeta) - 1.1 * c / z_star
+    dradius_dz = 0.08 * z_star * (dc_dz * (1.0 - 0.25 * zeta) - 0.25 * c / z_star)
+    return core, radius, dcore_dz, dradius_dz
+
+
+def radial_shape_any(q: Any) -> tuple[Any, Any]:
+    """shape(q) = exp(-q) (1 - q) and slope(q) = exp(-q) (q - 2) at q = (r / R)^2, so that
+    w = w_core shape and dw/dr = 2 r w_core slope / R^2 (floats or arrays)."""
+    eq = np.exp(-q)
+    return eq * (1.0 - q), eq * (q - 2.0)
+
+
+core_profile = jit(core_profile_any)  # the compiled scalar forms, for the kernels
+radial_shape = jit(radial_shape_any)

@@ -19,7 +19,10 @@ With ``thermal/field/enabled`` at its default 0 nothing of this runs: the JSBSim
 program and a SITL fly ``thermal.xml``'s single thermal as before.
 
 The XML is written by :func:`thermal_field_xml` (``python -m
-thermalsoar.envs.jsbsim_field`` rewrites the file); a test checks the file is its output.
+thermalsoar.envs.jsbsim_field`` rewrites the file), with the thermal's formulas that
+thermal.xml states too (core profile, radial shape, drift X(t), the ground gate and the
+hand-over to wind-down-fps) taken from :mod:`thermalsoar.envs.jsbsim_thermal_xml`, which
+writes thermal.xml; a test checks each file is its generator's output.
 This module does not import jsbsim.
 """
 
@@ -31,6 +34,19 @@ from typing import Any
 
 import numpy as np
 
+from thermalsoar.envs.jsbsim_thermal_xml import (
+    above_ground,
+    block,
+    core_profile_terms,
+    drift_terms,
+    el,
+    inline,
+    radial_shape_terms,
+    systems_xml_path,
+    wind_down_gain,
+)
+from thermalsoar.envs.jsbsim_thermal_xml import xml_property as _p
+from thermalsoar.envs.jsbsim_thermal_xml import xml_value as _v
 from thermalsoar.envs.thermal_field import DECAY, EAST, GROWTH, LEAN, NORTH, ROW
 
 #: thermals the XML holds at once
@@ -96,19 +112,18 @@ def slot_values(
 
 
 # -- the XML ----------------------------------------------------------------------------------
-def _p(name: str) -> str:
-    return f"<property>{name}</property>"
-
-
-def _v(x: float) -> str:
-    return f"<value> {x} </value>"
-
-
 def _slot_xml(k: int) -> str:
     def s(suffix: str) -> str:
         return _p(slot_property(k, suffix))
 
     base = f"thermal/field/slot-{k}"
+    updraft = el(
+        "product",
+        s("w-star-mps"),
+        _p(base + "/envelope-norm"),
+        _p("thermal/field/core-factor-norm"),
+        *radial_shape_terms(base + "/radius-ratio-sq-norm"),
+    )
     return f"""
     <fcs_function name="{base}/radius-ratio-sq-norm">
       <description>(r/R)^2 of slot {k}: centre line at origin + slot position + X(t) + lean z</description>
@@ -164,13 +179,7 @@ def _slot_xml(k: int) -> str:
     <fcs_function name="{base}/updraft-mps">
       <description>w* s(t) w_core/w* exp(-q) (1 - q)</description>
       <function>
-        <product>
-          {s("w-star-mps")}
-          {_p(base + "/envelope-norm")}
-          {_p("thermal/field/core-factor-norm")}
-          <exp> <product> {_v(-1.0)} {_p(base + "/radius-ratio-sq-norm")} </product> </exp>
-          <difference> {_v(1.0)} {_p(base + "/radius-ratio-sq-norm")} </difference>
-        </product>
+        {block(updraft, 8, depth=1)}
       </function>
     </fcs_function>"""
 
@@ -210,19 +219,13 @@ def thermal_field_xml(slots: int = FIELD_SLOTS) -> str:
     <fcs_function name="thermal/field/drift-m">
       <description>X(t) = drift-offset + drift-rate t (thermal.xml's drift)</description>
       <function>
-        <sum>
-          {_p("thermal/drift-offset-m")}
-          <product> {_p("thermal/drift-rate-mps")} {_p("simulation/sim-time-sec")} </product>
-        </sum>
+        {block(el("sum", *drift_terms()), 8, depth=1)}
       </function>
     </fcs_function>
     <fcs_function name="thermal/field/core-factor-norm">
       <description>w_core / w* = (z/z*)^(1/3) (1 - 1.1 z/z*)</description>
       <function>
-        <product>
-          {_p("thermal/zeta-cbrt-norm")}
-          <difference> {_v(1.0)} <product> {_v(1.1)} {_p("thermal/zeta-norm")} </product> </difference>
-        </product>
+        {block(el("product", *core_profile_terms()), 8, depth=1)}
       </function>
     </fcs_function>
     <fcs_function name="thermal/field/inv-radius-sq">
@@ -239,29 +242,21 @@ def thermal_field_xml(slots: int = FIELD_SLOTS) -> str:
           <sum>
 {slot_sum}
           </sum>
-          <gt> {_p("thermal/height-m")} {_v(0.0)} </gt>
+          {inline(above_ground())}
         </product>
       </function>
     </fcs_function>
-    <pure_gain name="thermal/field/wind-down-fps">
-      <input>thermal/field/updraft-mps</input>
-      <gain> -3.280839895 </gain>
-      <output>atmosphere/wind-down-fps</output>
-    </pure_gain>
+    {wind_down_gain("thermal/field/wind-down-fps", "thermal/field/updraft-mps")}
   </channel>
 
 </system>
 """
 
 
-def xml_path() -> Path:
-    """Where the file lives (aircraft/systems/thermal_field.xml of the installed package)."""
-    import thermalsoar.aircraft as pkg
-
-    for entry in pkg.__path__:
-        if (Path(entry) / "systems").is_dir():
-            return Path(entry) / "systems" / "thermal_field.xml"
-    raise FileNotFoundError("cannot find the thermalsoar aircraft folder (aircraft/systems)")
+def xml_path(name: str = "thermal_field.xml") -> Path:
+    """Where aircraft/systems/``name`` (this module's file unless told) of the installed
+    package lives."""
+    return systems_xml_path(name)
 
 
 if __name__ == "__main__":  # rewrite the XML from this module

@@ -14,7 +14,9 @@ queries (:class:`thermalsoar.envs.atmosphere.Atmosphere`), its compiled kernel
 (:func:`thermalsoar.envs.thermal_field.field_updraft`). Each is plain arithmetic on
 floats or NumPy arrays (``*_any``) and compiled once for the kernels (envs/jit.py).
 The JSBSim thermal (aircraft/systems/thermal.xml, thermal_field.xml) states the same
-formulas in JSBSim's own language; tests/aircraft checks it against these.
+formulas in JSBSim's own language; both files are generated, by
+:mod:`thermalsoar.envs.jsbsim_thermal_xml` and :mod:`thermalsoar.envs.jsbsim_field`
+(which share the formulas' XML), and tests/aircraft checks them against these.
 """
 
 from __future__ import annotations

@@ -3,6 +3,8 @@
   The drifting thermal of thermalsoar (paper Eq. 3-4, thermalsoar.envs.atmosphere) inside
   JSBSim, so that the same air is flown by the Python plant, by the JSBSim command-line
   program and by an autopilot SITL built on this aircraft.
+  Written by thermalsoar.envs.jsbsim_thermal_xml (python -m
+  thermalsoar.envs.jsbsim_thermal_xml): edit that, not this file.
 
   Frame: local north/east from an origin on the ground (thermal/origin-lat-deg and
   thermal/origin-lon-deg), flat-earth with the WGS-84 radii of curvature at the origin;

@@ -1,6 +1,6 @@
-"""aircraft/systems/thermal_field.xml: the generator's output, off by default (the JSBSim
-program flies thermal.xml's single thermal), and, filled by the plant, the same field of
-thermals as the Python atmosphere."""
+"""aircraft/systems/thermal_field.xml: the generator's output (and thermal.xml its own
+generator's), off by default (the JSBSim program flies thermal.xml's single thermal),
+and, filled by the plant, the same field of thermals as the Python atmosphere."""
 
 from __future__ import annotations
 
@@ -13,6 +13,7 @@ import pytest
 from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
 from thermalsoar.envs.jsbsim_field import FIELD_SLOTS, thermal_field_xml, xml_path
 from thermalsoar.envs.jsbsim_plant import JSBSimPlant, aircraft_root_dir
+from thermalsoar.envs.jsbsim_thermal_xml import thermal_xml
 from thermalsoar.envs.plant import InitialCondition
 from thermalsoar.envs.thermal_field import FieldConfig
 
@@ -23,9 +24,12 @@ FAST = FieldConfig(
 )
 
 
-def test_the_file_is_the_generators_output() -> None:
+def test_the_files_are_the_generators_output() -> None:
+    # both XML files of the thermal are written from Python (python -m
+    # thermalsoar.envs.jsbsim_field, python -m thermalsoar.envs.jsbsim_thermal_xml)
     assert xml_path().read_text() == thermal_field_xml()
     assert thermal_field_xml().count('/updraft-mps">') == FIELD_SLOTS + 1
+    assert xml_path("thermal.xml").read_text() == thermal_xml()
 
 
 def test_the_standalone_program_flies_the_single_thermal() -> None:

@@ -1,8 +1,13 @@
 """Gymnasium environments, atmosphere and plants of thermalsoar.
 
-Importing this package registers ``thermalsoar/ThermalSoaring-v0``.
-:class:`PointMassVecEnv` (N point-mass envs stepped as arrays, an SB3 VecEnv) is
-imported on first use, so importing the package does not import Stable-Baselines3.
+Importing this package registers ``thermalsoar/ThermalSoaring-v0``: ``gymnasium.make``
+builds the scalar env (:class:`~thermalsoar.envs.soaring_env.ThermalSoaringEnv`) and
+``gymnasium.make_vec(ENV_ID, num_envs=N, vectorization_mode="vector_entry_point", **options)``
+the batched point-mass env, N gliders stepped as arrays
+(:class:`~thermalsoar.envs.vector_env.ThermalSoaringVectorEnv`, a gymnasium ``VectorEnv``).
+Both are imported on first use, so importing the package stays cheap. Stable-Baselines3's
+view of the batched env is ``thermalsoar.training.sb3_vec_env.PointMassVecEnv``: envs/
+imports no learning library.
 """
 
 from __future__ import annotations
@@ -20,18 +25,25 @@ def register_envs() -> None:
         gymnasium.register(
             id=ENV_ID,
             entry_point="thermalsoar.envs.soaring_env:ThermalSoaringEnv",
+            vector_entry_point="thermalsoar.envs.vector_env:ThermalSoaringVectorEnv",
             max_episode_steps=None,
         )
 
 
 register_envs()
 
-__all__ = ["ENV_ID", "PointMassVecEnv", "register_envs"]
+__all__ = ["ENV_ID", "ThermalSoaringVectorEnv", "register_envs"]
 
 
 def __getattr__(name: str) -> Any:
-    if name == "PointMassVecEnv":
-        from thermalsoar.envs.vec_env import PointMassVecEnv
+    if name == "ThermalSoaringVectorEnv":
+        from thermalsoar.envs.vector_env import ThermalSoaringVectorEnv
 
-        return PointMassVecEnv
+        return ThermalSoaringVectorEnv
+    if name == "PointMassVecEnv":  # its old home: say where it went
+        raise AttributeError(
+            "thermalsoar.envs.PointMassVecEnv moved: the SB3 VecEnv is "
+            "thermalsoar.training.sb3_vec_env.PointMassVecEnv, gymnasium's vector env "
+            "thermalsoar.envs.ThermalSoaringVectorEnv"
+        )
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

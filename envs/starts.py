@@ -1,7 +1,7 @@
 """Episode starts, drawn for many envs at once: the one place an episode's start is decided.
 
 The single env (:class:`~thermalsoar.envs.soaring_env.ThermalSoaringEnv`) is a batch of
-one here and the batched env (:class:`~thermalsoar.envs.vec_env.PointMassVecEnv`) resets
+one here and the batched env (:class:`~thermalsoar.envs.vec_env.BatchedSoaringTask`) resets
 all its ended envs in one call, so env i of a batch starts exactly as the single env
 seeded alike: each env draws from its own generator, in the same order (the wind, a
 field's seed inside :class:`Atmosphere`, the place around the centre, the heading).

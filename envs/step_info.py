@@ -1,11 +1,13 @@
 """The batched env's infos: the scalar env's info dicts, filled on first use.
 
-Building a dict per env and step would cost :class:`~thermalsoar.envs.vec_env.PointMassVecEnv`
-as much as flying the gliders, so its infos are :class:`StepInfo` dicts filled from a
-private copy of the step's numbers (a :class:`Frame`) the first time they are read
-(``info.get("episode")`` of a key they will never have costs nothing); a finished
-episode's info holds ``episode_summary``, ``terminal_observation`` and its termination
-from the start.
+Building a dict per env and step would cost the batched env
+(:class:`~thermalsoar.envs.vec_env.BatchedSoaringTask`) as much as flying the gliders, so
+its infos are :class:`StepInfo` dicts filled from a private copy of the step's numbers (a
+:class:`Frame`) the first time they are read (``info.get("episode")`` of a key they will
+never have costs nothing); a finished episode's info holds ``episode_summary`` and its
+termination (and, in the SB3 view, ``terminal_observation``) from the start. The
+gymnasium view reads every env's info at once instead, as arrays
+(:meth:`Frame.columns`), through the same :func:`step_info`.
 """
 
 from __future__ import annotations
@@ -18,8 +20,8 @@ import numpy as np
 from thermalsoar.envs.config import REWARD_TERMS
 
 #: the keys an info is filled with on first use (the scalar env's, plus SB3's
-#: TimeLimit.truncated); a finished episode's info also has episode_summary and
-#: terminal_observation from the start
+#: TimeLimit.truncated in the SB3 view: a step frame's ``extra``); a finished episode's
+#: info also has episode_summary (and in the SB3 view terminal_observation) from the start
 LAZY_INFO_KEYS = frozenset(
     (
         "time_s",
@@ -48,37 +50,68 @@ class Frame:
     """The info values of some envs at one step or reset: a private copy (one column per
     env), so that later steps cannot change what an unread info will say."""
 
-    __slots__ = ("step", "values")
+    __slots__ = ("extra", "step", "values")
 
-    def __init__(self, values: np.ndarray, step: bool) -> None:
+    def __init__(self, values: np.ndarray, step: bool, extra: dict[str, Any] | None = None) -> None:
         self.values = values
-        self.step = step  # a step's info (reward terms, TimeLimit.truncated), not a reset's
+        self.step = step  # a step's info (reward terms), not a reset's
+        self.extra = extra or {}  # keys a view adds to each of its infos (SB3's TimeLimit.truncated)
 
     def info(self, j: int) -> dict[str, Any]:
         """The scalar env's info of column j."""
-        (t, n, e, h, cn, ce, d, climb, v, bank, alpha, cb, ca, cs, wn, we, wd, wind, vn, ve, heading, *terms) = (
-            self.values[:, j].tolist()
-        )
-        info = step_info(
-            t,
-            (n, e, h),
-            (cn, ce),
-            d,
-            climb,
-            v,
-            bank,
-            alpha,
-            (cb, ca, cs),
-            (wn, we, wd),
-            wind,
-            (vn, ve),
-            heading,
-            dict(zip(REWARD_TERMS, terms)) if self.step else None,
-            None,
-        )
-        if self.step:
-            info["TimeLimit.truncated"] = False
+        info = _info_of(self.values[:, j].tolist(), self.step)
+        info.update(self.extra)
         return info
+
+    def columns(self) -> dict[str, Any]:
+        """Every env's info in gymnasium's vector form: a key's values as an array (floats
+        as float64, tuples and None as object arrays, dicts as nested such dicts), with its
+        ``_key`` mask, equal to what ``VectorEnv._add_info`` builds from the N dicts."""
+        n = self.values.shape[1]
+        info = _info_of([row.copy() for row in self.values], self.step)  # own arrays: callers mutate them
+        info.update(self.extra)
+        return _columns(info, n)
+
+
+def _info_of(values: Any, step: bool) -> dict[str, Any]:
+    """:func:`step_info` of one env's column (floats) or of every env's rows (arrays)."""
+    (t, n, e, h, cn, ce, d, climb, v, bank, alpha, cb, ca, cs, wn, we, wd, wind, vn, ve, heading, *terms) = values
+    return step_info(
+        t,
+        (n, e, h),
+        (cn, ce),
+        d,
+        climb,
+        v,
+        bank,
+        alpha,
+        (cb, ca, cs),
+        (wn, we, wd),
+        wind,
+        (vn, ve),
+        heading,
+        dict(zip(REWARD_TERMS, terms)) if step else None,
+        None,
+    )
+
+
+def _columns(info: dict[str, Any], n: int) -> dict[str, Any]:
+    """Gymnasium's vector form of an info whose values are every env's (arrays, tuples of
+    arrays, nested dicts; a scalar is every env's), all n envs having every key."""
+    out: dict[str, Any] = {}
+    for key, value in info.items():
+        if isinstance(value, dict):
+            out[key] = _columns(value, n)
+        elif isinstance(value, np.ndarray):
+            out[key] = value
+        elif isinstance(value, tuple):  # of arrays: one tuple of floats per env
+            out[key] = np.fromiter(zip(*(part.tolist() for part in value)), dtype=object, count=n)
+        elif type(value) in (int, float, bool):
+            out[key] = np.full(n, value, dtype=type(value))
+        else:
+            out[key] = np.full(n, value, dtype=object)
+        out[f"_{key}"] = np.ones(n, dtype=np.bool_)
+    return out
 
 
 def step_info(

@@ -2,7 +2,7 @@
 and how an episode ends.
 
 The scalar env (:class:`~thermalsoar.envs.soaring_env.ThermalSoaringEnv`) and the batched
-env (:class:`~thermalsoar.envs.vec_env.PointMassVecEnv`) fly the same task; so that they
+env (:class:`~thermalsoar.envs.vec_env.BatchedSoaringTask`) fly the same task; so that they
 cannot drift apart, each rule here is one expression that takes either arrays of shape
 (n,) (the batched env) or one glider's floats (the scalar env, which would otherwise pay
 numpy's per-call overhead many times a step), as do

@@ -1,7 +1,7 @@
-"""N point-mass soaring envs stepped as arrays: an SB3 ``VecEnv`` for fast training.
+"""N point-mass soaring envs stepped as arrays: the batched task behind both vector views.
 
 Training spends most of its wall-clock time stepping envs one at a time in Python;
-:class:`PointMassVecEnv` flies N gliders per NumPy call instead (the plant is
+:class:`BatchedSoaringTask` flies N gliders per NumPy call instead (the plant is
 :class:`~thermalsoar.envs.pointmass_batch.PointMassBatch`) and builds observations,
 rewards and terminations for all of them at once. Env i behaves exactly like a
 :class:`~thermalsoar.envs.soaring_env.ThermalSoaringEnv` with the same options:
@@ -10,16 +10,21 @@ rewards and terminations for all of them at once. Env i behaves exactly like a
   ``np_random``, and draws from it in the scalar env's order: the episode's start via
   :func:`~thermalsoar.envs.starts.sample_starts`, gusts lazily in its own
   :class:`~thermalsoar.envs.atmosphere.Atmosphere`, sensor noise after each step;
-- seeded with s (``PointMassVecEnv(n, seed=s)`` or SB3's ``seed(s)``), env i flies as
-  the scalar env reset with seed s + i, through SB3's auto-resets
-  (``terminal_observation``, ``TimeLimit.truncated`` in the step's info);
+- seeded with s (``seed=s`` or :meth:`BatchedSoaringTask.seed`), env i flies as the
+  scalar env reset with seed s + i, through the automatic resets of ended envs within
+  the step (:meth:`BatchedSoaringTask.step_batch`);
 - the curriculum hooks of the scalar env work through ``env_method`` / ``get_attr``
   (``set_wind_range``, ``set_start_distance``, ``wind_range_mps``);
 - a field of thermals (``thermals="field"``) flies too: the batch holds each glider's
   living thermals as rows for its kernels, and the distances (reward, info, episode
   summary) are to each env's nearest living thermal, as the scalar env's.
 
-Infos carry the scalar env's keys, as lazily filled
+The task is no vector-env API of its own: two views put one on it, each a subclass,
+so that envs/ needs no learning library:
+:class:`~thermalsoar.envs.vector_env.ThermalSoaringVectorEnv` (gymnasium's
+``VectorEnv``, the env id's ``vector_entry_point``) and
+:class:`~thermalsoar.training.sb3_vec_env.PointMassVecEnv` (Stable-Baselines3's
+``VecEnv``, which training uses). Infos carry the scalar env's keys, as lazily filled
 :class:`~thermalsoar.envs.step_info.StepInfo` dicts (why: that module).
 """
 
@@ -27,12 +32,10 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Sequence
-from typing import Any, cast
+from typing import Any, NamedTuple, cast
 
 import numpy as np
 from gymnasium.utils import seeding
-from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices, VecEnvObs, VecEnvStepReturn
 
 from thermalsoar.envs.actions import CommandIntegrator
 from thermalsoar.envs.aero import glider_preset
@@ -45,6 +48,7 @@ from thermalsoar.envs.pointmass_batch import BatchState, PointMassBatch
 from thermalsoar.envs.reward import reward_terms, total_reward
 from thermalsoar.envs.starts import sample_starts
 from thermalsoar.envs.step_info import Frame, lazy_infos
+from thermalsoar.envs.sub_envs import EnvHandles, SubEnv
 from thermalsoar.envs.task import (
     CRASH,
     TERMINATIONS,
@@ -55,69 +59,10 @@ from thermalsoar.envs.task import (
 )
 
 
-class SubEnv:
-    """Env i of a :class:`PointMassVecEnv` as ``get_attr`` / ``set_attr`` / ``env_method``
-    see it: the scalar env's curriculum hooks and read-only views of its state."""
-
-    render_mode: str | None = None
-
-    def __init__(self, vec: PointMassVecEnv, index: int) -> None:
-        self._vec = vec
-        self.index = index
-        self._wind_range = vec.config.wind_range_mps
-        self._start_distance = vec.config.start_distance_m
-
-    def set_wind_range(self, low_mps: float, high_mps: float) -> None:
-        """Change the range u is drawn from at this env's next reset (for curricula)."""
-        self._vec.config.replace(wind_range_mps=(low_mps, high_mps))  # validates
-        self._wind_range = (float(low_mps), float(high_mps))
-
-    def set_start_distance(self, low_m: float, high_m: float) -> None:
-        """Change how far from the thermal's centre this env's next episodes start."""
-        self._vec.config.replace(start_distance_m=(low_m, high_m))  # validates
-        self._start_distance = (float(low_m), float(high_m))
-
-    @property
-    def wind_range_mps(self) -> tuple[float, float]:
-        return self._wind_range
-
-    @property
-    def start_distance_m(self) -> tuple[float, float]:
-        return self._start_distance
-
-    @property
-    def config(self) -> EnvConfig:
-        return self._vec.config
-
-    @property
-    def np_random(self) -> np.random.Generator | None:
-        return self._vec._rngs[self.index]
-
-    @property
-    def atmosphere(self) -> Atmosphere | None:
-        return self._vec._atms[self.index]
-
-    @property
-    def wind_mps(self) -> float:
-        atm = self.atmosphere
-        return atm.mean_wind_mps if atm is not None else math.nan
-
-    @property
-    def bounds(self) -> Any:
-        return self._vec.bounds
-
-    @property
-    def observation_space(self) -> Any:
-        return self._vec.observation_space
-
-    @property
-    def action_space(self) -> Any:
-        return self._vec.action_space
-
-
 def batch_refusal(cfg: EnvConfig) -> str | None:
-    """Why :class:`PointMassVecEnv` cannot fly envs of ``cfg`` (None: it can); the one
-    rule the trainer's and the evaluations' choice of env follows."""
+    """Why the batched env (:class:`BatchedSoaringTask`, in either view) cannot fly envs of
+    ``cfg`` (None: it can); the one rule the trainer's and the evaluations' choice of env
+    follows. The messages name PointMassVecEnv, the SB3 view training chooses."""
     if cfg.plant != "pointmass":
         return f"plant must be 'pointmass' for PointMassVecEnv, got {cfg.plant!r} (JSBSim envs run in a SubprocVecEnv)"
     if cfg.autopilot_limits_deg is not None:
@@ -130,28 +75,48 @@ def batch_refusal(cfg: EnvConfig) -> str | None:
     return None
 
 
-class PointMassVecEnv(VecEnv):
-    """N ThermalSoaring-v0 envs on the point-mass plant, stepped as arrays (SB3 ``VecEnv``).
+class BatchStep(NamedTuple):
+    """One step of every env (:meth:`BatchedSoaringTask.step_batch`)."""
+
+    obs: np.ndarray  #: (N, obs) float32; an ended env's row is its new episode's first
+    reward: np.ndarray  #: (N,) float64
+    terminated: np.ndarray  #: (N,) bool
+    truncated: np.ndarray  #: (N,) bool: the time limit, not terminated
+    infos: list[dict[str, Any]]  #: the scalar env's step info per env (an ended env's: its last step's)
+    ended: np.ndarray  #: indices of the envs whose episode ended (and that were reset)
+    final_obs: np.ndarray  #: (len(ended), obs) float32: their last observations
+    frame: Frame  #: every env's step info numbers (for infos as arrays)
+    reset_frame: Frame | None  #: the ended envs' reset info numbers (their new episodes' first)
+
+
+class BatchedSoaringTask(EnvHandles):
+    """N ThermalSoaring-v0 envs on the point-mass plant, stepped as arrays.
 
     Args:
         n_envs: number of envs (gliders).
-        seed: seed of env 0 (env i gets ``seed + i``) at the first :meth:`reset`, as
-            SB3's ``seed()``; None draws fresh entropy per env.
+        seed: seed of env 0 (env i gets ``seed + i``) at the first reset, as :meth:`seed`;
+            None draws fresh entropy per env.
         config: a base :class:`EnvConfig` (as the scalar env's ``config=``).
         **env_options: fields of :class:`EnvConfig`; the plant must be "pointmass".
     """
+
+    render_mode: str | None = None
+    _count_name = "n_envs"  # the number of envs as the view's constructor names it
+    #: keys each step info of a view gets besides the scalar env's (:class:`Frame`'s extra)
+    _step_info_extra: dict[str, Any] | None = None
 
     def __init__(
         self, n_envs: int = 1, seed: int | None = None, config: EnvConfig | None = None, **env_options: Any
     ) -> None:
         if isinstance(n_envs, bool) or not isinstance(n_envs, (int, np.integer)) or not 1 <= n_envs <= 1_000_000:
-            raise ConfigError(f"n_envs must be an integer in [1, 1000000], got {n_envs!r}")
+            raise ConfigError(f"{self._count_name} must be an integer in [1, 1000000], got {n_envs!r}")
         base = config if config is not None else EnvConfig()
         cfg = base.replace(**env_options) if env_options else base
         refusal = batch_refusal(cfg)
         if refusal is not None:
-            raise ConfigError(refusal)
+            raise ConfigError(self._refusal_message(refusal))
         n = int(n_envs)
+        self.num_envs = n
         self.config = cfg
         self.glider = glider_preset(cfg.glider)
         self.limits = cfg.action_limits()
@@ -161,7 +126,9 @@ class PointMassVecEnv(VecEnv):
         )
         self.observer = ObservationBuilder(cfg.observation, cfg.memory, cfg.sensor_noise_std)
         self.commands = CommandIntegrator(cfg.actions, lim, n)
-        action_space = self.commands.action_space
+        #: one env's spaces (the scalar env's)
+        self.single_observation_space = self.observer.observation_space
+        self.single_action_space = self.commands.action_space
         self.batch = PointMassBatch(self.glider, n, cfg.dynamics, cfg.pointmass_step_s, cfg.pointmass_tolerance)
         thermal = cfg.thermal()
         self._n0, self._e0 = thermal.centre_start_ne_m
@@ -174,7 +141,10 @@ class PointMassVecEnv(VecEnv):
         self.envs = [SubEnv(self, i) for i in range(n)]
         self._rngs: list[np.random.Generator | None] = [None] * n
         self._atms: list[Atmosphere | None] = [None] * n
-        super().__init__(n, self.observer.observation_space, action_space)
+        #: each env's info of its episode's first frame (the scalar env's reset info)
+        self.reset_infos: list[dict[str, Any]] = [{} for _ in range(n)]
+        self._seeds = [None] * n  # for the next reset, then None
+        self._options: list[dict[str, Any]] = [{} for _ in range(n)]  # for the next reset, then {}
         z = np.zeros(n)
         self._hist = np.zeros((n, cfg.memory + 1, len(cfg.observation)))
         self._returns = z.copy()
@@ -184,7 +154,6 @@ class PointMassVecEnv(VecEnv):
         self._k = np.zeros(n, dtype=np.int64)  # index of each env's last trajectory record
         # height, distance, time and the nearest thermal's id of every sample
         self._traj = np.zeros((4, n, math.ceil(cfg.episode_s / cfg.decision_s) + 3))
-        self._actions: np.ndarray | None = None
         #: every env's state as its last step's info reports it (a diverged env's from
         #: before that step), for callers that read arrays instead of N info dicts
         self.last_state: BatchState | None = None
@@ -192,37 +161,33 @@ class PointMassVecEnv(VecEnv):
         if seed is not None:
             self.seed(seed)
 
-    def seed_each(self, seeds: Sequence[int]) -> None:
-        """Seed env i with ``seeds[i]`` at the next :meth:`reset` (any seeds, where SB3's
-        ``seed(s)`` gives s + i): env i then flies as the scalar env reset with that seed,
-        so a list of seeded episodes can be flown all at once."""
-        if len(seeds) != self.num_envs:
-            raise ConfigError(f"seeds must have one entry per env ({self.num_envs}), got {len(seeds)}")
-        self._seeds = [int(s) for s in seeds]
+    def _refusal_message(self, refusal: str) -> str:
+        """The ConfigError text for a config :func:`batch_refusal` refuses (a view may add a hint)."""
+        return refusal
 
-    # -- SB3 VecEnv API ------------------------------------------------------------------
-    def reset(self) -> VecEnvObs:
+    def reset_all(self) -> np.ndarray:
+        """New episodes for every env (seeds and options set for this reset are used, then
+        forgotten); the first observations, (N, obs) float32 (infos: :attr:`reset_infos`)."""
         for i, s in enumerate(self._seeds):
             if s is not None or self._rngs[i] is None:
                 self._rngs[i] = seeding.np_random(s)[0]
         self._reset_envs(np.arange(self.num_envs), self._options)
-        self._reset_seeds()
-        self._reset_options()
+        self._seeds = [None] * self.num_envs
+        self._options = [{} for _ in range(self.num_envs)]
         self._started = True
         return self._hist.reshape(self.num_envs, -1).astype(np.float32)
 
-    def step_async(self, actions: np.ndarray) -> None:
-        """Check the actions (ValueError if malformed or not finite; nothing changes then)."""
-        self._actions = self.commands.check_batch(actions)
-
-    def step_wait(self) -> VecEnvStepReturn:
+    def _require_started(self) -> None:
         if not self._started:
             raise RuntimeError("call reset() before step()")
-        if self._actions is None:
-            raise RuntimeError("call step_async() before step_wait()")
-        a, self._actions = self._actions, None
+
+    def step_batch(self, actions: np.ndarray) -> BatchStep:
+        """Step every env with ``actions`` as ``commands.check_batch`` returns them; an env
+        whose episode ends is reset within the step (its info gets ``termination`` and
+        ``episode_summary``, as the scalar env's last one)."""
+        self._require_started()
         cfg, n = self.config, self.num_envs
-        self.batch.set_commands(*self.commands.apply_batch(a))
+        self.batch.set_commands(*self.commands.apply_batch(actions))
         before = self.batch.state  # advance() returns a new BatchState; this one stays as it is
         s = self.batch.advance(cfg.decision_s)
         diverged = s.diverged
@@ -272,46 +237,29 @@ class PointMassVecEnv(VecEnv):
             self._hist[ok, 1:] = self._hist[ok, :-1]
             self._hist[ok, 0] = frames
         obs = self._hist.reshape(n, -1).astype(np.float32)
-        dones = terminated | truncated
-        infos: list[dict[str, Any]] = lazy_infos(Frame(self._info_values(s, cn, ce, distance, terms), True), n)
-        ended = np.flatnonzero(dones)
+        frame = Frame(self._info_values(s, cn, ce, distance, terms), True, self._step_info_extra)
+        infos: list[dict[str, Any]] = lazy_infos(frame, n)
+        ended = np.flatnonzero(terminated | truncated)
+        final_obs = obs[ended]  # a copy (before the resets below write the new first frames)
+        reset_frame = None
         if ended.size:
             code = np.where(truncated, TIME_LIMIT, code)
             # every ended env met one of the conditions (code > 0): its name is never TERMINATIONS[0], None
             names = cast("list[str]", [TERMINATIONS[c] for c in code[ended].tolist()])
             for i, name, summary in zip(ended.tolist(), names, self._episode_summaries(ended, names)):
-                info = infos[i]
-                dict.update(info, termination=name, episode_summary=summary, terminal_observation=obs[i].copy())
-                dict.__setitem__(info, "TimeLimit.truncated", bool(truncated[i]))
-            self._reset_envs(ended, None)
+                dict.update(infos[i], termination=name, episode_summary=summary)
+            reset_frame = self._reset_envs(ended, None)
             obs[ended] = self._hist[ended].reshape(ended.size, -1).astype(np.float32)
-        return obs, reward.astype(np.float32), dones, infos
+        return BatchStep(obs, reward, terminated, truncated, infos, ended, final_obs, frame, reset_frame)
 
     def close(self) -> None:
         self._started = False
 
-    def get_images(self) -> Sequence[np.ndarray | None]:
-        return [None] * self.num_envs
-
-    def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
-        return [getattr(self.envs[i], attr_name) for i in self._get_indices(indices)]
-
-    def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
-        for i in self._get_indices(indices):
-            setattr(self.envs[i], attr_name, value)
-
-    def env_method(
-        self, method_name: str, *method_args: Any, indices: VecEnvIndices = None, **method_kwargs: Any
-    ) -> list[Any]:
-        return [getattr(self.envs[i], method_name)(*method_args, **method_kwargs) for i in self._get_indices(indices)]
-
-    def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
-        return [False for _ in self._get_indices(indices)]
-
     # -- helpers ---------------------------------------------------------------------------
-    def _reset_envs(self, indices: np.ndarray, options: list[dict[str, Any]] | None) -> None:
+    def _reset_envs(self, indices: np.ndarray, options: list[dict[str, Any]] | None) -> Frame:
         """New episodes for ``indices``, each drawn from its env's generator as the scalar
-        env's reset draws them (the start, gusts as they are needed, the first frame's noise)."""
+        env's reset draws them (the start, gusts as they are needed, the first frame's noise);
+        returns the numbers of their reset infos."""
         idx = indices.tolist()
         subs = [self.envs[i] for i in idx]
         starts = sample_starts(
@@ -337,6 +285,7 @@ class PointMassVecEnv(VecEnv):
         frame = Frame(self._info_values(s, self._last_cn, self._last_ce, self._last_distance, None)[:, indices], False)
         for info, i in zip(lazy_infos(frame, indices.size), indices.tolist()):
             self.reset_infos[i] = info
+        return frame
 
     def _centres(
         self, s: BatchState, indices: np.ndarray | None
@@ -347,7 +296,7 @@ class PointMassVecEnv(VecEnv):
         sel = slice(None) if indices is None else indices
         height_m, time_s, north_m, east_m = s.height_m[sel], s.time_s[sel], s.north_m[sel], s.east_m[sel]
         if self._gusty_drift:
-            # every env asked about has been reset (step_wait requires reset(); _reset_envs sets them first)
+            # every env asked about has been reset (step_batch requires reset_all(); _reset_envs sets them first)
             atms = cast(
                 "list[Atmosphere]", self._atms if indices is None else [self._atms[i] for i in indices.tolist()]
             )
@@ -458,3 +407,12 @@ class PointMassVecEnv(VecEnv):
             self.config.episode_s,
             ids,
         )
+
+
+def __getattr__(name: str) -> Any:
+    if name == "PointMassVecEnv":  # its old home: say where it went (envs/ imports no SB3)
+        raise AttributeError(
+            "thermalsoar.envs.vec_env.PointMassVecEnv moved to thermalsoar.training.sb3_vec_env "
+            "(the core without SB3 is BatchedSoaringTask; gymnasium's view envs.vector_env.ThermalSoaringVectorEnv)"
+        )
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

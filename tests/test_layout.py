@@ -4,7 +4,8 @@ envs (plants, atmosphere, env, errors, units, validation) imports neither traini
 hil; training imports hil nowhere except at the command line's two doors to it (the
 `sitl` subcommand and `fly --connect`), both by name at call time, so importing
 thermalsoar.training never loads pymavlink; hil uses envs and training's policy loading.
-Only envs/jsbsim_plant.py imports jsbsim, only hil/ imports pymavlink."""
+Only envs/jsbsim_plant.py imports jsbsim, only hil/ imports pymavlink; envs imports no
+learning library (Stable-Baselines3 meets the batched env in training/sb3_vec_env.py)."""
 
 from __future__ import annotations
 
@@ -34,6 +35,12 @@ def _modules(folder: str) -> list[Path]:
 @pytest.mark.parametrize("path", _modules("envs"), ids=lambda p: p.name)
 def test_envs_imports_neither_training_nor_hil(path: Path) -> None:
     bad = {m for m in _imports(path) if m.startswith(("thermalsoar.training", "thermalsoar.hil"))}
+    assert not bad, f"{path.relative_to(ROOT)} imports {bad}"
+
+
+@pytest.mark.parametrize("path", _modules("envs"), ids=lambda p: p.name)
+def test_envs_imports_no_stable_baselines3(path: Path) -> None:
+    bad = {m for m in _imports(path) if m == "stable_baselines3" or m.startswith("stable_baselines3.")}
     assert not bad, f"{path.relative_to(ROOT)} imports {bad}"
 
 

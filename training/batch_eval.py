@@ -3,7 +3,7 @@
 The evaluation protocol flies every (wind, episode) pair from its own seed
 (:func:`~thermalsoar.training.episodes.episode_seed`). One scalar env at a time pays a
 Python step and a policy call per decision; here all the pairs fly as the envs of one
-:class:`~thermalsoar.envs.vec_env.PointMassVecEnv` (env i seeded with pair i's seed and
+:class:`~thermalsoar.training.sb3_vec_env.PointMassVecEnv` (env i seeded with pair i's seed and
 given its wind, so it flies exactly the scalar env's episode), and the policy is asked
 once per step for every glider. Each env's first episode is its result; an env that has
 finished keeps flying (auto-reset) until the last one ends, but is no longer read.
@@ -106,7 +106,7 @@ def one_torch_thread() -> Iterator[None]:
 
 
 def _one_batch(policy: BatchPolicy, env_options: dict[str, Any], jobs: Sequence[tuple[float, int]]):
-    from thermalsoar.envs.vec_env import PointMassVecEnv
+    from thermalsoar.training.sb3_vec_env import PointMassVecEnv
 
     n = len(jobs)
     if n == 0:

@@ -232,7 +232,7 @@ class TrainConfig:
     plant: str = "pointmass"
     n_envs: int = 1
     #: how the n_envs envs run: "batched" (point-mass only: all of them as arrays in the
-    #: learner's process, :class:`~thermalsoar.envs.vec_env.PointMassVecEnv`), "subproc"
+    #: learner's process, :class:`~thermalsoar.training.sb3_vec_env.PointMassVecEnv`), "subproc"
     #: (one process each, for JSBSim), "dummy" (one after the other in the learner's
     #: process) or "auto" (batched for the point-mass plant, subproc for JSBSim)
     vec_env: str = "auto"

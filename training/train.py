@@ -65,7 +65,7 @@ def build_vec_env(cfg: TrainConfig, seed: int, normalizer: Path | None = None):
 
     kind = vec_env_kind(cfg)
     if kind == "batched":
-        from thermalsoar.envs.vec_env import PointMassVecEnv
+        from thermalsoar.training.sb3_vec_env import PointMassVecEnv
 
         env = PointMassVecEnv(cfg.n_envs, seed=seed, **cfg.env_options())
     else:  # each env in a Monitor

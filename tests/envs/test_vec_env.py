@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
-from thermalsoar.envs import PointMassVecEnv
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.observation import theta_rad
 from thermalsoar.envs.soaring_env import ThermalSoaringEnv
 from thermalsoar.envs.step_info import StepInfo
+from thermalsoar.training.sb3_vec_env import PointMassVecEnv
 
 # memory, sensor noise (its draws interleave with the gusts' and the starts' in each
 # env's generator), gusts, a low start so that episodes end in every way within the test

@@ -97,8 +97,8 @@ def test_the_thermal_estimate_is_given_in_the_aircraft_frame():
 
 
 def test_residual_vec_env_augments_observations_and_terminal_observations():
-    from thermalsoar.envs.vec_env import PointMassVecEnv
     from thermalsoar.training.residual_vec_env import ResidualVecEnv
+    from thermalsoar.training.sb3_vec_env import PointMassVecEnv
 
     options = dict(OPTIONS, episode_s=12.0)
     raw = PointMassVecEnv(2, seed=5, **options)
@@ -118,8 +118,8 @@ def test_residual_vec_env_augments_observations_and_terminal_observations():
 
 
 def test_residual_vec_env_with_zero_corrections_flies_as_the_base():
-    from thermalsoar.envs.vec_env import PointMassVecEnv
     from thermalsoar.training.residual_vec_env import ResidualVecEnv
+    from thermalsoar.training.sb3_vec_env import PointMassVecEnv
 
     raw = PointMassVecEnv(1, seed=9, **OPTIONS)
     env = ResidualVecEnv(raw, "ardusoar", 1.0, raw.config)

@@ -37,6 +37,7 @@ __all__ = ["ENV_ID", "ThermalSoaringVectorEnv", "register_envs"]
 
 def __getattr__(name: str) -> Any:
     if name == "ThermalSoaringVectorEnv":
+        # lazy: loads numba, which importing this module does not need
         from thermalsoar.envs.vector_env import ThermalSoaringVectorEnv
 
         return ThermalSoaringVectorEnv

@@ -44,8 +44,9 @@ from typing import Any
 import numpy as np
 
 from thermalsoar.envs.actions import ActionLimits
-from thermalsoar.envs.aero import G_MPS2, RHO_KGPM3, GliderParams, nominal_glider
+from thermalsoar.envs.aero import G_MPS2, RHO_KGPM3, GliderParams, glider_preset, nominal_glider
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.envs.metrics import best_glide, steady_turn
 from thermalsoar.envs.thermal_estimator import EKFParams, ThermalEKF
 from thermalsoar.envs.validation import check_number
 
@@ -210,15 +211,11 @@ class ArduSoarController:
     # -- set-up ------------------------------------------------------------------------------
     def configure(self, config: Any) -> None:
         """Take an env config's glider and action limits (the aircraft knows its polar)."""
-        from thermalsoar.envs.aero import glider_preset
-
         self.limits = config.action_limits()
         self.n_actions = len(config.actions)
         self.set_glider(glider_preset(config.glider))
 
     def set_glider(self, glider: GliderParams) -> None:
-        from thermalsoar.envs.metrics import best_glide, steady_turn
-
         p, lim = self.params, self.limits
         self.glider = glider
         alpha_limit = lim.alpha_limit_rad
@@ -237,8 +234,6 @@ class ArduSoarController:
 
     def _steady_speed(self, alpha_rad: float, bank_rad: float) -> float:
         """The still-air steady airspeed at an AoA and bank (the speed the AoA is meant to fly)."""
-        from thermalsoar.envs.metrics import steady_turn
-
         v, _, _, _ = steady_turn(self.glider, bank_rad, alpha_rad)
         return float(v) if np.isfinite(v) else 0.0
 

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from thermalsoar.envs.actions import ACTION_SETS, ActionLimits
+from thermalsoar.envs.aero import glider_preset
 from thermalsoar.envs.atmosphere import ThermalConfig
 from thermalsoar.envs.autopilot_limits import AttitudeLimits
 from thermalsoar.envs.errors import ConfigError
@@ -47,8 +48,6 @@ class PlantEntry:
 
 
 def _pointmass_kwargs(config: EnvConfig) -> dict[str, Any]:
-    from thermalsoar.envs.aero import glider_preset
-
     return {
         "glider": glider_preset(config.glider),
         "step_s": config.pointmass_step_s,

@@ -247,6 +247,7 @@ class ThermalSoaringEnv(gym.Env):
     def render(self):
         if self.render_mode != "rgb_array":
             return None
+        # lazy: loads matplotlib, which importing this module does not need
         from thermalsoar.envs.rendering import trajectory_image
 
         return trajectory_image(self.trajectory, title=f"u = {self.wind_mps:.1f} m/s, plant {self.config.plant}")

@@ -16,6 +16,10 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
+from thermalsoar.envs.errors import ConfigError, SoaringError
+from thermalsoar.hil.bridge_config import EXIT_VEHICLE_GONE
+from thermalsoar.hil.flightlog import DecisionLog
+
 
 def add_bridge_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the MAVLink bridge's options (only --connect and --agent are needed)."""
@@ -95,10 +99,8 @@ def add_bridge_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run_bridge(args: argparse.Namespace) -> int:
     """Fly ``args.agent`` on ``args.connect`` until the duration or Ctrl-C; 0 on success."""
-    from thermalsoar.envs.errors import ConfigError
+    # lazy: load numba and pymavlink, which importing this module does not need
     from thermalsoar.hil.bridge import Bridge, BridgeOptions
-    from thermalsoar.hil.bridge_config import EXIT_VEHICLE_GONE
-    from thermalsoar.hil.flightlog import DecisionLog
     from thermalsoar.hil.link import VehicleLink
     from thermalsoar.hil.policy import load_agent
     from thermalsoar.training.policy import env_config_from_file
@@ -166,8 +168,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if not args.connect:
         parser.error("--connect is required")
-    from thermalsoar.envs.errors import SoaringError
-
     try:
         return run_bridge(args)
     except SoaringError as exc:

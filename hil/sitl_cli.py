@@ -14,8 +14,13 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
-from thermalsoar.envs.config import PLANTS
-from thermalsoar.envs.units import DEFAULT_ORIGIN
+from thermalsoar.envs.atmosphere import Atmosphere
+from thermalsoar.envs.config import PLANTS, EnvConfig
+from thermalsoar.envs.errors import ConfigError, SoaringError
+from thermalsoar.envs.plant import InitialCondition
+from thermalsoar.envs.soaring_env import make_plant
+from thermalsoar.envs.units import DEFAULT_ORIGIN, deg_to_rad
+from thermalsoar.hil import ardupilot as ap
 
 DEFAULT_LISTEN = "udpin:127.0.0.1:14550"
 
@@ -160,13 +165,7 @@ def run_sitl(args: argparse.Namespace) -> int:
     """Build the plant, atmosphere and vehicle from ``args`` and fly until done."""
     import numpy as np
 
-    from thermalsoar.envs.atmosphere import Atmosphere
-    from thermalsoar.envs.config import EnvConfig
-    from thermalsoar.envs.errors import ConfigError
-    from thermalsoar.envs.plant import InitialCondition
-    from thermalsoar.envs.soaring_env import make_plant
-    from thermalsoar.envs.units import deg_to_rad
-    from thermalsoar.hil import ardupilot as ap
+    # lazy: loads pymavlink, which importing this module does not need
     from thermalsoar.hil.sitl import SitlOptions, SitlVehicle
 
     logging.basicConfig(level=logging.INFO, format="sitl: %(message)s", stream=sys.stderr)
@@ -251,8 +250,6 @@ def run_sitl(args: argparse.Namespace) -> int:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="thermalsoar sitl", description=__doc__)
     add_arguments(parser)
-    from thermalsoar.envs.errors import SoaringError
-
     try:
         return run_sitl(parser.parse_args(argv))
     except SoaringError as exc:

@@ -26,6 +26,11 @@ from typing import Any
 
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.envs.starts import MAX_WIND_MPS
+from thermalsoar.training.config import load_config
+from thermalsoar.training.onnx_policy import OnnxPolicy
+from thermalsoar.training.outputs import default_out
+from thermalsoar.training.policy import CONTROLLERS, env_options_for, find_run_config, is_onnx
 
 Say = Callable[[str], None]
 #: options a plant switch can lose (the new plant has no such glider, formulation or constructor options)
@@ -38,15 +43,11 @@ def _say(text: str) -> None:
 
 
 def is_controller(spec: str) -> bool:
-    from thermalsoar.training.policy import CONTROLLERS
-
     return str(spec) in CONTROLLERS
 
 
 def agent_options(spec: str) -> dict[str, Any]:
     """The env options the agent was trained with ({} for a scripted controller)."""
-    from thermalsoar.training.policy import env_options_for
-
     return {} if is_controller(spec) else dict(env_options_for(spec))
 
 
@@ -56,8 +57,6 @@ def agent_name(spec: str) -> str:
     file of a run (``best_model.zip``, a checkpoint) as ``RUN-STEM``; else the file's stem."""
     if is_controller(spec):
         return str(spec)
-    from thermalsoar.training.policy import find_run_config
-
     path = Path(spec).resolve()
     if path.stem == "model":
         return path.parent.name or "model"
@@ -73,19 +72,13 @@ def training_wind_range(spec: str) -> tuple[float, float] | None:
     controller or a model without run config."""
     if is_controller(spec):
         return None
-    from thermalsoar.training.policy import find_run_config, is_onnx
-
     if is_onnx(spec):
-        from thermalsoar.training.onnx_policy import OnnxPolicy
-
         policy = OnnxPolicy(spec)
         stored = policy.metadata.get("training_wind_range_mps") or policy.env_options.get("wind_range_mps")
         return None if stored is None else (float(stored[0]), float(stored[1]))
     cfg_path = find_run_config(spec)
     if cfg_path is None:
         return None
-    from thermalsoar.training.config import load_config
-
     cfg = load_config(cfg_path)
     return (min(s.u_min for s in cfg.curriculum), max(s.u_max for s in cfg.curriculum))
 
@@ -98,8 +91,6 @@ def check_winds(
     would fly the same seeded episodes twice and overwrite or inflate its results), with
     one warning for those outside the agent's training range."""
     import math
-
-    from thermalsoar.envs.starts import MAX_WIND_MPS
 
     winds = []
     for u in winds_mps:
@@ -216,3 +207,11 @@ def parse_env_overrides(items: Sequence[str] | None, option: str = "--env") -> d
             parsed = float(parsed)
         options[key] = tuple(parsed) if isinstance(parsed, list) else parsed
     return options
+
+
+def default_folder(spec: str, env_options: dict[str, Any], *suffixes: str) -> Path:
+    """``runs/evaluate/AGENT[-on-PLANT][-SUFFIX]``: the agent's name, and the plant when it
+    is not the agent's own, so evaluations of one agent in two worlds never share a folder."""
+    own = EnvConfig().replace(**agent_options(spec)).plant
+    flown = EnvConfig().replace(**env_options).plant
+    return default_out("evaluate", agent_name(spec), "" if flown == own else f"on-{flown}", *suffixes)

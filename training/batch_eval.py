@@ -26,6 +26,9 @@ from typing import Any
 import numpy as np
 
 from thermalsoar.envs.config import EnvConfig
+from thermalsoar.envs.vec_env import batch_refusal
+from thermalsoar.training.episodes import episode_row
+from thermalsoar.training.policy import ModelPolicy, predict_rows
 
 #: a batched deterministic policy: observations (n, d) float32 -> actions (n, m)
 BatchPolicy = Callable[[np.ndarray], np.ndarray]
@@ -36,8 +39,6 @@ MAX_BATCH = 2048
 def model_batch_policy(model: Any) -> BatchPolicy:
     """An SB3 model's deterministic policy on a batch of observations."""
 
-    from thermalsoar.training.policy import predict_rows
-
     def act(obs: np.ndarray) -> np.ndarray:
         return predict_rows(model, obs)  # padded as the scalar env's one row is: the same bits
 
@@ -47,8 +48,6 @@ def model_batch_policy(model: Any) -> BatchPolicy:
 def can_batch(env_options: dict[str, Any]) -> bool:
     """Whether episodes of these options can fly on the batched env
     (:func:`~thermalsoar.envs.vec_env.batch_refusal`)."""
-    from thermalsoar.envs.vec_env import batch_refusal
-
     return batch_refusal(EnvConfig().replace(**env_options)) is None
 
 
@@ -67,9 +66,7 @@ def model_rows(
     scalar path."""
     if wrap is None and can_batch(env_options):
         return batched_episodes(model_batch_policy(model), env_options, [(wind_mps, seed) for seed in seeds])
-    from thermalsoar.training.evaluate import episode_row, policy_actor
-
-    act = policy_actor(model)
+    act = ModelPolicy(model)
     if wrap is not None:
         act = wrap(act)
     return [episode_row(env, act, wind_mps, seed) for seed in seeds]
@@ -106,6 +103,7 @@ def one_torch_thread() -> Iterator[None]:
 
 
 def _one_batch(policy: BatchPolicy, env_options: dict[str, Any], jobs: Sequence[tuple[float, int]]):
+    # lazy: loads Stable-Baselines3, which importing this module does not need
     from thermalsoar.training.sb3_vec_env import PointMassVecEnv
 
     n = len(jobs)

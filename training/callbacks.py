@@ -140,6 +140,7 @@ class MonitorCallback(BaseCallback):
         self._next = (self.num_timesteps // self.every + 1) * self.every if self.num_timesteps else 0
 
     def evaluate_now(self) -> dict[str, float]:
+        # lazy: load numba, which importing this module does not need
         from thermalsoar.training.batch_eval import model_rows
         from thermalsoar.training.evaluate import make_env
 
@@ -147,6 +148,7 @@ class MonitorCallback(BaseCallback):
             self._env = make_env(self.env_options)
         wrap = None
         if self.residual is not None:  # its base controller reads each env's info
+            # lazy: loads numba, which importing this module does not need
             from thermalsoar.training.residual import ResidualPolicy
 
             res, config = self.residual, self._env.unwrapped.config

@@ -40,8 +40,12 @@ from typing import Any
 import numpy as np
 
 from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
+from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.plant import InitialCondition, Plant
+from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+from thermalsoar.envs.starts import sample_start
+from thermalsoar.training.agent_world import agent_name, check_winds, world_options
 from thermalsoar.training.compare_flights import (
     LABELS,
     PLANT_KINDS,
@@ -56,6 +60,12 @@ from thermalsoar.training.compare_flights import (
     series,
     summarise,
 )
+from thermalsoar.training.episodes import episode_seed, run_episode
+from thermalsoar.training.json_io import dumps
+from thermalsoar.training.outputs import clear_outputs, default_out
+from thermalsoar.training.policy import load_policy
+from thermalsoar.training.view_page import write_page
+from thermalsoar.training.view_sources import plant_flight_source
 
 __all__ = [
     "LABELS",
@@ -139,9 +149,6 @@ def write_report(
     ``differences`` holds each plant minus the reference (JSBSim if flown, else the
     first); with exactly two plants ``difference`` is the last minus the first, as before.
     """
-    from thermalsoar.training.json_io import dumps
-    from thermalsoar.training.outputs import clear_outputs
-
     out.mkdir(parents=True, exist_ok=True)
     clear_outputs(out, OUTPUT_PATTERNS)  # an earlier comparison's page never stays beside this report
     atm = {n: f.atmosphere if f.atmosphere is not None else atmosphere for n, f in flights.items()}
@@ -171,14 +178,12 @@ def write_report(
         "trajectories": {n: [asdict(s) for s in f.states] for n, f in flights.items()},
     }
     (out / "report.json").write_text(dumps(report, indent=1))
+    # lazy: loads matplotlib, which importing this module does not need
     from thermalsoar.training.plots import compare_figure
 
     compare_figure(report, out / "trajectories.png")
     (out / "report.md").write_text(_markdown(report))
     if view:
-        from thermalsoar.training.view_page import write_page
-        from thermalsoar.training.view_sources import plant_flight_source
-
         write_page(
             [plant_flight_source(n, f, atm[n]) for n, f in flights.items()],
             out / "view.html",
@@ -264,13 +269,6 @@ def compare_policy(
     observed velocity of its run config), so the report shows how it transfers.
     """
     from gymnasium.utils import seeding
-
-    from thermalsoar.envs.config import EnvConfig
-    from thermalsoar.envs.soaring_env import ThermalSoaringEnv
-    from thermalsoar.envs.starts import sample_start
-    from thermalsoar.training.agent_world import world_options
-    from thermalsoar.training.episodes import episode_seed, run_episode
-    from thermalsoar.training.policy import load_policy
 
     _check_times(duration_s, 1.0)
     kinds = plant_kinds(plants)
@@ -358,9 +356,6 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 def run_compare(args: argparse.Namespace) -> int:
     """Circle from a random heading, 25 m from the thermal's start, at a fixed bank/AoA
     (or, with --agent, fly that policy through the env on each plant)."""
-    from thermalsoar.training.agent_world import agent_name, check_winds
-    from thermalsoar.training.outputs import default_out
-
     (args.wind_mps,) = check_winds([args.wind_mps], args.agent, "--wind-mps")
     if args.agent:
         given = [

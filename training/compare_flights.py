@@ -81,6 +81,7 @@ def make_plants(plants: Sequence[str] | None = None) -> dict[str, Plant]:
     out: dict[str, Plant] = {}
     for kind in plant_kinds(plants):
         if kind == "jsbsim":
+            # lazy: loads JSBSim, which importing this module does not need
             from thermalsoar.envs.jsbsim_plant import JSBSimPlant
 
             out[LABELS[kind]] = JSBSimPlant()

@@ -35,6 +35,8 @@ import yaml
 
 from thermalsoar.envs.config import PLANTS, EnvConfig
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.envs.validation import check_pair
+from thermalsoar.envs.vec_env import batch_refusal
 
 #: The one registry of learners: config name -> Stable-Baselines3 class name. Adding an
 #: algorithm is an entry here (and its defaults in AlgorithmConfig, and a test).
@@ -321,8 +323,6 @@ def _stage(i: int, data: Any) -> StageConfig:
         gate = GateConfig(**gate)
     start = data.get("start_distance_m")
     if start is not None:
-        from thermalsoar.envs.validation import check_pair
-
         start = check_pair(f"{name}.start_distance_m", start, 0.0, 5000.0)
     return StageConfig(u_min, u_max, steps, gate, start)
 
@@ -390,8 +390,6 @@ def from_dict(data: dict[str, Any]) -> TrainConfig:
         )
     env_cfg = cfg.env_config()  # unknown or out-of-range env options raise here, by name
     if cfg.vec_env == "batched":
-        from thermalsoar.envs.vec_env import batch_refusal
-
         refusal = batch_refusal(env_cfg)
         if refusal is not None:
             raise ConfigError(f"vec_env 'batched' cannot fly this config ({refusal}); use subproc, dummy or auto")

@@ -8,11 +8,16 @@ speed and episode number give the same start whichever command flies it (``fly -
 Episode ``i`` at wind ``u`` is reset with a seed derived only from (base seed, u, i):
 two agents evaluated with the same base seed meet exactly the same starts and can be
 compared episode by episode, and the agents' shipped evaluation tables reproduce.
+
+An evaluation keeps one row per episode (:func:`episode_row`, with the recorded samples
+of the figures and the viewer when asked) and flies them on :func:`worker_count` processes;
+``evaluate``, its ``--task`` mode and the training monitors share both from here.
 """
 
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -80,3 +85,65 @@ def run_episode(
         seed=int(seed), bank_std_deg=float(np.degrees(np.std(banks))), alpha_std_deg=float(np.degrees(np.std(alphas)))
     )
     return summary, env.unwrapped.trajectory
+
+
+#: what a recorded episode keeps of the env's trajectory (the figures' and the viewer's)
+VIEW_KEYS = (
+    "time_s",
+    "north_m",
+    "east_m",
+    "height_m",
+    "climb_mps",
+    "bank_rad",
+    "alpha_rad",
+    "distance_m",
+    "centre_north_m",
+    "centre_east_m",
+)
+
+
+class _Samples:
+    """Per-step samples of a recorded episode (the figures' positions, climb and theta)."""
+
+    def __init__(self, env: Any) -> None:
+        obs = env.unwrapped.config.observation
+        self.theta_i = obs.index("theta") if "theta" in obs else None
+        self.rel: list = []
+        self.climbs: list[float] = []
+        self.thetas: list[float] = []
+        self.commands: list[tuple[float, float]] = []  # one per trajectory sample, for the viewer
+
+    def __call__(self, obs: np.ndarray, info: dict[str, Any]) -> None:
+        if info["termination"] != "diverged":  # a diverged step records no trajectory sample
+            self.commands.append((float(info["commands_rad"][0]), float(info["commands_rad"][1])))
+        if "reward_terms" not in info:  # the reset's observation: the figures show decisions only
+            return
+        self.rel.append(info["relative_position_ne_m"])
+        self.climbs.append(info["climb_mps"])
+        self.thetas.append(float(obs[self.theta_i]) * 180.0 if self.theta_i is not None else math.nan)
+
+
+def episode_row(env: Any, act: Policy, wind_mps: float, seed: int, record: bool = False) -> dict[str, Any]:
+    """One seeded episode at u = ``wind_mps``: its summary (and samples when ``record``)."""
+    samples = _Samples(env) if record else None
+    row, tr = run_episode(env, act, seed, {"wind_mps": float(wind_mps)}, samples)
+    if samples is not None:
+        trajectory = {k: list(map(float, tr[k])) for k in VIEW_KEYS}
+        trajectory["bank_cmd_rad"], trajectory["alpha_cmd_rad"] = (list(c) for c in zip(*samples.commands))
+        row["samples"] = {
+            "relative_ne_m": np.asarray(samples.rel).tolist(),
+            "climb_mps": samples.climbs,
+            "theta_deg": samples.thetas,
+            "trajectory": trajectory,
+        }
+    return row
+
+
+#: the most worker processes per core: beyond it processes only queue for the cores
+WORKERS_PER_CORE = 4
+
+
+def worker_count(asked: int, jobs: int) -> int:
+    """Worker processes for ``jobs`` episodes: ``asked``, but never more than the episodes
+    (an idle process costs a torch import and an env) nor than 4 per core."""
+    return max(1, min(int(asked), int(jobs), WORKERS_PER_CORE * (os.cpu_count() or 1)))

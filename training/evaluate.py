@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import math
 import os
 from collections import Counter
 from collections.abc import Callable, Sequence
@@ -36,11 +35,24 @@ from typing import Any
 
 import numpy as np
 
-from thermalsoar.envs.config import PLANTS
+from thermalsoar.envs.config import PLANTS, EnvConfig
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+from thermalsoar.training.agent_world import check_winds, parse_env_overrides, world_options
+from thermalsoar.training.agent_world import default_folder as default_folder  # moved there; importable here
+from thermalsoar.training.batch_eval import batched_episodes, can_batch, model_batch_policy
 from thermalsoar.training.config import ALGORITHMS
-from thermalsoar.training.episodes import episode_plan, episode_seed, run_episode
-from thermalsoar.training.policy import CONTROLLERS
+from thermalsoar.training.episodes import VIEW_KEYS as VIEW_KEYS  # moved there; importable here
+from thermalsoar.training.episodes import WORKERS_PER_CORE as WORKERS_PER_CORE  # moved there; importable here
+from thermalsoar.training.episodes import episode_plan, episode_row, episode_seed, worker_count
+from thermalsoar.training.json_io import dumps
+from thermalsoar.training.outputs import clear_outputs
+from thermalsoar.training.policy import CONTROLLERS, ModelPolicy, algorithm_of, controller_policy, is_onnx, load_policy
+from thermalsoar.training.search_eval import add_task_arguments, run_task
+from thermalsoar.training.view_data import agent_label, recorded_source
+from thermalsoar.training.view_page import write_page
+from thermalsoar.training.wind_check import csv_fields, reported_wind, summarize, variant_envs, variants_for
+from thermalsoar.training.wind_check import format_table as format_check
 
 __all__ = [
     "controller_actor",
@@ -58,19 +70,6 @@ __all__ = [
 
 Actor = Callable[[np.ndarray, dict[str, Any]], np.ndarray]
 TRAJECTORY_WINDS = (1.0, 3.0, 5.0)
-#: what a recorded episode keeps of the env's trajectory (the figures' and the viewer's)
-VIEW_KEYS = (
-    "time_s",
-    "north_m",
-    "east_m",
-    "height_m",
-    "climb_mps",
-    "bank_rad",
-    "alpha_rad",
-    "distance_m",
-    "centre_north_m",
-    "centre_east_m",
-)
 #: what write_results writes (the figures' names are those of plots.evaluation_figures)
 OUTPUT_PATTERNS = (
     "evaluation.json",
@@ -101,22 +100,16 @@ TABLE_FIELDS = (
 
 
 def make_env(options: dict[str, Any]):
-    from thermalsoar.envs.soaring_env import ThermalSoaringEnv
-
     return ThermalSoaringEnv(**options)
 
 
 def policy_actor(model: Any) -> Actor:
     """A deterministic SB3 policy as an actor(obs, info) -> action."""
-    from thermalsoar.training.policy import ModelPolicy
-
     return ModelPolicy(model)
 
 
 def controller_actor(name: str, env: Any) -> Actor:
     """A scripted controller within the env's action set and limits."""
-    from thermalsoar.training.policy import controller_policy
-
     return controller_policy(name, env.config)
 
 
@@ -127,46 +120,7 @@ def source_actor(source: dict[str, Any], env: Any) -> Actor:
         return controller_actor(source["name"], env)
     if source["kind"] == "callable":  # tests and experiments: source["make"](env) -> actor
         return source["make"](env)
-    from thermalsoar.training.policy import load_policy
-
     return load_policy(source["path"], env.unwrapped.config)
-
-
-class _Samples:
-    """Per-step samples of a recorded episode (the figures' positions, climb and theta)."""
-
-    def __init__(self, env: Any) -> None:
-        obs = env.unwrapped.config.observation
-        self.theta_i = obs.index("theta") if "theta" in obs else None
-        self.rel: list = []
-        self.climbs: list[float] = []
-        self.thetas: list[float] = []
-        self.commands: list[tuple[float, float]] = []  # one per trajectory sample, for the viewer
-
-    def __call__(self, obs: np.ndarray, info: dict[str, Any]) -> None:
-        if info["termination"] != "diverged":  # a diverged step records no trajectory sample
-            self.commands.append((float(info["commands_rad"][0]), float(info["commands_rad"][1])))
-        if "reward_terms" not in info:  # the reset's observation: the figures show decisions only
-            return
-        self.rel.append(info["relative_position_ne_m"])
-        self.climbs.append(info["climb_mps"])
-        self.thetas.append(float(obs[self.theta_i]) * 180.0 if self.theta_i is not None else math.nan)
-
-
-def episode_row(env: Any, act: Actor, wind_mps: float, seed: int, record: bool = False) -> dict[str, Any]:
-    """One seeded episode at u = ``wind_mps``: its summary (and samples when ``record``)."""
-    samples = _Samples(env) if record else None
-    row, tr = run_episode(env, act, seed, {"wind_mps": float(wind_mps)}, samples)
-    if samples is not None:
-        trajectory = {k: list(map(float, tr[k])) for k in VIEW_KEYS}
-        trajectory["bank_cmd_rad"], trajectory["alpha_cmd_rad"] = (list(c) for c in zip(*samples.commands))
-        row["samples"] = {
-            "relative_ne_m": np.asarray(samples.rel).tolist(),
-            "climb_mps": samples.climbs,
-            "theta_deg": samples.thetas,
-            "trajectory": trajectory,
-        }
-    return row
 
 
 # -- workers -----------------------------------------------------------------------------------
@@ -180,8 +134,6 @@ def _init_worker(source: dict[str, Any], env_options: dict[str, Any], check: tup
     env = make_env(env_options)
     envs = {"normal": env}
     if check is not None:
-        from thermalsoar.training.wind_check import variant_envs
-
         envs.update(variant_envs(env, *check))
     _WORKER.update(env=env, envs=envs, act=source_actor(source, env))
 
@@ -213,9 +165,6 @@ def _fly_batched(
     (training/batch_eval.py: rows equal to the scalar env's); returns the jobs left for
     the scalar path (recorded episodes, the wind check's variants, anything else) and the
     rows flown."""
-    from thermalsoar.training.batch_eval import batched_episodes, can_batch, model_batch_policy
-    from thermalsoar.training.policy import ModelPolicy
-
     if source.get("kind") != "model" or not can_batch(env_options):
         return jobs, []
     env = make_env(env_options)
@@ -257,9 +206,6 @@ def evaluate(
         raise ConfigError(f"workers must be an integer >= 1, got {workers!r}")
     check = None
     if wind_check is not None:
-        from thermalsoar.envs.config import EnvConfig
-        from thermalsoar.training.wind_check import variants_for
-
         check = (float(wind_check), variants_for(EnvConfig().replace(**env_options).observation))
         jobs += [(u, i, seed, False, v) for v in check[1] for (u, i, seed, _, _) in jobs]
     jobs, batched = _fly_batched(source, env_options, jobs)  # what can fly N at a time does
@@ -301,8 +247,6 @@ def evaluate(
         "episodes": rows,
     }
     if check is not None:
-        from thermalsoar.training.wind_check import summarize
-
         result["wind_check"] = summarize(rows, checked, winds, *check)
     return result
 
@@ -333,17 +277,12 @@ def write_results(result: dict[str, Any], out: Path, figures: bool = True, view:
     """evaluation.json (without bulky samples), evaluation.csv, the figures and, with
     ``view`` too, the viewer page ``view.html`` of the first recorded episode at the
     figures' winds."""
-    from thermalsoar.training.json_io import dumps
-    from thermalsoar.training.outputs import clear_outputs
-
     out.mkdir(parents=True, exist_ok=True)
     clear_outputs(out, OUTPUT_PATTERNS)  # an earlier evaluation's figures never stay beside these tables
     slim = {**result, "episodes": [{k: v for k, v in r.items() if k != "samples"} for r in result["episodes"]]}
     (out / "evaluation.json").write_text(dumps(slim, indent=1))
     fields, extra = list(TABLE_FIELDS), {}
     if "wind_check" in result:  # its columns after the table's, row by row
-        from thermalsoar.training.wind_check import csv_fields
-
         fields += csv_fields(result["wind_check"]["variants"])
         extra = {r["wind_mps"]: r for r in result["wind_check"]["table"]}
     with (out / "evaluation.csv").open("w", newline="") as fh:
@@ -359,6 +298,7 @@ def write_results(result: dict[str, Any], out: Path, figures: bool = True, view:
             )
     paths = [out / "evaluation.json", out / "evaluation.csv"]
     if figures:
+        # lazy: loads matplotlib, which importing this module does not need
         from thermalsoar.training.plots import evaluation_figures
 
         paths += evaluation_figures(result, out)
@@ -368,9 +308,6 @@ def write_results(result: dict[str, Any], out: Path, figures: bool = True, view:
 
 
 def _view_page(result: dict[str, Any], out: Path) -> list[Path]:
-    from thermalsoar.training.view_page import write_page
-    from thermalsoar.training.view_sources import agent_label, recorded_source
-
     rows = [r for r in result["episodes"] if r.get("index") == 0 and "samples" in r]
     shown = [r for r in rows if float(r["wind_mps"]) in TRAJECTORY_WINDS] or rows
     name = agent_label(result["source"].get("name") or result["source"].get("path", "policy"))
@@ -400,8 +337,6 @@ def model_algorithm(path: Path, asked: str | None) -> str:
     """The algorithm of a model file: "onnx" for an exported policy, else the one its run
     config or zip names. ``asked`` (``--algorithm``) is needed only where neither says, and
     is refused where it contradicts them (it would be recorded, not flown)."""
-    from thermalsoar.training.policy import algorithm_of, is_onnx
-
     if is_onnx(path):
         if asked:
             raise ConfigError(f"--algorithm is for SB3 model zips; {path.name} is an exported ONNX policy")
@@ -422,8 +357,6 @@ def model_algorithm(path: Path, asked: str | None) -> str:
 def resolve_source(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, Any]]:
     """What to fly and the env options: the agent's own world, then --plant and --env
     (reported in one line when they change it, :func:`~thermalsoar.training.agent_world.world_options`)."""
-    from thermalsoar.training.agent_world import parse_env_overrides, world_options
-
     if args.controller and args.model:
         raise ConfigError(
             f"give a MODEL or --controller {args.controller}, not both (one source per evaluation; "
@@ -445,32 +378,8 @@ def resolve_source(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, 
     return source, env_options
 
 
-#: the most worker processes per core: beyond it processes only queue for the cores
-WORKERS_PER_CORE = 4
-
-
-def worker_count(asked: int, jobs: int) -> int:
-    """Worker processes for ``jobs`` episodes: ``asked``, but never more than the episodes
-    (an idle process costs a torch import and an env) nor than 4 per core."""
-    return max(1, min(int(asked), int(jobs), WORKERS_PER_CORE * (os.cpu_count() or 1)))
-
-
-def default_folder(spec: str, env_options: dict[str, Any], *suffixes: str) -> Path:
-    """``runs/evaluate/AGENT[-on-PLANT][-SUFFIX]``: the agent's name, and the plant when it
-    is not the agent's own, so evaluations of one agent in two worlds never share a folder."""
-    from thermalsoar.envs.config import EnvConfig
-    from thermalsoar.training.agent_world import agent_name, agent_options
-    from thermalsoar.training.outputs import default_out
-
-    own = EnvConfig().replace(**agent_options(spec)).plant
-    flown = EnvConfig().replace(**env_options).plant
-    return default_out("evaluate", agent_name(spec), "" if flown == own else f"on-{flown}", *suffixes)
-
-
 def _handler(args: argparse.Namespace) -> int:
     if getattr(args, "task", "paper") != "paper":  # --task search|field: thermalsoar.training.search_eval
-        from thermalsoar.training.search_eval import run_task
-
         return run_task(args)
     if args.episodes < 1:
         raise ConfigError(f"--episodes must be >= 1, got {args.episodes}")
@@ -479,21 +388,15 @@ def _handler(args: argparse.Namespace) -> int:
     if args.seed < 0:
         raise ConfigError(f"--seed must be an integer >= 0, got {args.seed}")
     source, env_options = resolve_source(args)
-    from thermalsoar.training.agent_world import check_winds
-
     spec = source.get("path") or source.get("name")
     winds = check_winds(args.winds, spec, "--wind-mps")
     workers = worker_count(args.workers or min(2, os.cpu_count() or 1), len(winds) * args.episodes)
-    from thermalsoar.training.wind_check import reported_wind
-
     check = reported_wind(args.wind_check, args.model if source["kind"] == "model" else None, env_options)
     result = evaluate(source, env_options, winds, args.episodes, args.seed, workers, wind_check=check)
     out = Path(args.out) if args.out else default_folder(spec, env_options, "wind-check" if check is not None else "")
     write_results(result, out, figures=not args.no_figures, view=not args.no_view)
     print(format_table(result))
     if "wind_check" in result:
-        from thermalsoar.training.wind_check import format_table as format_check
-
         print(format_check(result["wind_check"]))
     print(f"written to {out}")
     return 0
@@ -548,8 +451,6 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="also fly every episode told the wrong u (the wind channel reports U m/s; alone: the "
         "middle of the training wind range) and with theta = 0, and report the losses",
     )
-    from thermalsoar.training.search_eval import add_task_arguments
-
     add_task_arguments(p)  # --task paper|search|field, --baselines
     p.set_defaults(func=_handler)
     return p

@@ -34,7 +34,8 @@ import numpy as np
 
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError, SoaringError
-from thermalsoar.training.config import ALGORITHMS
+from thermalsoar.training.agent_world import training_wind_range
+from thermalsoar.training.config import ALGORITHMS, from_dict
 from thermalsoar.training.onnx_policy import (
     FORMAT,
     FORMAT_VERSION,
@@ -45,6 +46,8 @@ from thermalsoar.training.onnx_policy import (
     observation_scales,
     policy_spec,
 )
+from thermalsoar.training.policy import env_config_from_file, env_options_for, load_model, residual_of
+from thermalsoar.training.residual import network_input_size
 
 OPSET = 17
 #: largest |ONNX - torch| action difference accepted by the export's own check
@@ -232,8 +235,6 @@ def export_onnx(
     differ from the model's by more than :data:`TOLERANCE` on ``check_samples`` random
     observations.
     """
-    from thermalsoar.training.policy import env_options_for, load_model, residual_of
-
     source = Path(model_path)
     if not source.is_file():
         raise ConfigError(f"model {str(source)!r} does not exist")
@@ -243,8 +244,6 @@ def export_onnx(
     model = load_model(source, algorithm)
     options = dict(env_options_for(source) if env_options is None else env_options)
     config = EnvConfig().replace(**{k: tuple(v) if isinstance(v, list) else v for k, v in options.items()})
-    from thermalsoar.training.residual import network_input_size
-
     residual = residual_of(source)
     n_obs = network_input_size(config, residual is not None)  # a residual net also sees its base
     obs_shape, act_shape = tuple(model.observation_space.shape), tuple(model.action_space.shape)
@@ -260,8 +259,6 @@ def export_onnx(
     squash = bool(model.policy.squash_output)
     trained = training_wind_range_mps
     if trained is None and env_options is None:
-        from thermalsoar.training.agent_world import training_wind_range
-
         trained = training_wind_range(str(source))
     metadata = {
         "format": FORMAT,
@@ -307,9 +304,6 @@ def export_onnx(
 def env_config_options(path: str | Path) -> tuple[dict[str, Any], tuple[float, float] | None]:
     """The env options of ``--env-config`` and the winds trained in: a whole run config
     (its plant, env section and curriculum) when the file is one, else an env mapping."""
-    from thermalsoar.training.config import from_dict
-    from thermalsoar.training.policy import env_config_from_file
-
     config = env_config_from_file(path)  # unreadable files and bad env options fail here, by name
     import yaml
 

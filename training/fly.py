@@ -18,7 +18,14 @@ import numpy as np
 
 from thermalsoar.envs.config import PLANTS
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+from thermalsoar.training.agent_world import agent_name, check_winds, world_options
+from thermalsoar.training.episodes import episode_plan, run_episode
+from thermalsoar.training.json_io import dumps
 from thermalsoar.training.outputs import clear_outputs, default_out, wind_tag
+from thermalsoar.training.policy import load_policy
+from thermalsoar.training.view_data import EpisodeRecorder, from_trajectory
+from thermalsoar.training.view_page import write_page
 
 #: the options of the MAVLink bridge group that mean nothing without --connect
 BRIDGE_GROUP = "MAVLink bridge (with --connect)"
@@ -48,12 +55,8 @@ def fly_episodes(
     The agent flies in its own world (:func:`~thermalsoar.training.agent_world.world_options`):
     ``plant`` None is the agent's own plant; another one, and ``env_options`` beyond the
     episode length, are reported in one line."""
+    # lazy: loads matplotlib, which importing this module does not need
     from thermalsoar.envs.rendering import trajectory_figure
-    from thermalsoar.envs.soaring_env import ThermalSoaringEnv
-    from thermalsoar.training.agent_world import world_options
-    from thermalsoar.training.episodes import episode_plan, run_episode
-    from thermalsoar.training.policy import load_policy
-    from thermalsoar.training.view_data import EpisodeRecorder, from_trajectory
 
     plan = episode_plan(seed, winds_mps, episodes)  # bad counts, seeds or winds fail before any work
     protocol = {k: v for k, v in (env_options or {}).items() if k == "episode_s"}
@@ -97,8 +100,6 @@ def fly_episodes(
     finally:
         env.close()
     if viewed:
-        from thermalsoar.training.view_page import write_page
-
         write_page(viewed, out_dir / f"view_{plant}.html", f"{agent} on {plant}")
     summary = {
         "plant": plant,
@@ -115,8 +116,6 @@ def fly_episodes(
         },
         "episodes": rows,
     }
-    from thermalsoar.training.json_io import dumps
-
     (out_dir / f"metrics_{plant}.json").write_text(dumps(summary, indent=2))
     with open(out_dir / f"metrics_{plant}.csv", "w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
@@ -139,6 +138,7 @@ def _run(args: argparse.Namespace) -> int:
         env_config = getattr(args, "env_config", None)
         if env_config is not None and not Path(env_config).is_file():
             raise ConfigError(f"--env-config {env_config!r} does not exist")
+        # the command line's door to hil, by name: importing this module loads no hil (nor pymavlink)
         from thermalsoar.hil.bridge_cli import run_bridge
 
         return run_bridge(args)
@@ -149,8 +149,6 @@ def _run(args: argparse.Namespace) -> int:
             "(--connect URL); without --connect the env flies the agent in its own world (its run "
             "config or ONNX metadata)"
         )
-    from thermalsoar.training.agent_world import agent_name, check_winds
-
     winds = check_winds(args.wind_mps, args.agent, "--wind-mps")
     plants = list(PLANTS) if args.plant == "both" else [args.plant]
     out = Path(args.out) if args.out else default_out("fly", agent_name(args.agent))
@@ -202,7 +200,7 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", default=None, help="output folder for plots and metrics (default runs/fly/AGENT)")
     p.add_argument("--no-view", action="store_true", help="no viewer page (view_PLANT.html) beside the plots")
-    try:
+    try:  # the command line's door to hil (--connect), by name: importing this module loads no hil
         from thermalsoar.hil.bridge_cli import add_bridge_arguments
     except ModuleNotFoundError:
         pass

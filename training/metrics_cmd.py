@@ -11,6 +11,7 @@ from thermalsoar.envs.atmosphere import ThermalConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.metrics import efficiency_bounds
 from thermalsoar.envs.validation import check_number
+from thermalsoar.training.json_io import dumps
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -43,8 +44,6 @@ def _run(args: argparse.Namespace) -> int:
         "best_circle": b.circle.as_dict(),
     }
     if args.json:
-        from thermalsoar.training.json_io import dumps
-
         print(dumps(result, indent=2, default=str))
         return 0
     c, g = b.circle, b.glide

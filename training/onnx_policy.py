@@ -29,6 +29,7 @@ import numpy as np
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.observation import SCALES
+from thermalsoar.training.residual import network_input_size
 
 FORMAT = "thermalsoar-policy-onnx"
 FORMAT_VERSION = 1
@@ -179,8 +180,6 @@ class OnnxPolicy:
         self.action_shape = tuple(int(n) for n in self.metadata["action_shape"])
         #: a residual agent's base and scale (training/residual.py), None for a network alone
         self.residual = self.metadata.get("residual")
-        from thermalsoar.training.residual import network_input_size
-
         expected = (network_input_size(self.env_config, self.residual is not None),)
         if self.observation_shape != expected or self.action_shape != (len(self.env_config.actions),):
             raise ConfigError(

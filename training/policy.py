@@ -18,18 +18,14 @@ from typing import Any
 
 import numpy as np
 
-from thermalsoar.envs.ardusoar import ardusoar_controller
 from thermalsoar.envs.config import EnvConfig
-from thermalsoar.envs.controllers import AttitudeController, circling_controller, straight_controller
 from thermalsoar.envs.errors import ConfigError
-from thermalsoar.training.config import SB3_CLASSES
+from thermalsoar.training.config import SB3_CLASSES, load_config
+from thermalsoar.training.onnx_policy import OnnxPolicy
+from thermalsoar.training.residual import ResidualPolicy, network_input_size
+from thermalsoar.training.scripted import CONTROLLERS, controller_policy
 
 Policy = Callable[[np.ndarray, dict[str, Any]], np.ndarray]
-CONTROLLERS: dict[str, Callable[..., AttitudeController]] = {
-    "circling": circling_controller,
-    "straight": straight_controller,
-    "ardusoar": ardusoar_controller,  # rule-based thermalling and search (envs/ardusoar.py)
-}
 ALGORITHMS = tuple(SB3_CLASSES.values())  # SB3 class names, from the one registry
 RUN_CONFIG_NAME = "config.yaml"
 
@@ -83,14 +79,10 @@ def env_options_for(model_path: str | Path) -> dict[str, Any]:
     if str(model_path) in CONTROLLERS:
         return {}
     if is_onnx(model_path):  # an exported policy carries its options in its metadata
-        from thermalsoar.training.onnx_policy import OnnxPolicy
-
         return dict(OnnxPolicy(model_path).env_options)
     cfg_path = find_run_config(model_path)
     if cfg_path is None:
         return {}
-    from thermalsoar.training.config import load_config
-
     return load_config(cfg_path).env_options()
 
 
@@ -98,8 +90,6 @@ def algorithm_of(model_path: str | Path) -> str | None:
     """The SB3 algorithm that saved a model: from its run config, else from the zip."""
     cfg_path = find_run_config(model_path)
     if cfg_path is not None:
-        from thermalsoar.training.config import load_config
-
         return load_config(cfg_path).algorithm.name.upper()
     try:
         with zipfile.ZipFile(model_path) as archive:
@@ -163,18 +153,6 @@ def check_finite_weights(model: Any, path: str | Path) -> None:
             )
 
 
-def controller_policy(name: str, config: EnvConfig | None = None) -> AttitudeController:
-    """A scripted controller acting within the config's action set and limits."""
-    if name not in CONTROLLERS:
-        raise ConfigError(f"controller must be one of {sorted(CONTROLLERS)}, got {name!r}")
-    config = config or EnvConfig()
-    controller = CONTROLLERS[name](n_actions=len(config.actions))
-    controller.limits = config.action_limits()
-    if hasattr(controller, "configure"):  # a controller that also needs the glider's polar
-        controller.configure(config)
-    return controller
-
-
 def load_policy(spec: str, config: EnvConfig | None = None) -> Policy:
     """A policy from a controller name or a model path, for an env with ``config``.
 
@@ -188,8 +166,6 @@ def load_policy(spec: str, config: EnvConfig | None = None) -> Policy:
             f"agent must be one of {sorted(CONTROLLERS)}, a model .zip or an exported .onnx file, got {spec!r}"
         )
     if is_onnx(spec):  # exported with `thermalsoar export`: onnxruntime, no torch
-        from thermalsoar.training.onnx_policy import OnnxPolicy
-
         policy: Any = OnnxPolicy(spec)
         shape = policy.observation_shape
         residual = policy.residual
@@ -198,8 +174,6 @@ def load_policy(spec: str, config: EnvConfig | None = None) -> Policy:
         shape = tuple(policy.model.observation_space.shape)
         residual = residual_of(spec)
     if config is not None:
-        from thermalsoar.training.residual import network_input_size
-
         expected = (network_input_size(config, residual is not None),)  # a residual net also sees its base
         if shape != expected:
             raise ConfigError(
@@ -207,8 +181,6 @@ def load_policy(spec: str, config: EnvConfig | None = None) -> Policy:
                 f"the env config gives {expected}; fly it with the options it was trained with"
             )
     if residual is not None:
-        from thermalsoar.training.residual import ResidualPolicy
-
         flown = config or (policy.env_config if is_onnx(spec) else env_config_for(spec))
         policy = ResidualPolicy(policy, residual["base"], residual["scale"], flown)
     return policy
@@ -220,8 +192,6 @@ def residual_of(model_path: str | Path) -> dict[str, Any] | None:
     cfg_path = find_run_config(model_path)
     if cfg_path is None:
         return None
-    from thermalsoar.training.config import load_config
-
     residual = load_config(cfg_path).residual
     return None if residual is None else {"base": residual.base, "scale": residual.scale}
 

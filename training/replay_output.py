@@ -29,9 +29,10 @@ import numpy as np
 
 from thermalsoar.envs.errors import ConfigError, TrackError
 from thermalsoar.envs.units import DEFAULT_ORIGIN, ne_to_latlon, rad_to_deg
+from thermalsoar.training.igc import igc_text
 
-if TYPE_CHECKING:  # replay imports this module: the class only for the annotations
-    from thermalsoar.training.replay import Flight
+if TYPE_CHECKING:
+    from thermalsoar.training.flight_file import Flight
 
 DEFAULT_START = "2024-06-21T12:00:00Z"
 ACMI_OBJECT_ID = "101"
@@ -95,8 +96,6 @@ def write_igc(
     start: dt.datetime | None = None,
 ) -> Path:
     """The flight as an IGC file readable by ``thermalsoar track`` (see the module docstring)."""
-    from thermalsoar.training.igc import igc_text
-
     start = start or parse_start(DEFAULT_START)
     t = flight.time_s
     if np.median(np.diff(t)) <= 1.0 + 1e-6:  # at least 1 Hz: whole seconds, interpolated

@@ -47,6 +47,7 @@ import numpy as np
 from thermalsoar.envs.ardusoar import LEAVE, SEARCH, THERMAL
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training.scripted import controller_policy
 
 MODES = (SEARCH, THERMAL, LEAVE)
 #: features the base adds after its action: mode one-hot, centre ahead / right, strength
@@ -84,8 +85,6 @@ class BaseFeatures:
     """
 
     def __init__(self, base: str, config: EnvConfig) -> None:
-        from thermalsoar.training.policy import controller_policy
-
         self.controller = controller_policy(base, config)
         if not hasattr(self.controller, "ekf") or not hasattr(self.controller, "mode"):
             raise ConfigError(f"residual.base must be a controller with a thermal filter (ardusoar), got {base!r}")

@@ -46,6 +46,12 @@ from typing import Any
 import numpy as np
 
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.envs.validation import check_number
+from thermalsoar.training.episodes import run_episode, worker_count
+from thermalsoar.training.json_io import dumps
+from thermalsoar.training.outputs import clear_outputs
+from thermalsoar.training.view_data import EpisodeRecorder, recorded_source
+from thermalsoar.training.view_page import write_page
 
 TASKS = ("search", "field")
 SEARCH_BANDS_M = ((80.0, 150.0), (150.0, 300.0))
@@ -89,9 +95,6 @@ def task_seed(base_seed: int, task: str, case: int, wind_mps: float, index: int)
 def run_task_episode(env: Any, policy: Any, wind_mps: float, seed: int, record: bool = False) -> dict[str, Any]:
     """One episode; the env's summary plus the task's figures (and the trajectory when
     ``record``)."""
-    from thermalsoar.training.episodes import run_episode
-    from thermalsoar.training.view_data import EpisodeRecorder
-
     recorder = EpisodeRecorder() if record else None  # the commands, for the viewer
     row, tr = run_episode(env, policy, seed, {"wind_mps": float(wind_mps)}, recorder)
     task_figures(row)
@@ -140,6 +143,7 @@ def _fly_batched(
     (training/batch_eval.py: rows equal to the scalar env's, episode for episode); returns
     the jobs left for the scalar path (recorded episodes, controllers, ONNX and residual
     agents, JSBSim) and the rows flown."""
+    # lazy: load numba, which importing this module does not need
     from thermalsoar.envs.config import EnvConfig
     from thermalsoar.training.batch_eval import batched_episodes, can_batch, model_batch_policy
     from thermalsoar.training.policy import CONTROLLERS, ModelPolicy, load_policy
@@ -182,6 +186,7 @@ def _work(job: tuple[str, str, str, int, float, int, int, bool]) -> dict[str, An
     label, spec, task, case, wind, index, seed, record = job
     key = (spec, case)
     if key not in _WORKER:
+        # lazy: load numba, which importing this module does not need
         from thermalsoar.envs.soaring_env import ThermalSoaringEnv
         from thermalsoar.training.policy import load_policy
 
@@ -211,6 +216,7 @@ def evaluate_task(
         raise ConfigError(f"episodes must be >= 1, got {episodes}")
     if isinstance(base_seed, bool) or not isinstance(base_seed, int) or base_seed < 0:
         raise ConfigError(f"seed must be an integer >= 0, got {base_seed!r}")
+    # lazy: loads numba, which importing this module does not need
     from thermalsoar.envs.config import EnvConfig
 
     for case in range(len(case_names(task))):  # validate, naming the option
@@ -223,11 +229,10 @@ def evaluate_task(
         for u in winds
         for i in range(episodes)
     ]
+    # lazy: loads numba, which importing this module does not need
     from thermalsoar.training.policy import CONTROLLERS
 
     models = any(spec not in CONTROLLERS for _, spec in sources)
-    from thermalsoar.training.evaluate import worker_count
-
     order = {(j[0], j[3], j[4], j[5]): k for k, j in enumerate(jobs)}
     jobs, rows = _fly_batched(task, sources, env_options, episode_s, jobs)  # what can fly N at a time does
     workers = worker_count(workers, max(1, len(jobs)))
@@ -398,9 +403,6 @@ def format_table(result: dict[str, Any]) -> str:
 def write_results(result: dict[str, Any], out: Path, figures: bool = True, view: bool = True) -> list[Path]:
     """The JSON, the CSV tables, the figures and (with ``view`` too) a viewer page per
     figure wind, ``view_uU.html``: every source's recorded episodes, flown from the same starts."""
-    from thermalsoar.training.json_io import dumps
-    from thermalsoar.training.outputs import clear_outputs
-
     out.mkdir(parents=True, exist_ok=True)
     clear_outputs(out, OUTPUT_PATTERNS)  # an earlier run's figures (other sources or winds) go first
     slim = {**result, "rows": [{k: v for k, v in r.items() if k != "trajectory"} for r in result["rows"]]}
@@ -430,9 +432,6 @@ def write_results(result: dict[str, Any], out: Path, figures: bool = True, view:
 
 
 def _view_pages(result: dict[str, Any], out: Path) -> list[Path]:
-    from thermalsoar.training.view_page import write_page
-    from thermalsoar.training.view_sources import recorded_source
-
     names = case_names(result["task"])
     paths = []
     for u in sorted({float(r["wind_mps"]) for r in result["rows"] if "trajectory" in r}):
@@ -459,6 +458,7 @@ def _figures(result: dict[str, Any], out: Path) -> list[Path]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    # lazy: loads matplotlib, which importing this module does not need
     from thermalsoar.envs.rendering import trajectory_figure
 
     cases = sorted({r["case"] for r in result["table"]}, key=str)
@@ -523,6 +523,7 @@ def sources_and_options(args: argparse.Namespace) -> tuple[list[tuple[str, str]]
     """The sources to fly (the model, the controller, the baselines), the shared env
     options (the model's own world, then --plant and --env, reported in one line when they
     change it) and the episode length asked with ``--env episode_s`` (None: the task's)."""
+    # lazy: load numba, which importing this module does not need
     from thermalsoar.training.agent_world import agent_name, parse_env_overrides, world_options
     from thermalsoar.training.policy import CONTROLLERS
 
@@ -548,8 +549,6 @@ def sources_and_options(args: argparse.Namespace) -> tuple[list[tuple[str, str]]
             "can be changed)"
         )
     if episode_s is not None:
-        from thermalsoar.envs.validation import check_number
-
         episode_s = float(check_number("--env episode_s", episode_s, 0.0, 1e5, low_open=True))
     options = world_options(sources[0][1], plant=getattr(args, "plant", None), overrides=overrides)
     for key in TASK_OPTIONS:
@@ -566,6 +565,7 @@ def run_task(args: argparse.Namespace) -> int:
     if args.workers < 0:
         raise ConfigError(f"--workers must be >= 0 (0: up to 2), got {args.workers}")
     sources, options, episode_s = sources_and_options(args)
+    # lazy: loads numba, which importing this module does not need
     from thermalsoar.training.agent_world import check_winds
 
     winds = check_winds(args.winds, sources[0][1], "--wind-mps")
@@ -574,7 +574,8 @@ def run_task(args: argparse.Namespace) -> int:
     if args.out:
         out = Path(args.out)
     else:
-        from thermalsoar.training.evaluate import default_folder
+        # lazy: loads numba, which importing this module does not need
+        from thermalsoar.training.agent_world import default_folder
 
         out = default_folder(sources[0][1], options, args.task)
     write_results(result, out, figures=not getattr(args, "no_figures", False), view=not getattr(args, "no_view", False))

@@ -21,6 +21,13 @@ from typing import Any
 
 import numpy as np
 
+from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training.igc import read_igc_fixes
+from thermalsoar.training.outputs import clear_outputs, default_out
+from thermalsoar.training.track_export import overview_figure, thermal_table, write_geojson
+from thermalsoar.training.view_page import write_page
+from thermalsoar.training.view_sources import track_source
+
 
 def _figure(name: str, track: Any, thermals: list, path: Path) -> None:
     import matplotlib
@@ -110,9 +117,7 @@ def output_patterns(name: str) -> tuple[str, ...]:
 def _run(args: argparse.Namespace) -> int:
     import dataclasses
 
-    from thermalsoar.envs.errors import ConfigError
-    from thermalsoar.training.igc import read_igc_fixes
-    from thermalsoar.training.track_export import overview_figure, thermal_table, write_geojson
+    # lazy: loads numba, which importing this module does not need
     from thermalsoar.training.tracks import MAX_INTERP_GAP_S, FlightDetection, find_thermals, flight_segments, read_igc
 
     max_gap_s = MAX_INTERP_GAP_S if args.max_gap_s is None else args.max_gap_s
@@ -123,8 +128,6 @@ def _run(args: argparse.Namespace) -> int:
             f"--min-duration-s must be in [{MIN_DURATION_S:g}, 3600] s (a thermal needs three 1 Hz "
             f"samples), got {args.min_duration_s}"
         )
-    from thermalsoar.training.outputs import clear_outputs, default_out
-
     out = Path(args.out) if args.out else default_out("track")
     out.mkdir(parents=True, exist_ok=True)
     detection = FlightDetection()
@@ -152,9 +155,6 @@ def _run(args: argparse.Namespace) -> int:
         write_geojson(out / f"{track.name}.geojson", track, rows, origin, fixes.date)
         overview_figure(track, thermals, out / f"{track.name}_overview.png", f"{track.name}: the whole flight")
         if not args.no_view:
-            from thermalsoar.training.view_page import write_page
-            from thermalsoar.training.view_sources import track_source
-
             write_page([track_source(track, thermals)], out / f"{track.name}_view.html", f"{track.name} (IGC)")
         if not thermals:
             continue

@@ -37,6 +37,7 @@ from thermalsoar.envs.aero import G_MPS2
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.observation import theta_rad
 from thermalsoar.envs.units import latlon_to_ne
+from thermalsoar.training.igc import read_igc_fixes
 
 STEP_S = 1.0
 #: the longest gap between fixes interpolated for the bank, radius and airspeed estimates.
@@ -148,8 +149,6 @@ def resample_track(track: Track, step_s: float = STEP_S, max_gap_s: float = MAX_
 def read_igc(path: str | Path, max_gap_s: float = MAX_INTERP_GAP_S) -> Track:
     """An IGC file as a 1 Hz :class:`Track` (validated and repaired as
     :func:`thermalsoar.training.igc.read_igc_fixes` describes)."""
-    from thermalsoar.training.igc import read_igc_fixes
-
     fixes = read_igc_fixes(path)
     lat0, lon0 = float(fixes.lat_deg[0]), float(fixes.lon_deg[0])
     ne = np.array([latlon_to_ne(la, lo, lat0, lon0) for la, lo in zip(fixes.lat_deg, fixes.lon_deg)])

@@ -33,15 +33,19 @@ from typing import Any
 
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
-from thermalsoar.training.config import SB3_CLASSES, TrainConfig, load_config, save_config
+from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+from thermalsoar.envs.vec_env import batch_refusal
+from thermalsoar.training.config import OFF_POLICY, SB3_CLASSES, TrainConfig, load_config, save_config
+from thermalsoar.training.json_io import dumps
+from thermalsoar.training.policy import check_finite_weights, env_options_for
+from thermalsoar.training.residual import zero_last_layer
+from thermalsoar.training.run_lock import RunLock
 
 CONFIG_NAME = "config.yaml"
 
 
 def make_soaring_env(**options: Any):
     """Env factory for (subprocess) vec envs; imports inside so workers need no registry."""
-    from thermalsoar.envs.soaring_env import ThermalSoaringEnv
-
     return ThermalSoaringEnv(**options)
 
 
@@ -51,8 +55,6 @@ def vec_env_kind(cfg: TrainConfig) -> str:
     and "subproc" otherwise (JSBSim: the FDM is the cost, use every core)."""
     if cfg.vec_env != "auto":
         return cfg.vec_env
-    from thermalsoar.envs.vec_env import batch_refusal
-
     return "batched" if batch_refusal(cfg.env_config()) is None else "subproc"
 
 
@@ -65,6 +67,7 @@ def build_vec_env(cfg: TrainConfig, seed: int, normalizer: Path | None = None):
 
     kind = vec_env_kind(cfg)
     if kind == "batched":
+        # lazy: loads Stable-Baselines3, which importing this module does not need
         from thermalsoar.training.sb3_vec_env import PointMassVecEnv
 
         env = PointMassVecEnv(cfg.n_envs, seed=seed, **cfg.env_options())
@@ -74,6 +77,7 @@ def build_vec_env(cfg: TrainConfig, seed: int, normalizer: Path | None = None):
             make_soaring_env, n_envs=cfg.n_envs, seed=seed, vec_env_cls=vec_cls, env_kwargs=cfg.env_options()
         )
     if cfg.residual is not None:  # on the raw envs, whose reset infos the base needs
+        # lazy: loads Stable-Baselines3, which importing this module does not need
         from thermalsoar.training.residual_vec_env import ResidualVecEnv
 
         env = ResidualVecEnv(env, cfg.residual.base, cfg.residual.scale, cfg.env_config())
@@ -167,8 +171,6 @@ def load_initial_weights(model: Any, cfg: TrainConfig) -> None:
             f"init_from: {path} has action_space {source.action_space.shape}, the run's env has "
             f"{model.action_space.shape}"
         )
-    from thermalsoar.training.policy import check_finite_weights
-
     check_finite_weights(source, path)  # a diverged policy would start the run from NaN
     theirs = dict(source.policy.state_dict())
     n_source, n_mine = source.observation_space.shape[0], model.observation_space.shape[0]
@@ -196,8 +198,6 @@ def widened_memory(weights: dict[str, Any], path: Path, n_source: int, cfg: Trai
     memory may differ: the same variables per frame, more frames; anything else raises
     ConfigError. (The off-policy critics take observation and action in one layer, so they
     would need the zeros between the two; widening them is not offered.)"""
-    from thermalsoar.training.policy import env_options_for
-
     if cfg.algorithm.name != "ppo":
         raise ConfigError(
             f"init_from: {path} observes another memory; widening a memory is offered for PPO only, "
@@ -304,8 +304,6 @@ def train(
             max_wall_s=max_wall_s,
             extra_callbacks=extra_callbacks,
         )
-    from thermalsoar.training.run_lock import RunLock
-
     Path(run).mkdir(parents=True, exist_ok=True)
     with RunLock(run):
         return _train(
@@ -340,6 +338,7 @@ def _train(
     """
     import torch
 
+    # lazy: load Stable-Baselines3, which importing this module does not need
     from thermalsoar.training.callbacks import (
         CheckpointCallback,
         EpisodeStatsCallback,
@@ -356,6 +355,7 @@ def _train(
     state: dict[str, Any] = {}
     last_row: dict[str, Any] | None = None
     if resume:
+        # lazy: loads Stable-Baselines3, which importing this module does not need
         from thermalsoar.training.resume import read_learning_curve, read_state, tidy_resumed_run
 
         state = read_state(ckpt_dir)  # a truncated state or a missing file is a ConfigError
@@ -387,8 +387,6 @@ def _train(
             if cfg.init_from is not None:
                 load_initial_weights(model, cfg)
             elif cfg.residual is not None:  # the untrained residual agent flies as its base
-                from thermalsoar.training.residual import zero_last_layer
-
                 zero_last_layer(model, cfg.residual.action_std)
         wall_before = float(state.get("wall_s", 0.0))
         t0 = time.monotonic()
@@ -471,6 +469,7 @@ def _train(
         if final_row or state.get("num_timesteps") != model.num_timesteps:
             checkpoint.save()  # after the last row, so the checkpoint keeps the final best
         if (run / "learning_curve.csv").is_file():
+            # lazy: loads matplotlib, which importing this module does not need
             from thermalsoar.training.plots import learning_curve_figure
 
             learning_curve_figure(run / "learning_curve.csv", run / "learning_curve.png")
@@ -487,8 +486,6 @@ def _train(
             "wall_min": round((wall_before + time.monotonic() - t0) / 60.0, 2),
             "stopped_by": stop.reason,
         }
-        from thermalsoar.training.json_io import dumps
-
         (run / "summary.json").write_text(dumps(summary, indent=2))  # strict JSON: null, never NaN
         return summary
     finally:
@@ -515,8 +512,6 @@ def _handler(args: argparse.Namespace) -> int:
         raise ConfigError(f"--budget-s must be a positive number of seconds, got {args.budget_s}")
     if (args.config is None) == (args.resume is None):
         raise ConfigError("give either a CONFIG file or --resume RUN (not both)")
-    from thermalsoar.training.run_lock import RunLock
-
     if args.resume is not None:
         run = Path(args.resume)
         saved = load_config(run / CONFIG_NAME)
@@ -568,8 +563,6 @@ SLOW_RATE_SIM_S = 1_000.0
 
 def speed_warnings(cfg: TrainConfig) -> list[str]:
     """What a user should know before a slow run starts."""
-    from thermalsoar.training.config import OFF_POLICY
-
     a = cfg.algorithm
     out = []
     if a.name in OFF_POLICY and cfg.plant == "pointmass":

@@ -29,14 +29,14 @@ from typing import Any
 from thermalsoar.envs.errors import ConfigError, TrackError
 from thermalsoar.training.outputs import RUNS
 from thermalsoar.training.view_data import MAX_POINTS, ViewSource, check_max_points
+from thermalsoar.training.view_page import write_page
+from thermalsoar.training.view_sources import agent_sources, flight_file_source, folder_sources, igc_source
 
 
 def path_sources(
     path: Path, winds_mps: Sequence[float] | None, episode: int, bridge_velocity: str = "air"
 ) -> list[ViewSource]:
     """The sources one SOURCE argument names, by what it is."""
-    from thermalsoar.training.view_sources import flight_file_source, folder_sources, igc_source
-
     if path.is_dir():
         return folder_sources(path, winds_mps, episode)
     if not path.is_file():
@@ -80,13 +80,12 @@ def serve(path: Path, port: int = 0) -> ThreadingHTTPServer:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from thermalsoar.training.view_page import write_page
-
     if not args.sources and not args.agent:
         raise ConfigError(
             "nothing to view: give a SOURCE (IGC, log, trajectory, evaluation or experiment folder) or --agent"
         )
     if args.wind_mps:  # finite, within what the gliders fly, distinct
+        # lazy: loads numba, which importing this module does not need
         from thermalsoar.training.agent_world import check_winds
 
         args.wind_mps = check_winds(args.wind_mps, None, "--wind-mps")
@@ -95,14 +94,13 @@ def _run(args: argparse.Namespace) -> int:
     check_max_points(args.max_points)  # before any flying
     if not 0 <= args.port <= 65535:
         raise ConfigError(f"--port must be in [0, 65535], got {args.port}")
+    # lazy: loads numba, which importing this module does not need
     from thermalsoar.training.agent_world import parse_env_overrides
 
     env_options = {"episode_s": args.episode_s, **parse_env_overrides(args.env)}
     sources: list[ViewSource] = []
     for name in args.sources:
         sources += path_sources(Path(name), args.wind_mps, args.episode, args.bridge_velocity)
-    from thermalsoar.training.view_sources import agent_sources
-
     for agent in args.agent or ():
         sources += agent_sources(agent, args.wind_mps or [3.0], args.seed, env_options, args.plant)
     path = write_page(unique_labels(sources), args.out, args.title, args.max_points)
@@ -120,6 +118,7 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def add_parser(subparsers: Any) -> None:
+    # lazy: loads numba, which importing this module does not need
     from thermalsoar.envs.config import PLANTS
 
     p = subparsers.add_parser(

@@ -20,6 +20,7 @@ import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -113,6 +114,7 @@ class EpisodeRecorder:
 def profile_atmosphere(config: Any, wind_mps: float) -> Any:
     """The single thermal of an env config as an Atmosphere, for its lean and its profile
     (core updraft and radius against height) only: the centres come from the trajectory."""
+    # lazy: loads numba, which importing this module does not need
     from thermalsoar.envs.atmosphere import Atmosphere
 
     return Atmosphere(dataclasses.replace(config.thermal(), field=None), float(wind_mps))
@@ -179,6 +181,7 @@ def _field_rows(rows: np.ndarray, t: np.ndarray, h: np.ndarray, atmosphere: Any)
     if atmosphere is not None:
         lean[:] = atmosphere.config.lean_m_per_m
         if atmosphere.field is not None:
+            # lazy: loads numba, which importing this module does not need
             from thermalsoar.envs.thermal_field import LEAN
 
             table, ids = atmosphere.field_rows(0.0, float(t[-1]))
@@ -248,3 +251,20 @@ def source_json(source: ViewSource) -> dict[str, Any]:
     out["thermals"] = [{k: rounded(k, v) for k, v in th.items()} for th in source.thermals]
     out["start_utc_s"] = source.start_utc_s
     return out
+
+
+def agent_label(spec: str) -> str:
+    """A short name for a policy: a controller's name, a model's folder name."""
+    path = Path(spec)
+    return spec if path.suffix.lower() not in (".zip", ".onnx") else (path.parent.name or path.stem)
+
+
+def recorded_source(
+    trajectory: Mapping[str, Sequence[Any]], label: str, env_options: Mapping[str, Any], wind_mps: float
+) -> ViewSource:
+    """An episode a command has flown and kept (its trajectory dict), drawn with the
+    thermal profile of the env options it was flown with."""
+    from thermalsoar.envs.config import EnvConfig  # lazy: envs.config loads numba, which --help does not need
+
+    config = EnvConfig().replace(**dict(env_options))
+    return from_trajectory(trajectory, label, config=config, wind_mps=wind_mps)

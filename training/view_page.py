@@ -20,6 +20,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from thermalsoar.envs.errors import ConfigError
 from thermalsoar.training.view_data import MAX_POINTS, ViewSource, decimate, source_json
 
 PAGE_SCRIPT = Path(__file__).with_name("view_page.js")
@@ -77,8 +78,6 @@ def page_html(
 ) -> str:
     """The page for ``sources`` (each thinned to at most ``max_points`` samples)."""
     if not sources:
-        from thermalsoar.envs.errors import ConfigError
-
         raise ConfigError("nothing to view: give at least one SOURCE or --agent")
     shown = [decimate(s, max_points) for s in sources]
     data = {"title": title, "sources": [source_json(s) for s in shown]}
@@ -124,8 +123,6 @@ def write_page(
     """Write the page for ``sources`` to ``path`` (its folder is made) and return the path."""
     text = page_html(sources, title, max_points)
     if len(text) > MAX_PAGE_BYTES:
-        from thermalsoar.envs.errors import ConfigError
-
         raise ConfigError(
             f"the page would be {len(text) / 1e6:.1f} MB (limit {MAX_PAGE_BYTES / 1e6:.0f} MB): "
             "lower --max-points or view fewer sources"

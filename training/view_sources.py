@@ -11,31 +11,31 @@ stored; the commands that write figures hand over what they have just flown
 
 from __future__ import annotations
 
+import csv
 import json
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from thermalsoar.envs.errors import ConfigError, TrackError
-from thermalsoar.training.view_data import ViewSource
+from thermalsoar.training.episodes import episode_seed, run_episode
+from thermalsoar.training.flight_file import read_flight
+from thermalsoar.training.search_eval import case_names, case_options
+from thermalsoar.training.view_data import EpisodeRecorder, ViewSource, agent_label, from_trajectory
+from thermalsoar.training.view_data import recorded_source as recorded_source  # moved there; importable here
 
 #: winds of an evaluation folder viewed when none are asked for (those of its figures)
 FOLDER_WINDS = (1.0, 3.0, 5.0)
 
 
-def agent_label(spec: str) -> str:
-    """A short name for a policy: a controller's name, a model's folder name."""
-    path = Path(spec)
-    return spec if path.suffix.lower() not in (".zip", ".onnx") else (path.parent.name or path.stem)
-
-
 def fly_source(spec: str, env_options: dict[str, Any], wind_mps: float, seed: int, label: str) -> ViewSource:
     """One env episode of policy ``spec`` reset with ``seed`` (an episode seed), as a source."""
+    # lazy: load numba, which importing this module does not need
     from thermalsoar.envs.soaring_env import ThermalSoaringEnv
-    from thermalsoar.training.episodes import run_episode
     from thermalsoar.training.policy import load_policy
-    from thermalsoar.training.view_data import EpisodeRecorder, from_trajectory
 
     env = ThermalSoaringEnv(**env_options)
     try:
@@ -53,8 +53,8 @@ def agent_sources(
     """``agent`` flown at each wind from the start of episode 0 of ``fly --seed``, in its
     own world (``plant`` None: its own plant; options besides ``episode_s`` are reported
     overrides, :func:`~thermalsoar.training.agent_world.world_options`)."""
+    # lazy: loads numba, which importing this module does not need
     from thermalsoar.training.agent_world import world_options
-    from thermalsoar.training.episodes import episode_seed
 
     protocol = {k: v for k, v in env_options.items() if k == "episode_s"}
     overrides = {k: v for k, v in env_options.items() if k != "episode_s"}
@@ -68,6 +68,7 @@ def agent_sources(
 def _policy_path(spec: str, folder: Path) -> str:
     """A policy recorded in a results file: a controller, or a model path as written (from
     where the command ran), else found from the folder upwards."""
+    # lazy: loads numba, which importing this module does not need
     from thermalsoar.training.policy import CONTROLLERS
 
     if spec in CONTROLLERS or Path(spec).is_file():
@@ -112,8 +113,6 @@ def folder_sources(folder: Path, winds_mps: Sequence[float] | None, episode: int
 def _experiment_sources(folder: Path, winds_mps: Sequence[float] | None, episode: int) -> list[ViewSource]:
     """A training experiment's final policies, one per variant (its first seed's), each in
     its own world (the ONNX metadata), on the same episode: the variants side by side."""
-    from thermalsoar.training.episodes import episode_seed
-
     result = json.loads((folder / "results.json").read_text(encoding="utf-8"))
     policies = result.get("policies") if isinstance(result, dict) else None
     if not policies:
@@ -127,6 +126,7 @@ def _experiment_sources(folder: Path, winds_mps: Sequence[float] | None, episode
     first: dict[str, dict[str, Any]] = {}
     for p in sorted(policies, key=lambda p: int(p["seed"])):
         first.setdefault(p["variant"], p)
+    # lazy: loads numba, which importing this module does not need
     from thermalsoar.training.agent_world import world_options
 
     experiment = result.get("experiment", folder.name)
@@ -151,8 +151,6 @@ def _experiment_sources(folder: Path, winds_mps: Sequence[float] | None, episode
 
 
 def _task_sources(folder: Path, winds_mps: Sequence[float] | None, episode: int) -> list[ViewSource]:
-    from thermalsoar.training.search_eval import case_names, case_options
-
     result = json.loads((folder / "search_eval.json").read_text(encoding="utf-8"))
     task, case = result["task"], case_names(result["task"])[0]
     rows = [r for r in result["rows"] if r["case"] == case and int(r["index"]) == episode]
@@ -173,6 +171,7 @@ def _task_sources(folder: Path, winds_mps: Sequence[float] | None, episode: int)
 
 def igc_source(path: Path) -> ViewSource:
     """An IGC file as a source, with the thermals ``thermalsoar track`` finds in it."""
+    # lazy: loads numba, which importing this module does not need
     from thermalsoar.training.tracks import find_thermals, read_igc
 
     track = read_igc(path)
@@ -183,8 +182,6 @@ def track_source(track: Any, thermals: Sequence[Any]) -> ViewSource:
     """A recorded track (:class:`~thermalsoar.training.tracks.Track`) and its thermals as a
     source: each thermal marked (start, end, climb, gain, radius, bank), the wind the one
     drifted in them (their duration-weighted mean) and the clock of its first fix."""
-    import numpy as np
-
     marked = []
     for th in thermals:
         i, j = np.searchsorted(track.time_s, [th.start_s, th.end_s])
@@ -222,10 +219,6 @@ def track_source(track: Any, thermals: Sequence[Any]) -> ViewSource:
 
 def _columns(path: Path) -> dict[str, Any]:
     """A .npz's arrays or a CSV's columns (numbers as float arrays, text as lists)."""
-    import csv
-
-    import numpy as np
-
     if path.suffix == ".npz":
         with np.load(path) as data:
             return {k: data[k] for k in data.files}
@@ -245,15 +238,9 @@ def _columns(path: Path) -> dict[str, Any]:
 
 def flight_file_source(path: Path, bridge_velocity: str = "air") -> ViewSource:
     """A trajectory file, a SITL log or a bridge decision log as a source."""
-    import numpy as np
-
-    from thermalsoar.training.view_data import from_trajectory
-
     columns = _columns(path)
     commands = {"bank_cmd_rad": "cmd_bank_rad", "alpha_cmd_rad": "cmd_alpha_rad"}
     if "kind" in columns and "vehicle_time_s" in columns:  # bridge log: no positions, dead-reckoned
-        from thermalsoar.training.replay import read_flight
-
         flight = read_flight(path, bridge_velocity)
         decision = np.array([k == "decision" for k in columns["kind"]])
         times = np.asarray(columns["vehicle_time_s"], float)[decision]
@@ -280,25 +267,11 @@ def flight_file_source(path: Path, bridge_velocity: str = "air") -> ViewSource:
     return source
 
 
-def recorded_source(
-    trajectory: Mapping[str, Sequence[Any]], label: str, env_options: Mapping[str, Any], wind_mps: float
-) -> ViewSource:
-    """An episode a command has flown and kept (its trajectory dict), drawn with the
-    thermal profile of the env options it was flown with."""
-    from thermalsoar.envs.config import EnvConfig
-    from thermalsoar.training.view_data import from_trajectory
-
-    config = EnvConfig().replace(**dict(env_options))
-    return from_trajectory(trajectory, label, config=config, wind_mps=wind_mps)
-
-
 def plant_flight_source(label: str, flight: Any, atmosphere: Any) -> ViewSource:
     """A flight of ``thermalsoar compare`` (plant states and the commands held), with the
     centre, lean and profile of the atmosphere it flew in."""
-    import numpy as np
-
+    # lazy: loads numba, which importing this module does not need
     from thermalsoar.training.compare_flights import aero_alpha_rad
-    from thermalsoar.training.view_data import from_trajectory
 
     states = flight.states
     t, h = np.array([s.time_s for s in states]), np.array([s.height_m for s in states])

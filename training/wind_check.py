@@ -101,14 +101,17 @@ def training_midpoint_mps(model_path: str | None, env_options: dict[str, Any]) -
     """Middle of the wind range an agent was trained on: over its curriculum's stages
     when its run config is found, else of the env options' (default) wind range."""
     if model_path:
+        # lazy: loads numba, which importing this module does not need
         from thermalsoar.training.policy import find_run_config
 
         cfg_path = find_run_config(model_path)
         if cfg_path is not None:
+            # lazy: loads numba, which importing this module does not need
             from thermalsoar.training.config import load_config
 
             stages = load_config(cfg_path).curriculum
             return 0.5 * (min(s.u_min for s in stages) + max(s.u_max for s in stages))
+    # lazy: loads numba, which importing this module does not need
     from thermalsoar.envs.config import EnvConfig
 
     lo, hi = EnvConfig().replace(**env_options).wind_range_mps

@@ -13,12 +13,12 @@ import yaml
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.training import cli
+from thermalsoar.training.experiments import catalogue, engine, registry, report, runner
 from thermalsoar.training.experiments import claims as c
-from thermalsoar.training.experiments import engine, registry, report, runner
 from thermalsoar.training.experiments.job import eval_env_options, run_job
 from thermalsoar.training.experiments.registry import HEADROOM, REFERENCE_RATE, job_config
 
-EXPERIMENTS = registry.experiments()
+EXPERIMENTS = catalogue.experiments()
 TRAINING = [e for e in EXPERIMENTS.values() if e.trains]
 
 
@@ -139,7 +139,7 @@ def test_robustness_variants_build_valid_evaluation_envs():
 
 def test_bad_names_are_config_errors():
     with pytest.raises(ConfigError, match="unknown experiment"):
-        registry.get("nope")
+        catalogue.get("nope")
     with pytest.raises(ConfigError, match="no variant"):
         EXPERIMENTS["rewards"].variant("nope")
     with pytest.raises(ConfigError, match="duplicate"):
@@ -512,10 +512,10 @@ def test_cli_lists_plans_and_refuses_bad_input(tmp_path, capsys):
 
 
 def test_one_rule_picks_the_plant_and_the_agent_to_evaluate(tmp_path):
-    from thermalsoar.training.experiments import registry
+    from thermalsoar.training.experiments import catalogue
     from thermalsoar.training.experiments.runner import plan
 
-    robustness, memory = registry.get("robustness"), registry.get("memory")
+    robustness, memory = catalogue.get("robustness"), catalogue.get("memory")
     assert registry.agent_for(robustness, "jsbsim", None) == registry.jsbsim_model(robustness)
     assert registry.agent_for(robustness, "jsbsim", "mine.zip") == "mine.zip"  # given: kept
     assert registry.agent_for(robustness, "pointmass", None) is None  # its own default model

@@ -10,9 +10,9 @@ import pytest
 
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.training import cli
-from thermalsoar.training.experiments import overview, registry, runner
+from thermalsoar.training.experiments import catalogue, overview, registry, runner
 
-EXPERIMENTS = registry.experiments()
+EXPERIMENTS = catalogue.experiments()
 
 
 def _results(path: Path, claims: list[dict], **meta) -> None:

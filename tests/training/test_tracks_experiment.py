@@ -13,7 +13,7 @@ from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.units import ne_to_latlon
 from thermalsoar.training import cli
 from thermalsoar.training.episodes import episode_seed
-from thermalsoar.training.experiments import registry
+from thermalsoar.training.experiments import catalogue
 from thermalsoar.training.experiments import track_segments as ts
 from thermalsoar.training.igc import igc_text
 
@@ -66,7 +66,7 @@ def _run(out, *extra: str) -> int:
 
 # -- the pieces ------------------------------------------------------------------------------------
 def test_registered_without_training_and_with_its_own_protocol():
-    exp = registry.get("tracks")
+    exp = catalogue.get("tracks")
     assert not exp.trains and exp.run is not None and exp.episodes == 100
     assert exp.winds == (1.0, 2.0, 3.0, 4.0, 5.0)
 

@@ -22,13 +22,15 @@ DEFAULT_BUDGET_S = 300.0
 
 
 def _handler(args: argparse.Namespace) -> int:
-    from thermalsoar.training.experiments import registry, runner
+    # lazy: loads numba, which importing this module does not need
+    from thermalsoar.training.experiments import catalogue, registry, runner
 
     if args.list:
-        for exp in registry.experiments().values():
+        for exp in catalogue.experiments().values():
             print(f"{exp.name:12s} {exp.figure:10s} {len(exp.variants):3d} variants  {exp.title}")
         return 0
     if args.overview:
+        # lazy: loads numba, which importing this module does not need
         from thermalsoar.training.experiments import overview
 
         if args.name is not None:
@@ -43,7 +45,7 @@ def _handler(args: argparse.Namespace) -> int:
         raise ConfigError(f"--sim-s must be > 0, got {args.sim_s}")
     if args.workers is not None and args.workers < 1:
         raise ConfigError(f"--workers must be >= 1, got {args.workers}")
-    exp = registry.get(args.name)
+    exp = catalogue.get(args.name)
     if exp.trains and args.model is not None:
         raise ConfigError(
             f"--model is for the experiments that evaluate one agent without training; {exp.name} "
@@ -183,6 +185,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     p.add_argument("--variants", help="comma-separated subset of the variants (default all)")
     p.add_argument("--model", help="experiments without training: the model to evaluate (default: theirs)")
+    # lazy: loads numba, which importing this module does not need
     from thermalsoar.training.experiments import runner
 
     runner.add_run_arguments(p, "jobs")

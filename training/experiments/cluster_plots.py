@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from thermalsoar.training.experiments.plots import Jobs, Results, _save, plt
+from thermalsoar.training.experiments.plot_style import Jobs, Results, _save, plt
 
 
 def _first(jobs: Jobs) -> tuple[int, dict[str, Any]] | None:

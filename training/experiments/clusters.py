@@ -32,6 +32,8 @@ from typing import Any
 import numpy as np
 
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.envs.observation import theta_rad
+from thermalsoar.training.episodes import episode_plan, run_episode
 
 AGES = ("young", "intermediate", "expert")
 K_MAX = 10
@@ -209,8 +211,7 @@ def fly(
     """The seeded episodes of the evaluation protocol (:mod:`thermalsoar.training.episodes`),
     recording every decision. theta is the air-relative heading against the wind, mirrored
     by the turn direction as in the observation, from the env's info (no sensor noise)."""
-    from thermalsoar.envs.observation import theta_rad
-    from thermalsoar.training.episodes import episode_plan, run_episode
+    # lazy: loads numba, which importing this module does not need
     from thermalsoar.training.evaluate import make_env, policy_actor
 
     env, act = make_env(options), policy_actor(model)
@@ -284,6 +285,7 @@ def analyse_snapshots(
     k_max: int = K_MAX,
 ) -> dict[str, Any]:
     """The whole analysis of some snapshots (age -> model path), flown on ``options``."""
+    # lazy: load numba, which importing this module does not need
     from thermalsoar.training.experiments.registry import shown_path
     from thermalsoar.training.policy import load_model
 
@@ -333,6 +335,7 @@ def analyse_snapshots(
 
 def analyse_job(job: dict[str, Any], run: Path, options: dict[str, Any]) -> dict[str, Any]:
     """The experiment job's analysis (:mod:`.job`): pick the run's snapshots, analyse them."""
+    # lazy: load Stable-Baselines3 and numba, which importing this module does not need
     from thermalsoar.training.experiments.curve import SNAPSHOT_DIR, SNAPSHOT_NAME, read_curve
     from thermalsoar.training.experiments.job import CURVE_NAME
 

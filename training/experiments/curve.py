@@ -139,6 +139,7 @@ class LearningCurveCallback(BaseCallback):
 
     def record(self) -> dict[str, Any]:
         """Fly the curve's episodes now and append their row."""
+        # lazy: load numba, which importing this module does not need
         from thermalsoar.training.batch_eval import model_rows
         from thermalsoar.training.evaluate import make_env
 

@@ -35,8 +35,14 @@ import time
 from pathlib import Path
 from typing import Any
 
+from thermalsoar.envs.config import EnvConfig
+from thermalsoar.envs.errors import ConfigError, TrainingStoppedError
+from thermalsoar.training.config import from_dict, load_config, save_config
+from thermalsoar.training.evaluate import evaluate
 from thermalsoar.training.experiments import policies
 from thermalsoar.training.experiments.registry import shown_path
+from thermalsoar.training.policy import algorithm_of, env_options_for
+from thermalsoar.training.train import CONFIG_NAME, train
 
 RESULT_NAME = "result.json"
 CURVE_NAME = "curve.csv"
@@ -71,8 +77,6 @@ def _slim(row: dict[str, Any]) -> dict[str, Any]:
 def eval_env_options(base: dict[str, Any], changes: dict[str, Any]) -> dict[str, Any]:
     """The env options of an evaluation: the model's own, without its training wind range,
     with the variant's ``eval_env`` changes (validated by building the env's config)."""
-    from thermalsoar.envs.config import EnvConfig
-
     out = {k: v for k, v in base.items() if k != "wind_range_mps"}
     out.update(changes)
     EnvConfig().replace(**out)
@@ -81,9 +85,8 @@ def eval_env_options(base: dict[str, Any], changes: dict[str, Any]) -> dict[str,
 
 def _train(job: dict[str, Any], run: Path) -> dict[str, Any]:
     """Train the job's run to its wall-clock budget (new, resumed, or already done)."""
-    from thermalsoar.training.config import from_dict, load_config, save_config
+    # lazy: loads Stable-Baselines3, which importing this module does not need
     from thermalsoar.training.experiments.curve import SNAPSHOT_DIR, LearningCurveCallback
-    from thermalsoar.training.train import CONFIG_NAME, train
 
     if (run / "summary.json").is_file() and (run / "model.zip").is_file():
         done = json.loads((run / "summary.json").read_text())
@@ -124,8 +127,6 @@ def _train(job: dict[str, Any], run: Path) -> dict[str, Any]:
         extra_callbacks=[callback],
     )
     if summary.get("stopped_by"):  # not finished: the job fails, and a rerun resumes it
-        from thermalsoar.envs.errors import TrainingStoppedError
-
         raise TrainingStoppedError(
             f"{shown_path(run)}: stopped by {summary['stopped_by']}; rerun the command to resume"
         )
@@ -134,17 +135,10 @@ def _train(job: dict[str, Any], run: Path) -> dict[str, Any]:
 
 def _source(job: dict[str, Any], run: Path) -> tuple[dict[str, Any], dict[str, Any]]:
     """What the evaluation flies (the run's model or the given one) and its env options."""
-    from thermalsoar.training.policy import algorithm_of, env_options_for
-
     if job.get("config") is not None:
-        from thermalsoar.training.config import load_config
-        from thermalsoar.training.train import CONFIG_NAME
-
         cfg = load_config(run / CONFIG_NAME)
         return ({"kind": "model", "path": str(run / "model.zip"), "algorithm": cfg.algorithm.name}, cfg.env_options())
     model = Path(job["model"])
-    from thermalsoar.envs.errors import ConfigError
-
     if not model.is_file():
         raise ConfigError(f"model {str(model)!r} does not exist")
     algorithm = (algorithm_of(model) or "").lower() or None
@@ -165,6 +159,7 @@ def _analyse(job: dict[str, Any], run: Path, options: dict[str, Any]) -> dict[st
 
 def run_job(job: dict[str, Any]) -> dict[str, Any]:
     """Run one job to its result (see the module docstring for what is reused)."""
+    # lazy: load Stable-Baselines3, which importing this module does not need
     from thermalsoar.training.callbacks import write_atomic
     from thermalsoar.training.experiments.curve import read_curve
 
@@ -183,9 +178,6 @@ def run_job(job: dict[str, Any]) -> dict[str, Any]:
     t_eval = time.monotonic()
     source, options = _source(job, run)
     options = eval_env_options(options, dict(job.get("eval_env") or {}))
-    from thermalsoar.envs.config import EnvConfig
-    from thermalsoar.training.evaluate import evaluate
-
     result = evaluate(
         source,
         options,

@@ -18,10 +18,10 @@ from pathlib import Path
 from typing import Any
 
 from thermalsoar.envs.errors import ConfigError
-from thermalsoar.training.experiments.registry import Experiment
+from thermalsoar.training.experiments.catalogue import experiments as registered
+from thermalsoar.training.experiments.registry import DEFAULT_OUT as DEFAULT_OUT  # moved there; importable here
+from thermalsoar.training.experiments.registry import Experiment, folder_name
 
-#: where ``experiment`` writes by default (the committed results are in training/experiments)
-DEFAULT_OUT = Path("runs") / "experiments"
 #: the named scenario of the overview's physical columns (thermalsoar.envs.scenarios)
 PHYSICAL_SCENARIO = "windy-plume"
 NOT_RUN = "not run"
@@ -117,6 +117,7 @@ def runs(results: dict[str, Any] | None) -> str:
             f"`{results.get('policies_from')}`, flown untrained, {per_u}, {_version(results)}"
         )
     if trained:
+        # lazy: loads Stable-Baselines3, which importing this module does not need
         from thermalsoar.training.experiments.report import budget_text
 
         seeds = results.get("seeds")
@@ -151,8 +152,6 @@ SETTINGS: tuple[tuple[str, str, dict[str, Any]], ...] = (
 
 
 def render(experiments: list[Experiment], out: Path) -> str:
-    from thermalsoar.training.experiments.registry import folder_name
-
     out = Path(out)
     heads = [h for h, _, _ in SETTINGS]
     lines = [
@@ -209,10 +208,8 @@ def render(experiments: list[Experiment], out: Path) -> str:
 
 def write(out: Path = DEFAULT_OUT, experiments: list[Experiment] | None = None) -> Path:
     """Write ``OUT/README.md`` for ``experiments`` (default: every registered one)."""
-    from thermalsoar.training.experiments import registry
-
     if experiments is None:
-        experiments = list(registry.experiments().values())
+        experiments = list(registered().values())
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     path = out / "README.md"

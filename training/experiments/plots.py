@@ -11,22 +11,11 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 
-Results = dict[str, Any]
-Jobs = dict[str, list[dict[str, Any]]]
-
-
-def _save(fig, path: Path, title: str) -> Path:
-    fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+from thermalsoar.training.experiments import cluster_plots
+from thermalsoar.training.experiments.plot_style import Jobs, Results, _save, plt
+from thermalsoar.training.experiments.track_segments import STATS
 
 
 def _curve(job: dict[str, Any], key: str) -> tuple[np.ndarray, np.ndarray]:
@@ -189,6 +178,7 @@ def sensor_noise(results: Results, jobs: Jobs, path: Path) -> Path | None:
     """Climb rate against normalised noise on each sensor (paper Fig. 6b)."""
     if not _at(results, "sensor"):
         return None
+    # lazy: loads numba, which importing this module does not need
     from thermalsoar.training.experiments.robustness import SENSOR_LABEL
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -297,8 +287,6 @@ def track_means(results: Results, jobs: Jobs, path: Path) -> Path | None:
     """Mean and standard deviation over segments of V, radius, v_z and bank (paper Fig. 9)."""
     if "agent" not in results:
         return None
-    from thermalsoar.training.experiments.track_segments import STATS
-
     fig, axes = plt.subplots(1, 4, figsize=(13, 3.8))
     sides = _sides(results)
     for ax, (key, label) in zip(axes, STATS[:4]):
@@ -328,15 +316,4 @@ FIGURES: dict[str, Callable[[Results, Jobs, Path], Path | None]] = {
 }
 
 
-def _clusters_figure(name: str) -> Callable[[Results, Jobs, Path], Path | None]:
-    """A figure of :mod:`.cluster_plots`, imported when drawn (that module imports this one)."""
-
-    def draw(results: Results, jobs: Jobs, path: Path) -> Path | None:
-        from thermalsoar.training.experiments import cluster_plots
-
-        return cluster_plots.FIGURES[name](results, jobs, path)
-
-    return draw
-
-
-FIGURES.update({name: _clusters_figure(name) for name in ("cluster_sse", "cluster_tracks", "cluster_theta")})
+FIGURES.update({name: cluster_plots.FIGURES[name] for name in ("cluster_sse", "cluster_tracks", "cluster_theta")})

@@ -48,6 +48,7 @@ def export_run(run: Path) -> Path:
     Raises ConfigError if the model does not fit its config and SoaringError if the ONNX
     actions differ from the model's (nothing is written then).
     """
+    # lazy: load numba, which importing this module does not need
     from thermalsoar.training.config import load_config
     from thermalsoar.training.export import export_onnx
     from thermalsoar.training.train import CONFIG_NAME
@@ -70,6 +71,7 @@ def receive(result: dict[str, Any], run: Path) -> None:
     data = result.pop(PAYLOAD_KEY, None)
     target = run / POLICY_NAME
     if data is not None and not target.is_file():
+        # lazy: loads Stable-Baselines3, which importing this module does not need
         from thermalsoar.training.callbacks import write_atomic
 
         target.parent.mkdir(parents=True, exist_ok=True)

@@ -37,7 +37,9 @@ from typing import TYPE_CHECKING, Any
 import yaml
 
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.envs.scenarios import scenario_options
 from thermalsoar.training.config import TrainConfig, from_dict
+from thermalsoar.training.policy import env_options_for
 
 if TYPE_CHECKING:
     from thermalsoar.training.experiments.claims import Measured, Verdict
@@ -62,6 +64,8 @@ REFERENCE_RATE = {"ppo": 10_000.0, "ddpg": 100.0, "td3": 120.0, "sac": 80.0}
 OFF_POLICY_RATE_CAP = 2_700.0
 HEADROOM = 1.5
 CHECKPOINTS_PER_RUN = 10
+#: where ``experiment`` writes by default (the committed results are in training/experiments)
+DEFAULT_OUT = Path("runs") / "experiments"
 _NAME = re.compile(r"^[a-z0-9][a-z0-9_.-]*$")
 
 
@@ -241,8 +245,6 @@ def jsbsim_model(experiment: Experiment) -> str:
         raise ConfigError(f"experiment {experiment.name!r} trains its own agents: it has no agent to evaluate")
     if experiment.jsbsim_model is not None:
         return experiment.jsbsim_model
-    from thermalsoar.training.policy import env_options_for
-
     drifts = [env_options_for(experiment.model).get("thermal_drift")] if experiment.model else []
     drifts += [v.eval_env.get("thermal_drift") for v in experiment.variants]
     return str(JSBSIM_ANCHORED_AGENT if "anchored" in drifts else JSBSIM_AGENT)
@@ -275,8 +277,6 @@ def scenario_env(scenario: str | None, plant: str = "pointmass") -> dict[str, An
     aircraft (``--fly-on jsbsim``); {} for None."""
     if scenario is None:
         return {}
-    from thermalsoar.envs.scenarios import scenario_options
-
     env = scenario_options(scenario)
     if check_plant(plant) == "pointmass":
         env.update(dynamics="air", observed_velocity=None, glider="vulture")
@@ -388,19 +388,3 @@ def job_config(
         return from_dict(data)
     except ConfigError as exc:
         raise ConfigError(f"experiment {experiment.name!r}, variant {variant.name!r}: {exc}") from None
-
-
-# -- lookup ----------------------------------------------------------------------------------------
-def experiments() -> dict[str, Experiment]:
-    """Every registered experiment, by name, in the order the paper presents them."""
-    from thermalsoar.training.experiments import interpretation, paper, robustness, tracks
-
-    found = [*paper.EXPERIMENTS, *robustness.EXPERIMENTS, *interpretation.EXPERIMENTS, *tracks.EXPERIMENTS]
-    return {e.name: e for e in found}
-
-
-def get(name: str) -> Experiment:
-    found = experiments()
-    if name not in found:
-        raise ConfigError(f"unknown experiment {name!r}; known: {sorted(found)}")
-    return found[name]

@@ -19,7 +19,7 @@ from thermalsoar.training.experiments import policies
 from thermalsoar.training.experiments.claims import Measured
 from thermalsoar.training.experiments.curve import CURVE_FIELDS
 from thermalsoar.training.experiments.job import finite
-from thermalsoar.training.experiments.registry import Experiment, shown_path
+from thermalsoar.training.experiments.registry import Experiment, folder_name, shown_path
 
 TABLE_FIELDS = (
     "variant",
@@ -250,27 +250,19 @@ def _policies(r: dict[str, Any], out: Path | None) -> list[str]:
 
 def _folder(r: dict[str, Any]) -> str:
     """The folder name of a run's results (registry.folder_name of its settings)."""
-    from thermalsoar.training.experiments.registry import folder_name
-
     return folder_name(r["experiment"], r.get("plant") or "pointmass", r.get("scenario"), r.get("fly_on"))
 
 
-def _other_agent(results: dict[str, Any]) -> bool:
+def _other_agent(results: dict[str, Any], known: Experiment | None) -> bool:
     """Whether an evaluation-only run flew another agent than its experiment's default."""
-    from thermalsoar.training.experiments.registry import experiments
-
-    known = experiments().get(results.get("experiment"))
     default = getattr(known, "model", None)
     model = results.get("model")
     return bool(model and default) and Path(str(model)).resolve() != Path(str(default)).resolve()
 
 
-def _variants_flag(results: dict[str, Any]) -> str:
+def _variants_flag(results: dict[str, Any], known: Experiment | None) -> str:
     """``--variants`` naming the variants run, when they are not all of the experiment's."""
-    from thermalsoar.training.experiments.registry import experiments
-
     ran = [v["name"] for v in results.get("variants") or ()]
-    known = experiments().get(results.get("experiment"))
     if known is None or ran == [v.name for v in known.variants]:
         return ""
     return f" --variants {','.join(ran)}"
@@ -295,7 +287,11 @@ def budget_text(results: dict[str, Any]) -> str:
     return f"{wall:g} s (wall clock)" if isinstance(wall, (int, float)) else "n/a"
 
 
-def readme(results: dict[str, Any], figures: list[Path], out: Path | None = None) -> str:
+def readme(
+    results: dict[str, Any], figures: list[Path], out: Path | None = None, known: Experiment | None = None
+) -> str:
+    """The README of an experiment's results; ``known``: the experiment as registered (its
+    default agent and variants, which the reproducing command's flags differ from)."""
     r = results
     exp = r["experiment"]
     jsbsim = r.get("plant") == "jsbsim"
@@ -315,7 +311,7 @@ def readme(results: dict[str, Any], figures: list[Path], out: Path | None = None
         "",
         f"    thermalsoar experiment {exp} --seeds {r['seeds']} {flags} "
         f"--episodes {r['episodes']}"
-        + _variants_flag(r)
+        + _variants_flag(r, known)
         + (" --plant jsbsim" if jsbsim else "")
         + (f" --scenario {scenario}" if scenario else "")
         + f" --out runs/experiments/{_folder(r)}",
@@ -398,7 +394,7 @@ def readme(results: dict[str, Any], figures: list[Path], out: Path | None = None
     if figures:
         lines += ["", "## Figures", ""] + [f"![{p.stem}]({p.name})" for p in figures]
     notes = list(r["notes"])
-    if not trains and r.get("plant") != "jsbsim" and _other_agent(r):
+    if not trains and r.get("plant") != "jsbsim" and _other_agent(r, known):
         notes.insert(
             0,
             f"The agent evaluated here is `{r.get('model')}` (`--model`), not the experiment's default; "
@@ -456,13 +452,14 @@ def write(experiment: Experiment, jobs: list[dict[str, Any]], out: Path, meta: d
     write_tables(results, grouped, out)
     figures: list[Path] = []
     if grouped:
+        # lazy: loads matplotlib, which importing this module does not need
         from thermalsoar.training.experiments import plots
 
         for name in experiment.figures:
             path = plots.FIGURES[name](results, grouped, out / f"{name}.png")
             if path is not None:
                 figures.append(path)
-    (out / "README.md").write_text(readme(results, figures, out))
+    (out / "README.md").write_text(readme(results, figures, out, experiment))
     ignore = out / ".gitignore"
     if not ignore.exists():  # run folders: keep the small files, not checkpoints, models or logs
         ignore.write_text("runs/**/checkpoints/\nruns/**/tb/\nruns/**/*.zip\nruns/**/.*.tmp\n")

@@ -19,11 +19,24 @@ from pathlib import Path
 from typing import Any
 
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training.agent_world import world_options
 from thermalsoar.training.experiments import policies
 from thermalsoar.training.experiments.engine import available_cores, fan_out, tune_storage
-from thermalsoar.training.experiments.job import RESULT_NAME
+from thermalsoar.training.experiments.job import RESULT_NAME, run_job
 from thermalsoar.training.experiments.policies import run_folder
-from thermalsoar.training.experiments.registry import Experiment, agent_for, job_config, shown_path
+from thermalsoar.training.experiments.registry import (
+    DEFAULT_OUT,
+    EXPERIMENT_PLANTS,
+    Experiment,
+    agent_for,
+    folder_name,
+    job_config,
+    reference_rate,
+    scenario_env,
+    shown_path,
+    variant_dict,
+)
+from thermalsoar.training.policy import env_options_for
 
 #: wall-clock seconds per evaluation step of one job (policy + env on one core, the 200-200
 #: PPO policy: 1.9 ms measured with both cores shared by four processes), and the start-up of a
@@ -129,8 +142,6 @@ def plan(
         raise ConfigError("curve points and episodes must be >= 1")
     model = agent_for(experiment, plant, model)  # checks the plant
     if plant == "jsbsim" and not experiment.trains:
-        from thermalsoar.training.policy import env_options_for
-
         trained_on = env_options_for(model).get("plant", "pointmass")
         if trained_on != "jsbsim":
             raise ConfigError(
@@ -145,8 +156,6 @@ def plan(
         raise ConfigError(f"--budget-s must be a positive number of seconds, got {budget_s}")
     if sim_s is not None and not (sim_s > 0 and math.isfinite(sim_s)):
         raise ConfigError(f"--sim-s must be a positive number of simulated seconds, got {sim_s}")
-    from thermalsoar.training.experiments.registry import reference_rate, scenario_env, variant_dict
-
     p = Plan(
         experiment,
         out,
@@ -160,8 +169,6 @@ def plan(
     extra_env = scenario_env(scenario, plant)  # also checks the name
     fly_env: dict[str, Any] = {}
     if fly_on is not None:
-        from thermalsoar.training.agent_world import world_options
-
         p.fly_on, p.policies_from, fly_env = _flown_policies(experiment, fly_on, policies_from, plant, scenario)
     if experiment.trains and chosen:
         p.rate = reference_rate(variant_dict(experiment, chosen[0], plant, scenario), rate_scale)
@@ -249,9 +256,6 @@ def _flown_policies(
     """``--fly-on``'s plant, the folder its policies come from (None for an experiment
     that flies one agent, its ``--model``), and the scenario's env options on that plant;
     ConfigErrors name the option."""
-    from thermalsoar.training.experiments.overview import DEFAULT_OUT
-    from thermalsoar.training.experiments.registry import EXPERIMENT_PLANTS, folder_name, scenario_env
-
     if fly_on not in EXPERIMENT_PLANTS:
         raise ConfigError(f"--fly-on must be one of {list(EXPERIMENT_PLANTS)}, got {fly_on!r}")
     if fly_on == plant:
@@ -327,6 +331,7 @@ def run(
     p: Plan, *, address: str | None = None, workers: int | None = None, log: Callable[[str], None] = print
 ) -> dict[str, Any]:
     """Run the plan's pending jobs and write the report; returns the report's results."""
+    # lazy: load Stable-Baselines3, which importing this module does not need
     from thermalsoar.training.callbacks import write_atomic
     from thermalsoar.training.experiments import report
 
@@ -343,8 +348,6 @@ def run(
 
     def done(job: dict[str, Any], result: dict[str, Any]) -> None:
         import json
-
-        from thermalsoar.training.experiments import policies
 
         policies.receive(result, Path(job["run_dir"]))  # a remote worker's policy file
         path = Path(job["run_dir"]) / RESULT_NAME  # also written by the job; again for a remote worker's
@@ -363,8 +366,6 @@ def run(
     def failed(job: dict[str, Any], tb: str) -> None:
         failures.append(f"{job['variant']} seed {job['seed']}")
         log(f"  {job['variant']} seed {job['seed']} FAILED:\n{tb}")
-
-    from thermalsoar.training.experiments.job import run_job
 
     backend = fan_out(
         run_job,

@@ -47,6 +47,7 @@ import yaml
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.training.config import AlgorithmConfig, from_dict
+from thermalsoar.training.experiments.registry import learner, merge
 
 FORMS = ("choice", "uniform", "loguniform", "randint")
 ALLOWED = (
@@ -195,8 +196,6 @@ def trials(space: tuple[Dimension, ...], n: int | None, seed: int) -> list[dict[
 def apply(base: Mapping[str, Any], params: Mapping[str, Any]) -> dict[str, Any]:
     """A full config mapping with one trial's values (learner swap and network keys as in
     the module docstring)."""
-    from thermalsoar.training.experiments.registry import learner, merge
-
     out = copy.deepcopy(dict(base))
     name = params.get("algorithm.name")
     if name is not None and name != out.get("algorithm", {}).get("name") and name in LEARNER_RECIPES:

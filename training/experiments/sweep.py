@@ -35,16 +35,15 @@ from pathlib import Path
 from typing import Any
 
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training.config import from_dict, load_config
+from thermalsoar.training.experiments import engine, policies, runner, sweep_report
 from thermalsoar.training.experiments import space as sp
-from thermalsoar.training.experiments.registry import shown_path
+from thermalsoar.training.experiments.job import RESULT_NAME, run_job
+from thermalsoar.training.experiments.registry import shown_path, sized
+from thermalsoar.training.experiments.runner import EVAL_S_PER_STEP, JOB_START_S
+from thermalsoar.training.experiments.sweep_report import METRICS, scores, shown_value
+from thermalsoar.training.experiments.sweep_report import ranking as ranking  # moved there; importable here
 
-#: what a trial is ranked by (higher is better), from its evaluation
-METRICS = {
-    "eta": "soaring efficiency eta",
-    "climb": "climb rate (m/s)",
-    "in_thermal": "time within 80 m (fraction)",
-    "length": "episode length / episode duration",
-}
 CURVE_POINTS = 4
 CURVE_EPISODES = 2
 
@@ -66,8 +65,6 @@ class Sweep:
     finished: list[dict[str, Any]] = field(default_factory=list)
 
     def estimate_s(self, workers: int) -> float:
-        from thermalsoar.training.experiments.runner import EVAL_S_PER_STEP, JOB_START_S
-
         one = self.budget_s + self.episodes * len(self.winds) * 200.0 * EVAL_S_PER_STEP + JOB_START_S
         return math.ceil(len(self.pending) / max(1, workers)) * one if self.pending else 0.0
 
@@ -92,10 +89,6 @@ def plan(
     curve_episodes: int = CURVE_EPISODES,
 ) -> Sweep:
     """The sweep's trials and their jobs, every config validated before anything runs."""
-    from thermalsoar.training.config import from_dict, load_config
-    from thermalsoar.training.experiments.job import RESULT_NAME
-    from thermalsoar.training.experiments.registry import sized
-
     if not (budget_s > 0 and math.isfinite(budget_s)):
         raise ConfigError(f"--budget-s must be > 0, got {budget_s}")
     if episodes < 1 or curve_points < 1 or curve_episodes < 1:
@@ -173,69 +166,11 @@ def _finished_result(path: Path) -> dict[str, Any]:
     return result
 
 
-# -- scores ----------------------------------------------------------------------------------------
-def scores(result: dict[str, Any]) -> dict[str, float | None]:
-    """A trial's figures over its evaluation winds (each metric's mean over the winds)."""
-    table = result["evaluation"]["table"]
-
-    def mean(key: str) -> float | None:
-        xs = [r.get(key) for r in table]
-        xs = [x for x in xs if isinstance(x, (int, float)) and math.isfinite(x)]
-        return sum(xs) / len(xs) if xs else None
-
-    episodes = result["evaluation"]["episodes"]
-    length = [r["duration_s"] / result["episode_s"] for r in episodes if r.get("duration_s") is not None]
-    return {
-        "eta": mean("eta_mean"),
-        "climb": mean("climb_mean_mps"),
-        "in_thermal": mean("time_in_thermal_mean"),
-        "length": sum(length) / len(length) if length else None,
-    }
-
-
-def ranking(s: Sweep, results: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    """One row per finished trial of this sweep, best first (trials without a score last)."""
-    by_name = {r["variant"]: r for r in results}
-    rows = []
-    for t in s.trials:
-        r = by_name.get(t["name"])
-        if r is None:
-            continue
-        training = r.get("training") or {}
-        rows.append(
-            {
-                "trial": t["name"],
-                "params": t["params"],
-                **scores(r),
-                "per_wind": [
-                    {"wind_mps": w["wind_mps"], "eta": w.get("eta_mean"), "climb_mps": w.get("climb_mean_mps")}
-                    for w in r["evaluation"]["table"]
-                ],
-                "simulated_s": training.get("simulated_s"),
-                "train_wall_s": training.get("wall_s"),
-                "budget_s": r.get("budget_s"),
-                "episodes_per_wind": r["evaluation"].get("episodes_per_wind"),
-            }
-        )
-    rows.sort(key=lambda row: (row[s.metric] is None, -(row[s.metric] or 0.0)))
-    for rank, row in enumerate(rows, 1):
-        row["rank"] = rank
-    return rows
-
-
-def shown_value(v: Any) -> str:
-    """A trial's value as tables and logs show it."""
-    if isinstance(v, float):
-        return f"{v:.4g}"
-    return json.dumps(v) if isinstance(v, (list, dict)) else str(v)
-
-
 # -- one command -----------------------------------------------------------------------------------
 def run(s: Sweep, *, address: str | None = None, workers: int | None = None, log=print) -> dict[str, Any]:
     """Run the sweep's pending trials and write the report."""
+    # lazy: loads Stable-Baselines3, which importing this module does not need
     from thermalsoar.training.callbacks import write_atomic
-    from thermalsoar.training.experiments import engine, policies, runner
-    from thermalsoar.training.experiments.job import RESULT_NAME, run_job
 
     workers = workers or runner.available_cores()
     log(
@@ -279,9 +214,7 @@ def run(s: Sweep, *, address: str | None = None, workers: int | None = None, log
         "command_wall_s": round(time.monotonic() - t0, 1),
         "failed": failures,
     }
-    from thermalsoar.training.experiments.sweep_report import write
-
-    data = write(s, finished, meta)
+    data = sweep_report.write(s, finished, meta)
     best = data["best"]
     if best is not None:
         log(f"best: {best['trial']} {s.metric} {best[s.metric]:+.3f}; written to {s.out}")
@@ -291,8 +224,6 @@ def run(s: Sweep, *, address: str | None = None, workers: int | None = None, log
 
 
 def _handler(args: argparse.Namespace) -> int:
-    from thermalsoar.training.experiments import runner
-
     if args.workers is not None and args.workers < 1:
         raise ConfigError(f"--workers must be >= 1, got {args.workers}")
     if args.seed < 0:
@@ -361,8 +292,6 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="output folder (default runs/sweeps/CONFIG-SPACE; the committed sweeps are in "
         "training/experiments/sweeps)",
     )
-    from thermalsoar.training.experiments import runner
-
     runner.add_run_arguments(p, "trials", CURVE_POINTS, CURVE_EPISODES)
     p.add_argument("--dry-run", action="store_true", help="list the trials and the time estimate, run nothing")
     p.set_defaults(func=_handler)

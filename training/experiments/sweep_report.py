@@ -3,22 +3,93 @@ hyperparameter (sweep.png), README.md with the best config, and the best trial's
 (best.yaml, unsized: the full curriculum) and final policy (best.onnx).
 
 Everything is recomputed from the trials' ``result.json`` files, so the report always
-covers every trial of the sweep finished so far.
+covers every trial of the sweep finished so far. The ranking is here too (:data:`METRICS`,
+:func:`scores`, :func:`ranking`); :mod:`.sweep` logs each trial's score with it.
 """
 
 from __future__ import annotations
 
 import csv
 import json
+import math
 import shutil
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import yaml
 
+from thermalsoar.training.config import from_dict
 from thermalsoar.training.experiments import space as sp
+from thermalsoar.training.experiments.job import finite
 from thermalsoar.training.experiments.registry import shown_path
-from thermalsoar.training.experiments.sweep import METRICS, Sweep, ranking, shown_value
+
+if TYPE_CHECKING:
+    from thermalsoar.training.experiments.sweep import Sweep
+
+#: what a trial is ranked by (higher is better), from its evaluation
+METRICS = {
+    "eta": "soaring efficiency eta",
+    "climb": "climb rate (m/s)",
+    "in_thermal": "time within 80 m (fraction)",
+    "length": "episode length / episode duration",
+}
+
+
+# -- scores ----------------------------------------------------------------------------------------
+def scores(result: dict[str, Any]) -> dict[str, float | None]:
+    """A trial's figures over its evaluation winds (each metric's mean over the winds)."""
+    table = result["evaluation"]["table"]
+
+    def mean(key: str) -> float | None:
+        xs = [r.get(key) for r in table]
+        xs = [x for x in xs if isinstance(x, (int, float)) and math.isfinite(x)]
+        return sum(xs) / len(xs) if xs else None
+
+    episodes = result["evaluation"]["episodes"]
+    length = [r["duration_s"] / result["episode_s"] for r in episodes if r.get("duration_s") is not None]
+    return {
+        "eta": mean("eta_mean"),
+        "climb": mean("climb_mean_mps"),
+        "in_thermal": mean("time_in_thermal_mean"),
+        "length": sum(length) / len(length) if length else None,
+    }
+
+
+def ranking(s: Sweep, results: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """One row per finished trial of this sweep, best first (trials without a score last)."""
+    by_name = {r["variant"]: r for r in results}
+    rows = []
+    for t in s.trials:
+        r = by_name.get(t["name"])
+        if r is None:
+            continue
+        training = r.get("training") or {}
+        rows.append(
+            {
+                "trial": t["name"],
+                "params": t["params"],
+                **scores(r),
+                "per_wind": [
+                    {"wind_mps": w["wind_mps"], "eta": w.get("eta_mean"), "climb_mps": w.get("climb_mean_mps")}
+                    for w in r["evaluation"]["table"]
+                ],
+                "simulated_s": training.get("simulated_s"),
+                "train_wall_s": training.get("wall_s"),
+                "budget_s": r.get("budget_s"),
+                "episodes_per_wind": r["evaluation"].get("episodes_per_wind"),
+            }
+        )
+    rows.sort(key=lambda row: (row[s.metric] is None, -(row[s.metric] or 0.0)))
+    for rank, row in enumerate(rows, 1):
+        row["rank"] = rank
+    return rows
+
+
+def shown_value(v: Any) -> str:
+    """A trial's value as tables and logs show it."""
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    return json.dumps(v) if isinstance(v, (list, dict)) else str(v)
 
 
 def figure(s: Sweep, rows: list[dict[str, Any]], path: Path) -> Path | None:
@@ -134,9 +205,6 @@ def _readme(s: Sweep, rows: list[dict[str, Any]], meta: dict[str, Any], has_figu
 
 def write(s: Sweep, results: list[dict[str, Any]], meta: dict[str, Any]) -> dict[str, Any]:
     """Write every report file; returns the results (as in results.json)."""
-    from thermalsoar.training.config import from_dict
-    from thermalsoar.training.experiments.job import finite
-
     s.out.mkdir(parents=True, exist_ok=True)
     rows = ranking(s, results)
     best = rows[0] if rows and rows[0][s.metric] is not None else None

@@ -22,6 +22,8 @@ from typing import Any
 import numpy as np
 
 from thermalsoar.envs.errors import ConfigError, TrackError
+from thermalsoar.envs.observation import theta_rad
+from thermalsoar.training.episodes import episode_seed, run_episode
 
 MIN_SEGMENT_S = 100.0
 #: reference segments in stronger wind are left out (the paper chose its vulture segments by
@@ -97,7 +99,7 @@ def segments_of(
     episode is); ``bank_rad``: the bank flown per sample (simulated tracks), beside the
     estimate. Unresolved segments (fixes too sparse for radius and bank) and those in wind
     above ``max_wind_mps`` are counted only."""
-    from thermalsoar.envs.observation import theta_rad
+    # lazy: loads numba, which importing this module does not need
     from thermalsoar.training.tracks import find_thermals, resample_track
 
     track = resample_track(track)
@@ -153,8 +155,6 @@ def episode_winds(winds_mps: Sequence[float], episodes: int, base_seed: int = 0)
     """(u, index at that u, seed) of ``episodes`` episodes whose winds are the midpoint
     quantiles of ``winds_mps`` rounded to 0.1 m/s (five winds and 100 episodes: 20 each, with
     the starts ``evaluate --seed 0`` flies)."""
-    from thermalsoar.training.episodes import episode_seed
-
     if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
         raise ConfigError(f"--episodes must be an integer >= 1, got {episodes!r}")
     w = sorted(float(u) for u in winds_mps)
@@ -173,9 +173,9 @@ def fly_chunk(job: dict[str, Any]) -> dict[str, Any]:
     """One job: fly its episodes with the model, analyse each trajectory, write result.json."""
     import json
 
+    # lazy: load Stable-Baselines3 and numba, which importing this module does not need
     from thermalsoar.envs.soaring_env import ThermalSoaringEnv
     from thermalsoar.training.callbacks import write_atomic
-    from thermalsoar.training.episodes import run_episode
     from thermalsoar.training.experiments.job import finite
     from thermalsoar.training.policy import load_policy
     from thermalsoar.training.tracks import Track
@@ -206,6 +206,7 @@ def fly_chunk(job: dict[str, Any]) -> dict[str, Any]:
     result = finite(
         {"spec": job["spec"], "episodes": episodes, **pooled(parts), "wall_s": round(time.monotonic() - t0, 1)}
     )
+    # lazy: loads numba, which importing this module does not need
     from thermalsoar.training.experiments.job import RESULT_NAME
 
     path = Path(job["run_dir"]) / RESULT_NAME
@@ -235,6 +236,7 @@ def reference_from_igc(paths: Sequence[str | Path], log: Callable[[str], None] =
 
     A file that cannot be read is reported and skipped, as is one whose bytes repeat an
     earlier file's (the same flight twice would count twice)."""
+    # lazy: loads numba, which importing this module does not need
     from thermalsoar.training.tracks import FlightDetection, read_igc
 
     files, skipped, seen, parts = [], [], {}, []

@@ -36,8 +36,9 @@ from typing import Any
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.training.experiments import track_segments as ts
 from thermalsoar.training.experiments.claims import Verdict
-from thermalsoar.training.experiments.job import RESULT_NAME
+from thermalsoar.training.experiments.job import RESULT_NAME, eval_env_options
 from thermalsoar.training.experiments.registry import Claim, Experiment, Variant, shown_path
+from thermalsoar.training.policy import env_options_for
 
 AGENT = Path(__file__).resolve().parent.parent / "agents" / "paper_scratch" / "model.zip"
 CHUNK = 20
@@ -138,10 +139,9 @@ def run(
     """Fly the agent, analyse its tracks and the reference's, write the report; returns the
     results (None for a dry run, which lists the jobs and writes nothing). ``plant``
     "jsbsim" asks for a JSBSim agent (the CLI's ``--plant jsbsim`` passes one as ``model``)."""
+    # lazy: load Stable-Baselines3, which importing this module does not need
     from thermalsoar.training.callbacks import write_atomic
     from thermalsoar.training.experiments import engine, runner, tracks_report
-    from thermalsoar.training.experiments.job import eval_env_options
-    from thermalsoar.training.policy import env_options_for
 
     n = experiment.episodes if episodes is None else int(episodes)
     if n < 1:

@@ -10,7 +10,7 @@ from typing import Any
 
 from thermalsoar.training.experiments import track_segments as ts
 from thermalsoar.training.experiments.job import finite
-from thermalsoar.training.experiments.registry import Experiment
+from thermalsoar.training.experiments.registry import Experiment, shown_path
 from thermalsoar.training.experiments.report import HELD
 
 
@@ -132,8 +132,8 @@ def write(
     experiment: Experiment, out: Path, agent: dict[str, Any], reference: dict[str, Any], meta: dict[str, Any]
 ) -> dict[str, Any]:
     """Write every report file into ``out``; returns the results."""
+    # lazy: loads matplotlib, which importing this module does not need
     from thermalsoar.training.experiments import plots, registry
-    from thermalsoar.training.experiments.registry import shown_path
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)

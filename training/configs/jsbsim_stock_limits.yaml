@@ -8,8 +8,9 @@
 # at 10 Hz at the attitude reached, clipped as ArduPlane clips it (envs/autopilot_limits.py),
 # so a pitch limit caps the AoA and a roll limit the bank. The bank limit is the roll
 # limit's, so that the policy's own commands stay inside it. A fine-tune, not a new start:
-# jsbsim_vulture's recipe at a sixth of its learning rate, held constant, over its full
-# wind range. Chains only through committed files (init_from).
+# jsbsim_vulture's recipe at a twentieth of its learning rate, held constant, over its full
+# wind range (at a sixth, 5e-5, it lost 0.1-0.2 m/s at u >= 5 and crashed in 9 of its 300
+# episodes at u = 4-6). Chains only through committed files (init_from).
 name: jsbsim_stock_limits
 seed: 0
 plant: jsbsim
@@ -21,7 +22,7 @@ algorithm:
   name: ppo
   actor: [200, 200]
   critic: [200, 200]
-  learning_rate: 5.0e-5
+  learning_rate: 1.5e-5
   lr_schedule: constant
   normalize_reward: true
   batch_size: 256

@@ -135,7 +135,9 @@ def main() -> int:
         source: dict[str, Any], options: dict[str, Any], episodes: int, folder: str, check: float | None = None
     ) -> dict[str, Any]:
         result = evaluate(source, options, WINDS, episodes, args.seed, args.workers, wind_check=check)
-        write_results(result, args.dest / folder, view=False)  # a 2 MB page per table: regenerable, not shipped
+        # figures for the agent's own evaluation only, no 2 MB viewer page: the rest is regenerable
+        # with the command each table gives, so the shipped folder stays small
+        write_results(result, args.dest / folder, figures=folder == "evaluation", view=False)
         print(f"{folder}:\n{format_table(result)}", flush=True)
         return result
 

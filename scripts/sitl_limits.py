@@ -3,8 +3,9 @@ with the limits hil/README.md recommends: climb and decisions clipped.
 
 Each flight is ``scripts/bench_mavlink.py``'s (the project's SITL and the bridge as two
 processes on loopback UDP, the agent's own plant, glider and thermal); the starts are
-seeded: north and east uniform in +-50 m of the thermal's base, heading uniform, the same
-for every agent and limit set. Results go to ``--out`` as one CSV row per flight (a rerun
+seeded: north and east uniform in +-50 m of the thermal's core at the start height (a
+leaning plume's core is hundreds of metres downwind of its base there), heading uniform,
+the same for every agent and limit set. Results go to ``--out`` as one CSV row per flight (a rerun
 skips the flights already there, so an interrupted run resumes) and a Markdown table.
 Usage::
 
@@ -24,6 +25,10 @@ import time
 from pathlib import Path
 
 import numpy as np
+
+from thermalsoar.envs.atmosphere import Atmosphere
+from thermalsoar.envs.config import EnvConfig
+from thermalsoar.training.config import load_config
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_mavlink import fly_sitl  # the flight, shared with the benchmark
@@ -56,6 +61,18 @@ def starts(flights: int, seed: int) -> list[tuple[float, float, float]]:
     return [
         (float(rng.uniform(-50, 50)), float(rng.uniform(-50, 50)), float(rng.uniform(0, 360))) for _ in range(flights)
     ]
+
+
+def core_offset_m(agent: str, wind_mps: float) -> tuple[float, float]:
+    """Where the agent's thermal has its core at the start height, from its base, m (north,
+    east): the SITL places its start from the base, the env from the core at that height."""
+    options = load_config(Path(agent).parent / "config.yaml").env_options()
+    options.pop("wind_range_mps", None)
+    cfg = EnvConfig().replace(**options)
+    thermal = cfg.thermal()
+    north, east = Atmosphere(thermal, wind_mps).centre_ne_m(cfg.start_height_m, 0.0)
+    n0, e0 = thermal.centre_start_ne_m
+    return north - n0, east - e0
 
 
 def summary(rows: list[dict]) -> str:
@@ -121,6 +138,8 @@ def main() -> int:
             writer.writeheader()
         for i, (agent, (name, roll, pmax, pmin), u, k, (north, east, heading)) in enumerate(todo):
             t0 = time.monotonic()
+            dn, de = core_offset_m(agent, u)
+            north, east = north + dn, east + de
             args = argparse.Namespace(
                 agent=agent,
                 plant=None,

@@ -25,6 +25,8 @@ import numpy as np
 
 from thermalsoar.envs.errors import ConfigError
 
+#: what flies an env: (observation, info) -> action (a model, a scripted controller, ONNX,
+#: a residual policy); the one name of that type in the project
 Policy = Callable[[np.ndarray, dict[str, Any]], np.ndarray]
 #: called with (observation, info) after the reset and after every step
 Observer = Callable[[np.ndarray, dict[str, Any]], None]

@@ -44,7 +44,7 @@ from thermalsoar.training.batch_eval import batched_episodes, can_batch, model_b
 from thermalsoar.training.config import ALGORITHMS
 from thermalsoar.training.episodes import VIEW_KEYS as VIEW_KEYS  # moved there; importable here
 from thermalsoar.training.episodes import WORKERS_PER_CORE as WORKERS_PER_CORE  # moved there; importable here
-from thermalsoar.training.episodes import episode_plan, episode_row, episode_seed, worker_count
+from thermalsoar.training.episodes import Policy, episode_plan, episode_row, episode_seed, worker_count
 from thermalsoar.training.json_io import dumps
 from thermalsoar.training.outputs import clear_outputs
 from thermalsoar.training.policy import CONTROLLERS, ModelPolicy, algorithm_of, controller_policy, is_onnx, load_policy
@@ -68,7 +68,6 @@ __all__ = [
     "write_results",
 ]
 
-Actor = Callable[[np.ndarray, dict[str, Any]], np.ndarray]
 TRAJECTORY_WINDS = (1.0, 3.0, 5.0)
 #: what write_results writes (the figures' names are those of plots.evaluation_figures)
 OUTPUT_PATTERNS = (
@@ -103,17 +102,17 @@ def make_env(options: dict[str, Any]):
     return ThermalSoaringEnv(**options)
 
 
-def policy_actor(model: Any) -> Actor:
+def policy_actor(model: Any) -> Policy:
     """A deterministic SB3 policy as an actor(obs, info) -> action."""
     return ModelPolicy(model)
 
 
-def controller_actor(name: str, env: Any) -> Actor:
+def controller_actor(name: str, env: Any) -> Policy:
     """A scripted controller within the env's action set and limits."""
     return controller_policy(name, env.config)
 
 
-def source_actor(source: dict[str, Any], env: Any) -> Actor:
+def source_actor(source: dict[str, Any], env: Any) -> Policy:
     """The actor a source describes, for ``env``. A model goes through the one loader of
     fly and evaluate, which refuses a model of another observation shape by name."""
     if source["kind"] == "controller":

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import json
 import zipfile
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -21,11 +20,11 @@ import numpy as np
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.training.config import SB3_CLASSES, load_config
+from thermalsoar.training.episodes import Policy
 from thermalsoar.training.onnx_policy import OnnxPolicy
 from thermalsoar.training.residual import ResidualPolicy, network_input_size
 from thermalsoar.training.scripted import CONTROLLERS, controller_policy
 
-Policy = Callable[[np.ndarray, dict[str, Any]], np.ndarray]
 ALGORITHMS = tuple(SB3_CLASSES.values())  # SB3 class names, from the one registry
 RUN_CONFIG_NAME = "config.yaml"
 

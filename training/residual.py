@@ -39,7 +39,6 @@ needs neither torch nor Stable-Baselines3, so an ONNX residual agent flies witho
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -47,6 +46,7 @@ import numpy as np
 from thermalsoar.envs.ardusoar import LEAVE, SEARCH, THERMAL
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training.episodes import Policy
 from thermalsoar.training.scripted import controller_policy
 
 MODES = (SEARCH, THERMAL, LEAVE)
@@ -54,7 +54,6 @@ MODES = (SEARCH, THERMAL, LEAVE)
 N_STATE_FEATURES = len(MODES) + 3
 CENTRE_SCALE_M = 100.0
 STRENGTH_SCALE_MPS = 5.0
-Actor = Callable[[np.ndarray, dict[str, Any]], np.ndarray]
 
 
 def n_features(config: EnvConfig) -> int:
@@ -117,7 +116,7 @@ class ResidualPolicy:
         config: the env config flown.
     """
 
-    def __init__(self, network: Actor, base: str, scale: float, config: EnvConfig) -> None:
+    def __init__(self, network: Policy, base: str, scale: float, config: EnvConfig) -> None:
         self.network = network
         self.features = BaseFeatures(base, config)
         self.scale = float(scale)

@@ -4,6 +4,13 @@
 # Here the same learner flies u in [3, 7] only, with the early ending priced three times
 # higher (P_stab 30 per second left), at half its learning rate, held constant.
 # Chains only through committed files (init_from).
+#
+# Measured (300 seeded episodes per u = 0..6, any heading; episodes ended early, eta):
+#   5e6 s: 0/0/0/0/0/7/11, eta 0.75/0.91/0.91/0.89/0.85/0.78/0.62
+#   1e7 s: 14/1/2/0/0/0/3, eta 0.49/0.79/0.83/0.87/0.86/0.82/0.71
+# Strong wind is learned, still air forgotten (pitch loops at u = 0 after 1e7 s of u >= 3):
+# not yet the "at most 1 % early at every u" of an any-heading agent, so not shipped. Next
+# to try: a last stage over the full range (u in [0, 7]).
 name: paper_any_heading_strong
 seed: 22
 plant: pointmass

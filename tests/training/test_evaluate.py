@@ -92,7 +92,15 @@ def _shipped(name: str) -> tuple[dict, dict]:
 @pytest.mark.slow
 @pytest.mark.parametrize(
     "name",
-    ["pointmass_paper", "pointmass_air", "jsbsim_vulture", "plume_vulture", "plume_jsbsim", "jsbsim_stock_limits"],
+    [
+        "pointmass_paper",
+        "pointmass_air",
+        "jsbsim_vulture",
+        "plume_vulture",
+        "plume_jsbsim",
+        "jsbsim_stock_limits",
+        "paper_any_heading_strong",
+    ],
 )
 def test_shipped_agent_climbs_at_3_mps_on_its_own_plant(name):
     """The issue's acceptance test: 10 seeded episodes at u = 3 m/s on the agent's own plant

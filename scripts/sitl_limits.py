@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import functools
 import sys
 import time
 from pathlib import Path
@@ -63,6 +64,7 @@ def starts(flights: int, seed: int) -> list[tuple[float, float, float]]:
     ]
 
 
+@functools.cache  # once per agent and wind, not once per flight
 def core_offset_m(agent: str, wind_mps: float) -> tuple[float, float]:
     """Where the agent's thermal has its core at the start height, from its base, m (north,
     east): the SITL places its start from the base, the env from the core at that height."""

@@ -63,7 +63,7 @@ class PointMassVecEnv(BatchedSoaringTask, VecEnv):
         out = self.step_batch(a)
         for j, i in enumerate(out.ended.tolist()):
             info = out.infos[i]
-            dict.__setitem__(info, "terminal_observation", out.final_obs[j].copy())
+            dict.__setitem__(info, "terminal_observation", out.final_obs[j])  # final_obs is already a private copy
             dict.__setitem__(info, "TimeLimit.truncated", bool(out.truncated[i]))
         return out.obs, out.reward.astype(np.float32), out.terminated | out.truncated, out.infos
 

@@ -91,26 +91,10 @@ def test_each_env_flies_as_the_scalar_env_through_auto_resets(dynamics):
 
 
 @pytest.mark.parametrize("dynamics", ["paper", "air"])
-def test_a_field_of_thermals_flies_as_in_the_scalar_env(dynamics):
-    # short-lived thermals on a small square (several generations per episode), gusts and
-    # noise: the batch's field rows and nearest-thermal centres are the scalar env's
-    options = dict(
-        thermals="field",
-        field_size_m=1000.0,
-        field_density_per_km2=8.0,
-        field_min_spacing_m=150.0,
-        field_growth_s=5.0,
-        field_mature_s=(3.0, 10.0),
-        field_decay_s=4.0,
-        episode_s=40.0,
-        start_distance_m=(0.0, 60.0),
-        gust_std_mps=1.0,
-        gust_period_s=7.0,
-        memory=2,
-        sensor_noise_std={"climb": 0.2},
-        thermal_drift="mountain",
-        dynamics=dynamics,
-    )
+def test_a_field_of_thermals_flies_as_in_the_scalar_env(dynamics, short_lived_field):
+    # the shared short-lived field, with gusts: the batch's field rows and nearest-thermal
+    # centres are the scalar env's
+    options = dict(short_lived_field, episode_s=40.0, gust_std_mps=1.0, gust_period_s=7.0, dynamics=dynamics)
     centres = set()
     for (v_obs, _, _, v_infos), expected in fly_both(options, steps=90):
         for i, (o, _, _, info) in enumerate(expected):

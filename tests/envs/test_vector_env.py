@@ -106,20 +106,10 @@ def test_each_env_flies_as_the_scalar_env_seeded_s_plus_i(dynamics: str) -> None
     assert seen == {"time_limit", "crash", "instability", last}, seen
 
 
-def test_a_field_of_thermals_and_privileged_observations_match() -> None:
+def test_a_field_of_thermals_and_privileged_observations_match(short_lived_field: dict) -> None:
     field = dict(
-        thermals="field",
-        field_size_m=1000.0,
-        field_density_per_km2=8.0,
-        field_min_spacing_m=150.0,
-        field_growth_s=5.0,
-        field_mature_s=(3.0, 10.0),
-        field_decay_s=4.0,
+        short_lived_field,
         episode_s=30.0,
-        start_distance_m=(0.0, 60.0),
-        memory=2,
-        sensor_noise_std={"climb": 0.2},
-        thermal_drift="mountain",
         actions=("bank", "alpha", "sideslip"),
         observation=("airspeed", "climb", "bank", "alpha", "theta", "wind", "distance", "wing_updraft_diff"),
     )

@@ -88,6 +88,7 @@ def _handler(args: argparse.Namespace) -> int:
         plant=args.plant,
         fly_on=args.fly_on,
         policies_from=None if args.policies_from is None else Path(args.policies_from),
+        snapshots=args.snapshots,
     )
     if args.dry_run:
         workers = args.workers or runner.available_cores()
@@ -189,6 +190,12 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     from thermalsoar.training.experiments import runner
 
     runner.add_run_arguments(p, "jobs")
+    p.add_argument(
+        "--snapshots",
+        action="store_true",
+        help="save the policy at every learning-curve point (RUN/snapshots/), to judge convergence "
+        "afterwards at every wind speed (scripts/convergence.py)",
+    )
     p.add_argument("--dry-run", action="store_true", help="list the jobs and the time estimate, run nothing")
     p.set_defaults(func=_handler)
     return p

@@ -112,6 +112,7 @@ def plan(
     scenario: str | None = None,
     fly_on: str | None = None,
     policies_from: Path | None = None,
+    snapshots: bool = False,
 ) -> Plan:
     """The jobs of ``experiment`` with these settings; configs are validated here, before
     anything starts, so a bad override fails in the first second.
@@ -130,7 +131,11 @@ def plan(
     ``policies_from/policies/`` (an earlier run of the same experiment, settings and
     scenario: the folder it wrote, or its committed copy) on that plant, in the same
     scenario, each job one evaluation; the report then tests the claims on those flights.
-    A missing policy is a ConfigError naming the file and the command that makes it."""
+    A missing policy is a ConfigError naming the file and the command that makes it.
+
+    ``snapshots``: also save the policy at every learning-curve point (``RUN/snapshots/``),
+    so convergence can be judged afterwards at every wind speed, not only the curve's one
+    (the experiments with an analysis of their snapshots save them anyway)."""
     import json
 
     if seeds < 1:
@@ -194,7 +199,7 @@ def plan(
                     "interval_steps": None if p.sim_s is None else max(1, round(p.sim_s / curve_points)),
                     "episodes": curve_episodes,
                     "wind_mps": experiment.curve_wind_mps,
-                    "snapshots": experiment.snapshots,
+                    "snapshots": experiment.snapshots or snapshots,
                 },
                 "analysis": experiment.analysis,
             }

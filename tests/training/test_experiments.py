@@ -707,7 +707,7 @@ def test_convergence_tells_a_flat_learning_curve_from_a_rising_one():
     a curve still climbing by 0.3 in eta over that span is not."""
     import numpy as np
 
-    from thermalsoar.training.experiments.report import convergence
+    from thermalsoar.training.experiments.convergence import last_fifth_change as convergence
 
     rng = np.random.default_rng(0)
     steps = np.linspace(0, 1e6, 21)
@@ -723,3 +723,50 @@ def test_convergence_tells_a_flat_learning_curve_from_a_rising_one():
     rising = convergence(runs(1.5))  # +0.3 over the last fifth
     assert not rising["flat"] and rising["eta_change"] == pytest.approx(0.3, abs=0.03)
     assert convergence([{"curve": []}]) is None
+
+
+def test_convergence_by_wind_finds_the_wind_still_being_learned():
+    """The snapshots' rows at two winds: flat at u = 3, still rising by 0.4 over the last
+    fifth at u = 6; the per-wind table says so, with the last snapshot's eta."""
+    import numpy as np
+
+    from thermalsoar.training.experiments.convergence import by_wind
+
+    rng = np.random.default_rng(1)
+    rows = [
+        {"variant": "a", "seed": seed, "step": int(s), "wind_mps": u, "eta_mean": eta}
+        for seed in range(3)
+        for s in np.linspace(0, 1e6, 11)
+        for u, eta in ((3.0, 0.85 + rng.normal(0, 0.01)), (6.0, -0.5 + 2.0 * s / 1e6 + rng.normal(0, 0.01)))
+    ]
+    table = {c["wind_mps"]: c for c in by_wind(rows)}
+    assert table[3.0]["flat"] and table[3.0]["final_eta"] == pytest.approx(0.85, abs=0.03)
+    assert not table[6.0]["flat"] and table[6.0]["eta_change"] == pytest.approx(0.4, abs=0.05)
+    assert table[6.0]["final_eta"] == pytest.approx(1.5, abs=0.03) and table[6.0]["seeds"] == 3
+
+
+@pytest.mark.slow
+def test_snapshots_then_convergence_fly_every_saved_policy_at_every_wind(tmp_path, capsys):
+    """--snapshots keeps the policy at each curve point; --convergence flies each at every
+    wind of the experiment and puts the per-wind table and figure in the report. Without
+    snapshots, --convergence says which flag makes them."""
+    from thermalsoar.training.experiments import convergence
+
+    exp = EXPERIMENTS["state-u"]
+    base = ["experiment", "state-u", "--sim-s", "1000", "--seeds", "1", "--episodes", "1", "--variants", "with_u"]
+    base += ["--curve-points", "2", "--curve-episodes", "2", "--address", "local", "--workers", "1"]
+    assert cli.main([*base, "--out", str(tmp_path / "plain"), "--convergence"]) == 2
+    assert "add --snapshots" in capsys.readouterr().err
+    out = tmp_path / "snap"
+    assert cli.main([*base, "--out", str(out), "--snapshots"]) == 0
+    saved = convergence.snapshots(out / "runs" / "with_u" / "seed_0")
+    assert len(saved) >= 2 and saved[0][0] == 0
+    assert cli.main([*base, "--out", str(out), "--convergence"]) == 0
+    rows = convergence.read(out)
+    assert len(rows) == len(saved) * len(exp.winds)
+    assert {r["wind_mps"] for r in rows} == set(exp.winds) and all(r["episodes"] == 2 for r in rows)
+    text = (out / "README.md").read_text()
+    assert "### Converged at every wind?" in text and "![convergence](convergence.png)" in text
+    assert (out / "convergence.png").is_file()
+    results = json.loads((out / "results.json").read_text())
+    assert len(results["convergence_by_wind"]) == len(exp.winds)

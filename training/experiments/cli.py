@@ -23,7 +23,8 @@ DEFAULT_BUDGET_S = 300.0
 
 def _handler(args: argparse.Namespace) -> int:
     # lazy: loads numba, which importing this module does not need
-    from thermalsoar.training.experiments import catalogue, registry, runner
+    from thermalsoar.training.experiments import catalogue, convergence, registry, runner
+    from thermalsoar.training.experiments.registry import shown_path
 
     if args.list:
         for exp in catalogue.experiments().values():
@@ -99,7 +100,23 @@ def _handler(args: argparse.Namespace) -> int:
         for job in p.pending:
             print(f"  {job['variant']} seed {job['seed']} -> {job['run_dir']}")
         return 0
+    if args.convergence and p.pending and not (args.snapshots or exp.snapshots):
+        raise ConfigError(
+            f"--convergence flies the policies saved along each run, and the {len(p.pending)} job(s) still to run "
+            "would save none: add --snapshots"
+        )
     results = runner.run(p, address=args.address, workers=args.workers)
+    if args.convergence:
+        jobs = convergence.finished_jobs(out)
+        if not any(convergence.snapshots(Path(j["run_dir"])) for j in jobs):
+            raise ConfigError(
+                f"--convergence flies the policies saved along each run, and no run in {shown_path(out)} saved "
+                "any: train with --snapshots (a new --out folder, or delete the runs to retrain)"
+            )
+        print(f"flying every saved policy at u = {', '.join(f'{u:g}' for u in exp.winds)} m/s ...")
+        rows = convergence.fly(jobs, exp.winds, args.curve_episodes)
+        print(f"wrote {shown_path(convergence.write(rows, out))}")
+        results = runner.run(p, address=args.address, workers=args.workers)  # every job finished: the report
     return _claims(results)
 
 
@@ -194,7 +211,13 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "--snapshots",
         action="store_true",
         help="save the policy at every learning-curve point (RUN/snapshots/), to judge convergence "
-        "afterwards at every wind speed (scripts/convergence.py)",
+        "afterwards at every wind speed (--convergence)",
+    )
+    p.add_argument(
+        "--convergence",
+        action="store_true",
+        help="after the jobs, fly every saved policy (--snapshots) at every wind of the experiment "
+        "(--curve-episodes each) and add the per-wind convergence table and figure to the report",
     )
     p.add_argument("--dry-run", action="store_true", help="list the jobs and the time estimate, run nothing")
     p.set_defaults(func=_handler)

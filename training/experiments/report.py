@@ -13,10 +13,12 @@ from collections import Counter
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from thermalsoar.training.experiments import policies
 from thermalsoar.training.experiments.claims import Measured
+from thermalsoar.training.experiments.convergence import FIGURE_NAME as CONVERGENCE_FIGURE
+from thermalsoar.training.experiments.convergence import by_wind, last_fifth_change
+from thermalsoar.training.experiments.convergence import figure as convergence_figure
+from thermalsoar.training.experiments.convergence import read as convergence_rows
 from thermalsoar.training.experiments.curve import CURVE_FIELDS
 from thermalsoar.training.experiments.job import finite
 from thermalsoar.training.experiments.registry import Experiment, folder_name, shown_path
@@ -70,35 +72,6 @@ def _row(m: Measured, name: str, u: float | None) -> dict[str, Any]:
     return row
 
 
-def convergence(runs: list[dict[str, Any]], fraction: float = 0.2) -> dict[str, Any] | None:
-    """Whether a variant's learning curves are flat over their last ``fraction`` of the
-    training: per seed, the change in eta over that span from a straight-line fit (a
-    single noisy point cannot decide it), then the mean and standard error over seeds.
-    Flat: the mean change is within two standard errors of 0, or under 0.05 in eta.
-    None without curves of at least three points in that span."""
-    changes, start = [], None
-    for j in runs:
-        rows = [r for r in j.get("curve") or () if r.get("eta_mean") is not None]
-        if not rows:
-            continue
-        last = max(float(r["step"]) for r in rows)
-        span = [(float(r["step"]), float(r["eta_mean"])) for r in rows if float(r["step"]) >= (1 - fraction) * last]
-        if len(span) < 3:
-            continue
-        x, y = np.array(span).T
-        if np.ptp(x) <= 0:
-            continue
-        slope = np.polyfit(x, y, 1)[0]
-        changes.append(float(slope * np.ptp(x)))
-        start = (1 - fraction) * last if start is None else min(start, (1 - fraction) * last)
-    if not changes:
-        return None
-    mean = float(np.mean(changes))
-    se = float(np.std(changes, ddof=1) / np.sqrt(len(changes))) if len(changes) > 1 else None
-    flat = abs(mean) < 0.05 or (se is not None and abs(mean) <= 2 * se)
-    return {"from_step": start, "eta_change": mean, "eta_change_se": se, "seeds": len(changes), "flat": bool(flat)}
-
-
 def aggregate(experiment: Experiment, jobs: list[dict[str, Any]], meta: dict[str, Any]) -> dict[str, Any]:
     """The experiment's results: per variant and wind the seed-averaged figures with their
     standard errors (:mod:`.claims`), training figures per seed, and the claims' verdicts."""
@@ -141,7 +114,7 @@ def aggregate(experiment: Experiment, jobs: list[dict[str, Any]], meta: dict[str
                 "overall": _row(m, name, None),
                 "table": table,
                 "training": training,
-                "convergence": convergence(runs),
+                "convergence": last_fifth_change(runs),
                 # an experiment's own analysis (clusters): its summary rows, one per seed and row
                 "analysis": [
                     {"seed": j["seed"], **row} for j in runs for row in (j.get("analysis") or {}).get("table", ())
@@ -197,6 +170,31 @@ def write_tables(results: dict[str, Any], grouped: dict[str, list[dict[str, Any]
                 for row in j.get("curve") or ():
                     w.writerow({"variant": name, "seed": j["seed"], **row})
     return paths
+
+
+def _by_wind(r: dict[str, Any]) -> list[str]:
+    """The "Converged at every wind?" table, where the saved policies were flown there."""
+    rows = r.get("convergence_by_wind") or []
+    if not rows:
+        return []
+    labels = {v["name"]: v["label"] for v in r["variants"]}
+    lines = [
+        "",
+        "### Converged at every wind?",
+        "",
+        "The policies saved along each run (`--snapshots`) flown at every wind (`--convergence`, "
+        "convergence.csv): the same test per wind, and the last policy's eta (mean over seeds).",
+        "",
+        "| variant | u (m/s) | change in eta over the last fifth | flat | eta at the end |",
+        "|---|---|---|---|---|",
+    ]
+    for c in rows:
+        flat = {True: "yes", False: "no: still changing", None: "too few points"}[c["flat"]]
+        lines.append(
+            f"| {labels.get(c['variant'], c['variant'])} | {c['wind_mps']:g} | "
+            f"{_pm(c['eta_change'], c['eta_change_se'])} | {flat} | {_fmt(c['final_eta'])} |"
+        )
+    return lines
 
 
 def _analysis(r: dict[str, Any]) -> list[str]:
@@ -378,6 +376,7 @@ def readme(
                     f"| {v['label']} | {c['from_step']:.3g} | {_pm(c['eta_change'], c['eta_change_se'])} | "
                     f"{'yes' if c['flat'] else 'no: still changing'} |"
                 )
+        lines += _by_wind(r)
         lines += [
             "",
             "## Training",
@@ -448,6 +447,9 @@ def write(experiment: Experiment, jobs: list[dict[str, Any]], out: Path, meta: d
     out.mkdir(parents=True, exist_ok=True)
     placed = policies.place(jobs, out) if experiment.trains else []
     results = aggregate(experiment, jobs, {**meta, "policies": placed})
+    flown = convergence_rows(out)
+    if flown:  # the snapshots flown at every wind (--convergence): a figure and a table
+        results["convergence_by_wind"] = finite(by_wind(flown))
     grouped = by_variant(experiment, jobs)
     write_tables(results, grouped, out)
     figures: list[Path] = []
@@ -459,6 +461,11 @@ def write(experiment: Experiment, jobs: list[dict[str, Any]], out: Path, meta: d
             path = plots.FIGURES[name](results, grouped, out / f"{name}.png")
             if path is not None:
                 figures.append(path)
+        labels = {v["name"]: v["label"] for v in results["variants"]}
+        title = f"{experiment.name}: eta of the saved policies at every wind"
+        drawn = convergence_figure(flown, labels, out / CONVERGENCE_FIGURE, title)
+        if drawn is not None:
+            figures.append(drawn)
     (out / "README.md").write_text(readme(results, figures, out, experiment))
     ignore = out / ".gitignore"
     if not ignore.exists():  # run folders: keep the small files, not checkpoints, models or logs

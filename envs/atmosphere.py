@@ -63,7 +63,7 @@ from thermalsoar.envs.thermal_field import (
     nearest_row,
     wrap,
 )
-from thermalsoar.envs.thermal_shape import core_profile, core_profile_any, radial_shape_any
+from thermalsoar.envs.thermal_shape import base_drift_float, core_profile, core_profile_any, radial_shape_any
 from thermalsoar.envs.validation import check_number
 
 ArrayLike = Any
@@ -217,23 +217,22 @@ class Atmosphere:
             return self.mean_wind_mps / (MOUNTAIN_UPDRAFT_FACTOR * cfg.w_star_mps)
         return cfg.lean_m_per_m
 
-    def drift_m(self, t_s: float) -> float:
-        """How far the base of the thermal's centre line has moved downwind by time t, m."""
+    def _base_drift(self, t_s: float) -> tuple[float, float]:
         cfg = self.config
-        if cfg.drift != "wind":
-            return cfg.drift_speed_mps * t_s if cfg.drift == "speed" else 0.0
-        if cfg.gust_std_mps == 0.0:
-            return self.mean_wind_mps * t_s
-        k = self._segment(t_s)
-        t0 = k * cfg.gust_period_s
-        return self._seg_drift[k] + self._seg_wind[k] * (t_s - t0)
+        self._segment(t_s)  # the gust segments through t drawn
+        winds, drifts = self._seg_wind, self._seg_drift
+        gusty = cfg.gust_std_mps > 0.0
+        code = DRIFT_CODES[cfg.drift]
+        return base_drift_float(t_s, code, cfg.drift_speed_mps, gusty, cfg.gust_period_s, winds, drifts, len(winds))
+
+    def drift_m(self, t_s: float) -> float:
+        """How far the base of the thermal's centre line has moved downwind by time t, m
+        (:func:`~thermalsoar.envs.thermal_shape.base_drift_float`)."""
+        return self._base_drift(t_s)[0]
 
     def drift_rate_mps(self, t_s: float) -> float:
         """dX/dt: the speed of the centre line's base along +north, m/s."""
-        cfg = self.config
-        if cfg.drift == "wind":
-            return self.horizontal_wind_mps(t_s)
-        return cfg.drift_speed_mps if cfg.drift == "speed" else 0.0
+        return self._base_drift(t_s)[1]
 
     def wind_at_height_mps(self, height_m: ArrayLike, t_s: float) -> np.ndarray:
         """Horizontal wind u(z, t) along +north at heights, m/s (the profile times u(t))."""

@@ -29,6 +29,7 @@ from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.plant import InitialCondition, PlantState
 from thermalsoar.envs.starts import Starts
 from thermalsoar.envs.thermal_field import N_COLS, nearest_rows_batch
+from thermalsoar.envs.thermal_shape import base_drift_rows
 
 TWO_PI = 2.0 * math.pi
 _PLANT_FIELDS = tuple(f.name for f in dataclasses.fields(PlantState))
@@ -301,6 +302,23 @@ class PointMassBatch:
         )
         ids = self._fld_ids[rows][np.arange(len(north_m)), out[:, 3].astype(np.int64)]
         return out[:, :3], ids
+
+    def base_drift(self, rows: np.ndarray | slice, time_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """X(t) and dX/dt of the thermal base of each glider of ``rows`` at ``time_s`` (m,
+        m/s), the plant kernel's own drift (thermal_shape.base_drift_rows), shape (len,)."""
+        cfg = self._config
+        if cfg is None:
+            raise RuntimeError("reset() every glider of the batch before asking for its thermal's drift")
+        time_s = np.ascontiguousarray(time_s, dtype=float)
+        idx = np.arange(self.n)[rows]
+        gusty = self._gusty[rows]
+        for j in np.flatnonzero(gusty):  # each gusty schedule drawn through the time asked
+            self._load_schedule(int(idx[j]), float(time_s[j]) + 1e-9)
+        out = np.empty((idx.size, 2))
+        code, speed, period = DRIFT_CODES[cfg.drift], cfg.drift_speed_mps, cfg.gust_period_s
+        seg_u, seg_d, nseg = self._seg_u[rows], self._seg_d[rows], self._nseg[rows]
+        base_drift_rows(time_s, code, speed, gusty, period, seg_u, seg_d, nseg, out)
+        return out[:, 0], out[:, 1]
 
     def advance(self, duration_s: float) -> BatchState:
         """Fly every glider for ``duration_s`` seconds (each stops early at ground

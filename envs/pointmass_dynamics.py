@@ -63,6 +63,7 @@ import math
 from thermalsoar.envs.aero import G_MPS2, coefficients
 from thermalsoar.envs.atmosphere_kernels import field_wind_at, profile_at, wind_at
 from thermalsoar.envs.jit import jit
+from thermalsoar.envs.thermal_shape import base_drift as _drift
 
 DYNAMICS = ("paper", "air")
 PAPER, AIR = 0, 1
@@ -116,19 +117,6 @@ def aerodynamic_angles(ub, vb, wb):
     """(|V_a|, alpha_a, beta_a) from the body-axes air velocity."""
     va = max(math.sqrt(ub * ub + vb * vb + wb * wb), 1e-9)
     return va, math.asin(min(max(wb / va, -1.0), 1.0)), math.atan2(vb, ub)
-
-
-@jit
-def _drift(t, drift_code, drift_speed, gusty, period, seg_u, seg_d, nseg):
-    """X(t) and dX/dt of the thermal's base (see Atmosphere.drift_m)."""
-    if drift_code == 1:
-        return 0.0, 0.0
-    if drift_code == 2:
-        return drift_speed * t, drift_speed
-    if not gusty:
-        return seg_u[0] * t, seg_u[0]
-    k = min(max(int(t // period), 0), nseg - 1)
-    return seg_d[k] + seg_u[k] * (t - k * period), seg_u[k]
 
 
 @jit

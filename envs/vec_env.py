@@ -132,9 +132,6 @@ class BatchedSoaringTask(EnvHandles):
         self.batch = PointMassBatch(self.glider, n, cfg.dynamics, cfg.pointmass_step_s, cfg.pointmass_tolerance)
         thermal = cfg.thermal()
         self._n0, self._e0 = thermal.centre_start_ne_m
-        # Without gusts a thermal's drift is linear in time (rate * t, the rate set at reset);
-        # a gusty wind-drifting one follows each env's own gust schedule.
-        self._gusty_drift = thermal.gust_std_mps > 0.0 and thermal.drift == "wind"
         # a field: the nearest living thermal of each env, from the batch's field rows
         self._field = thermal.field is not None
         self._wing_diff = "wing_updraft_diff" in cfg.observation
@@ -148,7 +145,7 @@ class BatchedSoaringTask(EnvHandles):
         z = np.zeros(n)
         self._hist = np.zeros((n, cfg.memory + 1, len(cfg.observation)))
         self._returns = z.copy()
-        self._wind_mps, self._lean, self._drift_rate = z.copy(), z.copy(), z.copy()
+        self._wind_mps, self._lean = z.copy(), z.copy()
         self._last_cn, self._last_ce, self._last_distance = z.copy(), z.copy(), z.copy()
         self._last_id = z.copy()  # the nearest thermal's instance id (a float: it rides in the trajectory)
         self._k = np.zeros(n, dtype=np.int64)  # index of each env's last trajectory record
@@ -271,7 +268,7 @@ class BatchedSoaringTask(EnvHandles):
         )
         for i, atm in zip(idx, starts.atmospheres):
             self._atms[i] = atm
-            self._wind_mps[i], self._lean[i], self._drift_rate[i] = atm.mean_wind_mps, atm.lean, atm.drift_rate_mps(0.0)
+            self._wind_mps[i], self._lean[i] = atm.mean_wind_mps, atm.lean
         self.batch.reset_starts(idx, starts)
         self.commands.reset(starts.bank_rad, starts.alpha_rad, 0.0, indices)
         s = self.batch.state
@@ -295,14 +292,7 @@ class BatchedSoaringTask(EnvHandles):
         nearest living thermal; the single thermal is id 0)."""
         sel = slice(None) if indices is None else indices
         height_m, time_s, north_m, east_m = s.height_m[sel], s.time_s[sel], s.north_m[sel], s.east_m[sel]
-        if self._gusty_drift:
-            # every env asked about has been reset (step_batch requires reset_all(); _reset_envs sets them first)
-            atms = cast(
-                "list[Atmosphere]", self._atms if indices is None else [self._atms[i] for i in indices.tolist()]
-            )
-            drift = np.array([atm.drift_m(t) for atm, t in zip(atms, time_s.tolist())])
-        else:
-            drift = self._drift_rate[sel] * time_s
+        drift, _ = self.batch.base_drift(sel, time_s)
         if self._field:
             out, ids = self.batch.nearest_field_thermals(
                 sel, drift, time_s, north_m - self._n0, east_m - self._e0, height_m

@@ -158,3 +158,47 @@ def test_wind_profiles_give_u_at_the_reference_height_and_less_below():
 def test_bad_drift_and_profile_options_name_the_option(changes, field):
     with pytest.raises(ConfigError, match=field):
         ThermalConfig(**changes)
+
+
+@pytest.mark.parametrize(
+    "changes",
+    [
+        {},
+        {"gust_std_mps": 1.5, "gust_period_s": 7.0},
+        {"drift": "anchored"},
+        {"drift": "mountain"},
+        {"drift": "speed", "drift_speed_mps": 1.2},
+    ],
+    ids=["wind", "gusty wind", "anchored", "mountain", "speed"],
+)
+def test_the_thermal_base_moves_by_one_rule_in_the_atmosphere_and_the_batch(changes):
+    """X(t) and dX/dt written once (thermal_shape.base_drift_float): the single thermal's
+    drift, its rate, and the batched plant's drift (its compiled kernel, which the plant's
+    integrator uses) agree at every time, gust changes included; and the drift grows at
+    its rate."""
+    from thermalsoar.envs.aero import nominal_glider
+    from thermalsoar.envs.plant import InitialCondition
+    from thermalsoar.envs.pointmass_batch import PointMassBatch
+
+    cfg = ThermalConfig(**changes)
+    times = np.linspace(0.0, 60.0, 241)
+    one = Atmosphere(cfg, 2.5, rng=np.random.default_rng(3))
+    x = np.array([one.drift_m(t) for t in times])
+    rate = np.array([one.drift_rate_mps(t) for t in times])
+    twin = Atmosphere(cfg, 2.5, rng=np.random.default_rng(3))  # the same schedule, asked by the batch
+    batch = PointMassBatch(nominal_glider(), 2, "paper")
+    other = Atmosphere(cfg, 0.5, rng=np.random.default_rng(4))
+    batch.reset_many([0, 1], [InitialCondition(height_m=800.0)] * 2, [twin, other])
+    bx, brate = batch.base_drift(np.zeros(times.size, dtype=np.int64), times)
+    np.testing.assert_allclose(bx, x, atol=1e-12)
+    np.testing.assert_allclose(brate, rate, atol=1e-12)
+    steady = rate[1:] == rate[:-1]  # within a gust segment X grows at its rate
+    np.testing.assert_allclose(np.diff(x)[steady], (rate[1:] * np.diff(times))[steady], atol=1e-9)
+    assert np.all(np.abs(np.diff(x)) <= np.maximum(np.abs(rate[1:]), np.abs(rate[:-1])) * np.diff(times) + 1e-9)
+    expected = {"anchored": 0.0, "mountain": 0.0, "speed": 1.2}.get(cfg.drift)
+    if expected is not None:
+        assert np.all(rate == expected)
+    elif cfg.gust_std_mps == 0.0:
+        np.testing.assert_allclose(x, 2.5 * times)
+    else:
+        assert np.ptp(rate) > 0.5  # the gusts did change the wind it drifts with

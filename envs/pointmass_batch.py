@@ -2,7 +2,7 @@
 
 Reinforcement learning on a CPU spends most of its time stepping envs one by one in
 Python; flying N gliders per NumPy call removes that cost. The equations are the compiled
-kernels of :mod:`thermalsoar.envs.pointmass_dynamics`, and
+kernels of :mod:`thermalsoar.envs.pointmass_flight`, and
 :class:`~thermalsoar.envs.pointmass.PointMassPlant` is a batch of one, so glider i flies
 exactly as a single plant reset with the same initial condition and atmosphere.
 
@@ -22,11 +22,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from thermalsoar.envs import pointmass_dynamics as dyn
+from thermalsoar.envs import pointmass_flight as flight
 from thermalsoar.envs.aero import GliderParams, nominal_glider
 from thermalsoar.envs.atmosphere import DRIFT_CODES, Atmosphere, ThermalConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.plant import InitialCondition, PlantState
+from thermalsoar.envs.pointmass_dynamics import DYNAMICS
 from thermalsoar.envs.starts import Starts
 from thermalsoar.envs.thermal_field import N_COLS, nearest_rows_batch
 from thermalsoar.envs.thermal_shape import base_drift_rows
@@ -105,8 +106,8 @@ class PointMassBatch:
     ) -> None:
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 1 <= n <= 1_000_000:
             raise ConfigError(f"n must be an integer in [1, 1000000], got {n!r}")
-        if dynamics not in dyn.DYNAMICS:
-            raise ConfigError(f"dynamics must be one of {list(dyn.DYNAMICS)}, got {dynamics!r}")
+        if dynamics not in DYNAMICS:
+            raise ConfigError(f"dynamics must be one of {list(DYNAMICS)}, got {dynamics!r}")
         if isinstance(step_s, bool) or not isinstance(step_s, (int, float)) or not (1e-4 <= step_s <= 1.0):
             raise ConfigError(f"step_s must be in [1e-4, 1.0] s, got {step_s!r}")
         if tolerance is not None and (
@@ -118,7 +119,7 @@ class PointMassBatch:
         self.n = int(n)
         self.dynamics = dynamics
         self.step_s = float(step_s)
-        self._dyn = dyn.DYNAMICS.index(dynamics)
+        self._dyn = DYNAMICS.index(dynamics)
         self._gp = self.glider.kernel_params()
         n = self.n
         self._x = np.zeros((n, 6))
@@ -135,7 +136,7 @@ class PointMassBatch:
         self._seg_u = np.zeros((n, 4))
         self._seg_d = np.zeros((n, 4))
         self._nseg = np.ones(n, dtype=np.int64)
-        self._out = np.zeros((n, len(dyn.OUTPUTS)))
+        self._out = np.zeros((n, len(flight.OUTPUTS)))
         # field rows per glider (nfld 0: the single thermal), valid through fld_until
         self._fld = np.zeros((n, 1, N_COLS))
         self._fld_ids = np.zeros((n, 1), dtype=np.int64)  # the instance id of each row
@@ -338,7 +339,7 @@ class PointMassBatch:
         cfg = self._config
         if cfg is None:  # set by the first reset (and every glider has been reset)
             raise RuntimeError("reset() every glider of the batch before advancing it")
-        dyn.advance_gliders(
+        flight.advance_gliders(
             self._x,
             self._t,
             self._gamma0,
@@ -365,7 +366,7 @@ class PointMassBatch:
             0.0 if self.tolerance is None else self.tolerance,
             self._h_next,
         )
-        self._diverged = self._status == dyn.DIVERGED
+        self._diverged = self._status == flight.DIVERGED
         self._refresh()
         if self.state is None:  # _refresh() has just set it
             raise RuntimeError("the batch's state was not computed")
@@ -377,7 +378,7 @@ class PointMassBatch:
         cfg = self._config
         if cfg is None:  # set by the first reset
             raise RuntimeError("reset() a glider of the batch before computing its state")
-        dyn.glider_outputs(
+        flight.glider_outputs(
             self._x,
             self._t,
             self._u_ref,
@@ -399,7 +400,7 @@ class PointMassBatch:
             self._all_rows if rows is None else rows,
         )
         x, o = self._x, self._out
-        cols = {name: o[:, j].copy() for j, name in enumerate(dyn.OUTPUTS)}
+        cols = {name: o[:, j].copy() for j, name in enumerate(flight.OUTPUTS)}
         updraft = cols.pop("updraft_mps")
         self.state = BatchState(
             time_s=self._t.copy(),

@@ -29,8 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from thermalsoar.envs import pointmass_dynamics as dyn
-from thermalsoar.envs import vec_env
+from thermalsoar.envs import pointmass_flight, vec_env
 from thermalsoar.envs.soaring_env import ThermalSoaringEnv
 from thermalsoar.training.sb3_vec_env import PointMassVecEnv
 
@@ -87,8 +86,8 @@ def profile_batched(seconds: float, n_envs: int) -> dict[str, float]:
 
         setattr(owner, name, wrapper)
 
-    timed(dyn, "advance_gliders", "plant kernel (integration)")
-    timed(dyn, "glider_outputs", "plant outputs")
+    timed(pointmass_flight, "advance_gliders", "plant kernel (integration)")
+    timed(pointmass_flight, "glider_outputs", "plant outputs")
     timed(PointMassVecEnv, "_reset_envs", "resets (starts, plant, first frames)")
     timed(PointMassVecEnv, "_frames", "observation frames")
     timed(PointMassVecEnv, "_episode_summaries", "episode summaries")

@@ -28,9 +28,21 @@
     const bytes = new Uint8Array(text.length);
     for (let i = 0; i < text.length; i++) bytes[i] = text.charCodeAt(i);
     const stream = new Blob([bytes]).stream().pipeThrough(new DecompressionStream("gzip"));
-    const script = document.createElement("script");
-    script.textContent = await new Response(stream).text();
-    document.head.appendChild(script);
+    // as a script file of its own (a blob: URL, no network): the browser compiles it off the
+    // main thread, where an inline script's text would be parsed on it
+    const code = await new Response(stream, { headers: { "Content-Type": "text/javascript" } }).blob();
+    const url = URL.createObjectURL(code);
+    try {
+      await new Promise((resolve, reject) => {
+        const script = document.createElement("script");
+        script.onload = resolve;
+        script.onerror = () => reject(new Error("the page's plotly bundle did not load"));
+        script.src = url;
+        document.head.appendChild(script);
+      });
+    } finally {
+      URL.revokeObjectURL(url);
+    }
   }
 
   function indexAt(src, t) {  // the last sample at or before t (the first before the start)

@@ -6,7 +6,7 @@ builds the scalar env (:class:`~thermalsoar.envs.soaring_env.ThermalSoaringEnv`)
 the batched point-mass env, N gliders stepped as arrays
 (:class:`~thermalsoar.envs.vector_env.ThermalSoaringVectorEnv`, a gymnasium ``VectorEnv``).
 Both are imported on first use, so importing the package stays cheap. Stable-Baselines3's
-view of the batched env is ``thermalsoar.training.sb3_vec_env.PointMassVecEnv``: envs/
+view of the batched env is ``thermalsoar.training.learn.sb3_vec_env.PointMassVecEnv``: envs/
 imports no learning library.
 """
 
@@ -44,7 +44,7 @@ def __getattr__(name: str) -> Any:
     if name == "PointMassVecEnv":  # its old home: say where it went
         raise AttributeError(
             "thermalsoar.envs.PointMassVecEnv moved: the SB3 VecEnv is "
-            "thermalsoar.training.sb3_vec_env.PointMassVecEnv, gymnasium's vector env "
+            "thermalsoar.training.learn.sb3_vec_env.PointMassVecEnv, gymnasium's vector env "
             "thermalsoar.envs.ThermalSoaringVectorEnv"
         )
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

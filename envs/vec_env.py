@@ -23,7 +23,7 @@ The task is no vector-env API of its own: two views put one on it, each a subcla
 so that envs/ needs no learning library:
 :class:`~thermalsoar.envs.vector_env.ThermalSoaringVectorEnv` (gymnasium's
 ``VectorEnv``, the env id's ``vector_entry_point``) and
-:class:`~thermalsoar.training.sb3_vec_env.PointMassVecEnv` (Stable-Baselines3's
+:class:`~thermalsoar.training.learn.sb3_vec_env.PointMassVecEnv` (Stable-Baselines3's
 ``VecEnv``, which training uses). Infos carry the scalar env's keys, as lazily filled
 :class:`~thermalsoar.envs.step_info.StepInfo` dicts (why: that module).
 """
@@ -412,7 +412,7 @@ class BatchedSoaringTask(EnvHandles):
 def __getattr__(name: str) -> Any:
     if name == "PointMassVecEnv":  # its old home: say where it went (envs/ imports no SB3)
         raise AttributeError(
-            "thermalsoar.envs.vec_env.PointMassVecEnv moved to thermalsoar.training.sb3_vec_env "
+            "thermalsoar.envs.vec_env.PointMassVecEnv moved to thermalsoar.training.learn.sb3_vec_env "
             "(the core without SB3 is BatchedSoaringTask; gymnasium's view envs.vector_env.ThermalSoaringVectorEnv)"
         )
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

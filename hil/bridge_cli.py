@@ -103,7 +103,7 @@ def run_bridge(args: argparse.Namespace) -> int:
     from thermalsoar.hil.bridge import Bridge, BridgeOptions
     from thermalsoar.hil.link import VehicleLink
     from thermalsoar.hil.policy import load_agent
-    from thermalsoar.training.policy import env_config_from_file
+    from thermalsoar.training.policies.policy import env_config_from_file
 
     logging.basicConfig(level=logging.INFO, format="bridge: %(message)s", stream=sys.stderr)
     env_config = None

@@ -1,6 +1,6 @@
 """What the bridge flies: a trained SB3 agent or a scripted controller.
 
-Loading goes through :mod:`thermalsoar.training.policy`, the same code the env-side
+Loading goes through :mod:`thermalsoar.training.policies.policy`, the same code the env-side
 commands use, so the bridge builds exactly the observation the agent was trained on
 (its run config's env options). What is particular to flying over MAVLink lives here:
 refusing observations an aircraft cannot measure, and replaying a flight log through
@@ -16,8 +16,8 @@ import numpy as np
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.observation import NOMINAL_VARIABLES
-from thermalsoar.training.policy import CONTROLLERS, Policy, env_config_for, find_run_config, is_onnx
-from thermalsoar.training.policy import load_policy as load_env_policy
+from thermalsoar.training.policies.policy import CONTROLLERS, Policy, env_config_for, find_run_config, is_onnx
+from thermalsoar.training.policies.policy import load_policy as load_env_policy
 
 __all__ = ["MEASURABLE", "Policy", "check_measurable", "load_agent", "replay_actions"]
 

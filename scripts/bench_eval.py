@@ -4,12 +4,12 @@
 
 Flies the same seeded episodes (``thermalsoar evaluate``'s seeds) of a point-mass agent
 (default: the shipped pointmass_paper) twice, on the scalar env and on the batched env
-(training/batch_eval.py), after one warm-up episode on each, and prints CPU seconds and
+(training/evaluation/batch_eval.py), after one warm-up episode on each, and prints CPU seconds and
 episodes per CPU second of each, their ratio and the largest difference of an episode's
 climb between the two. CPU time, so a
 loaded machine still gives the per-core figure. Prints figures; asserts nothing.
 
-With ``--task`` it times ``thermalsoar evaluate --task`` instead (training/search_eval.py)
+With ``--task`` it times ``thermalsoar evaluate --task`` instead (training/evaluation/search_eval.py)
 for the agent alone, as it runs (the first episode at each figure wind is recorded and
 flies on the scalar env) and with every episode forced onto the scalar env.
 """
@@ -19,10 +19,10 @@ from __future__ import annotations
 import argparse
 import time
 
-from thermalsoar.training.batch_eval import batched_episodes, model_batch_policy
 from thermalsoar.training.episodes import episode_plan
-from thermalsoar.training.evaluate import episode_row, make_env, policy_actor
-from thermalsoar.training.policy import env_options_for, load_model
+from thermalsoar.training.evaluation.batch_eval import batched_episodes, model_batch_policy
+from thermalsoar.training.evaluation.evaluate import episode_row, make_env, policy_actor
+from thermalsoar.training.policies.policy import env_options_for, load_model
 
 
 def measure(model_path: str, winds: list[float], episodes: int) -> dict[str, float]:
@@ -52,7 +52,7 @@ def measure(model_path: str, winds: list[float], episodes: int) -> dict[str, flo
 
 def measure_task(model_path: str, task: str, winds: list[float], episodes: int) -> dict[str, float]:
     """``evaluate_task`` for the agent, batched as it runs and all on the scalar env."""
-    from thermalsoar.training import search_eval
+    from thermalsoar.training.evaluation import search_eval
 
     options = {k: v for k, v in env_options_for(model_path).items() if k != "wind_range_mps"}
     args = (task, [("agent", model_path)], options, winds)

@@ -103,7 +103,7 @@ def report_policy_cost(agent: str, decisions: int, gap_ms: float) -> int:
     agents = [agent]
     with tempfile.TemporaryDirectory() as tmp:
         if not agent.lower().endswith(".onnx"):
-            from thermalsoar.training.export import export_onnx
+            from thermalsoar.training.policies.export import export_onnx
 
             exported = Path(tmp) / (Path(agent).parent.name + ".onnx")
             info = export_onnx(agent, exported)

@@ -32,7 +32,7 @@ import numpy as np
 from thermalsoar.envs import pointmass_dynamics as dyn
 from thermalsoar.envs import vec_env
 from thermalsoar.envs.soaring_env import ThermalSoaringEnv
-from thermalsoar.training.sb3_vec_env import PointMassVecEnv
+from thermalsoar.training.learn.sb3_vec_env import PointMassVecEnv
 
 
 def bench(seconds: float, policy: str) -> float:

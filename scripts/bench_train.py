@@ -36,8 +36,8 @@ from typing import Any
 from bench_all import run_all  # the sibling script (python scripts/bench_train.py puts scripts/ on the path)
 
 from thermalsoar.training.config import TrainConfig, load_config, save_config
-from thermalsoar.training.evaluate import evaluate
-from thermalsoar.training.train import new_run_folder, train, vec_env_kind
+from thermalsoar.training.evaluation.evaluate import evaluate
+from thermalsoar.training.learn.train import new_run_folder, train, vec_env_kind
 
 ETA_TARGET = 0.8
 TARGET_WIND_MPS = 3.0

@@ -20,8 +20,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from thermalsoar.training.analysis.view_sources import agent_sources
 from thermalsoar.training.view_page import plotly_bundle, write_page
-from thermalsoar.training.view_sources import agent_sources
 
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 #: as the viewer's tests launch it (tests/training/test_view.py)

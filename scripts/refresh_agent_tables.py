@@ -6,7 +6,7 @@
 Every README section that says ``Reproduce: `thermalsoar evaluate ...``` is flown again
 with exactly that command, its ``--out`` pointed at the agent's own folder (so the figures
 and evaluation.json beside the table are the ones that made it), and its table and bounds
-line rewritten from the result (thermalsoar.training.agent_tables). Run it after a change
+line rewritten from the result (thermalsoar.training.evaluation.agent_tables). Run it after a change
 that moves the figures (a scoring rule, the simulator), then reread each README's prose:
 the script prints what changed, section by section, and stamps the README with the version
 that measured it.
@@ -24,8 +24,8 @@ from importlib.metadata import version
 from pathlib import Path
 from typing import Any
 
-from thermalsoar.training.agent_tables import Section, refresh_readme, retarget
-from thermalsoar.training.wind_check import format_table as format_check
+from thermalsoar.training.evaluation.agent_tables import Section, refresh_readme, retarget
+from thermalsoar.training.evaluation.wind_check import format_table as format_check
 
 AGENTS = Path("training/agents")
 STAMP = "_Tables measured with thermalsoar "

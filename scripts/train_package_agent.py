@@ -31,12 +31,12 @@ from pathlib import Path
 from typing import Any
 
 from thermalsoar.envs.config import EnvConfig
-from thermalsoar.training.agent_tables import bounds_text, markdown_table
 from thermalsoar.training.config import load_config
-from thermalsoar.training.evaluate import evaluate, format_table, write_results
-from thermalsoar.training.plots import learning_curve_figure
-from thermalsoar.training.wind_check import format_table as format_check
-from thermalsoar.training.wind_check import training_midpoint_mps
+from thermalsoar.training.evaluation.agent_tables import bounds_text, markdown_table
+from thermalsoar.training.evaluation.evaluate import evaluate, format_table, write_results
+from thermalsoar.training.evaluation.plots import learning_curve_figure
+from thermalsoar.training.evaluation.wind_check import format_table as format_check
+from thermalsoar.training.evaluation.wind_check import training_midpoint_mps
 
 FILES = ("config.yaml", "summary.json", "learning_curve.csv")
 WINDS = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
@@ -75,8 +75,8 @@ def override_flags(model_path: str, options: dict[str, Any]) -> str:
     """The ``--plant`` and ``--env`` flags that make ``thermalsoar evaluate MODEL`` fly
     ``options``: evaluate starts from the agent's own world (its run config, moved to the
     plant asked for), so every option that world resolves differently gets a flag, and
-    none that it already has (thermalsoar.training.agent_world)."""
-    from thermalsoar.training.agent_world import agent_options, world_options
+    none that it already has (thermalsoar.training.policies.agent_world)."""
+    from thermalsoar.training.policies.agent_world import agent_options, world_options
 
     wanted = EnvConfig().replace(**options)
     own_plant = EnvConfig().replace(**agent_options(model_path)).plant

@@ -1,18 +1,37 @@
 """The dependency arrows of the packages run one way: envs <- training <- hil.
 
 envs (plants, atmosphere, env, errors, units, validation) imports neither training nor
-hil; training imports hil nowhere except at the command line's two doors to it (the
-`sitl` subcommand and `fly --connect`), both by name at call time, so importing
-thermalsoar.training never loads pymavlink; hil uses envs and training's policy loading.
-Only envs/jsbsim_plant.py imports jsbsim, only hil/ imports pymavlink; envs imports no
-learning library (Stable-Baselines3 meets the batched env in training/sb3_vec_env.py).
+hil; training imports hil nowhere except in its command line (training/cli/, whose two
+doors to it are the `sitl` subcommand and `fly --connect`), by name at call time, so
+importing thermalsoar.training never loads pymavlink; hil uses envs and training's policy
+loading. The command line thus sits above both. Only envs/jsbsim_plant.py imports jsbsim,
+only hil/ imports pymavlink; envs imports no learning library (Stable-Baselines3 meets the
+batched env in training/learn/sb3_vec_env.py).
+
+Inside training, the sub-packages are layers too (module-level imports; a function may
+reach up to keep a heavy library off a module's import, as batch_eval does for the SB3
+view of the batched env):
+
+- training/*.py, the shared base (config: the run config; episodes: the one episode
+  runner; json_io, outputs; view_data and view_page: the viewer page every command
+  writes) imports no sub-package;
+- policies (policy loading, ONNX, residual and scripted controllers, an agent's world,
+  export) imports the base only: policies never import learn;
+- evaluation (evaluate, batched and search evaluation, wind check, figures, agent tables)
+  may import policies;
+- learn (train, config-driven curriculum, callbacks, resume, the SB3 vec envs) and
+  analysis (flight files, IGC tracks, replay, the viewer's sources, plant comparison) may
+  import evaluation and policies, and not each other;
+- experiments may import all of those; cli (the ``thermalsoar`` command and its
+  subcommand modules) may import everything, and nothing imports it.
 
 No import circle: the module-level import graph of envs, training and hil has no cycle
 (imports under ``if TYPE_CHECKING:`` left out: they never run), and no function-local import
 of a thermalsoar module is there to break one (moved to the top, none would close a circle);
 a function imports a module only to keep a heavy library (torch, Stable-Baselines3, JSBSim,
 matplotlib, pymavlink, numba) off its own module's import, and says so.
-``python tests/test_layout.py`` prints the figures: cycles, function-local imports."""
+``python tests/test_layout.py`` prints the figures: cycles, function-local imports, and the
+arrows between training's sub-packages."""
 
 from __future__ import annotations
 
@@ -23,7 +42,8 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-DOORS_TO_HIL = {"training/cli.py", "training/fly.py"}
+#: the command line: the only part of training that may import hil (inside functions)
+COMMAND_LINE = "training/cli/"
 PACKAGES = {"envs": "thermalsoar.envs", "training": "thermalsoar.training", "hil": "thermalsoar.hil"}
 
 
@@ -57,7 +77,7 @@ def test_envs_imports_no_stable_baselines3(path: Path) -> None:
 def test_training_reaches_hil_only_through_the_command_line(path: Path) -> None:
     rel = path.relative_to(ROOT).as_posix()
     bad = {m for m in _imports(path) if m.startswith("thermalsoar.hil") or m.startswith("pymavlink")}
-    if rel in DOORS_TO_HIL:
+    if rel.startswith(COMMAND_LINE):
         source = path.read_text(encoding="utf-8")
         top = {m for m in _imports_top_level(source) if m.startswith("thermalsoar.hil")}
         assert not top, f"{rel} imports {top} at module level"
@@ -271,6 +291,55 @@ def test_no_function_local_import_only_breaks_an_import_circle() -> None:
     assert not shown, "function-local imports that break a circle (move the code, not the import): " + "; ".join(shown)
 
 
+# -- the layers inside training ----------------------------------------------------------------
+#: training's sub-packages ("base": the modules directly in training/) and the ones each may
+#: import at module level
+LAYERS = {
+    "base": set(),
+    "policies": {"base"},
+    "evaluation": {"base", "policies"},
+    "learn": {"base", "policies", "evaluation"},
+    "analysis": {"base", "policies", "evaluation"},
+    "experiments": {"base", "policies", "evaluation", "learn", "analysis"},
+    "cli": {"base", "policies", "evaluation", "learn", "analysis", "experiments"},
+}
+
+
+def layer(module: str) -> str | None:
+    """The sub-package of a thermalsoar.training module ("base" for training/*.py), else None."""
+    parts = module.split(".")
+    if parts[:2] != ["thermalsoar", "training"] or len(parts) < 3:
+        return None
+    return parts[2] if len(parts) > 3 or MODULES[module].name == "__init__.py" else "base"
+
+
+def layer_arrows() -> dict[tuple[str, str], list[tuple[str, str]]]:
+    """(from layer, to layer) -> the module-level imports (module, target) between two layers."""
+    arrows: dict[tuple[str, str], list[tuple[str, str]]] = {}
+    for module, targets in import_graph().items():
+        source = layer(module)
+        for target in sorted(targets):
+            goal = layer(target)
+            if source is not None and goal is not None and goal != source:
+                arrows.setdefault((source, goal), []).append((module, target))
+    return arrows
+
+
+def test_every_training_module_is_in_a_known_layer() -> None:
+    unknown = sorted({layer(m) for m in MODULES} - set(LAYERS) - {None})
+    assert not unknown, f"sub-packages of training with no place in LAYERS: {unknown}"
+
+
+def test_the_sub_packages_of_training_import_downwards_only() -> None:
+    bad = [
+        f"{_short([m, t])} ({source} may import {sorted(LAYERS[source]) or 'no sub-package'})"
+        for (source, goal), edges in sorted(layer_arrows().items())
+        if goal not in LAYERS[source]
+        for m, t in edges
+    ]
+    assert not bad, "imports against training's layers: " + "; ".join(bad)
+
+
 def _report() -> None:
     graph = import_graph()
     print(f"{len(MODULES)} modules under envs/, training/, hil/")
@@ -284,6 +353,9 @@ def _report() -> None:
     print(f"  of which would close a circle if moved to the top: {len(circle_breakers(graph))}")
     everything = {m: graph[m] | set().union(*(t for _, t in _scan(m)["local"])) for m in graph}
     print(f"  on a cycle once every one of them is at the top: {len(circle_breakers(everything))}")
+    print("module-level imports between training's sub-packages (from -> to: count):")
+    for (source, goal), edges in sorted(layer_arrows().items()):
+        print(f"  {source} -> {goal}: {len(edges)}{'' if goal in LAYERS[source] else '  AGAINST THE LAYERS'}")
 
 
 if __name__ == "__main__":

@@ -47,8 +47,22 @@ NOISE_TYPES = ("none", "normal", "ou")
 GATE_MODES = ("early", "required")
 VEC_ENVS = ("auto", "batched", "subproc", "dummy")
 LR_SCHEDULES = ("constant", "linear")
-#: rule-based controllers a residual agent can learn on top of (training/residual.py)
+#: rule-based controllers a residual agent can learn on top of (training/policies/residual.py)
 RESIDUAL_BASES = ("ardusoar",)
+
+
+class LinearSchedule:
+    """SB3 learning-rate schedule: ``start`` at the beginning of the budget, 0 at its end.
+
+    SB3 passes the fraction of the budget still to go, counted over the whole run, so a
+    resumed run continues the same line; a resume that raises ``--total-steps`` draws a new
+    line from the rate that fraction gives down to 0 at the new end."""
+
+    def __init__(self, start: float) -> None:
+        self.start = start
+
+    def __call__(self, progress_remaining: float) -> float:
+        return self.start * max(progress_remaining, 0.0)
 
 
 def _num(name: str, value: Any, low: float, high: float, *, integer: bool = False, low_open: bool = False):
@@ -194,7 +208,7 @@ class StageConfig:
 
 @dataclass(frozen=True)
 class ResidualConfig:
-    """A residual agent (training/residual.py): the network's action is a correction,
+    """A residual agent (training/policies/residual.py): the network's action is a correction,
     ``scale`` times its output, added to the ``base`` controller's action for the step.
     Its observation is the env's plus what the base knows (its action, mode and thermal
     estimate), so a residual agent starts flying as well as its base."""
@@ -234,7 +248,7 @@ class TrainConfig:
     plant: str = "pointmass"
     n_envs: int = 1
     #: how the n_envs envs run: "batched" (point-mass only: all of them as arrays in the
-    #: learner's process, :class:`~thermalsoar.training.sb3_vec_env.PointMassVecEnv`), "subproc"
+    #: learner's process, :class:`~thermalsoar.training.learn.sb3_vec_env.PointMassVecEnv`), "subproc"
     #: (one process each, for JSBSim), "dummy" (one after the other in the learner's
     #: process) or "auto" (batched for the point-mass plant, subproc for JSBSim)
     vec_env: str = "auto"

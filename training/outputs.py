@@ -2,7 +2,7 @@
 
 Every command that writes results takes ``--out FOLDER``; without it the folder is
 ``runs/COMMAND/NAME`` (:func:`default_out`), NAME made from the agent
-(:func:`thermalsoar.training.agent_world.agent_name`) and what the command was asked, so
+(:func:`thermalsoar.training.policies.agent_world.agent_name`) and what the command was asked, so
 evaluating a shipped agent never rewrites ``training/agents/NAME/``, two models of one
 folder (``model.zip``, ``best_model.zip``) get two folders, and an experiment's committed
 results in ``training/experiments/`` change only when ``--out`` names them.

@@ -13,7 +13,7 @@ from thermalsoar.envs.ardusoar import THERMAL, ArduSoarController, ArduSoarParam
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.metrics import steady_turn
 from thermalsoar.envs.soaring_env import SENSOR_INFO_KEYS, ThermalSoaringEnv
-from thermalsoar.training.policy import CONTROLLERS, controller_policy, load_policy
+from thermalsoar.training.policies.policy import CONTROLLERS, controller_policy, load_policy
 
 
 def fly(env: ThermalSoaringEnv, policy, seed: int, wind_mps: float, sensors_only: bool = False):

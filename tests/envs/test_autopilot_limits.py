@@ -12,7 +12,7 @@ from thermalsoar.envs.autopilot_limits import AttitudeLimits, euler_roll, fly_wi
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.soaring_env import ThermalSoaringEnv
-from thermalsoar.training.sb3_vec_env import PointMassVecEnv
+from thermalsoar.training.learn.sb3_vec_env import PointMassVecEnv
 
 D = math.radians
 STOCK = AttitudeLimits()  # 45, 20, -25 deg

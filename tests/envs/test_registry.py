@@ -1,5 +1,5 @@
 """One registry per kind: plants (envs/config.py PLANT_REGISTRY), learners
-(training/config.py SB3_CLASSES) and controllers (training/policy.py CONTROLLERS). Every
+(training/config.py SB3_CLASSES) and controllers (training/policies/policy.py CONTROLLERS). Every
 other list of names is derived from them."""
 
 from __future__ import annotations
@@ -42,7 +42,7 @@ def _choices(command: str, option: str) -> list[str]:
 
 
 def test_command_line_choices_come_from_the_registries() -> None:
-    from thermalsoar.training.policy import CONTROLLERS
+    from thermalsoar.training.policies.policy import CONTROLLERS
 
     assert _choices("evaluate", "--plant") == list(PLANTS)
     assert _choices("sitl", "--plant") == list(PLANTS)

@@ -14,7 +14,7 @@ from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.observation import theta_rad
 from thermalsoar.envs.soaring_env import ThermalSoaringEnv
 from thermalsoar.envs.step_info import StepInfo
-from thermalsoar.training.sb3_vec_env import PointMassVecEnv
+from thermalsoar.training.learn.sb3_vec_env import PointMassVecEnv
 
 # memory, sensor noise (its draws interleave with the gusts' and the starts' in each
 # env's generator), gusts, a low start so that episodes end in every way within the test

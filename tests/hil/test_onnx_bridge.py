@@ -11,7 +11,7 @@ import pytest
 
 from thermalsoar.hil.flightlog import decision_arrays, read_log
 from thermalsoar.hil.policy import load_agent, replay_actions
-from thermalsoar.training.export import export_onnx
+from thermalsoar.training.policies.export import export_onnx
 
 from .conftest import finish, start_sitl
 

@@ -35,7 +35,7 @@ def tiny_dict() -> dict:
 def tiny_run(tmp_path_factory) -> Path:
     """A finished 1200-step DDPG run (tiny nets), trained once per session."""
     from thermalsoar.training.config import save_config
-    from thermalsoar.training.train import train
+    from thermalsoar.training.learn.train import train
 
     run = tmp_path_factory.mktemp("runs") / "tiny"
     run.mkdir()

@@ -6,7 +6,13 @@ from typing import Any
 
 import pytest
 
-from thermalsoar.training.agent_tables import Section, find_sections, markdown_table, refresh_readme, retarget
+from thermalsoar.training.evaluation.agent_tables import (
+    Section,
+    find_sections,
+    markdown_table,
+    refresh_readme,
+    retarget,
+)
 
 README = """# Shipped agent: demo
 

@@ -1,4 +1,4 @@
-"""An agent flies in its own world (training/agent_world.py) through every command.
+"""An agent flies in its own world (training/policies/agent_world.py) through every command.
 
 The shipped agents name their plant, glider and formulation in their run configs; each
 command must fly them there unless told otherwise, say in one line what a command-line
@@ -15,14 +15,14 @@ import pytest
 
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
-from thermalsoar.training.agent_world import (
+from thermalsoar.training.cli import main
+from thermalsoar.training.policies.agent_world import (
     agent_name,
     check_winds,
     parse_env_overrides,
     training_wind_range,
     world_options,
 )
-from thermalsoar.training.cli import main
 
 AGENTS = Path(__file__).resolve().parents[2] / "training" / "agents"
 JSBSIM = str(AGENTS / "jsbsim_vulture" / "model.zip")

@@ -5,9 +5,9 @@ from __future__ import annotations
 import pytest
 
 from thermalsoar.envs.soaring_env import ThermalSoaringEnv
-from thermalsoar.training.batch_eval import batched_episodes, can_batch, model_batch_policy
 from thermalsoar.training.episodes import episode_plan
-from thermalsoar.training.evaluate import episode_row, policy_actor
+from thermalsoar.training.evaluation.batch_eval import batched_episodes, can_batch, model_batch_policy
+from thermalsoar.training.evaluation.evaluate import episode_row, policy_actor
 
 KEYS = (
     "mean_climb_mps",
@@ -45,7 +45,7 @@ def test_batched_episodes_equal_the_scalar_envs(dynamics):
         for key in KEYS:
             if key == "episode_return":  # summed in another order: the last bit
                 assert row[key] == pytest.approx(expected[key], rel=1e-12), (u, seed, key)
-            else:  # the same flight, bit for bit (the policy's rows: training/policy.py, MIN_ROWS)
+            else:  # the same flight, bit for bit (the policy's rows: training/policies/policy.py, MIN_ROWS)
                 assert row[key] == expected[key], (u, seed, key)
         endings.add(row["termination"])
     assert len(endings) >= 1
@@ -66,7 +66,7 @@ def test_batches_split_and_keep_the_order():
 def test_evaluate_flies_a_model_batched_with_the_scalar_paths_figures(tmp_path):
     """``evaluate`` flies a plain SB3 model's unrecorded episodes on the batched env: the
     table equals the one-env-at-a-time path's (here a callable source of the same model)."""
-    from thermalsoar.training.evaluate import evaluate
+    from thermalsoar.training.evaluation.evaluate import evaluate
 
     options = {"episode_s": 40.0}
     model = _model(options, seed=4)
@@ -112,7 +112,7 @@ def test_a_batched_evaluation_runs_torch_on_one_thread_and_restores_it():
 def test_what_the_batched_env_cannot_fly_flies_one_env_at_a_time(tmp_path):
     """An autopilot between policy and plant re-plans within the decision, which only the
     scalar env does: ``evaluate`` flies such a model's episodes there instead of failing."""
-    from thermalsoar.training.evaluate import evaluate
+    from thermalsoar.training.evaluation.evaluate import evaluate
 
     limited = {"episode_s": 20.0, "autopilot_limits_deg": [45.0, 20.0, -25.0]}
     assert not can_batch(limited)

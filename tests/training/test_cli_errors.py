@@ -264,7 +264,7 @@ CASES = {
     "metrics-zero-alpha-limit": ["metrics", "--alpha-limit-deg", "0"],
     "metrics-bad-glider": ["metrics", "--glider", "concorde"],
     "metrics-height-above-z-star": ["metrics", "--height-m", "8000"],
-    # track (IGC parsing, training/tracks.py)
+    # track (IGC parsing, training/analysis/tracks.py)
     "track-missing-file": ["track", "{missing}"],
     "track-empty-file": ["track", "{empty}"],
     "track-binary-file": ["track", "{binary}"],

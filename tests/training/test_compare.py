@@ -12,7 +12,7 @@ import pytest
 from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.plant import InitialCondition
-from thermalsoar.training.compare import add_parser, compare_plants
+from thermalsoar.training.analysis.compare import add_parser, compare_plants
 
 
 def test_report_for_a_fixed_command_sequence(tmp_path: Path) -> None:
@@ -65,7 +65,7 @@ def test_callable_policy_and_cli(tmp_path: Path, capsys) -> None:
 
 
 def test_policy_through_the_env_on_every_plant_from_one_start(tmp_path: Path) -> None:
-    from thermalsoar.training.compare import compare_policy
+    from thermalsoar.training.analysis.compare import compare_policy
 
     report = compare_policy("circling", tmp_path, wind_mps=3.0, duration_s=20.0, seed=3)
     assert set(report["summaries"]) == {"jsbsim", "pointmass-air", "pointmass-paper"}
@@ -81,7 +81,7 @@ def test_policy_through_the_env_on_every_plant_from_one_start(tmp_path: Path) ->
 
 
 def test_three_way_cli_report_and_figure_have_every_plant(tmp_path: Path, capsys, monkeypatch) -> None:
-    from thermalsoar.training import plots
+    from thermalsoar.training.evaluation import plots
 
     figures = []
     monkeypatch.setattr(plots.plt, "close", figures.append)  # keep the figure to read its legends
@@ -135,7 +135,7 @@ def test_paper_wing_meets_another_aoa_than_commanded_in_wind(tmp_path: Path) -> 
 
 
 def test_equivalent_start_of_the_paper_formulation_is_the_ground_velocity() -> None:
-    from thermalsoar.training.compare import equivalent_initial
+    from thermalsoar.training.analysis.compare import equivalent_initial
 
     atm = Atmosphere(ThermalConfig(), wind_mps=3.0)
     far = InitialCondition(north_m=2000.0, airspeed_mps=12.0, flight_path_rad=0.0, heading_rad=0.0)

@@ -7,7 +7,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.soaring_env import ThermalSoaringEnv
 from thermalsoar.training.config import from_dict
-from thermalsoar.training.curriculum import Curriculum, CurriculumCallback
+from thermalsoar.training.learn.curriculum import Curriculum, CurriculumCallback
 
 
 def test_stage_start_distance_reaches_the_envs():

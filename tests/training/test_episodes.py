@@ -10,8 +10,8 @@ import pytest
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.soaring_env import ThermalSoaringEnv
 from thermalsoar.training.episodes import episode_plan, episode_seed, run_episode
-from thermalsoar.training.evaluate import evaluate
-from thermalsoar.training.policy import controller_policy
+from thermalsoar.training.evaluation.evaluate import evaluate
+from thermalsoar.training.policies.policy import controller_policy
 
 CIRCLING = {"kind": "controller", "name": "circling"}
 
@@ -61,7 +61,7 @@ def test_run_episode_returns_summary_and_trajectory_and_shows_every_step():
 
 
 def test_fly_and_evaluate_start_alike_for_the_same_seed(tmp_path):
-    from thermalsoar.training.fly import fly_episodes
+    from thermalsoar.training.cli.fly import fly_episodes
 
     flown = fly_episodes("pointmass", "circling", [3.0, -3.0], 2, 4, tmp_path, {"episode_s": 20.0}, verbose=False)[
         "episodes"
@@ -75,7 +75,7 @@ def test_fly_and_evaluate_start_alike_for_the_same_seed(tmp_path):
 
 
 def test_compare_starts_where_episode_0_of_evaluate_starts(tmp_path):
-    from thermalsoar.training.compare import compare_policy
+    from thermalsoar.training.analysis.compare import compare_policy
 
     report = compare_policy("circling", tmp_path, wind_mps=3.0, duration_s=5.0, seed=3, plants=["air"])
     env = ThermalSoaringEnv(glider="vulture", dynamics="air", episode_s=5.0)

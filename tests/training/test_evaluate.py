@@ -9,7 +9,7 @@ import pytest
 
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.training import cli
-from thermalsoar.training.evaluate import episode_seed, evaluate, resolve_source, write_results
+from thermalsoar.training.evaluation.evaluate import episode_seed, evaluate, resolve_source, write_results
 
 CIRCLING = {"kind": "controller", "name": "circling"}
 FIGURES = ("violins.png", "trajectories_3d.png", "position_hist.png", "climb_theta_hist.png", "attitude_std.png")
@@ -122,7 +122,7 @@ def test_untrained_policy_does_not_climb_on_the_shipped_protocol(tmp_path, name)
     initialised policy of the agent's kind (on JSBSim for plume_jsbsim) sink on average."""
     from stable_baselines3 import PPO
 
-    from thermalsoar.training.train import make_soaring_env
+    from thermalsoar.training.learn.train import make_soaring_env
 
     _, options = _shipped(name)
     model = PPO("MlpPolicy", make_soaring_env(**options), seed=0, device="cpu")
@@ -157,7 +157,7 @@ def test_wind_check_wrapper_rewrites_only_wind_and_theta_of_every_frame():
     import numpy as np
 
     from thermalsoar.envs.soaring_env import ThermalSoaringEnv
-    from thermalsoar.training.wind_check import WindCheckObservation
+    from thermalsoar.training.evaluation.wind_check import WindCheckObservation
 
     env = ThermalSoaringEnv(memory=3)
     shape = (4, len(env.config.observation))
@@ -214,7 +214,7 @@ def test_wind_check_sees_a_policy_that_reads_the_wind():
 
 
 def test_wind_check_option_and_its_reported_wind(tmp_path, capsys):
-    from thermalsoar.training.wind_check import reported_wind
+    from thermalsoar.training.evaluation.wind_check import reported_wind
 
     assert reported_wind(None, None, {}) is None
     assert reported_wind("midpoint", None, {}) == 3.0  # the env's default range, 0..6 m/s
@@ -249,7 +249,7 @@ def test_workers_never_outnumber_the_episodes(monkeypatch):
     import multiprocessing
     import os
 
-    from thermalsoar.training.evaluate import WORKERS_PER_CORE, worker_count
+    from thermalsoar.training.evaluation.evaluate import WORKERS_PER_CORE, worker_count
 
     assert worker_count(1000, 1) == 1 and worker_count(3, 100) == 3
     assert worker_count(10_000, 10_000) == WORKERS_PER_CORE * (os.cpu_count() or 1)

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from thermalsoar.envs.errors import ConfigError
-from thermalsoar.training.evaluate import evaluate
+from thermalsoar.training.evaluation.evaluate import evaluate
 
 AGENT = Path(__file__).resolve().parents[2] / "training" / "agents" / "pointmass_air"
 
@@ -32,7 +32,7 @@ def test_a_worker_that_cannot_start_is_an_error_not_a_hang(deadline):
     """The actor is made in the parent first (fine there) and again in each worker, where
     it fails: the failure reaches the caller instead of the pool restarting the worker
     without end."""
-    from thermalsoar.training.policy import controller_policy
+    from thermalsoar.training.policies.policy import controller_policy
 
     parent = os.getpid()
 

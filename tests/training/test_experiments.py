@@ -124,7 +124,7 @@ def test_budget_sizing_keeps_the_stage_proportions_and_lets_the_wall_clock_end_t
 
 def test_robustness_variants_build_valid_evaluation_envs():
     from thermalsoar.training.experiments.robustness import SENSOR_STD
-    from thermalsoar.training.policy import env_options_for
+    from thermalsoar.training.policies.policy import env_options_for
 
     exp = EXPERIMENTS["robustness"]
     assert Path(exp.model).is_file()
@@ -306,9 +306,9 @@ def test_tiny_experiment_writes_results_figure_and_claims(tiny_experiment):
 def test_each_trained_job_leaves_its_final_policy_as_onnx_flying_as_the_model(tiny_experiment):
     import numpy as np
 
-    from thermalsoar.training.evaluate import make_env
-    from thermalsoar.training.onnx_policy import OnnxPolicy
-    from thermalsoar.training.policy import load_model
+    from thermalsoar.training.evaluation.evaluate import make_env
+    from thermalsoar.training.policies.onnx_policy import OnnxPolicy
+    from thermalsoar.training.policies.policy import load_model
 
     out, _ = tiny_experiment
     results = json.loads((out / "results.json").read_text())

@@ -18,9 +18,9 @@ import pytest
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.observation import SCALES
 from thermalsoar.training.cli import main
-from thermalsoar.training.export import export_onnx
-from thermalsoar.training.onnx_policy import OnnxPolicy, env_options_from_metadata
-from thermalsoar.training.policy import env_config_for, env_options_for, load_model, load_policy
+from thermalsoar.training.policies.export import export_onnx
+from thermalsoar.training.policies.onnx_policy import OnnxPolicy, env_options_from_metadata
+from thermalsoar.training.policies.policy import env_config_for, env_options_for, load_model, load_policy
 
 AGENT = Path(__file__).resolve().parents[2] / "training" / "agents" / "pointmass_air" / "model.zip"
 TOL = 1e-5
@@ -182,7 +182,7 @@ class AsymmetricBoxEnv(gym.Env):
 def test_actor_graph_maps_to_an_asymmetric_action_space(name):
     import onnxruntime
 
-    from thermalsoar.training.export import actor_to_onnx, deterministic_actor
+    from thermalsoar.training.policies.export import actor_to_onnx, deterministic_actor
 
     model = _tiny_model(name, AsymmetricBoxEnv())
     data = actor_to_onnx(deterministic_actor(model.policy), 4, {"format": "test"})
@@ -257,7 +257,7 @@ def test_foreign_broken_or_rescaled_files_are_refused(shipped, tmp_path):
     import onnx
     import torch
 
-    from thermalsoar.training.export import actor_to_onnx
+    from thermalsoar.training.policies.export import actor_to_onnx
 
     (tmp_path / "junk.onnx").write_bytes(b"not a model")
     with pytest.raises(ConfigError, match="cannot load"):
@@ -316,7 +316,7 @@ def test_onnx_policy_flies_and_loads_without_importing_torch(shipped, observatio
         import numpy as np
         from thermalsoar.hil.policy import load_agent as bridge_policy
         from thermalsoar.training.cli import main
-        from thermalsoar.training.policy import env_config_for, load_policy
+        from thermalsoar.training.policies.policy import env_config_for, load_policy
         obs = np.load({str(tmp_path / "obs.npy")!r})
         policy = load_policy({str(shipped)!r}, env_config_for({str(shipped)!r}))
         np.save({str(tmp_path / "actions.npy")!r}, np.array([policy(o, {{}}) for o in obs]))
@@ -441,7 +441,7 @@ def test_an_onnx_whose_output_breaks_its_metadata_is_refused(shipped, tmp_path):
     giving NaN, failed mid-flight instead of when loaded."""
     import torch
 
-    from thermalsoar.training.export import actor_to_onnx
+    from thermalsoar.training.policies.export import actor_to_onnx
 
     metadata = OnnxPolicy(shipped).metadata
     (tmp_path / "wide.onnx").write_bytes(actor_to_onnx(torch.nn.Linear(54, 3), 54, metadata))

@@ -1,4 +1,4 @@
-"""The IGC writer (training/igc.py) writes only what the reader, and so `track`, accepts."""
+"""The IGC writer (training/analysis/igc.py) writes only what the reader, and so `track`, accepts."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from thermalsoar.envs.errors import TrackError
-from thermalsoar.training.igc import b_record, igc_text, read_igc_fixes, wrap_longitude
+from thermalsoar.training.analysis.igc import b_record, igc_text, read_igc_fixes, wrap_longitude
 
 
 def test_a_flight_across_the_antimeridian_is_written_west_of_it(tmp_path):

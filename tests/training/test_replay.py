@@ -8,8 +8,7 @@ import pytest
 from thermalsoar.envs.errors import ConfigError, TrackError
 from thermalsoar.envs.observation import SensorSample
 from thermalsoar.envs.units import ne_to_latlon
-from thermalsoar.training.cli import main
-from thermalsoar.training.replay import (
+from thermalsoar.training.analysis.replay import (
     DEFAULT_ORIGIN,
     acmi_text,
     fly_agent,
@@ -19,7 +18,8 @@ from thermalsoar.training.replay import (
     write_acmi,
     write_igc,
 )
-from thermalsoar.training.tracks import find_thermals, read_igc
+from thermalsoar.training.analysis.tracks import find_thermals, read_igc
+from thermalsoar.training.cli import main
 
 ORIGIN = (47.25, 11.35, 600.0)
 
@@ -129,7 +129,7 @@ def test_acmi_of_a_thermal_flight_holds_the_thermal_and_the_glider_s_climb(tmp_p
 def test_acmi_field_thermals_appear_and_are_removed_when_they_decay():
     """A field's thermals from the env's records: each first record names it, and one
     that is gone from a later record is removed there."""
-    from thermalsoar.training.replay import Flight
+    from thermalsoar.training.analysis.replay import Flight
 
     t = np.arange(0.0, 31.0)
     rows = np.array(
@@ -289,7 +289,7 @@ def test_replay_cli(tmp_path, capsys):
 
 
 def test_origin_and_start_are_validated():
-    from thermalsoar.training.replay import parse_origin, parse_start
+    from thermalsoar.training.analysis.replay import parse_origin, parse_start
 
     assert parse_origin("46.5,7.8") == (46.5, 7.8, DEFAULT_ORIGIN[2])
     assert parse_start("2025-07-01T10:00:00Z").tzinfo is not None

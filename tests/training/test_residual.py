@@ -10,8 +10,8 @@ from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.soaring_env import ThermalSoaringEnv
 from thermalsoar.training.config import from_dict
 from thermalsoar.training.episodes import run_episode
-from thermalsoar.training.policy import controller_policy
-from thermalsoar.training.residual import (
+from thermalsoar.training.policies.policy import controller_policy
+from thermalsoar.training.policies.residual import (
     N_STATE_FEATURES,
     BaseFeatures,
     ResidualPolicy,
@@ -97,8 +97,8 @@ def test_the_thermal_estimate_is_given_in_the_aircraft_frame():
 
 
 def test_residual_vec_env_augments_observations_and_terminal_observations():
-    from thermalsoar.training.residual_vec_env import ResidualVecEnv
-    from thermalsoar.training.sb3_vec_env import PointMassVecEnv
+    from thermalsoar.training.learn.residual_vec_env import ResidualVecEnv
+    from thermalsoar.training.learn.sb3_vec_env import PointMassVecEnv
 
     options = dict(OPTIONS, episode_s=12.0)
     raw = PointMassVecEnv(2, seed=5, **options)
@@ -118,8 +118,8 @@ def test_residual_vec_env_augments_observations_and_terminal_observations():
 
 
 def test_residual_vec_env_with_zero_corrections_flies_as_the_base():
-    from thermalsoar.training.residual_vec_env import ResidualVecEnv
-    from thermalsoar.training.sb3_vec_env import PointMassVecEnv
+    from thermalsoar.training.learn.residual_vec_env import ResidualVecEnv
+    from thermalsoar.training.learn.sb3_vec_env import PointMassVecEnv
 
     raw = PointMassVecEnv(1, seed=9, **OPTIONS)
     env = ResidualVecEnv(raw, "ardusoar", 1.0, raw.config)
@@ -154,7 +154,7 @@ def test_residual_config_errors_name_the_field(change, field):
 def _trained_run(tmp_path):
     """The tiny residual run, trained in ``tmp_path / "run"``: (its config, its folder)."""
     from thermalsoar.training.config import save_config
-    from thermalsoar.training.train import train
+    from thermalsoar.training.learn.train import train
 
     cfg = from_dict(RESIDUAL_RUN)
     run = tmp_path / "run"
@@ -166,9 +166,9 @@ def _trained_run(tmp_path):
 
 @pytest.mark.slow
 def test_a_trained_residual_agent_is_loaded_flown_and_exported(tmp_path):
-    from thermalsoar.training.export import export_onnx
-    from thermalsoar.training.onnx_policy import OnnxPolicy
-    from thermalsoar.training.policy import load_policy
+    from thermalsoar.training.policies.export import export_onnx
+    from thermalsoar.training.policies.onnx_policy import OnnxPolicy
+    from thermalsoar.training.policies.policy import load_policy
 
     cfg, run = _trained_run(tmp_path)
     env = ThermalSoaringEnv(**cfg.env_options())
@@ -222,7 +222,7 @@ def test_the_shipped_residual_agent_senses_only_what_an_aircraft_measures():
 
     from thermalsoar.envs.observation import NOMINAL_VARIABLES
     from thermalsoar.training.config import load_config
-    from thermalsoar.training.policy import load_policy
+    from thermalsoar.training.policies.policy import load_policy
 
     agent = Path(__file__).resolve().parents[2] / "training" / "agents" / "search_residual"
     cfg = load_config(agent / "config.yaml")

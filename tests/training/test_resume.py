@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 
 from thermalsoar.training import cli
-from thermalsoar.training.callbacks import LEARNING_CURVE_FIELDS
-from thermalsoar.training.resume import tidy_resumed_run
+from thermalsoar.training.learn.callbacks import LEARNING_CURVE_FIELDS
+from thermalsoar.training.learn.resume import tidy_resumed_run
 
 
 def _rows(path: Path) -> list[dict]:
@@ -159,7 +159,7 @@ def test_older_checkpoints_fall_back_to_the_checkpoints_own_policy(tmp_path):
 def test_a_negative_or_contradicting_step_count_is_one_error(tmp_path, step, model, words):
     """issue 23 item 10: a negative num_timesteps wiped the curve and trained past --total-steps."""
     from thermalsoar.envs.errors import ConfigError
-    from thermalsoar.training.resume import read_state
+    from thermalsoar.training.learn.resume import read_state
 
     ckpt = tmp_path / "checkpoints"
     ckpt.mkdir()

@@ -1,4 +1,4 @@
-"""One process trains in a run folder at a time (training/run_lock.py)."""
+"""One process trains in a run folder at a time (training/learn/run_lock.py)."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import sys
 import pytest
 
 from thermalsoar.envs.errors import ConfigError
-from thermalsoar.training.run_lock import LOCK_NAME, RunLock, pid_alive
+from thermalsoar.training.learn.run_lock import LOCK_NAME, RunLock, pid_alive
 
 
 def test_a_live_holder_is_refused_by_pid_and_the_lock_goes_with_the_block(tmp_path):

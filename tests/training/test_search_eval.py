@@ -10,7 +10,7 @@ import pytest
 
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.metrics import thermals_used
-from thermalsoar.training.search_eval import (
+from thermalsoar.training.evaluation.search_eval import (
     SEARCH_BANDS_M,
     case_options,
     evaluate_task,
@@ -211,7 +211,7 @@ def test_the_command_lines_episode_length_is_flown_and_recorded(tmp_path, capsys
 def test_a_model_flies_the_task_n_at_a_time_as_the_scalar_env_flies_it(task, monkeypatch) -> None:
     """The batched path's rows (thermals used, height kept, climb, ending) are the scalar
     env's, episode for episode; the recorded first episodes fly on the scalar env in both."""
-    from thermalsoar.training import search_eval
+    from thermalsoar.training.evaluation import search_eval
 
     sources = [("agent", "training/agents/search_vulture/model.zip"), ("ardusoar", "ardusoar")]
     args = (task, sources, {}, [0.0, 3.0])
@@ -241,7 +241,7 @@ def test_a_model_flies_the_task_n_at_a_time_as_the_scalar_env_flies_it(task, mon
         assert b["termination"] == s["termination"] and b["thermals_used"] == s["thermals_used"]
         assert b["found"] == s["found"] and b["flying_at_end"] == s["flying_at_end"]
         # the same bits: a trained agent's circling flight would grow any rounding difference
-        # of the policy's forward pass (training/policy.py: MIN_ROWS) into metres
+        # of the policy's forward pass (training/policies/policy.py: MIN_ROWS) into metres
         assert b["height_kept_m"] == s["height_kept_m"] and b["mean_climb_mps"] == s["mean_climb_mps"]
         used += b["thermals_used"]
     assert used > 0  # the comparison saw thermals being used

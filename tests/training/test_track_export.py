@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 
 from thermalsoar.envs.units import DEFAULT_ORIGIN
+from thermalsoar.training.analysis.replay import Flight, fly_flight, write_igc
+from thermalsoar.training.analysis.track_export import utc_text, wind_from_deg
 from thermalsoar.training.cli import main
-from thermalsoar.training.replay import Flight, fly_flight, write_igc
-from thermalsoar.training.track_export import utc_text, wind_from_deg
 
 
 @pytest.fixture(scope="module")

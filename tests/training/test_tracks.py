@@ -7,8 +7,8 @@ from thermalsoar.envs.controllers import circling_controller
 from thermalsoar.envs.errors import SoaringError, TrackError
 from thermalsoar.envs.soaring_env import ThermalSoaringEnv
 from thermalsoar.envs.units import ne_to_latlon
+from thermalsoar.training.analysis.tracks import Track, find_thermals, flight_segments, read_igc
 from thermalsoar.training.cli import main
-from thermalsoar.training.tracks import Track, find_thermals, flight_segments, read_igc
 
 ORIGIN = (46.5, 7.8)  # lat, lon deg
 
@@ -329,7 +329,7 @@ def test_any_min_duration_leaves_out_segments_too_short_to_analyse(tmp_path):
 
 def test_two_logs_of_one_name_get_distinct_outputs(tmp_path, capsys):
     """issue 23 item 10: `track a/flight.igc b/flight.igc` wrote both to one file name."""
-    from thermalsoar.training.track_cmd import output_names
+    from thermalsoar.training.cli.track import output_names
 
     for folder in ("a", "b"):
         (tmp_path / folder).mkdir()

@@ -12,10 +12,10 @@ import pytest
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.units import ne_to_latlon
 from thermalsoar.training import cli
+from thermalsoar.training.analysis.igc import igc_text
 from thermalsoar.training.episodes import episode_seed
 from thermalsoar.training.experiments import catalogue
 from thermalsoar.training.experiments import track_segments as ts
-from thermalsoar.training.igc import igc_text
 
 RADIUS_M = 30.0
 AIRSPEED_MPS = 11.0

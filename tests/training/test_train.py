@@ -79,7 +79,7 @@ def test_cli_reports_config_errors(tmp_path, capsys):
 
 def test_resume_without_checkpoint_is_a_clear_error(tmp_path, tiny_dict):
     from thermalsoar.training.config import save_config
-    from thermalsoar.training.train import train
+    from thermalsoar.training.learn.train import train
 
     save_config(from_dict(tiny_dict), tmp_path / "config.yaml")
     with pytest.raises(ConfigError, match=r"state\.json"):
@@ -89,7 +89,7 @@ def test_resume_without_checkpoint_is_a_clear_error(tmp_path, tiny_dict):
 @pytest.mark.slow
 @pytest.mark.parametrize("algo", ["sac", "td3", "ppo"])
 def test_other_algorithms_train(tmp_path, tiny_dict, algo):
-    from thermalsoar.training.train import train
+    from thermalsoar.training.learn.train import train
 
     tiny_dict["algorithm"] = {**tiny_dict["algorithm"], "name": algo, "n_steps": 64, "batch_size": 32}
     tiny_dict["curriculum"] = [{"u_min": 0, "u_max": 2, "steps": 300}]
@@ -107,7 +107,8 @@ def test_other_algorithms_train(tmp_path, tiny_dict, algo):
 def test_ppo_with_linear_lr_and_reward_normalization_resumes(tmp_path, tiny_dict):
     from stable_baselines3 import PPO
 
-    from thermalsoar.training.train import LinearSchedule, train
+    from thermalsoar.training.config import LinearSchedule
+    from thermalsoar.training.learn.train import train
 
     tiny_dict["algorithm"] = {
         "name": "ppo",
@@ -149,7 +150,7 @@ def test_ppo_with_linear_lr_and_reward_normalization_resumes(tmp_path, tiny_dict
 
 
 def test_vec_env_choice(tiny_dict):
-    from thermalsoar.training.train import build_vec_env
+    from thermalsoar.training.learn.train import build_vec_env
 
     tiny_dict["n_envs"] = 2
     for kind, expected in (
@@ -169,7 +170,7 @@ def test_vec_env_choice(tiny_dict):
         from_dict({**tiny_dict, "vec_env": "batched", "plant": "jsbsim"})
     # an autopilot between policy and plant re-plans within the decision: the scalar envs fly it
     limited = {**tiny_dict, "env": {**tiny_dict.get("env", {}), "autopilot_limits_deg": [45, 20, -25]}}
-    from thermalsoar.training.train import vec_env_kind
+    from thermalsoar.training.learn.train import vec_env_kind
 
     assert vec_env_kind(from_dict(limited)) == "subproc"
     with pytest.raises(ConfigError, match="autopilot_limits_deg"):
@@ -179,7 +180,7 @@ def test_vec_env_choice(tiny_dict):
 def test_batched_env_is_seeded_like_make_vec_env(tiny_dict):
     """Env i of the batched training env starts as the scalar env seeded seed + i."""
     from thermalsoar.envs.soaring_env import ThermalSoaringEnv
-    from thermalsoar.training.train import build_vec_env
+    from thermalsoar.training.learn.train import build_vec_env
 
     cfg = from_dict({**tiny_dict, "n_envs": 3, "vec_env": "batched"})
     env = build_vec_env(cfg, seed=40)
@@ -189,7 +190,7 @@ def test_batched_env_is_seeded_like_make_vec_env(tiny_dict):
 
 
 def test_wall_clock_limit_stops_training_and_still_saves(tmp_path, tiny_dict):
-    from thermalsoar.training.train import train
+    from thermalsoar.training.learn.train import train
 
     tiny_dict.update(
         n_envs=4,
@@ -206,7 +207,7 @@ def test_wall_clock_limit_stops_training_and_still_saves(tmp_path, tiny_dict):
 def test_batched_ppo_checkpoints_and_resumes(tmp_path, tiny_dict):
     from stable_baselines3 import PPO
 
-    from thermalsoar.training.train import train
+    from thermalsoar.training.learn.train import train
 
     tiny_dict.update(
         n_envs=16,
@@ -247,7 +248,7 @@ def test_batched_ppo_checkpoints_and_resumes(tmp_path, tiny_dict):
 def test_stage_steps_override(tmp_path, tiny_dict):
     import argparse
 
-    from thermalsoar.training.train import _apply_overrides
+    from thermalsoar.training.learn.train import _apply_overrides
 
     args = argparse.Namespace(total_steps=None, n_envs=2, seed=9, stage_steps=50)
     cfg = _apply_overrides(from_dict(tiny_dict), args)
@@ -260,7 +261,7 @@ def test_init_from_starts_a_new_run_from_a_trained_policy(tiny_run, tiny_dict, t
     import numpy as np
     from stable_baselines3 import DDPG
 
-    from thermalsoar.training.train import build_model, build_vec_env, load_initial_weights
+    from thermalsoar.training.learn.train import build_model, build_vec_env, load_initial_weights
 
     source = DDPG.load(tiny_run / "model.zip", device="cpu")
     cfg = from_dict({**tiny_dict, "init_from": str(tiny_run / "model.zip")})
@@ -322,14 +323,16 @@ def _fine_tuned(data):
     """(env, the new model with the source's weights loaded, the source model)."""
     from stable_baselines3 import PPO
 
-    from thermalsoar.training.train import build_model, build_vec_env, load_initial_weights
+    from thermalsoar.training.learn.train import build_model, build_vec_env, load_initial_weights
+    from thermalsoar.training.policies.policy import saved_objects
 
     cfg = from_dict(data)
     env = build_vec_env(cfg, seed=0)
     try:
         model = build_model(cfg, env, None)
         load_initial_weights(model, cfg)
-        yield env, model, PPO.load(AIR_AGENT / "model.zip", device="cpu")
+        saved = AIR_AGENT / "model.zip"
+        yield env, model, PPO.load(saved, device="cpu", custom_objects=saved_objects(saved))
     finally:
         env.close()
 
@@ -358,7 +361,7 @@ def test_init_from_widens_the_memory_with_zero_weights(tiny_dict):
     the widened policy acts as its source on the frames they share, whatever the rest."""
     import numpy as np
 
-    from thermalsoar.training.train import build_model, build_vec_env, load_initial_weights
+    from thermalsoar.training.learn.train import build_model, build_vec_env, load_initial_weights
 
     data = _fine_tuning()
     memory = data.get("env", {}).get("memory", 8)
@@ -386,7 +389,7 @@ def test_sigint_saves_the_model_and_a_resumable_checkpoint(tmp_path, tiny_dict):
 
     from stable_baselines3.common.callbacks import BaseCallback
 
-    from thermalsoar.training.train import train
+    from thermalsoar.training.learn.train import train
 
     class Interrupt(BaseCallback):
         def _on_step(self) -> bool:
@@ -408,7 +411,7 @@ def test_sigint_saves_the_model_and_a_resumable_checkpoint(tmp_path, tiny_dict):
 
 
 def test_the_first_checkpoint_comes_at_one_percent_of_the_run(tmp_path, tiny_dict):
-    from thermalsoar.training.callbacks import CheckpointCallback
+    from thermalsoar.training.learn.callbacks import CheckpointCallback
 
     tiny_dict.update(monitor=None, checkpoint_every=100_000, total_steps=1200)
     seen = []
@@ -420,7 +423,7 @@ def test_the_first_checkpoint_comes_at_one_percent_of_the_run(tmp_path, tiny_dic
 
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(CheckpointCallback, "save", spy)
-        from thermalsoar.training.train import train
+        from thermalsoar.training.learn.train import train
 
         train(from_dict(tiny_dict), tmp_path, progress=False)
     assert seen[0] == 12 and seen[-1] == 1200  # 1 % of 1200 steps, then the end
@@ -471,8 +474,8 @@ def test_a_run_folder_in_use_is_refused_and_a_resumed_run_keeps_its_seed(tiny_ru
     `--resume --seed` would rewrite the run's config with another seed: refused."""
     import shutil
 
-    from thermalsoar.training.run_lock import LOCK_NAME
-    from thermalsoar.training.train import train
+    from thermalsoar.training.learn.run_lock import LOCK_NAME
+    from thermalsoar.training.learn.train import train
 
     run = tmp_path / "run"
     shutil.copytree(tiny_run, run)
@@ -490,7 +493,7 @@ def test_ppo_starts_with_the_configured_action_spread(tiny_dict):
     """log_std_init sets PPO's initial action spread (the fast recipe's -2: std 0.14)."""
     import numpy as np
 
-    from thermalsoar.training.train import build_model, build_vec_env
+    from thermalsoar.training.learn.train import build_model, build_vec_env
 
     algorithm = {**tiny_dict["algorithm"], "name": "ppo", "n_steps": 8, "batch_size": 8}
     for value in (0.0, -2.0):

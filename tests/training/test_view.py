@@ -23,15 +23,15 @@ import pytest
 from thermalsoar.envs.errors import ConfigError, SoaringError, TrackError
 from thermalsoar.envs.soaring_env import ThermalSoaringEnv
 from thermalsoar.envs.units import DEFAULT_ORIGIN
+from thermalsoar.training.analysis.replay import fly_flight, save_trajectory, write_igc
+from thermalsoar.training.analysis.tracks import read_igc
+from thermalsoar.training.analysis.view import serve
+from thermalsoar.training.analysis.view_sources import agent_sources, flight_file_source, igc_source
 from thermalsoar.training.cli import main
 from thermalsoar.training.episodes import episode_seed
-from thermalsoar.training.policy import controller_policy
-from thermalsoar.training.replay import fly_flight, save_trajectory, write_igc
-from thermalsoar.training.tracks import read_igc
-from thermalsoar.training.view import serve
+from thermalsoar.training.policies.policy import controller_policy
 from thermalsoar.training.view_data import MAX_POINTS, ViewSource, decimate
 from thermalsoar.training.view_page import write_page
-from thermalsoar.training.view_sources import agent_sources, flight_file_source, igc_source
 
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 BROWSER_ARGS = [
@@ -150,7 +150,7 @@ def test_an_igc_file_is_viewed_with_its_thermals(tmp_path):
 def test_a_bridge_log_is_viewed_dead_reckoned_with_its_commands(tmp_path):
     from thermalsoar.envs.observation import SensorSample
     from thermalsoar.hil.flightlog import DecisionLog
-    from thermalsoar.training.replay import read_flight
+    from thermalsoar.training.analysis.replay import read_flight
 
     log = DecisionLog(tmp_path / "bridge.csv", n_obs=6, n_actions=2)
     for k in range(60):
@@ -210,7 +210,7 @@ def test_the_view_command_and_its_errors(tmp_path, capsys):
 
 
 def test_an_evaluation_folder_is_flown_again_as_evaluate_flew_it(tmp_path):
-    from thermalsoar.training.evaluate import evaluate, write_results
+    from thermalsoar.training.evaluation.evaluate import evaluate, write_results
 
     result = evaluate(
         {"kind": "controller", "name": "circling"}, {"episode_s": 40.0, **AIR}, [3.0], 2, record_episodes=1
@@ -230,8 +230,8 @@ def test_an_evaluation_folder_is_flown_again_as_evaluate_flew_it(tmp_path):
 def test_an_experiment_folder_shows_each_variant_on_the_same_episode(tmp_path, capsys):
     """The committed state-u experiment: one source per variant (its first seed's policy, in
     its own world), flying the episode `evaluate` flies for that policy."""
-    from thermalsoar.training.agent_world import world_options
-    from thermalsoar.training.evaluate import evaluate
+    from thermalsoar.training.evaluation.evaluate import evaluate
+    from thermalsoar.training.policies.agent_world import world_options
 
     folder = Path(__file__).resolve().parents[2] / "training" / "experiments" / "state-u"
     out = tmp_path / "exp.html"
@@ -251,8 +251,8 @@ def test_an_experiment_folder_shows_each_variant_on_the_same_episode(tmp_path, c
 
 
 def test_fly_compare_and_replay_write_a_page_unless_told_not_to(tmp_path):
-    from thermalsoar.training.compare import compare_plants
-    from thermalsoar.training.fly import fly_episodes
+    from thermalsoar.training.analysis.compare import compare_plants
+    from thermalsoar.training.cli.fly import fly_episodes
 
     fly_episodes("pointmass", "circling", [0.0, 3.0], 1, 0, tmp_path / "fly", {"episode_s": 20.0}, verbose=False)
     assert [s["label"] for s in page_data(tmp_path / "fly" / "view_pointmass.html")["sources"]] == [

@@ -1,5 +1,5 @@
 # A residual searching agent (issue "Find the thermal", part 3): PPO learns a correction
-# on top of the rule-based ArduSoar-style controller (training/residual.py), which finds
+# on top of the rule-based ArduSoar-style controller (training/policies/residual.py), which finds
 # the thermal from afar with its spiral search and its filter. The network starts at zero,
 # so the untrained agent flies as the controller; training changes the bank and AoA only
 # where that climbs more.

@@ -5,7 +5,7 @@
 # theta, so the policy can see that it has circled without lift and leave.
 #
 # - Warm start: init_from the 8-frame agent; a longer memory of the same variables is
-#   widened with zero weights for the older frames (training/train.py, widened_memory), so
+#   widened with zero weights for the older frames (training/learn/train.py, widened_memory), so
 #   the run starts from the parent's behaviour and learns what the older frames add.
 # - Observation: sensor-only, the paper's six variables; no distance or wing-updraft
 #   channel (it can fly over MAVLink).

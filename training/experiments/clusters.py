@@ -75,7 +75,7 @@ def activations(model: Any, obs: np.ndarray) -> np.ndarray:
     the actor's ``mu`` without its output layer. The observations are fed as
     ``model.predict`` feeds them (the features extractor's preprocessing); the project's
     models see the env's fixed-range scaled observations, with no observation normaliser
-    (their VecNormalize scales rewards only, see :mod:`thermalsoar.training.export`).
+    (their VecNormalize scales rewards only, see :mod:`thermalsoar.training.policies.export`).
     """
     import torch
     from stable_baselines3.common.policies import ActorCriticPolicy, BasePolicy
@@ -212,7 +212,7 @@ def fly(
     recording every decision. theta is the air-relative heading against the wind, mirrored
     by the turn direction as in the observation, from the env's info (no sensor noise)."""
     # lazy: loads numba, which importing this module does not need
-    from thermalsoar.training.evaluate import make_env, policy_actor
+    from thermalsoar.training.evaluation.evaluate import make_env, policy_actor
 
     env, act = make_env(options), policy_actor(model)
     out = []
@@ -287,7 +287,7 @@ def analyse_snapshots(
     """The whole analysis of some snapshots (age -> model path), flown on ``options``."""
     # lazy: load numba, which importing this module does not need
     from thermalsoar.training.experiments.registry import shown_path
-    from thermalsoar.training.policy import load_model
+    from thermalsoar.training.policies.policy import load_model
 
     ages, per_age = [], []
     for age, path in snapshots.items():

@@ -27,8 +27,8 @@ from typing import Any
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
-from thermalsoar.training.callbacks import UNSTABLE
 from thermalsoar.training.experiments import engine
+from thermalsoar.training.learn.callbacks import UNSTABLE
 
 CURVE_FIELDS = (
     "step",
@@ -140,8 +140,8 @@ class LearningCurveCallback(BaseCallback):
     def record(self) -> dict[str, Any]:
         """Fly the curve's episodes now and append their row."""
         # lazy: load numba, which importing this module does not need
-        from thermalsoar.training.batch_eval import model_rows
-        from thermalsoar.training.evaluate import make_env
+        from thermalsoar.training.evaluation.batch_eval import model_rows
+        from thermalsoar.training.evaluation.evaluate import make_env
 
         if self._env is None:
             self._env = make_env(self.env_options)

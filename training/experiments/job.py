@@ -38,11 +38,11 @@ from typing import Any
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError, TrainingStoppedError
 from thermalsoar.training.config import from_dict, load_config, save_config
-from thermalsoar.training.evaluate import evaluate
+from thermalsoar.training.evaluation.evaluate import evaluate
 from thermalsoar.training.experiments import policies
 from thermalsoar.training.experiments.registry import shown_path
-from thermalsoar.training.policy import algorithm_of, env_options_for
-from thermalsoar.training.train import CONFIG_NAME, train
+from thermalsoar.training.learn.train import CONFIG_NAME, train
+from thermalsoar.training.policies.policy import algorithm_of, env_options_for
 
 RESULT_NAME = "result.json"
 CURVE_NAME = "curve.csv"
@@ -160,8 +160,8 @@ def _analyse(job: dict[str, Any], run: Path, options: dict[str, Any]) -> dict[st
 def run_job(job: dict[str, Any]) -> dict[str, Any]:
     """Run one job to its result (see the module docstring for what is reused)."""
     # lazy: load Stable-Baselines3, which importing this module does not need
-    from thermalsoar.training.callbacks import write_atomic
     from thermalsoar.training.experiments.curve import read_curve
+    from thermalsoar.training.learn.callbacks import write_atomic
 
     run = Path(job["run_dir"])
     result_path = run / RESULT_NAME

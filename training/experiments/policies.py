@@ -4,7 +4,7 @@ A run folder (``runs/VARIANT/seed_K/``) is git-ignored: its checkpoints, replay 
 and ``model.zip`` (policy plus optimiser state) are large and only needed to resume. So
 that every number in a report can be re-checked, each trained job also exports its final
 policy, and the policy only, with the project's ONNX export
-(:func:`thermalsoar.training.export.export_onnx`: the deterministic actor, the run's env
+(:func:`thermalsoar.training.policies.export.export_onnx`: the deterministic actor, the run's env
 options and the resolved observation/action specification in the metadata, its actions
 checked against torch's before the file is written) as ``RUN/policy.onnx``; the report
 copies it to ``OUT/policies/VARIANT-sSEED.onnx``, outside ``runs/``, where::
@@ -50,8 +50,8 @@ def export_run(run: Path) -> Path:
     """
     # lazy: load numba, which importing this module does not need
     from thermalsoar.training.config import load_config
-    from thermalsoar.training.export import export_onnx
-    from thermalsoar.training.train import CONFIG_NAME
+    from thermalsoar.training.learn.train import CONFIG_NAME
+    from thermalsoar.training.policies.export import export_onnx
 
     cfg = load_config(run / CONFIG_NAME)
     target = run / POLICY_NAME
@@ -72,7 +72,7 @@ def receive(result: dict[str, Any], run: Path) -> None:
     target = run / POLICY_NAME
     if data is not None and not target.is_file():
         # lazy: loads Stable-Baselines3, which importing this module does not need
-        from thermalsoar.training.callbacks import write_atomic
+        from thermalsoar.training.learn.callbacks import write_atomic
 
         target.parent.mkdir(parents=True, exist_ok=True)
         write_atomic(target, lambda p: p.write_bytes(data))

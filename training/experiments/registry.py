@@ -39,7 +39,7 @@ import yaml
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.scenarios import scenario_options
 from thermalsoar.training.config import TrainConfig, from_dict
-from thermalsoar.training.policy import env_options_for
+from thermalsoar.training.policies.policy import env_options_for
 
 if TYPE_CHECKING:
     from thermalsoar.training.experiments.claims import Measured, Verdict

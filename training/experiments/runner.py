@@ -19,7 +19,6 @@ from pathlib import Path
 from typing import Any
 
 from thermalsoar.envs.errors import ConfigError
-from thermalsoar.training.agent_world import world_options
 from thermalsoar.training.experiments import policies
 from thermalsoar.training.experiments.engine import available_cores, fan_out, tune_storage
 from thermalsoar.training.experiments.job import RESULT_NAME, run_job
@@ -36,7 +35,8 @@ from thermalsoar.training.experiments.registry import (
     shown_path,
     variant_dict,
 )
-from thermalsoar.training.policy import env_options_for
+from thermalsoar.training.policies.agent_world import world_options
+from thermalsoar.training.policies.policy import env_options_for
 
 #: wall-clock seconds per evaluation step of one job (policy + env on one core, the 200-200
 #: PPO policy: 1.9 ms measured with both cores shared by four processes), and the start-up of a
@@ -337,8 +337,8 @@ def run(
 ) -> dict[str, Any]:
     """Run the plan's pending jobs and write the report; returns the report's results."""
     # lazy: load Stable-Baselines3, which importing this module does not need
-    from thermalsoar.training.callbacks import write_atomic
     from thermalsoar.training.experiments import report
+    from thermalsoar.training.learn.callbacks import write_atomic
 
     workers = workers or available_cores()
     exp = p.experiment

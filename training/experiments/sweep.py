@@ -170,7 +170,7 @@ def _finished_result(path: Path) -> dict[str, Any]:
 def run(s: Sweep, *, address: str | None = None, workers: int | None = None, log=print) -> dict[str, Any]:
     """Run the sweep's pending trials and write the report."""
     # lazy: loads Stable-Baselines3, which importing this module does not need
-    from thermalsoar.training.callbacks import write_atomic
+    from thermalsoar.training.learn.callbacks import write_atomic
 
     workers = workers or runner.available_cores()
     log(

@@ -1,7 +1,7 @@
 """Per thermalling segment, the figures the tracks experiment compares (paper Figs. 8-9).
 
 The agent's episodes and the reference IGC logs go through one analysis,
-:func:`~thermalsoar.training.tracks.find_thermals` (1 Hz tracks, thermalling segments,
+:func:`~thermalsoar.training.analysis.tracks.find_thermals` (1 Hz tracks, thermalling segments,
 wind from drift, radius by the ABA/BAB triangles, bank from radial acceleration), and
 :func:`segments_of` turns each segment into one row: ground speed V and theta as the
 paper defines them (the ground velocity, its angle with the wind), the analysis' radius,
@@ -92,7 +92,7 @@ def segments_of(
     bank_rad: np.ndarray | None = None,
     max_wind_mps: float = math.inf,
 ) -> dict[str, Any]:
-    """The thermalling segments of one track (:func:`~thermalsoar.training.tracks.find_thermals`)
+    """The thermalling segments of one track (:func:`~thermalsoar.training.analysis.tracks.find_thermals`)
     as rows of the figures compared, with the theta histograms of the resolved ones.
 
     ``flight``: the take-off/landing detection (None: all of it is flight, as a simulated
@@ -100,7 +100,7 @@ def segments_of(
     estimate. Unresolved segments (fixes too sparse for radius and bank) and those in wind
     above ``max_wind_mps`` are counted only."""
     # lazy: loads numba, which importing this module does not need
-    from thermalsoar.training.tracks import find_thermals, resample_track
+    from thermalsoar.training.analysis.tracks import find_thermals, resample_track
 
     track = resample_track(track)
     vn, ve = np.gradient(track.north_m, track.time_s), np.gradient(track.east_m, track.time_s)
@@ -175,10 +175,10 @@ def fly_chunk(job: dict[str, Any]) -> dict[str, Any]:
 
     # lazy: load Stable-Baselines3 and numba, which importing this module does not need
     from thermalsoar.envs.soaring_env import ThermalSoaringEnv
-    from thermalsoar.training.callbacks import write_atomic
+    from thermalsoar.training.analysis.tracks import Track
     from thermalsoar.training.experiments.job import finite
-    from thermalsoar.training.policy import load_policy
-    from thermalsoar.training.tracks import Track
+    from thermalsoar.training.learn.callbacks import write_atomic
+    from thermalsoar.training.policies.policy import load_policy
 
     t0 = time.monotonic()
     env = ThermalSoaringEnv(**job["env_options"])
@@ -237,7 +237,7 @@ def reference_from_igc(paths: Sequence[str | Path], log: Callable[[str], None] =
     A file that cannot be read is reported and skipped, as is one whose bytes repeat an
     earlier file's (the same flight twice would count twice)."""
     # lazy: loads numba, which importing this module does not need
-    from thermalsoar.training.tracks import FlightDetection, read_igc
+    from thermalsoar.training.analysis.tracks import FlightDetection, read_igc
 
     files, skipped, seen, parts = [], [], {}, []
     for path in igc_files(paths):

@@ -11,7 +11,7 @@ V, radius, v_z and bank sigma (Fig. 9: comparable). Here:
   reference's; u = 1..5 m/s without a reference), in jobs of :data:`CHUNK` episodes fanned
   out as the other experiments' jobs are (finished jobs are reused when they flew the same
   model, winds and seeds);
-- its recorded trajectories become :class:`~thermalsoar.training.tracks.Track` s and go
+- its recorded trajectories become :class:`~thermalsoar.training.analysis.tracks.Track` s and go
   through the same analysis as the reference logs (``thermalsoar track``: thermalling
   segments, wind from drift, radius by the ABA/BAB triangles, bank from radial
   acceleration), and every segment gives the same figures on both sides;
@@ -38,7 +38,7 @@ from thermalsoar.training.experiments import track_segments as ts
 from thermalsoar.training.experiments.claims import Verdict
 from thermalsoar.training.experiments.job import RESULT_NAME, eval_env_options
 from thermalsoar.training.experiments.registry import Claim, Experiment, Variant, shown_path
-from thermalsoar.training.policy import env_options_for
+from thermalsoar.training.policies.policy import env_options_for
 
 AGENT = Path(__file__).resolve().parent.parent / "agents" / "paper_scratch" / "model.zip"
 CHUNK = 20
@@ -140,8 +140,8 @@ def run(
     results (None for a dry run, which lists the jobs and writes nothing). ``plant``
     "jsbsim" asks for a JSBSim agent (the CLI's ``--plant jsbsim`` passes one as ``model``)."""
     # lazy: load Stable-Baselines3, which importing this module does not need
-    from thermalsoar.training.callbacks import write_atomic
     from thermalsoar.training.experiments import engine, runner, tracks_report
+    from thermalsoar.training.learn.callbacks import write_atomic
 
     n = experiment.episodes if episodes is None else int(episodes)
     if n < 1:

@@ -19,11 +19,11 @@ import numpy as np
 
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
-from thermalsoar.training.config import SB3_CLASSES, load_config
+from thermalsoar.training.config import SB3_CLASSES, LinearSchedule, load_config
 from thermalsoar.training.episodes import Policy
-from thermalsoar.training.onnx_policy import OnnxPolicy
-from thermalsoar.training.residual import ResidualPolicy, network_input_size
-from thermalsoar.training.scripted import CONTROLLERS, controller_policy
+from thermalsoar.training.policies.onnx_policy import OnnxPolicy
+from thermalsoar.training.policies.residual import ResidualPolicy, network_input_size
+from thermalsoar.training.policies.scripted import CONTROLLERS, controller_policy
 
 ALGORITHMS = tuple(SB3_CLASSES.values())  # SB3 class names, from the one registry
 RUN_CONFIG_NAME = "config.yaml"
@@ -130,13 +130,41 @@ def load_model(model_path: str | Path, algorithm: str | None = None) -> Any:
     errors = []
     for candidate in [name] if name else list(ALGORITHMS):
         try:
-            model = getattr(stable_baselines3, candidate).load(str(path), device="cpu")
+            model = getattr(stable_baselines3, candidate).load(
+                str(path), device="cpu", custom_objects=saved_objects(path)
+            )
         except Exception as exc:  # SB3 raises many kinds; report them all
             errors.append(f"{candidate}: {' '.join(str(exc).split())[:300]}")
             continue
         check_finite_weights(model, path)
         return model
     raise ConfigError(f"could not load {str(path)!r} as an SB3 model ({'; '.join(errors)})")
+
+
+#: classes that model zips name by a module path they have since left. SB3 pickles the
+#: learning-rate schedule by reference, and the models saved before 0.2.5 (the shipped
+#: agents trained with ``lr_schedule: linear`` among them) name it by its old module
+MOVED_CLASSES = {"thermalsoar.training.train.LinearSchedule": LinearSchedule}
+
+
+def saved_objects(path: str | Path) -> dict[str, Any]:
+    """SB3 ``custom_objects`` for a model zip whose learning-rate schedule is a moved class
+    (:data:`MOVED_CLASSES`): the schedule rebuilt from the start rate SB3 keeps beside its
+    pickle, so the model loads with the schedule it was saved with (``lr_schedule`` only
+    skips its pickle: SB3 derives it from ``learning_rate`` on load). Empty otherwise."""
+    try:
+        with zipfile.ZipFile(path) as archive:
+            data = json.loads(archive.read("data"))
+    except (OSError, KeyError, ValueError, zipfile.BadZipFile):
+        return {}  # SB3's own load says what is wrong with the file
+    item = data.get("learning_rate") if isinstance(data, dict) else None
+    if not isinstance(item, dict) or "start" not in item:
+        return {}
+    for name, cls in MOVED_CLASSES.items():
+        if item.get(":type:") == f"<class '{name}'>":
+            schedule = cls(float(item["start"]))
+            return {"learning_rate": schedule, "lr_schedule": schedule}
+    return {}
 
 
 def check_finite_weights(model: Any, path: str | Path) -> None:

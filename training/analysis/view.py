@@ -27,10 +27,10 @@ from pathlib import Path
 from typing import Any
 
 from thermalsoar.envs.errors import ConfigError, TrackError
+from thermalsoar.training.analysis.view_sources import agent_sources, flight_file_source, folder_sources, igc_source
 from thermalsoar.training.outputs import RUNS
 from thermalsoar.training.view_data import MAX_POINTS, ViewSource, check_max_points
 from thermalsoar.training.view_page import write_page
-from thermalsoar.training.view_sources import agent_sources, flight_file_source, folder_sources, igc_source
 
 
 def path_sources(
@@ -86,7 +86,7 @@ def _run(args: argparse.Namespace) -> int:
         )
     if args.wind_mps:  # finite, within what the gliders fly, distinct
         # lazy: loads numba, which importing this module does not need
-        from thermalsoar.training.agent_world import check_winds
+        from thermalsoar.training.policies.agent_world import check_winds
 
         args.wind_mps = check_winds(args.wind_mps, None, "--wind-mps")
     if args.seed < 0 or args.episode < 0:
@@ -95,7 +95,7 @@ def _run(args: argparse.Namespace) -> int:
     if not 0 <= args.port <= 65535:
         raise ConfigError(f"--port must be in [0, 65535], got {args.port}")
     # lazy: loads numba, which importing this module does not need
-    from thermalsoar.training.agent_world import parse_env_overrides
+    from thermalsoar.training.policies.agent_world import parse_env_overrides
 
     env_options = {"episode_s": args.episode_s, **parse_env_overrides(args.env)}
     sources: list[ViewSource] = []

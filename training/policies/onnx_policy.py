@@ -1,6 +1,6 @@
 """A trained policy flown without torch: an exported ONNX actor run by onnxruntime.
 
-``thermalsoar export MODEL.zip --onnx POLICY.onnx`` (:mod:`thermalsoar.training.export`)
+``thermalsoar export MODEL.zip --onnx POLICY.onnx`` (:mod:`thermalsoar.training.policies.export`)
 writes the deterministic actor of an SB3 model as one ONNX graph, observation in and
 action out, with SB3's action clipping or squashing (and any observation normalisation)
 inside it, so the graph's output is ``model.predict(obs, deterministic=True)[0]``. The
@@ -9,7 +9,7 @@ be flown: the run's env options, the resolved observation and action specificati
 (variables, memory, actions, step sizes, limits, dynamics, observed velocity, decision
 step), the scales the observation was built with, the algorithm, the source model's
 sha256 and the project version. A residual agent's file also names its base controller
-and scale (``residual``); :func:`thermalsoar.training.policy.load_policy` then flies
+and scale (``residual``); :func:`thermalsoar.training.policies.policy.load_policy` then flies
 the network on top of that controller.
 
 This module imports neither torch nor Stable-Baselines3, so the MAVLink bridge and
@@ -29,7 +29,7 @@ import numpy as np
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.observation import SCALES
-from thermalsoar.training.residual import network_input_size
+from thermalsoar.training.policies.residual import network_input_size
 
 FORMAT = "thermalsoar-policy-onnx"
 FORMAT_VERSION = 1
@@ -145,7 +145,7 @@ def env_options_from_metadata(metadata: dict[str, Any]) -> dict[str, Any]:
 
 class OnnxPolicy:
     """An exported policy: ``action = policy(observation, info)``, like the SB3 and
-    scripted policies of :mod:`thermalsoar.training.policy`.
+    scripted policies of :mod:`thermalsoar.training.policies.policy`.
 
     ``threads`` is onnxruntime's intra-op thread count. One is the default for the reason
     the bridge runs torch on one thread: a decision a second finds a larger pool asleep,
@@ -178,7 +178,7 @@ class OnnxPolicy:
         self.algorithm = str(self.metadata["algorithm"])
         self.observation_shape = tuple(int(n) for n in self.metadata["observation_shape"])
         self.action_shape = tuple(int(n) for n in self.metadata["action_shape"])
-        #: a residual agent's base and scale (training/residual.py), None for a network alone
+        #: a residual agent's base and scale (training/policies/residual.py), None for a network alone
         self.residual = self.metadata.get("residual")
         expected = (network_input_size(self.env_config, self.residual is not None),)
         if self.observation_shape != expected or self.action_shape != (len(self.env_config.actions),):

@@ -2,7 +2,7 @@
 
 The paper compares its agent with GPS tracks of free-ranging vultures (Methods,
 "Comparing the RL agent to soaring vultures data"). The same analysis runs here on any
-track, for instance the glider logs in IGC format (read by :mod:`thermalsoar.training.igc`):
+track, for instance the glider logs in IGC format (read by :mod:`thermalsoar.training.analysis.igc`):
 
 * the track is resampled to 1 Hz, because the bank and radius estimates below are
   derivatives that alias on sparser fixes: cubic (Hermite) in local north/east across
@@ -37,7 +37,7 @@ from thermalsoar.envs.aero import G_MPS2
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.observation import theta_rad
 from thermalsoar.envs.units import latlon_to_ne
-from thermalsoar.training.igc import read_igc_fixes
+from thermalsoar.training.analysis.igc import read_igc_fixes
 
 STEP_S = 1.0
 #: the longest gap between fixes interpolated for the bank, radius and airspeed estimates.
@@ -148,7 +148,7 @@ def resample_track(track: Track, step_s: float = STEP_S, max_gap_s: float = MAX_
 
 def read_igc(path: str | Path, max_gap_s: float = MAX_INTERP_GAP_S) -> Track:
     """An IGC file as a 1 Hz :class:`Track` (validated and repaired as
-    :func:`thermalsoar.training.igc.read_igc_fixes` describes)."""
+    :func:`thermalsoar.training.analysis.igc.read_igc_fixes` describes)."""
     fixes = read_igc_fixes(path)
     lat0, lon0 = float(fixes.lat_deg[0]), float(fixes.lon_deg[0])
     ne = np.array([latlon_to_ne(la, lo, lat0, lon0) for la, lo in zip(fixes.lat_deg, fixes.lon_deg)])

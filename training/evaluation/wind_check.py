@@ -102,7 +102,7 @@ def training_midpoint_mps(model_path: str | None, env_options: dict[str, Any]) -
     when its run config is found, else of the env options' (default) wind range."""
     if model_path:
         # lazy: loads numba, which importing this module does not need
-        from thermalsoar.training.policy import find_run_config
+        from thermalsoar.training.policies.policy import find_run_config
 
         cfg_path = find_run_config(model_path)
         if cfg_path is not None:

@@ -140,13 +140,13 @@ def _fly_batched(
     jobs: list[tuple],
 ) -> tuple[list[tuple], list[dict[str, Any]]]:
     """Fly the jobs an SB3 model can fly N at a time on the batched point-mass env
-    (training/batch_eval.py: rows equal to the scalar env's, episode for episode); returns
+    (training/evaluation/batch_eval.py: rows equal to the scalar env's, episode for episode); returns
     the jobs left for the scalar path (recorded episodes, controllers, ONNX and residual
     agents, JSBSim) and the rows flown."""
     # lazy: load numba, which importing this module does not need
     from thermalsoar.envs.config import EnvConfig
-    from thermalsoar.training.batch_eval import batched_episodes, can_batch, model_batch_policy
-    from thermalsoar.training.policy import CONTROLLERS, ModelPolicy, load_policy
+    from thermalsoar.training.evaluation.batch_eval import batched_episodes, can_batch, model_batch_policy
+    from thermalsoar.training.policies.policy import CONTROLLERS, ModelPolicy, load_policy
 
     left, rows = list(jobs), []
     for label, spec in sources:
@@ -188,7 +188,7 @@ def _work(job: tuple[str, str, str, int, float, int, int, bool]) -> dict[str, An
     if key not in _WORKER:
         # lazy: load numba, which importing this module does not need
         from thermalsoar.envs.soaring_env import ThermalSoaringEnv
-        from thermalsoar.training.policy import load_policy
+        from thermalsoar.training.policies.policy import load_policy
 
         env = ThermalSoaringEnv(**{**_WORKER["options"], **case_options(task, case, _WORKER["episode_s"])})
         _WORKER[key] = (env, load_policy(spec, env.config))
@@ -230,7 +230,7 @@ def evaluate_task(
         for i in range(episodes)
     ]
     # lazy: loads numba, which importing this module does not need
-    from thermalsoar.training.policy import CONTROLLERS
+    from thermalsoar.training.policies.policy import CONTROLLERS
 
     models = any(spec not in CONTROLLERS for _, spec in sources)
     order = {(j[0], j[3], j[4], j[5]): k for k, j in enumerate(jobs)}
@@ -503,7 +503,7 @@ def add_task_arguments(p: argparse.ArgumentParser) -> None:
         choices=("paper", *TASKS),
         default="paper",
         help="paper: the paper's protocol (default); search: 200 s from 80-150 and 150-300 m; "
-        "field: 1800 s in a field of thermals (see thermalsoar.training.search_eval)",
+        "field: 1800 s in a field of thermals (see thermalsoar.training.evaluation.search_eval)",
     )
     p.add_argument(
         "--baselines",
@@ -524,8 +524,8 @@ def sources_and_options(args: argparse.Namespace) -> tuple[list[tuple[str, str]]
     options (the model's own world, then --plant and --env, reported in one line when they
     change it) and the episode length asked with ``--env episode_s`` (None: the task's)."""
     # lazy: load numba, which importing this module does not need
-    from thermalsoar.training.agent_world import agent_name, parse_env_overrides, world_options
-    from thermalsoar.training.policy import CONTROLLERS
+    from thermalsoar.training.policies.agent_world import agent_name, parse_env_overrides, world_options
+    from thermalsoar.training.policies.policy import CONTROLLERS
 
     sources: list[tuple[str, str]] = []
     if getattr(args, "model", None):
@@ -566,7 +566,7 @@ def run_task(args: argparse.Namespace) -> int:
         raise ConfigError(f"--workers must be >= 0 (0: up to 2), got {args.workers}")
     sources, options, episode_s = sources_and_options(args)
     # lazy: loads numba, which importing this module does not need
-    from thermalsoar.training.agent_world import check_winds
+    from thermalsoar.training.policies.agent_world import check_winds
 
     winds = check_winds(args.winds, sources[0][1], "--wind-mps")
     workers = args.workers or min(2, os.cpu_count() or 1)
@@ -575,7 +575,7 @@ def run_task(args: argparse.Namespace) -> int:
         out = Path(args.out)
     else:
         # lazy: loads numba, which importing this module does not need
-        from thermalsoar.training.agent_world import default_folder
+        from thermalsoar.training.policies.agent_world import default_folder
 
         out = default_folder(sources[0][1], options, args.task)
     write_results(result, out, figures=not getattr(args, "no_figures", False), view=not getattr(args, "no_view", False))

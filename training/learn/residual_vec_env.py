@@ -1,4 +1,4 @@
-"""Training envs for a residual agent (:mod:`thermalsoar.training.residual`).
+"""Training envs for a residual agent (:mod:`thermalsoar.training.policies.residual`).
 
 SB3 sees the network's action (a correction) and the observation the network flies with
 (the env's, then the base's features); the envs below see the action flown.
@@ -14,7 +14,7 @@ from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvStepReturn
 
 from thermalsoar.envs.config import EnvConfig
-from thermalsoar.training.residual import BaseFeatures, n_features, residual_action
+from thermalsoar.training.policies.residual import BaseFeatures, n_features, residual_action
 
 
 class ResidualVecEnv(VecEnvWrapper):

@@ -1,7 +1,7 @@
 """``thermalsoar track``: thermalling analysis of recorded flights (IGC), with plots.
 
 For each file: what reading repaired (warnings), the flights found (take-off and landing),
-the thermalling segments as a CSV table (:func:`~thermalsoar.training.track_export.thermal_table`:
+the thermalling segments as a CSV table (:func:`~thermalsoar.training.analysis.track_export.thermal_table`:
 start in UTC, position, entry and exit height, gain, climb, bank from radial acceleration,
 radius by the paper's triangle method, wind from drift as speed and direction), a figure
 with the longest thermal in plan view, the distributions of radius and bank, and climb
@@ -22,11 +22,11 @@ from typing import Any
 import numpy as np
 
 from thermalsoar.envs.errors import ConfigError
-from thermalsoar.training.igc import read_igc_fixes
+from thermalsoar.training.analysis.igc import read_igc_fixes
+from thermalsoar.training.analysis.track_export import overview_figure, thermal_table, write_geojson
+from thermalsoar.training.analysis.view_sources import track_source
 from thermalsoar.training.outputs import clear_outputs, default_out
-from thermalsoar.training.track_export import overview_figure, thermal_table, write_geojson
 from thermalsoar.training.view_page import write_page
-from thermalsoar.training.view_sources import track_source
 
 
 def _figure(name: str, track: Any, thermals: list, path: Path) -> None:
@@ -118,7 +118,13 @@ def _run(args: argparse.Namespace) -> int:
     import dataclasses
 
     # lazy: loads numba, which importing this module does not need
-    from thermalsoar.training.tracks import MAX_INTERP_GAP_S, FlightDetection, find_thermals, flight_segments, read_igc
+    from thermalsoar.training.analysis.tracks import (
+        MAX_INTERP_GAP_S,
+        FlightDetection,
+        find_thermals,
+        flight_segments,
+        read_igc,
+    )
 
     max_gap_s = MAX_INTERP_GAP_S if args.max_gap_s is None else args.max_gap_s
     if not 0.0 < max_gap_s <= 60.0:

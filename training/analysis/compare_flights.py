@@ -1,8 +1,8 @@
 """Flights of one plant for the plant comparison: start, fly, summarise, sample.
 
-The pieces :mod:`thermalsoar.training.compare` puts together: which plants exist and how
+The pieces :mod:`thermalsoar.training.analysis.compare` puts together: which plants exist and how
 they are built, the equivalent start of each formulation (:func:`equivalent_initial`, the
-reason is in :mod:`~thermalsoar.training.compare`), one flight under a command sequence
+reason is in :mod:`~thermalsoar.training.analysis.compare`), one flight under a command sequence
 or a state callback, and its summary and plotted time series. The AoA reported is the one
 the wing meets (:func:`aero_alpha_rad`), which is where the point-mass "paper"
 formulation departs from the others.

@@ -16,7 +16,7 @@ network, so that onnxruntime gives the same action:
 
 The env options (the run config beside the model, or ``--env-config``) and the resolved
 observation and action specification go into the file's metadata; see
-:mod:`thermalsoar.training.onnx_policy`, which loads it. Before returning, the export
+:mod:`thermalsoar.training.policies.onnx_policy`, which loads it. Before returning, the export
 checks the ONNX actions against the model's on random observations.
 """
 
@@ -34,9 +34,9 @@ import numpy as np
 
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError, SoaringError
-from thermalsoar.training.agent_world import training_wind_range
 from thermalsoar.training.config import ALGORITHMS, from_dict
-from thermalsoar.training.onnx_policy import (
+from thermalsoar.training.policies.agent_world import training_wind_range
+from thermalsoar.training.policies.onnx_policy import (
     FORMAT,
     FORMAT_VERSION,
     INPUT_NAME,
@@ -46,8 +46,8 @@ from thermalsoar.training.onnx_policy import (
     observation_scales,
     policy_spec,
 )
-from thermalsoar.training.policy import env_config_from_file, env_options_for, load_model, residual_of
-from thermalsoar.training.residual import network_input_size
+from thermalsoar.training.policies.policy import env_config_from_file, env_options_for, load_model, residual_of
+from thermalsoar.training.policies.residual import network_input_size
 
 OPSET = 17
 #: largest |ONNX - torch| action difference accepted by the export's own check

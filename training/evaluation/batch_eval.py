@@ -3,14 +3,14 @@
 The evaluation protocol flies every (wind, episode) pair from its own seed
 (:func:`~thermalsoar.training.episodes.episode_seed`). One scalar env at a time pays a
 Python step and a policy call per decision; here all the pairs fly as the envs of one
-:class:`~thermalsoar.training.sb3_vec_env.PointMassVecEnv` (env i seeded with pair i's seed and
+:class:`~thermalsoar.training.learn.sb3_vec_env.PointMassVecEnv` (env i seeded with pair i's seed and
 given its wind, so it flies exactly the scalar env's episode), and the policy is asked
 once per step for every glider. Each env's first episode is its result; an env that has
 finished keeps flying (auto-reset) until the last one ends, but is no longer read.
 
 Rows carry what :func:`~thermalsoar.training.episodes.run_episode` returns: the episode
 summary, the seed and the spread of bank and AoA over the decisions. The policy's
-forward pass runs on at least :data:`~thermalsoar.training.policy.MIN_ROWS` rows on both
+forward pass runs on at least :data:`~thermalsoar.training.policies.policy.MIN_ROWS` rows on both
 paths (torch rounds a 1-3 row batch differently from a larger one), so a row's action has
 the same bits on either; tests/training/test_batch_eval.py checks the rows agree episode
 by episode.
@@ -28,7 +28,7 @@ import numpy as np
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.vec_env import batch_refusal
 from thermalsoar.training.episodes import episode_row
-from thermalsoar.training.policy import ModelPolicy, predict_rows
+from thermalsoar.training.policies.policy import ModelPolicy, predict_rows
 
 #: a batched deterministic policy: observations (n, d) float32 -> actions (n, m)
 BatchPolicy = Callable[[np.ndarray], np.ndarray]
@@ -104,7 +104,7 @@ def one_torch_thread() -> Iterator[None]:
 
 def _one_batch(policy: BatchPolicy, env_options: dict[str, Any], jobs: Sequence[tuple[float, int]]):
     # lazy: loads Stable-Baselines3, which importing this module does not need
-    from thermalsoar.training.sb3_vec_env import PointMassVecEnv
+    from thermalsoar.training.learn.sb3_vec_env import PointMassVecEnv
 
     n = len(jobs)
     if n == 0:

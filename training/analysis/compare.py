@@ -25,7 +25,7 @@ wing meets the air at another AoA from the first instant, which is the point of 
 
 Commands are either a list of ``(time_s, bank_rad, alpha_rad)`` steps (each held until
 the next) or a callable ``policy(state) -> (bank_rad, alpha_rad)`` evaluated once per
-``step_s``. Figures are drawn by :func:`thermalsoar.training.plots.compare_figure`.
+``step_s``. Figures are drawn by :func:`thermalsoar.training.evaluation.plots.compare_figure`.
 """
 
 from __future__ import annotations
@@ -45,8 +45,7 @@ from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.plant import InitialCondition, Plant
 from thermalsoar.envs.soaring_env import ThermalSoaringEnv
 from thermalsoar.envs.starts import sample_start
-from thermalsoar.training.agent_world import agent_name, check_winds, world_options
-from thermalsoar.training.compare_flights import (
+from thermalsoar.training.analysis.compare_flights import (
     LABELS,
     PLANT_KINDS,
     Commands,
@@ -60,12 +59,13 @@ from thermalsoar.training.compare_flights import (
     series,
     summarise,
 )
+from thermalsoar.training.analysis.view_sources import plant_flight_source
 from thermalsoar.training.episodes import episode_seed, run_episode
 from thermalsoar.training.json_io import dumps
 from thermalsoar.training.outputs import clear_outputs, default_out
-from thermalsoar.training.policy import load_policy
+from thermalsoar.training.policies.agent_world import agent_name, check_winds, world_options
+from thermalsoar.training.policies.policy import load_policy
 from thermalsoar.training.view_page import write_page
-from thermalsoar.training.view_sources import plant_flight_source
 
 __all__ = [
     "LABELS",
@@ -179,7 +179,7 @@ def write_report(
     }
     (out / "report.json").write_text(dumps(report, indent=1))
     # lazy: loads matplotlib, which importing this module does not need
-    from thermalsoar.training.plots import compare_figure
+    from thermalsoar.training.evaluation.plots import compare_figure
 
     compare_figure(report, out / "trajectories.png")
     (out / "report.md").write_text(_markdown(report))

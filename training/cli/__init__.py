@@ -17,17 +17,17 @@ from thermalsoar.envs.errors import SoaringError
 
 #: modules that contribute subcommands, in the order ``--help`` lists them
 COMMAND_MODULES = (
-    "thermalsoar.training.fly",
-    "thermalsoar.training.metrics_cmd",
-    "thermalsoar.training.track_cmd",
-    "thermalsoar.training.view",
-    "thermalsoar.training.replay",
-    "thermalsoar.training.compare",
-    "thermalsoar.training.train",
-    "thermalsoar.training.evaluate",
+    "thermalsoar.training.cli.fly",
+    "thermalsoar.training.cli.metrics",
+    "thermalsoar.training.cli.track",
+    "thermalsoar.training.analysis.view",
+    "thermalsoar.training.analysis.replay",
+    "thermalsoar.training.analysis.compare",
+    "thermalsoar.training.learn.train",
+    "thermalsoar.training.evaluation.evaluate",
     "thermalsoar.training.experiments.cli",
     "thermalsoar.training.experiments.sweep",
-    "thermalsoar.training.export",
+    "thermalsoar.training.policies.export",
     "thermalsoar.hil.sitl_cli",
 )
 
@@ -80,7 +80,3 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"thermalsoar {args.command}: interrupted", file=sys.stderr)
         return 130
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -9,7 +9,7 @@ that never happened:
   file name (``model_STEP.zip``) is a :class:`ConfigError` saying so (not a JSON
   traceback, nor a run that wipes its curve and trains past its budget).
 - Temporary files of a write cut short (``.NAME.tmp``, see
-  :func:`~thermalsoar.training.callbacks.write_atomic`) and checkpoint files the state does
+  :func:`~thermalsoar.training.learn.callbacks.write_atomic`) and checkpoint files the state does
   not name (a later checkpoint half written) are removed.
 - ``learning_curve.csv`` keeps the rows at or before the checkpoint's step, so steps stay
   unique and ``wall_s`` never goes backwards.
@@ -28,7 +28,7 @@ from pathlib import Path
 from typing import Any
 
 from thermalsoar.envs.errors import ConfigError
-from thermalsoar.training.callbacks import LEARNING_CURVE_FIELDS, write_atomic
+from thermalsoar.training.learn.callbacks import LEARNING_CURVE_FIELDS, write_atomic
 
 STATE_NAME = "state.json"
 BEST_NAME = "best_model.zip"

@@ -5,7 +5,7 @@
   (latitude and longitude of the segment's mean position), entry and exit height, the
   height gained, the climb rate, the radius and bank, and the wind drifted in it as a
   speed and the direction it blows *from* (degrees clockwise from true north, as
-  weather reports give it). The columns of :meth:`~thermalsoar.training.tracks.Thermal.summary`
+  weather reports give it). The columns of :meth:`~thermalsoar.training.analysis.tracks.Thermal.summary`
   stay, so older readers of the CSV keep working.
 * :func:`geojson`: the track as a LineString (longitude, latitude, altitude: GeoJSON's
   order) and every thermal as a Point carrying its row, for QGIS, geojson.io or movebank.

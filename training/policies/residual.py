@@ -31,7 +31,7 @@ k+5     the filter's thermal strength W                             / 5 m/s
 :class:`ResidualPolicy` flies it, through the same policy interface as every agent,
 so ``fly``, ``evaluate``, the experiments and the MAVLink bridge fly it unchanged, from
 an SB3 model or an exported ONNX file (whose metadata names the base and the scale);
-:class:`~thermalsoar.training.residual_vec_env.ResidualVecEnv` trains it. Both run one
+:class:`~thermalsoar.training.learn.residual_vec_env.ResidualVecEnv` trains it. Both run one
 base controller per aircraft, fed each step's sensor entries of ``info``. This module
 needs neither torch nor Stable-Baselines3, so an ONNX residual agent flies without them.
 """
@@ -47,7 +47,7 @@ from thermalsoar.envs.ardusoar import LEAVE, SEARCH, THERMAL
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.training.episodes import Policy
-from thermalsoar.training.scripted import controller_policy
+from thermalsoar.training.policies.scripted import controller_policy
 
 MODES = (SEARCH, THERMAL, LEAVE)
 #: features the base adds after its action: mode one-hot, centre ahead / right, strength
@@ -78,7 +78,7 @@ class BaseFeatures:
     """One aircraft's base controller and the features it adds to the observation.
 
     Args:
-        base: the controller's name (see ``training.policy.CONTROLLERS``; one with a
+        base: the controller's name (see ``training.policies.policy.CONTROLLERS``; one with a
             thermal filter, like "ardusoar").
         config: the env config the aircraft flies (actions, limits, glider).
     """

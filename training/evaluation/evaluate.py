@@ -8,18 +8,18 @@ starts and can be compared episode by episode. A scripted controller
 (``--controller circling``) goes through the same pipeline, as a baseline and so the
 pipeline can be tested without training.
 
-The agent flies in its own world (:mod:`thermalsoar.training.agent_world`): its run
+The agent flies in its own world (:mod:`thermalsoar.training.policies.agent_world`): its run
 config's or ONNX metadata's plant, glider, formulation, sensors, limits and thermal;
 ``--plant`` and ``--env`` change it and say so in one line.
 
 Outputs in the output folder (``--out``; default ``runs/evaluate/AGENT``, never beside the
 model, :func:`default_folder`): ``evaluation.json`` (per-u table, bounds, per-episode
 rows), ``evaluation.csv`` (the per-u table), the figures of :mod:`plots` and the viewer page
-``view.html`` of episode 0 at u = 1, 3, 5 (:mod:`thermalsoar.training.view`; ``--no-view``: none).
+``view.html`` of episode 0 at u = 1, 3, 5 (:mod:`thermalsoar.training.analysis.view`; ``--no-view``: none).
 
 ``--wind-check [U]`` flies the same episodes again with the observation's wind channel
 reporting U (default: the middle of the training wind range) and again with theta = 0
-in every frame, and reports the paired losses (:mod:`thermalsoar.training.wind_check`):
+in every frame, and reports the paired losses (:mod:`thermalsoar.training.evaluation.wind_check`):
 ``wind_check`` in the JSON, its columns in the CSV, a second printed table.
 """
 
@@ -38,21 +38,28 @@ import numpy as np
 from thermalsoar.envs.config import PLANTS, EnvConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.soaring_env import ThermalSoaringEnv
-from thermalsoar.training.agent_world import check_winds, parse_env_overrides, world_options
-from thermalsoar.training.agent_world import default_folder as default_folder  # moved there; importable here
-from thermalsoar.training.batch_eval import batched_episodes, can_batch, model_batch_policy
 from thermalsoar.training.config import ALGORITHMS
 from thermalsoar.training.episodes import VIEW_KEYS as VIEW_KEYS  # moved there; importable here
 from thermalsoar.training.episodes import WORKERS_PER_CORE as WORKERS_PER_CORE  # moved there; importable here
 from thermalsoar.training.episodes import Policy, episode_plan, episode_row, episode_seed, worker_count
+from thermalsoar.training.evaluation.batch_eval import batched_episodes, can_batch, model_batch_policy
+from thermalsoar.training.evaluation.search_eval import add_task_arguments, run_task
+from thermalsoar.training.evaluation.wind_check import csv_fields, reported_wind, summarize, variant_envs, variants_for
+from thermalsoar.training.evaluation.wind_check import format_table as format_check
 from thermalsoar.training.json_io import dumps
 from thermalsoar.training.outputs import clear_outputs
-from thermalsoar.training.policy import CONTROLLERS, ModelPolicy, algorithm_of, controller_policy, is_onnx, load_policy
-from thermalsoar.training.search_eval import add_task_arguments, run_task
+from thermalsoar.training.policies.agent_world import check_winds, parse_env_overrides, world_options
+from thermalsoar.training.policies.agent_world import default_folder as default_folder  # moved there; importable here
+from thermalsoar.training.policies.policy import (
+    CONTROLLERS,
+    ModelPolicy,
+    algorithm_of,
+    controller_policy,
+    is_onnx,
+    load_policy,
+)
 from thermalsoar.training.view_data import agent_label, recorded_source
 from thermalsoar.training.view_page import write_page
-from thermalsoar.training.wind_check import csv_fields, reported_wind, summarize, variant_envs, variants_for
-from thermalsoar.training.wind_check import format_table as format_check
 
 __all__ = [
     "controller_actor",
@@ -161,7 +168,7 @@ def _fly_batched(
     source: dict[str, Any], env_options: dict[str, Any], jobs: list[tuple[float, int, int, bool, str]]
 ) -> tuple[list[tuple], list[dict[str, Any]]]:
     """Fly the jobs a plain SB3 model can fly on the batched point-mass env all at once
-    (training/batch_eval.py: rows equal to the scalar env's); returns the jobs left for
+    (training/evaluation/batch_eval.py: rows equal to the scalar env's); returns the jobs left for
     the scalar path (recorded episodes, the wind check's variants, anything else) and the
     rows flown."""
     if source.get("kind") != "model" or not can_batch(env_options):
@@ -198,7 +205,7 @@ def evaluate(
     The first ``record_episodes`` episodes at each u keep their samples (positions,
     climb rate, theta, trajectory) for the figures. ``wind_check`` (a reported u, m/s)
     also flies every episode with the wind channel reporting it and with theta = 0,
-    adding ``result["wind_check"]`` (see :mod:`thermalsoar.training.wind_check`).
+    adding ``result["wind_check"]`` (see :mod:`thermalsoar.training.evaluation.wind_check`).
     """
     jobs = [(u, i, seed, i < record_episodes, "normal") for u, i, seed in episode_plan(base_seed, winds, episodes)]
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
@@ -298,7 +305,7 @@ def write_results(result: dict[str, Any], out: Path, figures: bool = True, view:
     paths = [out / "evaluation.json", out / "evaluation.csv"]
     if figures:
         # lazy: loads matplotlib, which importing this module does not need
-        from thermalsoar.training.plots import evaluation_figures
+        from thermalsoar.training.evaluation.plots import evaluation_figures
 
         paths += evaluation_figures(result, out)
     if figures and view:
@@ -355,7 +362,7 @@ def model_algorithm(path: Path, asked: str | None) -> str:
 
 def resolve_source(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, Any]]:
     """What to fly and the env options: the agent's own world, then --plant and --env
-    (reported in one line when they change it, :func:`~thermalsoar.training.agent_world.world_options`)."""
+    (reported in one line when they change it, :func:`~thermalsoar.training.policies.agent_world.world_options`)."""
     if args.controller and args.model:
         raise ConfigError(
             f"give a MODEL or --controller {args.controller}, not both (one source per evaluation; "
@@ -378,7 +385,7 @@ def resolve_source(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, 
 
 
 def _handler(args: argparse.Namespace) -> int:
-    if getattr(args, "task", "paper") != "paper":  # --task search|field: thermalsoar.training.search_eval
+    if getattr(args, "task", "paper") != "paper":  # --task search|field: thermalsoar.training.evaluation.search_eval
         return run_task(args)
     if args.episodes < 1:
         raise ConfigError(f"--episodes must be >= 1, got {args.episodes}")

@@ -19,11 +19,11 @@ import numpy as np
 from thermalsoar.envs.config import PLANTS
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.soaring_env import ThermalSoaringEnv
-from thermalsoar.training.agent_world import agent_name, check_winds, world_options
 from thermalsoar.training.episodes import episode_plan, run_episode
 from thermalsoar.training.json_io import dumps
 from thermalsoar.training.outputs import clear_outputs, default_out, wind_tag
-from thermalsoar.training.policy import load_policy
+from thermalsoar.training.policies.agent_world import agent_name, check_winds, world_options
+from thermalsoar.training.policies.policy import load_policy
 from thermalsoar.training.view_data import EpisodeRecorder, from_trajectory
 from thermalsoar.training.view_page import write_page
 
@@ -52,7 +52,7 @@ def fly_episodes(
     Episode i at wind u starts from :func:`~thermalsoar.training.episodes.episode_seed`
     (seed, u, i), as ``evaluate`` does: the same seed gives the same starts in both.
     With ``view``, episode 0 of every wind also goes on one viewer page, ``view_PLANT.html``.
-    The agent flies in its own world (:func:`~thermalsoar.training.agent_world.world_options`):
+    The agent flies in its own world (:func:`~thermalsoar.training.policies.agent_world.world_options`):
     ``plant`` None is the agent's own plant; another one, and ``env_options`` beyond the
     episode length, are reported in one line."""
     # lazy: loads matplotlib, which importing this module does not need

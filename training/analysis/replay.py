@@ -25,7 +25,7 @@ The ACMI file (Tacview's text format 2.1) has the glider with
 heading (the course over the ground when the source has none), pitch the source's or
 gamma + alpha cos(bank); its airspeed, AoA and climb rate; and, for an episode flown with
 ``--agent``, the wind and the thermals as objects (their core at the glider's height,
-radius and updraft; a field's appear and decay; :mod:`~thermalsoar.training.replay_output`).
+radius and updraft; a field's appear and decay; :mod:`~thermalsoar.training.analysis.replay_output`).
 """
 
 from __future__ import annotations
@@ -42,11 +42,8 @@ from thermalsoar.envs.config import PLANTS
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.soaring_env import ThermalSoaringEnv
 from thermalsoar.envs.units import DEFAULT_ORIGIN
-from thermalsoar.training.agent_world import agent_name, check_winds, world_options
-from thermalsoar.training.episodes import episode_seed, run_episode
-from thermalsoar.training.flight_file import Flight, flight_from_trajectory, read_flight, save_trajectory
-from thermalsoar.training.policy import load_policy
-from thermalsoar.training.replay_output import (  # the geodetic output, kept importable from here
+from thermalsoar.training.analysis.flight_file import Flight, flight_from_trajectory, read_flight, save_trajectory
+from thermalsoar.training.analysis.replay_output import (  # the geodetic output, kept importable from here
     DEFAULT_START,
     acmi_text,
     attitude_deg,
@@ -56,9 +53,12 @@ from thermalsoar.training.replay_output import (  # the geodetic output, kept im
     write_acmi,
     write_igc,
 )
+from thermalsoar.training.analysis.view_sources import flight_file_source
+from thermalsoar.training.episodes import episode_seed, run_episode
+from thermalsoar.training.policies.agent_world import agent_name, check_winds, world_options
+from thermalsoar.training.policies.policy import load_policy
 from thermalsoar.training.view_data import recorded_source
 from thermalsoar.training.view_page import write_page
-from thermalsoar.training.view_sources import flight_file_source
 
 __all__ = [
     "DEFAULT_START",
@@ -118,7 +118,7 @@ def fly_agent(
     seed: int = 0,
     env_options: Mapping[str, Any] | None = None,
 ) -> tuple[Flight, dict[str, list[float]], dict[str, Any], dict[str, Any]]:
-    """One env episode of ``agent`` in its own world (:func:`~thermalsoar.training.agent_world.world_options`:
+    """One env episode of ``agent`` in its own world (:func:`~thermalsoar.training.policies.agent_world.world_options`:
     ``plant`` None is its own plant, ``env_options`` are reported overrides): the Flight,
     the env's trajectory, the episode's summary (how it ended) and the options flown."""
     episode_seed(seed, wind_mps, 0)  # a negative seed or a non-finite wind fails here, by name

@@ -21,9 +21,9 @@ from typing import Any
 import numpy as np
 
 from thermalsoar.envs.errors import ConfigError, TrackError
+from thermalsoar.training.analysis.flight_file import read_flight
 from thermalsoar.training.episodes import episode_seed, run_episode
-from thermalsoar.training.flight_file import read_flight
-from thermalsoar.training.search_eval import case_names, case_options
+from thermalsoar.training.evaluation.search_eval import case_names, case_options
 from thermalsoar.training.view_data import EpisodeRecorder, ViewSource, agent_label, from_trajectory
 from thermalsoar.training.view_data import recorded_source as recorded_source  # moved there; importable here
 
@@ -35,7 +35,7 @@ def fly_source(spec: str, env_options: dict[str, Any], wind_mps: float, seed: in
     """One env episode of policy ``spec`` reset with ``seed`` (an episode seed), as a source."""
     # lazy: load numba, which importing this module does not need
     from thermalsoar.envs.soaring_env import ThermalSoaringEnv
-    from thermalsoar.training.policy import load_policy
+    from thermalsoar.training.policies.policy import load_policy
 
     env = ThermalSoaringEnv(**env_options)
     try:
@@ -52,9 +52,9 @@ def agent_sources(
 ) -> list[ViewSource]:
     """``agent`` flown at each wind from the start of episode 0 of ``fly --seed``, in its
     own world (``plant`` None: its own plant; options besides ``episode_s`` are reported
-    overrides, :func:`~thermalsoar.training.agent_world.world_options`)."""
+    overrides, :func:`~thermalsoar.training.policies.agent_world.world_options`)."""
     # lazy: loads numba, which importing this module does not need
-    from thermalsoar.training.agent_world import world_options
+    from thermalsoar.training.policies.agent_world import world_options
 
     protocol = {k: v for k, v in env_options.items() if k == "episode_s"}
     overrides = {k: v for k, v in env_options.items() if k != "episode_s"}
@@ -69,7 +69,7 @@ def _policy_path(spec: str, folder: Path) -> str:
     """A policy recorded in a results file: a controller, or a model path as written (from
     where the command ran), else found from the folder upwards."""
     # lazy: loads numba, which importing this module does not need
-    from thermalsoar.training.policy import CONTROLLERS
+    from thermalsoar.training.policies.policy import CONTROLLERS
 
     if spec in CONTROLLERS or Path(spec).is_file():
         return spec
@@ -127,7 +127,7 @@ def _experiment_sources(folder: Path, winds_mps: Sequence[float] | None, episode
     for p in sorted(policies, key=lambda p: int(p["seed"])):
         first.setdefault(p["variant"], p)
     # lazy: loads numba, which importing this module does not need
-    from thermalsoar.training.agent_world import world_options
+    from thermalsoar.training.policies.agent_world import world_options
 
     experiment = result.get("experiment", folder.name)
     sources = []
@@ -172,14 +172,14 @@ def _task_sources(folder: Path, winds_mps: Sequence[float] | None, episode: int)
 def igc_source(path: Path) -> ViewSource:
     """An IGC file as a source, with the thermals ``thermalsoar track`` finds in it."""
     # lazy: loads numba, which importing this module does not need
-    from thermalsoar.training.tracks import find_thermals, read_igc
+    from thermalsoar.training.analysis.tracks import find_thermals, read_igc
 
     track = read_igc(path)
     return track_source(track, find_thermals(track))
 
 
 def track_source(track: Any, thermals: Sequence[Any]) -> ViewSource:
-    """A recorded track (:class:`~thermalsoar.training.tracks.Track`) and its thermals as a
+    """A recorded track (:class:`~thermalsoar.training.analysis.tracks.Track`) and its thermals as a
     source: each thermal marked (start, end, climb, gain, radius, bank), the wind the one
     drifted in them (their duration-weighted mean) and the clock of its first fix."""
     marked = []
@@ -271,7 +271,7 @@ def plant_flight_source(label: str, flight: Any, atmosphere: Any) -> ViewSource:
     """A flight of ``thermalsoar compare`` (plant states and the commands held), with the
     centre, lean and profile of the atmosphere it flew in."""
     # lazy: loads numba, which importing this module does not need
-    from thermalsoar.training.compare_flights import aero_alpha_rad
+    from thermalsoar.training.analysis.compare_flights import aero_alpha_rad
 
     states = flight.states
     t, h = np.array([s.time_s for s in states]), np.array([s.height_m for s in states])

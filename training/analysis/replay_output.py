@@ -15,7 +15,7 @@ the file's comments. Where the flight carries its thermals (an env episode flown
 its core at the glider's height at that time (``T=lon|lat|alt``), its radius
 (``Radius``, m) and its core updraft there (``Label`` and the custom ``Updraft``, m/s); a
 field's thermals appear with their first record and are removed (``-ID``) when they decay.
-:mod:`thermalsoar.training.replay` reads the sources and runs the command.
+:mod:`thermalsoar.training.analysis.replay` reads the sources and runs the command.
 """
 
 from __future__ import annotations
@@ -29,10 +29,10 @@ import numpy as np
 
 from thermalsoar.envs.errors import ConfigError, TrackError
 from thermalsoar.envs.units import DEFAULT_ORIGIN, ne_to_latlon, rad_to_deg
-from thermalsoar.training.igc import igc_text
+from thermalsoar.training.analysis.igc import igc_text
 
 if TYPE_CHECKING:
-    from thermalsoar.training.flight_file import Flight
+    from thermalsoar.training.analysis.flight_file import Flight
 
 DEFAULT_START = "2024-06-21T12:00:00Z"
 ACMI_OBJECT_ID = "101"

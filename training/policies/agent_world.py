@@ -4,7 +4,7 @@ A trained agent was trained on one plant, glider and point-mass formulation, thr
 set of sensors (observed variables, memory, observed velocity, noise), with one set of
 action limits, in one kind of thermal. Its run config (beside ``model.zip``, or one level
 up) or, for an exported policy, its ONNX metadata says which
-(:func:`thermalsoar.training.policy.env_options_for`). ``fly``, ``evaluate``, ``replay``,
+(:func:`thermalsoar.training.policies.policy.env_options_for`). ``fly``, ``evaluate``, ``replay``,
 ``compare`` and ``view`` all start from those options, so an agent is never flown on the
 nominal point mass only because a command has a default plant.
 
@@ -28,9 +28,9 @@ from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.starts import MAX_WIND_MPS
 from thermalsoar.training.config import load_config
-from thermalsoar.training.onnx_policy import OnnxPolicy
 from thermalsoar.training.outputs import default_out
-from thermalsoar.training.policy import CONTROLLERS, env_options_for, find_run_config, is_onnx
+from thermalsoar.training.policies.onnx_policy import OnnxPolicy
+from thermalsoar.training.policies.policy import CONTROLLERS, env_options_for, find_run_config, is_onnx
 
 Say = Callable[[str], None]
 #: options a plant switch can lose (the new plant has no such glider, formulation or constructor options)

@@ -13,7 +13,7 @@ A run folder holds everything needed to understand and continue a run::
 ``thermalsoar train --resume RUN`` reloads the latest checkpoint and continues the same
 counters, curriculum stage and learning curve, so a killed run loses at most one
 checkpoint interval; what that interval wrote (learning-curve rows, a best model,
-temporary files) is removed first (:mod:`thermalsoar.training.resume`).
+temporary files) is removed first (:mod:`thermalsoar.training.learn.resume`).
 """
 
 from __future__ import annotations
@@ -35,11 +35,11 @@ from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.soaring_env import ThermalSoaringEnv
 from thermalsoar.envs.vec_env import batch_refusal
-from thermalsoar.training.config import OFF_POLICY, SB3_CLASSES, TrainConfig, load_config, save_config
+from thermalsoar.training.config import OFF_POLICY, SB3_CLASSES, LinearSchedule, TrainConfig, load_config, save_config
 from thermalsoar.training.json_io import dumps
-from thermalsoar.training.policy import check_finite_weights, env_options_for
-from thermalsoar.training.residual import zero_last_layer
-from thermalsoar.training.run_lock import RunLock
+from thermalsoar.training.learn.run_lock import RunLock
+from thermalsoar.training.policies.policy import check_finite_weights, env_options_for, saved_objects
+from thermalsoar.training.policies.residual import zero_last_layer
 
 CONFIG_NAME = "config.yaml"
 
@@ -68,7 +68,7 @@ def build_vec_env(cfg: TrainConfig, seed: int, normalizer: Path | None = None):
     kind = vec_env_kind(cfg)
     if kind == "batched":
         # lazy: loads Stable-Baselines3, which importing this module does not need
-        from thermalsoar.training.sb3_vec_env import PointMassVecEnv
+        from thermalsoar.training.learn.sb3_vec_env import PointMassVecEnv
 
         env = PointMassVecEnv(cfg.n_envs, seed=seed, **cfg.env_options())
     else:  # each env in a Monitor
@@ -78,7 +78,7 @@ def build_vec_env(cfg: TrainConfig, seed: int, normalizer: Path | None = None):
         )
     if cfg.residual is not None:  # on the raw envs, whose reset infos the base needs
         # lazy: loads Stable-Baselines3, which importing this module does not need
-        from thermalsoar.training.residual_vec_env import ResidualVecEnv
+        from thermalsoar.training.learn.residual_vec_env import ResidualVecEnv
 
         env = ResidualVecEnv(env, cfg.residual.base, cfg.residual.scale, cfg.env_config())
     if kind == "batched":
@@ -88,20 +88,6 @@ def build_vec_env(cfg: TrainConfig, seed: int, normalizer: Path | None = None):
     if normalizer is not None and normalizer.is_file():
         return VecNormalize.load(str(normalizer), env)
     return VecNormalize(env, norm_obs=False, norm_reward=True, gamma=cfg.algorithm.gamma)
-
-
-class LinearSchedule:
-    """SB3 learning-rate schedule: ``start`` at the beginning of the budget, 0 at its end.
-
-    SB3 passes the fraction of the budget still to go, counted over the whole run, so a
-    resumed run continues the same line; a resume that raises ``--total-steps`` draws a new
-    line from the rate that fraction gives down to 0 at the new end."""
-
-    def __init__(self, start: float) -> None:
-        self.start = start
-
-    def __call__(self, progress_remaining: float) -> float:
-        return self.start * max(progress_remaining, 0.0)
 
 
 def algorithm_class(name: str):
@@ -163,7 +149,9 @@ def load_initial_weights(model: Any, cfg: TrainConfig) -> None:
     if not path.is_file():
         raise ConfigError(f"init_from: {str(path)!r} does not exist")
     try:
-        source = algorithm_class(cfg.algorithm.name).load(path, device=cfg.algorithm.device)
+        source = algorithm_class(cfg.algorithm.name).load(
+            path, device=cfg.algorithm.device, custom_objects=saved_objects(path)
+        )
     except Exception as exc:  # SB3 raises many kinds on a foreign or broken zip
         raise ConfigError(f"init_from: {path} is not a {cfg.algorithm.name} model ({exc})") from None
     if source.action_space.shape != model.action_space.shape:
@@ -291,7 +279,7 @@ def train(
     lock: bool = True,
 ) -> dict[str, Any]:
     """Train (or continue) the run in folder ``run``; returns the summary dict. ``lock``:
-    hold the run folder's lock (:mod:`thermalsoar.training.run_lock`) while training, so
+    hold the run folder's lock (:mod:`thermalsoar.training.learn.run_lock`) while training, so
     a second process on the same folder is refused instead of mixing its rows and
     checkpoints in (False where the caller already holds it). The rest: :func:`_train`."""
     if not lock:
@@ -339,7 +327,7 @@ def _train(
     import torch
 
     # lazy: load Stable-Baselines3, which importing this module does not need
-    from thermalsoar.training.callbacks import (
+    from thermalsoar.training.learn.callbacks import (
         CheckpointCallback,
         EpisodeStatsCallback,
         MonitorCallback,
@@ -347,7 +335,7 @@ def _train(
         StopRequest,
         write_atomic,
     )
-    from thermalsoar.training.curriculum import Curriculum, CurriculumCallback
+    from thermalsoar.training.learn.curriculum import Curriculum, CurriculumCallback
 
     torch.set_num_threads(threads)
     ckpt_dir = run / "checkpoints"
@@ -356,7 +344,7 @@ def _train(
     last_row: dict[str, Any] | None = None
     if resume:
         # lazy: loads Stable-Baselines3, which importing this module does not need
-        from thermalsoar.training.resume import read_learning_curve, read_state, tidy_resumed_run
+        from thermalsoar.training.learn.resume import read_learning_curve, read_state, tidy_resumed_run
 
         state = read_state(ckpt_dir)  # a truncated state or a missing file is a ConfigError
         try:
@@ -373,8 +361,9 @@ def _train(
     try:
         if resume:
             try:
+                saved = ckpt_dir / state["model"]
                 model = algorithm_class(cfg.algorithm.name).load(
-                    ckpt_dir / state["model"], env=env, device=cfg.algorithm.device, tensorboard_log=tb
+                    saved, env=env, device=cfg.algorithm.device, tensorboard_log=tb, custom_objects=saved_objects(saved)
                 )
             except Exception as exc:  # SB3 raises many kinds on a damaged zip
                 raise ConfigError(
@@ -470,7 +459,7 @@ def _train(
             checkpoint.save()  # after the last row, so the checkpoint keeps the final best
         if (run / "learning_curve.csv").is_file():
             # lazy: loads matplotlib, which importing this module does not need
-            from thermalsoar.training.plots import learning_curve_figure
+            from thermalsoar.training.evaluation.plots import learning_curve_figure
 
             learning_curve_figure(run / "learning_curve.csv", run / "learning_curve.png")
         write_atomic(

@@ -141,15 +141,15 @@ class MonitorCallback(BaseCallback):
 
     def evaluate_now(self) -> dict[str, float]:
         # lazy: load numba, which importing this module does not need
-        from thermalsoar.training.batch_eval import model_rows
-        from thermalsoar.training.evaluate import make_env
+        from thermalsoar.training.evaluation.batch_eval import model_rows
+        from thermalsoar.training.evaluation.evaluate import make_env
 
         if self._env is None:
             self._env = make_env(self.env_options)
         wrap = None
         if self.residual is not None:  # its base controller reads each env's info
             # lazy: loads numba, which importing this module does not need
-            from thermalsoar.training.residual import ResidualPolicy
+            from thermalsoar.training.policies.residual import ResidualPolicy
 
             res, config = self.residual, self._env.unwrapped.config
 
@@ -226,7 +226,7 @@ class CheckpointCallback(BaseCallback):
     monitor's best_model.zip) the checkpoint also keeps a copy of the best policy so far
     (``best_model_STEP.zip``, named with its row in the state as ``best_model``/``best``),
     so a resumed run can put back the best at or before its checkpoint
-    (:mod:`thermalsoar.training.resume`).
+    (:mod:`thermalsoar.training.learn.resume`).
     """
 
     def __init__(

@@ -24,7 +24,7 @@ from thermalsoar.training.analysis.view_sources import agent_sources
 from thermalsoar.training.view_page import plotly_bundle, write_page
 
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
-#: as the viewer's tests launch it (tests/training/test_view.py)
+#: as the viewer's tests launch it (tests/training/analysis/test_view.py)
 ARGS = [
     "--headless",
     "--no-sandbox",

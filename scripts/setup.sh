@@ -7,7 +7,7 @@ PY=${PYTHON:-python3}
 if [ ! -x .venv/bin/python ]; then
   "$PY" -m venv .venv
 fi
-# Debian's chromium, the browser the viewer's tests drive (tests/training/test_view.py, through
+# Debian's chromium, the browser the viewer's tests drive (tests/training/analysis/test_view.py, through
 # playwright, which is never let download one): only where it is missing and apt-get can install it.
 if ! command -v chromium >/dev/null 2>&1 && command -v apt-get >/dev/null 2>&1 && [ "$(id -u)" = 0 ]; then
   export DEBIAN_FRONTEND=noninteractive

@@ -10,7 +10,7 @@ from thermalsoar.training.config import from_dict, load_config, save_config
 CONFIGS = Path(__file__).resolve().parents[2] / "training" / "configs"
 
 
-# sweep_*.yaml are search spaces of `thermalsoar sweep`, not training configs (tests/training/test_sweep.py)
+# sweep_*.yaml are search spaces of `thermalsoar sweep`, not training configs (tests/training/experiments/test_sweep.py)
 @pytest.mark.parametrize(
     "path", sorted(p for p in CONFIGS.glob("*.yaml") if not p.name.startswith("sweep_")), ids=lambda p: p.name
 )

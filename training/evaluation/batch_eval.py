@@ -12,7 +12,7 @@ Rows carry what :func:`~thermalsoar.training.episodes.run_episode` returns: the 
 summary, the seed and the spread of bank and AoA over the decisions. The policy's
 forward pass runs on at least :data:`~thermalsoar.training.policies.policy.MIN_ROWS` rows on both
 paths (torch rounds a 1-3 row batch differently from a larger one), so a row's action has
-the same bits on either; tests/training/test_batch_eval.py checks the rows agree episode
+the same bits on either; tests/training/evaluation/test_batch_eval.py checks the rows agree episode
 by episode.
 """
 

@@ -24,7 +24,7 @@ from thermalsoar.training.policies.agent_world import (
     world_options,
 )
 
-AGENTS = Path(__file__).resolve().parents[2] / "training" / "agents"
+AGENTS = Path(__file__).resolve().parents[3] / "training" / "agents"
 JSBSIM = str(AGENTS / "jsbsim_vulture" / "model.zip")
 PAPER = str(AGENTS / "pointmass_paper" / "model.zip")
 RESIDUAL = str(AGENTS / "search_residual" / "model.zip")

@@ -78,7 +78,7 @@ def test_source_errors_are_clear(tmp_path):
     assert options == {"plant": "jsbsim", "memory": 4} and source == CIRCLING
 
 
-AGENTS = Path(__file__).resolve().parents[2] / "training" / "agents"
+AGENTS = Path(__file__).resolve().parents[3] / "training" / "agents"
 
 
 def _shipped(name: str) -> tuple[dict, dict]:

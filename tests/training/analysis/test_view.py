@@ -233,7 +233,7 @@ def test_an_experiment_folder_shows_each_variant_on_the_same_episode(tmp_path, c
     from thermalsoar.training.evaluation.evaluate import evaluate
     from thermalsoar.training.policies.agent_world import world_options
 
-    folder = Path(__file__).resolve().parents[2] / "training" / "experiments" / "state-u"
+    folder = Path(__file__).resolve().parents[3] / "training" / "experiments" / "state-u"
     out = tmp_path / "exp.html"
     assert main(["view", str(folder), "--out", str(out)]) == 0
     sources = page_data(out)["sources"]

@@ -11,7 +11,7 @@ import pytest
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.training.evaluation.evaluate import evaluate
 
-AGENT = Path(__file__).resolve().parents[2] / "training" / "agents" / "pointmass_air"
+AGENT = Path(__file__).resolve().parents[3] / "training" / "agents" / "pointmass_air"
 
 
 @pytest.fixture

@@ -35,7 +35,7 @@ def test_a_model_saved_before_the_split_keeps_its_linear_schedule():
 
     from thermalsoar.training.config import LinearSchedule
 
-    path = Path(__file__).resolve().parents[2] / "training" / "agents" / "pointmass_paper" / "model.zip"
+    path = Path(__file__).resolve().parents[3] / "training" / "agents" / "pointmass_paper" / "model.zip"
     assert b"thermalsoar.training.train" in zipfile.ZipFile(path).read("data")  # the old path
     with warnings.catch_warnings():
         warnings.simplefilter("error")

@@ -43,7 +43,7 @@ def test_a_paper_formulation_agent_flies_on_jsbsim_too(tmp_path, capsys):
     assert options_on_plant({"plant": "jsbsim", "glider": "vulture"}, "pointmass")["glider"] == "vulture"
     from pathlib import Path
 
-    agent = str(Path(__file__).resolve().parents[2] / "training" / "agents" / "pointmass_paper" / "model.zip")
+    agent = str(Path(__file__).resolve().parents[3] / "training" / "agents" / "pointmass_paper" / "model.zip")
     assert (
         main(
             [

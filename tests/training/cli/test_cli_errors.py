@@ -22,7 +22,7 @@ import pytest
 
 from thermalsoar.training.cli import main
 
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[3]
 AGENTS = REPO / "training" / "agents"
 AGENT = AGENTS / "pointmass_air"
 MODEL = str(AGENT / "model.zip")

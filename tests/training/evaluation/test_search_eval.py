@@ -162,7 +162,7 @@ def test_the_shipped_searching_agent_senses_only_what_an_aircraft_measures() -> 
     from thermalsoar.envs.observation import NOMINAL_VARIABLES
     from thermalsoar.training.config import load_config
 
-    agent = Path(__file__).resolve().parents[2] / "training" / "agents" / "search_vulture"
+    agent = Path(__file__).resolve().parents[3] / "training" / "agents" / "search_vulture"
     env = load_config(agent / "config.yaml").env_config()
     assert set(env.observation) <= set(NOMINAL_VARIABLES)
     assert "center" not in env.reward_terms  # rewarded for climb alone (its config says why)

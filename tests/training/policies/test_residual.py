@@ -224,7 +224,7 @@ def test_the_shipped_residual_agent_senses_only_what_an_aircraft_measures():
     from thermalsoar.training.config import load_config
     from thermalsoar.training.policies.policy import load_policy
 
-    agent = Path(__file__).resolve().parents[2] / "training" / "agents" / "search_residual"
+    agent = Path(__file__).resolve().parents[3] / "training" / "agents" / "search_residual"
     cfg = load_config(agent / "config.yaml")
     assert cfg.residual is not None and cfg.residual.base == "ardusoar"
     assert set(cfg.env_config().observation) <= set(NOMINAL_VARIABLES)

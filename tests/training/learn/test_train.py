@@ -306,7 +306,7 @@ def test_init_from_starts_a_new_run_from_a_trained_policy(tiny_run, tiny_dict, t
         from_dict({**tiny_dict, "init_from": 3})
 
 
-AIR_AGENT = Path(__file__).resolve().parents[2] / "training" / "agents" / "pointmass_air"
+AIR_AGENT = Path(__file__).resolve().parents[3] / "training" / "agents" / "pointmass_air"
 
 
 def _fine_tuning(**changes):

@@ -22,7 +22,7 @@ from thermalsoar.training.policies.export import export_onnx
 from thermalsoar.training.policies.onnx_policy import OnnxPolicy, env_options_from_metadata
 from thermalsoar.training.policies.policy import env_config_for, env_options_for, load_model, load_policy
 
-AGENT = Path(__file__).resolve().parents[2] / "training" / "agents" / "pointmass_air" / "model.zip"
+AGENT = Path(__file__).resolve().parents[3] / "training" / "agents" / "pointmass_air" / "model.zip"
 TOL = 1e-5
 
 

@@ -1,0 +1,590 @@
+"""``thermalsoar train``: run folder, model, callbacks, checkpoint and resume.
+
+A run folder holds everything needed to understand and continue a run::
+
+    RUN/config.yaml           the resolved config (CLI overrides applied)
+    RUN/tb/                   TensorBoard logs (episode figures, curriculum stage, losses)
+    RUN/learning_curve.csv    periodic seeded evaluation at one wind speed (and .png)
+    RUN/checkpoints/          latest policy, replay buffer and state.json (counters)
+    RUN/model.zip             the final policy (no replay buffer: small)
+    RUN/best_model.zip        the policy with the best learning-curve climb rate (+ .json)
+    RUN/summary.json          simulated seconds, wall-clock time, curriculum history
+
+``thermalsoar train --resume RUN`` reloads the latest checkpoint and continues the same
+counters, curriculum stage and learning curve, so a killed run loses at most one
+checkpoint interval; what that interval wrote (learning-curve rows, a best model,
+temporary files) is removed first (:mod:`thermalsoar.training.learn.resume`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import gc
+import json
+import math
+import signal
+import threading
+import time
+from collections.abc import Sequence
+from datetime import datetime
+from pathlib import Path
+from typing import Any
+
+from thermalsoar.envs.config import EnvConfig
+from thermalsoar.envs.errors import ConfigError
+from thermalsoar.envs.soaring_env import ThermalSoaringEnv
+from thermalsoar.envs.vec_env import batch_refusal
+from thermalsoar.training.config import OFF_POLICY, SB3_CLASSES, LinearSchedule, TrainConfig, load_config, save_config
+from thermalsoar.training.json_io import dumps
+from thermalsoar.training.learn.run_lock import RunLock
+from thermalsoar.training.policies.policy import check_finite_weights, env_options_for, saved_objects
+from thermalsoar.training.policies.residual import zero_last_layer
+
+CONFIG_NAME = "config.yaml"
+
+
+def make_soaring_env(**options: Any):
+    """Env factory for (subprocess) vec envs; imports inside so workers need no registry."""
+    return ThermalSoaringEnv(**options)
+
+
+def vec_env_kind(cfg: TrainConfig) -> str:
+    """How the config's envs run: "auto" is "batched" where the batched env flies them (the
+    point-mass plant: N gliders as arrays, no per-env Python; envs/vec_env.batch_refusal)
+    and "subproc" otherwise (JSBSim: the FDM is the cost, use every core)."""
+    if cfg.vec_env != "auto":
+        return cfg.vec_env
+    return "batched" if batch_refusal(cfg.env_config()) is None else "subproc"
+
+
+def build_vec_env(cfg: TrainConfig, seed: int, normalizer: Path | None = None):
+    """The training envs, env i seeded ``seed + i`` (VecMonitor/Monitor add SB3's episode
+    statistics); with ``normalize_reward`` wrapped in a reward-only VecNormalize, whose
+    running statistics are reloaded from ``normalizer`` when resuming."""
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecMonitor, VecNormalize
+
+    kind = vec_env_kind(cfg)
+    if kind == "batched":
+        # lazy: loads Stable-Baselines3, which importing this module does not need
+        from thermalsoar.training.learn.sb3_vec_env import PointMassVecEnv
+
+        env = PointMassVecEnv(cfg.n_envs, seed=seed, **cfg.env_options())
+    else:  # each env in a Monitor
+        vec_cls = SubprocVecEnv if cfg.n_envs > 1 and kind == "subproc" else DummyVecEnv
+        env = make_vec_env(
+            make_soaring_env, n_envs=cfg.n_envs, seed=seed, vec_env_cls=vec_cls, env_kwargs=cfg.env_options()
+        )
+    if cfg.residual is not None:  # on the raw envs, whose reset infos the base needs
+        # lazy: loads Stable-Baselines3, which importing this module does not need
+        from thermalsoar.training.learn.residual_vec_env import ResidualVecEnv
+
+        env = ResidualVecEnv(env, cfg.residual.base, cfg.residual.scale, cfg.env_config())
+    if kind == "batched":
+        env = VecMonitor(env)
+    if not cfg.algorithm.normalize_reward:
+        return env
+    if normalizer is not None and normalizer.is_file():
+        return VecNormalize.load(str(normalizer), env)
+    return VecNormalize(env, norm_obs=False, norm_reward=True, gamma=cfg.algorithm.gamma)
+
+
+def algorithm_class(name: str):
+    import stable_baselines3
+
+    return getattr(stable_baselines3, SB3_CLASSES[name])
+
+
+def build_model(cfg: TrainConfig, env, tensorboard_log: str | None):
+    """The SB3 model the config describes (DDPG, TD3, SAC or PPO)."""
+    import numpy as np
+    from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
+
+    a = cfg.algorithm
+    lr = LinearSchedule(a.learning_rate) if a.lr_schedule == "linear" else a.learning_rate
+    common = dict(
+        learning_rate=lr, gamma=a.gamma, seed=cfg.seed, device=a.device, tensorboard_log=tensorboard_log, verbose=0
+    )
+    if a.name == "ppo":
+        ent_coef = 0.0 if a.ent_coef == "auto" else a.ent_coef  # the default "auto" is SAC's; PPO's is 0
+        return algorithm_class("ppo")(
+            "MlpPolicy",
+            env,
+            n_steps=a.n_steps,
+            batch_size=a.batch_size,
+            n_epochs=a.n_epochs,
+            gae_lambda=a.gae_lambda,
+            clip_range=a.clip_range,
+            ent_coef=ent_coef,
+            policy_kwargs={"net_arch": {"pi": list(a.actor), "vf": list(a.critic)}, "log_std_init": a.log_std_init},
+            **common,
+        )
+    off = dict(
+        batch_size=a.batch_size,
+        buffer_size=a.buffer_size,
+        tau=a.tau,
+        train_freq=(a.train_freq, "step"),
+        gradient_steps=a.gradient_steps,
+        learning_starts=a.learning_starts,
+        policy_kwargs={"net_arch": {"pi": list(a.actor), "qf": list(a.critic)}},
+        **common,
+    )
+    if a.name == "sac":
+        return algorithm_class("sac")("MlpPolicy", env, ent_coef=a.ent_coef, **off)
+    n = env.action_space.shape[0]
+    noise = None
+    if a.action_noise == "normal":
+        noise = NormalActionNoise(np.zeros(n), a.noise_sigma * np.ones(n))
+    elif a.action_noise == "ou":
+        noise = OrnsteinUhlenbeckActionNoise(np.zeros(n), a.noise_sigma * np.ones(n))
+    if a.name == "td3":
+        return algorithm_class("td3")("MlpPolicy", env, action_noise=noise, policy_delay=a.policy_delay, **off)
+    return algorithm_class("ddpg")("MlpPolicy", env, action_noise=noise, **off)
+
+
+def load_initial_weights(model: Any, cfg: TrainConfig) -> None:
+    """Copy the policy weights of ``cfg.init_from`` into a new model (fine-tuning)."""
+    path = Path(cfg.init_from)
+    if not path.is_file():
+        raise ConfigError(f"init_from: {str(path)!r} does not exist")
+    try:
+        source = algorithm_class(cfg.algorithm.name).load(
+            path, device=cfg.algorithm.device, custom_objects=saved_objects(path)
+        )
+    except Exception as exc:  # SB3 raises many kinds on a foreign or broken zip
+        raise ConfigError(f"init_from: {path} is not a {cfg.algorithm.name} model ({exc})") from None
+    if source.action_space.shape != model.action_space.shape:
+        raise ConfigError(
+            f"init_from: {path} has action_space {source.action_space.shape}, the run's env has "
+            f"{model.action_space.shape}"
+        )
+    check_finite_weights(source, path)  # a diverged policy would start the run from NaN
+    theirs = dict(source.policy.state_dict())
+    n_source, n_mine = source.observation_space.shape[0], model.observation_space.shape[0]
+    if n_source != n_mine:
+        theirs = widened_memory(theirs, path, n_source, cfg)
+    mine = model.policy.state_dict()
+    bad = sorted(k for k in mine if k not in theirs or theirs[k].shape != mine[k].shape)
+    if bad:
+        raise ConfigError(f"init_from: {path} has another network (differs in {bad[:3]}); use the same actor/critic")
+    model.policy.load_state_dict(theirs)
+    if cfg.init_action_std is not None:
+        import math
+
+        import torch
+
+        with torch.no_grad():
+            model.policy.log_std.fill_(math.log(cfg.init_action_std))
+
+
+def widened_memory(weights: dict[str, Any], path: Path, n_source: int, cfg: TrainConfig) -> dict[str, Any]:
+    """A PPO policy's weights for a longer observation memory: the new, older frames enter
+    the first layers of the actor and the critic with zero weights, so the widened policy
+    acts exactly as its source until training finds a use for them (frames are stacked
+    newest first, so the source's observation is the start of the new one). Only the
+    memory may differ: the same variables per frame, more frames; anything else raises
+    ConfigError. (The off-policy critics take observation and action in one layer, so they
+    would need the zeros between the two; widening them is not offered.)"""
+    if cfg.algorithm.name != "ppo":
+        raise ConfigError(
+            f"init_from: {path} observes another memory; widening a memory is offered for PPO only, "
+            f"the run is {cfg.algorithm.name}"
+        )
+    theirs, mine = EnvConfig().replace(**env_options_for(path)), cfg.env_config()
+    n_vars = len(mine.observation)
+    same_frames = theirs.observation == mine.observation and n_source == (theirs.memory + 1) * n_vars
+    if not same_frames or theirs.memory > mine.memory:
+        raise ConfigError(
+            f"init_from: {path} observes {list(theirs.observation)} over {theirs.memory + 1} frames ({n_source} "
+            f"values); the run observes {list(mine.observation)} over {mine.memory + 1}: only a longer memory of "
+            "the same variables can be widened"
+        )
+    out = dict(weights)
+    for key in ("mlp_extractor.policy_net.0.weight", "mlp_extractor.value_net.0.weight"):
+        if key in weights and weights[key].shape[1] == n_source:
+            wide = weights[key].new_zeros((weights[key].shape[0], (mine.memory + 1) * n_vars))
+            wide[:, :n_source] = weights[key]
+            out[key] = wide
+    return out
+
+
+def new_run_folder(out: Path, name: str) -> Path:
+    stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
+    run = out / f"{name}-{stamp}"
+    i = 1
+    while run.exists():
+        run = out / f"{name}-{stamp}-{i}"
+        i += 1
+    run.mkdir(parents=True)
+    return run
+
+
+def wall_clock_limit(seconds: float):
+    """An SB3 callback that stops learning once ``seconds`` of wall-clock time have passed
+    (benchmarks compare recipes at equal wall-clock time, not at equal steps)."""
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class WallClockLimit(BaseCallback):
+        def _on_training_start(self) -> None:
+            self.deadline = time.monotonic() + seconds
+
+        def _on_step(self) -> bool:
+            return time.monotonic() < self.deadline
+
+    return WallClockLimit()
+
+
+@contextlib.contextmanager
+def stop_on_signals(stop: Any, signals: Sequence[int] = (signal.SIGINT, signal.SIGTERM)):
+    """While the block runs, SIGINT (Ctrl-C) and SIGTERM ask ``stop`` (a StopRequest) to end
+    learning at the next step instead of killing the process, so the run saves its model
+    and a resumable checkpoint first. A second signal of the same kind acts as usual. Only
+    the main thread can install handlers: elsewhere the block runs unchanged."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = {}
+
+    def handler(signum, frame):
+        name = signal.Signals(signum).name
+        if stop.reason is not None:  # asked twice: give up saving
+            signal.signal(signum, previous[signum])
+            signal.raise_signal(signum)
+            return
+        stop.request(name)
+        print(
+            f"\n{name}: stopping after this step, saving the model and a checkpoint (send it again to stop at once)",
+            flush=True,
+        )
+
+    for sig in signals:
+        previous[sig] = signal.signal(sig, handler)
+    try:
+        yield
+    finally:
+        for sig, old in previous.items():
+            signal.signal(sig, old)
+
+
+def train(
+    cfg: TrainConfig,
+    run: Path,
+    *,
+    resume: bool = False,
+    progress: bool = True,
+    threads: int = 1,
+    max_wall_s: float | None = None,
+    extra_callbacks: Sequence[Any] = (),
+    lock: bool = True,
+) -> dict[str, Any]:
+    """Train (or continue) the run in folder ``run``; returns the summary dict. ``lock``:
+    hold the run folder's lock (:mod:`thermalsoar.training.learn.run_lock`) while training, so
+    a second process on the same folder is refused instead of mixing its rows and
+    checkpoints in (False where the caller already holds it). The rest: :func:`_train`."""
+    if not lock:
+        return _train(
+            cfg,
+            run,
+            resume=resume,
+            progress=progress,
+            threads=threads,
+            max_wall_s=max_wall_s,
+            extra_callbacks=extra_callbacks,
+        )
+    Path(run).mkdir(parents=True, exist_ok=True)
+    with RunLock(run):
+        return _train(
+            cfg,
+            run,
+            resume=resume,
+            progress=progress,
+            threads=threads,
+            max_wall_s=max_wall_s,
+            extra_callbacks=extra_callbacks,
+        )
+
+
+def _train(
+    cfg: TrainConfig,
+    run: Path,
+    *,
+    resume: bool = False,
+    progress: bool = True,
+    threads: int = 1,
+    max_wall_s: float | None = None,
+    extra_callbacks: Sequence[Any] = (),
+) -> dict[str, Any]:
+    """Train (or continue) the run in folder ``run``; returns the summary dict.
+
+    ``threads``: torch threads of the learner. ``max_wall_s``: stop after this much
+    wall-clock time (then checkpoint, model and summary are written as at the budget's end).
+    ``extra_callbacks``: SB3 callbacks run after the run's own (the experiments' learning
+    curves record what a study needs without changing what every run writes).
+    SIGINT and SIGTERM end learning the same way (the summary's ``stopped_by`` names the
+    signal), and the first checkpoint comes within a minute or 1 % of the run.
+    """
+    import torch
+
+    # lazy: load Stable-Baselines3, which importing this module does not need
+    from thermalsoar.training.learn.callbacks import (
+        CheckpointCallback,
+        EpisodeStatsCallback,
+        MonitorCallback,
+        ProgressCallback,
+        StopRequest,
+        write_atomic,
+    )
+    from thermalsoar.training.learn.curriculum import Curriculum, CurriculumCallback
+
+    torch.set_num_threads(threads)
+    ckpt_dir = run / "checkpoints"
+    curriculum = Curriculum(cfg.curriculum)
+    state: dict[str, Any] = {}
+    last_row: dict[str, Any] | None = None
+    if resume:
+        # lazy: loads Stable-Baselines3, which importing this module does not need
+        from thermalsoar.training.learn.resume import read_learning_curve, read_state, tidy_resumed_run
+
+        state = read_state(ckpt_dir)  # a truncated state or a missing file is a ConfigError
+        try:
+            curriculum.load_state_dict(state["curriculum"])
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ConfigError(f"resume: checkpoints/state.json has a damaged curriculum state ({exc!r})") from None
+        for note in tidy_resumed_run(run, ckpt_dir, state):  # drop what the lost interval left
+            print(f"resume: {note}")
+        last_row = (read_learning_curve(run / "learning_curve.csv") or [None])[-1]
+    done = int(state.get("num_timesteps", 0))
+    normalizer = ckpt_dir / state["vec_normalize"] if state.get("vec_normalize") else None
+    env = build_vec_env(cfg, seed=cfg.seed + done, normalizer=normalizer)
+    tb = str(run / "tb")
+    try:
+        if resume:
+            try:
+                saved = ckpt_dir / state["model"]
+                model = algorithm_class(cfg.algorithm.name).load(
+                    saved, env=env, device=cfg.algorithm.device, tensorboard_log=tb, custom_objects=saved_objects(saved)
+                )
+            except Exception as exc:  # SB3 raises many kinds on a damaged zip
+                raise ConfigError(
+                    f"resume: cannot load checkpoints/{state['model']} as a {cfg.algorithm.name} model ({exc})"
+                ) from None
+            if state.get("replay_buffer"):
+                model.load_replay_buffer(ckpt_dir / state["replay_buffer"])
+        else:
+            model = build_model(cfg, env, tb)
+            if cfg.init_from is not None:
+                load_initial_weights(model, cfg)
+            elif cfg.residual is not None:  # the untrained residual agent flies as its base
+                zero_last_layer(model, cfg.residual.action_std)
+        wall_before = float(state.get("wall_s", 0.0))
+        t0 = time.monotonic()
+        stats = EpisodeStatsCallback()
+        stats.n_episodes = int(state.get("episodes", 0))
+
+        def extra_state() -> dict[str, Any]:
+            return {
+                "curriculum": curriculum.state_dict(),
+                "episodes": stats.n_episodes,
+                "wall_s": round(wall_before + time.monotonic() - t0, 1),
+                "seed": cfg.seed,
+            }
+
+        # the monitor runs before the checkpoint of the same step, so the checkpoint keeps its best
+        monitor = None
+        if cfg.monitor is not None:
+            m = cfg.monitor
+            monitor = MonitorCallback(
+                cfg.env_options(),
+                run / "learning_curve.csv",
+                m.every,
+                m.episodes,
+                m.wind_mps,
+                m.seed,
+                lambda: curriculum.index,
+                wall_before,
+                residual=cfg.residual,
+            )
+            if last_row is not None:
+                monitor.last = dict(last_row)
+        checkpoint = CheckpointCallback(
+            ckpt_dir,
+            cfg.checkpoint_every,
+            extra_state,
+            None if monitor is None else monitor.best_path,
+            first_steps=max(1, cfg.budget // 100),
+        )
+        stop = StopRequest()
+        callbacks = [CurriculumCallback(curriculum), stats, *([monitor] if monitor else []), checkpoint, stop]
+        if progress:
+            callbacks.append(
+                ProgressCallback(
+                    cfg.budget, lambda: f"{curriculum.index + 1}/{len(cfg.curriculum)}", stats.recent_climb
+                )
+            )
+        if max_wall_s is not None:
+            callbacks.append(wall_clock_limit(max_wall_s))
+        callbacks.extend(extra_callbacks)
+        remaining = cfg.budget - done
+        if remaining > 0:
+            # Everything built so far (libraries, model, envs) lives through learning: frozen,
+            # the garbage collector stops walking it at every collection, which a batched env's
+            # thousand info dicts a step trigger (measured: 4 of 16 ms a step at N = 1024).
+            # Unfrozen after, so a process that trains job after job (an experiment's pool
+            # worker) can still free each finished job's model and envs.
+            gc.freeze()
+            try:
+                with stop_on_signals(stop):
+                    model.learn(
+                        total_timesteps=remaining,
+                        callback=callbacks,
+                        reset_num_timesteps=not resume,
+                        tb_log_name="run",
+                        log_interval=1 if cfg.algorithm.name == "ppo" else 10,
+                    )
+            finally:
+                gc.unfreeze()
+        else:  # a finished run resumed (killed while writing its last files): nothing to learn
+            from stable_baselines3.common.logger import Logger
+
+            model.set_logger(Logger(None, []))
+            for cb in (monitor, checkpoint):
+                if cb is not None:
+                    cb.init_callback(model)
+                    cb.num_timesteps = model.num_timesteps
+        final_row = monitor is not None and monitor.last.get("step") != model.num_timesteps
+        if final_row:
+            monitor.evaluate_now()
+        if final_row or state.get("num_timesteps") != model.num_timesteps:
+            checkpoint.save()  # after the last row, so the checkpoint keeps the final best
+        if (run / "learning_curve.csv").is_file():
+            # lazy: loads matplotlib, which importing this module does not need
+            from thermalsoar.training.evaluation.plots import learning_curve_figure
+
+            learning_curve_figure(run / "learning_curve.csv", run / "learning_curve.png")
+        write_atomic(
+            run / "model.zip", lambda p: p.write_bytes((ckpt_dir / f"model_{model.num_timesteps}.zip").read_bytes())
+        )
+        summary = {
+            "name": cfg.name,
+            "algorithm": cfg.algorithm.name,
+            "plant": cfg.plant,
+            "simulated_s": int(model.num_timesteps) * cfg.env_config().decision_s,
+            "num_timesteps": int(model.num_timesteps),
+            **extra_state(),
+            "wall_min": round((wall_before + time.monotonic() - t0) / 60.0, 2),
+            "stopped_by": stop.reason,
+        }
+        (run / "summary.json").write_text(dumps(summary, indent=2))  # strict JSON: null, never NaN
+        return summary
+    finally:
+        env.close()
+
+
+def _apply_overrides(cfg: TrainConfig, args: argparse.Namespace) -> TrainConfig:
+    changes: dict[str, Any] = {}
+    if args.total_steps is not None:
+        changes["total_steps"] = args.total_steps
+    if args.n_envs is not None:
+        changes["n_envs"] = args.n_envs
+    if args.seed is not None:
+        changes["seed"] = args.seed
+    if getattr(args, "stage_steps", None) is not None:
+        changes["curriculum"] = [{**s, "steps": args.stage_steps} for s in cfg.to_dict()["curriculum"]]
+    return cfg.replace(**changes) if changes else cfg
+
+
+def _handler(args: argparse.Namespace) -> int:
+    if not 1 <= args.threads <= 64:
+        raise ConfigError(f"--threads must be in [1, 64], got {args.threads}")
+    if args.budget_s is not None and not (args.budget_s > 0 and math.isfinite(args.budget_s)):
+        raise ConfigError(f"--budget-s must be a positive number of seconds, got {args.budget_s}")
+    if (args.config is None) == (args.resume is None):
+        raise ConfigError("give either a CONFIG file or --resume RUN (not both)")
+    if args.resume is not None:
+        run = Path(args.resume)
+        saved = load_config(run / CONFIG_NAME)
+        if args.stage_steps is not None:
+            raise ConfigError("--stage-steps cannot change a run being resumed")
+        if args.seed is not None and args.seed != saved.seed:
+            raise ConfigError(
+                f"--seed {args.seed}: the run {run} was trained with seed {saved.seed}, and a resumed "
+                "run keeps it (start a new run for another seed)"
+            )
+        cfg, resume = _apply_overrides(saved, args), True
+    else:
+        cfg = _apply_overrides(load_config(args.config), args)
+        run = new_run_folder(Path(args.out), cfg.name)
+        saved, resume = None, False
+    with RunLock(run) as lock:  # one process trains in a run folder at a time
+        for note in lock.notes:
+            print(f"note: {note}")
+        if cfg != saved:
+            save_config(cfg, run / CONFIG_NAME)
+        print(f"run folder: {run}")
+        for warning in speed_warnings(cfg):
+            print(f"warning: {warning}")
+        summary = train(
+            cfg,
+            run,
+            resume=resume,
+            progress=not args.no_progress,
+            threads=args.threads,
+            max_wall_s=args.budget_s,
+            lock=False,
+        )
+    print(json.dumps(summary, indent=2))
+    print(f"model: {run / 'model.zip'}")
+    if summary.get("stopped_by") or summary["num_timesteps"] < cfg.budget:
+        why = summary.get("stopped_by") or "the wall-clock budget"
+        print(
+            f"stopped by {why} at {summary['num_timesteps']} of {cfg.budget} steps; continue with: "
+            f"thermalsoar train --resume {run}"
+        )
+    print(f"next: thermalsoar evaluate {run / 'model.zip'} --episodes 30")
+    return {"SIGINT": 130, "SIGTERM": 143}.get(summary.get("stopped_by") or "", 0)
+
+
+#: simulated seconds per wall-clock second below which ``train`` warns (an off-policy learner
+#: on one env makes a gradient step per decision: about 100 sim-s/s on this kind of CPU)
+SLOW_RATE_SIM_S = 1_000.0
+
+
+def speed_warnings(cfg: TrainConfig) -> list[str]:
+    """What a user should know before a slow run starts."""
+    a = cfg.algorithm
+    out = []
+    if a.name in OFF_POLICY and cfg.plant == "pointmass":
+        per_update = cfg.n_envs * a.train_freq / max(a.gradient_steps, 1)
+        if per_update < 10:
+            out.append(
+                f"{a.name} makes a gradient step per {per_update:g} decision(s) here ({cfg.n_envs} env(s), train_freq "
+                f"{a.train_freq}, gradient_steps {a.gradient_steps}): about 100 simulated s per wall-clock s, under "
+                f"{SLOW_RATE_SIM_S:g}; {cfg.budget:.3g} s would take about {cfg.budget / 100 / 3600:.1f} h. Fly many "
+                "envs per step (n_envs 64, vec_env batched: training/configs/ddpg_batched.yaml) to go faster"
+            )
+    return out
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    p = subparsers.add_parser(
+        "train",
+        help="train an agent from a YAML config (or resume a run)",
+        description="Train a soaring agent with SB3; see training/configs/.",
+    )
+    p.add_argument("config", nargs="?", help="training config (YAML)")
+    p.add_argument("--resume", metavar="RUN", help="continue the run in folder RUN from its last checkpoint")
+    p.add_argument("--out", default="runs", help="parent folder of new run folders (default: runs)")
+    p.add_argument("--total-steps", type=int, help="override the training budget (env steps = simulated s)")
+    p.add_argument("--stage-steps", type=int, help="override every curriculum stage's length")
+    p.add_argument("--n-envs", type=int, help="override the number of parallel envs")
+    p.add_argument("--seed", type=int, help="override the seed")
+    p.add_argument("--threads", type=int, default=1, help="torch threads in the learner (1-64, default 1)")
+    p.add_argument(
+        "--budget-s",
+        type=float,
+        help="stop cleanly after this much wall-clock time, s (the model and a resumable checkpoint are saved)",
+    )
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=_handler)
+    return p

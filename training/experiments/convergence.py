@@ -55,9 +55,9 @@ def fly(
     the run and its evaluation options) at each wind: ``episodes`` seeded deterministic
     episodes, batched where the options allow. Jobs without snapshots are skipped."""
     # lazy: load Stable-Baselines3 and numba, which importing this module does not need
-    from thermalsoar.training.batch_eval import model_rows
-    from thermalsoar.training.evaluate import make_env
-    from thermalsoar.training.policy import algorithm_of, load_model
+    from thermalsoar.training.evaluation.batch_eval import model_rows
+    from thermalsoar.training.evaluation.evaluate import make_env
+    from thermalsoar.training.policies.policy import algorithm_of, load_model
 
     if episodes < 1:
         raise ValueError(f"episodes must be >= 1, got {episodes}")

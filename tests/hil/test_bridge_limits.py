@@ -15,8 +15,7 @@ from thermalsoar.hil.ardupilot import quaternion_to_euler
 from thermalsoar.hil.flightlog import decision_arrays, read_log
 from thermalsoar.hil.mav import mavutil
 
-from .conftest import SPEEDUP, finish, start_bridge, start_sitl
-from .test_end_to_end import START, bridge_csv, read_sitl
+from .conftest import bridge_csv, read_sitl
 
 pytestmark = pytest.mark.slow
 #: the float32 quaternion on the wire carries the angles to about 1e-7 rad
@@ -37,31 +36,15 @@ def sent_targets(log_dir: Path) -> tuple[np.ndarray, np.ndarray]:
     return np.array(targets), np.array(attitude)
 
 
-def test_bridge_reads_the_limits_and_never_sends_beyond_them(port, tmp_path):
+def test_bridge_reads_the_limits_and_never_sends_beyond_them(sitl_and_bridge, tmp_path):
     """A vehicle with limits below what the circling controller (30 deg of bank, 12 deg of
     AoA) needs: every target is inside ArduPlane's limits at the attitude the bridge had
     measured, the vehicle clips none, the operator is told once and the clipped decisions
     are counted."""
     limits = ("--roll-limit-deg", "25", "--pitch-max-deg", "3", "--pitch-min-deg", "-20")
-    sitl = start_sitl(
-        port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP, "--duration-s", "45", *limits, *START
-    )
-    bridge = start_bridge(
-        port,
-        tmp_path / "logs",
-        "--agent",
-        "circling",
-        "--allow-mode-switch",
-        "--time-scale",
-        SPEEDUP,
-        "--duration-s",
-        "30",
-        "--status-interval-s",
-        "1",
-    )
-    out = finish(bridge, 90)
-    finish(sitl, 60)
-    assert bridge.returncode == 0, out
+    flight = sitl_and_bridge(45, bridge_duration_s=30, sitl_args=limits, bridge_args=("--status-interval-s", "1"))
+    out = flight.finish(90, 60)
+    assert flight.bridge.returncode == 0, out
     assert (
         "vehicle limits ROLL_LIMIT_DEG 25, PTCH_LIM_MAX_DEG 3, PTCH_LIM_MIN_DEG -20 (read from the vehicle)" in out
     ), out
@@ -96,30 +79,18 @@ def test_bridge_reads_the_limits_and_never_sends_beyond_them(port, tmp_path):
     assert "| height " in status[-1] and "climb " in status[-1] and "clipped " in status[-1]
 
 
-def test_older_firmware_limits_and_a_time_scale_mismatch(port, tmp_path):
+def test_older_firmware_limits_and_a_time_scale_mismatch(sitl_and_bridge, tmp_path):
     """A vehicle with LIM_ROLL_CD & co. (centidegrees) and SIM_SPEEDUP 4, a bridge told
     --time-scale 2: the limits are read by their old names and the mismatch is warned about."""
-    sitl = start_sitl(
-        port,
-        tmp_path / "sitl.csv",
-        "--plant",
-        "pointmass",
-        "--speedup",
-        "4",
-        "--duration-s",
-        "30",
-        "--legacy-limit-params",
-        "--roll-limit-deg",
-        "35",
-        *START,
+    flight = sitl_and_bridge(
+        30,
+        bridge_duration_s=8,
+        speedup="4",
+        time_scale="2",
+        sitl_args=("--legacy-limit-params", "--roll-limit-deg", "35"),
     )
-    bridge = start_bridge(
-        port, tmp_path / "logs", "--agent", "circling", "--allow-mode-switch", "--time-scale", "2", "--duration-s", "8"
-    )
-    out = finish(bridge, 60)
-    sitl.terminate()
-    finish(sitl, 30)
-    assert bridge.returncode == 0, out
+    out = flight.finish(60, 30, stop_sitl=True)
+    assert flight.bridge.returncode == 0, out
     assert (
         "vehicle limits ROLL_LIMIT_DEG 35, PTCH_LIM_MAX_DEG 20, PTCH_LIM_MIN_DEG -25 (read from the vehicle "
         "(LIM_ROLL_CD, LIM_PITCH_MAX, LIM_PITCH_MIN))" in out

@@ -1,10 +1,8 @@
-"""SITL vehicle and bridge in separate processes, over loopback UDP, at 10x speed-up."""
+"""SITL vehicle and bridge in separate processes, over loopback UDP, at 5x speed-up (conftest.SPEEDUP)."""
 
 from __future__ import annotations
 
-import csv
 import math
-import time
 from pathlib import Path
 
 import numpy as np
@@ -14,78 +12,18 @@ from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.observation import ObservationBuilder
 from thermalsoar.hil import ardupilot as ap
 from thermalsoar.hil.flightlog import decision_arrays, read_log, sample_from_row
-from thermalsoar.hil.mav import mavlink, mavutil, open_connection
+from thermalsoar.hil.mav import mavlink, mavutil
 from thermalsoar.hil.policy import load_agent, replay_actions
 
-from .conftest import SPEEDUP, finish, start_bridge, start_sitl
+from .conftest import bridge_csv, ground_station, read_sitl, wait_for_decisions
 
 pytestmark = pytest.mark.slow
-START = ("--start-north-m", "-30", "--start-east-m", "-25", "--heading-deg", "0", "--wind-mps", "2")
 
 
-def read_sitl(path: Path) -> dict[str, np.ndarray]:
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    out = {k: np.array([float(r[k]) for r in rows]) for k in rows[0] if k != "mode"}
-    out["mode"] = np.array([r["mode"] for r in rows])
-    return out
-
-
-def targets_per_vehicle_second(sitl_log: Path) -> np.ndarray:
-    """Attitude targets the vehicle received in each second of vehicle time while GUIDED,
-    up to the last one."""
-    veh = read_sitl(sitl_log)
-    guided = (veh["mode"] == "GUIDED") & (veh["time_s"] <= np.nanmax(veh["last_target_rx_s"]))
-    tg, rx = veh["time_s"][guided], veh["targets_rx"][guided]
-    return np.diff(np.interp(np.arange(tg[0] + 1.0, tg[-1], 1.0), tg, rx))
-
-
-def assert_commanded_throughout(sitl_log: Path) -> None:
-    """The vehicle got attitude targets at about the 10 Hz sent (vehicle time) and never
-    went near ArduPlane's 3 s lapse of a forced axis: a stall of a loaded machine (a few
-    tenths of a wall second) may thin one second out, it must not starve the axes."""
-    per_s = targets_per_vehicle_second(sitl_log)
-    assert per_s.mean() >= 8.0, per_s
-    veh = read_sitl(sitl_log)
-    guided = (veh["mode"] == "GUIDED") & (veh["time_s"] <= np.nanmax(veh["last_target_rx_s"]))
-    since_target = veh["time_s"][guided] - veh["last_target_rx_s"][guided]
-    assert np.nanmax(since_target) < 0.5 * ap.GUIDED_AXIS_TIMEOUT_S, np.nanmax(since_target)
-
-
-def bridge_csv(log_dir: Path) -> Path:
-    found = sorted(log_dir.glob("bridge-*.csv"))
-    assert found, f"no bridge log in {log_dir}"
-    return found[-1]
-
-
-def wait_for_decisions(log_dir: Path, n: int, timeout_s: float) -> None:
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        files = sorted(log_dir.glob("bridge-*.csv"))
-        if files and files[-1].read_text().count("\ndecision,") >= n:
-            return
-        time.sleep(0.05)
-    pytest.fail(f"fewer than {n} decisions within {timeout_s} s")
-
-
-def test_bridge_flies_circling_and_climbs_like_the_env(port, tmp_path):
-    sitl = start_sitl(
-        port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP, "--duration-s", "95", *START
-    )
-    bridge = start_bridge(
-        port,
-        tmp_path / "logs",
-        "--agent",
-        "circling",
-        "--allow-mode-switch",
-        "--time-scale",
-        SPEEDUP,
-        "--duration-s",
-        "85",
-    )
-    out = finish(bridge, 120)
-    finish(sitl, 30)
-    assert bridge.returncode == 0, out
+def test_bridge_flies_circling_and_climbs_like_the_env(sitl_and_bridge, tmp_path):
+    flight = sitl_and_bridge(95, bridge_duration_s=85)
+    out = flight.finish(120, 30)
+    assert flight.bridge.returncode == 0, out
     rows = read_log(bridge_csv(tmp_path / "logs"))
     d = decision_arrays(rows)
     assert len(d["obs"]) >= 80, out
@@ -139,17 +77,11 @@ def test_bridge_flies_circling_and_climbs_like_the_env(port, tmp_path):
     assert abs(climb - env_climb) < 0.2, (climb, env_climb)
 
 
-def test_killed_bridge_leaves_the_vehicle_wings_level(port, tmp_path):
-    sitl = start_sitl(
-        port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP, "--duration-s", "35", *START
-    )
-    bridge = start_bridge(
-        port, tmp_path / "logs", "--agent", "circling", "--allow-mode-switch", "--time-scale", SPEEDUP
-    )
+def test_killed_bridge_leaves_the_vehicle_wings_level(sitl_and_bridge, tmp_path):
+    flight = sitl_and_bridge(35)  # no bridge duration: it flies until killed
     wait_for_decisions(tmp_path / "logs", 12, 20)
-    bridge.kill()
-    finish(bridge, 10)
-    finish(sitl, 30)
+    flight.bridge.kill()
+    flight.finish(10, 30)
     veh = read_sitl(tmp_path / "sitl.csv")
     t_last = np.nanmax(veh["last_target_rx_s"])
     before = (veh["time_s"] > t_last - 2.0) & (veh["time_s"] <= t_last)
@@ -160,28 +92,13 @@ def test_killed_bridge_leaves_the_vehicle_wings_level(port, tmp_path):
     assert np.all(veh["mode"][after] == "GUIDED")
 
 
-def test_leaving_guided_stops_the_commands(port, tmp_path):
-    sitl = start_sitl(
-        port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP, "--duration-s", "40", *START
-    )
-    bridge = start_bridge(
-        port,
-        tmp_path / "logs",
-        "--agent",
-        "circling",
-        "--allow-mode-switch",
-        "--time-scale",
-        SPEEDUP,
-        "--duration-s",
-        "30",
-    )
+def test_leaving_guided_stops_the_commands(sitl_and_bridge, port, tmp_path):
+    flight = sitl_and_bridge(40, bridge_duration_s=30)
     wait_for_decisions(tmp_path / "logs", 10, 20)
-    pilot = open_connection(f"udpout:127.0.0.1:{port}", 250, 190)
-    pilot.mav.heartbeat_send(mavlink.MAV_TYPE_GCS, mavlink.MAV_AUTOPILOT_INVALID, 0, 0, 0)
-    pilot.mav.set_mode_send(1, mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, ap.FBWA)
-    out = finish(bridge, 60)
-    finish(sitl, 30)
-    pilot.close()
+    with ground_station(port, 250) as pilot:
+        pilot.mav.heartbeat_send(mavlink.MAV_TYPE_GCS, mavlink.MAV_AUTOPILOT_INVALID, 0, 0, 0)
+        pilot.mav.set_mode_send(1, mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, ap.FBWA)
+        out = flight.finish(60, 30)
     rows = read_log(bridge_csv(tmp_path / "logs"))
     kinds = [r["kind"] for r in rows]
     stop = next(i for i, r in enumerate(rows) if r["kind"] == "failsafe")
@@ -201,28 +118,14 @@ def test_leaving_guided_stops_the_commands(port, tmp_path):
     assert veh["mode"][-1] == "FBWA" and math.isfinite(veh["height_m"][-1])
 
 
-def test_shipped_agent_flies_over_mavlink_and_climbs(port, tmp_path):
+def test_shipped_agent_flies_over_mavlink_and_climbs(sitl_and_bridge, tmp_path):
     """The shipped point-mass agent, loaded by the bridge from its zip (and flown with its
     run's env options), climbs in the SITL's thermal, and every decision it sent is the
     policy's action on the logged observation."""
     agent = Path(__file__).resolve().parents[2] / "training" / "agents" / "pointmass_air" / "model.zip"
-    sitl = start_sitl(
-        port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP, "--duration-s", "95", *START
-    )
-    bridge = start_bridge(
-        port,
-        tmp_path / "logs",
-        "--agent",
-        str(agent),
-        "--allow-mode-switch",
-        "--time-scale",
-        SPEEDUP,
-        "--duration-s",
-        "85",
-    )
-    out = finish(bridge, 120)
-    finish(sitl, 30)
-    assert bridge.returncode == 0, out
+    flight = sitl_and_bridge(95, bridge_duration_s=85, agent=str(agent))
+    out = flight.finish(120, 30)
+    assert flight.bridge.returncode == 0, out
     d = decision_arrays(read_log(bridge_csv(tmp_path / "logs")))
     assert len(d["obs"]) >= 80, out
     veh = read_sitl(tmp_path / "sitl.csv")

@@ -27,8 +27,7 @@ from mavsdk.plugins.telemetry import FlightMode, LandedState, Telemetry
 from thermalsoar.envs.units import DEFAULT_ORIGIN
 from thermalsoar.hil import ardupilot as ap
 
-from .conftest import finish, start_sitl
-from .test_end_to_end import read_sitl
+from .conftest import finish, read_sitl, start_sitl
 
 pytestmark = pytest.mark.slow
 SPEEDUP = 5.0

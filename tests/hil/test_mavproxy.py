@@ -19,8 +19,17 @@ import pytest
 from thermalsoar.hil.flightlog import read_log
 from thermalsoar.hil.mav import drain, mavlink, open_connection
 
-from .conftest import finish, free_udp_port, start_bridge, start_sitl
-from .test_end_to_end import START, assert_commanded_throughout, bridge_csv, read_sitl, wait_for_decisions
+from .conftest import (
+    START,
+    assert_commanded_throughout,
+    bridge_csv,
+    finish,
+    free_udp_port,
+    read_sitl,
+    start_bridge,
+    start_sitl,
+    wait_for_decisions,
+)
 
 MAVPROXY = shutil.which("mavproxy.py") or str(Path(sys.executable).with_name("mavproxy.py"))
 

@@ -9,9 +9,6 @@ import pytest
 from thermalsoar.hil.bridge_config import EXIT_VEHICLE_GONE
 from thermalsoar.hil.status import ClockWatch, time_scale_warning
 
-from .conftest import SPEEDUP, finish, start_bridge, start_sitl
-from .test_end_to_end import START
-
 pytestmark = pytest.mark.slow
 
 
@@ -19,24 +16,10 @@ def bridge_lines(out: str) -> list[str]:
     return [line for line in out.splitlines() if line.startswith("bridge: ")]
 
 
-def test_a_vehicle_that_goes_away_ends_the_session_in_one_line(port, tmp_path):
-    sitl = start_sitl(
-        port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP, "--duration-s", "20", *START
-    )
-    bridge = start_bridge(
-        port,
-        tmp_path / "logs",
-        "--agent",
-        "circling",
-        "--allow-mode-switch",
-        "--time-scale",
-        SPEEDUP,
-        "--status-interval-s",
-        "0",
-    )  # no duration: until it goes
-    out = finish(bridge, 90)
-    finish(sitl, 30)
-    assert bridge.returncode == EXIT_VEHICLE_GONE, out
+def test_a_vehicle_that_goes_away_ends_the_session_in_one_line(sitl_and_bridge):
+    flight = sitl_and_bridge(20, bridge_args=("--status-interval-s", "0"))  # no bridge duration: until it goes
+    out = flight.finish(90, 30)
+    assert flight.bridge.returncode == EXIT_VEHICLE_GONE, out
     lines = bridge_lines(out)
     gone = [i for i, line in enumerate(lines) if "stopping: vehicle gone" in line]
     assert len(gone) == 1, out
@@ -47,28 +30,14 @@ def test_a_vehicle_that_goes_away_ends_the_session_in_one_line(port, tmp_path):
     assert "not commanding" not in out, out
 
 
-def test_waiting_is_told_after_the_start_up_and_the_status_line_says_why(port, tmp_path):
+def test_waiting_is_told_after_the_start_up_and_the_status_line_says_why(sitl_and_bridge):
     """No --allow-mode-switch and a vehicle in FBWA: the connect warns, the status lines say
     what it waits for, and "not commanding" comes once, after the start-up grace."""
-    sitl = start_sitl(
-        port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP, "--duration-s", "60", *START
+    flight = sitl_and_bridge(
+        60, bridge_duration_s=30, allow_mode_switch=False, bridge_args=("--status-interval-s", "1")
     )
-    bridge = start_bridge(
-        port,
-        tmp_path / "logs",
-        "--agent",
-        "circling",
-        "--time-scale",
-        SPEEDUP,
-        "--duration-s",
-        "30",
-        "--status-interval-s",
-        "1",
-    )
-    out = finish(bridge, 90)
-    sitl.terminate()
-    finish(sitl, 30)
-    assert bridge.returncode == 0, out
+    out = flight.finish(90, 30, stop_sitl=True)
+    assert flight.bridge.returncode == 0, out
     assert "waiting for GUIDED (pass --allow-mode-switch to switch it)" in out
     assert out.count("not commanding: vehicle in FBWA, not GUIDED") == 1, out
     status = [line for line in bridge_lines(out) if line.startswith("bridge: t ")]

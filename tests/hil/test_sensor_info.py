@@ -15,8 +15,7 @@ from thermalsoar.hil.policy import load_agent
 from thermalsoar.hil.sensor_info import SensorInfo
 from thermalsoar.hil.telemetry import TelemetryCache
 
-from .conftest import finish, start_bridge, start_sitl
-from .test_end_to_end import SPEEDUP, START, bridge_csv, read_sitl
+from .conftest import bridge_csv, read_sitl
 
 
 def message(kind, time_boot_ms=1000, **fields):
@@ -64,24 +63,10 @@ def test_the_entries_are_the_envs_sensor_entries() -> None:
 
 
 @pytest.mark.slow
-def test_ardusoar_flies_the_sitl_over_mavlink_and_climbs(port, tmp_path) -> None:
-    sitl = start_sitl(
-        port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP, "--duration-s", "95", *START
-    )
-    bridge = start_bridge(
-        port,
-        tmp_path / "logs",
-        "--agent",
-        "ardusoar",
-        "--allow-mode-switch",
-        "--time-scale",
-        SPEEDUP,
-        "--duration-s",
-        "85",
-    )
-    out = finish(bridge, 90)
-    finish(sitl, 30)
-    assert bridge.returncode == 0, out
+def test_ardusoar_flies_the_sitl_over_mavlink_and_climbs(sitl_and_bridge, tmp_path) -> None:
+    flight = sitl_and_bridge(95, bridge_duration_s=85, agent="ardusoar")
+    out = flight.finish(90, 30)
+    assert flight.bridge.returncode == 0, out
     assert len(decision_arrays(read_log(bridge_csv(tmp_path / "logs")))["obs"]) >= 80, out
     veh = read_sitl(tmp_path / "sitl.csv")
     guided = veh["mode"] == "GUIDED"

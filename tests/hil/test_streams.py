@@ -9,12 +9,11 @@ import numpy as np
 import pytest
 
 from thermalsoar.hil.flightlog import read_log
-from thermalsoar.hil.mav import drain, mavlink, open_connection
+from thermalsoar.hil.mav import drain, mavlink
 from thermalsoar.hil.streams import MAX_RETRY_S, StreamWatch
 from thermalsoar.hil.telemetry import TELEMETRY_MESSAGES, TelemetryCache
 
-from .conftest import SPEEDUP, finish, start_bridge, start_sitl
-from .test_end_to_end import START, assert_commanded_throughout, bridge_csv, wait_for_decisions
+from .conftest import SPEEDUP, assert_commanded_throughout, bridge_csv, finish, ground_station, wait_for_decisions
 
 
 def feed(cache: TelemetryCache, t0: float, t1: float, rate_hz: float) -> None:
@@ -51,26 +50,13 @@ def test_watch_reasserts_on_a_drop_backs_off_and_reports_recovery():
 
 
 @pytest.mark.slow
-def test_bridge_reasserts_its_rates_over_a_second_ground_station(port, tmp_path):
+def test_bridge_reasserts_its_rates_over_a_second_ground_station(sitl_and_bridge, port, tmp_path):
     """A ground station asks for every stream at 4 Hz, as MAVProxy does on connect and
     every 15 s after; the bridge's rate comes back to 10 Hz, it keeps commanding and no
     failsafe trips."""
-    sitl = start_sitl(
-        port, tmp_path / "sitl.csv", "--plant", "pointmass", "--speedup", SPEEDUP, "--duration-s", "60", *START
-    )
-    bridge = start_bridge(
-        port,
-        tmp_path / "logs",
-        "--agent",
-        "circling",
-        "--allow-mode-switch",
-        "--time-scale",
-        SPEEDUP,
-        "--duration-s",
-        "50",
-    )
-    gcs = open_connection(f"udpout:127.0.0.1:{port}", 255, 190)
-    try:
+    flight = sitl_and_bridge(60, bridge_duration_s=50)
+    bridge = flight.bridge
+    with ground_station(port, 255) as gcs:
         wait_for_decisions(tmp_path / "logs", 5, 30)
         gcs.mav.heartbeat_send(mavlink.MAV_TYPE_GCS, mavlink.MAV_AUTOPILOT_INVALID, 0, 0, 0)
         boot_ms: list[int] = []
@@ -86,9 +72,7 @@ def test_bridge_reasserts_its_rates_over_a_second_ground_station(port, tmp_path)
                 if m.get_type() == "ATTITUDE":
                     boot_ms.append(m.time_boot_ms)
         out = finish(bridge, 60)
-    finally:
-        gcs.close()
-    finish(sitl, 30)
+    finish(flight.sitl, 30)
     assert bridge.returncode == 0, out
     rows = read_log(bridge_csv(tmp_path / "logs"))
     streams = [r for r in rows if r["kind"] == "streams"]

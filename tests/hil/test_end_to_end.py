@@ -57,14 +57,18 @@ def test_bridge_flies_circling_and_climbs_like_the_env(sitl_and_bridge, tmp_path
     from thermalsoar.envs.controllers import circling_controller
     from thermalsoar.envs.soaring_env import ThermalSoaringEnv
 
+    # The env's clock starts at 0 where the vehicle's GUIDED starts at t_guided (later under
+    # load): by then the vehicle's thermal has drifted with the 2 m/s wind, so the env starts
+    # at the same place relative to the core, and at the same height.
     env = ThermalSoaringEnv(config=EnvConfig(episode_s=span, dynamics="air"))  # the SITL's formulation
     obs, info = env.reset(
         seed=0,
         options={
             "wind_mps": 2.0,
             "start": {
-                "north_m": veh["north_m"][guided][0],
+                "north_m": veh["north_m"][guided][0] - 2.0 * t_guided,
                 "east_m": veh["east_m"][guided][0],
+                "height_m": veh["height_m"][guided][0],
                 "heading_rad": veh["heading_rad"][guided][0],
             },
         },

@@ -9,6 +9,12 @@ budgets and episodes behind each experiment's numbers. An experiment, or a
 claim, without results reads "not run", so the page always lists everything registered.
 Rerun the command after any experiment to bring the page up to date; edit this module,
 not the page.
+
+Where a claim does not hold, ``misses.yaml`` beside the page says why, with the evidence
+(a learning curve still rising, a formulation difference, a threshold the paper states
+loosely): folder -> claim (its text in the registry) -> reason. The page shows the reason
+beside the miss, or says that none is recorded; an entry naming a folder or claim that does
+not exist is an error, so a renamed claim cannot keep a stale reason.
 """
 
 from __future__ import annotations
@@ -16,6 +22,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 from typing import Any
+
+import yaml
 
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.training.experiments.catalogue import experiments as registered
@@ -151,8 +159,45 @@ SETTINGS: tuple[tuple[str, str, dict[str, Any]], ...] = (
 )
 
 
+MISSES_NAME = "misses.yaml"
+NO_REASON = "no reason recorded yet"
+
+
+def misses(out: Path, experiments: list[Experiment]) -> dict[tuple[str, str], str]:
+    """The reasons of ``OUT/misses.yaml`` (else the committed one, training/experiments/):
+    (folder, claim) -> why it does not hold there.
+    A folder that no setting of a registered experiment writes, or a claim that
+    experiment does not make, is a ConfigError naming it."""
+    path = Path(out) / MISSES_NAME
+    if not path.is_file():  # the committed reasons, beside this module
+        path = Path(__file__).resolve().parent / MISSES_NAME
+    if not path.is_file():
+        return {}
+    raw = yaml.safe_load(path.read_text()) or {}
+    if not isinstance(raw, dict):
+        raise ConfigError(f"{path}: expected a mapping of folder -> claim -> reason")
+    claims: dict[str, set[str]] = {}
+    for exp in experiments:
+        for _, _, where in SETTINGS:
+            claims[folder_name(exp.name, **where)] = {c.paper for c in exp.claims or ()}
+    out_map: dict[tuple[str, str], str] = {}
+    for folder, entries in raw.items():
+        if folder not in claims:
+            raise ConfigError(f"{path}: no experiment writes the folder {folder!r} (known: {sorted(claims)})")
+        if not isinstance(entries, dict):
+            raise ConfigError(f"{path}: {folder}: expected a mapping of claim -> reason")
+        for claim, reason in entries.items():
+            if claim not in claims[folder]:
+                raise ConfigError(f"{path}: {folder}: no such claim {claim!r} (its claims: {sorted(claims[folder])})")
+            if not isinstance(reason, str) or not reason.strip():
+                raise ConfigError(f"{path}: {folder}: {claim!r}: the reason must be a non-empty text")
+            out_map[(str(folder), str(claim))] = " ".join(reason.split())
+    return out_map
+
+
 def render(experiments: list[Experiment], out: Path) -> str:
     out = Path(out)
+    why = misses(out, experiments)
     heads = [h for h, _, _ in SETTINGS]
     lines = [
         *INTRO,
@@ -182,6 +227,8 @@ def render(experiments: list[Experiment], out: Path) -> str:
         "policies, on JSBSim.",
         "",
         "## Measured",
+        "",
+        f"Where a claim does not hold, 'why not' gives the reason and its evidence (`{MISSES_NAME}` beside this page).",
     ]
     for k, (_, title, where) in enumerate(SETTINGS):
         rows = []
@@ -190,9 +237,12 @@ def render(experiments: list[Experiment], out: Path) -> str:
             for claim in exp.claims or ():
                 measured, held = _measured(_claim(res, claim.paper))
                 if held != NOT_RUN:
-                    rows.append(f"| `{folder_name(exp.name, **where)}` | {_cell(claim.paper)} | {measured} | {held} |")
+                    folder = folder_name(exp.name, **where)
+                    reason = why.get((folder, claim.paper), NO_REASON) if held == HELD[False] else ""
+                    rows.append(f"| `{folder}` | {_cell(claim.paper)} | {measured} | {held} | {_cell(reason)} |")
         lines += ["", f"### {title}", ""]
-        lines += ["| folder | claim | measured | held |", "|---|---|---|---|", *rows] if rows else ["Not run yet."]
+        head = ["| folder | claim | measured | held | why not |", "|---|---|---|---|---|"]
+        lines += [*head, *rows] if rows else ["Not run yet."]
     lines += [
         "",
         "## Runs",

@@ -169,3 +169,31 @@ def test_an_experiment_in_an_anchored_thermal_gets_the_anchored_jsbsim_agent():
     )
     assert registry.jsbsim_model(anchored) == str(registry.JSBSIM_ANCHORED_AGENT)
     assert Path(registry.JSBSIM_ANCHORED_AGENT).is_file() and Path(registry.JSBSIM_AGENT).is_file()
+
+
+def test_overview_gives_each_miss_its_recorded_reason_and_refuses_stale_ones(tmp_path):
+    """misses.yaml: the reason sits beside its miss; a miss without one says so; a folder or
+    claim that no experiment has is refused, naming it."""
+    robustness = EXPERIMENTS["robustness"]
+    gusts, weak = robustness.claims[-1].paper, robustness.claims[1].paper
+    _results(
+        tmp_path / "robustness",
+        [{"paper": gusts, "held": False, "measured": "m1"}, {"paper": weak, "held": False, "measured": "m2"}],
+        episodes=20,
+    )
+    (tmp_path / "misses.yaml").write_text(f"robustness:\n  {json.dumps(gusts)}: >-\n    the gusts are\n    weaker\n")
+    text = overview.render([robustness], tmp_path)
+    assert f"| `robustness` | {gusts} | m1 | not held | the gusts are weaker |" in text
+    assert f"| `robustness` | {weak} | m2 | not held | {overview.NO_REASON} |" in text
+    (tmp_path / "misses.yaml").write_text(f"robustnes:\n  {json.dumps(gusts)}: x\n")
+    with pytest.raises(ConfigError, match="robustnes"):
+        overview.render([robustness], tmp_path)
+    (tmp_path / "misses.yaml").write_text('robustness:\n  "a claim nobody makes": x\n')
+    with pytest.raises(ConfigError, match="a claim nobody makes"):
+        overview.render([robustness], tmp_path)
+
+
+def test_the_committed_reasons_name_real_folders_and_claims():
+    """training/experiments/misses.yaml parses against the registry (a renamed claim fails here)."""
+    reasons = overview.misses(Path(overview.__file__).parent, list(EXPERIMENTS.values()))
+    assert reasons and all(text for text in reasons.values())

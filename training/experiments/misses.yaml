@@ -37,9 +37,9 @@ robustness-windy-plume:
     flies this weak thermal nearly as well as it can be flown. Its climb is low, its efficiency is
     not.
   "theta is the most sensitive sensor": >-
-    With an air-relative glider theta is the least informative input where the wind is uniform with
-    height, and the agent relies on v_z instead: climb at 1 std of noise -0.77 m/s for v_z against
-    +0.64 for theta.
+    The agent relies on v_z, not theta: climb at 1 std of noise -0.77 m/s for v_z against +0.64
+    for theta (the noise-free climb is +0.69). For an air-relative glider theta carries
+    information only through the sheared wind and the plume's lean.
   "V is the least sensitive sensor": >-
     Here alpha and v_z noise hurt most and theta noise least (climb +0.64 m/s at 1 std), so V
     (+0.58) is not the least sensitive.
@@ -70,8 +70,7 @@ robustness-windy-plume-on-jsbsim:
     (+0.34).
   "V is the least sensitive sensor": >-
     On JSBSim V noise hurts more than theta and sigma noise (climb +0.24 against +0.34 and +0.36
-    m/s at 1 std): the policy's AoA commands follow V, and JSBSim's inner loop turns them into real
-    lift changes.
+    m/s at 1 std, 10 episodes); why the plant change moves V up the ranking was not measured.
   "theta noise of about 0.65 std brings the climb rate down to the baseline": >-
     Theta noise costs little (eta 0.78 at 0.65 std).
   "u-sensor noise reaches the baseline only at about 7 m/s (the agent averages u over its memory)": >-
@@ -136,7 +135,6 @@ tracks-jsbsim:
 
 actions-jsbsim:
   "controlling the angle of attack is crucial: bank alone does not soar efficiently in wind": >-
-    On JSBSim bank alone soars as well as bank + AoA (eta 0.70 both, 2 seeds x 900 s of wall
-    clock, version 0.1.0): the attitude-hold loop keeps the AoA near its trimmed value and the
-    glider's own pitch stability does what the AoA command does on the point mass. Not rerun at
-    a converged budget yet.
+    On JSBSim bank alone soars as well as bank + AoA (eta 0.70 both), but at 2 seeds x 900 s of
+    wall clock with version 0.1.0, not at a converged budget: a measurement of the start of
+    learning, not yet evidence against the claim. Not rerun yet.

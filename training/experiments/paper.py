@@ -114,9 +114,11 @@ STATE_U = Experiment(
     ),
     winds=ALL_WINDS,
     base=paper_base,
-    # measured (version 0.2.1, 5 seeds): the nominal variant's eta at u = 3 changes by -0.005 +- 0.011
-    # over the last fifth (3.2e6-4e6 s): converged
-    sim_s=4e6,
+    # measured (version 0.2.5, 3 seeds, --snapshots --convergence): at 1e7 s the nominal variant's eta
+    # changes by at most 0.016 +- 0.015 over the last fifth at every u = 0, 3, 5, 6 m/s: converged. At u = 6
+    # it stays at -1.18 until the curriculum reaches 6 m/s (4e6 s) and climbs to 0.55 by 8e6 s, so the
+    # 4e6 s measured before (flat at u = 3, where the learning curve is flown) had not converged in strong wind
+    sim_s=1e7,
     figures=("eta_vs_wind", "learning_curves"),
     claims=(
         Claim(
@@ -201,9 +203,9 @@ ACTIONS = Experiment(
     ),
     winds=ALL_WINDS,
     base=paper_base,
-    # the nominal variant (bank + AoA) is state-u's nominal agent, measured converged at 4e6 s
-    # (version 0.2.1, 5 seeds: -0.005 +- 0.011 in eta at u = 3 over the last fifth)
-    sim_s=4e6,
+    # the nominal variant (bank + AoA) is state-u's nominal agent, converged at every wind at 1e7 s
+    # (version 0.2.5; at 4e6 s it was flat at u = 3 only)
+    sim_s=1e7,
     figures=("eta_vs_wind", "learning_curves"),
     claims=(
         Claim(
@@ -235,9 +237,8 @@ CURRICULUM = Experiment(
     ),
     winds=ALL_WINDS,
     base=paper_base,
-    # measured (version 0.2.1, 5 seeds): the nominal variant's eta at u = 3 changes by -0.005 +- 0.011
-    # over the last fifth (3.2e6-4e6 s): converged (it is state-u's nominal variant, flown identically)
-    sim_s=4e6,
+    # the nominal variant is state-u's, flown identically: converged at every wind at 1e7 s (version 0.2.5)
+    sim_s=1e7,
     figures=("eta_vs_wind", "learning_curves"),
     claims=(
         Claim(

@@ -1,8 +1,10 @@
 """The ``thermalsoar`` command line.
 
-Each subcommand lives in the module that owns the work and registers itself with
-``add_parser(subparsers)``; this file only collects them, so ``thermalsoar --help``
-stays fast (heavy imports happen inside the handlers).
+Each subcommand's command line (its flags, checks and printed output) lives in a module
+of its own here, ``training/cli/SUBCOMMAND.py``, which registers it with
+``add_parser(subparsers)`` and calls the library module that does the work (``sitl`` is
+hil's own, thermalsoar.hil.sitl_cli); this file only collects them, so ``thermalsoar
+--help`` stays fast (heavy imports happen inside the handlers).
 """
 
 from __future__ import annotations
@@ -23,11 +25,11 @@ COMMAND_MODULES = (
     "thermalsoar.training.analysis.view",
     "thermalsoar.training.analysis.replay",
     "thermalsoar.training.analysis.compare",
-    "thermalsoar.training.learn.train",
-    "thermalsoar.training.evaluation.evaluate",
+    "thermalsoar.training.cli.train",
+    "thermalsoar.training.cli.evaluate",
     "thermalsoar.training.experiments.cli",
     "thermalsoar.training.experiments.sweep",
-    "thermalsoar.training.policies.export",
+    "thermalsoar.training.cli.export",
     "thermalsoar.hil.sitl_cli",
 )
 

@@ -9,7 +9,8 @@ import pytest
 
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.training import cli
-from thermalsoar.training.evaluation.evaluate import episode_seed, evaluate, resolve_source, write_results
+from thermalsoar.training.cli.evaluate import resolve_source
+from thermalsoar.training.evaluation.evaluate import episode_seed, evaluate, write_results
 
 CIRCLING = {"kind": "controller", "name": "circling"}
 FIGURES = ("violins.png", "trajectories_3d.png", "position_hist.png", "climb_theta_hist.png", "attitude_std.png")

@@ -248,7 +248,7 @@ def test_batched_ppo_checkpoints_and_resumes(tmp_path, tiny_dict):
 def test_stage_steps_override(tmp_path, tiny_dict):
     import argparse
 
-    from thermalsoar.training.learn.train import _apply_overrides
+    from thermalsoar.training.cli.train import _apply_overrides
 
     args = argparse.Namespace(total_steps=None, n_envs=2, seed=9, stage_steps=50)
     cfg = _apply_overrides(from_dict(tiny_dict), args)

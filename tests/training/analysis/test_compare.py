@@ -12,7 +12,8 @@ import pytest
 from thermalsoar.envs.atmosphere import Atmosphere, ThermalConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.plant import InitialCondition
-from thermalsoar.training.analysis.compare import add_parser, compare_plants
+from thermalsoar.training.analysis.compare import compare_plants
+from thermalsoar.training.cli.compare import add_parser
 
 
 def test_report_for_a_fixed_command_sequence(tmp_path: Path) -> None:

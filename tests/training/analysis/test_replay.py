@@ -7,9 +7,8 @@ import pytest
 
 from thermalsoar.envs.errors import ConfigError, TrackError
 from thermalsoar.envs.observation import SensorSample
-from thermalsoar.envs.units import ne_to_latlon
+from thermalsoar.envs.units import DEFAULT_ORIGIN, ne_to_latlon
 from thermalsoar.training.analysis.replay import (
-    DEFAULT_ORIGIN,
     acmi_text,
     fly_agent,
     fly_flight,

@@ -28,7 +28,7 @@ COMMAND_MODULES = (
     "thermalsoar.training.cli.train",
     "thermalsoar.training.cli.evaluate",
     "thermalsoar.training.experiments.cli",
-    "thermalsoar.training.experiments.sweep",
+    "thermalsoar.training.cli.sweep",
     "thermalsoar.training.cli.export",
     "thermalsoar.hil.sitl_cli",
 )

@@ -27,7 +27,7 @@ COMMAND_MODULES = (
     "thermalsoar.training.cli.compare",
     "thermalsoar.training.cli.train",
     "thermalsoar.training.cli.evaluate",
-    "thermalsoar.training.experiments.cli",
+    "thermalsoar.training.cli.experiment",
     "thermalsoar.training.cli.sweep",
     "thermalsoar.training.cli.export",
     "thermalsoar.hil.sitl_cli",

@@ -52,7 +52,7 @@ from typing import Any
 
 import numpy as np
 
-from thermalsoar.envs.atmosphere_kernels import field_wind_at, profile_at, wind_at
+from thermalsoar.envs.atmosphere_kernels import ThermalParams, field_wind_at, profile_at, wind_at
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.thermal_field import (
     LEAN,
@@ -144,16 +144,18 @@ class ThermalConfig:
             )
         object.__setattr__(self, "centre_start_ne_m", tuple(float(c) for c in self.centre_start_ne_m))
 
-    def kernel_params(self) -> tuple[float, ...]:
-        """The thermal as the flat float tuple :func:`wind_at` takes."""
-        return (
-            float(self.w_star_mps),
-            float(self.z_star_m),
-            *self.centre_start_ne_m,
-            float(WIND_PROFILES.index(self.wind_profile)),
-            float(self.wind_ref_height_m),
-            float(self.wind_profile_exponent),
-            float(self.roughness_length_m),
+    def kernel_params(self) -> ThermalParams:
+        """The thermal as the compiled kernels take it (:func:`wind_at`)."""
+        north_m, east_m = self.centre_start_ne_m
+        return ThermalParams(
+            w_star_mps=float(self.w_star_mps),
+            z_star_m=float(self.z_star_m),
+            centre_north_m=float(north_m),
+            centre_east_m=float(east_m),
+            wind_profile=float(WIND_PROFILES.index(self.wind_profile)),
+            wind_ref_height_m=float(self.wind_ref_height_m),
+            wind_profile_exponent=float(self.wind_profile_exponent),
+            roughness_length_m=float(self.roughness_length_m),
         )
 
 

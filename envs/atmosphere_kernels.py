@@ -11,12 +11,27 @@ mean wind along +north.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 from thermalsoar.envs.jit import jit
 from thermalsoar.envs.thermal_field import field_updraft
 from thermalsoar.envs.thermal_shape import core_profile, radial_shape
 
-__all__ = ["field_wind_at", "profile_at", "wind_at"]
+__all__ = ["ThermalParams", "field_wind_at", "profile_at", "thermal_wind_profile", "wind_at"]
+
+
+class ThermalParams(NamedTuple):
+    """The thermal as the kernels take it (:meth:`ThermalConfig.kernel_params`): floats
+    only, named so no kernel reads a parameter by its position."""
+
+    w_star_mps: float
+    z_star_m: float
+    centre_north_m: float  # the centre line's base at t = 0 (the field's origin)
+    centre_east_m: float
+    wind_profile: float  # index in atmosphere.WIND_PROFILES (a float: the record is all floats)
+    wind_ref_height_m: float
+    wind_profile_exponent: float
+    roughness_length_m: float
 
 
 @jit
@@ -37,13 +52,21 @@ def profile_at(code: int, z_ref: float, p: float, z0: float, height_m: float) ->
 
 
 @jit
+def thermal_wind_profile(th, height_m):
+    """:func:`profile_at` with the profile of the thermal's record ``th``."""
+    return profile_at(
+        int(th.wind_profile), th.wind_ref_height_m, th.wind_profile_exponent, th.roughness_length_m, height_m
+    )
+
+
+@jit
 def wind_at(
     th, lean, u_ref, drift_m, drift_rate_mps, north_m, east_m, height_m, air_north_mps, air_east_mps, air_up_mps
 ):
     """The wind at one point and its rate of change along the point's path.
 
     Args:
-        th: :meth:`ThermalConfig.kernel_params` (w*, z*, n0, e0, profile, z_ref, p, z0).
+        th: the thermal (:class:`ThermalParams`, :meth:`ThermalConfig.kernel_params`).
         lean: effective lean (:attr:`Atmosphere.lean`), m per m.
         u_ref: horizontal wind at the reference height now (gusty), m/s.
         drift_m, drift_rate_mps: X(t) and dX/dt of the centre line's base.
@@ -56,12 +79,12 @@ def wind_at(
     """
     if height_m <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
-    f, df_dz = profile_at(int(th[4]), th[5], th[6], th[7], height_m)
+    f, df_dz = thermal_wind_profile(th, height_m)
     u = u_ref * f
-    dn = north_m - (th[2] + drift_m + lean * height_m)
-    de = east_m - th[3]
-    core, radius, dcore_dz, dr_dz = core_profile(height_m / th[1], th[1])
-    w_core, dwc_dz = th[0] * core, th[0] * dcore_dz
+    dn = north_m - (th.centre_north_m + drift_m + lean * height_m)
+    de = east_m - th.centre_east_m
+    core, radius, dcore_dz, dr_dz = core_profile(height_m / th.z_star_m, th.z_star_m)
+    w_core, dwc_dz = th.w_star_mps * core, th.w_star_mps * dcore_dz
     r2 = dn * dn + de * de
     inv_r2 = 1.0 / (radius * radius)
     q = r2 * inv_r2
@@ -96,22 +119,22 @@ def field_wind_at(
 ):
     """:func:`wind_at` of a field: the wind at one point from the first ``m`` thermal rows
     (:data:`thermal_field.ROW`, leans filled in, positions relative to the field's origin
-    th[2:4]) on a square of side ``size`` tiled in north and east; the rates include each
+    th.centre_north_m, th.centre_east_m) on a square of side ``size`` tiled in north and east; the rates include each
     thermal's growth or decay."""
     if height_m <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
-    f, df_dz = profile_at(int(th[4]), th[5], th[6], th[7], height_m)
+    f, df_dz = thermal_wind_profile(th, height_m)
     u = u_ref * f
     w, dw_dt = field_updraft(
         rows,
         m,
         size,
-        th[1],
+        th.z_star_m,
         drift_m,
         drift_rate_mps,
         t,
-        north_m - th[2],
-        east_m - th[3],
+        north_m - th.centre_north_m,
+        east_m - th.centre_east_m,
         height_m,
         air_north_mps,
         air_east_mps,

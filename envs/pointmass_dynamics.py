@@ -57,6 +57,7 @@ is a batch of one.
 from __future__ import annotations
 
 import math
+from typing import Any, NamedTuple
 
 from thermalsoar.envs.aero import G_MPS2, coefficients
 from thermalsoar.envs.atmosphere_kernels import field_wind_at, wind_at
@@ -102,11 +103,29 @@ def aerodynamic_angles(ub, vb, wb):
     return va, math.asin(min(max(wb / va, -1.0), 1.0)), math.atan2(vb, ub)
 
 
+class GliderAir(NamedTuple):
+    """One glider's air as the kernels take it, beside the thermal's record: how the thermal's
+    base drifts (thermal_shape.base_drift's arguments: the drift mode's code and speed, and
+    the glider's gust schedule) and its field rows (``n_field_rows = 0``: the single thermal)."""
+
+    drift_code: int
+    drift_speed_mps: float
+    gusty: bool
+    gust_period_s: float
+    seg_wind_mps: Any  # the wind of each gust segment, m/s (an array row)
+    seg_drift_m: Any  # the drift at each segment's start, m
+    n_segments: int
+    field_rows: Any  # thermal_field rows of the thermals alive over the advance
+    n_field_rows: int
+    field_size_m: float
+
+
 @jit
 def ambient_wind(th, lean, u_ref, drift, rate, t, atm, n, e, h, air_n, air_e, air_up):
     """wind_at of the single thermal, or field_wind_at of the glider's field rows."""
-    if atm[8] > 0:
-        return field_wind_at(th, atm[7], atm[8], atm[9], u_ref, drift, rate, t, n, e, h, air_n, air_e, air_up)
+    if atm.n_field_rows > 0:
+        rows, m, size = atm.field_rows, atm.n_field_rows, atm.field_size_m
+        return field_wind_at(th, rows, m, size, u_ref, drift, rate, t, n, e, h, air_n, air_e, air_up)
     return wind_at(th, lean, u_ref, drift, rate, n, e, h, air_n, air_e, air_up)
 
 
@@ -115,12 +134,14 @@ def derivatives(dyn, x, t, cmd, coef, gp, th, lean, u_ref, atm):
     """d/dt of the state ``x`` (a 6-tuple) at time t under the held commands.
 
     ``coef`` are (C_L, C_D, C_C) at the commands (used by "air"), ``gp`` the glider's
-    kernel parameters, ``th`` the thermal's, ``atm`` = (drift code, drift speed,
-    gusty, gust period, segment winds, segment drifts, segment count, field rows,
-    field row count, field size).
+    kernel parameters, ``th`` the thermal's (atmosphere_kernels.ThermalParams), ``atm``
+    the glider's air (:class:`GliderAir`).
     """
     n, e, h, v, gamma, chi = x
-    drift, rate = base_drift(t, atm[0], atm[1], atm[2], atm[3], atm[4], atm[5], atm[6])
+    a = atm
+    drift, rate = base_drift(
+        t, a.drift_code, a.drift_speed_mps, a.gusty, a.gust_period_s, a.seg_wind_mps, a.seg_drift_m, a.n_segments
+    )
     cg, sg = math.cos(gamma), math.sin(gamma)
     cc, sc = math.cos(chi), math.sin(chi)
     if dyn == AIR:

@@ -18,12 +18,13 @@ from __future__ import annotations
 import math
 
 from thermalsoar.envs.aero import coefficients
-from thermalsoar.envs.atmosphere_kernels import profile_at
+from thermalsoar.envs.atmosphere_kernels import thermal_wind_profile
 from thermalsoar.envs.jit import jit
 from thermalsoar.envs.pointmass_dynamics import (
     AIR,
     MIN_SPEED_MPS,
     TWO_PI,
+    GliderAir,
     aerodynamic_angles,
     air_velocity_body,
     ambient_wind,
@@ -103,7 +104,7 @@ def _gust(dyn, xi, ti, ui, th, period, seg_u_i, nseg_i):
     u_now = seg_u_i[kk]
     if u_now != ui:
         if dyn == AIR:
-            f, _ = profile_at(int(th[4]), th[5], th[6], th[7], xi[2])
+            f, _ = thermal_wind_profile(th, xi[2])
             xi = wind_jump(xi, (u_now - ui) * f)
         ui = u_now
     return xi, ui
@@ -182,7 +183,7 @@ def _advance_glider(
         return
     c = _commands(cmd[i, 0], cmd[i, 1], cmd[i, 2])
     coef = coefficients(gp, cmd[i, 1], cmd[i, 2])
-    atm = (drift_code, drift_speed, gusty[i], period, seg_u[i], seg_d[i], nseg[i], fld[i], nfld[i], size)
+    atm = GliderAir(drift_code, drift_speed, gusty[i], period, seg_u[i], seg_d[i], nseg[i], fld[i], nfld[i], size)
     xi = (x[i, 0], x[i, 1], x[i, 2], x[i, 3], x[i, 4], x[i, 5])
     t0 = t[i]
     ti = t0
@@ -330,7 +331,7 @@ def glider_outputs(
         i = rows[r]
         n, e, h, v, gamma, chi = x[i, 0], x[i, 1], x[i, 2], x[i, 3], x[i, 4], x[i, 5]
         drift, rate = base_drift(t[i], drift_code, drift_speed, gusty[i], period, seg_u[i], seg_d[i], nseg[i])
-        atm = (drift_code, drift_speed, gusty[i], period, seg_u[i], seg_d[i], nseg[i], fld[i], nfld[i], size)
+        atm = GliderAir(drift_code, drift_speed, gusty[i], period, seg_u[i], seg_d[i], nseg[i], fld[i], nfld[i], size)
         u, w, _, _ = ambient_wind(th, lean[i], u_ref[i], drift, rate, t[i], atm, n, e, h, 0.0, 0.0, 0.0)
         cg, sg = math.cos(gamma), math.sin(gamma)
         vn, ve, vup = v * cg * math.cos(chi), v * cg * math.sin(chi), v * sg

@@ -1,7 +1,7 @@
 """``thermalsoar evaluate``: the paper's evaluation protocol for a model or a controller.
 
 The command line of :mod:`thermalsoar.training.evaluation.evaluate` (``--task search|field``:
-:func:`~thermalsoar.training.evaluation.search_eval.run_task`): what to fly from MODEL or
+:func:`~thermalsoar.training.cli.evaluate_task.run_task`): what to fly from MODEL or
 ``--controller``, the checks of the counts, and the printed tables.
 """
 
@@ -14,10 +14,10 @@ from typing import Any
 
 from thermalsoar.envs.config import PLANTS
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training.cli.evaluate_task import add_task_arguments, run_task
 from thermalsoar.training.config import ALGORITHMS
 from thermalsoar.training.episodes import worker_count
 from thermalsoar.training.evaluation.evaluate import evaluate, format_table, model_algorithm, write_results
-from thermalsoar.training.evaluation.search_eval import add_task_arguments, run_task
 from thermalsoar.training.evaluation.wind_check import format_table as format_check
 from thermalsoar.training.evaluation.wind_check import reported_wind
 from thermalsoar.training.policies.agent_world import check_winds, default_folder, parse_env_overrides, world_options

@@ -35,9 +35,7 @@ viewer pages ``view_uU.html`` with every source's episode (``--no-view``: none).
 
 from __future__ import annotations
 
-import argparse
 import csv
-import os
 from collections import Counter
 from collections.abc import Sequence
 from pathlib import Path
@@ -46,7 +44,6 @@ from typing import Any
 import numpy as np
 
 from thermalsoar.envs.errors import ConfigError
-from thermalsoar.envs.validation import check_number
 from thermalsoar.training.episodes import run_episode, worker_count
 from thermalsoar.training.json_io import dumps
 from thermalsoar.training.outputs import clear_outputs
@@ -493,92 +490,3 @@ def _figures(result: dict[str, Any], out: Path) -> list[Path]:
         plt.close(fig)
         paths.append(out / name)
     return paths
-
-
-# -- command line ----------------------------------------------------------------------------------
-def add_task_arguments(p: argparse.ArgumentParser) -> None:
-    """``evaluate``'s task options (the parser's other options are shared)."""
-    p.add_argument(
-        "--task",
-        choices=("paper", *TASKS),
-        default="paper",
-        help="paper: the paper's protocol (default); search: 200 s from 80-150 and 150-300 m; "
-        "field: 1800 s in a field of thermals (see thermalsoar.training.evaluation.search_eval)",
-    )
-    p.add_argument(
-        "--baselines",
-        nargs="*",
-        default=list(DEFAULT_BASELINES),
-        metavar="CONTROLLER",
-        help=f"controllers flown on the same episodes with --task search|field "
-        f"(default: {' '.join(DEFAULT_BASELINES)}; none: --baselines)",
-    )
-
-
-#: env options each task sets itself (the agent's own are replaced; --env episode_s is honoured)
-TASK_OPTIONS = ("wind_range_mps", "start_distance_m", "start_shape", "start_heading_deg", "episode_s")
-
-
-def sources_and_options(args: argparse.Namespace) -> tuple[list[tuple[str, str]], dict[str, Any], float | None]:
-    """The sources to fly (the model, the controller, the baselines), the shared env
-    options (the model's own world, then --plant and --env, reported in one line when they
-    change it) and the episode length asked with ``--env episode_s`` (None: the task's)."""
-    # lazy: load numba, which importing this module does not need
-    from thermalsoar.training.policies.agent_world import agent_name, parse_env_overrides, world_options
-    from thermalsoar.training.policies.policy import CONTROLLERS
-
-    sources: list[tuple[str, str]] = []
-    if getattr(args, "model", None):
-        if not Path(args.model).is_file():
-            raise ConfigError(f"model {args.model!r} does not exist")
-        sources.append((agent_name(args.model), str(args.model)))
-    for name in ([args.controller] if getattr(args, "controller", None) else []) + list(args.baselines or []):
-        if name not in CONTROLLERS:
-            raise ConfigError(f"controller must be one of {sorted(CONTROLLERS)}, got {name!r}")
-        if name not in [s for _, s in sources]:
-            sources.append((name, name))
-    if not sources:
-        raise ConfigError("give a MODEL, --controller NAME or --baselines NAME ...")
-    overrides = parse_env_overrides(getattr(args, "env", None))
-    episode_s = overrides.pop("episode_s", None)
-    set_by_task = sorted(k for k in overrides if k in case_options(args.task, 0))
-    if set_by_task:
-        raise ConfigError(
-            f"--env {', '.join(set_by_task)}: the {args.task} task sets "
-            f"{'it' if len(set_by_task) == 1 else 'them'} itself (of its options only episode_s "
-            "can be changed)"
-        )
-    if episode_s is not None:
-        episode_s = float(check_number("--env episode_s", episode_s, 0.0, 1e5, low_open=True))
-    options = world_options(sources[0][1], plant=getattr(args, "plant", None), overrides=overrides)
-    for key in TASK_OPTIONS:
-        options.pop(key, None)
-    return sources, options, episode_s
-
-
-def run_task(args: argparse.Namespace) -> int:
-    """The ``evaluate --task search|field`` command."""
-    if getattr(args, "wind_check", None) is not None:
-        raise ConfigError(f"--wind-check is for the paper protocol (--task paper), not --task {args.task}")
-    if args.seed < 0:
-        raise ConfigError(f"--seed must be an integer >= 0, got {args.seed}")
-    if args.workers < 0:
-        raise ConfigError(f"--workers must be >= 0 (0: up to 2), got {args.workers}")
-    sources, options, episode_s = sources_and_options(args)
-    # lazy: loads numba, which importing this module does not need
-    from thermalsoar.training.policies.agent_world import check_winds
-
-    winds = check_winds(args.winds, sources[0][1], "--wind-mps")
-    workers = args.workers or min(2, os.cpu_count() or 1)
-    result = evaluate_task(args.task, sources, options, winds, args.episodes, args.seed, workers, episode_s)
-    if args.out:
-        out = Path(args.out)
-    else:
-        # lazy: loads numba, which importing this module does not need
-        from thermalsoar.training.policies.agent_world import default_folder
-
-        out = default_folder(sources[0][1], options, args.task)
-    write_results(result, out, figures=not getattr(args, "no_figures", False), view=not getattr(args, "no_view", False))
-    print(format_table(result))
-    print(f"written to {out}")
-    return 0

@@ -25,7 +25,6 @@ from thermalsoar.training.analysis.flight_file import read_flight
 from thermalsoar.training.episodes import episode_seed, run_episode
 from thermalsoar.training.evaluation.search_eval import case_names, case_options
 from thermalsoar.training.view_data import EpisodeRecorder, ViewSource, agent_label, from_trajectory
-from thermalsoar.training.view_data import recorded_source as recorded_source  # moved there; importable here
 
 #: winds of an evaluation folder viewed when none are asked for (those of its figures)
 FOLDER_WINDS = (1.0, 3.0, 5.0)

@@ -36,7 +36,7 @@ def _handler(args: argparse.Namespace) -> int:
 
         if args.name is not None:
             raise ConfigError("--overview covers every experiment: give no NAME")
-        print(f"written {overview.write(Path(args.out) if args.out else overview.DEFAULT_OUT)}")
+        print(f"written {overview.write(Path(args.out) if args.out else registry.DEFAULT_OUT)}")
         return 0
     if args.name is None:
         raise ConfigError("give an experiment NAME (--list shows them)")

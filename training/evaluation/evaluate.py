@@ -36,14 +36,11 @@ import numpy as np
 from thermalsoar.envs.config import EnvConfig
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.envs.soaring_env import ThermalSoaringEnv
-from thermalsoar.training.episodes import VIEW_KEYS as VIEW_KEYS  # moved there; importable here
-from thermalsoar.training.episodes import WORKERS_PER_CORE as WORKERS_PER_CORE  # moved there; importable here
 from thermalsoar.training.episodes import Policy, episode_plan, episode_row, episode_seed, worker_count
 from thermalsoar.training.evaluation.batch_eval import batched_episodes, can_batch, model_batch_policy
 from thermalsoar.training.evaluation.wind_check import csv_fields, summarize, variant_envs, variants_for
 from thermalsoar.training.json_io import dumps
 from thermalsoar.training.outputs import clear_outputs
-from thermalsoar.training.policies.agent_world import default_folder as default_folder  # moved there; importable here
 from thermalsoar.training.policies.policy import (
     ModelPolicy,
     algorithm_of,

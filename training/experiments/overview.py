@@ -27,8 +27,7 @@ import yaml
 
 from thermalsoar.envs.errors import ConfigError
 from thermalsoar.training.experiments.catalogue import experiments as registered
-from thermalsoar.training.experiments.registry import DEFAULT_OUT as DEFAULT_OUT  # moved there; importable here
-from thermalsoar.training.experiments.registry import Experiment, folder_name
+from thermalsoar.training.experiments.registry import DEFAULT_OUT, Experiment, folder_name
 
 #: the named scenario of the overview's physical columns (thermalsoar.envs.scenarios)
 PHYSICAL_SCENARIO = "windy-plume"
@@ -126,7 +125,7 @@ def runs(results: dict[str, Any] | None) -> str:
         )
     if trained:
         # lazy: loads Stable-Baselines3, which importing this module does not need
-        from thermalsoar.training.experiments.report import budget_text
+        from thermalsoar.training.experiments.report_readme import budget_text
 
         seeds = results.get("seeds")
         count = f"{seeds} seed{'' if seeds == 1 else 's'}" if seeds is not None else "n/a seeds"

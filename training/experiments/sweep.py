@@ -41,7 +41,6 @@ from thermalsoar.training.experiments.job import RESULT_NAME, run_job
 from thermalsoar.training.experiments.registry import shown_path, sized
 from thermalsoar.training.experiments.runner import EVAL_S_PER_STEP, JOB_START_S
 from thermalsoar.training.experiments.sweep_report import METRICS, scores, shown_value
-from thermalsoar.training.experiments.sweep_report import ranking as ranking  # moved there; importable here
 
 CURVE_POINTS = 4
 CURVE_EPISODES = 2

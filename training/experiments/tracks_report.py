@@ -11,7 +11,7 @@ from typing import Any
 from thermalsoar.training.experiments import track_segments as ts
 from thermalsoar.training.experiments.job import finite
 from thermalsoar.training.experiments.registry import Experiment, shown_path
-from thermalsoar.training.experiments.report import HELD
+from thermalsoar.training.experiments.report_readme import HELD
 
 
 def aggregate(

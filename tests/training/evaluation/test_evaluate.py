@@ -250,7 +250,7 @@ def test_workers_never_outnumber_the_episodes(monkeypatch):
     import multiprocessing
     import os
 
-    from thermalsoar.training.evaluation.evaluate import WORKERS_PER_CORE, worker_count
+    from thermalsoar.training.episodes import WORKERS_PER_CORE, worker_count
 
     assert worker_count(1000, 1) == 1 and worker_count(3, 100) == 3
     assert worker_count(10_000, 10_000) == WORKERS_PER_CORE * (os.cpu_count() or 1)

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training.cli.run_options import add_run_arguments
 from thermalsoar.training.outputs import RUNS
 
 #: the wall-clock budget per job of an experiment with no simulated-seconds default, s
@@ -204,9 +205,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--variants", help="comma-separated subset of the variants (default all)")
     p.add_argument("--model", help="experiments without training: the model to evaluate (default: theirs)")
     # lazy: loads numba, which importing this module does not need
-    from thermalsoar.training.experiments import runner
 
-    runner.add_run_arguments(p, "jobs")
+    add_run_arguments(p, "jobs")
     p.add_argument(
         "--snapshots",
         action="store_true",

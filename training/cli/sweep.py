@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from thermalsoar.envs.errors import ConfigError
+from thermalsoar.training.cli.run_options import add_run_arguments
 from thermalsoar.training.experiments import runner
 from thermalsoar.training.experiments import space as sp
 from thermalsoar.training.experiments.sweep import CURVE_EPISODES, CURVE_POINTS, plan, run
@@ -87,7 +88,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="output folder (default runs/sweeps/CONFIG-SPACE; the committed sweeps are in "
         "training/experiments/sweeps)",
     )
-    runner.add_run_arguments(p, "trials", CURVE_POINTS, CURVE_EPISODES)
+    add_run_arguments(p, "trials", CURVE_POINTS, CURVE_EPISODES)
     p.add_argument("--dry-run", action="store_true", help="list the trials and the time estimate, run nothing")
     p.set_defaults(func=_handler)
     return p

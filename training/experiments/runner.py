@@ -286,39 +286,6 @@ def _flown_policies(
     return fly_on, source.resolve(), scenario_env(scenario, fly_on)
 
 
-# -- the command lines' shared options -------------------------------------------------------------
-def add_run_arguments(
-    p: Any, unit: str = "jobs", curve_points: int = CURVE_POINTS, curve_episodes: int = CURVE_EPISODES
-) -> None:
-    """The options every command on this runner takes (``thermalsoar experiment`` and
-    ``thermalsoar sweep``): where the ``unit`` run, how many at once, the machine's speed
-    and the learning curve's sampling (defaults ``curve_points`` and ``curve_episodes``)."""
-    p.add_argument(
-        "--address",
-        help="Ray cluster to join ('auto', 'ray://host:10001'); 'local': a process pool "
-        "instead of Ray; default: a local Ray instance",
-    )
-    p.add_argument("--workers", type=int, help=f"parallel {unit} on a local instance or pool (default: all cores)")
-    p.add_argument(
-        "--rate-scale",
-        type=float,
-        default=1.0,
-        help="this machine's speed against the reference rates that size curricula (default 1)",
-    )
-    p.add_argument(
-        "--curve-points",
-        type=int,
-        default=curve_points,
-        help=f"learning-curve evaluations per run, evenly in wall-clock time (default {curve_points})",
-    )
-    p.add_argument(
-        "--curve-episodes",
-        type=int,
-        default=curve_episodes,
-        help=f"seeded episodes per learning-curve point (default {curve_episodes})",
-    )
-
-
 # -- one command -----------------------------------------------------------------------------------
 def _previous_run(out: Path) -> dict[str, Any]:
     """How the jobs in ``out`` were run (backend, slots, wall-clock), from its results.json,

@@ -37,7 +37,8 @@ from bench_all import run_all  # the sibling script (python scripts/bench_train.
 
 from thermalsoar.training.config import TrainConfig, load_config, save_config
 from thermalsoar.training.evaluation.evaluate import evaluate
-from thermalsoar.training.learn.train import new_run_folder, train, vec_env_kind
+from thermalsoar.training.learn.build import vec_env_kind
+from thermalsoar.training.learn.train import new_run_folder, train
 
 ETA_TARGET = 0.8
 TARGET_WIND_MPS = 3.0

@@ -123,7 +123,7 @@ def test_untrained_policy_does_not_climb_on_the_shipped_protocol(tmp_path, name)
     initialised policy of the agent's kind (on JSBSim for plume_jsbsim) sink on average."""
     from stable_baselines3 import PPO
 
-    from thermalsoar.training.learn.train import make_soaring_env
+    from thermalsoar.training.learn.build import make_soaring_env
 
     _, options = _shipped(name)
     model = PPO("MlpPolicy", make_soaring_env(**options), seed=0, device="cpu")

@@ -57,8 +57,8 @@ def test_state_round_trip():
 def test_callback_sets_the_env_wind_range():
     from stable_baselines3.common.vec_env import DummyVecEnv
 
+    from thermalsoar.training.learn.build import make_soaring_env
     from thermalsoar.training.learn.curriculum import CurriculumCallback
-    from thermalsoar.training.learn.train import make_soaring_env
 
     venv = DummyVecEnv([make_soaring_env, make_soaring_env])
     c = Curriculum(STAGES)

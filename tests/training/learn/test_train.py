@@ -150,7 +150,7 @@ def test_ppo_with_linear_lr_and_reward_normalization_resumes(tmp_path, tiny_dict
 
 
 def test_vec_env_choice(tiny_dict):
-    from thermalsoar.training.learn.train import build_vec_env
+    from thermalsoar.training.learn.build import build_vec_env
 
     tiny_dict["n_envs"] = 2
     for kind, expected in (
@@ -170,7 +170,7 @@ def test_vec_env_choice(tiny_dict):
         from_dict({**tiny_dict, "vec_env": "batched", "plant": "jsbsim"})
     # an autopilot between policy and plant re-plans within the decision: the scalar envs fly it
     limited = {**tiny_dict, "env": {**tiny_dict.get("env", {}), "autopilot_limits_deg": [45, 20, -25]}}
-    from thermalsoar.training.learn.train import vec_env_kind
+    from thermalsoar.training.learn.build import vec_env_kind
 
     assert vec_env_kind(from_dict(limited)) == "subproc"
     with pytest.raises(ConfigError, match="autopilot_limits_deg"):
@@ -180,7 +180,7 @@ def test_vec_env_choice(tiny_dict):
 def test_batched_env_is_seeded_like_make_vec_env(tiny_dict):
     """Env i of the batched training env starts as the scalar env seeded seed + i."""
     from thermalsoar.envs.soaring_env import ThermalSoaringEnv
-    from thermalsoar.training.learn.train import build_vec_env
+    from thermalsoar.training.learn.build import build_vec_env
 
     cfg = from_dict({**tiny_dict, "n_envs": 3, "vec_env": "batched"})
     env = build_vec_env(cfg, seed=40)
@@ -261,7 +261,7 @@ def test_init_from_starts_a_new_run_from_a_trained_policy(tiny_run, tiny_dict, t
     import numpy as np
     from stable_baselines3 import DDPG
 
-    from thermalsoar.training.learn.train import build_model, build_vec_env, load_initial_weights
+    from thermalsoar.training.learn.build import build_model, build_vec_env, load_initial_weights
 
     source = DDPG.load(tiny_run / "model.zip", device="cpu")
     cfg = from_dict({**tiny_dict, "init_from": str(tiny_run / "model.zip")})
@@ -323,7 +323,7 @@ def _fine_tuned(data):
     """(env, the new model with the source's weights loaded, the source model)."""
     from stable_baselines3 import PPO
 
-    from thermalsoar.training.learn.train import build_model, build_vec_env, load_initial_weights
+    from thermalsoar.training.learn.build import build_model, build_vec_env, load_initial_weights
     from thermalsoar.training.policies.policy import saved_objects
 
     cfg = from_dict(data)
@@ -361,7 +361,7 @@ def test_init_from_widens_the_memory_with_zero_weights(tiny_dict):
     the widened policy acts as its source on the frames they share, whatever the rest."""
     import numpy as np
 
-    from thermalsoar.training.learn.train import build_model, build_vec_env, load_initial_weights
+    from thermalsoar.training.learn.build import build_model, build_vec_env, load_initial_weights
 
     data = _fine_tuning()
     memory = data.get("env", {}).get("memory", 8)
@@ -493,7 +493,7 @@ def test_ppo_starts_with_the_configured_action_spread(tiny_dict):
     """log_std_init sets PPO's initial action spread (the fast recipe's -2: std 0.14)."""
     import numpy as np
 
-    from thermalsoar.training.learn.train import build_model, build_vec_env
+    from thermalsoar.training.learn.build import build_model, build_vec_env
 
     algorithm = {**tiny_dict["algorithm"], "name": "ppo", "n_steps": 8, "batch_size": 8}
     for value in (0.0, -2.0):

@@ -77,6 +77,42 @@ MAX_STEP_DEG = 89.0
 PAPER_TOLERANCE = 1e-3
 
 
+#: (low, high, low end open) of every plain number option of :class:`EnvConfig`, checked
+#: by :func:`check_ranges` with one message form: "NAME must be in [low, high] ..."
+NUMBER_RANGES: dict[str, tuple[float, float, bool]] = {
+    "bank_step_deg": (0.0, MAX_STEP_DEG, True),
+    "alpha_step_deg": (0.0, MAX_STEP_DEG, True),
+    "sideslip_step_deg": (0.0, MAX_STEP_DEG, True),
+    "bank_limit_deg": (0.0, 80.0, True),
+    "alpha_limit_deg": (0.0, 45.0, True),
+    "sideslip_limit_deg": (0.0, 30.0, True),
+    "center_scale_m": (0.0, 1e5, True),
+    "crash_penalty": (0.0, 1e6, False),
+    "stability_penalty_per_s": (0.0, 1e4, False),
+    "episode_s": (0.0, 1e5, True),
+    "decision_s": (0.01, 10.0, False),
+    "start_height_m": (0.0, 10000.0, True),
+    "start_airspeed_mps": (3.0, 60.0, False),
+    "start_flight_path_deg": (-60.0, 60.0, False),
+    "in_thermal_m": (0.0, 1e4, True),
+    "pointmass_step_s": (1e-4, 1.0, False),
+}
+#: (low, high) of every (low, high) pair option, each end within them and low <= high
+PAIR_RANGES: dict[str, tuple[float, float]] = {
+    "wind_range_mps": (0.0, 20.0),
+    "start_distance_m": (0.0, 5000.0),
+    "start_heading_deg": (-360.0, 720.0),
+}
+
+
+def check_ranges(config: Any) -> dict[str, Any]:
+    """Check every option of :data:`NUMBER_RANGES` and :data:`PAIR_RANGES` on ``config``
+    (a ConfigError naming the first one out of its range); returns the pairs as tuples."""
+    for name, (low, high, low_open) in NUMBER_RANGES.items():
+        _number(name, getattr(config, name), low, high, low_open=low_open)
+    return {name: _pair(name, getattr(config, name), low, high) for name, (low, high) in PAIR_RANGES.items()}
+
+
 def _names(option: str, value: Any) -> tuple[str, ...]:
     """A list of names as a tuple; a lone string is refused rather than read letter by letter."""
     if isinstance(value, str):
@@ -279,15 +315,12 @@ class EnvConfig:
         object.__setattr__(self, "observation", obs)
         if isinstance(self.memory, bool) or not isinstance(self.memory, int) or not 0 <= self.memory <= MAX_MEMORY:
             raise ConfigError(f"memory must be an integer in [0, {MAX_MEMORY}], got {self.memory!r}")
+        for name, pair in check_ranges(self).items():  # the plain numbers and pairs, from one table
+            object.__setattr__(self, name, pair)
         acts = _names("actions", self.actions)
         if acts not in ACTION_SETS:
             raise ConfigError(f"actions must be one of {[list(a) for a in ACTION_SETS]}, got {list(acts)}")
         object.__setattr__(self, "actions", acts)
-        for name in ("bank_step_deg", "alpha_step_deg", "sideslip_step_deg"):
-            _number(name, getattr(self, name), 0.0, MAX_STEP_DEG, low_open=True)
-        _number("bank_limit_deg", self.bank_limit_deg, 0.0, 80.0, low_open=True)
-        _number("alpha_limit_deg", self.alpha_limit_deg, 0.0, 45.0, low_open=True)
-        _number("sideslip_limit_deg", self.sideslip_limit_deg, 0.0, 30.0, low_open=True)
         if self.autopilot_limits_deg is not None:
             lim = self.autopilot_limits_deg
             if isinstance(lim, (str, bytes)) or not hasattr(lim, "__len__") or len(lim) != 3:
@@ -302,24 +335,11 @@ class EnvConfig:
         if len(set(terms)) != len(terms) or any(t not in REWARD_TERMS for t in terms):
             raise ConfigError(f"reward_terms must be distinct names from {list(REWARD_TERMS)}, got {list(terms)}")
         object.__setattr__(self, "reward_terms", terms)
-        _number("center_scale_m", self.center_scale_m, 0.0, 1e5, low_open=True)
-        _number("crash_penalty", self.crash_penalty, 0.0, 1e6)
-        _number("stability_penalty_per_s", self.stability_penalty_per_s, 0.0, 1e4)
-        object.__setattr__(self, "wind_range_mps", _pair("wind_range_mps", self.wind_range_mps, 0.0, 20.0))
-        object.__setattr__(self, "start_distance_m", _pair("start_distance_m", self.start_distance_m, 0.0, 5000.0))
         if self.start_shape not in START_SHAPES:
             raise ConfigError(f"start_shape must be one of {list(START_SHAPES)}, got {self.start_shape!r}")
-        object.__setattr__(self, "start_heading_deg", _pair("start_heading_deg", self.start_heading_deg, -360.0, 720.0))
-        _number("episode_s", self.episode_s, 0.0, 1e5, low_open=True)
-        _number("decision_s", self.decision_s, 0.01, 10.0)
         if self.decision_s > self.episode_s:
             raise ConfigError(f"decision_s ({self.decision_s}) must not exceed episode_s ({self.episode_s})")
-        _number("start_height_m", self.start_height_m, 0.0, 10000.0, low_open=True)
-        _number("start_airspeed_mps", self.start_airspeed_mps, 3.0, 60.0)
-        _number("start_flight_path_deg", self.start_flight_path_deg, -60.0, 60.0)
         _number("start_alpha_deg", self.start_alpha_deg, -self.alpha_limit_deg, self.alpha_limit_deg)
-        _number("in_thermal_m", self.in_thermal_m, 0.0, 1e4, low_open=True)
-        _number("pointmass_step_s", self.pointmass_step_s, 1e-4, 1.0)
         if self.pointmass_tolerance == "auto":
             object.__setattr__(self, "pointmass_tolerance", PAPER_TOLERANCE if self.dynamics == "paper" else None)
         if self.pointmass_tolerance is not None:

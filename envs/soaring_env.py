@@ -81,7 +81,7 @@ from thermalsoar.envs.observation import ObservationBuilder, SensorSample
 from thermalsoar.envs.plant import Plant, PlantState
 from thermalsoar.envs.reward import reward_terms, total_reward
 from thermalsoar.envs.starts import sample_start
-from thermalsoar.envs.step_info import step_info
+from thermalsoar.envs.step_info import SoaringInfo, step_info
 from thermalsoar.envs.task import (
     CRASH,
     TERMINATIONS,
@@ -339,7 +339,9 @@ class ThermalSoaringEnv(gym.Env):
             wing_updraft_diff_mps=diff,
         )
 
-    def _info(self, s: PlantState, distance: float, terms: dict[str, float] | None, termination: str | None):
+    def _info(
+        self, s: PlantState, distance: float, terms: dict[str, float] | None, termination: str | None
+    ) -> SoaringInfo:
         tr = self.trajectory
         centre = (tr["centre_north_m"][-1], tr["centre_east_m"][-1])
         info = step_info(

@@ -13,37 +13,41 @@ gymnasium view reads every env's info at once instead, as arrays
 from __future__ import annotations
 
 import copy
-from typing import Any
+from typing import Any, TypedDict, cast
 
 import numpy as np
 
 from thermalsoar.envs.config import REWARD_TERMS
 
+
+class SoaringInfo(TypedDict, total=False):
+    """The info of a step (a reset's has no ``reward_terms``) of both envs: SI units, frames
+    in the names (NED; ne: north and east), what :func:`step_info` writes."""
+
+    time_s: float
+    position_ned_m: tuple[float, float, float]
+    ground_velocity_ned_mps: tuple[float, float, float]
+    heading_rad: float
+    wind_estimate_ne_mps: tuple[float, float]  # the wind a real aircraft's estimator would report
+    relative_position_ne_m: tuple[float, float]  # from the (nearest) thermal's centre at the glider's height
+    distance_to_centre_m: float
+    height_m: float
+    climb_mps: float
+    airspeed_mps: float  # V of the observation: ground speed in "paper", air speed otherwise
+    bank_rad: float
+    alpha_rad: float
+    commands_rad: tuple[float, float, float]  # bank, AoA, sideslip commanded
+    wind_ned_mps: tuple[float, float, float]
+    wind_mps: float  # the episode's mean horizontal wind u
+    termination: str | None  # why the episode ended (envs.task.TERMINATIONS), None while flying
+    reward_terms: dict[str, float]  # each term of the step's reward; they sum to it
+    episode_summary: dict[str, Any]  # the finished episode's figures (its last step only)
+
+
 #: the keys an info is filled with on first use (the scalar env's, plus SB3's
 #: TimeLimit.truncated in the SB3 view: a step frame's ``extra``); a finished episode's
 #: info also has episode_summary (and in the SB3 view terminal_observation) from the start
-LAZY_INFO_KEYS = frozenset(
-    (
-        "time_s",
-        "position_ned_m",
-        "relative_position_ne_m",
-        "distance_to_centre_m",
-        "height_m",
-        "climb_mps",
-        "airspeed_mps",
-        "bank_rad",
-        "alpha_rad",
-        "commands_rad",
-        "wind_ned_mps",
-        "wind_mps",
-        "termination",
-        "reward_terms",
-        "TimeLimit.truncated",
-        "ground_velocity_ned_mps",
-        "heading_rad",
-        "wind_estimate_ne_mps",
-    )
-)
+LAZY_INFO_KEYS = frozenset((*SoaringInfo.__annotations__, "TimeLimit.truncated")) - {"episode_summary"}
 
 
 class Frame:
@@ -76,22 +80,26 @@ class Frame:
 def _info_of(values: Any, step: bool) -> dict[str, Any]:
     """:func:`step_info` of one env's column (floats) or of every env's rows (arrays)."""
     (t, n, e, h, cn, ce, d, climb, v, bank, alpha, cb, ca, cs, wn, we, wd, wind, vn, ve, heading, *terms) = values
-    return step_info(
-        t,
-        (n, e, h),
-        (cn, ce),
-        d,
-        climb,
-        v,
-        bank,
-        alpha,
-        (cb, ca, cs),
-        (wn, we, wd),
-        wind,
-        (vn, ve),
-        heading,
-        dict(zip(REWARD_TERMS, terms)) if step else None,
-        None,
+    # SoaringInfo's keys; for every env's rows its values are arrays, not floats
+    return cast(
+        "dict[str, Any]",
+        step_info(
+            t,
+            (n, e, h),
+            (cn, ce),
+            d,
+            climb,
+            v,
+            bank,
+            alpha,
+            (cb, ca, cs),
+            (wn, we, wd),
+            wind,
+            (vn, ve),
+            heading,
+            dict(zip(REWARD_TERMS, terms)) if step else None,
+            None,
+        ),
     )
 
 
@@ -130,14 +138,14 @@ def step_info(
     heading_rad: float,
     reward_terms: dict[str, float] | None,
     termination: str | None,
-) -> dict[str, Any]:
+) -> SoaringInfo:
     """A step's (or a reset's, without ``reward_terms``) info dict, written once for both envs:
     the scalar env builds it from its state, the batched env from a column of its frame."""
     n, e, h = position_neh_m
     cn, ce = centre_ne_m
     wn, we, wd = wind_ned_mps
     vn, ve = ground_velocity_ne_mps
-    info: dict[str, Any] = {
+    info: SoaringInfo = {
         "time_s": time_s,
         "position_ned_m": (n, e, -h),
         "ground_velocity_ned_mps": (vn, ve, -climb_mps),

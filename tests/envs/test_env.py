@@ -272,3 +272,21 @@ def test_a_reset_wind_beyond_what_the_gliders_fly_is_refused():
             env.reset(seed=0, options={"wind_mps": wind})
     env.reset(seed=0, options={"wind_mps": MAX_WIND_MPS})  # the edge itself is flown
     env.close()
+
+
+def test_the_info_has_exactly_the_typed_keys():
+    """envs.step_info.SoaringInfo is the info's record: a reset's info has its keys but the
+    reward terms, a step's adds them, the last step adds the episode summary; nothing else."""
+    from thermalsoar.envs.step_info import SoaringInfo
+
+    keys = set(SoaringInfo.__annotations__)
+    env = ThermalSoaringEnv(config=EnvConfig(episode_s=3.0))
+    _, info = env.reset(seed=0)
+    assert set(info) == keys - {"reward_terms", "episode_summary"}
+    _, _, _, _, info = env.step(np.zeros(env.action_space.shape, dtype=np.float32))
+    assert set(info) == keys - {"episode_summary"}
+    done = False
+    while not done:
+        _, _, term, trunc, info = env.step(np.zeros(env.action_space.shape, dtype=np.float32))
+        done = term or trunc
+    assert set(info) == keys

@@ -74,24 +74,28 @@ def _handler(args: argparse.Namespace) -> int:
     sim_s, budget_s = args.sim_s, args.budget_s
     if sim_s is None and budget_s is None:  # the experiment's measured default, else the old wall clock
         sim_s, budget_s = (exp.sim_s, None) if exp.sim_s is not None else (None, DEFAULT_BUDGET_S)
-    p = runner.plan(
-        exp,
-        out,
-        seeds=args.seeds,
-        budget_s=budget_s,
-        sim_s=sim_s,
-        scenario=args.scenario,
-        episodes=args.episodes,
-        variants=variants,
-        rate_scale=args.rate_scale,
-        model=args.model,
-        curve_points=args.curve_points,
-        curve_episodes=args.curve_episodes,
-        plant=args.plant,
-        fly_on=args.fly_on,
-        policies_from=None if args.policies_from is None else Path(args.policies_from),
-        snapshots=args.snapshots,
-    )
+
+    def make_plan() -> Any:
+        return runner.plan(
+            exp,
+            out,
+            seeds=args.seeds,
+            budget_s=budget_s,
+            sim_s=sim_s,
+            scenario=args.scenario,
+            episodes=args.episodes,
+            variants=variants,
+            rate_scale=args.rate_scale,
+            model=args.model,
+            curve_points=args.curve_points,
+            curve_episodes=args.curve_episodes,
+            plant=args.plant,
+            fly_on=args.fly_on,
+            policies_from=None if args.policies_from is None else Path(args.policies_from),
+            snapshots=args.snapshots,
+        )
+
+    p = make_plan()
     if args.dry_run:
         workers = args.workers or runner.available_cores()
         print(
@@ -117,7 +121,8 @@ def _handler(args: argparse.Namespace) -> int:
         print(f"flying every saved policy at u = {', '.join(f'{u:g}' for u in exp.winds)} m/s ...")
         rows = convergence.fly(jobs, exp.winds, args.curve_episodes)
         print(f"wrote {shown_path(convergence.write(rows, out))}")
-        results = runner.run(p, address=args.address, workers=args.workers)  # every job finished: the report
+        # planned anew (every job finished): the report redrawn, keeping how its jobs were run
+        results = runner.run(make_plan(), address=args.address, workers=args.workers)
     return _claims(results)
 
 

@@ -758,10 +758,9 @@ def test_snapshots_then_convergence_fly_every_saved_policy_at_every_wind(tmp_pat
     assert cli.main([*base, "--out", str(tmp_path / "plain"), "--convergence"]) == 2
     assert "add --snapshots" in capsys.readouterr().err
     out = tmp_path / "snap"
-    assert cli.main([*base, "--out", str(out), "--snapshots"]) == 0
+    assert cli.main([*base, "--out", str(out), "--snapshots", "--convergence"]) == 0  # train, then fly them
     saved = convergence.snapshots(out / "runs" / "with_u" / "seed_0")
     assert len(saved) >= 2 and saved[0][0] == 0
-    assert cli.main([*base, "--out", str(out), "--convergence"]) == 0
     rows = convergence.read(out)
     assert len(rows) == len(saved) * len(exp.winds)
     assert {r["wind_mps"] for r in rows} == set(exp.winds) and all(r["episodes"] == 2 for r in rows)
@@ -770,3 +769,7 @@ def test_snapshots_then_convergence_fly_every_saved_policy_at_every_wind(tmp_pat
     assert (out / "convergence.png").is_file()
     results = json.loads((out / "results.json").read_text())
     assert len(results["convergence_by_wind"]) == len(exp.winds)
+    # the redrawn report keeps how long the command's jobs took, not the redraw's few seconds
+    assert results["command_wall_s"] >= results["variants"][0]["training"][0]["wall_s"]
+    assert cli.main([*base, "--out", str(out), "--convergence"]) == 0  # again, on the finished runs
+    assert convergence.read(out) == rows

@@ -138,3 +138,35 @@ actions-jsbsim:
     On JSBSim bank alone soars as well as bank + AoA (eta 0.70 both), but at 2 seeds x 900 s of
     wall clock with version 0.1.0, not at a converged budget: a measurement of the start of
     learning, not yet evidence against the claim. Not rerun yet.
+
+algorithms:
+  "DDPG learns to soar": >-
+    Measured with version 0.2.0 at 3e6 s and 1 seed, before learning ends: eta -0.48. A rerun at
+    5e6 s per job (3 seeds, the batched DDPG flying 5e6 s in 36 minutes on one core) has its first
+    seed in: its learning curve at u = 3 m/s rises from -1.18 to +0.52 at 3e6 s and then swings
+    (+0.19, -0.21, +0.32), with eta +0.32 at u = 3 and below 0 at u = 5-6 at the end. DDPG learns
+    here, unstably; the remaining seeds run next.
+  "PPO also learns to soar": >-
+    Version 0.2.0's PPO recipe (200-200, SB3's initial action spread) at 3e6 s, 1 seed: eta -0.34;
+    that recipe did not converge on the corrected formulation (training/configs/README.md). The
+    experiments' PPO recipe (64-64) soars: state-u's nominal agent, eta 0.76 over u = 0..6 at 1e7 s.
+  "PPO learns more slowly than DDPG": >-
+    Not testable from one seed of each at 3e6 s, where neither had learned; the rerun at equal
+    simulated seconds (5e6 s, 3 seeds) is under way.
+
+curriculum-windy-plume:
+  "the curriculum is crucial for soaring at different wind speeds": >-
+    In the paper's direction (eta 0.91 against 0.72) but not significant with 3 seeds x 4e6 s
+    (p = 0.11): one no-curriculum seed lags. In the paper's formulation the same question needed
+    5 seeds x 1e7 s (the converged budget) to reach p = 0.013; this physical run is at the older
+    budget and has not been rerun yet.
+  "(the gain is in strong wind)": >-
+    In the paper's direction (eta 0.89 against 0.56 at u = 4-6) but not significant with 3 seeds x
+    4e6 s (p = 0.11); see above.
+
+curriculum-windy-plume-on-jsbsim:
+  "the curriculum is crucial for soaring at different wind speeds": >-
+    The windy-plume policies of 3 seeds x 4e6 s flown on JSBSim: in the paper's direction (eta 0.69
+    against 0.55, p = 0.11), not significant at 3 seeds; not rerun at the converged budget yet.
+  "(the gain is in strong wind)": >-
+    In the paper's direction (0.56 against 0.34 at u = 4-6, p = 0.12); see above.

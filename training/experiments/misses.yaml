@@ -111,8 +111,8 @@ clusters:
   "one cluster marks the short thermal search at the start of each trajectory": >-
     The paper's reset starts within 50 m of the core and the agent is in the thermal within
     seconds (time within 80 m 0.99), so there is little search to mark: the most start-bound
-    cluster of each seed holds 11-12 % of its steps in the first 20 s, against the 50 % the test
-    asks, though it appears there in 98-100 % of the episodes.
+    cluster of each seed holds 10-13 % of its steps in the first 20 s, against the 50 % the test
+    asks, though it appears there in every episode (3 seeds x 4.5e6 s, version 0.2.5).
 
 tracks:
   "the circling radii of the vultures and the agent have a similar average, about 30 m (Fig. 8a, b)": >-

@@ -59,17 +59,29 @@ def model_rows(
     seeds: Sequence[int],
     wrap: Callable[[Any], Any] | None = None,
 ) -> list[dict[str, Any]]:
-    """Seeded deterministic episodes of an SB3 ``model`` at one wind, the monitors' way:
-    all at once on the batched env where the options allow, else one at a time on ``env``
-    (the scalar env of those options). ``wrap(actor)``: a per-env wrapper of the policy
-    (a residual agent's base controller, which reads each env's info), which forces the
-    scalar path."""
+    """Seeded deterministic episodes of an SB3 ``model`` at one wind, the monitors' way
+    (:func:`model_job_rows` of those seeds at that wind)."""
+    return model_job_rows(model, env, env_options, [(wind_mps, seed) for seed in seeds], wrap)
+
+
+def model_job_rows(
+    model: Any,
+    env: Any,
+    env_options: dict[str, Any],
+    jobs: Sequence[tuple[float, int]],
+    wrap: Callable[[Any], Any] | None = None,
+) -> list[dict[str, Any]]:
+    """Seeded deterministic episodes ``jobs`` = [(wind_mps, seed), ...] of an SB3 ``model``,
+    in order: all at once on the batched env where the options allow, else one at a time
+    on ``env`` (the scalar env of those options). ``wrap(actor)``: a per-env wrapper of the
+    policy (a residual agent's base controller, which reads each env's info), which forces
+    the scalar path."""
     if wrap is None and can_batch(env_options):
-        return batched_episodes(model_batch_policy(model), env_options, [(wind_mps, seed) for seed in seeds])
+        return batched_episodes(model_batch_policy(model), env_options, list(jobs))
     act = ModelPolicy(model)
     if wrap is not None:
         act = wrap(act)
-    return [episode_row(env, act, wind_mps, seed) for seed in seeds]
+    return [episode_row(env, act, wind_mps, seed) for wind_mps, seed in jobs]
 
 
 def batched_episodes(

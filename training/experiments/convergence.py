@@ -55,7 +55,7 @@ def fly(
     the run and its evaluation options) at each wind: ``episodes`` seeded deterministic
     episodes, batched where the options allow. Jobs without snapshots are skipped."""
     # lazy: load Stable-Baselines3 and numba, which importing this module does not need
-    from thermalsoar.training.evaluation.batch_eval import model_rows
+    from thermalsoar.training.evaluation.batch_eval import model_job_rows
     from thermalsoar.training.evaluation.evaluate import make_env
     from thermalsoar.training.policies.policy import algorithm_of, load_model
 
@@ -73,19 +73,20 @@ def fly(
         try:
             for step, path in saved:
                 model = load_model(path, algorithm)
-                for u in winds:
-                    flown = model_rows(model, env, options, float(u), [SEED + i for i in range(episodes)])
-                    n = len(flown)
+                seeds = [SEED + i for i in range(episodes)]
+                flown = model_job_rows(model, env, options, [(float(u), seed) for u in winds for seed in seeds])
+                for k, u in enumerate(winds):  # one batch for every wind, then a row per wind
+                    at_u = flown[k * episodes : (k + 1) * episodes]
                     rows.append(
                         {
                             "variant": job["variant"],
                             "seed": int(job["seed"]),
                             "step": step,
                             "wind_mps": float(u),
-                            "episodes": n,
-                            "eta_mean": sum(r["eta"] for r in flown) / n,
-                            "climb_mean_mps": sum(r["mean_climb_mps"] for r in flown) / n,
-                            "stable_frac": sum(r["termination"] not in UNSTABLE for r in flown) / n,
+                            "episodes": episodes,
+                            "eta_mean": sum(r["eta"] for r in at_u) / episodes,
+                            "climb_mean_mps": sum(r["mean_climb_mps"] for r in at_u) / episodes,
+                            "stable_frac": sum(r["termination"] not in UNSTABLE for r in at_u) / episodes,
                         }
                     )
                 progress(f"  {job['variant']} seed {job['seed']}: snapshot at {step:.3g} s flown at {len(winds)} winds")

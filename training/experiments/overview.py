@@ -163,14 +163,13 @@ NO_REASON = "no reason recorded yet"
 
 
 def misses(out: Path, experiments: list[Experiment]) -> dict[tuple[str, str], str]:
-    """The reasons of ``OUT/misses.yaml`` (else the committed one, training/experiments/):
-    (folder, claim) -> why it does not hold there.
+    """The reasons of ``OUT/misses.yaml`` (the committed page's are in training/experiments/;
+    a page of other runs has none until its own file says why): (folder, claim) -> why it
+    does not hold there.
     A folder that no setting of a registered experiment writes, or a claim that
     experiment does not make, is a ConfigError naming it."""
     path = Path(out) / MISSES_NAME
-    if not path.is_file():  # the committed reasons, beside this module
-        path = Path(__file__).resolve().parent / MISSES_NAME
-    if not path.is_file():
+    if not path.is_file():  # reasons belong to the numbers beside them: none for another folder's
         return {}
     raw = yaml.safe_load(path.read_text()) or {}
     if not isinstance(raw, dict):

@@ -172,8 +172,9 @@ def test_an_experiment_in_an_anchored_thermal_gets_the_anchored_jsbsim_agent():
 
 
 def test_overview_gives_each_miss_its_recorded_reason_and_refuses_stale_ones(tmp_path):
-    """misses.yaml: the reason sits beside its miss; a miss without one says so; a folder or
-    claim that no experiment has is refused, naming it."""
+    """OUT/misses.yaml: the reason sits beside its miss; a miss without one says so, as does
+    every miss of a folder without the file (the committed reasons describe the committed
+    numbers); a folder or claim that no experiment has is refused, naming it."""
     robustness = EXPERIMENTS["robustness"]
     gusts, weak = robustness.claims[-1].paper, robustness.claims[1].paper
     _results(
@@ -181,6 +182,8 @@ def test_overview_gives_each_miss_its_recorded_reason_and_refuses_stale_ones(tmp
         [{"paper": gusts, "held": False, "measured": "m1"}, {"paper": weak, "held": False, "measured": "m2"}],
         episodes=20,
     )
+    no_file = overview.render([robustness], tmp_path)  # the committed reasons are not another page's
+    assert f"| `robustness` | {gusts} | m1 | not held | {overview.NO_REASON} |" in no_file
     (tmp_path / "misses.yaml").write_text(f"robustness:\n  {json.dumps(gusts)}: >-\n    the gusts are\n    weaker\n")
     text = overview.render([robustness], tmp_path)
     assert f"| `robustness` | {gusts} | m1 | not held | the gusts are weaker |" in text

@@ -311,12 +311,15 @@ class PointMassBatch:
         if cfg is None:
             raise RuntimeError("reset() every glider of the batch before asking for its thermal's drift")
         time_s = np.ascontiguousarray(time_s, dtype=float)
-        idx = np.arange(self.n)[rows]
         gusty = self._gusty[rows]
-        for j in np.flatnonzero(gusty):  # each gusty schedule drawn through the time asked
-            self._load_schedule(int(idx[j]), float(time_s[j]) + 1e-9)
-        out = np.empty((idx.size, 2))
-        code, speed, period = DRIFT_CODES[cfg.drift], cfg.drift_speed_mps, cfg.gust_period_s
+        period = cfg.gust_period_s
+        short = gusty & (time_s + 1e-9 >= self._nseg[rows] * period)  # schedules not drawn that far yet
+        if short.any():
+            idx = np.arange(self.n)[rows]
+            for j in np.flatnonzero(short):
+                self._load_schedule(int(idx[j]), float(time_s[j]) + 1e-9)
+        out = np.empty((time_s.size, 2))
+        code, speed = DRIFT_CODES[cfg.drift], cfg.drift_speed_mps
         seg_u, seg_d, nseg = self._seg_u[rows], self._seg_d[rows], self._nseg[rows]
         base_drift_rows(time_s, code, speed, gusty, period, seg_u, seg_d, nseg, out)
         return out[:, 0], out[:, 1]

@@ -112,18 +112,9 @@ def train(
     hold the run folder's lock (:mod:`thermalsoar.training.learn.run_lock`) while training, so
     a second process on the same folder is refused instead of mixing its rows and
     checkpoints in (False where the caller already holds it). The rest: :func:`_train`."""
-    if not lock:
-        return _train(
-            cfg,
-            run,
-            resume=resume,
-            progress=progress,
-            threads=threads,
-            max_wall_s=max_wall_s,
-            extra_callbacks=extra_callbacks,
-        )
-    Path(run).mkdir(parents=True, exist_ok=True)
-    with RunLock(run):
+    if lock:
+        Path(run).mkdir(parents=True, exist_ok=True)
+    with RunLock(run) if lock else contextlib.nullcontext():
         return _train(
             cfg,
             run,

@@ -6,8 +6,7 @@
 robustness:
   "the agent generalises to every w* >= 5 m/s and every z*, with efficiency > 70 %": >-
     Two kinds of miss. At w* = 7 m/s and z* >= 2000 m, 7 of 20 episodes end with the published
-    code's movement error (ground speed below the wind speed, in steep pull-ups in the strong core)
-    and score as the aircraft lost; those that fly on climb well (time within 80 m 0.98-0.99).
+    code's movement error (ground speed below the wind speed) and score as the aircraft lost; those that fly on climb well (time within 80 m 0.98-0.99).
     At z* = 1000 m the 500 m start is half-way up the boundary layer, where the core is weaker and
     narrower (Eq. 3-4: 0.36 w* and R = 56 m, against 0.46 w* and 95 m at z* = 2000 m) and the agent,
     trained at z* = 2000 m only, keeps its circle (eta 0.41). The paper's agent is a DDPG policy;
@@ -117,8 +116,9 @@ clusters:
 tracks:
   "the circling radii of the vultures and the agent have a similar average, about 30 m (Fig. 8a, b)": >-
     The radius follows from speed and bank, r = V^2 / (g tan(sigma)): the agent flies 9.3 m/s at
-    23 deg of bank (20 m), the reference logs 10.2 m/s at 17 deg (34 m). The paper's glider polar
-    (its mass and wing) makes a tighter circle the efficient one in this thermal.
+    23 deg of bank (20 m), the reference logs 10.2 m/s at 17 deg (34 m). For the paper's glider
+    in this thermal the best steady circle is itself tight: 27 m at 31.5 deg of bank and 12.8 m/s
+    (`thermalsoar metrics`, v_opt).
   "the mean V, radius, v_z and bank sigma of vultures and agent are comparable (Fig. 9)": >-
     V and bank are within 1.5x; the radius is not (see above) and neither is the climb (0.43
     against 1.64 m/s): the reference logs climb in real thermals of unknown strength, the agent in
